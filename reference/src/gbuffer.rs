@@ -1,0 +1,142 @@
+//! The G-buffer: per pixel, what the camera sees at the pixel centre.
+//!
+//! Built from the rasterizer's fragments (primitive id + perspective-correct barycentrics) by
+//! interpolating the triangle's view-space attributes. Both normals are oriented towards the
+//! camera: the geometric normal is flipped when the triangle is seen from its back, and the
+//! shading normal is flipped into the geometric normal's hemisphere, so that every estimator
+//! can integrate over "the hemisphere the camera sees" whatever the mesh's winding.
+
+use glam::Vec3;
+use rayon::prelude::*;
+
+use crate::camera::CameraMatrices;
+use crate::image::{Channel, Image};
+use crate::raster::{Fragments, NO_PRIMITIVE, rasterize};
+use crate::scene::Mesh;
+
+/// Per-pixel surface data, row-major, row 0 at the top.
+#[derive(Clone, Debug)]
+pub struct GBuffer {
+    pub width: u32,
+    pub height: u32,
+    /// View-space position, metres (zero where uncovered).
+    pub position: Vec<Vec3>,
+    /// Linear view depth −z, metres, positive (zero where uncovered).
+    pub depth: Vec<f32>,
+    /// Unit view-space shading normal facing the camera's side of the surface.
+    pub normal: Vec<Vec3>,
+    /// Unit view-space geometric (face) normal facing the camera.
+    pub geo_normal: Vec<Vec3>,
+    /// Linear RGB albedo.
+    pub albedo: Vec<Vec3>,
+    /// Primitive (triangle) id, [`NO_PRIMITIVE`] where uncovered.
+    pub prim: Vec<u32>,
+}
+
+impl GBuffer {
+    /// Rasterize `mesh` through `cam` and resolve the G-buffer.
+    pub fn rasterize(mesh: &Mesh, cam: &CameraMatrices) -> GBuffer {
+        Self::from_fragments(mesh, cam, &rasterize(mesh, cam))
+    }
+
+    /// Interpolate the attributes of the visible primitive in every pixel.
+    pub fn from_fragments(mesh: &Mesh, cam: &CameraMatrices, f: &Fragments) -> GBuffer {
+        let n = (f.width * f.height) as usize;
+        let mut g = GBuffer {
+            width: f.width,
+            height: f.height,
+            position: vec![Vec3::ZERO; n],
+            depth: vec![0.0; n],
+            normal: vec![Vec3::ZERO; n],
+            geo_normal: vec![Vec3::ZERO; n],
+            albedo: vec![Vec3::ZERO; n],
+            prim: f.prim.clone(),
+        };
+        g.position
+            .par_iter_mut()
+            .zip(g.depth.par_iter_mut())
+            .zip(g.normal.par_iter_mut())
+            .zip(g.geo_normal.par_iter_mut())
+            .zip(g.albedo.par_iter_mut())
+            .enumerate()
+            .for_each(|(i, ((((pos, depth), normal), geo), albedo))| {
+                let prim = f.prim[i];
+                if prim == NO_PRIMITIVE {
+                    return;
+                }
+                let s = surface(mesh, cam, prim as usize, f.bary[i]);
+                *pos = s.position;
+                *depth = -s.position.z;
+                *normal = s.normal;
+                *geo = s.geo_normal;
+                *albedo = mesh.albedo[prim as usize];
+            });
+        g
+    }
+
+    pub fn len(&self) -> usize {
+        self.prim.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.prim.is_empty()
+    }
+
+    #[inline]
+    pub fn covered(&self, i: usize) -> bool {
+        self.prim[i] != NO_PRIMITIVE
+    }
+
+    /// Number of covered pixels.
+    pub fn coverage_count(&self) -> usize {
+        self.prim.iter().filter(|&&p| p != NO_PRIMITIVE).count()
+    }
+
+    /// The EXR layout of `ssgi gbuffer`: `A` coverage, `P.{X,Y,Z}` view position, `Z` linear
+    /// depth, `N.{X,Y,Z}` shading normal, `Ng.{X,Y,Z}` geometric normal, `albedo.{R,G,B}`,
+    /// `primid` (u32, 2³²−1 where uncovered).
+    pub fn to_image(&self) -> Image {
+        let mut img = Image::new(self.width, self.height);
+        let coverage = (0..self.len())
+            .map(|i| if self.covered(i) { 1.0 } else { 0.0 })
+            .collect();
+        img.push(Channel::f32("A", coverage));
+        img.push_vec3("P", ["X", "Y", "Z"], &self.position);
+        img.push(Channel::f32("Z", self.depth.clone()));
+        img.push_vec3("N", ["X", "Y", "Z"], &self.normal);
+        img.push_vec3("Ng", ["X", "Y", "Z"], &self.geo_normal);
+        img.push_vec3("albedo", ["R", "G", "B"], &self.albedo);
+        img.push(Channel::u32("primid", self.prim.clone()));
+        img
+    }
+}
+
+/// A point on a triangle in view space.
+#[derive(Clone, Copy, Debug)]
+pub struct SurfacePoint {
+    pub position: Vec3,
+    pub normal: Vec3,
+    pub geo_normal: Vec3,
+}
+
+/// Interpolate triangle `prim` at barycentrics `b`, in view space, normals facing the camera.
+pub fn surface(mesh: &Mesh, cam: &CameraMatrices, prim: usize, b: Vec3) -> SurfacePoint {
+    let p = mesh.triangle(prim).map(|v| cam.view.transform_point3(v));
+    let position = p[0] * b.x + p[1] * b.y + p[2] * b.z;
+    let n = &mesh.normals[3 * prim..3 * prim + 3];
+    let shading = cam
+        .view
+        .transform_vector3(n[0] * b.x + n[1] * b.y + n[2] * b.z)
+        .normalize_or_zero();
+    let mut geo = (p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero();
+    // Face the camera (at the view-space origin): n_g · (0 − x) ≥ 0.
+    if geo.dot(-position) < 0.0 {
+        geo = -geo;
+    }
+    let normal = if shading.dot(geo) < 0.0 { -shading } else { shading };
+    SurfacePoint {
+        position,
+        normal,
+        geo_normal: geo,
+    }
+}

@@ -1,0 +1,77 @@
+//! OpenEXR files through the `exr` crate: one layer, 32-bit float (and u32) channels,
+//! lossless ZIP compression.
+
+use std::path::Path;
+
+use exr::prelude as x;
+use exr::prelude::{ReadChannels, ReadLayers, WritableImage};
+
+use crate::error::{Error, Result};
+use crate::image::{Channel, Image, Samples, write_atomically};
+
+fn err(path: &Path, message: impl Into<String>) -> Error {
+    Error::Image {
+        path: path.to_path_buf(),
+        message: message.into(),
+    }
+}
+
+/// Write `image` to `path` (atomically: a partial file never appears under the final name).
+pub fn write_exr(path: &Path, image: &Image) -> Result<()> {
+    if image.channels.is_empty() {
+        return Err(err(path, "image has no channels"));
+    }
+    let list: x::SmallVec<[x::AnyChannel<x::FlatSamples>; 4]> = image
+        .channels
+        .iter()
+        .map(|c| {
+            let samples = match &c.samples {
+                Samples::F32(v) => x::FlatSamples::F32(v.clone()),
+                Samples::U32(v) => x::FlatSamples::U32(v.clone()),
+            };
+            x::AnyChannel::new(c.name.as_str(), samples)
+        })
+        .collect();
+    let layer = x::Layer::new(
+        (image.width as usize, image.height as usize),
+        x::LayerAttributes::default(),
+        x::Encoding::SMALL_LOSSLESS,
+        x::AnyChannels::sort(list),
+    );
+    let exr_image = x::Image::from_layer(layer);
+    write_atomically(path, |tmp| {
+        exr_image
+            .write()
+            .to_file(tmp)
+            .map_err(|e| err(path, format!("cannot write EXR: {e}")))
+    })
+}
+
+/// Read the first layer of an EXR file, every channel as f32 or u32 (f16 is widened).
+pub fn read_exr(path: &Path) -> Result<Image> {
+    if !path.is_file() {
+        return Err(err(path, "no such file"));
+    }
+    let exr_image = x::read()
+        .no_deep_data()
+        .largest_resolution_level()
+        .all_channels()
+        .first_valid_layer()
+        .all_attributes()
+        .from_file(path)
+        .map_err(|e| err(path, format!("not a readable EXR file: {e}")))?;
+    let layer = exr_image.layer_data;
+    let mut image = Image::new(layer.size.width() as u32, layer.size.height() as u32);
+    for c in layer.channel_data.list {
+        let samples = match c.sample_data {
+            x::FlatSamples::F16(v) => Samples::F32(v.into_iter().map(|h| h.to_f32()).collect()),
+            x::FlatSamples::F32(v) => Samples::F32(v),
+            x::FlatSamples::U32(v) => Samples::U32(v),
+        };
+        image.channels.push(Channel {
+            name: c.name.to_string(),
+            samples,
+        });
+    }
+    Ok(image)
+}

@@ -1,0 +1,174 @@
+//! Error metrics between a reference image and a test image, over the pixels covered in both.
+//!
+//! For the scalar channel `Y` (or the mean of `R`, `G`, `B`) with e = test − reference:
+//! RMSE = √(mean e²), bias = mean e, max abs = max |e|,
+//! PSNR = 10 log₁₀(peak² / mean e²) with peak = the largest reference value (1 for AO).
+//! When the reference carries a variance channel (`Y.var`, a Monte Carlo truth), its mean is
+//! reported too: E[mean e²] = (true MSE) + mean var(ref), so the noise of the reference can be
+//! subtracted from the MSE.
+
+use serde::Serialize;
+
+use crate::error::{Error, Result};
+use crate::image::Image;
+
+/// The figures of `ssgi compare`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Comparison {
+    /// Channel(s) compared: "Y" or "RGB".
+    pub channel: String,
+    pub width: u32,
+    pub height: u32,
+    /// Pixels covered in both images.
+    pub pixels: usize,
+    /// Pixels covered in exactly one of the two.
+    pub coverage_mismatch: usize,
+    pub rmse: f64,
+    pub bias: f64,
+    pub max_abs: f64,
+    /// Infinite when the images are identical.
+    pub psnr: f64,
+    /// Mean variance of the reference's mean over compared pixels, when it has one.
+    pub reference_variance: Option<f64>,
+    /// √max(0, MSE − mean reference variance): the RMSE corrected for the reference's noise.
+    pub rmse_noise_corrected: Option<f64>,
+}
+
+/// Per-pixel value of the quantity compared: `Y`, or the mean of `R`, `G`, `B`.
+pub fn quantity(img: &Image) -> Option<(&'static str, Vec<f32>, Option<Vec<f32>>)> {
+    if let Some(y) = img.f32_channel("Y") {
+        return Some(("Y", y.to_vec(), img.f32_channel("Y.var").map(|v| v.to_vec())));
+    }
+    let (r, g, b) = (img.f32_channel("R")?, img.f32_channel("G")?, img.f32_channel("B")?);
+    let mean = (0..r.len()).map(|i| (r[i] + g[i] + b[i]) / 3.0).collect();
+    let var = match (img.f32_channel("R.var"), img.f32_channel("G.var"), img.f32_channel("B.var")) {
+        // Variance of the mean of three estimates, treated as independent.
+        (Some(vr), Some(vg), Some(vb)) => {
+            Some((0..r.len()).map(|i| (vr[i] + vg[i] + vb[i]) / 9.0).collect())
+        }
+        _ => None,
+    };
+    Some(("RGB", mean, var))
+}
+
+/// Signed error test − reference per pixel (0 where not covered in both), with the mask.
+pub fn signed_error(reference: &Image, test: &Image) -> Result<(Vec<f32>, Vec<bool>)> {
+    let (_, r, _) = quantity(reference).ok_or_else(|| no_quantity("reference"))?;
+    let (_, t, _) = quantity(test).ok_or_else(|| no_quantity("test"))?;
+    let mask = both_covered(reference, test)?;
+    let e = (0..r.len()).map(|i| if mask[i] { t[i] - r[i] } else { 0.0 }).collect();
+    Ok((e, mask))
+}
+
+fn no_quantity(which: &str) -> Error {
+    Error::setting(
+        which,
+        "image has neither a `Y` channel nor `R`, `G`, `B` channels",
+    )
+}
+
+fn both_covered(reference: &Image, test: &Image) -> Result<Vec<bool>> {
+    if (reference.width, reference.height) != (test.width, test.height) {
+        return Err(Error::setting(
+            "images",
+            format!(
+                "sizes differ: reference is {}×{}, test is {}×{}",
+                reference.width, reference.height, test.width, test.height
+            ),
+        ));
+    }
+    let n = reference.pixel_count();
+    let cov = |img: &Image| img.coverage().unwrap_or_else(|| vec![true; n]);
+    let (a, b) = (cov(reference), cov(test));
+    Ok((0..n).map(|i| a[i] && b[i]).collect())
+}
+
+/// Compare `test` against `reference`.
+pub fn compare(reference: &Image, test: &Image) -> Result<Comparison> {
+    let mask = both_covered(reference, test)?;
+    let (cr, r, rvar) = quantity(reference).ok_or_else(|| no_quantity("reference"))?;
+    let (ct, t, _) = quantity(test).ok_or_else(|| no_quantity("test"))?;
+    if cr != ct {
+        return Err(Error::setting(
+            "images",
+            format!("reference has channel(s) {cr} but test has {ct}"),
+        ));
+    }
+    let n = reference.pixel_count();
+    let cov = |img: &Image| img.coverage().unwrap_or_else(|| vec![true; n]);
+    let (a, b) = (cov(reference), cov(test));
+    let coverage_mismatch = (0..n).filter(|&i| a[i] != b[i]).count();
+
+    let (mut pixels, mut sum, mut sum_sq, mut max_abs, mut peak, mut var_sum) =
+        (0usize, 0f64, 0f64, 0f64, 0f64, 0f64);
+    for i in (0..n).filter(|&i| mask[i]) {
+        let e = t[i] as f64 - r[i] as f64;
+        pixels += 1;
+        sum += e;
+        sum_sq += e * e;
+        max_abs = max_abs.max(e.abs());
+        peak = peak.max(r[i] as f64);
+        if let Some(v) = &rvar {
+            var_sum += v[i] as f64;
+        }
+    }
+    if pixels == 0 {
+        return Err(Error::setting(
+            "images",
+            "no pixel is covered in both images",
+        ));
+    }
+    let mse = sum_sq / pixels as f64;
+    let peak = if peak > 0.0 { peak } else { 1.0 };
+    let reference_variance = rvar.as_ref().map(|_| var_sum / pixels as f64);
+    Ok(Comparison {
+        channel: cr.to_string(),
+        width: reference.width,
+        height: reference.height,
+        pixels,
+        coverage_mismatch,
+        rmse: mse.sqrt(),
+        bias: sum / pixels as f64,
+        max_abs,
+        psnr: if mse > 0.0 {
+            10.0 * (peak * peak / mse).log10()
+        } else {
+            f64::INFINITY
+        },
+        reference_variance,
+        rmse_noise_corrected: reference_variance.map(|v| (mse - v).max(0.0).sqrt()),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::image::Channel;
+
+    fn img(y: &[f32], a: &[f32]) -> Image {
+        let mut i = Image::new(y.len() as u32, 1);
+        i.push(Channel::f32("A", a.to_vec()));
+        i.push(Channel::f32("Y", y.to_vec()));
+        i
+    }
+
+    #[test]
+    fn figures_of_a_known_difference() {
+        let r = img(&[1.0, 0.5, 0.0, 9.0], &[1.0, 1.0, 1.0, 0.0]);
+        let t = img(&[0.9, 0.7, 0.0, 0.0], &[1.0, 1.0, 1.0, 1.0]);
+        let c = compare(&r, &t).unwrap();
+        assert_eq!((c.pixels, c.coverage_mismatch), (3, 1));
+        let mse = (0.01 + 0.04) / 3.0;
+        assert!((c.rmse - f64::sqrt(mse)).abs() < 1e-6);
+        assert!((c.bias - 0.1 / 3.0).abs() < 1e-6);
+        assert!((c.max_abs - 0.2).abs() < 1e-6);
+        assert!((c.psnr - 10.0 * (1.0 / mse).log10()).abs() < 1e-4);
+    }
+
+    #[test]
+    fn different_sizes_are_an_error() {
+        let r = img(&[1.0, 0.5], &[1.0, 1.0]);
+        let t = img(&[1.0], &[1.0]);
+        assert!(compare(&r, &t).unwrap_err().to_string().contains("sizes differ"));
+    }
+}

@@ -1,0 +1,65 @@
+//! Sampling primitives shared by the estimators.
+
+use std::f32::consts::TAU;
+
+use glam::Vec3;
+
+/// Cosine-weighted direction about +z (Malley's method): a uniform point on the unit disk,
+/// r = √u₁, φ = 2π u₂, lifted to the hemisphere, z = √(1 − u₁). Its density is cos θ / π.
+#[inline(always)]
+pub fn cosine_hemisphere(u1: f32, u2: f32) -> Vec3 {
+    let r = u1.sqrt();
+    let (s, c) = (TAU * u2).sin_cos();
+    Vec3::new(r * c, r * s, (1.0 - u1).max(0.0).sqrt())
+}
+
+/// Uniform direction about +z: z = u₁, r = √(1 − z²). Density 1 / 2π.
+#[inline(always)]
+pub fn uniform_hemisphere(u1: f32, u2: f32) -> Vec3 {
+    let z = u1;
+    let r = (1.0 - z * z).max(0.0).sqrt();
+    let (s, c) = (TAU * u2).sin_cos();
+    Vec3::new(r * c, r * s, z)
+}
+
+/// An orthonormal basis (t, b) with t × b = n for a unit n, without branches on near-poles:
+/// Duff et al., "Building an Orthonormal Basis, Revisited", JCGT 6(1), 2017.
+#[inline(always)]
+pub fn orthonormal_basis(n: Vec3) -> (Vec3, Vec3) {
+    let sign = 1.0f32.copysign(n.z);
+    let a = -1.0 / (sign + n.z);
+    let b = n.x * n.y * a;
+    (
+        Vec3::new(1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x),
+        Vec3::new(b, sign + n.y * n.y * a, -n.y),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hash::{pcg4d, unit_float};
+
+    #[test]
+    fn basis_is_orthonormal() {
+        for n in [Vec3::Z, -Vec3::Z, Vec3::X, Vec3::new(0.3, -0.5, 0.81).normalize()] {
+            let (t, b) = orthonormal_basis(n);
+            assert!(t.dot(b).abs() < 1e-6 && t.dot(n).abs() < 1e-6 && b.dot(n).abs() < 1e-6);
+            assert!((t.cross(b) - n).length() < 1e-5, "{n}");
+        }
+    }
+
+    #[test]
+    fn cosine_samples_have_mean_cosine_two_thirds() {
+        // E[cos θ] under the density cos θ / π is ∫cos²θ dω / π = 2/3.
+        let n = 200_000u32;
+        let mean: f64 = (0..n)
+            .map(|s| {
+                let h = pcg4d([1, 2, s, 0]);
+                cosine_hemisphere(unit_float(h[0]), unit_float(h[1])).z as f64
+            })
+            .sum::<f64>()
+            / n as f64;
+        assert!((mean - 2.0 / 3.0).abs() < 3e-3, "{mean}");
+    }
+}

@@ -1,0 +1,278 @@
+//! The TOML scene file of DESIGN.md, parsed with serde, and its validation.
+//!
+//! Every value that can be wrong is kept with its span so that an error names the line it came
+//! from: `scenes/x.toml:9: field image.width: must be in 1..=16384, got 0`.
+
+use std::path::Path;
+
+use glam::Vec3;
+use serde::Deserialize;
+use toml::Spanned;
+
+use crate::camera::Camera;
+use crate::error::{Error, Result};
+use crate::scene::{Environment, Light};
+
+/// Largest accepted image side, pixels.
+pub const MAX_IMAGE_SIDE: u32 = 16384;
+
+/// The known part of a scene file. Technique tables (`[ssao]`, …) are read separately from the
+/// same text as a plain table (serde's `flatten` would lose the spans).
+#[derive(Deserialize)]
+pub(crate) struct SceneFile {
+    pub mesh: Spanned<String>,
+    pub camera: CameraFile,
+    pub image: ImageFile,
+    #[serde(default)]
+    pub lights: Vec<LightFile>,
+    pub environment: Option<EnvironmentFile>,
+}
+
+/// Keys of a scene file that are not technique tables.
+const KNOWN_KEYS: [&str; 5] = ["mesh", "camera", "image", "lights", "environment"];
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct CameraFile {
+    eye: Spanned<[f32; 3]>,
+    target: Spanned<[f32; 3]>,
+    up: Option<Spanned<[f32; 3]>>,
+    fov_y_degrees: Spanned<f32>,
+    near: Option<Spanned<f32>>,
+    far: Option<Spanned<f32>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct ImageFile {
+    width: Spanned<u32>,
+    height: Spanned<u32>,
+}
+
+/// A light as written: `kind` selects which of the optional fields are required.
+/// (serde's internally tagged enums would lose the spans, hence the flat struct.)
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct LightFile {
+    kind: Spanned<String>,
+    position: Option<Spanned<[f32; 3]>>,
+    direction: Option<Spanned<[f32; 3]>>,
+    cone_degrees: Option<Spanned<f32>>,
+    intensity: Option<Spanned<[f32; 3]>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct EnvironmentFile {
+    kind: Spanned<String>,
+    radiance: Option<Spanned<[f32; 3]>>,
+    path: Option<Spanned<String>>,
+}
+
+/// Turns a byte span into "path:line" error messages.
+pub(crate) struct Located<'a> {
+    pub path: &'a Path,
+    pub text: &'a str,
+}
+
+impl Located<'_> {
+    fn line_of(&self, span: std::ops::Range<usize>) -> usize {
+        let end = span.start.min(self.text.len());
+        self.text[..end].bytes().filter(|&b| b == b'\n').count() + 1
+    }
+
+    pub fn field<T>(&self, value: &Spanned<T>, field: &str, message: impl Into<String>) -> Error {
+        self.field_at(value.span(), field, message)
+    }
+
+    pub fn field_at(
+        &self,
+        span: std::ops::Range<usize>,
+        field: &str,
+        message: impl Into<String>,
+    ) -> Error {
+        let line = self.line_of(span);
+        Error::SceneField {
+            path: self.path.with_file_name(format!(
+                "{}:{line}",
+                self.path.file_name().unwrap_or_default().to_string_lossy()
+            )),
+            field: field.to_string(),
+            message: message.into(),
+        }
+    }
+
+    fn vec3(&self, v: &Spanned<[f32; 3]>, field: &str) -> Result<Vec3> {
+        let v3 = Vec3::from_array(*v.get_ref());
+        if !v3.is_finite() {
+            return Err(self.field(v, field, "must be finite"));
+        }
+        Ok(v3)
+    }
+
+    fn non_negative(&self, v: &Spanned<[f32; 3]>, field: &str) -> Result<Vec3> {
+        let v3 = self.vec3(v, field)?;
+        if v3.min_element() < 0.0 {
+            return Err(self.field(v, field, "must be non-negative"));
+        }
+        Ok(v3)
+    }
+
+    fn direction(&self, v: &Spanned<[f32; 3]>, field: &str) -> Result<Vec3> {
+        let v3 = self.vec3(v, field)?;
+        v3.try_normalize()
+            .ok_or_else(|| self.field(v, field, "must be a non-zero direction"))
+    }
+}
+
+impl SceneFile {
+    pub fn camera(&self, at: &Located) -> Result<Camera> {
+        let c = &self.camera;
+        let camera = Camera {
+            eye: at.vec3(&c.eye, "camera.eye")?,
+            target: at.vec3(&c.target, "camera.target")?,
+            up: match &c.up {
+                Some(up) => at.vec3(up, "camera.up")?,
+                None => Vec3::Y,
+            },
+            fov_y_degrees: *c.fov_y_degrees.get_ref(),
+            near: c.near.as_ref().map_or(0.05, |v| *v.get_ref()),
+            far: c.far.as_ref().map_or(50.0, |v| *v.get_ref()),
+        };
+        camera.validate().map_err(|(field, message)| {
+            let span = match field {
+                "camera.target" => c.target.span(),
+                "camera.up" => c.up.as_ref().map_or(c.eye.span(), |v| v.span()),
+                "camera.fov_y_degrees" => c.fov_y_degrees.span(),
+                "camera.near" => c.near.as_ref().map_or(c.eye.span(), |v| v.span()),
+                "camera.far" => c.far.as_ref().map_or(c.eye.span(), |v| v.span()),
+                _ => c.eye.span(),
+            };
+            at.field_at(span, field, message)
+        })?;
+        Ok(camera)
+    }
+
+    pub fn resolution(&self, at: &Located) -> Result<(u32, u32)> {
+        let check = |v: &Spanned<u32>, field: &str| {
+            let x = *v.get_ref();
+            if x == 0 || x > MAX_IMAGE_SIDE {
+                Err(at.field(v, field, format!("must be in 1..={MAX_IMAGE_SIDE}, got {x}")))
+            } else {
+                Ok(x)
+            }
+        };
+        Ok((
+            check(&self.image.width, "image.width")?,
+            check(&self.image.height, "image.height")?,
+        ))
+    }
+
+    pub fn lights(&self, at: &Located) -> Result<Vec<Light>> {
+        let mut lights = Vec::with_capacity(self.lights.len());
+        for (k, light) in self.lights.iter().enumerate() {
+            let f = |name: &str| format!("lights[{k}].{name}");
+            let need = |v: &'_ Option<Spanned<[f32; 3]>>, name: &str| -> Result<Spanned<[f32; 3]>> {
+                v.clone().ok_or_else(|| {
+                    at.field(&light.kind, &f(name), "is required for this kind of light")
+                })
+            };
+            let light = match light.kind.get_ref().as_str() {
+                "spot" => {
+                    let cone = light.cone_degrees.as_ref().ok_or_else(|| {
+                        at.field(&light.kind, &f("cone_degrees"), "is required for a spot light")
+                    })?;
+                    let c = *cone.get_ref();
+                    if !(c > 0.0 && c <= 180.0) {
+                        return Err(at.field(
+                            cone,
+                            &f("cone_degrees"),
+                            format!("must be in (0, 180], got {c}"),
+                        ));
+                    }
+                    Light::Spot {
+                        position: at.vec3(&need(&light.position, "position")?, &f("position"))?,
+                        direction: at
+                            .direction(&need(&light.direction, "direction")?, &f("direction"))?,
+                        cone_degrees: c,
+                        intensity: at
+                            .non_negative(&need(&light.intensity, "intensity")?, &f("intensity"))?,
+                    }
+                }
+                "directional" => Light::Directional {
+                    direction: at.direction(&need(&light.direction, "direction")?, &f("direction"))?,
+                    irradiance: at
+                        .non_negative(&need(&light.intensity, "intensity")?, &f("intensity"))?,
+                },
+                "point" => Light::Point {
+                    position: at.vec3(&need(&light.position, "position")?, &f("position"))?,
+                    intensity: at
+                        .non_negative(&need(&light.intensity, "intensity")?, &f("intensity"))?,
+                },
+                other => {
+                    return Err(at.field(
+                        &light.kind,
+                        &f("kind"),
+                        format!("unknown light kind `{other}` (expected spot, directional or point)"),
+                    ));
+                }
+            };
+            lights.push(light);
+        }
+        Ok(lights)
+    }
+
+    pub fn environment(&self, at: &Located) -> Result<Environment> {
+        let Some(env) = &self.environment else {
+            return Ok(Environment::Constant {
+                radiance: Vec3::ZERO,
+            });
+        };
+        match env.kind.get_ref().as_str() {
+            "constant" => {
+                let radiance = env.radiance.as_ref().ok_or_else(|| {
+                    at.field(&env.kind, "environment.radiance", "is required for kind = \"constant\"")
+                })?;
+                Ok(Environment::Constant {
+                    radiance: at.non_negative(radiance, "environment.radiance")?,
+                })
+            }
+            "latlong" => Err(at.field(
+                env.path.as_ref().unwrap_or(&env.kind),
+                "environment.kind",
+                "lat-long environment maps are not supported yet; use kind = \"constant\"",
+            )),
+            other => Err(at.field(
+                &env.kind,
+                "environment.kind",
+                format!("unknown environment kind `{other}` (expected constant or latlong)"),
+            )),
+        }
+    }
+
+    /// The technique tables of the scene file: every top-level key that is not part of the
+    /// scene itself must be a table named after a technique; anything else is most likely a typo.
+    pub fn settings(at: &Located) -> Result<toml::Table> {
+        let table: toml::Table = at.text.parse().map_err(|e: toml::de::Error| Error::SceneSyntax {
+            path: at.path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        let mut settings = toml::Table::new();
+        for (key, value) in table {
+            if KNOWN_KEYS.contains(&key.as_str()) {
+                continue;
+            }
+            if !value.is_table() {
+                return Err(Error::SceneField {
+                    path: at.path.to_path_buf(),
+                    field: key,
+                    message: "unknown top-level key (expected mesh, [camera], [image], \
+                              [[lights]], [environment] or a technique table)"
+                        .into(),
+                });
+            }
+            settings.insert(key, value);
+        }
+        Ok(settings)
+    }
+}

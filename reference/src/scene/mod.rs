@@ -1,0 +1,122 @@
+//! Scenes: a triangle mesh, a camera, an image size, lights and an environment, read from the
+//! TOML format of DESIGN.md (see [`file`]) with the mesh from OBJ + MTL (see [`obj`]).
+
+mod file;
+pub mod obj;
+
+use std::path::{Path, PathBuf};
+
+use glam::Vec3;
+
+pub use crate::scene::file::MAX_IMAGE_SIDE;
+pub use crate::scene::obj::{DEFAULT_ALBEDO, Mesh};
+use crate::camera::Camera;
+use crate::error::{Error, Result};
+use crate::scene::file::{Located, SceneFile};
+
+/// A light source. Intensities are linear RGB.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Light {
+    /// A spot light: radiant intensity `intensity` (W/sr) inside a cone of full angle
+    /// `cone_degrees` around `direction` (unit).
+    Spot {
+        position: Vec3,
+        direction: Vec3,
+        cone_degrees: f32,
+        intensity: Vec3,
+    },
+    /// A directional light travelling along `direction` (unit) with `irradiance` (W/m²) on a
+    /// surface facing it.
+    Directional { direction: Vec3, irradiance: Vec3 },
+    /// An isotropic point light of radiant intensity `intensity` (W/sr).
+    Point { position: Vec3, intensity: Vec3 },
+}
+
+/// Light arriving from infinitely far away.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Environment {
+    /// The same radiance (W/(m² sr)) from every direction.
+    Constant { radiance: Vec3 },
+}
+
+/// A loaded scene.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    /// The scene's name: its file stem.
+    pub name: String,
+    /// The scene file it was read from.
+    pub path: PathBuf,
+    pub mesh: Mesh,
+    pub camera: Camera,
+    /// Image size, pixels.
+    pub width: u32,
+    pub height: u32,
+    pub lights: Vec<Light>,
+    pub environment: Environment,
+    /// Technique tables (`[ssao]`, …) as written in the scene file.
+    pub settings: toml::Table,
+}
+
+impl Scene {
+    /// Read a scene file and the mesh it names (relative to the scene file).
+    pub fn load(path: &Path) -> Result<Scene> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let at = Located { path, text: &text };
+        let parsed: SceneFile = toml::from_str(&text).map_err(|e| Error::SceneSyntax {
+            path: path.to_path_buf(),
+            message: e.to_string().trim_end().to_string(),
+        })?;
+        let settings = SceneFile::settings(&at)?;
+        let camera = parsed.camera(&at)?;
+        let (width, height) = parsed.resolution(&at)?;
+        let lights = parsed.lights(&at)?;
+        let environment = parsed.environment(&at)?;
+        let mesh_name = parsed.mesh.get_ref();
+        if mesh_name.trim().is_empty() {
+            return Err(at.field(&parsed.mesh, "mesh", "must name an OBJ file"));
+        }
+        let mesh_path = path.parent().unwrap_or(Path::new(".")).join(mesh_name);
+        if !mesh_path.is_file() {
+            return Err(at.field(
+                &parsed.mesh,
+                "mesh",
+                format!("mesh file {} does not exist", mesh_path.display()),
+            ));
+        }
+        let mesh = obj::load_obj(&mesh_path)?;
+        Ok(Scene {
+            name: path
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default(),
+            path: path.to_path_buf(),
+            mesh,
+            camera,
+            width,
+            height,
+            lights,
+            environment,
+            settings,
+        })
+    }
+
+    /// The same scene rendered at another resolution.
+    pub fn with_resolution(mut self, width: u32, height: u32) -> Result<Scene> {
+        for (name, v) in [("width", width), ("height", height)] {
+            if v == 0 || v > MAX_IMAGE_SIDE {
+                return Err(Error::setting(
+                    name,
+                    format!("must be in 1..={MAX_IMAGE_SIDE}, got {v}"),
+                ));
+            }
+        }
+        self.width = width;
+        self.height = height;
+        Ok(self)
+    }
+
+    /// The camera matrices at the scene's resolution.
+    pub fn matrices(&self) -> Result<crate::camera::CameraMatrices> {
+        self.camera.matrices(self.width, self.height)
+    }
+}

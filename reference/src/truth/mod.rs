@@ -1,0 +1,50 @@
+//! Ray-traced ground truth, computed with the scene's BVH at exactly the surface points the
+//! G-buffer sees.
+//!
+//! - [`ao`]: ambient occlusion as accessibility, A_R(x) = (1/π) ∫ V_R(x, ω) cos θ dω.
+//! - [`primary`]: a G-buffer ray-cast through the pixel centres, to check the rasterizer.
+//!
+//! Every estimator returns the mean and the variance of the mean per pixel ([`Estimate`]), so
+//! that error metrics can account for the reference's own noise.
+
+pub mod ao;
+pub mod primary;
+
+use crate::image::{Channel, Image};
+
+/// A Monte Carlo estimate per pixel: the mean and the (unbiased) variance of the mean.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Estimate {
+    pub width: u32,
+    pub height: u32,
+    pub mean: Vec<f32>,
+    /// s² / N, with s² the unbiased sample variance of the N samples.
+    pub variance: Vec<f32>,
+    pub coverage: Vec<bool>,
+}
+
+impl Estimate {
+    /// The EXR layout: `A` coverage, `Y` mean, `Y.var` variance of the mean.
+    pub fn to_image(&self) -> Image {
+        let mut img = Image::new(self.width, self.height);
+        let a = self.coverage.iter().map(|&c| if c { 1.0 } else { 0.0 }).collect();
+        img.push(Channel::f32("A", a));
+        img.push(Channel::f32("Y", self.mean.clone()));
+        img.push(Channel::f32("Y.var", self.variance.clone()));
+        img
+    }
+}
+
+/// Mean and variance of the mean from a sum and a sum of squares of `n` samples:
+/// m = Σx / n, s² = (Σx² − n m²) / (n − 1), var(m) = s² / n.
+#[inline]
+pub fn mean_and_variance(sum: f64, sum_sq: f64, n: u32) -> (f32, f32) {
+    let n = n as f64;
+    let mean = sum / n;
+    let var = if n > 1.0 {
+        ((sum_sq - n * mean * mean) / (n - 1.0)).max(0.0) / n
+    } else {
+        0.0
+    };
+    (mean as f32, var as f32)
+}

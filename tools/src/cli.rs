@@ -1,0 +1,112 @@
+//! Command-line arguments (clap derive).
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+/// ssgi: screen-space global illumination beside a ray-traced truth.
+#[derive(Parser, Debug)]
+#[command(name = "ssgi", version, about, propagate_version = true)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Rasterize the G-buffer and write it as EXR (+ PNG preview of the normals).
+    Gbuffer {
+        #[command(flatten)]
+        scene: SceneArgs,
+        /// Which implementation computes the G-buffer.
+        #[arg(long, value_enum, default_value_t = Backend::Cpu)]
+        backend: Backend,
+        /// Output EXR file.
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Ray-traced ground truth at the G-buffer's surface points (EXR with Y, Y.var and A).
+    Truth {
+        #[command(flatten)]
+        scene: SceneArgs,
+        /// The quantity to estimate.
+        #[arg(long, value_enum)]
+        quantity: Quantity,
+        /// Rays per pixel.
+        #[arg(long, default_value_t = 256)]
+        spp: u32,
+        /// Seed of the per-pixel hash; different seeds give independent estimates.
+        #[arg(long, default_value_t = 0)]
+        seed: u32,
+        /// AO radius R in metres, or `inf` for unbounded.
+        #[arg(long, default_value = "inf")]
+        radius: f32,
+        /// Output EXR file.
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Compare a test image with a reference over the pixels covered in both.
+    Compare {
+        /// The reference EXR (e.g. from `ssgi truth`).
+        reference: PathBuf,
+        /// The EXR to measure.
+        test: PathBuf,
+        /// Write a signed-error heatmap (test − reference; blue below, red above) as PNG.
+        #[arg(long)]
+        heatmap: Option<PathBuf>,
+        /// Print the figures as JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Write the G-buffer views and the ground truth of a scene with an index.html and a
+    /// report.json.
+    Report {
+        #[command(flatten)]
+        scene: SceneArgs,
+        /// Output directory (created if missing); default report/<scene name>.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Rays per pixel of the ground-truth AO.
+        #[arg(long, default_value_t = 256)]
+        spp: u32,
+    },
+    /// Measure BVH build, G-buffer rasterization and ground-truth ray rates at 1024×768.
+    Bench {
+        /// Print the results as JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+        /// Also write the JSON to this file.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Fewer repetitions and a smaller image (for a smoke test, not for quoting).
+        #[arg(long)]
+        quick: bool,
+    },
+}
+
+/// The scene and its resolution.
+#[derive(Args, Debug, Clone)]
+pub struct SceneArgs {
+    /// A scene file, or the name of a scene in scenes/ (cornell-box, courtyard, plane, slab,
+    /// corner).
+    #[arg(long)]
+    pub scene: String,
+    /// Override the scene's image width.
+    #[arg(long)]
+    pub width: Option<u32>,
+    /// Override the scene's image height.
+    #[arg(long)]
+    pub height: Option<u32>,
+}
+
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Backend {
+    /// The CPU reference (rayon).
+    Cpu,
+}
+
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Quantity {
+    /// Ambient occlusion as accessibility, (1/π) ∫ V_R cos θ dω.
+    Ao,
+}

@@ -1,0 +1,147 @@
+//! `ssgi bench`: how fast the reference is, measured, with the machine named.
+//!
+//! Per scene at 1024×768: BVH build time, CPU G-buffer time and ground-truth AO rays per second
+//! with R = 0.5 m and R = ∞. Every figure is the median of several runs in this process.
+
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use serde::Serialize;
+use ssgi_reference::bvh::Tracer;
+use ssgi_reference::gbuffer::GBuffer;
+use ssgi_reference::truth::ao::{AoTruthSettings, ao_truth};
+
+use crate::cli::SceneArgs;
+use crate::machine::{Machine, describe};
+use crate::output::check_parent;
+use crate::scenes;
+
+const SCENES: [&str; 2] = ["cornell-box", "courtyard"];
+
+#[derive(Serialize)]
+struct Bench {
+    machine: Machine,
+    width: u32,
+    height: u32,
+    repetitions: usize,
+    scenes: Vec<SceneBench>,
+}
+
+#[derive(Serialize)]
+struct SceneBench {
+    scene: String,
+    triangles: usize,
+    bvh_build_ms: f64,
+    gbuffer_cpu_ms: f64,
+    ao: Vec<AoBench>,
+}
+
+#[derive(Serialize)]
+struct AoBench {
+    radius: Option<f32>,
+    spp: u32,
+    rays: u64,
+    seconds: f64,
+    rays_per_second: f64,
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn time<T>(reps: usize, mut f: impl FnMut() -> T) -> f64 {
+    median(
+        (0..reps)
+            .map(|_| {
+                let start = Instant::now();
+                std::hint::black_box(f());
+                start.elapsed().as_secs_f64()
+            })
+            .collect(),
+    )
+}
+
+pub fn run(json: bool, out: Option<&Path>, quick: bool) -> Result<()> {
+    if let Some(out) = out {
+        check_parent(out)?;
+    }
+    let (width, height, reps, spp) = if quick { (256, 192, 1, 1) } else { (1024, 768, 5, 8) };
+    let mut results = Vec::new();
+    for name in SCENES {
+        let scene = scenes::load(&SceneArgs {
+            scene: name.to_string(),
+            width: Some(width),
+            height: Some(height),
+        })?;
+        let cam = scene.matrices()?;
+        let bvh_s = time(reps, || Tracer::build(&scene.mesh));
+        let gbuffer_s = time(reps, || GBuffer::rasterize(&scene.mesh, &cam));
+        let tracer = Tracer::build(&scene.mesh);
+        let g = GBuffer::rasterize(&scene.mesh, &cam);
+        let mut ao = Vec::new();
+        for radius in [0.5, f32::INFINITY] {
+            let s = AoTruthSettings {
+                spp,
+                seed: 0,
+                radius,
+            };
+            let seconds = time(reps.min(3), || ao_truth(&tracer, &g, &cam, &s, &|_| {}));
+            let rays = g.coverage_count() as u64 * spp as u64;
+            ao.push(AoBench {
+                radius: radius.is_finite().then_some(radius),
+                spp,
+                rays,
+                seconds,
+                rays_per_second: rays as f64 / seconds,
+            });
+        }
+        results.push(SceneBench {
+            scene: name.to_string(),
+            triangles: scene.mesh.triangle_count(),
+            bvh_build_ms: bvh_s * 1e3,
+            gbuffer_cpu_ms: gbuffer_s * 1e3,
+            ao,
+        });
+    }
+    let bench = Bench {
+        machine: describe(),
+        width,
+        height,
+        repetitions: reps,
+        scenes: results,
+    };
+    let text = serde_json::to_string_pretty(&bench)?;
+    if let Some(out) = out {
+        std::fs::write(out, &text).with_context(|| format!("writing {}", out.display()))?;
+    }
+    if json {
+        println!("{text}");
+    } else {
+        print_table(&bench);
+    }
+    Ok(())
+}
+
+fn print_table(b: &Bench) {
+    println!(
+        "ssgi bench: {}×{}, median of {} runs; {} ({} threads)",
+        b.width, b.height, b.repetitions, b.machine.cpu, b.machine.threads
+    );
+    println!(
+        "{:<12} {:>9} {:>10} {:>12} {:>16} {:>16}",
+        "scene", "triangles", "BVH ms", "G-buffer ms", "AO R=0.5 Mray/s", "AO R=inf Mray/s"
+    );
+    for s in &b.scenes {
+        println!(
+            "{:<12} {:>9} {:>10.1} {:>12.2} {:>16.2} {:>16.2}",
+            s.scene,
+            s.triangles,
+            s.bvh_build_ms,
+            s.gbuffer_cpu_ms,
+            s.ao[0].rays_per_second / 1e6,
+            s.ao[1].rays_per_second / 1e6
+        );
+    }
+}

@@ -1,0 +1,37 @@
+//! One module per subcommand.
+
+mod bench;
+mod compare;
+mod gbuffer;
+mod report;
+mod truth;
+
+use anyhow::Result;
+
+use crate::cli::{Cli, Command};
+
+pub fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Gbuffer {
+            scene,
+            backend,
+            out,
+        } => gbuffer::run(&scene, backend, &out),
+        Command::Truth {
+            scene,
+            quantity,
+            spp,
+            seed,
+            radius,
+            out,
+        } => truth::run(&scene, quantity, spp, seed, radius, &out),
+        Command::Compare {
+            reference,
+            test,
+            heatmap,
+            json,
+        } => compare::run(&reference, &test, heatmap.as_deref(), json),
+        Command::Report { scene, out, spp } => report::run(&scene, out, spp),
+        Command::Bench { json, out, quick } => bench::run(json, out.as_deref(), quick),
+    }
+}

@@ -1,0 +1,211 @@
+//! `ssgi report`: everything known about a scene in one folder — the G-buffer views, the
+//! ray-traced truth, an index.html to look at and a report.json to read. Later issues add one
+//! row per technique to `techniques`.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use serde::Serialize;
+use ssgi_reference::gbuffer::GBuffer;
+use ssgi_reference::image::png::Rgb8;
+use ssgi_reference::truth::ao::AoTruthSettings;
+
+use crate::cli::SceneArgs;
+use crate::commands::truth::truth_ao;
+use crate::machine::{Machine, describe};
+use crate::output::write_with_preview;
+use crate::{scenes, views};
+
+#[derive(Serialize)]
+struct Report {
+    ssgi_version: &'static str,
+    scene: SceneFacts,
+    machine: Machine,
+    gbuffer: GBufferFacts,
+    truth: TruthFacts,
+    /// One row per screen-space technique (none yet).
+    techniques: Vec<serde_json::Value>,
+}
+
+#[derive(Serialize)]
+struct SceneFacts {
+    name: String,
+    path: String,
+    width: u32,
+    height: u32,
+    triangles: usize,
+    degenerate_skipped: usize,
+    covered_pixels: usize,
+}
+
+#[derive(Serialize)]
+struct GBufferFacts {
+    backend: &'static str,
+    cpu_ms: f64,
+    file: &'static str,
+    views: Vec<String>,
+}
+
+#[derive(Serialize)]
+struct TruthFacts {
+    ao: AoFacts,
+}
+
+#[derive(Serialize)]
+struct AoFacts {
+    file: &'static str,
+    definition: &'static str,
+    spp: u32,
+    seed: u32,
+    radius: Option<f32>,
+    mean: f64,
+    mean_std_error: f64,
+    bvh_build_ms: f64,
+    seconds: f64,
+    rays_per_second: f64,
+}
+
+pub fn run(args: &SceneArgs, out: Option<PathBuf>, spp: u32) -> Result<()> {
+    let settings = AoTruthSettings {
+        spp,
+        ..AoTruthSettings::default()
+    };
+    settings.validate().context("--spp")?;
+    let scene = scenes::load(args)?;
+    let dir = out.unwrap_or_else(|| Path::new("report").join(&scene.name));
+    if dir.exists() && !dir.is_dir() {
+        anyhow::bail!("--out {}: exists and is not a directory", dir.display());
+    }
+
+    // Compute everything before writing anything.
+    let cam = scene.matrices()?;
+    let start = Instant::now();
+    let g = GBuffer::rasterize(&scene.mesh, &cam);
+    let gbuffer_ms = start.elapsed().as_secs_f64() * 1e3;
+    let ao = truth_ao(&scene, &settings)?;
+    let gviews = views::gbuffer_views(&g);
+    let e = &ao.estimate;
+    let ao_view = Rgb8::scalar(e.width, e.height, &e.coverage, &e.mean);
+
+    std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+    let normal = &gviews[1].1;
+    write_with_preview(&dir.join("gbuffer.exr"), &g.to_image(), normal)?;
+    for (name, view) in &gviews {
+        let p = dir.join(format!("{name}.png"));
+        view.write_png(&p).with_context(|| format!("writing {}", p.display()))?;
+    }
+    write_with_preview(&dir.join("ao-truth.exr"), &e.to_image(), &ao_view)?;
+    let overview = Rgb8::side_by_side(&[&gviews[3].1, &gviews[1].1, &gviews[0].1, &ao_view], 4);
+    overview
+        .write_png(&dir.join("overview.png"))
+        .context("writing overview.png")?;
+
+    let report = Report {
+        ssgi_version: env!("CARGO_PKG_VERSION"),
+        scene: SceneFacts {
+            name: scene.name.clone(),
+            path: scene.path.display().to_string(),
+            width: g.width,
+            height: g.height,
+            triangles: scene.mesh.triangle_count(),
+            degenerate_skipped: scene.mesh.degenerate_skipped,
+            covered_pixels: g.coverage_count(),
+        },
+        machine: describe(),
+        gbuffer: GBufferFacts {
+            backend: "cpu",
+            cpu_ms: gbuffer_ms,
+            file: "gbuffer.exr",
+            views: gviews.iter().map(|(n, _)| format!("{n}.png")).collect(),
+        },
+        truth: TruthFacts {
+            ao: AoFacts {
+                file: "ao-truth.exr",
+                definition: "accessibility (1/pi) ∫ V_R cos θ dω over the shading hemisphere",
+                spp,
+                seed: settings.seed,
+                radius: settings.radius.is_finite().then_some(settings.radius),
+                mean: ao.mean(),
+                mean_std_error: ao.mean_std_error(),
+                bvh_build_ms: ao.bvh_ms,
+                seconds: ao.seconds,
+                rays_per_second: ao.rays as f64 / ao.seconds,
+            },
+        },
+        techniques: Vec::new(),
+    };
+    let json = serde_json::to_string_pretty(&report)?;
+    std::fs::write(dir.join("report.json"), json).context("writing report.json")?;
+    std::fs::write(dir.join("index.html"), html(&report)).context("writing index.html")?;
+    eprintln!(
+        "report: {} {}×{}: G-buffer {:.1} ms, AO truth {} spp in {:.2} s ({:.1} Mrays/s) → {}",
+        scene.name,
+        g.width,
+        g.height,
+        gbuffer_ms,
+        spp,
+        ao.seconds,
+        ao.rays as f64 / ao.seconds / 1e6,
+        dir.join("index.html").display()
+    );
+    Ok(())
+}
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+}
+
+fn html(r: &Report) -> String {
+    let s = &r.scene;
+    let ao = &r.truth.ao;
+    let radius = ao.radius.map_or("∞".to_string(), |r| format!("{r} m"));
+    let figures: String = ["albedo", "normal", "geonormal", "depth", "primid"]
+        .iter()
+        .map(|v| format!("<figure><img src=\"{v}.png\"><figcaption>{v}</figcaption></figure>\n"))
+        .collect();
+    format!(
+        r#"<!doctype html>
+<html lang="en"><head><meta charset="utf-8"><title>ssgi report: {name}</title>
+<style>
+body {{ font-family: system-ui, sans-serif; margin: 2em; max-width: 75em; }}
+figure {{ display: inline-block; margin: 0 1em 1em 0; }}
+img {{ width: 256px; image-rendering: pixelated; }}
+table {{ border-collapse: collapse; }} td, th {{ padding: 0.2em 0.8em; border-bottom: 1px solid #ccc; text-align: left; }}
+</style></head><body>
+<h1>ssgi report: {name}</h1>
+<table>
+<tr><th>scene</th><td>{path}</td></tr>
+<tr><th>image</th><td>{w}×{h}, {cov} pixels covered</td></tr>
+<tr><th>triangles</th><td>{tris} ({degen} degenerate skipped)</td></tr>
+<tr><th>machine</th><td>{cpu}, {threads} threads</td></tr>
+<tr><th>G-buffer</th><td>CPU rasterizer, {gms:.1} ms</td></tr>
+</table>
+<h2>G-buffer</h2>
+{figures}
+<h2>Ground truth: ambient occlusion</h2>
+<p>Accessibility A<sub>R</sub>(x) = (1/π) ∫ V<sub>R</sub>(x, ω) cos θ dω, ray traced with {spp} cosine-distributed rays per pixel, R = {radius}.
+Mean A = {mean:.4}, mean standard error {se:.2e}; {secs:.2} s, {mrays:.1} million rays/s (BVH build {bvh:.1} ms).</p>
+<figure><img src="ao-truth.png"><figcaption>ao-truth.exr</figcaption></figure>
+<h2>Techniques</h2>
+<p>No screen-space technique is implemented yet; each one will add a row here with its error against the truth.</p>
+</body></html>
+"#,
+        name = escape(&s.name),
+        path = escape(&s.path),
+        w = s.width,
+        h = s.height,
+        cov = s.covered_pixels,
+        tris = s.triangles,
+        degen = s.degenerate_skipped,
+        cpu = escape(&r.machine.cpu),
+        threads = r.machine.threads,
+        gms = r.gbuffer.cpu_ms,
+        spp = ao.spp,
+        mean = ao.mean,
+        se = ao.mean_std_error,
+        secs = ao.seconds,
+        mrays = ao.rays_per_second / 1e6,
+        bvh = ao.bvh_build_ms,
+    )
+}

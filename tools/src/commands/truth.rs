@@ -1,0 +1,98 @@
+//! `ssgi truth`: ray-traced ground truth as EXR (`Y` mean, `Y.var` variance of the mean, `A`).
+
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use ssgi_reference::bvh::Tracer;
+use ssgi_reference::gbuffer::GBuffer;
+use ssgi_reference::image::png::Rgb8;
+use ssgi_reference::scene::Scene;
+use ssgi_reference::truth::Estimate;
+use ssgi_reference::truth::ao::{AoTruthSettings, ao_truth};
+
+use crate::cli::{Quantity, SceneArgs};
+use crate::output::{check_exr_path, write_with_preview};
+use crate::{progress, scenes};
+
+pub fn run(
+    args: &SceneArgs,
+    quantity: Quantity,
+    spp: u32,
+    seed: u32,
+    radius: f32,
+    out: &Path,
+) -> Result<()> {
+    check_exr_path(out)?;
+    let settings = AoTruthSettings { spp, seed, radius };
+    settings.validate().context("ground-truth settings")?;
+    let scene = scenes::load(args)?;
+    let result = match quantity {
+        Quantity::Ao => truth_ao(&scene, &settings)?,
+    };
+    let e = &result.estimate;
+    let cov = &e.coverage;
+    let preview = Rgb8::scalar(e.width, e.height, cov, &e.mean);
+    write_with_preview(out, &e.to_image(), &preview)?;
+    eprintln!(
+        "truth ao: {} {}×{}, {} spp, R = {} m: mean A = {:.4}, mean std. error {:.2e}; \
+         BVH {:.1} ms, {:.2} s, {:.1} Mrays/s → {}",
+        scene.name,
+        e.width,
+        e.height,
+        spp,
+        radius,
+        result.mean(),
+        result.mean_std_error(),
+        result.bvh_ms,
+        result.seconds,
+        result.rays as f64 / result.seconds / 1e6,
+        out.display()
+    );
+    Ok(())
+}
+
+/// A truth image with the figures of how it was made.
+pub struct TruthRun {
+    pub estimate: Estimate,
+    pub bvh_ms: f64,
+    pub seconds: f64,
+    pub rays: u64,
+}
+
+impl TruthRun {
+    fn covered(&self) -> impl Iterator<Item = usize> + '_ {
+        (0..self.estimate.mean.len()).filter(|&i| self.estimate.coverage[i])
+    }
+
+    pub fn mean(&self) -> f64 {
+        let n = self.covered().count().max(1);
+        self.covered().map(|i| self.estimate.mean[i] as f64).sum::<f64>() / n as f64
+    }
+
+    pub fn mean_std_error(&self) -> f64 {
+        let n = self.covered().count().max(1);
+        self.covered()
+            .map(|i| (self.estimate.variance[i] as f64).sqrt())
+            .sum::<f64>()
+            / n as f64
+    }
+}
+
+/// Rasterize, build the BVH and trace the AO truth with a progress bar.
+pub fn truth_ao(scene: &Scene, settings: &AoTruthSettings) -> Result<TruthRun> {
+    let cam = scene.matrices()?;
+    let g = GBuffer::rasterize(&scene.mesh, &cam);
+    let tracer = Tracer::build(&scene.mesh);
+    let bar = progress::bar(g.height as u64, "truth ao");
+    let start = Instant::now();
+    let estimate = ao_truth(&tracer, &g, &cam, settings, &|rows| bar.inc(rows))?;
+    let seconds = start.elapsed().as_secs_f64();
+    bar.finish_and_clear();
+    Ok(TruthRun {
+        rays: g.coverage_count() as u64 * settings.spp as u64,
+        estimate,
+        bvh_ms: tracer.build_time.as_secs_f64() * 1e3,
+        seconds,
+    })
+}

@@ -1,0 +1,32 @@
+//! Naming the machine a measurement ran on.
+
+use serde::Serialize;
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Machine {
+    /// CPU model as the OS reports it.
+    pub cpu: String,
+    /// Threads rayon runs on.
+    pub threads: usize,
+    pub os: String,
+    /// GPU adapter, once the GPU backend exists.
+    pub adapter: Option<String>,
+}
+
+pub fn describe() -> Machine {
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split(':').nth(1))
+                .map(|s| s.trim().to_string())
+        })
+        .unwrap_or_else(|| std::env::consts::ARCH.to_string());
+    Machine {
+        cpu,
+        threads: rayon::current_num_threads(),
+        os: std::env::consts::OS.to_string(),
+        adapter: None,
+    }
+}

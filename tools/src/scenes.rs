@@ -1,0 +1,60 @@
+//! Finding a scene from what the user typed: a path to a scene file, or the name of a scene
+//! shipped in scenes/.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use ssgi_reference::scene::Scene;
+
+use crate::cli::SceneArgs;
+
+/// The shipped scenes folder: `SSGI_SCENES` if set, else scenes/ of this source tree.
+pub fn scenes_dir() -> PathBuf {
+    std::env::var_os("SSGI_SCENES")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes"))
+}
+
+/// A path if `arg` names an existing file, else `scenes/<arg>.toml`.
+pub fn resolve_scene(arg: &str) -> Result<PathBuf> {
+    let path = Path::new(arg);
+    if path.is_file() {
+        return Ok(path.to_path_buf());
+    }
+    let builtin = scenes_dir().join(format!("{arg}.toml"));
+    if !arg.contains(['/', '\\']) && !arg.ends_with(".toml") && builtin.is_file() {
+        return Ok(builtin);
+    }
+    let names = builtin_names();
+    bail!(
+        "scene `{arg}`: no such file, and not a built-in scene (built-in: {})",
+        names.join(", ")
+    )
+}
+
+fn builtin_names() -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(scenes_dir())
+        .into_iter()
+        .flatten()
+        .flatten()
+        .filter_map(|e| {
+            let p = e.path();
+            (p.extension()? == "toml").then_some(())?;
+            Some(p.file_stem()?.to_string_lossy().into_owned())
+        })
+        .collect();
+    names.sort();
+    names
+}
+
+/// Load the scene and apply the resolution overrides.
+pub fn load(args: &SceneArgs) -> Result<Scene> {
+    let path = resolve_scene(&args.scene)?;
+    let scene = Scene::load(&path).with_context(|| format!("loading scene {}", path.display()))?;
+    let (w, h) = (
+        args.width.unwrap_or(scene.width),
+        args.height.unwrap_or(scene.height),
+    );
+    let scene = scene.with_resolution(w, h).context("--width/--height")?;
+    Ok(scene)
+}
