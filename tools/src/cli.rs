@@ -69,6 +69,9 @@ pub enum Command {
         /// Rays per pixel of the ground-truth AO.
         #[arg(long, default_value_t = 256)]
         spp: u32,
+        /// AO radius R of the ground truth in metres, or `inf`.
+        #[arg(long, default_value = "0.5")]
+        radius: f32,
     },
     /// Measure BVH build, G-buffer rasterization and ground-truth ray rates at 1024×768.
     Bench {

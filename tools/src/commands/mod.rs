@@ -31,7 +31,12 @@ pub fn run(cli: Cli) -> Result<()> {
             heatmap,
             json,
         } => compare::run(&reference, &test, heatmap.as_deref(), json),
-        Command::Report { scene, out, spp } => report::run(&scene, out, spp),
+        Command::Report {
+            scene,
+            out,
+            spp,
+            radius,
+        } => report::run(&scene, out, spp, radius),
         Command::Bench { json, out, quick } => bench::run(json, out.as_deref(), quick),
     }
 }

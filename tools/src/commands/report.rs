@@ -66,12 +66,13 @@ struct AoFacts {
     rays_per_second: f64,
 }
 
-pub fn run(args: &SceneArgs, out: Option<PathBuf>, spp: u32) -> Result<()> {
+pub fn run(args: &SceneArgs, out: Option<PathBuf>, spp: u32, radius: f32) -> Result<()> {
     let settings = AoTruthSettings {
         spp,
-        ..AoTruthSettings::default()
+        seed: 0,
+        radius,
     };
-    settings.validate().context("--spp")?;
+    settings.validate().context("ground-truth settings")?;
     let scene = scenes::load(args)?;
     let dir = out.unwrap_or_else(|| Path::new("report").join(&scene.name));
     if dir.exists() && !dir.is_dir() {
