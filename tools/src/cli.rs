@@ -39,7 +39,7 @@ pub enum Command {
         #[arg(long, default_value_t = 0)]
         seed: u32,
         /// AO radius R in metres, or `inf` for unbounded.
-        #[arg(long, default_value = "inf")]
+        #[arg(long, default_value = "inf", allow_negative_numbers = true)]
         radius: f32,
         /// Output EXR file.
         #[arg(long)]
@@ -70,7 +70,7 @@ pub enum Command {
         #[arg(long, default_value_t = 256)]
         spp: u32,
         /// AO radius R of the ground truth in metres, or `inf`.
-        #[arg(long, default_value = "0.5")]
+        #[arg(long, default_value = "0.5", allow_negative_numbers = true)]
         radius: f32,
     },
     /// Measure BVH build, G-buffer rasterization and ground-truth ray rates at 1024×768.

@@ -1,0 +1,56 @@
+//! Helpers shared by the integration tests.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+
+use ssgi::reference::scene::Scene;
+
+/// The shipped scenes folder.
+pub fn scenes_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes")
+}
+
+/// A shipped scene at another resolution.
+pub fn shipped(name: &str, width: u32, height: u32) -> Scene {
+    Scene::load(&scenes_dir().join(format!("{name}.toml")))
+        .unwrap_or_else(|e| panic!("shipped scene {name} must load: {e}"))
+        .with_resolution(width, height)
+        .expect("test resolution is valid")
+}
+
+/// A fresh, empty folder for one test's files.
+pub fn tmp_dir(test: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(test);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("create test folder");
+    dir
+}
+
+/// Write a scene file and its OBJ into `dir`; returns the scene file's path.
+pub fn write_scene(dir: &Path, name: &str, toml: &str, obj: &str) -> PathBuf {
+    std::fs::write(dir.join(format!("{name}.obj")), obj).expect("write obj");
+    let path = dir.join(format!("{name}.toml"));
+    std::fs::write(&path, toml.replace("MESH", &format!("{name}.obj"))).expect("write toml");
+    path
+}
+
+/// A scene file text with the given camera and a 64×64 image.
+pub fn scene_toml(eye: [f32; 3], target: [f32; 3], fov: f32) -> String {
+    format!(
+        "mesh = \"MESH\"\n[camera]\neye = {eye:?}\ntarget = {target:?}\nfov_y_degrees = {fov}\n\
+         [image]\nwidth = 64\nheight = 64\n"
+    )
+}
+
+/// An OBJ text of axis-aligned rectangles given by four corners each.
+pub fn quads_obj(quads: &[[[f32; 3]; 4]]) -> String {
+    let mut s = String::new();
+    for (k, q) in quads.iter().enumerate() {
+        for v in q {
+            s += &format!("v {} {} {}\n", v[0], v[1], v[2]);
+        }
+        let b = 4 * k + 1;
+        s += &format!("f {} {} {} {}\n", b, b + 1, b + 2, b + 3);
+    }
+    s
+}

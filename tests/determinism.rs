@@ -1,0 +1,48 @@
+//! Same inputs, same bits, whatever the thread count.
+
+mod common;
+
+use ssgi::reference::bvh::Tracer;
+use ssgi::reference::gbuffer::GBuffer;
+use ssgi::reference::truth::ao::{AoTruthSettings, ao_truth};
+
+fn bits(v: &[f32]) -> Vec<u32> {
+    v.iter().map(|x| x.to_bits()).collect()
+}
+
+#[test]
+fn gbuffer_and_truth_are_bit_identical_for_1_and_3_threads() {
+    let scene = common::shipped("courtyard", 160, 120);
+    let cam = scene.matrices().unwrap();
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| {
+            let g = GBuffer::rasterize(&scene.mesh, &cam);
+            let tracer = Tracer::build(&scene.mesh);
+            let s = AoTruthSettings {
+                spp: 16,
+                seed: 9,
+                radius: 1.0,
+            };
+            let e = ao_truth(&tracer, &g, &cam, &s, &|_| {}).unwrap();
+            (g, e)
+        })
+    };
+    let (g1, e1) = run(1);
+    let (g3, e3) = run(3);
+    assert_eq!(g1.prim, g3.prim);
+    assert_eq!(bits(&g1.depth), bits(&g3.depth));
+    let flat = |v: &[glam::Vec3]| v.iter().flat_map(|p| p.to_array()).collect::<Vec<_>>();
+    assert_eq!(bits(&flat(&g1.position)), bits(&flat(&g3.position)));
+    assert_eq!(bits(&flat(&g1.normal)), bits(&flat(&g3.normal)));
+    assert_eq!(bits(&e1.mean), bits(&e3.mean));
+    assert_eq!(bits(&e1.variance), bits(&e3.variance));
+    // And a different seed gives a different (independent) image.
+    let s = AoTruthSettings {
+        spp: 16,
+        seed: 10,
+        radius: 1.0,
+    };
+    let e = ao_truth(&Tracer::build(&scene.mesh), &g1, &cam, &s, &|_| {}).unwrap();
+    assert_ne!(bits(&e.mean), bits(&e1.mean));
+}
