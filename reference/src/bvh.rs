@@ -46,7 +46,8 @@ impl Tracer {
                 Triangle { v0, v1, v2 }
             })
             .collect();
-        let bvh = build_cwbvh_from_tris(&tris, BvhBuildParams::medium_build(), &mut Duration::default());
+        let params = match std::env::var("SSGI_BVH").as_deref() { Ok("slow") => BvhBuildParams::slow_build(), Ok("vslow") => BvhBuildParams::very_slow_build(), Ok("fast") => BvhBuildParams::fast_build(), _ => BvhBuildParams::medium_build() };
+        let bvh = build_cwbvh_from_tris(&tris, params, &mut Duration::default());
         let prim_of = bvh.primitive_indices.clone();
         let ordered = prim_of.iter().map(|&i| RtTriangle::from(&tris[i as usize])).collect();
         Tracer {

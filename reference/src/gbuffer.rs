@@ -41,17 +41,43 @@ impl GBuffer {
 
     /// Interpolate the attributes of the visible primitive in every pixel.
     pub fn from_fragments(mesh: &Mesh, cam: &CameraMatrices, f: &Fragments) -> GBuffer {
+        let mut g = GBuffer::empty();
+        g.resolve(mesh, cam, f);
+        g
+    }
+
+    /// A 0×0 G-buffer, to be filled by [`GBuffer::rasterize_into`].
+    pub fn empty() -> GBuffer {
+        GBuffer {
+            width: 0,
+            height: 0,
+            position: Vec::new(),
+            depth: Vec::new(),
+            normal: Vec::new(),
+            geo_normal: Vec::new(),
+            albedo: Vec::new(),
+            prim: Vec::new(),
+        }
+    }
+
+    /// Rasterize into existing buffers: no allocation when the size is unchanged (for
+    /// repeated frames and benchmarks).
+    pub fn rasterize_into(&mut self, mesh: &Mesh, cam: &CameraMatrices, fragments: &mut Fragments) {
+        crate::raster::rasterize_into(mesh, cam, fragments);
+        self.resolve(mesh, cam, fragments);
+    }
+
+    fn resolve(&mut self, mesh: &Mesh, cam: &CameraMatrices, f: &Fragments) {
         let n = (f.width * f.height) as usize;
-        let mut g = GBuffer {
-            width: f.width,
-            height: f.height,
-            position: vec![Vec3::ZERO; n],
-            depth: vec![0.0; n],
-            normal: vec![Vec3::ZERO; n],
-            geo_normal: vec![Vec3::ZERO; n],
-            albedo: vec![Vec3::ZERO; n],
-            prim: f.prim.clone(),
-        };
+        let g = self;
+        g.width = f.width;
+        g.height = f.height;
+        g.prim.clear();
+        g.prim.extend_from_slice(&f.prim);
+        for v in [&mut g.position, &mut g.normal, &mut g.geo_normal, &mut g.albedo] {
+            v.resize(n, Vec3::ZERO);
+        }
+        g.depth.resize(n, 0.0);
         g.position
             .par_iter_mut()
             .zip(g.depth.par_iter_mut())
@@ -62,6 +88,8 @@ impl GBuffer {
             .for_each(|(i, ((((pos, depth), normal), geo), albedo))| {
                 let prim = f.prim[i];
                 if prim == NO_PRIMITIVE {
+                    (*pos, *depth, *normal, *geo, *albedo) =
+                        (Vec3::ZERO, 0.0, Vec3::ZERO, Vec3::ZERO, Vec3::ZERO);
                     return;
                 }
                 let s = surface(mesh, cam, prim as usize, f.bary[i]);
@@ -71,7 +99,6 @@ impl GBuffer {
                 *geo = s.geo_normal;
                 *albedo = mesh.albedo[prim as usize];
             });
-        g
     }
 
     pub fn len(&self) -> usize {

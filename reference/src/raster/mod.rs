@@ -70,6 +70,19 @@ struct ScreenTri {
 
 /// Rasterize every triangle of `mesh` as seen through `cam`.
 pub fn rasterize(mesh: &Mesh, cam: &CameraMatrices) -> Fragments {
+    let mut out = Fragments {
+        width: 0,
+        height: 0,
+        prim: Vec::new(),
+        bary: Vec::new(),
+        depth: Vec::new(),
+    };
+    rasterize_into(mesh, cam, &mut out);
+    out
+}
+
+/// [`rasterize`] into existing buffers (no allocation when the size is unchanged).
+pub fn rasterize_into(mesh: &Mesh, cam: &CameraMatrices, out: &mut Fragments) {
     let (w, h) = (cam.width as usize, cam.height as usize);
     let tris = setup_all(mesh, cam);
 
@@ -82,13 +95,14 @@ pub fn rasterize(mesh: &Mesh, cam: &CameraMatrices) -> Fragments {
         }
     }
 
-    let mut out = Fragments {
-        width: cam.width,
-        height: cam.height,
-        prim: vec![NO_PRIMITIVE; w * h],
-        bary: vec![Vec3::ZERO; w * h],
-        depth: vec![1.0; w * h],
-    };
+    out.width = cam.width;
+    out.height = cam.height;
+    // Clear: no primitive, depth 1 (the far plane).
+    out.prim.clear();
+    out.prim.resize(w * h, NO_PRIMITIVE);
+    out.bary.resize(w * h, Vec3::ZERO);
+    out.depth.clear();
+    out.depth.resize(w * h, 1.0);
     out.prim
         .par_chunks_mut(w * BAND_ROWS)
         .zip(out.bary.par_chunks_mut(w * BAND_ROWS))
@@ -102,7 +116,6 @@ pub fn rasterize(mesh: &Mesh, cam: &CameraMatrices) -> Fragments {
                 scan(&tris[k as usize], w, row0, rows, prim, bary, depth);
             }
         });
-    out
 }
 
 /// Transform, clip and project all triangles, in primitive order.
