@@ -36,12 +36,15 @@ pub fn unit_float(x: u32) -> f32 {
 mod tests {
     use super::*;
 
+    const PINNED_0: [u32; 4] = [251852841, 760645481, 850445371, 3542436074];
+    const PINNED_1234: [u32; 4] = [908250390, 4044648920, 3775961919, 45698095];
+
     #[test]
     fn known_values() {
-        // Fixed outputs: if these change, every stored truth image and the WGSL twin disagree.
-        assert_eq!(pcg4d([0, 0, 0, 0]), pcg4d([0, 0, 0, 0]));
-        assert_ne!(pcg4d([0, 0, 0, 0]), pcg4d([1, 0, 0, 0]));
-        assert_ne!(pcg4d([0, 0, 0, 0])[0], pcg4d([0, 0, 0, 1])[0]);
+        // Pinned outputs (checked against an independent transcription of the paper's code):
+        // if these change, every stored truth image and the WGSL twin disagree.
+        assert_eq!(pcg4d([0, 0, 0, 0]), PINNED_0);
+        assert_eq!(pcg4d([1, 2, 3, 4]), PINNED_1234);
     }
 
     #[test]
