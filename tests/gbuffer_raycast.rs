@@ -4,10 +4,12 @@
 //! pixel has a 4-neighbour whose rasterized primitive differs); where both see the same
 //! primitive, both points lie on its plane (1e-5 of the depth), and the rasterized point
 //! projects back to the pixel centre within 1/64 pixel. That bound, not a depth tolerance, is
-//! what the rasterizer promises: it snaps vertices to a 1/256-pixel grid (as a GPU does), which
-//! moves the surface point seen at a pixel centre by up to ~1/512 pixel along the surface — at
-//! grazing angles a visible change of depth, on the screen a tiny one. Shading normals may then
-//! differ by what that displacement means in barycentrics (bound derived below).
+//! what the rasterizer promises: its barycentrics come from the unsnapped screen positions, so
+//! the point it interpolates is the pixel centre's up to f32 rounding — measured 3e-5 pixel on
+//! the Cornell box and courtyard, 1.3e-2 pixel where a 1 km triangle is cut by the far plane
+//! (clipped vertices carry the rounding of a huge triangle); at grazing angles even that is a
+//! visible change of depth. Shading normals may differ by what the displacement means in
+//! barycentrics (bound derived below).
 
 mod common;
 

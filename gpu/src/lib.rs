@@ -1,8 +1,19 @@
 //! ssgi-gpu: the wgpu + WGSL twins of the reference passes.
 //!
-//! Empty for now: the headless wgpu context, the G-buffer render pass and the parity harness
-//! arrive with the GPU foundation issue. Until then every `--backend gpu` request is refused by
-//! the command-line program with a message that says so.
+//! - [`context`]: the headless device, chosen by `WGPU_BACKEND` / `WGPU_ADAPTER_NAME`;
+//! - [`readback`] and [`upload`]: the one way data goes to and comes back from the GPU;
+//! - [`gbuffer`]: the G-buffer render pass (twin of `ssgi_reference::gbuffer`);
+//! - [`hash`]: the WGSL `pcg4d` (twin of `ssgi_reference::hash`), evaluated by a compute pass;
+//! - [`shaders`]: the WGSL sources, assembled from `shaders/`.
 
-/// Whether this build has GPU passes. `false` until the GPU foundation lands.
-pub const AVAILABLE: bool = false;
+pub mod context;
+pub mod error;
+pub mod gbuffer;
+pub mod hash;
+pub mod readback;
+pub mod shaders;
+pub mod timing;
+pub mod upload;
+
+pub use context::{AdapterDescription, GpuContext};
+pub use error::{GpuError, Result};

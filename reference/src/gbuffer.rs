@@ -155,7 +155,8 @@ pub fn surface(mesh: &Mesh, cam: &CameraMatrices, prim: usize, b: Vec3) -> Surfa
         .view
         .transform_vector3(n[0] * b.x + n[1] * b.y + n[2] * b.z)
         .normalize_or_zero();
-    let mut geo = (p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero();
+    // The world-space face normal rotated into view space (what the GPU twin receives).
+    let mut geo = cam.view.transform_vector3(mesh.face_normal(prim)).normalize();
     // Face the camera (at the view-space origin): n_g · (0 − x) ≥ 0.
     if geo.dot(-position) < 0.0 {
         geo = -geo;

@@ -13,6 +13,7 @@ pub mod gbuffer;
 pub mod hash;
 pub mod image;
 pub mod metrics;
+pub mod params;
 pub mod raster;
 pub mod sampling;
 pub mod scene;

@@ -11,7 +11,9 @@
 //! - depth is NDC z interpolated linearly in screen space and tested with LESS against a
 //!   buffer cleared to 1; equal depths keep the earlier primitive, as a GPU does when
 //!   primitives are submitted in order;
-//! - attributes use perspective-correct barycentrics (interpolate b/w and 1/w, divide).
+//! - attributes and depth use perspective-correct barycentrics (interpolate b/w and 1/w,
+//!   divide) computed from the *unsnapped* screen positions: snapping decides coverage only,
+//!   as in Mesa's rasterizer, so a sub-pixel triangle's attributes are not skewed by the snap.
 //!
 //! Work is split into horizontal bands of [`BAND_ROWS`] rows, processed in parallel by rayon;
 //! each band visits its triangles in primitive order, so the result does not depend on the
@@ -54,6 +56,9 @@ struct ScreenTri {
     /// Fixed-point screen positions (1/256 pixel), y down.
     x: [i64; 3],
     y: [i64; 3],
+    /// The same positions before snapping, pixels.
+    xf: [f64; 3],
+    yf: [f64; 3],
     z: [f32; 3],
     inv_w: [f32; 3],
     /// Barycentrics of the original triangle at each vertex, divided by w.
@@ -156,6 +161,8 @@ fn setup(mesh: &Mesh, cam: &CameraMatrices, t: usize, out: &mut Vec<ScreenTri>) 
             (ys * SUB as f32).round() as i64,
             c.z * inv_w,
             inv_w,
+            xs as f64,
+            ys as f64,
         )
     };
     let first = project(poly.v[0].clip);
@@ -166,6 +173,8 @@ fn setup(mesh: &Mesh, cam: &CameraMatrices, t: usize, out: &mut Vec<ScreenTri>) 
         let mut y = [first.1, a.1, b.1];
         let mut z = [first.2, a.2, b.2];
         let mut inv_w = [first.3, a.3, b.3];
+        let mut xf = [first.4, a.4, b.4];
+        let mut yf = [first.5, a.5, b.5];
         let mut bary_w = idx.map(|i| poly.v[i].bary);
         for i in 0..3 {
             bary_w[i] *= inv_w[i];
@@ -181,6 +190,8 @@ fn setup(mesh: &Mesh, cam: &CameraMatrices, t: usize, out: &mut Vec<ScreenTri>) 
             z.swap(1, 2);
             inv_w.swap(1, 2);
             bary_w.swap(1, 2);
+            xf.swap(1, 2);
+            yf.swap(1, 2);
             area = -area;
         }
         // Pixels whose centres can be covered: centre c = i·256 + 128 within [min, max].
@@ -196,6 +207,8 @@ fn setup(mesh: &Mesh, cam: &CameraMatrices, t: usize, out: &mut Vec<ScreenTri>) 
         out.push(ScreenTri {
             x,
             y,
+            xf,
+            yf,
             z,
             inv_w,
             bary_w,
@@ -251,17 +264,25 @@ fn scan(
     let py0 = y_start as i64 * SUB + SUB / 2;
     let mut row_e: [i64; 3] =
         std::array::from_fn(|k| edge(x[e[k].0], y[e[k].0], x[e[k].1], y[e[k].1], px0, py0) + bias[k]);
-    let inv_area = 1.0 / t.area as f64;
+    // Screen-space barycentrics from the unsnapped positions: l_k = E_k(p) / (2 area), with
+    // E_k the float edge function of the edge opposite vertex k.
+    let (xf, yf) = (&t.xf, &t.yf);
+    let area_f = (xf[1] - xf[0]) * (yf[2] - yf[0]) - (yf[1] - yf[0]) * (xf[2] - xf[0]);
+    let inv_area = 1.0 / area_f;
+    let edge_f = |a: usize, b: usize, px: f64, py: f64| {
+        ((xf[b] - xf[a]) * (py - yf[a]) - (yf[b] - yf[a]) * (px - xf[a])) * inv_area
+    };
     for py in y_start..=y_end {
         let mut ev = row_e;
         let base = (py - row0) * w;
+        let cy = py as f64 + 0.5;
         for px in t.x0 as usize..=t.x1 as usize {
             if (ev[0] | ev[1] | ev[2]) >= 0 {
-                // Screen-space barycentrics (the bias is removed before weighting).
+                let cx = px as f64 + 0.5;
                 let l = [
-                    ((ev[0] - bias[0]) as f64 * inv_area) as f32,
-                    ((ev[1] - bias[1]) as f64 * inv_area) as f32,
-                    ((ev[2] - bias[2]) as f64 * inv_area) as f32,
+                    edge_f(1, 2, cx, cy) as f32,
+                    edge_f(2, 0, cx, cy) as f32,
+                    edge_f(0, 1, cx, cy) as f32,
                 ];
                 let z = l[0] * t.z[0] + l[1] * t.z[1] + l[2] * t.z[2];
                 let i = base + px;

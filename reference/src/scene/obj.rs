@@ -42,6 +42,14 @@ impl Mesh {
         ]
     }
 
+    /// Unit face normal of triangle `t` in world space, (p₁ − p₀) × (p₂ − p₀) normalised: the
+    /// winding decides its side; the G-buffer orients it towards the camera.
+    #[inline]
+    pub fn face_normal(&self, t: usize) -> Vec3 {
+        let [a, b, c] = self.triangle(t);
+        (b - a).cross(c - a).normalize()
+    }
+
     /// Append a triangle unless it is degenerate; `normals` of `None` means "use the face normal".
     pub fn push(&mut self, p: [Vec3; 3], normals: Option<[Vec3; 3]>, albedo: Vec3) {
         let cross = (p[1] - p[0]).cross(p[2] - p[0]);

@@ -1,0 +1,174 @@
+//! The headless wgpu context every pass runs in.
+//!
+//! The adapter follows wgpu's usual environment variables: `WGPU_BACKEND` (vulkan, gl, …)
+//! restricts the backends, `WGPU_ADAPTER_NAME` picks the first adapter whose name contains it
+//! (case-insensitive), `WGPU_POWER_PREF` is honoured otherwise; the default is the
+//! high-performance adapter. No adapter is an error that says how to get one.
+
+use serde::Serialize;
+
+use crate::error::{GpuError, Result};
+
+/// The adapter a result was computed on, as recorded in reports and bench output.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct AdapterDescription {
+    pub name: String,
+    /// wgpu backend: Vulkan, Gl, Metal, Dx12.
+    pub backend: String,
+    pub driver: String,
+    pub driver_info: String,
+    pub device_type: String,
+}
+
+impl std::fmt::Display for AdapterDescription {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} ({}, {} {})", self.name, self.backend, self.driver, self.driver_info)
+    }
+}
+
+impl AdapterDescription {
+    /// A short name for file names: lower-case alphanumerics and dashes.
+    pub fn slug(&self) -> String {
+        let s: String = format!("{}-{}", self.backend, self.name)
+            .to_lowercase()
+            .chars()
+            .map(|c| if c.is_ascii_alphanumeric() { c } else { '-' })
+            .collect();
+        s.split('-').filter(|p| !p.is_empty()).collect::<Vec<_>>().join("-")
+    }
+
+    /// Is this a software rasterizer (lavapipe, llvmpipe, WARP, SwiftShader)?
+    pub fn is_software(&self) -> bool {
+        self.device_type == "Cpu"
+    }
+}
+
+/// A device and queue on the chosen adapter.
+pub struct GpuContext {
+    pub adapter: wgpu::Adapter,
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+    pub description: AdapterDescription,
+    /// Whether render and compute passes can be timed with timestamp queries.
+    pub timestamps: bool,
+}
+
+impl GpuContext {
+    /// Open the adapter chosen by the environment (see the module docs).
+    pub fn new() -> Result<GpuContext> {
+        pollster::block_on(Self::new_async())
+    }
+
+    async fn new_async() -> Result<GpuContext> {
+        let desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
+        let backends_env = std::env::var("WGPU_BACKEND").ok();
+        let instance = wgpu::Instance::new(desc);
+        let adapter = match std::env::var("WGPU_ADAPTER_NAME") {
+            Ok(wanted) if !wanted.is_empty() => {
+                let adapters = instance.enumerate_adapters(wgpu::Backends::all()).await;
+                let names: Vec<String> = adapters.iter().map(|a| a.get_info().name).collect();
+                adapters
+                    .into_iter()
+                    .find(|a| a.get_info().name.to_lowercase().contains(&wanted.to_lowercase()))
+                    .ok_or_else(|| {
+                        if names.is_empty() {
+                            GpuError::NoAdapter {
+                                backends: backends_env.clone(),
+                            }
+                        } else {
+                            GpuError::AdapterNotFound {
+                                wanted: wanted.clone(),
+                                available: names.join(", "),
+                            }
+                        }
+                    })?
+            }
+            _ => instance
+                .request_adapter(&wgpu::RequestAdapterOptions {
+                    power_preference: wgpu::PowerPreference::from_env()
+                        .unwrap_or(wgpu::PowerPreference::HighPerformance),
+                    ..Default::default()
+                })
+                .await
+                .map_err(|_| GpuError::NoAdapter {
+                    backends: backends_env.clone(),
+                })?,
+        };
+        let info = adapter.get_info();
+        let description = AdapterDescription {
+            name: info.name.clone(),
+            backend: format!("{:?}", info.backend),
+            driver: info.driver.clone(),
+            driver_info: info.driver_info.clone(),
+            device_type: format!("{:?}", info.device_type),
+        };
+        let timestamps = adapter.features().contains(wgpu::Features::TIMESTAMP_QUERY);
+        let required_features = if timestamps {
+            wgpu::Features::TIMESTAMP_QUERY
+        } else {
+            wgpu::Features::empty()
+        };
+        let (device, queue) = adapter
+            .request_device(&wgpu::DeviceDescriptor {
+                label: Some("ssgi_device"),
+                required_features,
+                required_limits: adapter.limits(),
+                ..Default::default()
+            })
+            .await
+            .map_err(|e| GpuError::Device {
+                adapter: description.to_string(),
+                message: e.to_string(),
+            })?;
+        Ok(GpuContext {
+            adapter,
+            device,
+            queue,
+            description,
+            timestamps,
+        })
+    }
+
+    /// Run `f` (which records and submits GPU work) inside validation and out-of-memory error
+    /// scopes, so that a wgpu error becomes a [`GpuError::Validation`] naming `pass` instead of
+    /// a panic from the default handler.
+    pub fn scoped<T>(&self, pass: &str, f: impl FnOnce() -> T) -> Result<T> {
+        let oom = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        let validation = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let value = f();
+        let errors = [
+            pollster::block_on(validation.pop()),
+            pollster::block_on(oom.pop()),
+        ];
+        match errors.into_iter().flatten().next() {
+            Some(e) => Err(GpuError::Validation {
+                pass: pass.to_string(),
+                message: e.to_string(),
+            }),
+            None => Ok(value),
+        }
+    }
+
+    /// Block until the queue is idle.
+    pub fn wait(&self) -> Result<()> {
+        self.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map(|_| ())
+            .map_err(|e| GpuError::Validation {
+                pass: "poll".into(),
+                message: e.to_string(),
+            })
+    }
+
+    /// Check a device limit up front, with a message instead of a wgpu panic later.
+    pub fn require(&self, what: &str, ok: bool) -> Result<()> {
+        if ok {
+            Ok(())
+        } else {
+            Err(GpuError::Unsupported {
+                adapter: self.description.to_string(),
+                what: what.to_string(),
+            })
+        }
+    }
+}

@@ -1,0 +1,273 @@
+//! The G-buffer as a GPU render pass: twin of `ssgi_reference::gbuffer`.
+//!
+//! Same scene buffers (the reference's triangle soup, world-space face normals and albedos)
+//! and the same matrices ([`CameraParams`]) as the CPU rasterizer; float render targets and a
+//! Depth32Float buffer with LESS; read back into the reference's [`GBuffer`] type.
+
+use ssgi_reference::camera::CameraMatrices;
+use ssgi_reference::gbuffer::GBuffer;
+use ssgi_reference::params::CameraParams;
+use ssgi_reference::raster::NO_PRIMITIVE;
+use ssgi_reference::scene::Mesh;
+use glam::Vec3;
+
+use crate::context::GpuContext;
+use crate::error::Result;
+use crate::readback::{read_texture_f32, read_texture_u32};
+use crate::timing::GpuTimer;
+use crate::{shaders, upload};
+
+/// Render-target formats, in attachment order.
+const TARGETS: [wgpu::TextureFormat; 5] = [
+    wgpu::TextureFormat::Rgba32Float, // view position, linear depth
+    wgpu::TextureFormat::Rgba32Float, // shading normal
+    wgpu::TextureFormat::Rgba32Float, // geometric normal
+    wgpu::TextureFormat::Rgba32Float, // albedo
+    wgpu::TextureFormat::R32Uint,     // primitive id
+];
+const TARGET_BYTES: u32 = 4 * 16 + 4;
+const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+/// A mesh uploaded once: interleaved (position, normal) vertices and per-triangle data.
+pub struct GpuMesh {
+    vertices: wgpu::Buffer,
+    triangles: wgpu::Buffer,
+    vertex_count: u32,
+}
+
+impl GpuMesh {
+    pub fn upload(ctx: &GpuContext, mesh: &Mesh) -> GpuMesh {
+        let vertices: Vec<[f32; 6]> = (0..mesh.positions.len())
+            .map(|v| {
+                let (p, n) = (mesh.positions[v], mesh.normals[v]);
+                [p.x, p.y, p.z, n.x, n.y, n.z]
+            })
+            .collect();
+        let triangles: Vec<[f32; 8]> = (0..mesh.triangle_count())
+            .map(|t| {
+                let (n, a) = (mesh.face_normal(t), mesh.albedo[t]);
+                [n.x, n.y, n.z, 0.0, a.x, a.y, a.z, 1.0]
+            })
+            .collect();
+        GpuMesh {
+            vertices: upload::vertices(ctx, "gbuffer_vertices", &vertices),
+            triangles: upload::storage(ctx, "gbuffer_triangles", &triangles),
+            vertex_count: vertices.len() as u32,
+        }
+    }
+}
+
+/// The compiled G-buffer pipeline.
+pub struct GBufferPass {
+    pipeline: wgpu::RenderPipeline,
+}
+
+impl GBufferPass {
+    pub fn new(ctx: &GpuContext) -> Result<GBufferPass> {
+        let limits = ctx.device.limits();
+        ctx.require(
+            &format!("{TARGET_BYTES} colour-attachment bytes per sample (has {})", limits.max_color_attachment_bytes_per_sample),
+            limits.max_color_attachment_bytes_per_sample >= TARGET_BYTES,
+        )?;
+        ctx.require("5 colour attachments", limits.max_color_attachments >= 5)?;
+        let pipeline = ctx.scoped("gbuffer_pipeline", || {
+            let module = ctx.device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some("gbuffer_shader"),
+                source: wgpu::ShaderSource::Wgsl(shaders::gbuffer().into()),
+            });
+            let targets: Vec<Option<wgpu::ColorTargetState>> = TARGETS
+                .iter()
+                .map(|&format| {
+                    Some(wgpu::ColorTargetState {
+                        format,
+                        blend: None,
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })
+                })
+                .collect();
+            ctx.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("gbuffer_pipeline"),
+                layout: None,
+                vertex: wgpu::VertexState {
+                    module: &module,
+                    entry_point: Some("vs_main"),
+                    compilation_options: Default::default(),
+                    buffers: &[Some(wgpu::VertexBufferLayout {
+                        array_stride: 24,
+                        step_mode: wgpu::VertexStepMode::Vertex,
+                        attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
+                    })],
+                },
+                primitive: wgpu::PrimitiveState {
+                    topology: wgpu::PrimitiveTopology::TriangleList,
+                    cull_mode: None,
+                    ..Default::default()
+                },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    depth_write_enabled: Some(true),
+                    depth_compare: Some(wgpu::CompareFunction::Less),
+                    stencil: Default::default(),
+                    bias: Default::default(),
+                }),
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &module,
+                    entry_point: Some("fs_main"),
+                    compilation_options: Default::default(),
+                    targets: &targets,
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        })?;
+        Ok(GBufferPass { pipeline })
+    }
+
+    /// Render and read back the G-buffer.
+    pub fn render(&self, ctx: &GpuContext, mesh: &GpuMesh, cam: &CameraMatrices) -> Result<GBuffer> {
+        Ok(self.render_timed(ctx, mesh, cam, None)?.0)
+    }
+
+    /// Render, optionally timing the pass with `timer`; returns the G-buffer and the pass time
+    /// in milliseconds from the timestamps (`None` without a timer).
+    pub fn render_timed(
+        &self,
+        ctx: &GpuContext,
+        mesh: &GpuMesh,
+        cam: &CameraMatrices,
+        timer: Option<&GpuTimer>,
+    ) -> Result<(GBuffer, Option<f64>)> {
+        let (targets, ms) = self.draw(ctx, mesh, cam, timer)?;
+        let pos = read_texture_f32(ctx, &targets[0])?;
+        let normal = read_texture_f32(ctx, &targets[1])?;
+        let geo = read_texture_f32(ctx, &targets[2])?;
+        let albedo = read_texture_f32(ctx, &targets[3])?;
+        let prim = read_texture_u32(ctx, &targets[4])?;
+        let v3 = |v: &[f32], i: usize| Vec3::new(v[4 * i], v[4 * i + 1], v[4 * i + 2]);
+        let n = (cam.width * cam.height) as usize;
+        let g = GBuffer {
+            width: cam.width,
+            height: cam.height,
+            position: (0..n).map(|i| v3(&pos, i)).collect(),
+            depth: (0..n).map(|i| pos[4 * i + 3]).collect(),
+            normal: (0..n).map(|i| v3(&normal, i)).collect(),
+            geo_normal: (0..n).map(|i| v3(&geo, i)).collect(),
+            albedo: (0..n).map(|i| v3(&albedo, i)).collect(),
+            prim,
+        };
+        debug_assert!(g.prim.iter().all(|&p| p == NO_PRIMITIVE || (p as usize) < mesh.vertex_count as usize / 3));
+        Ok((g, ms))
+    }
+
+    /// Record, submit and wait for the pass; returns the render targets.
+    pub fn draw(
+        &self,
+        ctx: &GpuContext,
+        mesh: &GpuMesh,
+        cam: &CameraMatrices,
+        timer: Option<&GpuTimer>,
+    ) -> Result<(Vec<wgpu::Texture>, Option<f64>)> {
+        let size = wgpu::Extent3d {
+            width: cam.width,
+            height: cam.height,
+            depth_or_array_layers: 1,
+        };
+        let limit = ctx.device.limits().max_texture_dimension_2d;
+        ctx.require(
+            &format!("textures of {}×{} (max {limit})", cam.width, cam.height),
+            cam.width <= limit && cam.height <= limit,
+        )?;
+        let targets = ctx.scoped("gbuffer_pass", || {
+            let texture = |label: &str, format| {
+                ctx.device.create_texture(&wgpu::TextureDescriptor {
+                    label: Some(label),
+                    size,
+                    mip_level_count: 1,
+                    sample_count: 1,
+                    dimension: wgpu::TextureDimension::D2,
+                    format,
+                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+                    view_formats: &[],
+                })
+            };
+            let names = ["gbuffer_position", "gbuffer_normal", "gbuffer_geo_normal", "gbuffer_albedo", "gbuffer_prim"];
+            let targets: Vec<wgpu::Texture> = names.iter().zip(TARGETS).map(|(n, f)| texture(n, f)).collect();
+            let depth = texture("gbuffer_depth", DEPTH_FORMAT);
+            let views: Vec<wgpu::TextureView> = targets.iter().map(|t| t.create_view(&Default::default())).collect();
+            let depth_view = depth.create_view(&Default::default());
+            let camera = upload::uniform(ctx, "gbuffer_camera", &CameraParams::new(cam));
+            let bind_group = ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("gbuffer_bind_group"),
+                layout: &self.pipeline.get_bind_group_layout(0),
+                entries: &[
+                    wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: camera.as_entire_binding(),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: mesh.triangles.as_entire_binding(),
+                    },
+                ],
+            });
+            let clear = |value: f64| wgpu::Operations {
+                load: wgpu::LoadOp::Clear(wgpu::Color {
+                    r: value,
+                    g: value,
+                    b: value,
+                    a: value,
+                }),
+                store: wgpu::StoreOp::Store,
+            };
+            let attachments: Vec<Option<wgpu::RenderPassColorAttachment>> = views
+                .iter()
+                .enumerate()
+                .map(|(k, view)| {
+                    Some(wgpu::RenderPassColorAttachment {
+                        view,
+                        depth_slice: None,
+                        resolve_target: None,
+                        // Uncovered pixels: zeros, and the primitive id 2³² − 1.
+                        ops: clear(if k == 4 { NO_PRIMITIVE as f64 } else { 0.0 }),
+                    })
+                })
+                .collect();
+            let mut encoder = ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("gbuffer_encoder"),
+            });
+            {
+                let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                    label: Some("gbuffer_pass"),
+                    color_attachments: &attachments,
+                    depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                        view: &depth_view,
+                        depth_ops: Some(wgpu::Operations {
+                            load: wgpu::LoadOp::Clear(1.0),
+                            store: wgpu::StoreOp::Store,
+                        }),
+                        stencil_ops: None,
+                    }),
+                    timestamp_writes: timer.map(|t| t.render_pass_writes()),
+                    occlusion_query_set: None,
+                    multiview_mask: None,
+                });
+                pass.set_pipeline(&self.pipeline);
+                pass.set_bind_group(0, &bind_group, &[]);
+                pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+                pass.draw(0..mesh.vertex_count, 0..1);
+            }
+            if let Some(t) = timer {
+                t.resolve(&mut encoder);
+            }
+            ctx.queue.submit([encoder.finish()]);
+            targets
+        })?;
+        ctx.wait()?;
+        let ms = match timer {
+            Some(t) => Some(t.read_ms(ctx)?),
+            None => None,
+        };
+        Ok((targets, ms))
+    }
+}

@@ -1,0 +1,53 @@
+//! The WGSL sources. WGSL has no includes, so each pass's module is its own file with the
+//! shared files of `shaders/common/` prepended.
+
+/// Twin of `ssgi_reference::params::CameraParams`.
+pub const CAMERA: &str = include_str!("../shaders/common/camera.wgsl");
+/// Twin of `ssgi_reference::hash`.
+pub const HASH: &str = include_str!("../shaders/common/hash.wgsl");
+
+/// The G-buffer render pass (`shaders/gbuffer.wgsl`).
+pub fn gbuffer() -> String {
+    [CAMERA, include_str!("../shaders/gbuffer.wgsl")].concat()
+}
+
+/// The hash-evaluation compute pass (`shaders/hash.wgsl`).
+pub fn hash() -> String {
+    [HASH, include_str!("../shaders/hash.wgsl")].concat()
+}
+
+/// Every module, by name, for validation and layout tests.
+pub fn all() -> Vec<(&'static str, String)> {
+    vec![("gbuffer", gbuffer()), ("hash", hash())]
+}
+
+/// Parse and validate a module with naga, returning its IR (for reflection).
+pub fn reflect(source: &str) -> Result<(naga::Module, naga::valid::ModuleInfo), String> {
+    let module = naga::front::wgsl::parse_str(source).map_err(|e| e.emit_to_string(source))?;
+    let info = naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::empty(),
+    )
+    .validate(&module)
+    .map_err(|e| e.emit_to_string(source))?;
+    Ok((module, info))
+}
+
+/// Size and member offsets of the WGSL struct `name`, from naga's layouter.
+pub fn struct_layout(source: &str, name: &str) -> Result<(u32, Vec<(String, u32)>), String> {
+    let (module, _) = reflect(source)?;
+    for (_, ty) in module.types.iter() {
+        if ty.name.as_deref() == Some(name) {
+            if let naga::TypeInner::Struct { members, span } = &ty.inner {
+                return Ok((
+                    *span,
+                    members
+                        .iter()
+                        .map(|m| (m.name.clone().unwrap_or_default(), m.offset))
+                        .collect(),
+                ));
+            }
+        }
+    }
+    Err(format!("no struct {name} in the module"))
+}

@@ -1,0 +1,68 @@
+//! Parameter blocks shared by both backends: `#[repr(C)]` bytemuck structs defined once here
+//! and uploaded as is by the GPU crate, whose WGSL declares a struct of the same name and
+//! fields. Only scalars, vec4s and matrices (four vec4 columns) appear, so that the C layout
+//! and WGSL's uniform layout agree without hidden padding; a test reflects each WGSL struct
+//! with naga and compares its size and member offsets with [`GpuParams::field_offsets`].
+
+use glam::Mat4;
+
+/// A parameter block with a WGSL twin of the same name.
+pub trait GpuParams: bytemuck::Pod {
+    /// Name of the WGSL struct.
+    const WGSL_NAME: &'static str;
+    /// (field name, byte offset) in declaration order.
+    fn field_offsets() -> Vec<(&'static str, usize)>;
+}
+
+/// Declare a parameter block: the struct, its derives and its [`GpuParams`] impl.
+macro_rules! gpu_params {
+    ($(#[$meta:meta])* pub struct $name:ident { $($(#[$fmeta:meta])* pub $field:ident: $ty:ty,)* }) => {
+        $(#[$meta])*
+        #[repr(C)]
+        #[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+        pub struct $name {
+            $($(#[$fmeta])* pub $field: $ty,)*
+        }
+
+        impl GpuParams for $name {
+            const WGSL_NAME: &'static str = stringify!($name);
+            fn field_offsets() -> Vec<(&'static str, usize)> {
+                vec![$((stringify!($field), core::mem::offset_of!($name, $field)),)*]
+            }
+        }
+    };
+}
+
+gpu_params! {
+    /// The camera of one image: the matrices of [`crate::camera::CameraMatrices`].
+    pub struct CameraParams {
+        /// World → view, column-major.
+        pub view: [[f32; 4]; 4],
+        /// World → wgpu clip space, column-major.
+        pub view_proj: [[f32; 4]; 4],
+        /// (width, height, near, far): pixels and metres.
+        pub viewport: [f32; 4],
+    }
+}
+
+gpu_params! {
+    /// Inputs of the hash-evaluation pass (the GPU check of `pcg4d`).
+    pub struct HashParams {
+        /// Number of inputs.
+        pub count: u32,
+        pub pad0: u32,
+        pub pad1: u32,
+        pub pad2: u32,
+    }
+}
+
+impl CameraParams {
+    pub fn new(cam: &crate::camera::CameraMatrices) -> CameraParams {
+        let cols = |m: Mat4| m.to_cols_array_2d();
+        CameraParams {
+            view: cols(cam.view),
+            view_proj: cols(cam.view_proj),
+            viewport: [cam.width as f32, cam.height as f32, cam.near, cam.far],
+        }
+    }
+}

@@ -1,0 +1,91 @@
+//! Parity of the GPU G-buffer render pass with the CPU rasterizer, on shipped scenes, with
+//! mutation checks that prove the tolerance can fail.
+
+mod common;
+mod parity;
+
+use glam::{Mat4, Vec3};
+use parity::{assert_mutation_caught, assert_parity, gpu, tolerances::GBUFFER};
+use ssgi::gpu::gbuffer::{GBufferPass, GpuMesh};
+use ssgi::reference::gbuffer::GBuffer;
+use ssgi::reference::scene::Scene;
+
+fn parity_on(test: &str, scene: &Scene) {
+    let ctx = gpu();
+    let cam = scene.matrices().unwrap();
+    let pass = GBufferPass::new(&ctx).unwrap();
+    let mesh = GpuMesh::upload(&ctx, &scene.mesh);
+    let cpu = GBuffer::rasterize(&scene.mesh, &cam).to_image();
+    let gpu_image = pass.render(&ctx, &mesh, &cam).unwrap().to_image();
+    assert_parity(test, &ctx.description, &cpu, &gpu_image, &GBUFFER);
+
+    // Mutation 1: the camera moved by 0.35 pixel (a translation of clip space).
+    let mut shifted = cam;
+    shifted.view_proj = Mat4::from_translation(Vec3::new(0.7 / cam.width as f32, 0.0, 0.0)) * cam.view_proj;
+    let moved = pass.render(&ctx, &mesh, &shifted).unwrap().to_image();
+    assert_mutation_caught("camera moved by 0.35 px", &cpu, &moved, &GBUFFER);
+
+    // Every pixel where the two saw different primitives must be a depth tie: the GPU's
+    // primitive lies at the CPU's depth along that pixel's ray (within f32 rounding).
+    let gpu_g = pass.render(&ctx, &mesh, &cam).unwrap();
+    let cpu_g = GBuffer::rasterize(&scene.mesh, &cam);
+    for k in (0..cpu_g.len()).filter(|&k| cpu_g.covered(k) && gpu_g.covered(k) && cpu_g.prim[k] != gpu_g.prim[k]) {
+        let (i, j) = ((k % cam.width as usize) as u32, (k / cam.width as usize) as u32);
+        let ray = cam.view_ray(i, j);
+        let depth_of = |prim: u32| {
+            let p = scene.mesh.triangle(prim as usize).map(|v| cam.view.transform_point3(v));
+            let n = (p[1] - p[0]).cross(p[2] - p[0]);
+            // Plane n·(x − p₀) = 0 along x = ray · d: d = n·p₀ / n·ray (view depth, ray z = −1).
+            n.dot(p[0]) / n.dot(ray)
+        };
+        let (a, b) = (depth_of(cpu_g.prim[k]), depth_of(gpu_g.prim[k]));
+        assert!(
+            (a - b).abs() <= 1e-5 * a.abs(),
+            "{test}: pixel ({i}, {j}) sees primitive {} on the CPU at depth {a} but {} on the GPU at depth {b}: not a tie",
+            cpu_g.prim[k],
+            gpu_g.prim[k]
+        );
+    }
+
+    // Mutation 2: one large triangle's shading normals tilted by 31° (a wrong mesh upload).
+    let mut flipped = scene.mesh.clone();
+    // The triangle that covers the most pixels.
+    let cpu_prims = GBuffer::rasterize(&scene.mesh, &cam).prim;
+    let mut counts = vec![0usize; flipped.triangle_count()];
+    for &p in cpu_prims.iter().filter(|&&p| p != ssgi::reference::raster::NO_PRIMITIVE) {
+        counts[p as usize] += 1;
+    }
+    let t = (0..counts.len()).max_by_key(|&t| counts[t]).unwrap();
+    for k in 0..3 {
+        let n = flipped.normals[3 * t + k];
+        let (tangent, _) = ssgi::reference::sampling::orthonormal_basis(n);
+        flipped.normals[3 * t + k] = (n + 0.6 * tangent).normalize();
+    }
+    let wrong = pass.render(&ctx, &GpuMesh::upload(&ctx, &flipped), &cam).unwrap().to_image();
+    assert_mutation_caught("one triangle's normals tilted by 31°", &cpu, &wrong, &GBUFFER);
+
+    // Mutation 3: albedo scaled by 1.01.
+    let mut dimmer = scene.mesh.clone();
+    for a in &mut dimmer.albedo {
+        *a *= 1.01;
+    }
+    let wrong = pass.render(&ctx, &GpuMesh::upload(&ctx, &dimmer), &cam).unwrap().to_image();
+    assert_mutation_caught("albedo × 1.01", &cpu, &wrong, &GBUFFER);
+}
+
+#[test]
+fn cornell_box() {
+    parity_on("gbuffer_cornell_box", &common::shipped("cornell-box", 256, 256));
+}
+
+#[test]
+fn courtyard() {
+    parity_on("gbuffer_courtyard", &common::shipped("courtyard", 256, 192));
+}
+
+#[test]
+fn analytic_scenes() {
+    for name in ["plane", "slab", "corner"] {
+        parity_on(&format!("gbuffer_{name}"), &common::shipped(name, 128, 128));
+    }
+}
