@@ -32,11 +32,12 @@ fn vs_main(
     return out;
 }
 
+// Float targets hold f32 bit patterns in Rgba32Uint textures (exact; renderable everywhere).
 struct GBufferOut {
-    @location(0) position_depth: vec4<f32>, // view position, linear depth -z
-    @location(1) normal: vec4<f32>,         // shading normal facing the camera's side
-    @location(2) geo_normal: vec4<f32>,     // face normal facing the camera
-    @location(3) albedo: vec4<f32>,
+    @location(0) position_depth: vec4<u32>, // view position, linear depth -z
+    @location(1) normal: vec4<u32>,         // shading normal facing the camera's side
+    @location(2) geo_normal: vec4<u32>,     // face normal facing the camera
+    @location(3) albedo: vec4<u32>,
     @location(4) prim: u32,
 }
 
@@ -55,10 +56,10 @@ fn fs_main(in: VertexOut) -> GBufferOut {
         n = -n;
     }
     var out: GBufferOut;
-    out.position_depth = vec4<f32>(p, -p.z);
-    out.normal = vec4<f32>(n, 0.0);
-    out.geo_normal = vec4<f32>(geo, 0.0);
-    out.albedo = vec4<f32>(tri.albedo.xyz, 1.0);
+    out.position_depth = bitcast<vec4<u32>>(vec4<f32>(p, -p.z));
+    out.normal = bitcast<vec4<u32>>(vec4<f32>(n, 0.0));
+    out.geo_normal = bitcast<vec4<u32>>(vec4<f32>(geo, 0.0));
+    out.albedo = bitcast<vec4<u32>>(vec4<f32>(tri.albedo.xyz, 1.0));
     out.prim = in.prim;
     return out;
 }

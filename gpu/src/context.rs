@@ -3,7 +3,8 @@
 //! The adapter follows wgpu's usual environment variables: `WGPU_BACKEND` (vulkan, gl, …)
 //! restricts the backends, `WGPU_ADAPTER_NAME` picks the first adapter whose name contains it
 //! (case-insensitive), `WGPU_POWER_PREF` is honoured otherwise; the default is the
-//! high-performance adapter. No adapter is an error that says how to get one.
+//! high-performance adapter of the primary backends (Vulkan, Metal, DX12), then GL if none has
+//! one. No adapter is an error that says how to get one.
 
 use serde::Serialize;
 
@@ -60,12 +61,30 @@ impl GpuContext {
     }
 
     async fn new_async() -> Result<GpuContext> {
-        let desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
-        let backends_env = std::env::var("WGPU_BACKEND").ok();
+        let backends_env = std::env::var("WGPU_BACKEND").ok().filter(|b| !b.is_empty());
+        if backends_env.is_none() {
+            // Primary backends first; GL only as a fallback (probing it prints EGL noise).
+            for backends in [wgpu::Backends::PRIMARY, wgpu::Backends::GL] {
+                match Self::open(backends, None).await {
+                    Err(GpuError::NoAdapter { .. }) => continue,
+                    other => return other,
+                }
+            }
+            return Err(GpuError::NoAdapter { backends: None });
+        }
+        Self::open(wgpu::Backends::all(), backends_env).await
+    }
+
+    /// Open an adapter among `backends` (narrowed by `WGPU_BACKEND` when `backends_env` is set).
+    async fn open(backends: wgpu::Backends, backends_env: Option<String>) -> Result<GpuContext> {
+        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
+        if backends_env.is_none() {
+            desc.backends = backends;
+        }
         let instance = wgpu::Instance::new(desc);
         let adapter = match std::env::var("WGPU_ADAPTER_NAME") {
             Ok(wanted) if !wanted.is_empty() => {
-                let adapters = instance.enumerate_adapters(wgpu::Backends::all()).await;
+                let adapters = instance.enumerate_adapters(backends).await;
                 let names: Vec<String> = adapters.iter().map(|a| a.get_info().name).collect();
                 adapters
                     .into_iter()
@@ -103,11 +122,10 @@ impl GpuContext {
             device_type: format!("{:?}", info.device_type),
         };
         let timestamps = adapter.features().contains(wgpu::Features::TIMESTAMP_QUERY);
-        let required_features = if timestamps {
-            wgpu::Features::TIMESTAMP_QUERY
-        } else {
-            wgpu::Features::empty()
-        };
+        // Timestamps when available; adapter-specific format features so that GL drivers that
+        // can render to 32-bit float targets (llvmpipe can) say so.
+        let wanted = wgpu::Features::TIMESTAMP_QUERY | wgpu::Features::TEXTURE_ADAPTER_SPECIFIC_FORMAT_FEATURES;
+        let required_features = adapter.features() & wanted;
         let (device, queue) = adapter
             .request_device(&wgpu::DeviceDescriptor {
                 label: Some("ssgi_device"),
@@ -158,6 +176,16 @@ impl GpuContext {
                 pass: "poll".into(),
                 message: e.to_string(),
             })
+    }
+
+    /// Check up front that `format` can be rendered to, with a message instead of a wgpu
+    /// validation error later.
+    pub fn require_render_target(&self, format: wgpu::TextureFormat) -> Result<()> {
+        let features = self.adapter.get_texture_format_features(format);
+        self.require(
+            &format!("{format:?} render targets"),
+            features.allowed_usages.contains(wgpu::TextureUsages::RENDER_ATTACHMENT),
+        )
     }
 
     /// Check a device limit up front, with a message instead of a wgpu panic later.

@@ -1,8 +1,13 @@
 //! The G-buffer as a GPU render pass: twin of `ssgi_reference::gbuffer`.
 //!
 //! Same scene buffers (the reference's triangle soup, world-space face normals and albedos)
-//! and the same matrices ([`CameraParams`]) as the CPU rasterizer; float render targets and a
-//! Depth32Float buffer with LESS; read back into the reference's [`GBuffer`] type.
+//! and the same matrices ([`CameraParams`]) as the CPU rasterizer; 32-bit float render targets
+//! and a Depth32Float buffer with LESS; read back into the reference's [`GBuffer`] type.
+//!
+//! The float targets are stored as their bit patterns in `Rgba32Uint` textures (the shader
+//! writes `bitcast<vec4<u32>>`): exact, and renderable on every backend, whereas wgpu's GL
+//! backend cannot render to `Rgba32Float`. Later passes read them with `textureLoad` and
+//! `bitcast<vec4<f32>>`; nothing in a G-buffer is ever filtered.
 
 use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::gbuffer::GBuffer;
@@ -13,17 +18,17 @@ use glam::Vec3;
 
 use crate::context::GpuContext;
 use crate::error::Result;
-use crate::readback::{read_texture_f32, read_texture_u32};
+use crate::readback::read_texture_u32;
 use crate::timing::GpuTimer;
 use crate::{shaders, upload};
 
 /// Render-target formats, in attachment order.
 const TARGETS: [wgpu::TextureFormat; 5] = [
-    wgpu::TextureFormat::Rgba32Float, // view position, linear depth
-    wgpu::TextureFormat::Rgba32Float, // shading normal
-    wgpu::TextureFormat::Rgba32Float, // geometric normal
-    wgpu::TextureFormat::Rgba32Float, // albedo
-    wgpu::TextureFormat::R32Uint,     // primitive id
+    wgpu::TextureFormat::Rgba32Uint, // view position, linear depth (f32 bits)
+    wgpu::TextureFormat::Rgba32Uint, // shading normal (f32 bits)
+    wgpu::TextureFormat::Rgba32Uint, // geometric normal (f32 bits)
+    wgpu::TextureFormat::Rgba32Uint, // albedo (f32 bits)
+    wgpu::TextureFormat::R32Uint,    // primitive id
 ];
 const TARGET_BYTES: u32 = 4 * 16 + 4;
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
@@ -70,6 +75,9 @@ impl GBufferPass {
             limits.max_color_attachment_bytes_per_sample >= TARGET_BYTES,
         )?;
         ctx.require("5 colour attachments", limits.max_color_attachments >= 5)?;
+        for format in TARGETS {
+            ctx.require_render_target(format)?;
+        }
         let pipeline = ctx.scoped("gbuffer_pipeline", || {
             let module = ctx.device.create_shader_module(wgpu::ShaderModuleDescriptor {
                 label: Some("gbuffer_shader"),
@@ -139,10 +147,13 @@ impl GBufferPass {
         timer: Option<&GpuTimer>,
     ) -> Result<(GBuffer, Option<f64>)> {
         let (targets, ms) = self.draw(ctx, mesh, cam, timer)?;
-        let pos = read_texture_f32(ctx, &targets[0])?;
-        let normal = read_texture_f32(ctx, &targets[1])?;
-        let geo = read_texture_f32(ctx, &targets[2])?;
-        let albedo = read_texture_f32(ctx, &targets[3])?;
+        let floats = |t: &wgpu::Texture| -> Result<Vec<f32>> {
+            Ok(read_texture_u32(ctx, t)?.into_iter().map(f32::from_bits).collect())
+        };
+        let pos = floats(&targets[0])?;
+        let normal = floats(&targets[1])?;
+        let geo = floats(&targets[2])?;
+        let albedo = floats(&targets[3])?;
         let prim = read_texture_u32(ctx, &targets[4])?;
         let v3 = |v: &[f32], i: usize| Vec3::new(v[4 * i], v[4 * i + 1], v[4 * i + 2]);
         let n = (cam.width * cam.height) as usize;

@@ -106,6 +106,8 @@ pub struct SceneArgs {
 pub enum Backend {
     /// The CPU reference (rayon).
     Cpu,
+    /// wgpu on the adapter chosen by WGPU_BACKEND / WGPU_ADAPTER_NAME.
+    Gpu,
 }
 
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]

@@ -63,8 +63,6 @@ struct ScreenTri {
     inv_w: [f32; 3],
     /// Barycentrics of the original triangle at each vertex, divided by w.
     bary_w: [Vec3; 3],
-    /// Twice the signed area, positive after orientation fix-up.
-    area: i64,
     prim: u32,
     /// Pixel bounds (inclusive) clamped to the image.
     x0: i32,
@@ -179,7 +177,7 @@ fn setup(mesh: &Mesh, cam: &CameraMatrices, t: usize, out: &mut Vec<ScreenTri>) 
         for i in 0..3 {
             bary_w[i] *= inv_w[i];
         }
-        let mut area = edge(x[0], y[0], x[1], y[1], x[2], y[2]);
+        let area = edge(x[0], y[0], x[1], y[1], x[2], y[2]);
         if area == 0 {
             continue;
         }
@@ -192,7 +190,6 @@ fn setup(mesh: &Mesh, cam: &CameraMatrices, t: usize, out: &mut Vec<ScreenTri>) 
             bary_w.swap(1, 2);
             xf.swap(1, 2);
             yf.swap(1, 2);
-            area = -area;
         }
         // Pixels whose centres can be covered: centre c = i·256 + 128 within [min, max].
         let lo = |v: i64| ((v - SUB / 2) as f64 / SUB as f64).ceil() as i64;
@@ -212,7 +209,6 @@ fn setup(mesh: &Mesh, cam: &CameraMatrices, t: usize, out: &mut Vec<ScreenTri>) 
             z,
             inv_w,
             bary_w,
-            area,
             prim: t as u32,
             x0: x0 as i32,
             x1: x1 as i32,

@@ -4,6 +4,8 @@ use std::path::Path;
 use std::time::Instant;
 
 use anyhow::Result;
+use ssgi_gpu::GpuContext;
+use ssgi_gpu::gbuffer::{GBufferPass, GpuMesh};
 use ssgi_reference::gbuffer::GBuffer;
 
 use crate::cli::{Backend, SceneArgs};
@@ -15,8 +17,15 @@ pub fn run(args: &SceneArgs, backend: Backend, out: &Path) -> Result<()> {
     let scene = scenes::load(args)?;
     let cam = scene.matrices()?;
     let start = Instant::now();
-    let g = match backend {
-        Backend::Cpu => GBuffer::rasterize(&scene.mesh, &cam),
+    let (g, device) = match backend {
+        Backend::Cpu => (GBuffer::rasterize(&scene.mesh, &cam), "cpu".to_string()),
+        Backend::Gpu => {
+            let ctx = GpuContext::new()?;
+            eprintln!("adapter: {}", ctx.description);
+            let pass = GBufferPass::new(&ctx)?;
+            let mesh = GpuMesh::upload(&ctx, &scene.mesh);
+            (pass.render(&ctx, &mesh, &cam)?, ctx.description.name.clone())
+        }
     };
     let elapsed = start.elapsed();
     let normal = views::gbuffer_views(&g)
@@ -26,7 +35,7 @@ pub fn run(args: &SceneArgs, backend: Backend, out: &Path) -> Result<()> {
         .expect("gbuffer_views always has a normal view");
     write_with_preview(out, &g.to_image(), &normal)?;
     eprintln!(
-        "gbuffer: {} {}×{}, {} triangles ({} degenerate skipped), {:.1}% covered, {:.1} ms on cpu → {}",
+        "gbuffer: {} {}×{}, {} triangles ({} degenerate skipped), {:.1}% covered, {:.1} ms on {device} → {}",
         scene.name,
         g.width,
         g.height,

@@ -1,0 +1,58 @@
+//! Every shared parameter block against its WGSL twin (size and member offsets, by naga
+//! reflection), and every shader module through naga's validator. Needs no GPU.
+
+use ssgi::gpu::shaders;
+use ssgi::reference::params::{CameraParams, GpuParams, HashParams};
+
+/// Compare a Rust block with the WGSL struct of the same name in `source`.
+fn layout_matches<T: GpuParams>(source: &str) -> Result<(), String> {
+    let (size, members) = shaders::struct_layout(source, T::WGSL_NAME)?;
+    let rust = T::field_offsets();
+    if size as usize != std::mem::size_of::<T>() {
+        return Err(format!(
+            "{}: WGSL size {size}, Rust size {}",
+            T::WGSL_NAME,
+            std::mem::size_of::<T>()
+        ));
+    }
+    let wgsl: Vec<(&str, usize)> = members.iter().map(|(n, o)| (n.as_str(), *o as usize)).collect();
+    if wgsl != rust {
+        return Err(format!("{}: WGSL members {wgsl:?}, Rust fields {rust:?}", T::WGSL_NAME));
+    }
+    Ok(())
+}
+
+#[test]
+fn parameter_blocks_match_their_wgsl_twins() {
+    layout_matches::<CameraParams>(&shaders::gbuffer()).unwrap();
+    layout_matches::<HashParams>(&shaders::hash()).unwrap();
+}
+
+#[test]
+fn a_layout_drift_is_caught() {
+    // A vec3 padding member is 16-byte aligned in WGSL: the struct grows to 32 bytes.
+    let drifted = shaders::hash().replace(
+        "    pad0: u32,\n    pad1: u32,\n    pad2: u32,",
+        "    pad: vec3<u32>,",
+    );
+    assert_ne!(drifted, shaders::hash(), "the mutation must change the source");
+    let err = layout_matches::<HashParams>(&drifted).unwrap_err();
+    assert!(err.contains("size 32"), "{err}");
+    // Reordered members with the same size are caught too.
+    let swapped = shaders::CAMERA.replace(
+        "    view: mat4x4<f32>,      // world -> view\n    view_proj: mat4x4<f32>, // world -> wgpu clip space",
+        "    view_proj: mat4x4<f32>,\n    view: mat4x4<f32>,",
+    );
+    assert_ne!(swapped, shaders::CAMERA);
+    let source = [swapped.as_str(), "@group(0) @binding(0) var<uniform> c: CameraParams;"].concat();
+    assert!(layout_matches::<CameraParams>(&source).is_err());
+}
+
+#[test]
+fn every_shader_module_validates() {
+    for (name, source) in shaders::all() {
+        if let Err(e) = shaders::reflect(&source) {
+            panic!("shader module {name} does not validate:\n{e}");
+        }
+    }
+}
