@@ -237,10 +237,39 @@ fn compare_rejects_images_of_different_sizes() {
 }
 
 #[test]
-fn gpu_backend_is_refused_until_it_exists() {
+fn gpu_and_cpu_gbuffers_have_the_same_layout_and_pixels() {
     let dir = tmp_dir("cli_gpu");
+    let (c, g) = (dir.join("cpu.exr"), dir.join("gpu.exr"));
+    ok(&["gbuffer", "--scene", "cornell-box", "--width", "96", "--height", "64", "--out", c.to_str().unwrap()]);
+    ok(&["gbuffer", "--scene", "cornell-box", "--width", "96", "--height", "64", "--backend", "gpu", "--out", g.to_str().unwrap()]);
+    let (cpu, gpu) = (read_exr(&c).unwrap(), read_exr(&g).unwrap());
+    let names = |i: &ssgi::reference::image::Image| i.channels.iter().map(|c| c.name.clone()).collect::<Vec<_>>();
+    assert_eq!(names(&cpu), names(&gpu));
+    assert_eq!(cpu.channel("primid"), gpu.channel("primid"), "same primitive in every pixel");
+    assert!(dir.join("gpu.png").is_file());
+}
+
+#[test]
+fn no_adapter_is_a_clear_error() {
+    // Vulkan with no driver to load: the error says how to get one, and nothing is written.
+    let dir = tmp_dir("cli_no_adapter");
     let out = dir.join("g.exr");
-    fails(&["gbuffer", "--scene", "cornell-box", "--backend", "gpu", "--out", out.to_str().unwrap()], "invalid value 'gpu'", Some(&out));
+    let o = Command::new(env!("CARGO_BIN_EXE_ssgi"))
+        .args(["gbuffer", "--scene", "cornell-box", "--backend", "gpu", "--out", out.to_str().unwrap()])
+        .env("WGPU_BACKEND", "vulkan")
+        .env("VK_ICD_FILENAMES", dir.join("none.json"))
+        .env("VK_DRIVER_FILES", dir.join("none.json"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && !err.contains("panicked"), "{err}");
+    assert!(err.contains("no GPU adapter found") && err.contains("mesa-vulkan-drivers"), "{err}");
+    assert!(!out.exists());
+    fails(
+        &["gbuffer", "--scene", "cornell-box", "--backend", "metal", "--out", out.to_str().unwrap()],
+        "invalid value 'metal'",
+        Some(&out),
+    );
 }
 
 #[test]

@@ -168,3 +168,41 @@ pub fn surface(mesh: &Mesh, cam: &CameraMatrices, prim: usize, b: Vec3) -> Surfa
         geo_normal: geo,
     }
 }
+
+/// How two G-buffers of the same size differ (e.g. GPU against CPU), for reports.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct GBufferDifference {
+    /// Pixels covered in exactly one of the two.
+    pub coverage_mismatch: usize,
+    /// Pixels covered in both that see different primitives.
+    pub primitive_mismatch: usize,
+    /// Over pixels that see the same primitive: largest |Δ position| (metres) and largest
+    /// |Δ shading normal|.
+    pub max_position_error: f32,
+    pub max_normal_error: f32,
+}
+
+impl GBuffer {
+    /// Compare with another G-buffer of the same size.
+    pub fn difference(&self, other: &GBuffer) -> GBufferDifference {
+        assert_eq!((self.width, self.height), (other.width, other.height));
+        let mut d = GBufferDifference {
+            coverage_mismatch: 0,
+            primitive_mismatch: 0,
+            max_position_error: 0.0,
+            max_normal_error: 0.0,
+        };
+        for i in 0..self.len() {
+            match (self.covered(i), other.covered(i)) {
+                (true, true) if self.prim[i] != other.prim[i] => d.primitive_mismatch += 1,
+                (true, true) => {
+                    d.max_position_error = d.max_position_error.max((self.position[i] - other.position[i]).length());
+                    d.max_normal_error = d.max_normal_error.max((self.normal[i] - other.normal[i]).length());
+                }
+                (false, false) => {}
+                _ => d.coverage_mismatch += 1,
+            }
+        }
+        d
+    }
+}

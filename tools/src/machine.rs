@@ -1,6 +1,7 @@
 //! Naming the machine a measurement ran on.
 
 use serde::Serialize;
+use ssgi_gpu::AdapterDescription;
 
 #[derive(Clone, Debug, Serialize)]
 pub struct Machine {
@@ -9,11 +10,11 @@ pub struct Machine {
     /// Threads rayon runs on.
     pub threads: usize,
     pub os: String,
-    /// GPU adapter, once the GPU backend exists.
-    pub adapter: Option<String>,
+    /// The GPU adapter the GPU figures come from, if any.
+    pub adapter: Option<AdapterDescription>,
 }
 
-pub fn describe() -> Machine {
+pub fn describe(adapter: Option<AdapterDescription>) -> Machine {
     let cpu = std::fs::read_to_string("/proc/cpuinfo")
         .ok()
         .and_then(|s| {
@@ -27,6 +28,6 @@ pub fn describe() -> Machine {
         cpu,
         threads: rayon::current_num_threads(),
         os: std::env::consts::OS.to_string(),
-        adapter: None,
+        adapter,
     }
 }

@@ -1,14 +1,22 @@
 //! `ssgi bench`: how fast the reference is, measured, with the machine named.
 //!
-//! Per scene at 1024×768: BVH build time, CPU G-buffer time and ground-truth AO rays per second
-//! with R = 0.5 m and R = ∞. Every figure is the median of several runs in this process.
+//! Per scene at 1024×768: BVH build time, CPU G-buffer time, GPU G-buffer pass time (GPU
+//! timestamps where the adapter has them, wall time of submit-to-idle otherwise, labelled) and
+//! ground-truth AO rays per second with R = 0.5 m and R = ∞. Every figure is the median of
+//! several runs in this process. Without an adapter the GPU figures are absent and the reason
+//! is printed.
 
 use std::path::Path;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
 use serde::Serialize;
+use ssgi_gpu::GpuContext;
+use ssgi_gpu::gbuffer::{GBufferPass, GpuMesh};
+use ssgi_gpu::timing::{GpuTimer, TimingMethod};
 use ssgi_reference::bvh::Tracer;
+use ssgi_reference::camera::CameraMatrices;
+use ssgi_reference::scene::Mesh;
 use ssgi_reference::gbuffer::GBuffer;
 use ssgi_reference::raster::rasterize;
 use ssgi_reference::truth::ao::{AoTruthSettings, ao_truth};
@@ -23,6 +31,8 @@ const SCENES: [&str; 2] = ["cornell-box", "courtyard"];
 #[derive(Serialize)]
 struct Bench {
     machine: Machine,
+    /// Why there are no GPU figures, when there are none.
+    gpu_unavailable: Option<String>,
     width: u32,
     height: u32,
     repetitions: usize,
@@ -35,7 +45,14 @@ struct SceneBench {
     triangles: usize,
     bvh_build_ms: f64,
     gbuffer_cpu_ms: f64,
+    gbuffer_gpu: Option<GpuTime>,
     ao: Vec<AoBench>,
+}
+
+#[derive(Serialize)]
+struct GpuTime {
+    ms: f64,
+    method: TimingMethod,
 }
 
 #[derive(Serialize)]
@@ -69,6 +86,10 @@ pub fn run(json: bool, out: Option<&Path>, quick: bool) -> Result<()> {
         check_parent(out)?;
     }
     let (width, height, reps, spp) = if quick { (256, 192, 1, 1) } else { (1024, 768, 5, 8) };
+    let gpu = GpuContext::new().and_then(|ctx| {
+        let pass = GBufferPass::new(&ctx)?;
+        Ok((ctx, pass))
+    });
     let mut results = Vec::new();
     for name in SCENES {
         let scene = scenes::load(&SceneArgs {
@@ -82,6 +103,10 @@ pub fn run(json: bool, out: Option<&Path>, quick: bool) -> Result<()> {
         // first touch of fresh memory.
         let (mut frame, mut fragments) = (GBuffer::empty(), rasterize(&scene.mesh, &cam));
         let gbuffer_s = time(reps, || frame.rasterize_into(&scene.mesh, &cam, &mut fragments));
+        let gbuffer_gpu = match &gpu {
+            Ok((ctx, pass)) => Some(gpu_gbuffer_time(ctx, pass, &scene.mesh, &cam, reps)?),
+            Err(_) => None,
+        };
         let tracer = Tracer::build(&scene.mesh);
         let g = GBuffer::rasterize(&scene.mesh, &cam);
         let mut ao = Vec::new();
@@ -106,11 +131,13 @@ pub fn run(json: bool, out: Option<&Path>, quick: bool) -> Result<()> {
             triangles: scene.mesh.triangle_count(),
             bvh_build_ms: bvh_s * 1e3,
             gbuffer_cpu_ms: gbuffer_s * 1e3,
+            gbuffer_gpu,
             ao,
         });
     }
     let bench = Bench {
-        machine: describe(),
+        machine: describe(gpu.as_ref().ok().map(|(ctx, _)| ctx.description.clone())),
+        gpu_unavailable: gpu.as_ref().err().map(|e| e.to_string()),
         width,
         height,
         repetitions: reps,
@@ -128,24 +155,61 @@ pub fn run(json: bool, out: Option<&Path>, quick: bool) -> Result<()> {
     Ok(())
 }
 
+/// Median GPU time of the G-buffer pass (one warm-up run first: pipeline and upload).
+fn gpu_gbuffer_time(
+    ctx: &GpuContext,
+    pass: &GBufferPass,
+    mesh: &Mesh,
+    cam: &CameraMatrices,
+    reps: usize,
+) -> Result<GpuTime> {
+    let gpu_mesh = GpuMesh::upload(ctx, mesh);
+    let timer = GpuTimer::new(ctx, "bench_gbuffer_timestamps");
+    pass.draw(ctx, &gpu_mesh, cam, timer.as_ref())?;
+    let mut times = Vec::with_capacity(reps);
+    for _ in 0..reps {
+        let start = Instant::now();
+        let (_, ms) = pass.draw(ctx, &gpu_mesh, cam, timer.as_ref())?;
+        times.push(ms.unwrap_or_else(|| start.elapsed().as_secs_f64() * 1e3));
+    }
+    Ok(GpuTime {
+        ms: median(times),
+        method: if timer.is_some() { TimingMethod::GpuTimestamps } else { TimingMethod::WallClock },
+    })
+}
+
 fn print_table(b: &Bench) {
     println!(
-        "ssgi bench: {}×{}, median of {} runs; {} ({} threads)",
-        b.width, b.height, b.repetitions, b.machine.cpu, b.machine.threads
+        "ssgi bench: {}×{}, median of {} runs; {} ({} threads); GPU: {}",
+        b.width,
+        b.height,
+        b.repetitions,
+        b.machine.cpu,
+        b.machine.threads,
+        b.machine.adapter.as_ref().map_or("none".to_string(), |a| a.to_string())
     );
     println!(
-        "{:<12} {:>9} {:>10} {:>12} {:>16} {:>16}",
-        "scene", "triangles", "BVH ms", "G-buffer ms", "AO R=0.5 Mray/s", "AO R=inf Mray/s"
+        "{:<12} {:>9} {:>10} {:>16} {:>16} {:>16} {:>16}",
+        "scene", "triangles", "BVH ms", "G-buffer CPU ms", "G-buffer GPU ms", "AO R=0.5 Mray/s", "AO R=inf Mray/s"
     );
     for s in &b.scenes {
+        let gpu = s.gbuffer_gpu.as_ref().map_or("-".to_string(), |g| {
+            format!("{:.2}{}", g.ms, if g.method == TimingMethod::WallClock { " (wall)" } else { "" })
+        });
         println!(
-            "{:<12} {:>9} {:>10.1} {:>12.2} {:>16.2} {:>16.2}",
+            "{:<12} {:>9} {:>10.1} {:>16.2} {:>16} {:>16.2} {:>16.2}",
             s.scene,
             s.triangles,
             s.bvh_build_ms,
             s.gbuffer_cpu_ms,
+            gpu,
             s.ao[0].rays_per_second / 1e6,
             s.ao[1].rays_per_second / 1e6
         );
+    }
+    if let Some(why) = &b.gpu_unavailable {
+        println!("no GPU figures: {why}");
+    } else {
+        println!("GPU times are from GPU timestamps unless marked (wall).");
     }
 }

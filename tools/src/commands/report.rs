@@ -7,7 +7,11 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use serde::Serialize;
-use ssgi_reference::gbuffer::GBuffer;
+use ssgi_gpu::gbuffer::{GBufferPass, GpuMesh};
+use ssgi_gpu::{AdapterDescription, GpuContext};
+use ssgi_reference::camera::CameraMatrices;
+use ssgi_reference::gbuffer::{GBuffer, GBufferDifference};
+use ssgi_reference::scene::Mesh;
 use ssgi_reference::image::png::Rgb8;
 use ssgi_reference::truth::ao::AoTruthSettings;
 
@@ -23,6 +27,10 @@ struct Report {
     scene: SceneFacts,
     machine: Machine,
     gbuffer: GBufferFacts,
+    /// The GPU G-buffer against the CPU one.
+    gpu: Option<GpuFacts>,
+    /// Why there are no GPU figures, when there are none.
+    gpu_unavailable: Option<String>,
     truth: TruthFacts,
     /// One row per screen-space technique (none yet).
     techniques: Vec<serde_json::Value>,
@@ -45,6 +53,13 @@ struct GBufferFacts {
     cpu_ms: f64,
     file: &'static str,
     views: Vec<String>,
+}
+
+#[derive(Serialize)]
+struct GpuFacts {
+    /// Wall time of the pass including upload of the camera and readback.
+    gbuffer_ms: f64,
+    difference: GBufferDifference,
 }
 
 #[derive(Serialize)]
@@ -84,6 +99,16 @@ pub fn run(args: &SceneArgs, out: Option<PathBuf>, spp: u32, radius: f32) -> Res
     let start = Instant::now();
     let g = GBuffer::rasterize(&scene.mesh, &cam);
     let gbuffer_ms = start.elapsed().as_secs_f64() * 1e3;
+    let (gpu, adapter) = match gpu_gbuffer(&scene.mesh, &cam) {
+        Ok((gpu_g, ms, adapter)) => (
+            Ok(GpuFacts {
+                gbuffer_ms: ms,
+                difference: g.difference(&gpu_g),
+            }),
+            Some(adapter),
+        ),
+        Err(e) => (Err(e.to_string()), None),
+    };
     let ao = truth_ao(&scene, &settings)?;
     let gviews = views::gbuffer_views(&g);
     let e = &ao.estimate;
@@ -113,13 +138,15 @@ pub fn run(args: &SceneArgs, out: Option<PathBuf>, spp: u32, radius: f32) -> Res
             degenerate_skipped: scene.mesh.degenerate_skipped,
             covered_pixels: g.coverage_count(),
         },
-        machine: describe(),
+        machine: describe(adapter),
         gbuffer: GBufferFacts {
             backend: "cpu",
             cpu_ms: gbuffer_ms,
             file: "gbuffer.exr",
             views: gviews.iter().map(|(n, _)| format!("{n}.png")).collect(),
         },
+        gpu_unavailable: gpu.as_ref().err().cloned(),
+        gpu: gpu.ok(),
         truth: TruthFacts {
             ao: AoFacts {
                 file: "ao-truth.exr",
@@ -153,6 +180,17 @@ pub fn run(args: &SceneArgs, out: Option<PathBuf>, spp: u32, radius: f32) -> Res
     Ok(())
 }
 
+/// The G-buffer on the GPU, its wall time and the adapter, or why not.
+fn gpu_gbuffer(mesh: &Mesh, cam: &CameraMatrices) -> ssgi_gpu::Result<(GBuffer, f64, AdapterDescription)> {
+    let ctx = GpuContext::new()?;
+    let pass = GBufferPass::new(&ctx)?;
+    let gpu_mesh = GpuMesh::upload(&ctx, mesh);
+    pass.render(&ctx, &gpu_mesh, cam)?; // warm-up: pipeline compilation
+    let start = Instant::now();
+    let g = pass.render(&ctx, &gpu_mesh, cam)?;
+    Ok((g, start.elapsed().as_secs_f64() * 1e3, ctx.description.clone()))
+}
+
 fn escape(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
 }
@@ -181,6 +219,7 @@ table {{ border-collapse: collapse; }} td, th {{ padding: 0.2em 0.8em; border-bo
 <tr><th>triangles</th><td>{tris} ({degen} degenerate skipped)</td></tr>
 <tr><th>machine</th><td>{cpu}, {threads} threads</td></tr>
 <tr><th>G-buffer</th><td>CPU rasterizer, {gms:.1} ms</td></tr>
+<tr><th>GPU</th><td>{gpu}</td></tr>
 </table>
 <h2>G-buffer</h2>
 {figures}
@@ -202,6 +241,19 @@ Mean A = {mean:.4}, mean standard error {se:.2e}; {secs:.2} s, {mrays:.1} millio
         cpu = escape(&r.machine.cpu),
         threads = r.machine.threads,
         gms = r.gbuffer.cpu_ms,
+        gpu = escape(&match (&r.gpu, &r.machine.adapter, &r.gpu_unavailable) {
+            (Some(g), Some(a), _) => format!(
+                "{a}: G-buffer {:.1} ms with readback; against the CPU: {} coverage and {} primitive mismatches, \
+                 max position error {:.2e} m, max normal error {:.2e}",
+                g.gbuffer_ms,
+                g.difference.coverage_mismatch,
+                g.difference.primitive_mismatch,
+                g.difference.max_position_error,
+                g.difference.max_normal_error
+            ),
+            (_, _, Some(e)) => format!("not available: {e}"),
+            _ => String::new(),
+        }),
         spp = ao.spp,
         mean = ao.mean,
         se = ao.mean_std_error,
