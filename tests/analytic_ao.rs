@@ -90,9 +90,17 @@ fn slab_floor_point_sees_the_ceiling() {
         let (a, se, p) = centre(&scene, radius);
         assert!(p.y.abs() < 1e-4, "centre pixel must see the floor, got {p}");
         let r = radius as f64;
-        let expected = if radius <= h { 1.0 } else { (h as f64 / r).powi(2) };
+        let expected = if radius <= h {
+            1.0
+        } else {
+            (h as f64 / r).powi(2)
+        };
         // With R = ∞, rays escape only past the slab's edges 500 m away: A < (h / 500)².
-        let slack = if radius.is_finite() { 0.0 } else { (h as f64 / L as f64).powi(2) };
+        let slack = if radius.is_finite() {
+            0.0
+        } else {
+            (h as f64 / L as f64).powi(2)
+        };
         assert_within(&format!("slab R = {radius}"), a, se, expected, slack);
     }
 }
@@ -113,7 +121,10 @@ fn corner_floor_point_near_a_wall() {
     let scene = Scene::load(&path).unwrap();
     for radius in [0.3f32, 0.5, 1.0, 2.0, f32::INFINITY] {
         let (a_hat, se, p) = centre(&scene, radius);
-        assert!(p.y.abs() < 1e-4 && p.z > 0.2, "centre pixel must see the floor, got {p}");
+        assert!(
+            p.y.abs() < 1e-4 && p.z > 0.2,
+            "centre pixel must see the floor, got {p}"
+        );
         let a = p.z as f64 / radius as f64;
         let expected = if a >= 1.0 {
             1.0
@@ -122,7 +133,13 @@ fn corner_floor_point_near_a_wall() {
         };
         // R = ∞: the wall is 500 m tall and wide, rays over or around it are below 1e-3.
         let slack = if radius.is_finite() { 0.0 } else { 1e-3 };
-        assert_within(&format!("corner R = {radius}, d = {}", p.z), a_hat, se, expected, slack);
+        assert_within(
+            &format!("corner R = {radius}, d = {}", p.z),
+            a_hat,
+            se,
+            expected,
+            slack,
+        );
     }
 }
 

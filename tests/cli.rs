@@ -22,10 +22,16 @@ fn fails(args: &[&str], needle: &str, out: Option<&Path>) {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(!o.status.success(), "{args:?} should fail; stderr: {err}");
     assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
-    assert!(err.contains(needle), "{args:?}: expected `{needle}` in: {err}");
+    assert!(
+        err.contains(needle),
+        "{args:?}: expected `{needle}` in: {err}"
+    );
     if let Some(out) = out {
         assert!(!out.exists(), "{args:?} left {}", out.display());
-        assert!(!out.with_extension("png").exists(), "{args:?} left a preview");
+        assert!(
+            !out.with_extension("png").exists(),
+            "{args:?} left a preview"
+        );
         let leftovers: Vec<PathBuf> = std::fs::read_dir(out.parent().unwrap())
             .unwrap()
             .flatten()
@@ -47,8 +53,18 @@ fn ok(args: &[&str]) -> String {
 }
 
 fn floor_scene(dir: &Path) -> PathBuf {
-    let floor = [[-5.0, 0.0, 5.0], [5.0, 0.0, 5.0], [5.0, 0.0, -5.0], [-5.0, 0.0, -5.0]];
-    let wall = [[-5.0, 0.0, -1.0], [5.0, 0.0, -1.0], [5.0, 2.0, -1.0], [-5.0, 2.0, -1.0]];
+    let floor = [
+        [-5.0, 0.0, 5.0],
+        [5.0, 0.0, 5.0],
+        [5.0, 0.0, -5.0],
+        [-5.0, 0.0, -5.0],
+    ];
+    let wall = [
+        [-5.0, 0.0, -1.0],
+        [5.0, 0.0, -1.0],
+        [5.0, 2.0, -1.0],
+        [-5.0, 2.0, -1.0],
+    ];
     write_scene(
         dir,
         "room",
@@ -65,7 +81,9 @@ fn gbuffer_truth_compare_round_trip() {
     let g = dir.join("g.exr");
     ok(&["gbuffer", "--scene", s, "--out", g.to_str().unwrap()]);
     let img = read_exr(&g).unwrap();
-    for name in ["A", "P.X", "P.Y", "P.Z", "Z", "N.X", "Ng.Z", "albedo.R", "primid"] {
+    for name in [
+        "A", "P.X", "P.Y", "P.Z", "Z", "N.X", "Ng.Z", "albedo.R", "primid",
+    ] {
         assert!(img.channel(name).is_some(), "G-buffer EXR lacks {name}");
     }
     assert!(dir.join("g.png").is_file(), "preview beside the EXR");
@@ -73,8 +91,23 @@ fn gbuffer_truth_compare_round_trip() {
     let (a, b) = (dir.join("a.exr"), dir.join("b.exr"));
     for (out, seed) in [(&a, "1"), (&b, "2")] {
         ok(&[
-            "truth", "--scene", s, "--quantity", "ao", "--spp", "64", "--seed", seed, "--radius",
-            "0.5", "--width", "48", "--height", "32", "--out", out.to_str().unwrap(),
+            "truth",
+            "--scene",
+            s,
+            "--quantity",
+            "ao",
+            "--spp",
+            "64",
+            "--seed",
+            seed,
+            "--radius",
+            "0.5",
+            "--width",
+            "48",
+            "--height",
+            "32",
+            "--out",
+            out.to_str().unwrap(),
         ]);
     }
     let truth = read_exr(&a).unwrap();
@@ -92,12 +125,20 @@ fn gbuffer_truth_compare_round_trip() {
     ]);
     let v: serde_json::Value = serde_json::from_str(&json).expect("compare --json is JSON");
     let rmse = v["rmse"].as_f64().unwrap();
-    assert!(rmse > 0.0 && rmse < 0.2, "two 64-spp estimates differ by noise only: {rmse}");
+    assert!(
+        rmse > 0.0 && rmse < 0.2,
+        "two 64-spp estimates differ by noise only: {rmse}"
+    );
     assert!(v["psnr"].as_f64().unwrap() > 10.0);
     assert!(v["reference_variance"].as_f64().unwrap() > 0.0);
     assert!(heat.is_file());
     // An image against itself: zero error.
-    let same = ok(&["compare", a.to_str().unwrap(), a.to_str().unwrap(), "--json"]);
+    let same = ok(&[
+        "compare",
+        a.to_str().unwrap(),
+        a.to_str().unwrap(),
+        "--json",
+    ]);
     let v: serde_json::Value = serde_json::from_str(&same).unwrap();
     assert_eq!(v["rmse"].as_f64(), Some(0.0));
 }
@@ -107,8 +148,25 @@ fn report_writes_its_files() {
     let dir = tmp_dir("cli_report");
     let scene = floor_scene(&dir);
     let out = dir.join("report");
-    ok(&["report", "--scene", scene.to_str().unwrap(), "--out", out.to_str().unwrap(), "--spp", "16"]);
-    for f in ["index.html", "report.json", "gbuffer.exr", "ao-truth.exr", "ao-truth.png", "overview.png", "depth.png", "normal.png"] {
+    ok(&[
+        "report",
+        "--scene",
+        scene.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--spp",
+        "16",
+    ]);
+    for f in [
+        "index.html",
+        "report.json",
+        "gbuffer.exr",
+        "ao-truth.exr",
+        "ao-truth.png",
+        "overview.png",
+        "depth.png",
+        "normal.png",
+    ] {
         assert!(out.join(f).is_file(), "report lacks {f}");
     }
     let v: serde_json::Value =
@@ -122,10 +180,26 @@ fn report_writes_its_files() {
 fn builtin_scene_by_name() {
     let dir = tmp_dir("cli_builtin");
     let out = dir.join("g.exr");
-    ok(&["gbuffer", "--scene", "cornell-box", "--width", "64", "--height", "64", "--out", out.to_str().unwrap()]);
+    ok(&[
+        "gbuffer",
+        "--scene",
+        "cornell-box",
+        "--width",
+        "64",
+        "--height",
+        "64",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert!(out.is_file());
     fails(
-        &["gbuffer", "--scene", "no-such-scene", "--out", dir.join("x.exr").to_str().unwrap()],
+        &[
+            "gbuffer",
+            "--scene",
+            "no-such-scene",
+            "--out",
+            dir.join("x.exr").to_str().unwrap(),
+        ],
         "not a built-in scene",
         Some(&dir.join("x.exr")),
     );
@@ -136,14 +210,36 @@ fn missing_scene_file() {
     let dir = tmp_dir("cli_missing");
     let out = dir.join("ao.exr");
     fails(
-        &["truth", "--scene", dir.join("nope.toml").to_str().unwrap(), "--quantity", "ao", "--out", out.to_str().unwrap()],
+        &[
+            "truth",
+            "--scene",
+            dir.join("nope.toml").to_str().unwrap(),
+            "--quantity",
+            "ao",
+            "--out",
+            out.to_str().unwrap(),
+        ],
         "no such file",
         Some(&out),
     );
     // A scene whose mesh is missing names the mesh field and its line.
     let scene = dir.join("s.toml");
-    std::fs::write(&scene, scene_toml([0.0, 1.0, 2.0], [0.0; 3], 50.0).replace("MESH", "gone.obj")).unwrap();
-    fails(&["gbuffer", "--scene", scene.to_str().unwrap(), "--out", out.to_str().unwrap()], "s.toml:1: field `mesh`", Some(&out));
+    std::fs::write(
+        &scene,
+        scene_toml([0.0, 1.0, 2.0], [0.0; 3], 50.0).replace("MESH", "gone.obj"),
+    )
+    .unwrap();
+    fails(
+        &[
+            "gbuffer",
+            "--scene",
+            scene.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        "s.toml:1: field `mesh`",
+        Some(&out),
+    );
 }
 
 #[test]
@@ -152,27 +248,97 @@ fn malformed_toml_names_the_line() {
     let scene = dir.join("bad.toml");
     std::fs::write(&scene, "mesh = \"x.obj\"\n[camera]\neye = [0.0, 1.0\n").unwrap();
     let out = dir.join("g.exr");
-    fails(&["gbuffer", "--scene", scene.to_str().unwrap(), "--out", out.to_str().unwrap()], "line 3", Some(&out));
+    fails(
+        &[
+            "gbuffer",
+            "--scene",
+            scene.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        "line 3",
+        Some(&out),
+    );
     // A misspelt field is an error too, not silently ignored.
-    let floor = quads_obj(&[[[-1.0, 0.0, 1.0], [1.0, 0.0, 1.0], [1.0, 0.0, -1.0], [-1.0, 0.0, -1.0]]]);
+    let floor = quads_obj(&[[
+        [-1.0, 0.0, 1.0],
+        [1.0, 0.0, 1.0],
+        [1.0, 0.0, -1.0],
+        [-1.0, 0.0, -1.0],
+    ]]);
     let text = scene_toml([0.0, 1.0, 2.0], [0.0; 3], 50.0).replace("fov_y_degrees", "fov_degrees");
     let path = write_scene(&dir, "typo", &text, &floor);
-    fails(&["gbuffer", "--scene", path.to_str().unwrap(), "--out", out.to_str().unwrap()], "fov_degrees", Some(&out));
+    fails(
+        &[
+            "gbuffer",
+            "--scene",
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        "fov_degrees",
+        Some(&out),
+    );
 }
 
 #[test]
 fn obj_with_a_bad_index_names_the_line() {
     let dir = tmp_dir("cli_bad_obj");
     let obj = "v 0 0 0\nv 1 0 0\nv 0 0 1\nf 1 2 3\nf 1 2 7\n";
-    let path = write_scene(&dir, "bad", &scene_toml([0.0, 1.0, 2.0], [0.0; 3], 50.0), obj);
+    let path = write_scene(
+        &dir,
+        "bad",
+        &scene_toml([0.0, 1.0, 2.0], [0.0; 3], 50.0),
+        obj,
+    );
     let out = dir.join("g.exr");
-    fails(&["gbuffer", "--scene", path.to_str().unwrap(), "--out", out.to_str().unwrap()], "bad.obj:5", Some(&out));
+    fails(
+        &[
+            "gbuffer",
+            "--scene",
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        "bad.obj:5",
+        Some(&out),
+    );
     let nan = "v 0 0 0\nv nan 0 0\nv 0 0 1\nf 1 2 3\n";
-    let path = write_scene(&dir, "nan", &scene_toml([0.0, 1.0, 2.0], [0.0; 3], 50.0), nan);
-    fails(&["gbuffer", "--scene", path.to_str().unwrap(), "--out", out.to_str().unwrap()], "nan.obj:2: vertex position is not finite", Some(&out));
+    let path = write_scene(
+        &dir,
+        "nan",
+        &scene_toml([0.0, 1.0, 2.0], [0.0; 3], 50.0),
+        nan,
+    );
+    fails(
+        &[
+            "gbuffer",
+            "--scene",
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        "nan.obj:2: vertex position is not finite",
+        Some(&out),
+    );
     let degenerate = "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n";
-    let path = write_scene(&dir, "flat", &scene_toml([0.0, 1.0, 2.0], [0.0; 3], 50.0), degenerate);
-    fails(&["gbuffer", "--scene", path.to_str().unwrap(), "--out", out.to_str().unwrap()], "no usable triangles (1 degenerate skipped)", Some(&out));
+    let path = write_scene(
+        &dir,
+        "flat",
+        &scene_toml([0.0, 1.0, 2.0], [0.0; 3], 50.0),
+        degenerate,
+    );
+    fails(
+        &[
+            "gbuffer",
+            "--scene",
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        "no usable triangles (1 degenerate skipped)",
+        Some(&out),
+    );
 }
 
 #[test]
@@ -182,11 +348,25 @@ fn zero_or_absurd_resolution() {
     let s = scene.to_str().unwrap();
     let out = dir.join("g.exr");
     let o = out.to_str().unwrap();
-    fails(&["gbuffer", "--scene", s, "--width", "0", "--out", o], "width", Some(&out));
-    fails(&["gbuffer", "--scene", s, "--height", "100000", "--out", o], "height", Some(&out));
-    let text = std::fs::read_to_string(&scene).unwrap().replace("width = 64", "width = 0");
+    fails(
+        &["gbuffer", "--scene", s, "--width", "0", "--out", o],
+        "width",
+        Some(&out),
+    );
+    fails(
+        &["gbuffer", "--scene", s, "--height", "100000", "--out", o],
+        "height",
+        Some(&out),
+    );
+    let text = std::fs::read_to_string(&scene)
+        .unwrap()
+        .replace("width = 64", "width = 0");
     std::fs::write(&scene, text).unwrap();
-    fails(&["gbuffer", "--scene", s, "--out", o], "room.toml:7: field `image.width`", Some(&out));
+    fails(
+        &["gbuffer", "--scene", s, "--out", o],
+        "room.toml:7: field `image.width`",
+        Some(&out),
+    );
 }
 
 #[test]
@@ -196,27 +376,175 @@ fn zero_samples_and_bad_radius() {
     let s = scene.to_str().unwrap();
     let out = dir.join("ao.exr");
     let o = out.to_str().unwrap();
-    fails(&["truth", "--scene", s, "--quantity", "ao", "--spp", "0", "--out", o], "spp", Some(&out));
-    fails(&["truth", "--scene", s, "--quantity", "ao", "--spp", "99999999", "--out", o], "spp", Some(&out));
-    fails(&["truth", "--scene", s, "--quantity", "ao", "--radius", "0", "--out", o], "radius", Some(&out));
-    fails(&["truth", "--scene", s, "--quantity", "ao", "--radius", "-1", "--out", o], "radius", Some(&out));
-    fails(&["truth", "--scene", s, "--quantity", "ao", "--radius", "nan", "--out", o], "radius", Some(&out));
-    fails(&["truth", "--scene", s, "--quantity", "direct", "--out", o], "invalid value", Some(&out));
-    fails(&["truth", "--scene", s, "--quantity", "ao", "--out", dir.join("ao.txt").to_str().unwrap()], ".exr", None);
-    fails(&["truth", "--scene", s, "--quantity", "ao", "--out", dir.join("no/dir/ao.exr").to_str().unwrap()], "does not exist", None);
+    fails(
+        &[
+            "truth",
+            "--scene",
+            s,
+            "--quantity",
+            "ao",
+            "--spp",
+            "0",
+            "--out",
+            o,
+        ],
+        "spp",
+        Some(&out),
+    );
+    fails(
+        &[
+            "truth",
+            "--scene",
+            s,
+            "--quantity",
+            "ao",
+            "--spp",
+            "99999999",
+            "--out",
+            o,
+        ],
+        "spp",
+        Some(&out),
+    );
+    fails(
+        &[
+            "truth",
+            "--scene",
+            s,
+            "--quantity",
+            "ao",
+            "--radius",
+            "0",
+            "--out",
+            o,
+        ],
+        "radius",
+        Some(&out),
+    );
+    fails(
+        &[
+            "truth",
+            "--scene",
+            s,
+            "--quantity",
+            "ao",
+            "--radius",
+            "-1",
+            "--out",
+            o,
+        ],
+        "radius",
+        Some(&out),
+    );
+    fails(
+        &[
+            "truth",
+            "--scene",
+            s,
+            "--quantity",
+            "ao",
+            "--radius",
+            "nan",
+            "--out",
+            o,
+        ],
+        "radius",
+        Some(&out),
+    );
+    fails(
+        &["truth", "--scene", s, "--quantity", "direct", "--out", o],
+        "invalid value",
+        Some(&out),
+    );
+    fails(
+        &[
+            "truth",
+            "--scene",
+            s,
+            "--quantity",
+            "ao",
+            "--out",
+            dir.join("ao.txt").to_str().unwrap(),
+        ],
+        ".exr",
+        None,
+    );
+    fails(
+        &[
+            "truth",
+            "--scene",
+            s,
+            "--quantity",
+            "ao",
+            "--out",
+            dir.join("no/dir/ao.exr").to_str().unwrap(),
+        ],
+        "does not exist",
+        None,
+    );
 }
 
 #[test]
 fn degenerate_camera() {
     let dir = tmp_dir("cli_camera");
-    let floor = quads_obj(&[[[-1.0, 0.0, 1.0], [1.0, 0.0, 1.0], [1.0, 0.0, -1.0], [-1.0, 0.0, -1.0]]]);
+    let floor = quads_obj(&[[
+        [-1.0, 0.0, 1.0],
+        [1.0, 0.0, 1.0],
+        [1.0, 0.0, -1.0],
+        [-1.0, 0.0, -1.0],
+    ]]);
     let out = dir.join("g.exr");
-    let same = write_scene(&dir, "same", &scene_toml([0.0, 1.0, 0.0], [0.0, 1.0, 0.0], 50.0), &floor);
-    fails(&["gbuffer", "--scene", same.to_str().unwrap(), "--out", out.to_str().unwrap()], "camera.target", Some(&out));
-    let up = write_scene(&dir, "up", &scene_toml([0.0, 2.0, 0.0], [0.0, 0.0, 0.0], 50.0), &floor);
-    fails(&["gbuffer", "--scene", up.to_str().unwrap(), "--out", out.to_str().unwrap()], "camera.up", Some(&out));
-    let fov = write_scene(&dir, "fov", &scene_toml([0.0, 1.0, 2.0], [0.0; 3], 0.0), &floor);
-    fails(&["gbuffer", "--scene", fov.to_str().unwrap(), "--out", out.to_str().unwrap()], "fov_y_degrees", Some(&out));
+    let same = write_scene(
+        &dir,
+        "same",
+        &scene_toml([0.0, 1.0, 0.0], [0.0, 1.0, 0.0], 50.0),
+        &floor,
+    );
+    fails(
+        &[
+            "gbuffer",
+            "--scene",
+            same.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        "camera.target",
+        Some(&out),
+    );
+    let up = write_scene(
+        &dir,
+        "up",
+        &scene_toml([0.0, 2.0, 0.0], [0.0, 0.0, 0.0], 50.0),
+        &floor,
+    );
+    fails(
+        &[
+            "gbuffer",
+            "--scene",
+            up.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        "camera.up",
+        Some(&out),
+    );
+    let fov = write_scene(
+        &dir,
+        "fov",
+        &scene_toml([0.0, 1.0, 2.0], [0.0; 3], 0.0),
+        &floor,
+    );
+    fails(
+        &[
+            "gbuffer",
+            "--scene",
+            fov.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        "fov_y_degrees",
+        Some(&out),
+    );
 }
 
 #[test]
@@ -225,27 +553,102 @@ fn compare_rejects_images_of_different_sizes() {
     let scene = floor_scene(&dir);
     let s = scene.to_str().unwrap();
     let (a, b) = (dir.join("a.exr"), dir.join("b.exr"));
-    ok(&["truth", "--scene", s, "--quantity", "ao", "--spp", "4", "--out", a.to_str().unwrap()]);
-    ok(&["truth", "--scene", s, "--quantity", "ao", "--spp", "4", "--width", "32", "--out", b.to_str().unwrap()]);
+    ok(&[
+        "truth",
+        "--scene",
+        s,
+        "--quantity",
+        "ao",
+        "--spp",
+        "4",
+        "--out",
+        a.to_str().unwrap(),
+    ]);
+    ok(&[
+        "truth",
+        "--scene",
+        s,
+        "--quantity",
+        "ao",
+        "--spp",
+        "4",
+        "--width",
+        "32",
+        "--out",
+        b.to_str().unwrap(),
+    ]);
     let heat = dir.join("h.png");
-    fails(&["compare", a.to_str().unwrap(), b.to_str().unwrap(), "--heatmap", heat.to_str().unwrap()], "sizes differ", None);
+    fails(
+        &[
+            "compare",
+            a.to_str().unwrap(),
+            b.to_str().unwrap(),
+            "--heatmap",
+            heat.to_str().unwrap(),
+        ],
+        "sizes differ",
+        None,
+    );
     assert!(!heat.exists());
-    fails(&["compare", a.to_str().unwrap(), dir.join("none.exr").to_str().unwrap()], "no such file", None);
+    fails(
+        &[
+            "compare",
+            a.to_str().unwrap(),
+            dir.join("none.exr").to_str().unwrap(),
+        ],
+        "no such file",
+        None,
+    );
     let junk = dir.join("junk.exr");
     std::fs::write(&junk, "not an exr").unwrap();
-    fails(&["compare", a.to_str().unwrap(), junk.to_str().unwrap()], "not a readable EXR", None);
+    fails(
+        &["compare", a.to_str().unwrap(), junk.to_str().unwrap()],
+        "not a readable EXR",
+        None,
+    );
 }
 
 #[test]
 fn gpu_and_cpu_gbuffers_have_the_same_layout_and_pixels() {
     let dir = tmp_dir("cli_gpu");
     let (c, g) = (dir.join("cpu.exr"), dir.join("gpu.exr"));
-    ok(&["gbuffer", "--scene", "cornell-box", "--width", "96", "--height", "64", "--out", c.to_str().unwrap()]);
-    ok(&["gbuffer", "--scene", "cornell-box", "--width", "96", "--height", "64", "--backend", "gpu", "--out", g.to_str().unwrap()]);
+    ok(&[
+        "gbuffer",
+        "--scene",
+        "cornell-box",
+        "--width",
+        "96",
+        "--height",
+        "64",
+        "--out",
+        c.to_str().unwrap(),
+    ]);
+    ok(&[
+        "gbuffer",
+        "--scene",
+        "cornell-box",
+        "--width",
+        "96",
+        "--height",
+        "64",
+        "--backend",
+        "gpu",
+        "--out",
+        g.to_str().unwrap(),
+    ]);
     let (cpu, gpu) = (read_exr(&c).unwrap(), read_exr(&g).unwrap());
-    let names = |i: &ssgi::reference::image::Image| i.channels.iter().map(|c| c.name.clone()).collect::<Vec<_>>();
+    let names = |i: &ssgi::reference::image::Image| {
+        i.channels
+            .iter()
+            .map(|c| c.name.clone())
+            .collect::<Vec<_>>()
+    };
     assert_eq!(names(&cpu), names(&gpu));
-    assert_eq!(cpu.channel("primid"), gpu.channel("primid"), "same primitive in every pixel");
+    assert_eq!(
+        cpu.channel("primid"),
+        gpu.channel("primid"),
+        "same primitive in every pixel"
+    );
     assert!(dir.join("gpu.png").is_file());
 }
 
@@ -255,7 +658,15 @@ fn no_adapter_is_a_clear_error() {
     let dir = tmp_dir("cli_no_adapter");
     let out = dir.join("g.exr");
     let o = Command::new(env!("CARGO_BIN_EXE_ssgi"))
-        .args(["gbuffer", "--scene", "cornell-box", "--backend", "gpu", "--out", out.to_str().unwrap()])
+        .args([
+            "gbuffer",
+            "--scene",
+            "cornell-box",
+            "--backend",
+            "gpu",
+            "--out",
+            out.to_str().unwrap(),
+        ])
         .env("WGPU_BACKEND", "vulkan")
         .env("VK_ICD_FILENAMES", dir.join("none.json"))
         .env("VK_DRIVER_FILES", dir.join("none.json"))
@@ -263,10 +674,21 @@ fn no_adapter_is_a_clear_error() {
         .unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(!o.status.success() && !err.contains("panicked"), "{err}");
-    assert!(err.contains("no GPU adapter found") && err.contains("mesa-vulkan-drivers"), "{err}");
+    assert!(
+        err.contains("no GPU adapter found") && err.contains("mesa-vulkan-drivers"),
+        "{err}"
+    );
     assert!(!out.exists());
     fails(
-        &["gbuffer", "--scene", "cornell-box", "--backend", "metal", "--out", out.to_str().unwrap()],
+        &[
+            "gbuffer",
+            "--scene",
+            "cornell-box",
+            "--backend",
+            "metal",
+            "--out",
+            out.to_str().unwrap(),
+        ],
         "invalid value 'metal'",
         Some(&out),
     );

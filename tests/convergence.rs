@@ -35,17 +35,28 @@ fn rmse_falls_like_one_over_sqrt_n() {
         let rmse = c.rmse_noise_corrected.unwrap();
         // The estimator's own variance estimate, averaged, predicts its squared error.
         let covered: Vec<usize> = (0..test.mean.len()).filter(|&k| test.coverage[k]).collect();
-        let predicted =
-            covered.iter().map(|&k| test.variance[k] as f64).sum::<f64>() / covered.len() as f64;
+        let predicted = covered
+            .iter()
+            .map(|&k| test.variance[k] as f64)
+            .sum::<f64>()
+            / covered.len() as f64;
         let ratio = rmse * rmse / predicted;
-        assert!((0.8..1.25).contains(&ratio), "N = {n}: MSE / predicted = {ratio:.3}");
+        assert!(
+            (0.8..1.25).contains(&ratio),
+            "N = {n}: MSE / predicted = {ratio:.3}"
+        );
         points.push(((n as f64).ln(), rmse.ln()));
     }
     // Least-squares slope of ln RMSE against ln N.
     let k = points.len() as f64;
-    let (sx, sy) = points.iter().fold((0.0, 0.0), |(a, b), p| (a + p.0, b + p.1));
+    let (sx, sy) = points
+        .iter()
+        .fold((0.0, 0.0), |(a, b), p| (a + p.0, b + p.1));
     let (mx, my) = (sx / k, sy / k);
     let slope = points.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>()
         / points.iter().map(|p| (p.0 - mx).powi(2)).sum::<f64>();
-    assert!((slope + 0.5).abs() < 0.05, "slope {slope:.3}, expected −0.5");
+    assert!(
+        (slope + 0.5).abs() < 0.05,
+        "slope {slope:.3}, expected −0.5"
+    );
 }

@@ -15,7 +15,10 @@ fn gbuffer_and_truth_are_bit_identical_for_1_and_3_threads() {
     let scene = common::shipped("courtyard", 160, 120);
     let cam = scene.matrices().unwrap();
     let run = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
         pool.install(|| {
             let g = GBuffer::rasterize(&scene.mesh, &cam);
             let tracer = Tracer::build(&scene.mesh);

@@ -38,7 +38,11 @@ fn check(scene: &Scene) {
                 (j + 1 < h).then(|| k + w),
             ];
             let silhouette = neighbours.iter().flatten().any(|&q| r.prim[q] != r.prim[k]);
-            assert!(silhouette, "{}: coverage mismatch at ({i}, {j}) away from any edge", scene.name);
+            assert!(
+                silhouette,
+                "{}: coverage mismatch at ({i}, {j}) away from any edge",
+                scene.name
+            );
         } else if r.covered(k) && r.prim[k] == t.prim[k] {
             same_prim += 1;
             let (i, j) = ((k % w) as f32 + 0.5, (k / w) as f32 + 0.5);
@@ -47,22 +51,43 @@ fn check(scene: &Scene) {
             let sy = (0.5 - c.y / c.w * 0.5) * h as f32;
             let off = (sx - i).abs().max((sy - j).abs());
             max_offset = max_offset.max(off);
-            assert!(off < 1.0 / 64.0, "{}: pixel {k} sees a point {off} px from its centre", scene.name);
+            assert!(
+                off < 1.0 / 64.0,
+                "{}: pixel {k} sees a point {off} px from its centre",
+                scene.name
+            );
             // Both points lie on the triangle's plane, up to the rounding of interpolating
             // vertices of magnitude M in f32 (a few ε·M) and of the projection (1e-5 of depth).
             let prim = r.prim[k] as usize;
             let v = scene.mesh.triangle(prim);
-            let magnitude = v.iter().map(|p| cam.view.transform_point3(*p).length()).fold(0.0, f32::max);
+            let magnitude = v
+                .iter()
+                .map(|p| cam.view.transform_point3(*p).length())
+                .fold(0.0, f32::max);
             let dp = r.position[k] - t.position[k];
             let off_plane = dp.dot(t.geo_normal[k]).abs();
             let plane_tol = 1e-5 * t.depth[k] + 8.0 * f32::EPSILON * magnitude;
-            assert!(off_plane <= plane_tol, "{}: pixel {k} is {off_plane} m off the plane", scene.name);
-            assert!(1.0 - r.geo_normal[k].dot(t.geo_normal[k]) < 1e-5, "{}: geometric normals differ at {k}", scene.name);
+            assert!(
+                off_plane <= plane_tol,
+                "{}: pixel {k} is {off_plane} m off the plane",
+                scene.name
+            );
+            assert!(
+                1.0 - r.geo_normal[k].dot(t.geo_normal[k]) < 1e-5,
+                "{}: geometric normals differ at {k}",
+                scene.name
+            );
             // Shading normals are linear in the barycentrics, which differ by at most
             // |Δp| / (the triangle's smallest altitude): |Δn| ≤ 2 · spread · |Δp| / h_min.
             let nv = &scene.mesh.normals[3 * prim..3 * prim + 3];
-            let spread = (nv[0] - nv[1]).length().max((nv[1] - nv[2]).length()).max((nv[2] - nv[0]).length());
-            let longest = (v[0] - v[1]).length().max((v[1] - v[2]).length()).max((v[2] - v[0]).length());
+            let spread = (nv[0] - nv[1])
+                .length()
+                .max((nv[1] - nv[2]).length())
+                .max((nv[2] - nv[0]).length());
+            let longest = (v[0] - v[1])
+                .length()
+                .max((v[1] - v[2]).length())
+                .max((v[2] - v[0]).length());
             let h_min = (v[1] - v[0]).cross(v[2] - v[0]).length() / longest;
             let allowed = 1e-4 + 2.0 * spread * dp.length() / h_min;
             let dn = (r.normal[k] - t.normal[k]).length();

@@ -21,7 +21,8 @@ fn parity_on(test: &str, scene: &Scene) {
 
     // Mutation 1: the camera moved by 0.35 pixel (a translation of clip space).
     let mut shifted = cam;
-    shifted.view_proj = Mat4::from_translation(Vec3::new(0.7 / cam.width as f32, 0.0, 0.0)) * cam.view_proj;
+    shifted.view_proj =
+        Mat4::from_translation(Vec3::new(0.7 / cam.width as f32, 0.0, 0.0)) * cam.view_proj;
     let moved = pass.render(&ctx, &mesh, &shifted).unwrap().to_image();
     assert_mutation_caught("camera moved by 0.35 px", &cpu, &moved, &GBUFFER);
 
@@ -29,11 +30,19 @@ fn parity_on(test: &str, scene: &Scene) {
     // primitive lies at the CPU's depth along that pixel's ray (within f32 rounding).
     let gpu_g = pass.render(&ctx, &mesh, &cam).unwrap();
     let cpu_g = GBuffer::rasterize(&scene.mesh, &cam);
-    for k in (0..cpu_g.len()).filter(|&k| cpu_g.covered(k) && gpu_g.covered(k) && cpu_g.prim[k] != gpu_g.prim[k]) {
-        let (i, j) = ((k % cam.width as usize) as u32, (k / cam.width as usize) as u32);
+    for k in (0..cpu_g.len())
+        .filter(|&k| cpu_g.covered(k) && gpu_g.covered(k) && cpu_g.prim[k] != gpu_g.prim[k])
+    {
+        let (i, j) = (
+            (k % cam.width as usize) as u32,
+            (k / cam.width as usize) as u32,
+        );
         let ray = cam.view_ray(i, j);
         let depth_of = |prim: u32| {
-            let p = scene.mesh.triangle(prim as usize).map(|v| cam.view.transform_point3(v));
+            let p = scene
+                .mesh
+                .triangle(prim as usize)
+                .map(|v| cam.view.transform_point3(v));
             let n = (p[1] - p[0]).cross(p[2] - p[0]);
             // Plane n·(x − p₀) = 0 along x = ray · d: d = n·p₀ / n·ray (view depth, ray z = −1).
             n.dot(p[0]) / n.dot(ray)
@@ -52,7 +61,10 @@ fn parity_on(test: &str, scene: &Scene) {
     // The triangle that covers the most pixels.
     let cpu_prims = GBuffer::rasterize(&scene.mesh, &cam).prim;
     let mut counts = vec![0usize; flipped.triangle_count()];
-    for &p in cpu_prims.iter().filter(|&&p| p != ssgi::reference::raster::NO_PRIMITIVE) {
+    for &p in cpu_prims
+        .iter()
+        .filter(|&&p| p != ssgi::reference::raster::NO_PRIMITIVE)
+    {
         counts[p as usize] += 1;
     }
     let t = (0..counts.len()).max_by_key(|&t| counts[t]).unwrap();
@@ -61,21 +73,35 @@ fn parity_on(test: &str, scene: &Scene) {
         let (tangent, _) = ssgi::reference::sampling::orthonormal_basis(n);
         flipped.normals[3 * t + k] = (n + 0.6 * tangent).normalize();
     }
-    let wrong = pass.render(&ctx, &GpuMesh::upload(&ctx, &flipped), &cam).unwrap().to_image();
-    assert_mutation_caught("one triangle's normals tilted by 31°", &cpu, &wrong, &GBUFFER);
+    let wrong = pass
+        .render(&ctx, &GpuMesh::upload(&ctx, &flipped), &cam)
+        .unwrap()
+        .to_image();
+    assert_mutation_caught(
+        "one triangle's normals tilted by 31°",
+        &cpu,
+        &wrong,
+        &GBUFFER,
+    );
 
     // Mutation 3: albedo scaled by 1.01.
     let mut dimmer = scene.mesh.clone();
     for a in &mut dimmer.albedo {
         *a *= 1.01;
     }
-    let wrong = pass.render(&ctx, &GpuMesh::upload(&ctx, &dimmer), &cam).unwrap().to_image();
+    let wrong = pass
+        .render(&ctx, &GpuMesh::upload(&ctx, &dimmer), &cam)
+        .unwrap()
+        .to_image();
     assert_mutation_caught("albedo × 1.01", &cpu, &wrong, &GBUFFER);
 }
 
 #[test]
 fn cornell_box() {
-    parity_on("gbuffer_cornell_box", &common::shipped("cornell-box", 256, 256));
+    parity_on(
+        "gbuffer_cornell_box",
+        &common::shipped("cornell-box", 256, 256),
+    );
 }
 
 #[test]

@@ -13,7 +13,12 @@ fn inputs() -> Vec<[u32; 4]> {
     let mut v: Vec<[u32; 4]> = (0..1_000_000u32)
         .map(|i| [i % 1024, i / 1024, i.wrapping_mul(2_654_435_761), i >> 7])
         .collect();
-    v.extend([[u32::MAX; 4], [0; 4], [u32::MAX, 0, u32::MAX, 0], [0x8000_0000; 4]]);
+    v.extend([
+        [u32::MAX; 4],
+        [0; 4],
+        [u32::MAX, 0, u32::MAX, 0],
+        [0x8000_0000; 4],
+    ]);
     v
 }
 
@@ -23,7 +28,9 @@ fn wgsl_pcg4d_matches_rust_bit_for_bit() {
     let inputs = inputs();
     let gpu = pcg4d_gpu(&ctx, &inputs).unwrap();
     assert_eq!(gpu.len(), inputs.len());
-    let mismatches: Vec<usize> = (0..inputs.len()).filter(|&k| gpu[k] != pcg4d(inputs[k])).collect();
+    let mismatches: Vec<usize> = (0..inputs.len())
+        .filter(|&k| gpu[k] != pcg4d(inputs[k]))
+        .collect();
     assert!(
         mismatches.is_empty(),
         "{} of {} hashes differ; first at input {:?}: GPU {:?}, CPU {:?}",
@@ -41,7 +48,10 @@ fn wgsl_pcg4d_matches_rust_bit_for_bit() {
         h
     };
     let differ = (0..10_000).filter(|&k| gpu[k] != wrong(inputs[k])).count();
-    assert!(differ > 9_900, "a drifted hash must not match: {differ} of 10000 differ");
+    assert!(
+        differ > 9_900,
+        "a drifted hash must not match: {differ} of 10000 differ"
+    );
 }
 
 #[test]
@@ -51,7 +61,12 @@ fn sample_patterns_upload_unchanged() {
     let kernel: Vec<[f32; 4]> = (0..64)
         .map(|k| {
             let h = pcg4d([k, 0, 0, 5]).map(ssgi::reference::hash::unit_float);
-            [h[0] * 2.0 - 1.0, h[1] * 2.0 - 1.0, h[2], f32::from_bits(0x7f7f_ffff)]
+            [
+                h[0] * 2.0 - 1.0,
+                h[1] * 2.0 - 1.0,
+                h[2],
+                f32::from_bits(0x7f7f_ffff),
+            ]
         })
         .collect();
     let buffer = upload::storage(&ctx, "test_kernel", &kernel);

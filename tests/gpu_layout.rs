@@ -15,9 +15,15 @@ fn layout_matches<T: GpuParams>(source: &str) -> Result<(), String> {
             std::mem::size_of::<T>()
         ));
     }
-    let wgsl: Vec<(&str, usize)> = members.iter().map(|(n, o)| (n.as_str(), *o as usize)).collect();
+    let wgsl: Vec<(&str, usize)> = members
+        .iter()
+        .map(|(n, o)| (n.as_str(), *o as usize))
+        .collect();
     if wgsl != rust {
-        return Err(format!("{}: WGSL members {wgsl:?}, Rust fields {rust:?}", T::WGSL_NAME));
+        return Err(format!(
+            "{}: WGSL members {wgsl:?}, Rust fields {rust:?}",
+            T::WGSL_NAME
+        ));
     }
     Ok(())
 }
@@ -35,7 +41,11 @@ fn a_layout_drift_is_caught() {
         "    pad0: u32,\n    pad1: u32,\n    pad2: u32,",
         "    pad: vec3<u32>,",
     );
-    assert_ne!(drifted, shaders::hash(), "the mutation must change the source");
+    assert_ne!(
+        drifted,
+        shaders::hash(),
+        "the mutation must change the source"
+    );
     let err = layout_matches::<HashParams>(&drifted).unwrap_err();
     assert!(err.contains("size 32"), "{err}");
     // Reordered members with the same size are caught too.
@@ -44,7 +54,11 @@ fn a_layout_drift_is_caught() {
         "    view_proj: mat4x4<f32>,\n    view: mat4x4<f32>,",
     );
     assert_ne!(swapped, shaders::CAMERA);
-    let source = [swapped.as_str(), "@group(0) @binding(0) var<uniform> c: CameraParams;"].concat();
+    let source = [
+        swapped.as_str(),
+        "@group(0) @binding(0) var<uniform> c: CameraParams;",
+    ]
+    .concat();
     assert!(layout_matches::<CameraParams>(&source).is_err());
 }
 

@@ -23,7 +23,11 @@ pub struct AdapterDescription {
 
 impl std::fmt::Display for AdapterDescription {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{} ({}, {} {})", self.name, self.backend, self.driver, self.driver_info)
+        write!(
+            f,
+            "{} ({}, {} {})",
+            self.name, self.backend, self.driver, self.driver_info
+        )
     }
 }
 
@@ -35,7 +39,10 @@ impl AdapterDescription {
             .chars()
             .map(|c| if c.is_ascii_alphanumeric() { c } else { '-' })
             .collect();
-        s.split('-').filter(|p| !p.is_empty()).collect::<Vec<_>>().join("-")
+        s.split('-')
+            .filter(|p| !p.is_empty())
+            .collect::<Vec<_>>()
+            .join("-")
     }
 
     /// Is this a software rasterizer (lavapipe, llvmpipe, WARP, SwiftShader)?
@@ -88,7 +95,12 @@ impl GpuContext {
                 let names: Vec<String> = adapters.iter().map(|a| a.get_info().name).collect();
                 adapters
                     .into_iter()
-                    .find(|a| a.get_info().name.to_lowercase().contains(&wanted.to_lowercase()))
+                    .find(|a| {
+                        a.get_info()
+                            .name
+                            .to_lowercase()
+                            .contains(&wanted.to_lowercase())
+                    })
                     .ok_or_else(|| {
                         if names.is_empty() {
                             GpuError::NoAdapter {
@@ -124,7 +136,8 @@ impl GpuContext {
         let timestamps = adapter.features().contains(wgpu::Features::TIMESTAMP_QUERY);
         // Timestamps when available; adapter-specific format features so that GL drivers that
         // can render to 32-bit float targets (llvmpipe can) say so.
-        let wanted = wgpu::Features::TIMESTAMP_QUERY | wgpu::Features::TEXTURE_ADAPTER_SPECIFIC_FORMAT_FEATURES;
+        let wanted = wgpu::Features::TIMESTAMP_QUERY
+            | wgpu::Features::TEXTURE_ADAPTER_SPECIFIC_FORMAT_FEATURES;
         let required_features = adapter.features() & wanted;
         let (device, queue) = adapter
             .request_device(&wgpu::DeviceDescriptor {
@@ -184,7 +197,9 @@ impl GpuContext {
         let features = self.adapter.get_texture_format_features(format);
         self.require(
             &format!("{format:?} render targets"),
-            features.allowed_usages.contains(wgpu::TextureUsages::RENDER_ATTACHMENT),
+            features
+                .allowed_usages
+                .contains(wgpu::TextureUsages::RENDER_ATTACHMENT),
         )
     }
 

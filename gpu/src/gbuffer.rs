@@ -9,12 +9,12 @@
 //! backend cannot render to `Rgba32Float`. Later passes read them with `textureLoad` and
 //! `bitcast<vec4<f32>>`; nothing in a G-buffer is ever filtered.
 
+use glam::Vec3;
 use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::gbuffer::GBuffer;
 use ssgi_reference::params::CameraParams;
 use ssgi_reference::raster::NO_PRIMITIVE;
 use ssgi_reference::scene::Mesh;
-use glam::Vec3;
 
 use crate::context::GpuContext;
 use crate::error::Result;
@@ -71,7 +71,10 @@ impl GBufferPass {
     pub fn new(ctx: &GpuContext) -> Result<GBufferPass> {
         let limits = ctx.device.limits();
         ctx.require(
-            &format!("{TARGET_BYTES} colour-attachment bytes per sample (has {})", limits.max_color_attachment_bytes_per_sample),
+            &format!(
+                "{TARGET_BYTES} colour-attachment bytes per sample (has {})",
+                limits.max_color_attachment_bytes_per_sample
+            ),
             limits.max_color_attachment_bytes_per_sample >= TARGET_BYTES,
         )?;
         ctx.require("5 colour attachments", limits.max_color_attachments >= 5)?;
@@ -79,10 +82,12 @@ impl GBufferPass {
             ctx.require_render_target(format)?;
         }
         let pipeline = ctx.scoped("gbuffer_pipeline", || {
-            let module = ctx.device.create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some("gbuffer_shader"),
-                source: wgpu::ShaderSource::Wgsl(shaders::gbuffer().into()),
-            });
+            let module = ctx
+                .device
+                .create_shader_module(wgpu::ShaderModuleDescriptor {
+                    label: Some("gbuffer_shader"),
+                    source: wgpu::ShaderSource::Wgsl(shaders::gbuffer().into()),
+                });
             let targets: Vec<Option<wgpu::ColorTargetState>> = TARGETS
                 .iter()
                 .map(|&format| {
@@ -93,47 +98,53 @@ impl GBufferPass {
                     })
                 })
                 .collect();
-            ctx.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some("gbuffer_pipeline"),
-                layout: None,
-                vertex: wgpu::VertexState {
-                    module: &module,
-                    entry_point: Some("vs_main"),
-                    compilation_options: Default::default(),
-                    buffers: &[Some(wgpu::VertexBufferLayout {
-                        array_stride: 24,
-                        step_mode: wgpu::VertexStepMode::Vertex,
-                        attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
-                    })],
-                },
-                primitive: wgpu::PrimitiveState {
-                    topology: wgpu::PrimitiveTopology::TriangleList,
-                    cull_mode: None,
-                    ..Default::default()
-                },
-                depth_stencil: Some(wgpu::DepthStencilState {
-                    format: DEPTH_FORMAT,
-                    depth_write_enabled: Some(true),
-                    depth_compare: Some(wgpu::CompareFunction::Less),
-                    stencil: Default::default(),
-                    bias: Default::default(),
-                }),
-                multisample: Default::default(),
-                fragment: Some(wgpu::FragmentState {
-                    module: &module,
-                    entry_point: Some("fs_main"),
-                    compilation_options: Default::default(),
-                    targets: &targets,
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
+            ctx.device
+                .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                    label: Some("gbuffer_pipeline"),
+                    layout: None,
+                    vertex: wgpu::VertexState {
+                        module: &module,
+                        entry_point: Some("vs_main"),
+                        compilation_options: Default::default(),
+                        buffers: &[Some(wgpu::VertexBufferLayout {
+                            array_stride: 24,
+                            step_mode: wgpu::VertexStepMode::Vertex,
+                            attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
+                        })],
+                    },
+                    primitive: wgpu::PrimitiveState {
+                        topology: wgpu::PrimitiveTopology::TriangleList,
+                        cull_mode: None,
+                        ..Default::default()
+                    },
+                    depth_stencil: Some(wgpu::DepthStencilState {
+                        format: DEPTH_FORMAT,
+                        depth_write_enabled: Some(true),
+                        depth_compare: Some(wgpu::CompareFunction::Less),
+                        stencil: Default::default(),
+                        bias: Default::default(),
+                    }),
+                    multisample: Default::default(),
+                    fragment: Some(wgpu::FragmentState {
+                        module: &module,
+                        entry_point: Some("fs_main"),
+                        compilation_options: Default::default(),
+                        targets: &targets,
+                    }),
+                    multiview_mask: None,
+                    cache: None,
+                })
         })?;
         Ok(GBufferPass { pipeline })
     }
 
     /// Render and read back the G-buffer.
-    pub fn render(&self, ctx: &GpuContext, mesh: &GpuMesh, cam: &CameraMatrices) -> Result<GBuffer> {
+    pub fn render(
+        &self,
+        ctx: &GpuContext,
+        mesh: &GpuMesh,
+        cam: &CameraMatrices,
+    ) -> Result<GBuffer> {
         Ok(self.render_timed(ctx, mesh, cam, None)?.0)
     }
 
@@ -148,7 +159,10 @@ impl GBufferPass {
     ) -> Result<(GBuffer, Option<f64>)> {
         let (targets, ms) = self.draw(ctx, mesh, cam, timer)?;
         let floats = |t: &wgpu::Texture| -> Result<Vec<f32>> {
-            Ok(read_texture_u32(ctx, t)?.into_iter().map(f32::from_bits).collect())
+            Ok(read_texture_u32(ctx, t)?
+                .into_iter()
+                .map(f32::from_bits)
+                .collect())
         };
         let pos = floats(&targets[0])?;
         let normal = floats(&targets[1])?;
@@ -167,7 +181,11 @@ impl GBufferPass {
             albedo: (0..n).map(|i| v3(&albedo, i)).collect(),
             prim,
         };
-        debug_assert!(g.prim.iter().all(|&p| p == NO_PRIMITIVE || (p as usize) < mesh.vertex_count as usize / 3));
+        debug_assert!(
+            g.prim
+                .iter()
+                .all(|&p| p == NO_PRIMITIVE || (p as usize) < mesh.vertex_count as usize / 3)
+        );
         Ok((g, ms))
     }
 
@@ -202,10 +220,23 @@ impl GBufferPass {
                     view_formats: &[],
                 })
             };
-            let names = ["gbuffer_position", "gbuffer_normal", "gbuffer_geo_normal", "gbuffer_albedo", "gbuffer_prim"];
-            let targets: Vec<wgpu::Texture> = names.iter().zip(TARGETS).map(|(n, f)| texture(n, f)).collect();
+            let names = [
+                "gbuffer_position",
+                "gbuffer_normal",
+                "gbuffer_geo_normal",
+                "gbuffer_albedo",
+                "gbuffer_prim",
+            ];
+            let targets: Vec<wgpu::Texture> = names
+                .iter()
+                .zip(TARGETS)
+                .map(|(n, f)| texture(n, f))
+                .collect();
             let depth = texture("gbuffer_depth", DEPTH_FORMAT);
-            let views: Vec<wgpu::TextureView> = targets.iter().map(|t| t.create_view(&Default::default())).collect();
+            let views: Vec<wgpu::TextureView> = targets
+                .iter()
+                .map(|t| t.create_view(&Default::default()))
+                .collect();
             let depth_view = depth.create_view(&Default::default());
             let camera = upload::uniform(ctx, "gbuffer_camera", &CameraParams::new(cam));
             let bind_group = ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -244,9 +275,11 @@ impl GBufferPass {
                     })
                 })
                 .collect();
-            let mut encoder = ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("gbuffer_encoder"),
-            });
+            let mut encoder = ctx
+                .device
+                .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                    label: Some("gbuffer_encoder"),
+                });
             {
                 let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                     label: Some("gbuffer_pass"),

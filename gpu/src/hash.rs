@@ -11,21 +11,29 @@ use crate::{shaders, upload};
 /// Evaluate pcg4d on the GPU for every input.
 pub fn pcg4d_gpu(ctx: &GpuContext, inputs: &[[u32; 4]]) -> Result<Vec<[u32; 4]>> {
     const WORKGROUP: u32 = 64;
-    let max = ctx.device.limits().max_compute_workgroups_per_dimension as usize * WORKGROUP as usize;
-    ctx.require(&format!("room for {} hash inputs in one dispatch", inputs.len()), inputs.len() <= max)?;
+    let max =
+        ctx.device.limits().max_compute_workgroups_per_dimension as usize * WORKGROUP as usize;
+    ctx.require(
+        &format!("room for {} hash inputs in one dispatch", inputs.len()),
+        inputs.len() <= max,
+    )?;
     ctx.scoped("hash", || -> Result<Vec<[u32; 4]>> {
-        let module = ctx.device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("hash_shader"),
-            source: wgpu::ShaderSource::Wgsl(shaders::hash().into()),
-        });
-        let pipeline = ctx.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-            label: Some("hash_pipeline"),
-            layout: None,
-            module: &module,
-            entry_point: Some("main"),
-            compilation_options: Default::default(),
-            cache: None,
-        });
+        let module = ctx
+            .device
+            .create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some("hash_shader"),
+                source: wgpu::ShaderSource::Wgsl(shaders::hash().into()),
+            });
+        let pipeline = ctx
+            .device
+            .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some("hash_pipeline"),
+                layout: None,
+                module: &module,
+                entry_point: Some("main"),
+                compilation_options: Default::default(),
+                cache: None,
+            });
         let params = upload::uniform(
             ctx,
             "hash_params",
@@ -61,9 +69,11 @@ pub fn pcg4d_gpu(ctx: &GpuContext, inputs: &[[u32; 4]]) -> Result<Vec<[u32; 4]>>
                 },
             ],
         });
-        let mut encoder = ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("hash_encoder"),
-        });
+        let mut encoder = ctx
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("hash_encoder"),
+            });
         {
             let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
                 label: Some("hash_pass"),

@@ -24,16 +24,19 @@ pub fn read_texture_bytes(ctx: &GpuContext, texture: &wgpu::Texture) -> Result<V
     let size = texture.size();
     let texel = texel_size(texture.format())?;
     let row = size.width * texel;
-    let padded = row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+    let padded =
+        row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
     let staging = ctx.device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("readback_staging"),
         size: padded as u64 * size.height as u64,
         usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
         mapped_at_creation: false,
     });
-    let mut encoder = ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-        label: Some("readback_encoder"),
-    });
+    let mut encoder = ctx
+        .device
+        .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("readback_encoder"),
+        });
     encoder.copy_texture_to_buffer(
         wgpu::TexelCopyTextureInfo {
             texture,
@@ -66,16 +69,24 @@ pub fn read_texture_bytes(ctx: &GpuContext, texture: &wgpu::Texture) -> Result<V
 
 /// Read a texture of 32-bit float channels.
 pub fn read_texture_f32(ctx: &GpuContext, texture: &wgpu::Texture) -> Result<Vec<f32>> {
-    Ok(bytemuck::pod_collect_to_vec(&read_texture_bytes(ctx, texture)?))
+    Ok(bytemuck::pod_collect_to_vec(&read_texture_bytes(
+        ctx, texture,
+    )?))
 }
 
 /// Read a texture of 32-bit unsigned channels.
 pub fn read_texture_u32(ctx: &GpuContext, texture: &wgpu::Texture) -> Result<Vec<u32>> {
-    Ok(bytemuck::pod_collect_to_vec(&read_texture_bytes(ctx, texture)?))
+    Ok(bytemuck::pod_collect_to_vec(&read_texture_bytes(
+        ctx, texture,
+    )?))
 }
 
 /// Read the first `len` elements of a buffer (usage must include COPY_SRC).
-pub fn read_buffer<T: bytemuck::Pod>(ctx: &GpuContext, buffer: &wgpu::Buffer, len: usize) -> Result<Vec<T>> {
+pub fn read_buffer<T: bytemuck::Pod>(
+    ctx: &GpuContext,
+    buffer: &wgpu::Buffer,
+    len: usize,
+) -> Result<Vec<T>> {
     let bytes = (len * std::mem::size_of::<T>()) as u64;
     let staging = ctx.device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("readback_staging"),
@@ -83,9 +94,11 @@ pub fn read_buffer<T: bytemuck::Pod>(ctx: &GpuContext, buffer: &wgpu::Buffer, le
         usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
         mapped_at_creation: false,
     });
-    let mut encoder = ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-        label: Some("readback_encoder"),
-    });
+    let mut encoder = ctx
+        .device
+        .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("readback_encoder"),
+        });
     encoder.copy_buffer_to_buffer(buffer, 0, &staging, 0, bytes.next_multiple_of(4));
     ctx.queue.submit([encoder.finish()]);
     let data = map_read(ctx, &staging, "buffer")?;

@@ -46,10 +46,18 @@ impl Tracer {
                 Triangle { v0, v1, v2 }
             })
             .collect();
-        let params = match std::env::var("SSGI_BVH").as_deref() { Ok("slow") => BvhBuildParams::slow_build(), Ok("vslow") => BvhBuildParams::very_slow_build(), Ok("fast") => BvhBuildParams::fast_build(), _ => BvhBuildParams::medium_build() };
+        let params = match std::env::var("SSGI_BVH").as_deref() {
+            Ok("slow") => BvhBuildParams::slow_build(),
+            Ok("vslow") => BvhBuildParams::very_slow_build(),
+            Ok("fast") => BvhBuildParams::fast_build(),
+            _ => BvhBuildParams::medium_build(),
+        };
         let bvh = build_cwbvh_from_tris(&tris, params, &mut Duration::default());
         let prim_of = bvh.primitive_indices.clone();
-        let ordered = prim_of.iter().map(|&i| RtTriangle::from(&tris[i as usize])).collect();
+        let ordered = prim_of
+            .iter()
+            .map(|&i| RtTriangle::from(&tris[i as usize]))
+            .collect();
         Tracer {
             bvh,
             tris: ordered,
@@ -108,7 +116,11 @@ pub fn offset_origin(p: Vec3, n: Vec3) -> Vec3 {
             f32::from_bits((p.to_bits() as i32).wrapping_add(of) as u32)
         }
     };
-    Vec3::new(component(p.x, n.x), component(p.y, n.y), component(p.z, n.z))
+    Vec3::new(
+        component(p.x, n.x),
+        component(p.y, n.y),
+        component(p.z, n.z),
+    )
 }
 
 #[cfg(test)]
@@ -134,7 +146,9 @@ mod tests {
     #[test]
     fn closest_and_occlusion() {
         let t = Tracer::build(&quad_mesh());
-        let hit = t.closest(Vec3::new(0.3, 0.6, -1.0), Vec3::Z, 0.0, 10.0).unwrap();
+        let hit = t
+            .closest(Vec3::new(0.3, 0.6, -1.0), Vec3::Z, 0.0, 10.0)
+            .unwrap();
         assert!((hit.t - 1.0).abs() < 1e-6);
         assert_eq!(hit.prim, 1);
         let o = offset_origin(Vec3::new(0.3, 0.6, 0.0), Vec3::Z);

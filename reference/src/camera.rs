@@ -49,7 +49,9 @@ impl Camera {
     /// Check that the camera is usable: distinct eye and target, an up vector not parallel to
     /// the view direction, a field of view in (0°, 180°) and 0 < near < far.
     pub fn validate(&self) -> std::result::Result<(), (&'static str, String)> {
-        let finite = [self.eye, self.target, self.up].iter().all(|v| v.is_finite());
+        let finite = [self.eye, self.target, self.up]
+            .iter()
+            .all(|v| v.is_finite());
         if !finite {
             return Err(("camera", "eye, target and up must be finite".into()));
         }
@@ -57,7 +59,9 @@ impl Camera {
         if forward.length() <= 1e-6 {
             return Err(("camera.target", "must differ from camera.eye".into()));
         }
-        if self.up.length() <= 1e-6 || forward.normalize().cross(self.up.normalize()).length() < 1e-4 {
+        if self.up.length() <= 1e-6
+            || forward.normalize().cross(self.up.normalize()).length() < 1e-4
+        {
             return Err((
                 "camera.up",
                 "must be non-zero and not parallel to the view direction".into(),
@@ -70,12 +74,18 @@ impl Camera {
             ));
         }
         if !(self.near > 0.0 && self.near.is_finite()) {
-            return Err(("camera.near", format!("must be positive, got {}", self.near)));
+            return Err((
+                "camera.near",
+                format!("must be positive, got {}", self.near),
+            ));
         }
         if !(self.far > self.near && self.far.is_finite()) {
             return Err((
                 "camera.far",
-                format!("must be finite and greater than near ({}), got {}", self.near, self.far),
+                format!(
+                    "must be finite and greater than near ({}), got {}",
+                    self.near, self.far
+                ),
             ));
         }
         Ok(())
@@ -170,7 +180,10 @@ mod tests {
         let (x, y) = (c.x / c.w, c.y / c.w);
         let px = (x * 0.5 + 0.5) * 64.0;
         let py = (0.5 - y * 0.5) * 32.0;
-        assert!((px - 10.5).abs() < 1e-4 && (py - 5.5).abs() < 1e-4, "{px} {py}");
+        assert!(
+            (px - 10.5).abs() < 1e-4 && (py - 5.5).abs() < 1e-4,
+            "{px} {py}"
+        );
     }
 
     #[test]

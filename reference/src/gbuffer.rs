@@ -74,7 +74,12 @@ impl GBuffer {
         g.height = f.height;
         g.prim.clear();
         g.prim.extend_from_slice(&f.prim);
-        for v in [&mut g.position, &mut g.normal, &mut g.geo_normal, &mut g.albedo] {
+        for v in [
+            &mut g.position,
+            &mut g.normal,
+            &mut g.geo_normal,
+            &mut g.albedo,
+        ] {
             v.resize(n, Vec3::ZERO);
         }
         g.depth.resize(n, 0.0);
@@ -156,12 +161,19 @@ pub fn surface(mesh: &Mesh, cam: &CameraMatrices, prim: usize, b: Vec3) -> Surfa
         .transform_vector3(n[0] * b.x + n[1] * b.y + n[2] * b.z)
         .normalize_or_zero();
     // The world-space face normal rotated into view space (what the GPU twin receives).
-    let mut geo = cam.view.transform_vector3(mesh.face_normal(prim)).normalize();
+    let mut geo = cam
+        .view
+        .transform_vector3(mesh.face_normal(prim))
+        .normalize();
     // Face the camera (at the view-space origin): n_g · (0 − x) ≥ 0.
     if geo.dot(-position) < 0.0 {
         geo = -geo;
     }
-    let normal = if shading.dot(geo) < 0.0 { -shading } else { shading };
+    let normal = if shading.dot(geo) < 0.0 {
+        -shading
+    } else {
+        shading
+    };
     SurfacePoint {
         position,
         normal,
@@ -196,8 +208,12 @@ impl GBuffer {
             match (self.covered(i), other.covered(i)) {
                 (true, true) if self.prim[i] != other.prim[i] => d.primitive_mismatch += 1,
                 (true, true) => {
-                    d.max_position_error = d.max_position_error.max((self.position[i] - other.position[i]).length());
-                    d.max_normal_error = d.max_normal_error.max((self.normal[i] - other.normal[i]).length());
+                    d.max_position_error = d
+                        .max_position_error
+                        .max((self.position[i] - other.position[i]).length());
+                    d.max_normal_error = d
+                        .max_normal_error
+                        .max((self.normal[i] - other.normal[i]).length());
                 }
                 (false, false) => {}
                 _ => d.coverage_mismatch += 1,

@@ -37,15 +37,29 @@ pub struct Comparison {
 /// Per-pixel value of the quantity compared: `Y`, or the mean of `R`, `G`, `B`.
 pub fn quantity(img: &Image) -> Option<(&'static str, Vec<f32>, Option<Vec<f32>>)> {
     if let Some(y) = img.f32_channel("Y") {
-        return Some(("Y", y.to_vec(), img.f32_channel("Y.var").map(|v| v.to_vec())));
+        return Some((
+            "Y",
+            y.to_vec(),
+            img.f32_channel("Y.var").map(|v| v.to_vec()),
+        ));
     }
-    let (r, g, b) = (img.f32_channel("R")?, img.f32_channel("G")?, img.f32_channel("B")?);
+    let (r, g, b) = (
+        img.f32_channel("R")?,
+        img.f32_channel("G")?,
+        img.f32_channel("B")?,
+    );
     let mean = (0..r.len()).map(|i| (r[i] + g[i] + b[i]) / 3.0).collect();
-    let var = match (img.f32_channel("R.var"), img.f32_channel("G.var"), img.f32_channel("B.var")) {
+    let var = match (
+        img.f32_channel("R.var"),
+        img.f32_channel("G.var"),
+        img.f32_channel("B.var"),
+    ) {
         // Variance of the mean of three estimates, treated as independent.
-        (Some(vr), Some(vg), Some(vb)) => {
-            Some((0..r.len()).map(|i| (vr[i] + vg[i] + vb[i]) / 9.0).collect())
-        }
+        (Some(vr), Some(vg), Some(vb)) => Some(
+            (0..r.len())
+                .map(|i| (vr[i] + vg[i] + vb[i]) / 9.0)
+                .collect(),
+        ),
         _ => None,
     };
     Some(("RGB", mean, var))
@@ -56,7 +70,9 @@ pub fn signed_error(reference: &Image, test: &Image) -> Result<(Vec<f32>, Vec<bo
     let (_, r, _) = quantity(reference).ok_or_else(|| no_quantity("reference"))?;
     let (_, t, _) = quantity(test).ok_or_else(|| no_quantity("test"))?;
     let mask = both_covered(reference, test)?;
-    let e = (0..r.len()).map(|i| if mask[i] { t[i] - r[i] } else { 0.0 }).collect();
+    let e = (0..r.len())
+        .map(|i| if mask[i] { t[i] - r[i] } else { 0.0 })
+        .collect();
     Ok((e, mask))
 }
 
@@ -169,6 +185,11 @@ mod tests {
     fn different_sizes_are_an_error() {
         let r = img(&[1.0, 0.5], &[1.0, 1.0]);
         let t = img(&[1.0], &[1.0]);
-        assert!(compare(&r, &t).unwrap_err().to_string().contains("sizes differ"));
+        assert!(
+            compare(&r, &t)
+                .unwrap_err()
+                .to_string()
+                .contains("sizes differ")
+        );
     }
 }

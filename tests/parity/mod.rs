@@ -97,7 +97,10 @@ pub fn diff(expected: &Image, actual: &Image, ids_agree: Option<&str>) -> Diff {
     let both: Vec<usize> = (0..n).filter(|&i| ce[i] && ca[i]).collect();
     let same_id = |i: usize| match ids_agree {
         None => true,
-        Some(name) => match (expected.channel(name).map(|c| &c.samples), actual.channel(name).map(|c| &c.samples)) {
+        Some(name) => match (
+            expected.channel(name).map(|c| &c.samples),
+            actual.channel(name).map(|c| &c.samples),
+        ) {
             (Some(Samples::U32(e)), Some(Samples::U32(a))) => e[i] == a[i],
             _ => panic!("channel {name} must be a u32 channel of both images"),
         },
@@ -116,7 +119,10 @@ pub fn diff(expected: &Image, actual: &Image, ids_agree: Option<&str>) -> Diff {
             .unwrap_or_else(|| panic!("actual image lacks channel {}", ch.name));
         match (&ch.samples, &other.samples) {
             (Samples::F32(e), Samples::F32(a)) => {
-                let mut errs: Vec<f64> = attrs.iter().map(|&i| (a[i] as f64 - e[i] as f64).abs()).collect();
+                let mut errs: Vec<f64> = attrs
+                    .iter()
+                    .map(|&i| (a[i] as f64 - e[i] as f64).abs())
+                    .collect();
                 let max_scaled = attrs
                     .iter()
                     .map(|&i| (a[i] as f64 - e[i] as f64).abs() / (1.0 + (e[i] as f64).abs()))
@@ -127,12 +133,21 @@ pub fn diff(expected: &Image, actual: &Image, ids_agree: Option<&str>) -> Diff {
                     name: ch.name.clone(),
                     max_abs: errs.last().copied().unwrap_or(0.0),
                     mean_abs: errs.iter().sum::<f64>() / m as f64,
-                    p999: errs.get(((errs.len() as f64 * 0.999) as usize).min(errs.len().saturating_sub(1))).copied().unwrap_or(0.0),
+                    p999: errs
+                        .get(
+                            ((errs.len() as f64 * 0.999) as usize)
+                                .min(errs.len().saturating_sub(1)),
+                        )
+                        .copied()
+                        .unwrap_or(0.0),
                     max_scaled,
                 });
             }
             (Samples::U32(e), Samples::U32(a)) => {
-                d.id_mismatch.push((ch.name.clone(), both.iter().filter(|&&i| e[i] != a[i]).count()));
+                d.id_mismatch.push((
+                    ch.name.clone(),
+                    both.iter().filter(|&&i| e[i] != a[i]).count(),
+                ));
             }
             _ => panic!("channel {} has different sample types", ch.name),
         }
@@ -144,10 +159,18 @@ pub fn diff(expected: &Image, actual: &Image, ids_agree: Option<&str>) -> Diff {
 fn difference_image(expected: &Image, actual: &Image) -> Image {
     let mut img = Image::new(expected.width, expected.height);
     for ch in &expected.channels {
-        let Some(other) = actual.channel(&ch.name) else { continue };
+        let Some(other) = actual.channel(&ch.name) else {
+            continue;
+        };
         let data = match (&ch.samples, &other.samples) {
-            (Samples::F32(e), Samples::F32(a)) => e.iter().zip(a).map(|(e, a)| (a - e).abs()).collect(),
-            (Samples::U32(e), Samples::U32(a)) => e.iter().zip(a).map(|(e, a)| if e == a { 0.0 } else { 1.0 }).collect(),
+            (Samples::F32(e), Samples::F32(a)) => {
+                e.iter().zip(a).map(|(e, a)| (a - e).abs()).collect()
+            }
+            (Samples::U32(e), Samples::U32(a)) => e
+                .iter()
+                .zip(a)
+                .map(|(e, a)| if e == a { 0.0 } else { 1.0 })
+                .collect(),
             _ => continue,
         };
         img.push(Channel::f32(&ch.name, data));
@@ -163,7 +186,13 @@ fn failure_dir(test: &str, adapter: &AdapterDescription) -> PathBuf {
 }
 
 /// Assert that `actual` matches `expected` within `tol`; on failure write the images.
-pub fn assert_parity(test: &str, adapter: &AdapterDescription, expected: &Image, actual: &Image, tol: &Tolerance) {
+pub fn assert_parity(
+    test: &str,
+    adapter: &AdapterDescription,
+    expected: &Image,
+    actual: &Image,
+    tol: &Tolerance,
+) {
     let d = diff(expected, actual, tol.ids_agree);
     eprintln!("{test} on {adapter}:\n{d}");
     if let Err(why) = tol.check(&d) {
@@ -179,7 +208,11 @@ pub fn assert_parity(test: &str, adapter: &AdapterDescription, expected: &Image,
         panic!(
             "{test}: parity with the CPU reference fails on {adapter} ({}): {why}\n{d}\n{} {}",
             tol.name,
-            if written { "images written to" } else { "could not write images to" },
+            if written {
+                "images written to"
+            } else {
+                "could not write images to"
+            },
             dir.display()
         );
     }
@@ -189,7 +222,10 @@ pub fn assert_parity(test: &str, adapter: &AdapterDescription, expected: &Image,
 pub fn assert_mutation_caught(what: &str, expected: &Image, mutated: &Image, tol: &Tolerance) {
     let d = diff(expected, mutated, tol.ids_agree);
     match tol.check(&d) {
-        Ok(()) => panic!("mutation `{what}` passes tolerance {}: the parity test cannot fail\n{d}", tol.name),
+        Ok(()) => panic!(
+            "mutation `{what}` passes tolerance {}: the parity test cannot fail\n{d}",
+            tol.name
+        ),
         Err(why) => eprintln!("mutation `{what}` caught: {why}"),
     }
 }

@@ -34,15 +34,26 @@ impl Tolerance {
                 .iter()
                 .find(|(prefix, _)| c.name.starts_with(prefix))
                 .map(|b| b.1)
-                .unwrap_or_else(|| panic!("tolerance {} has no bound for channel {}", self.name, c.name));
+                .unwrap_or_else(|| {
+                    panic!(
+                        "tolerance {} has no bound for channel {}",
+                        self.name, c.name
+                    )
+                });
             if c.max_scaled > bound {
-                return Err(format!("channel {}: max scaled error {:.3e} > {bound:.1e}", c.name, c.max_scaled));
+                return Err(format!(
+                    "channel {}: max scaled error {:.3e} > {bound:.1e}",
+                    c.name, c.max_scaled
+                ));
             }
         }
         for (name, n) in &d.id_mismatch {
             let frac = *n as f64 / d.compared.max(1) as f64;
             if frac > self.id_fraction {
-                return Err(format!("channel {name}: {n} pixels differ ({:.4} %)", 100.0 * frac));
+                return Err(format!(
+                    "channel {name}: {n} pixels differ ({:.4} %)",
+                    100.0 * frac
+                ));
             }
         }
         Ok(())

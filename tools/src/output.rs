@@ -9,7 +9,10 @@ use ssgi_reference::image::png::Rgb8;
 
 /// Check an output path up front: `.exr` extension, an existing parent folder, not a folder.
 pub fn check_exr_path(path: &Path) -> Result<()> {
-    if path.extension().is_none_or(|e| !e.eq_ignore_ascii_case("exr")) {
+    if path
+        .extension()
+        .is_none_or(|e| !e.eq_ignore_ascii_case("exr"))
+    {
         bail!("--out {}: the output must be an .exr file", path.display());
     }
     check_parent(path)
@@ -20,9 +23,16 @@ pub fn check_parent(path: &Path) -> Result<()> {
     if path.is_dir() {
         bail!("{} is a directory, expected a file name", path.display());
     }
-    let parent = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let parent = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
     if !parent.is_dir() {
-        bail!("{}: folder {} does not exist", path.display(), parent.display());
+        bail!(
+            "{}: folder {} does not exist",
+            path.display(),
+            parent.display()
+        );
     }
     Ok(())
 }

@@ -10,7 +10,9 @@ pub fn gbuffer_views(g: &GBuffer) -> Vec<(&'static str, Rgb8)> {
     let cov: Vec<bool> = (0..g.len()).map(|i| g.covered(i)).collect();
     let (lo, hi) = (0..g.len())
         .filter(|&i| cov[i])
-        .fold((f32::INFINITY, 0.0f32), |(lo, hi), i| (lo.min(g.depth[i]), hi.max(g.depth[i])));
+        .fold((f32::INFINITY, 0.0f32), |(lo, hi), i| {
+            (lo.min(g.depth[i]), hi.max(g.depth[i]))
+        });
     let (w, h) = (g.width, g.height);
     let near_is_white: Vec<f32> = g.depth.iter().map(|&d| hi + lo - d).collect();
     vec![

@@ -76,7 +76,12 @@ impl Image {
     }
 
     pub fn push(&mut self, channel: Channel) {
-        debug_assert_eq!(channel.len(), self.pixel_count(), "channel {}", channel.name);
+        debug_assert_eq!(
+            channel.len(),
+            self.pixel_count(),
+            "channel {}",
+            channel.name
+        );
         self.channels.push(channel);
     }
 
@@ -117,7 +122,8 @@ pub fn write_atomically(path: &Path, write: impl FnOnce(&Path) -> Result<()>) ->
         })?
         .to_string_lossy();
     let tmp: PathBuf = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
-    let result = write(&tmp).and_then(|()| std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e)));
+    let result =
+        write(&tmp).and_then(|()| std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e)));
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);
     }

@@ -56,7 +56,9 @@ impl Rgb8 {
 
     /// Linear RGB, clamped to [0, 1], sRGB encoded.
     pub fn color(width: u32, height: u32, coverage: &[bool], v: &[Vec3]) -> Rgb8 {
-        Self::from_fn(width, height, coverage, |i| v[i].to_array().map(linear_to_srgb))
+        Self::from_fn(width, height, coverage, |i| {
+            v[i].to_array().map(linear_to_srgb)
+        })
     }
 
     /// Unit vectors mapped to colours as n · ½ + ½ (the usual normal-map picture).

@@ -31,8 +31,8 @@ pub struct Polygon {
 #[inline]
 fn plane_distance(k: usize, c: Vec4) -> f32 {
     match k {
-        0 => c.z,                   // near: z ≥ 0
-        1 => c.w - c.z,             // far: z ≤ w
+        0 => c.z,                    // near: z ≥ 0
+        1 => c.w - c.z,              // far: z ≤ w
         2 => GUARD_BAND * c.w + c.x, // guard band left
         3 => GUARD_BAND * c.w - c.x, // guard band right
         4 => GUARD_BAND * c.w + c.y, // guard band bottom
@@ -60,10 +60,7 @@ pub fn clip_triangle(tri: [ClipVertex; 3]) -> Option<Polygon> {
         return Some(poly);
     }
     for k in 0..6 {
-        let mut out = Polygon {
-            len: 0,
-            v: poly.v,
-        };
+        let mut out = Polygon { len: 0, v: poly.v };
         for i in 0..poly.len {
             let a = poly.v[i];
             let b = poly.v[(i + 1) % poly.len];

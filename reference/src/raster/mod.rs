@@ -258,8 +258,9 @@ fn scan(
     let step_y = e.map(|(a, b)| (x[b] - x[a]) * SUB);
     let px0 = t.x0 as i64 * SUB + SUB / 2;
     let py0 = y_start as i64 * SUB + SUB / 2;
-    let mut row_e: [i64; 3] =
-        std::array::from_fn(|k| edge(x[e[k].0], y[e[k].0], x[e[k].1], y[e[k].1], px0, py0) + bias[k]);
+    let mut row_e: [i64; 3] = std::array::from_fn(|k| {
+        edge(x[e[k].0], y[e[k].0], x[e[k].1], y[e[k].1], px0, py0) + bias[k]
+    });
     // Screen-space barycentrics from the unsnapped positions: l_k = E_k(p) / (2 area), with
     // E_k the float edge function of the edge opposite vertex k.
     let (xf, yf) = (&t.xf, &t.yf);
@@ -285,8 +286,8 @@ fn scan(
                 if z < depth[i] && (0.0..=1.0).contains(&z) {
                     // Perspective-correct: b = Σ l_k b_k / w_k ÷ Σ l_k / w_k.
                     let one_over_w = l[0] * t.inv_w[0] + l[1] * t.inv_w[1] + l[2] * t.inv_w[2];
-                    let b = (t.bary_w[0] * l[0] + t.bary_w[1] * l[1] + t.bary_w[2] * l[2])
-                        / one_over_w;
+                    let b =
+                        (t.bary_w[0] * l[0] + t.bary_w[1] * l[1] + t.bary_w[2] * l[2]) / one_over_w;
                     depth[i] = z;
                     prim[i] = t.prim;
                     bary[i] = b;
@@ -359,14 +360,23 @@ mod tests {
         // edge includes them, while the right edge through column 5's centres (x = 0.375) does not.
         let s = |x0: f32, x1: f32, y0: f32, y1: f32| {
             [
-                [Vec3::new(x0, y0, 0.0), Vec3::new(x1, y0, 0.0), Vec3::new(x1, y1, 0.0)],
-                [Vec3::new(x0, y0, 0.0), Vec3::new(x1, y1, 0.0), Vec3::new(x0, y1, 0.0)],
+                [
+                    Vec3::new(x0, y0, 0.0),
+                    Vec3::new(x1, y0, 0.0),
+                    Vec3::new(x1, y1, 0.0),
+                ],
+                [
+                    Vec3::new(x0, y0, 0.0),
+                    Vec3::new(x1, y1, 0.0),
+                    Vec3::new(x0, y1, 0.0),
+                ],
             ]
         };
         let m = mesh(&s(-0.375, 0.375, -0.6, 0.6));
         let f = rasterize(&m, &cam8());
-        let covered: Vec<usize> =
-            (0..8).filter(|&i| f.prim[3 * 8 + i] != NO_PRIMITIVE).collect();
+        let covered: Vec<usize> = (0..8)
+            .filter(|&i| f.prim[3 * 8 + i] != NO_PRIMITIVE)
+            .collect();
         assert_eq!(covered, vec![2, 3, 4]);
     }
 
@@ -410,7 +420,10 @@ mod tests {
                 let v = cam.view.transform_point3(p);
                 let dir = cam.view_ray(i, j);
                 let on_ray = dir * (-v.z);
-                assert!((on_ray - v).length() < 1e-4 * v.length(), "{i},{j}: {v} vs {on_ray}");
+                assert!(
+                    (on_ray - v).length() < 1e-4 * v.length(),
+                    "{i},{j}: {v} vs {on_ray}"
+                );
                 checked += 1;
             }
         }

@@ -157,7 +157,11 @@ impl SceneFile {
         let check = |v: &Spanned<u32>, field: &str| {
             let x = *v.get_ref();
             if x == 0 || x > MAX_IMAGE_SIDE {
-                Err(at.field(v, field, format!("must be in 1..={MAX_IMAGE_SIDE}, got {x}")))
+                Err(at.field(
+                    v,
+                    field,
+                    format!("must be in 1..={MAX_IMAGE_SIDE}, got {x}"),
+                ))
             } else {
                 Ok(x)
             }
@@ -172,15 +176,20 @@ impl SceneFile {
         let mut lights = Vec::with_capacity(self.lights.len());
         for (k, light) in self.lights.iter().enumerate() {
             let f = |name: &str| format!("lights[{k}].{name}");
-            let need = |v: &'_ Option<Spanned<[f32; 3]>>, name: &str| -> Result<Spanned<[f32; 3]>> {
-                v.clone().ok_or_else(|| {
-                    at.field(&light.kind, &f(name), "is required for this kind of light")
-                })
-            };
+            let need =
+                |v: &'_ Option<Spanned<[f32; 3]>>, name: &str| -> Result<Spanned<[f32; 3]>> {
+                    v.clone().ok_or_else(|| {
+                        at.field(&light.kind, &f(name), "is required for this kind of light")
+                    })
+                };
             let light = match light.kind.get_ref().as_str() {
                 "spot" => {
                     let cone = light.cone_degrees.as_ref().ok_or_else(|| {
-                        at.field(&light.kind, &f("cone_degrees"), "is required for a spot light")
+                        at.field(
+                            &light.kind,
+                            &f("cone_degrees"),
+                            "is required for a spot light",
+                        )
                     })?;
                     let c = *cone.get_ref();
                     if !(c > 0.0 && c <= 180.0) {
@@ -200,7 +209,8 @@ impl SceneFile {
                     }
                 }
                 "directional" => Light::Directional {
-                    direction: at.direction(&need(&light.direction, "direction")?, &f("direction"))?,
+                    direction: at
+                        .direction(&need(&light.direction, "direction")?, &f("direction"))?,
                     irradiance: at
                         .non_negative(&need(&light.intensity, "intensity")?, &f("intensity"))?,
                 },
@@ -213,7 +223,9 @@ impl SceneFile {
                     return Err(at.field(
                         &light.kind,
                         &f("kind"),
-                        format!("unknown light kind `{other}` (expected spot, directional or point)"),
+                        format!(
+                            "unknown light kind `{other}` (expected spot, directional or point)"
+                        ),
                     ));
                 }
             };
@@ -231,7 +243,11 @@ impl SceneFile {
         match env.kind.get_ref().as_str() {
             "constant" => {
                 let radiance = env.radiance.as_ref().ok_or_else(|| {
-                    at.field(&env.kind, "environment.radiance", "is required for kind = \"constant\"")
+                    at.field(
+                        &env.kind,
+                        "environment.radiance",
+                        "is required for kind = \"constant\"",
+                    )
                 })?;
                 Ok(Environment::Constant {
                     radiance: at.non_negative(radiance, "environment.radiance")?,
@@ -253,10 +269,13 @@ impl SceneFile {
     /// The technique tables of the scene file: every top-level key that is not part of the
     /// scene itself must be a table named after a technique; anything else is most likely a typo.
     pub fn settings(at: &Located) -> Result<toml::Table> {
-        let table: toml::Table = at.text.parse().map_err(|e: toml::de::Error| Error::SceneSyntax {
-            path: at.path.to_path_buf(),
-            message: e.to_string(),
-        })?;
+        let table: toml::Table =
+            at.text
+                .parse()
+                .map_err(|e: toml::de::Error| Error::SceneSyntax {
+                    path: at.path.to_path_buf(),
+                    message: e.to_string(),
+                })?;
         let mut settings = toml::Table::new();
         for (key, value) in table {
             if KNOWN_KEYS.contains(&key.as_str()) {

@@ -8,11 +8,11 @@ use std::path::{Path, PathBuf};
 
 use glam::Vec3;
 
-pub use crate::scene::file::MAX_IMAGE_SIDE;
-pub use crate::scene::obj::{DEFAULT_ALBEDO, Mesh};
 use crate::camera::Camera;
 use crate::error::{Error, Result};
+pub use crate::scene::file::MAX_IMAGE_SIDE;
 use crate::scene::file::{Located, SceneFile};
+pub use crate::scene::obj::{DEFAULT_ALBEDO, Mesh};
 
 /// A light source. Intensities are linear RGB.
 #[derive(Clone, Copy, Debug, PartialEq)]

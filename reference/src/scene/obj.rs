@@ -102,7 +102,10 @@ pub fn load_obj(path: &Path) -> Result<Mesh> {
     let materials = match materials {
         Ok(m) => m,
         Err(e) if text.lines().any(|l| l.trim_start().starts_with("mtllib")) => {
-            return Err(mesh_err(None, format!("cannot load its material library: {e}")));
+            return Err(mesh_err(
+                None,
+                format!("cannot load its material library: {e}"),
+            ));
         }
         Err(_) => Vec::new(),
     };
@@ -119,12 +122,19 @@ pub fn load_obj(path: &Path) -> Result<Mesh> {
         if !albedo.is_finite() || albedo.min_element() < 0.0 {
             return Err(mesh_err(
                 None,
-                format!("material of `{}` has a negative or non-finite Kd", model.name),
+                format!(
+                    "material of `{}` has a negative or non-finite Kd",
+                    model.name
+                ),
             ));
         }
         let vertex = |i: u32| {
             let i = i as usize;
-            Vec3::new(m.positions[3 * i], m.positions[3 * i + 1], m.positions[3 * i + 2])
+            Vec3::new(
+                m.positions[3 * i],
+                m.positions[3 * i + 1],
+                m.positions[3 * i + 2],
+            )
         };
         let normal = |i: u32| {
             let i = i as usize;
@@ -193,7 +203,9 @@ fn first_non_finite_vertex_line(text: &str) -> Option<usize> {
     text.lines().enumerate().find_map(|(k, line)| {
         let mut words = line.split_whitespace();
         (words.next() == Some("v")
-            && words.take(3).any(|w| !w.parse::<f32>().is_ok_and(f32::is_finite)))
+            && words
+                .take(3)
+                .any(|w| !w.parse::<f32>().is_ok_and(f32::is_finite)))
         .then_some(k + 1)
     })
 }

@@ -27,7 +27,11 @@ impl Estimate {
     /// The EXR layout: `A` coverage, `Y` mean, `Y.var` variance of the mean.
     pub fn to_image(&self) -> Image {
         let mut img = Image::new(self.width, self.height);
-        let a = self.coverage.iter().map(|&c| if c { 1.0 } else { 0.0 }).collect();
+        let a = self
+            .coverage
+            .iter()
+            .map(|&c| if c { 1.0 } else { 0.0 })
+            .collect();
         img.push(Channel::f32("A", a));
         img.push(Channel::f32("Y", self.mean.clone()));
         img.push(Channel::f32("Y.var", self.variance.clone()));

@@ -129,7 +129,11 @@ impl Builder {
         let rings = seg / 2;
         let dir = |k: usize, l: usize| {
             let (phi, theta) = (TAU * k as f32 / seg as f32, PI * l as f32 / rings as f32);
-            vec3(theta.sin() * phi.cos(), theta.cos(), theta.sin() * phi.sin())
+            vec3(
+                theta.sin() * phi.cos(),
+                theta.cos(),
+                theta.sin() * phi.sin(),
+            )
         };
         let at = |k: usize, l: usize| centre + dir(k, l) * r(dir(k, l));
         let first = self.v.len();
@@ -140,7 +144,11 @@ impl Builder {
                 let du = at((k + 1) % seg, l) - at((k + seg - 1) % seg, l);
                 let dv = at(k, (l + 1).min(rings)) - at(k, l.saturating_sub(1));
                 let n = du.cross(dv);
-                self.n.push(if n.length() > 1e-9 { n.normalize() } else { dir(k, l) });
+                self.n.push(if n.length() > 1e-9 {
+                    n.normalize()
+                } else {
+                    dir(k, l)
+                });
             }
         }
         let idx = |k: usize, l: usize| l * seg + (k % seg);
@@ -183,7 +191,11 @@ impl Builder {
         let _ = writeln!(obj, "mtllib courtyard.mtl");
         let f = |x: f32| {
             let s = format!("{x:.4}");
-            if s == "-0.0000" { "0.0000".to_string() } else { s }
+            if s == "-0.0000" {
+                "0.0000".to_string()
+            } else {
+                s
+            }
         };
         for v in &self.v {
             let _ = writeln!(obj, "v {} {} {}", f(v.x), f(v.y), f(v.z));
@@ -228,14 +240,25 @@ fn main() -> std::io::Result<()> {
 
     // Court: paving stones 0.48 m with 2 cm joints over [−9, 9] × [−7, 7], on a ground plane.
     let (hx, hz) = (9.0f32, 7.0f32);
-    b.quad(PAVING, vec3(-14.0, 0.0, 12.0), vec3(14.0, 0.0, 12.0), vec3(14.0, 0.0, -12.0), vec3(-14.0, 0.0, -12.0));
+    b.quad(
+        PAVING,
+        vec3(-14.0, 0.0, 12.0),
+        vec3(14.0, 0.0, 12.0),
+        vec3(14.0, 0.0, -12.0),
+        vec3(-14.0, 0.0, -12.0),
+    );
     let tile = 0.5;
     for ix in 0..(2.0 * hx / tile) as i32 {
         for iz in 0..(2.0 * hz / tile) as i32 {
             let x = -hx + ix as f32 * tile + 0.01;
             let z = -hz + iz as f32 * tile + 0.01;
             let top = 0.02 + 0.01 * rnd(ix as u32, iz as u32);
-            b.cuboid(PAVING, vec3(x, 0.0, z), vec3(x + tile - 0.02, top, z + tile - 0.02), false);
+            b.cuboid(
+                PAVING,
+                vec3(x, 0.0, z),
+                vec3(x + tile - 0.02, top, z + tile - 0.02),
+                false,
+            );
         }
     }
 
@@ -271,14 +294,24 @@ fn main() -> std::io::Result<()> {
     }
     let shaft_h = 3.6;
     for &c in &columns {
-        b.cuboid(STONE, c + vec3(-0.4, 0.0, -0.4), c + vec3(0.4, 0.25, 0.4), false);
+        b.cuboid(
+            STONE,
+            c + vec3(-0.4, 0.0, -0.4),
+            c + vec3(0.4, 0.25, 0.4),
+            false,
+        );
         // Fluted shaft with entasis: r = r₀ (1 − 0.12 t²) (1 + 0.035 cos 20φ).
         b.revolve(STONE, c + Vec3::Y * 0.25, shaft_h, 80, 16, |phi, t| {
             0.28 * (1.0 - 0.12 * t * t) * (1.0 + 0.035 * (20.0 * phi).cos())
         });
         let top = c + Vec3::Y * (0.25 + shaft_h);
         b.revolve(STONE, top, 0.15, 40, 3, |_, t| 0.25 + 0.15 * t);
-        b.cuboid(STONE, top + vec3(-0.45, 0.15, -0.45), top + vec3(0.45, 0.35, 0.45), true);
+        b.cuboid(
+            STONE,
+            top + vec3(-0.45, 0.15, -0.45),
+            top + vec3(0.45, 0.35, 0.45),
+            true,
+        );
     }
     let spring = floor + 0.25 + shaft_h + 0.35;
 
@@ -300,16 +333,42 @@ fn main() -> std::io::Result<()> {
     let arch_top = spring + (2.0 * cx / nx as f32) * 0.5 - 0.45 + 0.3;
     // The entablature rests on the arches' crowns.
     let (t0, t1) = (arch_top, arch_top + 0.5);
-    b.cuboid(STONE, vec3(-cx - 0.45, t0, cz - 0.3), vec3(cx + 0.45, t1, cz + 0.3), true);
-    b.cuboid(STONE, vec3(-cx - 0.45, t0, -cz - 0.3), vec3(cx + 0.45, t1, -cz + 0.3), true);
-    b.cuboid(STONE, vec3(cx - 0.3, t0, -cz + 0.3), vec3(cx + 0.3, t1, cz - 0.3), true);
-    b.cuboid(STONE, vec3(-cx - 0.3, t0, -cz + 0.3), vec3(-cx + 0.3, t1, cz - 0.3), true);
+    b.cuboid(
+        STONE,
+        vec3(-cx - 0.45, t0, cz - 0.3),
+        vec3(cx + 0.45, t1, cz + 0.3),
+        true,
+    );
+    b.cuboid(
+        STONE,
+        vec3(-cx - 0.45, t0, -cz - 0.3),
+        vec3(cx + 0.45, t1, -cz + 0.3),
+        true,
+    );
+    b.cuboid(
+        STONE,
+        vec3(cx - 0.3, t0, -cz + 0.3),
+        vec3(cx + 0.3, t1, cz - 0.3),
+        true,
+    );
+    b.cuboid(
+        STONE,
+        vec3(-cx - 0.3, t0, -cz + 0.3),
+        vec3(-cx + 0.3, t1, cz - 0.3),
+        true,
+    );
 
     // Back walls 2.6 m behind the columns and the portico roof between them.
     let (wx, wz, wall_h) = (cx + 2.6, cz + 2.6, arch_top + 0.5);
     for (lo, hi) in [
-        (vec3(-wx - 0.3, floor, wz), vec3(wx + 0.3, wall_h + 0.4, wz + 0.3)),
-        (vec3(-wx - 0.3, floor, -wz - 0.3), vec3(wx + 0.3, wall_h + 0.4, -wz)),
+        (
+            vec3(-wx - 0.3, floor, wz),
+            vec3(wx + 0.3, wall_h + 0.4, wz + 0.3),
+        ),
+        (
+            vec3(-wx - 0.3, floor, -wz - 0.3),
+            vec3(wx + 0.3, wall_h + 0.4, -wz),
+        ),
         (vec3(wx, floor, -wz), vec3(wx + 0.3, wall_h + 0.4, wz)),
         (vec3(-wx - 0.3, floor, -wz), vec3(-wx, wall_h + 0.4, wz)),
     ] {
@@ -318,8 +377,14 @@ fn main() -> std::io::Result<()> {
     for (lo, hi) in [
         (vec3(-wx, wall_h, cz + 0.3), vec3(wx, wall_h + 0.2, wz)),
         (vec3(-wx, wall_h, -wz), vec3(wx, wall_h + 0.2, -cz - 0.3)),
-        (vec3(cx + 0.3, wall_h, -cz - 0.3), vec3(wx, wall_h + 0.2, cz + 0.3)),
-        (vec3(-wx, wall_h, -cz - 0.3), vec3(-cx - 0.3, wall_h + 0.2, cz + 0.3)),
+        (
+            vec3(cx + 0.3, wall_h, -cz - 0.3),
+            vec3(wx, wall_h + 0.2, cz + 0.3),
+        ),
+        (
+            vec3(-wx, wall_h, -cz - 0.3),
+            vec3(-cx - 0.3, wall_h + 0.2, cz + 0.3),
+        ),
     ] {
         b.cuboid(STONE, lo, hi, true);
     }
@@ -334,7 +399,12 @@ fn main() -> std::io::Result<()> {
                 let x = x0 + (x1 - x0) * i as f32 / bars as f32;
                 b.revolve(BRONZE, vec3(x, floor, z), 0.9, 8, 1, |_, _| 0.012);
             }
-            b.cuboid(BRONZE, vec3(x0 - 0.02, floor + 0.9, z - 0.03), vec3(x1 + 0.02, floor + 0.95, z + 0.03), true);
+            b.cuboid(
+                BRONZE,
+                vec3(x0 - 0.02, floor + 0.9, z - 0.03),
+                vec3(x1 + 0.02, floor + 0.95, z + 0.03),
+                true,
+            );
         }
     }
 
@@ -344,12 +414,38 @@ fn main() -> std::io::Result<()> {
         let (r0, r1) = (1.6f32, 1.85f32);
         let p = |a: f32, r: f32, y: f32| vec3(r * a.cos(), y, r * a.sin());
         let h = 0.55;
-        b.quad(STONE, p(a0, r1, 0.0), p(a1, r1, 0.0), p(a1, r1, h), p(a0, r1, h));
-        b.quad(STONE, p(a1, r0, 0.0), p(a0, r0, 0.0), p(a0, r0, h), p(a1, r0, h));
-        b.quad(STONE, p(a0, r0, h), p(a0, r1, h), p(a1, r1, h), p(a1, r0, h));
-        b.quad(WATER, p(a0, 0.0, 0.35), p(a0, r0, 0.35), p(a1, r0, 0.35), p(a1, 0.0, 0.35));
+        b.quad(
+            STONE,
+            p(a0, r1, 0.0),
+            p(a1, r1, 0.0),
+            p(a1, r1, h),
+            p(a0, r1, h),
+        );
+        b.quad(
+            STONE,
+            p(a1, r0, 0.0),
+            p(a0, r0, 0.0),
+            p(a0, r0, h),
+            p(a1, r0, h),
+        );
+        b.quad(
+            STONE,
+            p(a0, r0, h),
+            p(a0, r1, h),
+            p(a1, r1, h),
+            p(a1, r0, h),
+        );
+        b.quad(
+            WATER,
+            p(a0, 0.0, 0.35),
+            p(a0, r0, 0.35),
+            p(a1, r0, 0.35),
+            p(a1, 0.0, 0.35),
+        );
     }
-    b.revolve(STONE, vec3(0.0, 0.35, 0.0), 0.5, 32, 4, |_, t| 0.22 - 0.08 * t);
+    b.revolve(STONE, vec3(0.0, 0.35, 0.0), 0.5, 32, 4, |_, t| {
+        0.22 - 0.08 * t
+    });
     b.blob(STONE, vec3(0.0, 1.2, 0.0), 96, |_| 0.35);
 
     // Boulders: deformed spheres resting on the paving (radial noise from the hash).
@@ -362,19 +458,30 @@ fn main() -> std::io::Result<()> {
         let r = 0.25 + 0.35 * rnd(k, 3);
         let bumps: Vec<(Vec3, f32)> = (0..6u32)
             .map(|q| {
-                let d = vec3(rnd(k, 10 + q) - 0.5, rnd(k, 20 + q) - 0.5, rnd(k, 30 + q) - 0.5);
+                let d = vec3(
+                    rnd(k, 10 + q) - 0.5,
+                    rnd(k, 20 + q) - 0.5,
+                    rnd(k, 30 + q) - 0.5,
+                );
                 (d.normalize_or(Vec3::Y), 0.25 + 0.45 * rnd(k, 40 + q))
             })
             .collect();
         let radius = move |d: Vec3| {
-            r * (1.0 + bumps.iter().map(|(c, a)| a * d.dot(*c).max(0.0).powi(4)).sum::<f32>())
+            r * (1.0
+                + bumps
+                    .iter()
+                    .map(|(c, a)| a * d.dot(*c).max(0.0).powi(4))
+                    .sum::<f32>())
                 * if d.y < -0.3 { 0.8 } else { 1.0 }
         };
         let sink = r * 0.75;
         b.blob(ROCK, vec3(x, sink, z), 48, radius);
     }
 
-    let dir: PathBuf = std::env::args().nth(1).map(PathBuf::from).unwrap_or_else(|| "scenes".into());
+    let dir: PathBuf = std::env::args()
+        .nth(1)
+        .map(PathBuf::from)
+        .unwrap_or_else(|| "scenes".into());
     let mut obj = String::new();
     let _ = writeln!(
         obj,
@@ -383,11 +490,17 @@ fn main() -> std::io::Result<()> {
     );
     b.write(&mut obj);
     std::fs::write(dir.join("courtyard.obj"), obj)?;
-    let mut mtl = String::from("# Albedos (linear RGB) of the courtyard. Generated by gen_courtyard.rs.\n");
+    let mut mtl =
+        String::from("# Albedos (linear RGB) of the courtyard. Generated by gen_courtyard.rs.\n");
     for (name, kd) in MATERIALS {
         let _ = writeln!(mtl, "newmtl {name}\nKd {} {} {}\n", kd[0], kd[1], kd[2]);
     }
     std::fs::write(dir.join("courtyard.mtl"), mtl)?;
-    eprintln!("courtyard: {} triangles, {} vertices → {}", b.faces.len(), b.v.len(), dir.display());
+    eprintln!(
+        "courtyard: {} triangles, {} vertices → {}",
+        b.faces.len(),
+        b.v.len(),
+        dir.display()
+    );
     Ok(())
 }

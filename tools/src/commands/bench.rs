@@ -16,9 +16,9 @@ use ssgi_gpu::gbuffer::{GBufferPass, GpuMesh};
 use ssgi_gpu::timing::{GpuTimer, TimingMethod};
 use ssgi_reference::bvh::Tracer;
 use ssgi_reference::camera::CameraMatrices;
-use ssgi_reference::scene::Mesh;
 use ssgi_reference::gbuffer::GBuffer;
 use ssgi_reference::raster::rasterize;
+use ssgi_reference::scene::Mesh;
 use ssgi_reference::truth::ao::{AoTruthSettings, ao_truth};
 
 use crate::cli::SceneArgs;
@@ -85,7 +85,11 @@ pub fn run(json: bool, out: Option<&Path>, quick: bool) -> Result<()> {
     if let Some(out) = out {
         check_parent(out)?;
     }
-    let (width, height, reps, spp) = if quick { (256, 192, 1, 1) } else { (1024, 768, 5, 8) };
+    let (width, height, reps, spp) = if quick {
+        (256, 192, 1, 1)
+    } else {
+        (1024, 768, 5, 8)
+    };
     let gpu = GpuContext::new().and_then(|ctx| {
         let pass = GBufferPass::new(&ctx)?;
         Ok((ctx, pass))
@@ -102,7 +106,9 @@ pub fn run(json: bool, out: Option<&Path>, quick: bool) -> Result<()> {
         // Buffers reused across frames, as a renderer would: the time is the work, not the
         // first touch of fresh memory.
         let (mut frame, mut fragments) = (GBuffer::empty(), rasterize(&scene.mesh, &cam));
-        let gbuffer_s = time(reps, || frame.rasterize_into(&scene.mesh, &cam, &mut fragments));
+        let gbuffer_s = time(reps, || {
+            frame.rasterize_into(&scene.mesh, &cam, &mut fragments)
+        });
         let gbuffer_gpu = match &gpu {
             Ok((ctx, pass)) => Some(gpu_gbuffer_time(ctx, pass, &scene.mesh, &cam, reps)?),
             Err(_) => None,
@@ -174,7 +180,11 @@ fn gpu_gbuffer_time(
     }
     Ok(GpuTime {
         ms: median(times),
-        method: if timer.is_some() { TimingMethod::GpuTimestamps } else { TimingMethod::WallClock },
+        method: if timer.is_some() {
+            TimingMethod::GpuTimestamps
+        } else {
+            TimingMethod::WallClock
+        },
     })
 }
 
@@ -186,15 +196,32 @@ fn print_table(b: &Bench) {
         b.repetitions,
         b.machine.cpu,
         b.machine.threads,
-        b.machine.adapter.as_ref().map_or("none".to_string(), |a| a.to_string())
+        b.machine
+            .adapter
+            .as_ref()
+            .map_or("none".to_string(), |a| a.to_string())
     );
     println!(
         "{:<12} {:>9} {:>10} {:>16} {:>16} {:>16} {:>16}",
-        "scene", "triangles", "BVH ms", "G-buffer CPU ms", "G-buffer GPU ms", "AO R=0.5 Mray/s", "AO R=inf Mray/s"
+        "scene",
+        "triangles",
+        "BVH ms",
+        "G-buffer CPU ms",
+        "G-buffer GPU ms",
+        "AO R=0.5 Mray/s",
+        "AO R=inf Mray/s"
     );
     for s in &b.scenes {
         let gpu = s.gbuffer_gpu.as_ref().map_or("-".to_string(), |g| {
-            format!("{:.2}{}", g.ms, if g.method == TimingMethod::WallClock { " (wall)" } else { "" })
+            format!(
+                "{:.2}{}",
+                g.ms,
+                if g.method == TimingMethod::WallClock {
+                    " (wall)"
+                } else {
+                    ""
+                }
+            )
         });
         println!(
             "{:<12} {:>9} {:>10.1} {:>16.2} {:>16} {:>16.2} {:>16.2}",

@@ -18,9 +18,8 @@ pub fn run(reference: &Path, test: &Path, heatmap: Option<&Path>, json: bool) ->
     }
     let r = read_exr(reference).context("reading the reference image")?;
     let t = read_exr(test).context("reading the test image")?;
-    let c = compare(&r, &t).with_context(|| {
-        format!("comparing {} with {}", test.display(), reference.display())
-    })?;
+    let c = compare(&r, &t)
+        .with_context(|| format!("comparing {} with {}", test.display(), reference.display()))?;
     if let Some(h) = heatmap {
         let (e, mask) = signed_error(&r, &t)?;
         Rgb8::signed(r.width, r.height, &mask, &e, c.max_abs as f32)
@@ -30,7 +29,10 @@ pub fn run(reference: &Path, test: &Path, heatmap: Option<&Path>, json: bool) ->
     if json {
         println!("{}", serde_json::to_string_pretty(&c)?);
     } else {
-        println!("channel   {} ({}×{}, {} pixels compared, {} coverage mismatches)", c.channel, c.width, c.height, c.pixels, c.coverage_mismatch);
+        println!(
+            "channel   {} ({}×{}, {} pixels compared, {} coverage mismatches)",
+            c.channel, c.width, c.height, c.pixels, c.coverage_mismatch
+        );
         println!("rmse      {:.6}", c.rmse);
         println!("bias      {:+.6}", c.bias);
         println!("max abs   {:.6}", c.max_abs);
@@ -39,7 +41,11 @@ pub fn run(reference: &Path, test: &Path, heatmap: Option<&Path>, json: bool) ->
             println!("reference noise: mean variance {v:.3e}; rmse corrected for it {rc:.6}");
         }
         if let Some(h) = heatmap {
-            println!("heatmap   {} (blue: test below reference, red: above; full scale ±{:.4})", h.display(), c.max_abs);
+            println!(
+                "heatmap   {} (blue: test below reference, red: above; full scale ±{:.4})",
+                h.display(),
+                c.max_abs
+            );
         }
     }
     Ok(())

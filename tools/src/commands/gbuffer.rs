@@ -24,7 +24,10 @@ pub fn run(args: &SceneArgs, backend: Backend, out: &Path) -> Result<()> {
             eprintln!("adapter: {}", ctx.description);
             let pass = GBufferPass::new(&ctx)?;
             let mesh = GpuMesh::upload(&ctx, &scene.mesh);
-            (pass.render(&ctx, &mesh, &cam)?, ctx.description.name.clone())
+            (
+                pass.render(&ctx, &mesh, &cam)?,
+                ctx.description.name.clone(),
+            )
         }
     };
     let elapsed = start.elapsed();

@@ -11,8 +11,8 @@ use ssgi_gpu::gbuffer::{GBufferPass, GpuMesh};
 use ssgi_gpu::{AdapterDescription, GpuContext};
 use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::gbuffer::{GBuffer, GBufferDifference};
-use ssgi_reference::scene::Mesh;
 use ssgi_reference::image::png::Rgb8;
+use ssgi_reference::scene::Mesh;
 use ssgi_reference::truth::ao::AoTruthSettings;
 
 use crate::cli::SceneArgs;
@@ -119,7 +119,8 @@ pub fn run(args: &SceneArgs, out: Option<PathBuf>, spp: u32, radius: f32) -> Res
     write_with_preview(&dir.join("gbuffer.exr"), &g.to_image(), normal)?;
     for (name, view) in &gviews {
         let p = dir.join(format!("{name}.png"));
-        view.write_png(&p).with_context(|| format!("writing {}", p.display()))?;
+        view.write_png(&p)
+            .with_context(|| format!("writing {}", p.display()))?;
     }
     write_with_preview(&dir.join("ao-truth.exr"), &e.to_image(), &ao_view)?;
     let overview = Rgb8::side_by_side(&[&gviews[3].1, &gviews[1].1, &gviews[0].1, &ao_view], 4);
@@ -181,18 +182,27 @@ pub fn run(args: &SceneArgs, out: Option<PathBuf>, spp: u32, radius: f32) -> Res
 }
 
 /// The G-buffer on the GPU, its wall time and the adapter, or why not.
-fn gpu_gbuffer(mesh: &Mesh, cam: &CameraMatrices) -> ssgi_gpu::Result<(GBuffer, f64, AdapterDescription)> {
+fn gpu_gbuffer(
+    mesh: &Mesh,
+    cam: &CameraMatrices,
+) -> ssgi_gpu::Result<(GBuffer, f64, AdapterDescription)> {
     let ctx = GpuContext::new()?;
     let pass = GBufferPass::new(&ctx)?;
     let gpu_mesh = GpuMesh::upload(&ctx, mesh);
     pass.render(&ctx, &gpu_mesh, cam)?; // warm-up: pipeline compilation
     let start = Instant::now();
     let g = pass.render(&ctx, &gpu_mesh, cam)?;
-    Ok((g, start.elapsed().as_secs_f64() * 1e3, ctx.description.clone()))
+    Ok((
+        g,
+        start.elapsed().as_secs_f64() * 1e3,
+        ctx.description.clone(),
+    ))
 }
 
 fn escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
 }
 
 fn html(r: &Report) -> String {

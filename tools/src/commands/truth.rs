@@ -67,7 +67,10 @@ impl TruthRun {
 
     pub fn mean(&self) -> f64 {
         let n = self.covered().count().max(1);
-        self.covered().map(|i| self.estimate.mean[i] as f64).sum::<f64>() / n as f64
+        self.covered()
+            .map(|i| self.estimate.mean[i] as f64)
+            .sum::<f64>()
+            / n as f64
     }
 
     pub fn mean_std_error(&self) -> f64 {
