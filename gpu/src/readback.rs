@@ -26,17 +26,7 @@ pub fn read_texture_bytes(ctx: &GpuContext, texture: &wgpu::Texture) -> Result<V
     let row = size.width * texel;
     let padded =
         row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-    let staging = ctx.device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("readback_staging"),
-        size: padded as u64 * size.height as u64,
-        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    });
-    let mut encoder = ctx
-        .device
-        .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("readback_encoder"),
-        });
+    let (staging, mut encoder) = staging(ctx, padded as u64 * size.height as u64);
     encoder.copy_texture_to_buffer(
         wgpu::TexelCopyTextureInfo {
             texture,
@@ -88,21 +78,27 @@ pub fn read_buffer<T: bytemuck::Pod>(
     len: usize,
 ) -> Result<Vec<T>> {
     let bytes = (len * std::mem::size_of::<T>()) as u64;
-    let staging = ctx.device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("readback_staging"),
-        size: bytes.max(4).next_multiple_of(4),
-        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    });
-    let mut encoder = ctx
-        .device
-        .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("readback_encoder"),
-        });
+    let (staging, mut encoder) = staging(ctx, bytes.max(4).next_multiple_of(4));
     encoder.copy_buffer_to_buffer(buffer, 0, &staging, 0, bytes.next_multiple_of(4));
     ctx.queue.submit([encoder.finish()]);
     let data = map_read(ctx, &staging, "buffer")?;
     Ok(bytemuck::pod_collect_to_vec(&data[..bytes as usize]))
+}
+
+/// A mappable staging buffer of `size` bytes and an encoder to record the copy into it.
+fn staging(ctx: &GpuContext, size: u64) -> (wgpu::Buffer, wgpu::CommandEncoder) {
+    let buffer = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("readback_staging"),
+        size,
+        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let encoder = ctx
+        .device
+        .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("readback_encoder"),
+        });
+    (buffer, encoder)
 }
 
 /// Map a staging buffer for reading, wait for it and copy its contents out.
