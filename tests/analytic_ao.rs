@@ -10,13 +10,22 @@ use common::{quads_obj, scene_toml, tmp_dir, write_scene};
 use ssgi::reference::bvh::Tracer;
 use ssgi::reference::gbuffer::GBuffer;
 use ssgi::reference::scene::Scene;
-use ssgi::reference::truth::ao::{AoTruthSettings, ao_truth, ao_truth_pixel};
+use ssgi::reference::truth::ao::{AoFalloff, AoTruthSettings, AoWeight, ao_truth, ao_truth_pixel};
 
 const L: f32 = 500.0;
 const SPP: u32 = 16384;
 
 /// (estimate, standard error, world position) at the centre pixel.
 fn centre(scene: &Scene, radius: f32) -> (f64, f64, glam::Vec3) {
+    centre_with(scene, radius, AoWeight::Cosine, AoFalloff::None)
+}
+
+fn centre_with(
+    scene: &Scene,
+    radius: f32,
+    weight: AoWeight,
+    falloff: AoFalloff,
+) -> (f64, f64, glam::Vec3) {
     let cam = scene.matrices().unwrap();
     let g = GBuffer::rasterize(&scene.mesh, &cam);
     let tracer = Tracer::build(&scene.mesh);
@@ -24,6 +33,8 @@ fn centre(scene: &Scene, radius: f32) -> (f64, f64, glam::Vec3) {
         spp: SPP,
         seed: 3,
         radius,
+        weight,
+        falloff,
     };
     let (i, j) = (scene.width / 2, scene.height / 2);
     let (m, v) = ao_truth_pixel(&tracer, &g, &cam, &s, i, j).expect("centre pixel is covered");
@@ -59,6 +70,7 @@ fn open_plane_is_unoccluded_for_every_radius() {
             spp: 64,
             seed: 1,
             radius,
+            ..Default::default()
         };
         let e = ao_truth(&tracer, &g, &cam, &s, &|_| {}).unwrap();
         let covered = e.coverage.iter().filter(|&&c| c).count();
@@ -152,4 +164,54 @@ fn shipped_analytic_scenes_match_too() {
     let plane = common::shipped("plane", 64, 64);
     let (a, _, _) = centre(&plane, f32::INFINITY);
     assert_eq!(a, 1.0);
+}
+
+#[test]
+fn slab_with_uniform_weight_and_quadratic_falloff() {
+    // With a = h/R < 1, the ceiling is hit at t = h / cos θ when cos θ > a:
+    //   uniform, no falloff:      A = (1/2π) ∫ V dω = a
+    //   uniform, quadratic:       A = 1 − ∫_a^1 (1 − a²/c²) dc = 1 − (1 − a)²
+    //   cosine, quadratic:        A = 1 − 2 ∫_a^1 c (1 − a²/c²) dc = a² (1 + 2 ln(1/a))
+    let h = 0.7f64;
+    let dir = tmp_dir("analytic_slab_weights");
+    let floor = [[-L, 0.0, L], [L, 0.0, L], [L, 0.0, -L], [-L, 0.0, -L]];
+    let ceiling = [
+        [-L, h as f32, -L],
+        [L, h as f32, -L],
+        [L, h as f32, L],
+        [-L, h as f32, L],
+    ];
+    let path = write_scene(
+        &dir,
+        "slab",
+        &scene_toml([-0.4, 0.45, 1.5], [0.2, 0.0, -0.3], 45.0),
+        &quads_obj(&[floor, ceiling]),
+    );
+    let scene = Scene::load(&path).unwrap();
+    for radius in [1.0f32, 1.5, 3.0] {
+        let a = h / radius as f64;
+        let cases = [
+            (AoWeight::Uniform, AoFalloff::None, a),
+            (
+                AoWeight::Uniform,
+                AoFalloff::Quadratic,
+                1.0 - (1.0 - a).powi(2),
+            ),
+            (
+                AoWeight::Cosine,
+                AoFalloff::Quadratic,
+                a * a * (1.0 + 2.0 * (1.0 / a).ln()),
+            ),
+        ];
+        for (weight, falloff, expected) in cases {
+            let (est, se, _) = centre_with(&scene, radius, weight, falloff);
+            assert_within(
+                &format!("slab R = {radius} {weight:?} {falloff:?}"),
+                est,
+                se,
+                expected,
+                0.0,
+            );
+        }
+    }
 }

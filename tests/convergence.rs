@@ -23,6 +23,7 @@ fn rmse_falls_like_one_over_sqrt_n() {
             spp,
             seed,
             radius: 0.5,
+            ..Default::default()
         };
         ao_truth(&tracer, &g, &cam, &s, &|_| {}).unwrap()
     };

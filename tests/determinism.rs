@@ -26,6 +26,7 @@ fn gbuffer_and_truth_are_bit_identical_for_1_and_3_threads() {
                 spp: 16,
                 seed: 9,
                 radius: 1.0,
+                ..Default::default()
             };
             let e = ao_truth(&tracer, &g, &cam, &s, &|_| {}).unwrap();
             (g, e)
@@ -45,6 +46,7 @@ fn gbuffer_and_truth_are_bit_identical_for_1_and_3_threads() {
         spp: 16,
         seed: 10,
         radius: 1.0,
+        ..Default::default()
     };
     let e = ao_truth(&Tracer::build(&scene.mesh), &g1, &cam, &s, &|_| {}).unwrap();
     assert_ne!(bits(&e.mean), bits(&e1.mean));

@@ -85,6 +85,24 @@ impl Tracer {
         })
     }
 
+    /// The closest hit along unit `dir` with t ∈ (0, tmax], ignoring primitive `skip`.
+    pub fn closest_skipping(&self, origin: Vec3, dir: Vec3, tmax: f32, skip: u32) -> Option<Hit> {
+        let ray = Ray::new(origin.into(), dir.into(), 0.0, tmax);
+        let mut hit = RayHit::none();
+        self.bvh
+            .ray_traverse(ray, &mut hit, |r, id| {
+                if self.prim_of[id] == skip {
+                    f32::INFINITY
+                } else {
+                    self.tris[id].intersect(r)
+                }
+            })
+            .then(|| Hit {
+                t: hit.t,
+                prim: self.prim_of[hit.primitive_id as usize],
+            })
+    }
+
     /// The closest hit along unit `dir` with t ∈ [tmin, tmax].
     pub fn closest(&self, origin: Vec3, dir: Vec3, tmin: f32, tmax: f32) -> Option<Hit> {
         let ray = Ray::new(origin.into(), dir.into(), tmin, tmax);

@@ -32,15 +32,8 @@ pub enum Command {
         /// The quantity to estimate.
         #[arg(long, value_enum)]
         quantity: Quantity,
-        /// Rays per pixel.
-        #[arg(long, default_value_t = 256)]
-        spp: u32,
-        /// Seed of the per-pixel hash; different seeds give independent estimates.
-        #[arg(long, default_value_t = 0)]
-        seed: u32,
-        /// AO radius R in metres, or `inf` for unbounded.
-        #[arg(long, default_value = "inf", allow_negative_numbers = true)]
-        radius: f32,
+        #[command(flatten)]
+        ao: AoArgs,
         /// Output EXR file.
         #[arg(long)]
         out: PathBuf,
@@ -85,6 +78,56 @@ pub enum Command {
         #[arg(long)]
         quick: bool,
     },
+}
+
+/// Settings of the ground-truth AO.
+#[derive(Args, Debug, Clone, Copy)]
+pub struct AoArgs {
+    /// Rays per pixel.
+    #[arg(long, default_value_t = 256)]
+    pub spp: u32,
+    /// Seed of the per-pixel hash; different seeds give independent estimates.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u32,
+    /// AO radius R in metres, or `inf` for unbounded.
+    #[arg(long, default_value = "inf", allow_negative_numbers = true)]
+    pub radius: f32,
+    /// Direction weighting: cosine (1/π ∫ V cos θ dω) or uniform (1/2π ∫ V dω).
+    #[arg(long, value_enum, default_value_t = Weight::Cosine)]
+    pub weight: Weight,
+    /// Distance falloff of occlusion within R: none, or quadratic W(t) = 1 − t²/R².
+    #[arg(long, value_enum, default_value_t = Falloff::None)]
+    pub falloff: Falloff,
+}
+
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Weight {
+    Cosine,
+    Uniform,
+}
+
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Falloff {
+    None,
+    Quadratic,
+}
+
+impl From<Weight> for ssgi_reference::truth::ao::AoWeight {
+    fn from(w: Weight) -> Self {
+        match w {
+            Weight::Cosine => Self::Cosine,
+            Weight::Uniform => Self::Uniform,
+        }
+    }
+}
+
+impl From<Falloff> for ssgi_reference::truth::ao::AoFalloff {
+    fn from(f: Falloff) -> Self {
+        match f {
+            Falloff::None => Self::None,
+            Falloff::Quadratic => Self::Quadratic,
+        }
+    }
 }
 
 /// The scene and its resolution.

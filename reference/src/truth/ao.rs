@@ -9,6 +9,12 @@
 //! allowed). Sampling ω with the cosine density p(ω) = cos θ / π makes the estimator simply the
 //! fraction of unoccluded rays: Â = (1/N) Σ V_R(x, ω_k).
 //!
+//! Screen-space techniques estimate variants of it, so the truth has them too:
+//! - weight `Uniform`: A = (1/2π) ∫ V_R dω (solid angle, no cosine), sampled uniformly;
+//! - falloff `Quadratic`: an occluder at distance t < R occludes only W(t) = 1 − t²/R² (the
+//!   attenuation of HBAO), so each sample contributes 1 − W(t) = t²/R² when it hits, 1 when not:
+//!   A = 1 − E[(1 − V_R) W(t)].
+//!
 //! Directions of the shading hemisphere that point below the geometric surface (possible with
 //! interpolated vertex normals) would enter the surface itself, so they count as occluded.
 //! Rays start at the G-buffer's point, offset along the geometric normal (see
@@ -25,11 +31,31 @@ use crate::camera::CameraMatrices;
 use crate::error::{Error, Result};
 use crate::gbuffer::GBuffer;
 use crate::hash::{pcg4d, unit_float};
-use crate::sampling::{cosine_hemisphere, orthonormal_basis};
+use crate::sampling::{cosine_hemisphere, orthonormal_basis, uniform_hemisphere};
 use crate::truth::{Estimate, mean_and_variance};
 
 /// Largest accepted sample count per pixel.
 pub const MAX_SPP: u32 = 1 << 20;
+
+/// How directions are weighted in the accessibility integral.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum AoWeight {
+    /// (1/π) ∫ V cos θ dω: the physical (irradiance) accessibility.
+    #[default]
+    Cosine,
+    /// (1/2π) ∫ V dω: solid angle only.
+    Uniform,
+}
+
+/// How much an occluder at distance t < R occludes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum AoFalloff {
+    /// Fully, whatever its distance within R.
+    #[default]
+    None,
+    /// W(t) = 1 − t²/R² (needs a finite R).
+    Quadratic,
+}
 
 /// Settings of the ground-truth AO estimator.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -40,6 +66,10 @@ pub struct AoTruthSettings {
     pub seed: u32,
     /// Occlusion radius R, metres; `f32::INFINITY` for unbounded (the default).
     pub radius: f32,
+    /// Direction weighting (default cosine).
+    pub weight: AoWeight,
+    /// Distance falloff (default none).
+    pub falloff: AoFalloff,
 }
 
 impl Default for AoTruthSettings {
@@ -48,6 +78,8 @@ impl Default for AoTruthSettings {
             spp: 256,
             seed: 0,
             radius: f32::INFINITY,
+            weight: AoWeight::Cosine,
+            falloff: AoFalloff::None,
         }
     }
 }
@@ -64,6 +96,12 @@ impl AoTruthSettings {
             return Err(Error::setting(
                 "radius",
                 format!("must be positive (or inf), got {}", self.radius),
+            ));
+        }
+        if self.falloff == AoFalloff::Quadratic && !self.radius.is_finite() {
+            return Err(Error::setting(
+                "falloff",
+                "quadratic falloff needs a finite radius",
             ));
         }
         Ok(())
@@ -89,19 +127,36 @@ pub fn ao_truth_pixel(
     let origin = offset_origin(x, ng);
     let (t, b) = orthonormal_basis(n);
     let prim = g.prim[k];
-    let mut unoccluded = 0u32;
+    let inv_r2 = 1.0 / (s.radius * s.radius);
+    let (mut sum, mut sum_sq) = (0.0f64, 0.0f64);
     for sample in 0..s.spp {
         let h = pcg4d([i, j, sample, s.seed]);
-        let l = cosine_hemisphere(unit_float(h[0]), unit_float(h[1]));
+        let (u1, u2) = (unit_float(h[0]), unit_float(h[1]));
+        let l = match s.weight {
+            AoWeight::Cosine => cosine_hemisphere(u1, u2),
+            AoWeight::Uniform => uniform_hemisphere(u1, u2),
+        };
         let dir: Vec3 = t * l.x + b * l.y + n * l.z;
-        // V_R = 1 when the direction leaves the surface and nothing is hit within R.
-        if dir.dot(ng) > 0.0 && !tracer.occluded(origin, dir, s.radius, prim) {
-            unoccluded += 1;
-        }
+        // A direction into the surface itself is occluded at distance 0.
+        let value = if dir.dot(ng) <= 0.0 {
+            0.0
+        } else {
+            match s.falloff {
+                // V_R = 1 when nothing is hit within R.
+                AoFalloff::None => !tracer.occluded(origin, dir, s.radius, prim) as u32 as f32,
+                // 1 − W(t) = t²/R² for the nearest hit within R, 1 for none.
+                AoFalloff::Quadratic => {
+                    match tracer.closest_skipping(origin, dir, s.radius, prim) {
+                        Some(hit) => hit.t * hit.t * inv_r2,
+                        None => 1.0,
+                    }
+                }
+            }
+        };
+        sum += value as f64;
+        sum_sq += (value * value) as f64;
     }
-    // V is 0 or 1, so Σx² = Σx.
-    let sum = unoccluded as f64;
-    Some(mean_and_variance(sum, sum, s.spp))
+    Some(mean_and_variance(sum, sum_sq, s.spp))
 }
 
 /// Ground-truth AO for every covered pixel. `progress` is called with the number of rows just

@@ -121,6 +121,7 @@ pub fn run(json: bool, out: Option<&Path>, quick: bool) -> Result<()> {
                 spp,
                 seed: 0,
                 radius,
+                ..Default::default()
             };
             let seconds = time(reps.min(3), || ao_truth(&tracer, &g, &cam, &s, &|_| {}));
             let rays = g.coverage_count() as u64 * spp as u64;

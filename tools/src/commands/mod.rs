@@ -20,11 +20,9 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Truth {
             scene,
             quantity,
-            spp,
-            seed,
-            radius,
+            ao,
             out,
-        } => truth::run(&scene, quantity, spp, seed, radius, &out),
+        } => truth::run(&scene, quantity, &ao, &out),
         Command::Compare {
             reference,
             test,

@@ -86,6 +86,7 @@ pub fn run(args: &SceneArgs, out: Option<PathBuf>, spp: u32, radius: f32) -> Res
         spp,
         seed: 0,
         radius,
+        ..Default::default()
     };
     settings.validate().context("ground-truth settings")?;
     let scene = scenes::load(args)?;

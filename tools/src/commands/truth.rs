@@ -11,20 +11,26 @@ use ssgi_reference::scene::Scene;
 use ssgi_reference::truth::Estimate;
 use ssgi_reference::truth::ao::{AoTruthSettings, ao_truth};
 
-use crate::cli::{Quantity, SceneArgs};
+use crate::cli::{AoArgs, Quantity, SceneArgs};
 use crate::output::{check_exr_path, write_with_preview};
 use crate::{progress, scenes};
 
-pub fn run(
-    args: &SceneArgs,
-    quantity: Quantity,
-    spp: u32,
-    seed: u32,
-    radius: f32,
-    out: &Path,
-) -> Result<()> {
+pub fn run(args: &SceneArgs, quantity: Quantity, ao: &AoArgs, out: &Path) -> Result<()> {
+    let AoArgs {
+        spp,
+        seed,
+        radius,
+        weight,
+        falloff,
+    } = *ao;
     check_exr_path(out)?;
-    let settings = AoTruthSettings { spp, seed, radius };
+    let settings = AoTruthSettings {
+        spp,
+        seed,
+        radius,
+        weight: weight.into(),
+        falloff: falloff.into(),
+    };
     settings.validate().context("ground-truth settings")?;
     let scene = scenes::load(args)?;
     let result = match quantity {
@@ -35,13 +41,15 @@ pub fn run(
     let preview = Rgb8::scalar(e.width, e.height, cov, &e.mean);
     write_with_preview(out, &e.to_image(), &preview)?;
     eprintln!(
-        "truth ao: {} {}×{}, {} spp, R = {} m: mean A = {:.4}, mean std. error {:.2e}; \
-         BVH {:.1} ms, {:.2} s, {:.1} Mrays/s → {}",
+        "truth ao: {} {}×{}, {} spp, R = {} m, {:?} weight, {:?} falloff: mean A = {:.4}, \
+         mean std. error {:.2e}; BVH {:.1} ms, {:.2} s, {:.1} Mrays/s → {}",
         scene.name,
         e.width,
         e.height,
         spp,
         radius,
+        settings.weight,
+        settings.falloff,
         result.mean(),
         result.mean_std_error(),
         result.bvh_ms,
