@@ -2,7 +2,9 @@
 //! reflection), and every shader module through naga's validator. Needs no GPU.
 
 use ssgi::gpu::shaders;
-use ssgi::reference::params::{CameraParams, GpuParams, HashParams};
+use ssgi::reference::params::{
+    BlurParams, CameraParams, GpuParams, GtaoParams, HashParams, HbaoParams, SsaoParams,
+};
 
 /// Compare a Rust block with the WGSL struct of the same name in `source`.
 fn layout_matches<T: GpuParams>(source: &str) -> Result<(), String> {
@@ -32,6 +34,10 @@ fn layout_matches<T: GpuParams>(source: &str) -> Result<(), String> {
 fn parameter_blocks_match_their_wgsl_twins() {
     layout_matches::<CameraParams>(&shaders::gbuffer()).unwrap();
     layout_matches::<HashParams>(&shaders::hash()).unwrap();
+    layout_matches::<SsaoParams>(&shaders::ssao()).unwrap();
+    layout_matches::<HbaoParams>(&shaders::hbao()).unwrap();
+    layout_matches::<GtaoParams>(&shaders::gtao()).unwrap();
+    layout_matches::<BlurParams>(&shaders::ao_blur()).unwrap();
 }
 
 #[test]

@@ -16,6 +16,7 @@ use ssgi_reference::params::CameraParams;
 use ssgi_reference::raster::NO_PRIMITIVE;
 use ssgi_reference::scene::Mesh;
 
+use crate::ao::GpuGBuffer;
 use crate::context::GpuContext;
 use crate::error::Result;
 use crate::readback::read_texture_u32;
@@ -189,6 +190,25 @@ impl GBufferPass {
         Ok((g, ms))
     }
 
+    /// Render and keep the G-buffer on the GPU for the passes that read it (only the coverage
+    /// mask is read back).
+    pub fn render_for_passes(
+        &self,
+        ctx: &GpuContext,
+        mesh: &GpuMesh,
+        cam: &CameraMatrices,
+    ) -> Result<GpuGBuffer> {
+        let (targets, _) = self.draw(ctx, mesh, cam, None)?;
+        let prim = read_texture_u32(ctx, &targets[4])?;
+        Ok(GpuGBuffer {
+            position: targets[0].clone(),
+            normal: targets[1].clone(),
+            width: cam.width,
+            height: cam.height,
+            coverage: prim.iter().map(|&p| p != NO_PRIMITIVE).collect(),
+        })
+    }
+
     /// Record, submit and wait for the pass; returns the render targets.
     pub fn draw(
         &self,
@@ -216,7 +236,9 @@ impl GBufferPass {
                     sample_count: 1,
                     dimension: wgpu::TextureDimension::D2,
                     format,
-                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                        | wgpu::TextureUsages::COPY_SRC
+                        | wgpu::TextureUsages::TEXTURE_BINDING,
                     view_formats: &[],
                 })
             };

@@ -3,9 +3,11 @@
 //! - [`context`]: the headless device, chosen by `WGPU_BACKEND` / `WGPU_ADAPTER_NAME`;
 //! - [`readback`] and [`upload`]: the one way data goes to and comes back from the GPU;
 //! - [`gbuffer`]: the G-buffer render pass (twin of `ssgi_reference::gbuffer`);
+//! - [`ao`]: SSAO, HBAO, GTAO and their blur (twins of `ssgi_reference::ao`);
 //! - [`hash`]: the WGSL `pcg4d` (twin of `ssgi_reference::hash`), evaluated by a compute pass;
 //! - [`shaders`]: the WGSL sources, assembled from `shaders/`.
 
+pub mod ao;
 pub mod context;
 pub mod error;
 pub mod gbuffer;

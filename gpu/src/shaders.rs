@@ -11,6 +11,29 @@ pub fn gbuffer() -> String {
     [CAMERA, include_str!("../shaders/gbuffer.wgsl")].concat()
 }
 
+/// Screen-space helpers of the AO passes (twin of `ssgi_reference::ao`).
+pub const SCREEN: &str = include_str!("../shaders/common/screen.wgsl");
+
+/// Crytek SSAO (`shaders/ao/ssao.wgsl`).
+pub fn ssao() -> String {
+    [SCREEN, include_str!("../shaders/ao/ssao.wgsl")].concat()
+}
+
+/// HBAO (`shaders/ao/hbao.wgsl`).
+pub fn hbao() -> String {
+    [SCREEN, include_str!("../shaders/ao/hbao.wgsl")].concat()
+}
+
+/// GTAO (`shaders/ao/gtao.wgsl`).
+pub fn gtao() -> String {
+    [SCREEN, include_str!("../shaders/ao/gtao.wgsl")].concat()
+}
+
+/// The geometry-aware AO blur (`shaders/ao/blur.wgsl`).
+pub fn ao_blur() -> String {
+    [SCREEN, include_str!("../shaders/ao/blur.wgsl")].concat()
+}
+
 /// The hash-evaluation compute pass (`shaders/hash.wgsl`).
 pub fn hash() -> String {
     [HASH, include_str!("../shaders/hash.wgsl")].concat()
@@ -18,7 +41,14 @@ pub fn hash() -> String {
 
 /// Every module, by name, for validation and layout tests.
 pub fn all() -> Vec<(&'static str, String)> {
-    vec![("gbuffer", gbuffer()), ("hash", hash())]
+    vec![
+        ("gbuffer", gbuffer()),
+        ("hash", hash()),
+        ("ssao", ssao()),
+        ("hbao", hbao()),
+        ("gtao", gtao()),
+        ("ao_blur", ao_blur()),
+    ]
 }
 
 /// Parse and validate a module with naga, returning its IR (for reflection).

@@ -6,6 +6,7 @@
 //! the ray-traced ground truth ([`truth`]), error metrics ([`metrics`]) and image files
 //! ([`image`]). No GPU code lives here.
 
+pub mod ao;
 pub mod bvh;
 pub mod camera;
 pub mod error;

@@ -56,6 +56,56 @@ gpu_params! {
     }
 }
 
+gpu_params! {
+    /// SSAO (`ssgi_reference::ao::ssao`).
+    pub struct SsaoParams {
+        /// (p00, p11, width, height) of [`crate::ao::Projection`].
+        pub projection: [f32; 4],
+        /// Sphere radius R, metres.
+        pub radius: f32,
+        /// Depth bias, metres.
+        pub bias: f32,
+        /// Kernel size N.
+        pub samples: u32,
+        /// Bit 0: hemisphere variant; bit 1: range check.
+        pub flags: u32,
+    }
+}
+
+gpu_params! {
+    /// HBAO (`ssgi_reference::ao::hbao`).
+    pub struct HbaoParams {
+        pub projection: [f32; 4],
+        pub radius: f32,
+        /// Radians.
+        pub angle_bias: f32,
+        pub directions: u32,
+        /// Low 16 bits: steps per direction; bit 16: attenuation on.
+        pub steps: u32,
+    }
+}
+
+gpu_params! {
+    /// GTAO (`ssgi_reference::ao::gtao`).
+    pub struct GtaoParams {
+        pub projection: [f32; 4],
+        pub radius: f32,
+        pub slices: u32,
+        pub steps: u32,
+        pub pad0: u32,
+    }
+}
+
+gpu_params! {
+    /// The geometry-aware blur (`ssgi_reference::ao::blur`).
+    pub struct BlurParams {
+        pub depth_threshold: f32,
+        pub normal_threshold: f32,
+        pub width: u32,
+        pub height: u32,
+    }
+}
+
 impl CameraParams {
     pub fn new(cam: &crate::camera::CameraMatrices) -> CameraParams {
         let cols = |m: Mat4| m.to_cols_array_2d();

@@ -10,6 +10,8 @@ pub struct Tolerance {
     pub coverage_fraction: f64,
     /// Per channel-name prefix: bound on max |error| / (1 + |expected|).
     pub channel_max_scaled: &'static [(&'static str, f64)],
+    /// Per channel-name prefix: bound on the 99.9th percentile of |error| (empty: none).
+    pub channel_p999: &'static [(&'static str, f64)],
     /// Per integer channel: largest fraction of compared pixels that may differ.
     pub id_fraction: f64,
     /// Compare float channels only where this integer channel agrees.
@@ -45,6 +47,18 @@ impl Tolerance {
                     "channel {}: max scaled error {:.3e} > {bound:.1e}",
                     c.name, c.max_scaled
                 ));
+            }
+            let p999 = self
+                .channel_p999
+                .iter()
+                .find(|(prefix, _)| c.name.starts_with(prefix));
+            if let Some((_, p)) = p999 {
+                if c.p999 > *p {
+                    return Err(format!(
+                        "channel {}: 99.9th percentile error {:.3e} > {p:.1e}",
+                        c.name, c.p999
+                    ));
+                }
             }
         }
         for (name, n) in &d.id_mismatch {
@@ -84,10 +98,42 @@ pub const GBUFFER: Tolerance = Tolerance {
         // Albedo is copied, not computed.
         ("albedo.", 0.0),
     ],
+    channel_p999: &[],
     // The same primitive wherever coverage agrees, except depth ties between coplanar
     // overlapping triangles, which f32 rounding of the interpolated depth decides (the test
     // checks that every differing pixel is such a tie).
     id_fraction: 5e-4,
     ids_agree: Some("primid"),
     why: "f32 interpolation on both sides; depth ties of coplanar triangles",
+};
+
+/// An AO pass fed the CPU's own G-buffer. Measured on lavapipe (Cornell box 192², courtyard
+/// 256×192): SSAO and its hemisphere variant bit-identical; HBAO ≤ 6e-7; GTAO ≤ 1.3e-4, raw
+/// and blurred.
+pub const AO: Tolerance = Tolerance {
+    name: "ao",
+    coverage_fraction: 0.0,
+    // GTAO calls acos, cos and sin per slice; WGSL only promises a few ulps (absolute error
+    // 2^-11 for acos near ±1 in the spec's accuracy table), and the arcs amplify that.
+    channel_max_scaled: &[("Y", 1e-3)],
+    channel_p999: &[("Y", 1e-3)],
+    id_fraction: 0.0,
+    ids_agree: None,
+    why: "same inputs; WGSL transcendental precision (GTAO)",
+};
+
+/// GPU G-buffer → GPU AO against CPU G-buffer → CPU AO. Measured: Cornell box within 2e-6
+/// everywhere; on the courtyard p99.9 ≤ 8e-5 but up to 0.2 at a handful of pixels.
+pub const AO_PIPELINE: Tolerance = Tolerance {
+    name: "ao_pipeline",
+    coverage_fraction: 1e-4,
+    // The two G-buffers differ by ~1e-6 m and at a few depth-tied pixels (see GBUFFER); where
+    // a sample or horizon lands exactly on such a difference its comparison flips, which moves
+    // that pixel by one direction's worth (1/N_d = 0.125 for HBAO's 8) or two: bounded here,
+    // while the 99.9th percentile must stay at the level-1 precision.
+    channel_max_scaled: &[("Y", 0.25)],
+    channel_p999: &[("Y", 1e-3)],
+    id_fraction: 0.0,
+    ids_agree: None,
+    why: "sample comparisons flipped by G-buffer rounding at a few pixels",
 };

@@ -1,0 +1,97 @@
+// Ground-truth AO: twin of ssgi_reference::ao::gtao (see it for the equations). The raw value
+// is not clamped; the blur clamps.
+
+const PI: f32 = 3.141592653589793;
+const HALF_PI: f32 = 1.5707963267948966;
+
+struct GtaoParams {
+    projection: vec4<f32>,
+    radius: f32,
+    slices: u32,
+    steps: u32,
+    pad0: u32,
+}
+
+@group(0) @binding(0) var<uniform> params: GtaoParams;
+@group(0) @binding(1) var gbuffer_position: texture_2d<u32>;
+@group(0) @binding(2) var gbuffer_normal: texture_2d<u32>;
+@group(0) @binding(3) var<storage, read> pattern: array<vec4<f32>, 16>;
+@group(0) @binding(4) var<storage, read_write> ao: array<f32>;
+
+@compute @workgroup_size(8, 8)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let size = vec2<u32>(params.projection.zw);
+    if id.x >= size.x || id.y >= size.y {
+        return;
+    }
+    let k = id.y * size.x + id.x;
+    let pd = load_f32x4(gbuffer_position, vec2<i32>(id.xy));
+    if pd.w <= 0.0 {
+        ao[k] = 0.0;
+        return;
+    }
+    let p = pd.xyz;
+    let n = load_f32x4(gbuffer_normal, vec2<i32>(id.xy)).xyz;
+    let rp = pattern[tile_index(id.xy)];
+    let r_px = params.radius * pixels_per_metre(params.projection, pd.w);
+    let v = normalize(-p);
+    let centre = vec2<f32>(id.xy) + 0.5;
+    let step = max(r_px - 1.0, 0.0) / f32(params.steps);
+    let r2_max = params.radius * params.radius;
+    var visibility = 0.0;
+    for (var slice = 0u; slice < params.slices; slice++) {
+        let phi = PI * (f32(slice) + rp.x) / f32(params.slices);
+        let s = sin(phi);
+        let c = cos(phi);
+        let screen = vec2<f32>(c, -s);
+        let dir = vec3<f32>(c, s, 0.0);
+        let ortho = dir - v * dot(dir, v);
+        let axis = normalize(cross(ortho, v));
+        let n_proj = n - axis * dot(n, axis);
+        let len = length(n_proj);
+        if len < 1e-6 {
+            continue;
+        }
+        var sign = 1.0;
+        if dot(ortho, n_proj) < 0.0 {
+            sign = -1.0;
+        }
+        let cos_n = clamp(dot(n_proj, v) / len, -1.0, 1.0);
+        let gamma = sign * acos(cos_n);
+        var horizon = array<f32, 2>(cos(gamma + HALF_PI), cos(gamma - HALF_PI));
+        if r_px > 1.0 {
+            for (var t = 0u; t < params.steps; t++) {
+                let offset = screen * (1.0 + (f32(t) + rp.y) * step);
+                for (var side = 0u; side < 2u; side++) {
+                    var q = centre + offset;
+                    if side == 1u {
+                        q = centre - offset;
+                    }
+                    let pix = pixel_of(params.projection, q);
+                    if pix.x < 0 {
+                        continue;
+                    }
+                    let sd = load_f32x4(gbuffer_position, pix);
+                    if sd.w <= 0.0 {
+                        continue;
+                    }
+                    let dv = sd.xyz - p;
+                    let r2 = dot(dv, dv);
+                    if r2 >= r2_max || r2 == 0.0 {
+                        continue;
+                    }
+                    horizon[side] = max(horizon[side], dot(dv, v) / sqrt(r2));
+                }
+            }
+        }
+        var h0 = -acos(clamp(horizon[1], -1.0, 1.0));
+        var h1 = acos(clamp(horizon[0], -1.0, 1.0));
+        h0 = gamma + clamp(h0 - gamma, -HALF_PI, HALF_PI);
+        h1 = gamma + clamp(h1 - gamma, -HALF_PI, HALF_PI);
+        let sin_g = sin(gamma);
+        let arc0 = (cos_n + 2.0 * h0 * sin_g - cos(2.0 * h0 - gamma)) * 0.25;
+        let arc1 = (cos_n + 2.0 * h1 * sin_g - cos(2.0 * h1 - gamma)) * 0.25;
+        visibility += len * (arc0 + arc1);
+    }
+    ao[k] = visibility / f32(params.slices);
+}

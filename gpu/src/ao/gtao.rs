@@ -1,0 +1,53 @@
+//! GTAO on the GPU: twin of `ssgi_reference::ao::gtao`.
+
+use ssgi_reference::ao::gtao::GtaoSettings;
+use ssgi_reference::ao::rotation_pattern;
+use ssgi_reference::camera::CameraMatrices;
+
+use crate::ao::blur::BlurPass;
+use crate::ao::{AoRun, ComputePass, GpuGBuffer, run_technique};
+use crate::context::GpuContext;
+use crate::error::Result;
+use crate::timing::GpuTimer;
+use crate::{shaders, upload};
+
+pub struct GtaoPass {
+    raw: ComputePass,
+    blur: BlurPass,
+}
+
+impl GtaoPass {
+    pub fn new(ctx: &GpuContext) -> Result<GtaoPass> {
+        Ok(GtaoPass {
+            raw: ComputePass::new(ctx, "gtao", shaders::gtao())?,
+            blur: BlurPass::new(ctx)?,
+        })
+    }
+
+    /// GTAO with the settings' blur; `raw_only` skips the blur and returns the unclamped raw
+    /// value (what the reference's `gtao_raw` returns).
+    pub fn run(
+        &self,
+        ctx: &GpuContext,
+        gb: &GpuGBuffer,
+        cam: &CameraMatrices,
+        s: &GtaoSettings,
+        raw_only: bool,
+        timer: Option<&GpuTimer>,
+    ) -> Result<AoRun> {
+        let params = upload::uniform(ctx, "gtao_params", &s.params(cam));
+        let pattern = upload::storage(ctx, "gtao_pattern", &rotation_pattern());
+        let blur = (s.blur && !raw_only).then_some((&self.blur, &s.blur_settings));
+        // Without the blur the reference clamps the final value, except for the raw image.
+        run_technique(
+            ctx,
+            gb,
+            &self.raw,
+            &params,
+            &[&pattern],
+            blur,
+            !raw_only,
+            timer,
+        )
+    }
+}

@@ -1,0 +1,42 @@
+//! HBAO on the GPU: twin of `ssgi_reference::ao::hbao`.
+
+use ssgi_reference::ao::hbao::HbaoSettings;
+use ssgi_reference::ao::rotation_pattern;
+use ssgi_reference::camera::CameraMatrices;
+
+use crate::ao::blur::BlurPass;
+use crate::ao::{AoRun, ComputePass, GpuGBuffer, run_technique};
+use crate::context::GpuContext;
+use crate::error::Result;
+use crate::timing::GpuTimer;
+use crate::{shaders, upload};
+
+pub struct HbaoPass {
+    raw: ComputePass,
+    blur: BlurPass,
+}
+
+impl HbaoPass {
+    pub fn new(ctx: &GpuContext) -> Result<HbaoPass> {
+        Ok(HbaoPass {
+            raw: ComputePass::new(ctx, "hbao", shaders::hbao())?,
+            blur: BlurPass::new(ctx)?,
+        })
+    }
+
+    /// HBAO with the settings' blur; `raw_only` skips the blur whatever the settings say.
+    pub fn run(
+        &self,
+        ctx: &GpuContext,
+        gb: &GpuGBuffer,
+        cam: &CameraMatrices,
+        s: &HbaoSettings,
+        raw_only: bool,
+        timer: Option<&GpuTimer>,
+    ) -> Result<AoRun> {
+        let params = upload::uniform(ctx, "hbao_params", &s.params(cam));
+        let pattern = upload::storage(ctx, "hbao_pattern", &rotation_pattern());
+        let blur = (s.blur && !raw_only).then_some((&self.blur, &s.blur_settings));
+        run_technique(ctx, gb, &self.raw, &params, &[&pattern], blur, false, timer)
+    }
+}

@@ -1,0 +1,265 @@
+//! The AO passes on the GPU: twins of `ssgi_reference::ao`. Each is a compute pass over the
+//! G-buffer textures writing one f32 per pixel into a storage buffer.
+
+pub mod blur;
+pub mod gtao;
+pub mod hbao;
+pub mod ssao;
+
+use ssgi_reference::ao::AoImage;
+use ssgi_reference::gbuffer::GBuffer;
+
+use crate::context::GpuContext;
+use crate::error::Result;
+use crate::readback::read_buffer;
+use crate::timing::GpuTimer;
+
+/// The G-buffer as the AO passes read it: view position + linear depth and shading normal,
+/// f32 bit patterns in `Rgba32Uint` textures (uncovered pixels have depth 0), plus the
+/// coverage mask for the images read back.
+pub struct GpuGBuffer {
+    pub position: wgpu::Texture,
+    pub normal: wgpu::Texture,
+    pub width: u32,
+    pub height: u32,
+    pub coverage: Vec<bool>,
+}
+
+impl GpuGBuffer {
+    /// Upload a CPU G-buffer (for testing a pass on exactly the reference's input).
+    pub fn upload(ctx: &GpuContext, g: &GBuffer) -> GpuGBuffer {
+        let texels = |f: &dyn Fn(usize) -> [f32; 4]| -> Vec<u32> {
+            (0..g.len()).flat_map(|i| f(i).map(f32::to_bits)).collect()
+        };
+        let position = texels(&|i| {
+            let p = g.position[i];
+            [p.x, p.y, p.z, if g.covered(i) { g.depth[i] } else { 0.0 }]
+        });
+        let normal = texels(&|i| {
+            let n = g.normal[i];
+            [n.x, n.y, n.z, 0.0]
+        });
+        GpuGBuffer {
+            position: texture_with(ctx, "ao_gbuffer_position", g.width, g.height, &position),
+            normal: texture_with(ctx, "ao_gbuffer_normal", g.width, g.height, &normal),
+            width: g.width,
+            height: g.height,
+            coverage: (0..g.len()).map(|i| g.covered(i)).collect(),
+        }
+    }
+
+    pub fn pixel_count(&self) -> usize {
+        self.width as usize * self.height as usize
+    }
+}
+
+/// An `Rgba32Uint` texture holding `data` (4 u32 per texel).
+fn texture_with(
+    ctx: &GpuContext,
+    label: &str,
+    width: u32,
+    height: u32,
+    data: &[u32],
+) -> wgpu::Texture {
+    let size = wgpu::Extent3d {
+        width,
+        height,
+        depth_or_array_layers: 1,
+    };
+    let texture = ctx.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
+        size,
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu::TextureFormat::Rgba32Uint,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+        view_formats: &[],
+    });
+    ctx.queue.write_texture(
+        wgpu::TexelCopyTextureInfo {
+            texture: &texture,
+            mip_level: 0,
+            origin: wgpu::Origin3d::ZERO,
+            aspect: wgpu::TextureAspect::All,
+        },
+        bytemuck::cast_slice(data),
+        wgpu::TexelCopyBufferLayout {
+            offset: 0,
+            bytes_per_row: Some(width * 16),
+            rows_per_image: Some(height),
+        },
+        size,
+    );
+    texture
+}
+
+/// A compiled compute pass over the image in 8×8 workgroups, with its bindings in order.
+pub struct ComputePass {
+    pipeline: wgpu::ComputePipeline,
+    label: &'static str,
+}
+
+/// One binding of a [`ComputePass`].
+pub enum Binding<'a> {
+    Buffer(&'a wgpu::Buffer),
+    Texture(&'a wgpu::Texture),
+}
+
+impl ComputePass {
+    pub fn new(ctx: &GpuContext, label: &'static str, source: String) -> Result<ComputePass> {
+        let pipeline = ctx.scoped(label, || {
+            let module = ctx
+                .device
+                .create_shader_module(wgpu::ShaderModuleDescriptor {
+                    label: Some(label),
+                    source: wgpu::ShaderSource::Wgsl(source.into()),
+                });
+            ctx.device
+                .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                    label: Some(label),
+                    layout: None,
+                    module: &module,
+                    entry_point: Some("main"),
+                    compilation_options: Default::default(),
+                    cache: None,
+                })
+        })?;
+        Ok(ComputePass { pipeline, label })
+    }
+
+    /// Bind `bindings` to @binding(0), (1), … and run over `width × height` pixels; returns
+    /// the pass time from timestamps when `timer` is given.
+    pub fn run(
+        &self,
+        ctx: &GpuContext,
+        bindings: &[Binding],
+        width: u32,
+        height: u32,
+        timer: Option<&GpuTimer>,
+    ) -> Result<Option<f64>> {
+        ctx.scoped(self.label, || {
+            let views: Vec<Option<wgpu::TextureView>> = bindings
+                .iter()
+                .map(|b| match b {
+                    Binding::Texture(t) => Some(t.create_view(&Default::default())),
+                    Binding::Buffer(_) => None,
+                })
+                .collect();
+            let entries: Vec<wgpu::BindGroupEntry> = bindings
+                .iter()
+                .zip(&views)
+                .enumerate()
+                .map(|(k, (b, view))| wgpu::BindGroupEntry {
+                    binding: k as u32,
+                    resource: match (b, view) {
+                        (Binding::Buffer(buf), _) => buf.as_entire_binding(),
+                        (Binding::Texture(_), Some(v)) => wgpu::BindingResource::TextureView(v),
+                        (Binding::Texture(_), None) => unreachable!("texture bindings have views"),
+                    },
+                })
+                .collect();
+            let bind_group = ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some(self.label),
+                layout: &self.pipeline.get_bind_group_layout(0),
+                entries: &entries,
+            });
+            let mut encoder = ctx
+                .device
+                .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                    label: Some(self.label),
+                });
+            {
+                let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                    label: Some(self.label),
+                    timestamp_writes: timer.map(|t| t.compute_pass_writes()),
+                });
+                pass.set_pipeline(&self.pipeline);
+                pass.set_bind_group(0, &bind_group, &[]);
+                pass.dispatch_workgroups(width.div_ceil(8), height.div_ceil(8), 1);
+            }
+            if let Some(t) = timer {
+                t.resolve(&mut encoder);
+            }
+            ctx.queue.submit([encoder.finish()]);
+        })?;
+        ctx.wait()?;
+        match timer {
+            Some(t) => Ok(Some(t.read_ms(ctx)?)),
+            None => Ok(None),
+        }
+    }
+}
+
+/// A storage buffer of one f32 per pixel.
+pub fn ao_buffer(ctx: &GpuContext, label: &str, pixels: usize) -> wgpu::Buffer {
+    ctx.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size: (pixels.max(1) * 4) as u64,
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+        mapped_at_creation: false,
+    })
+}
+
+/// Read an AO buffer back as the reference's image type.
+pub fn read_ao(ctx: &GpuContext, gb: &GpuGBuffer, buffer: &wgpu::Buffer) -> Result<AoImage> {
+    Ok(AoImage {
+        width: gb.width,
+        height: gb.height,
+        value: read_buffer(ctx, buffer, gb.pixel_count())?,
+        coverage: gb.coverage.clone(),
+    })
+}
+
+/// What an AO technique's GPU run returns: the image and, when timed, the raw and blur pass
+/// times (ms, GPU timestamps).
+pub struct AoRun {
+    pub image: AoImage,
+    pub raw_ms: Option<f64>,
+    pub blur_ms: Option<f64>,
+}
+
+/// Run a technique's raw pass (`bindings` after the G-buffer textures, output last), then the
+/// blur if asked; without the blur, `clamp` clamps the raw values to [0, 1] on readback (as the
+/// reference does for GTAO).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn run_technique(
+    ctx: &GpuContext,
+    gb: &GpuGBuffer,
+    raw: &ComputePass,
+    params: &wgpu::Buffer,
+    patterns: &[&wgpu::Buffer],
+    blur: Option<(&blur::BlurPass, &ssgi_reference::ao::blur::BlurSettings)>,
+    clamp: bool,
+    timer: Option<&GpuTimer>,
+) -> Result<AoRun> {
+    let out = ao_buffer(ctx, "ao_raw_out", gb.pixel_count());
+    let mut bindings = vec![
+        Binding::Buffer(params),
+        Binding::Texture(&gb.position),
+        Binding::Texture(&gb.normal),
+    ];
+    bindings.extend(patterns.iter().map(|b| Binding::Buffer(b)));
+    bindings.push(Binding::Buffer(&out));
+    let raw_ms = raw.run(ctx, &bindings, gb.width, gb.height, timer)?;
+    let (image, blur_ms) = match blur {
+        Some((pass, settings)) => {
+            let (blurred, ms) = pass.run(ctx, gb, &out, settings, timer)?;
+            (read_ao(ctx, gb, &blurred)?, ms)
+        }
+        None => {
+            let mut img = read_ao(ctx, gb, &out)?;
+            if clamp {
+                for v in &mut img.value {
+                    *v = v.clamp(0.0, 1.0);
+                }
+            }
+            (img, None)
+        }
+    };
+    Ok(AoRun {
+        image,
+        raw_ms,
+        blur_ms,
+    })
+}

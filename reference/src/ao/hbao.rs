@@ -1,0 +1,150 @@
+//! Horizon-based ambient occlusion (Bavoil, Sainz and Dimitrov, "Image-Space Horizon-Based
+//! Ambient Occlusion", SIGGRAPH 2008 talk; Bavoil and Sainz, ShaderX7, 2009).
+//!
+//! The depth buffer is a height field seen from the camera. Around p, N_d screen-space
+//! directions θ (rotated per pixel by the 4×4 tile pattern) are marched in N_s steps out to
+//! the radius R projected to pixels. In direction θ the surface's tangent has elevation
+//! t(θ) = atan(−(n·d_θ) / n_z) above the view plane (d_θ the unit view-space direction), raised
+//! by the angle bias. Walking outwards, each sample S with D = S − p, |D| < R, has elevation
+//! sin h = D_z / |D|; whenever it rises above the running horizon it adds the attenuated rise:
+//!
+//!   AO(θ) = Σ W(r_i) (sin h_i − sin h_{i−1}),   W(r) = 1 − r²/R²,
+//!
+//! with h_0 = t + bias, and A = 1 − (1/N_d) Σ_θ AO(θ). That is the discrete form of
+//! A = 1 − (1/2π) ∫_θ ∫_t^h W cos α dα dθ, an integral over solid angle with quadratic falloff,
+//! so the matched truth is `--weight uniform --falloff quadratic`. An open plane has no sample
+//! above its tangent: A = 1.
+
+use std::f32::consts::{FRAC_PI_2, TAU};
+
+use glam::Vec2;
+
+use crate::ao::blur::{BlurSettings, blur};
+use crate::ao::{AoImage, Projection, count, positive, rotation_pattern, tile_index};
+use crate::camera::CameraMatrices;
+use crate::gbuffer::GBuffer;
+use crate::params::HbaoParams;
+
+/// Settings of HBAO.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HbaoSettings {
+    /// Radius R, metres (default 0.5).
+    pub radius: f32,
+    /// Directions N_d per pixel (default 8).
+    pub directions: u32,
+    /// Steps N_s per direction (default 6).
+    pub steps: u32,
+    /// Angle bias added to the tangent angle, radians (default 0.2).
+    pub angle_bias: f32,
+    /// Use the attenuation W(r) = 1 − r²/R² (default true; false: W = 1).
+    pub attenuation: bool,
+    /// Apply the geometry-aware 4×4 blur (default true).
+    pub blur: bool,
+    pub blur_settings: BlurSettings,
+}
+
+impl Default for HbaoSettings {
+    fn default() -> Self {
+        HbaoSettings {
+            radius: 0.5,
+            directions: 8,
+            steps: 6,
+            angle_bias: 0.2,
+            attenuation: true,
+            blur: true,
+            blur_settings: BlurSettings::default(),
+        }
+    }
+}
+
+impl HbaoSettings {
+    pub fn validate(&self) -> crate::Result<()> {
+        positive("hbao.radius", self.radius)?;
+        count("hbao.directions", self.directions, 64)?;
+        count("hbao.steps", self.steps, 64)?;
+        if !(0.0..FRAC_PI_2).contains(&self.angle_bias) {
+            return Err(crate::Error::Setting {
+                name: "hbao.angle_bias".into(),
+                message: format!("must be in [0, π/2) radians, got {}", self.angle_bias),
+            });
+        }
+        Ok(())
+    }
+
+    pub fn params(&self, cam: &CameraMatrices) -> HbaoParams {
+        HbaoParams {
+            projection: Projection::new(cam).to_array(),
+            radius: self.radius,
+            angle_bias: self.angle_bias,
+            directions: self.directions,
+            steps: self.steps | ((self.attenuation as u32) << 16),
+        }
+    }
+}
+
+/// HBAO before the blur.
+pub fn hbao_raw(g: &GBuffer, cam: &CameraMatrices, s: &HbaoSettings) -> AoImage {
+    let proj = Projection::new(cam);
+    let pattern = rotation_pattern();
+    let r2_max = s.radius * s.radius;
+    AoImage::from_fn(g, |i, j, k| {
+        let (p, n) = (g.position[k], g.normal[k]);
+        let rp = pattern[tile_index(i, j)];
+        // The radius in pixels; below one pixel there is nothing to march over.
+        let r_px = s.radius * proj.pixels_per_metre(g.depth[k]);
+        if r_px <= 1.0 {
+            return 1.0;
+        }
+        let centre = Vec2::new(i as f32 + 0.5, j as f32 + 0.5);
+        let step = (r_px - 1.0) / s.steps as f32;
+        let mut occlusion = 0.0f32;
+        for d in 0..s.directions {
+            let theta = TAU * (d as f32 + rp[0]) / s.directions as f32;
+            let (sin, cos) = theta.sin_cos();
+            // Screen y points down, view y up.
+            let screen = Vec2::new(cos, -sin);
+            let tangent = (-(n.x * cos + n.y * sin))
+                .atan2(n.z)
+                .clamp(-FRAC_PI_2, FRAC_PI_2);
+            let mut sin_horizon = (tangent + s.angle_bias).min(FRAC_PI_2).sin();
+            let mut ao = 0.0f32;
+            for t in 0..s.steps {
+                let q = centre + screen * (1.0 + (t as f32 + rp[1]) * step);
+                let Some(idx) = proj.pixel_index(q) else {
+                    break;
+                };
+                if !g.covered(idx) {
+                    continue;
+                }
+                let dv = g.position[idx] - p;
+                let r2 = dv.length_squared();
+                if r2 >= r2_max || r2 == 0.0 {
+                    continue;
+                }
+                let sin_h = dv.z / r2.sqrt();
+                if sin_h > sin_horizon {
+                    let w = if s.attenuation {
+                        1.0 - r2 / r2_max
+                    } else {
+                        1.0
+                    };
+                    ao += w * (sin_h - sin_horizon);
+                    sin_horizon = sin_h;
+                }
+            }
+            occlusion += ao;
+        }
+        (1.0 - occlusion / s.directions as f32).max(0.0)
+    })
+}
+
+/// HBAO, blurred when the settings ask for it.
+pub fn hbao(g: &GBuffer, cam: &CameraMatrices, s: &HbaoSettings) -> crate::Result<AoImage> {
+    s.validate()?;
+    let raw = hbao_raw(g, cam, s);
+    Ok(if s.blur {
+        blur(g, &raw, &s.blur_settings)
+    } else {
+        raw
+    })
+}

@@ -1,0 +1,303 @@
+//! Parity of the GPU AO passes (SSAO, its hemisphere variant, HBAO, GTAO, the blur) with their
+//! CPU twins: first each pass fed the CPU's own G-buffer, then the whole GPU pipeline (GPU
+//! G-buffer → GPU AO) against the whole CPU pipeline. Each with mutation checks.
+
+mod common;
+mod parity;
+
+use parity::tolerances::{AO, AO_PIPELINE};
+use parity::{assert_mutation_caught, assert_parity, gpu};
+use ssgi::gpu::GpuContext;
+use ssgi::gpu::ao::GpuGBuffer;
+use ssgi::gpu::ao::gtao::GtaoPass;
+use ssgi::gpu::ao::hbao::HbaoPass;
+use ssgi::gpu::ao::ssao::SsaoPass;
+use ssgi::gpu::gbuffer::{GBufferPass, GpuMesh};
+use ssgi::reference::ao::AoImage;
+use ssgi::reference::ao::blur::blur;
+use ssgi::reference::ao::gtao::{GtaoSettings, gtao, gtao_raw};
+use ssgi::reference::ao::hbao::{HbaoSettings, hbao, hbao_raw};
+use ssgi::reference::ao::ssao::{SsaoSettings, ssao, ssao_raw};
+use ssgi::reference::camera::CameraMatrices;
+use ssgi::reference::gbuffer::GBuffer;
+use ssgi::reference::scene::Scene;
+
+/// A technique under test: CPU raw, CPU final, GPU (raw_only) for given settings.
+trait Technique {
+    type Settings: Copy;
+    fn name(&self) -> &'static str;
+    fn cpu_raw(&self, g: &GBuffer, cam: &CameraMatrices, s: &Self::Settings) -> AoImage;
+    fn cpu(&self, g: &GBuffer, cam: &CameraMatrices, s: &Self::Settings) -> AoImage;
+    fn gpu(
+        &self,
+        ctx: &GpuContext,
+        gb: &GpuGBuffer,
+        cam: &CameraMatrices,
+        s: &Self::Settings,
+        raw: bool,
+    ) -> AoImage;
+    /// Deliberately wrong settings: (what, settings).
+    fn mutations(&self, s: &Self::Settings) -> Vec<(&'static str, Self::Settings)>;
+}
+
+struct Ssao(SsaoPass, bool);
+struct Hbao(HbaoPass);
+struct Gtao(GtaoPass);
+
+impl Technique for Ssao {
+    type Settings = SsaoSettings;
+    fn name(&self) -> &'static str {
+        if self.1 { "ssao_hemisphere" } else { "ssao" }
+    }
+    fn cpu_raw(&self, g: &GBuffer, cam: &CameraMatrices, s: &SsaoSettings) -> AoImage {
+        ssao_raw(g, cam, s)
+    }
+    fn cpu(&self, g: &GBuffer, cam: &CameraMatrices, s: &SsaoSettings) -> AoImage {
+        ssao(g, cam, s).unwrap()
+    }
+    fn gpu(
+        &self,
+        ctx: &GpuContext,
+        gb: &GpuGBuffer,
+        cam: &CameraMatrices,
+        s: &SsaoSettings,
+        raw: bool,
+    ) -> AoImage {
+        self.0.run(ctx, gb, cam, s, raw, None).unwrap().image
+    }
+    fn mutations(&self, s: &SsaoSettings) -> Vec<(&'static str, SsaoSettings)> {
+        vec![
+            (
+                "radius × 1.05",
+                SsaoSettings {
+                    radius: s.radius * 1.05,
+                    ..*s
+                },
+            ),
+            (
+                "two samples dropped",
+                SsaoSettings {
+                    samples: s.samples - 2,
+                    ..*s
+                },
+            ),
+            (
+                "bias × 2",
+                SsaoSettings {
+                    bias: s.bias * 2.0,
+                    ..*s
+                },
+            ),
+        ]
+    }
+}
+
+impl Technique for Hbao {
+    type Settings = HbaoSettings;
+    fn name(&self) -> &'static str {
+        "hbao"
+    }
+    fn cpu_raw(&self, g: &GBuffer, cam: &CameraMatrices, s: &HbaoSettings) -> AoImage {
+        hbao_raw(g, cam, s)
+    }
+    fn cpu(&self, g: &GBuffer, cam: &CameraMatrices, s: &HbaoSettings) -> AoImage {
+        hbao(g, cam, s).unwrap()
+    }
+    fn gpu(
+        &self,
+        ctx: &GpuContext,
+        gb: &GpuGBuffer,
+        cam: &CameraMatrices,
+        s: &HbaoSettings,
+        raw: bool,
+    ) -> AoImage {
+        self.0.run(ctx, gb, cam, s, raw, None).unwrap().image
+    }
+    fn mutations(&self, s: &HbaoSettings) -> Vec<(&'static str, HbaoSettings)> {
+        vec![
+            (
+                "radius × 1.05",
+                HbaoSettings {
+                    radius: s.radius * 1.05,
+                    ..*s
+                },
+            ),
+            (
+                "one step dropped",
+                HbaoSettings {
+                    steps: s.steps - 1,
+                    ..*s
+                },
+            ),
+            (
+                "angle bias + 0.05",
+                HbaoSettings {
+                    angle_bias: s.angle_bias + 0.05,
+                    ..*s
+                },
+            ),
+        ]
+    }
+}
+
+impl Technique for Gtao {
+    type Settings = GtaoSettings;
+    fn name(&self) -> &'static str {
+        "gtao"
+    }
+    fn cpu_raw(&self, g: &GBuffer, cam: &CameraMatrices, s: &GtaoSettings) -> AoImage {
+        gtao_raw(g, cam, s)
+    }
+    fn cpu(&self, g: &GBuffer, cam: &CameraMatrices, s: &GtaoSettings) -> AoImage {
+        gtao(g, cam, s).unwrap()
+    }
+    fn gpu(
+        &self,
+        ctx: &GpuContext,
+        gb: &GpuGBuffer,
+        cam: &CameraMatrices,
+        s: &GtaoSettings,
+        raw: bool,
+    ) -> AoImage {
+        self.0.run(ctx, gb, cam, s, raw, None).unwrap().image
+    }
+    fn mutations(&self, s: &GtaoSettings) -> Vec<(&'static str, GtaoSettings)> {
+        vec![
+            (
+                "radius × 1.05",
+                GtaoSettings {
+                    radius: s.radius * 1.05,
+                    ..*s
+                },
+            ),
+            (
+                "one step dropped",
+                GtaoSettings {
+                    steps: s.steps - 1,
+                    ..*s
+                },
+            ),
+        ]
+    }
+}
+
+fn parity_on<T: Technique>(ctx: &GpuContext, t: &T, scene: &Scene, s: T::Settings) {
+    let cam = scene.matrices().unwrap();
+    let g = GBuffer::rasterize(&scene.mesh, &cam);
+    let gb = GpuGBuffer::upload(ctx, &g);
+    let test = format!("{}_{}", t.name(), scene.name);
+    // Level 1: the pass fed the CPU's G-buffer, before and after the blur.
+    let cpu_raw = t.cpu_raw(&g, &cam, &s).to_image();
+    assert_parity(
+        &format!("{test}_raw"),
+        &ctx.description,
+        &cpu_raw,
+        &t.gpu(ctx, &gb, &cam, &s, true).to_image(),
+        &AO,
+    );
+    let cpu_final = t.cpu(&g, &cam, &s).to_image();
+    assert_parity(
+        &format!("{test}_blurred"),
+        &ctx.description,
+        &cpu_final,
+        &t.gpu(ctx, &gb, &cam, &s, false).to_image(),
+        &AO,
+    );
+    for (what, wrong) in t.mutations(&s) {
+        assert_mutation_caught(
+            &format!("{test}: {what}"),
+            &cpu_raw,
+            &t.gpu(ctx, &gb, &cam, &wrong, true).to_image(),
+            &AO,
+        );
+    }
+    // The blur itself: a blur that ignores the depth test must fail.
+    let unblurred = t.cpu_raw(&g, &cam, &s);
+    let loose = blur(
+        &g,
+        &unblurred,
+        &ssgi::reference::ao::blur::BlurSettings {
+            depth_threshold: 10.0,
+            normal_threshold: -1.0,
+        },
+    );
+    assert_mutation_caught(
+        &format!("{test}: blur without edge stops"),
+        &cpu_final,
+        &loose.to_image(),
+        &AO,
+    );
+
+    // Level 2: the whole GPU pipeline against the whole CPU pipeline.
+    let pass = GBufferPass::new(ctx).unwrap();
+    let gpu_gb = pass
+        .render_for_passes(ctx, &GpuMesh::upload(ctx, &scene.mesh), &cam)
+        .unwrap();
+    let end_to_end = t.gpu(ctx, &gpu_gb, &cam, &s, false).to_image();
+    assert_parity(
+        &format!("{test}_pipeline"),
+        &ctx.description,
+        &cpu_final,
+        &end_to_end,
+        &AO_PIPELINE,
+    );
+    let (what, wrong) = &t.mutations(&s)[0];
+    let wrong_end_to_end = t.gpu(ctx, &gpu_gb, &cam, wrong, false).to_image();
+    assert_mutation_caught(
+        &format!("{test} pipeline: {what}"),
+        &cpu_final,
+        &wrong_end_to_end,
+        &AO_PIPELINE,
+    );
+}
+
+fn scenes() -> Vec<Scene> {
+    vec![
+        common::shipped("cornell-box", 192, 192),
+        common::shipped("courtyard", 256, 192),
+    ]
+}
+
+#[test]
+fn ssao_parity() {
+    let ctx = gpu();
+    let t = Ssao(SsaoPass::new(&ctx).unwrap(), false);
+    for scene in scenes() {
+        parity_on(&ctx, &t, &scene, SsaoSettings::default());
+    }
+}
+
+#[test]
+fn ssao_hemisphere_parity() {
+    let ctx = gpu();
+    let t = Ssao(SsaoPass::new(&ctx).unwrap(), true);
+    for scene in scenes() {
+        parity_on(
+            &ctx,
+            &t,
+            &scene,
+            SsaoSettings {
+                hemisphere: true,
+                ..Default::default()
+            },
+        );
+    }
+}
+
+#[test]
+fn hbao_parity() {
+    let ctx = gpu();
+    let t = Hbao(HbaoPass::new(&ctx).unwrap());
+    for scene in scenes() {
+        parity_on(&ctx, &t, &scene, HbaoSettings::default());
+    }
+}
+
+#[test]
+fn gtao_parity() {
+    let ctx = gpu();
+    let t = Gtao(GtaoPass::new(&ctx).unwrap());
+    for scene in scenes() {
+        parity_on(&ctx, &t, &scene, GtaoSettings::default());
+    }
+}
