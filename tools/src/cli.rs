@@ -25,6 +25,23 @@ pub enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Run a screen-space technique and write its image (EXR with Y and A, + PNG preview).
+    Render {
+        #[command(flatten)]
+        scene: SceneArgs,
+        /// The technique.
+        #[arg(long, value_enum)]
+        technique: crate::techniques::TechniqueName,
+        /// Which implementation computes it (G-buffer and technique).
+        #[arg(long, value_enum, default_value_t = Backend::Cpu)]
+        backend: Backend,
+        /// Override a setting: key=value or table.key=value (e.g. ssao.radius=0.3); repeatable.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        /// Output EXR file.
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Ray-traced ground truth at the G-buffer's surface points (EXR with Y, Y.var and A).
     Truth {
         #[command(flatten)]

@@ -10,6 +10,7 @@ mod machine;
 mod output;
 mod progress;
 mod scenes;
+mod techniques;
 mod views;
 
 use std::process::ExitCode;

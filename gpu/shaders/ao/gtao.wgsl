@@ -39,6 +39,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let step = max(r_px - 1.0, 0.0) / f32(params.steps);
     let r2_max = params.radius * params.radius;
     var visibility = 0.0;
+    var open = 0.0;
     for (var slice = 0u; slice < params.slices; slice++) {
         let phi = PI * (f32(slice) + rp.x) / f32(params.slices);
         let s = sin(phi);
@@ -58,7 +59,8 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         }
         let cos_n = clamp(dot(n_proj, v) / len, -1.0, 1.0);
         let gamma = sign * acos(cos_n);
-        var horizon = array<f32, 2>(cos(gamma + HALF_PI), cos(gamma - HALF_PI));
+        // Largest elevation of a sample above the tangent line, per side.
+        var elevation = array<f32, 2>(0.0, 0.0);
         if r_px > 1.0 {
             for (var t = 0u; t < params.steps; t++) {
                 let offset = screen * (1.0 + (f32(t) + rp.y) * step);
@@ -80,18 +82,22 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
                     if r2 >= r2_max || r2 == 0.0 {
                         continue;
                     }
-                    horizon[side] = max(horizon[side], dot(dv, v) / sqrt(r2));
+                    let e = asin(clamp(dot(n, dv) / (sqrt(r2) * len), -1.0, 1.0));
+                    elevation[side] = max(elevation[side], e);
                 }
             }
         }
-        var h0 = -acos(clamp(horizon[1], -1.0, 1.0));
-        var h1 = acos(clamp(horizon[0], -1.0, 1.0));
-        h0 = gamma + clamp(h0 - gamma, -HALF_PI, HALF_PI);
-        h1 = gamma + clamp(h1 - gamma, -HALF_PI, HALF_PI);
+        let h0 = gamma - HALF_PI + elevation[1];
+        let h1 = gamma + HALF_PI - elevation[0];
         let sin_g = sin(gamma);
         let arc0 = (cos_n + 2.0 * h0 * sin_g - cos(2.0 * h0 - gamma)) * 0.25;
         let arc1 = (cos_n + 2.0 * h1 * sin_g - cos(2.0 * h1 - gamma)) * 0.25;
         visibility += len * (arc0 + arc1);
+        open += len * (cos_n + gamma * sin_g);
     }
-    ao[k] = visibility / f32(params.slices);
+    if open > 0.0 {
+        ao[k] = visibility / open;
+    } else {
+        ao[k] = 1.0;
+    }
 }

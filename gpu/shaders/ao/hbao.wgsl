@@ -48,8 +48,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         let s = sin(theta);
         let c = cos(theta);
         let screen = vec2<f32>(c, -s);
-        let tangent = clamp(atan2(-(n.x * c + n.y * s), n.z), -HALF_PI, HALF_PI);
-        var sin_horizon = sin(min(tangent + params.angle_bias, HALF_PI));
+        var sin_horizon = sin(params.angle_bias);
         var a = 0.0;
         for (var t = 0u; t < steps; t++) {
             let q = centre + screen * (1.0 + (f32(t) + rp.y) * step);
@@ -66,7 +65,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
             if r2 >= r2_max || r2 == 0.0 {
                 continue;
             }
-            let sin_h = dv.z / sqrt(r2);
+            let sin_h = dot(n, dv) / sqrt(r2);
             if sin_h > sin_horizon {
                 var w = 1.0;
                 if attenuation {

@@ -32,6 +32,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let zp = pd.w;
     let n = load_f32x4(gbuffer_normal, vec2<i32>(id.xy)).xyz;
     let r = rotations[tile_index(id.xy)].xyz;
+    let bias = params.bias + depth_slope(params.projection, p, n);
     let hemisphere = (params.flags & 1u) != 0u;
     let range_check = (params.flags & 2u) != 0u;
     var open = 0u;
@@ -49,7 +50,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
             if pix.x >= 0 {
                 let zs = load_f32x4(gbuffer_position, pix).w;
                 if zs > 0.0 {
-                    occluded = zs < -q.z - params.bias && (!range_check || abs(zs - zp) < params.radius);
+                    occluded = zs < -q.z - bias && (!range_check || abs(zs - zp) < params.radius);
                 }
             }
         }

@@ -14,6 +14,12 @@ fn to_pixel(proj: vec4<f32>, v: vec3<f32>) -> vec2<f32> {
     return vec2<f32>((ndc.x * 0.5 + 0.5) * proj.z, (0.5 - ndc.y * 0.5) * proj.w);
 }
 
+// The view-space direction (z = -1) of the ray through pixel coordinates q.
+fn pixel_ray(proj: vec4<f32>, q: vec2<f32>) -> vec3<f32> {
+    let ndc = vec2<f32>(q.x / proj.z * 2.0 - 1.0, 1.0 - q.y / proj.w * 2.0);
+    return vec3<f32>(ndc.x / proj.x, ndc.y / proj.y, -1.0);
+}
+
 // The pixel containing pixel coordinates q, or (-1, -1) outside the image.
 fn pixel_of(proj: vec4<f32>, q: vec2<f32>) -> vec2<i32> {
     let f = floor(q);
@@ -21,6 +27,14 @@ fn pixel_of(proj: vec4<f32>, q: vec2<f32>) -> vec2<i32> {
         return vec2<i32>(f);
     }
     return vec2<i32>(-1, -1);
+}
+
+// Half a pixel's worth of depth change on the plane through p with normal n (twin of
+// Projection::depth_slope): 0.5 (|dz/dx| + |dz/dy|).
+fn depth_slope(proj: vec4<f32>, p: vec3<f32>, n: vec3<f32>) -> f32 {
+    let depth = -p.z;
+    let np = abs(dot(n, p));
+    return depth * depth / np * (abs(n.x) / (proj.z * proj.x) + abs(n.y) / (proj.w * proj.y));
 }
 
 // Metres at depth d to pixels.

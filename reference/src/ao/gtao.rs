@@ -5,16 +5,28 @@
 //! The hemisphere around the view vector v = normalize(−p) is cut into slices, planes through
 //! v at screen angles φ (N_slices, rotated per pixel by the 4×4 tile pattern). In a slice, the
 //! normal projects to n_p of length |n_p| at angle γ from v. Marching the depth buffer both
-//! ways finds the horizons: the largest cos(angle to v) of any sample within R, starting from
-//! the tangent plane (cos(γ ± π/2)). With h₁ ≤ 0 ≤ h₂ the horizon angles, clamped to the
-//! hemisphere of n_p, the cosine-weighted visibility of the slice is integrated exactly:
+//! ways finds the horizons: on each side the largest elevation α of a sample within R above
+//! the tangent line (γ ± π/2 from v), sin α = n·D / (|D| |n_p|), lowering that side's horizon
+//! to h = γ ± (π/2 − α). (XeGTAO keeps the largest cos(angle to v) instead; the two agree for
+//! samples in the slice plane, but the samples are read at pixel centres, up to half a pixel
+//! off the slice, and on a grazing plane the cosine form then sees the plane above itself —
+//! the elevation form is exact on planes.) With h₁ ≤ γ ≤ h₂ the horizon angles, the
+//! cosine-weighted visibility of the slice is integrated exactly:
 //!
 //!   â = |n_p| · ¼ Σ_{h ∈ {h₁, h₂}} (cos γ + 2 h sin γ − cos(2h − γ)),
 //!
-//! and A = mean over slices. Averaged over φ this is the cosine-weighted accessibility A_R
-//! (DESIGN's physical truth, `--weight cosine --falloff none`) wherever the depth buffer holds
-//! the occluders; one slice alone is not (a tilted open plane gives |n_p|(cos γ + γ sin γ)),
-//! which is why the raw value is not clamped before the 4×4 blur averages the 16 rotations.
+//! Averaged over φ, (1/π) ∫ â dφ is the cosine-weighted accessibility A_R (DESIGN's physical
+//! truth, `--weight cosine --falloff none`) wherever the depth buffer holds the occluders. One
+//! slice alone is not: with nothing above the tangent it gives |n_p|(cos γ + γ sin γ), which
+//! averages to 1 over φ but ranges over [0.5, 1.4] on a tilted plane. XeGTAO divides the sum
+//! of the slices by their number and relies on the denoiser to finish the average over φ;
+//! here the sum is divided by the same slices' open value instead,
+//!
+//!   A = Σ_k â(φ_k) / Σ_k |n_p|(cos γ + γ sin γ)(φ_k),
+//!
+//! a ratio of two quadratures of the same φ integrals — consistent, exactly 1 on any open
+//! surface with any number of slices, and no longer dependent on the blur accepting all 16
+//! rotations of its window (it rejects neighbours across depth changes).
 
 use std::f32::consts::{FRAC_PI_2, PI};
 
@@ -70,7 +82,7 @@ impl GtaoSettings {
     }
 }
 
-/// GTAO before the blur (not clamped: a single slice may exceed 1).
+/// GTAO before the blur (not clamped).
 pub fn gtao_raw(g: &GBuffer, cam: &CameraMatrices, s: &GtaoSettings) -> AoImage {
     let proj = Projection::new(cam);
     let pattern = rotation_pattern();
@@ -82,7 +94,7 @@ pub fn gtao_raw(g: &GBuffer, cam: &CameraMatrices, s: &GtaoSettings) -> AoImage 
         let v = (-p).normalize();
         let centre = Vec2::new(i as f32 + 0.5, j as f32 + 0.5);
         let step = (r_px - 1.0).max(0.0) / s.steps as f32;
-        let mut visibility = 0.0f32;
+        let (mut visibility, mut open) = (0.0f32, 0.0f32);
         for slice in 0..s.slices {
             let phi = PI * (slice as f32 + rp[0]) / s.slices as f32;
             let (sin, cos) = phi.sin_cos();
@@ -99,8 +111,9 @@ pub fn gtao_raw(g: &GBuffer, cam: &CameraMatrices, s: &GtaoSettings) -> AoImage 
             let sign = if ortho.dot(n_proj) < 0.0 { -1.0 } else { 1.0 };
             let cos_n = (n_proj.dot(v) / len).clamp(-1.0, 1.0);
             let gamma = sign * cos_n.acos();
-            // Horizons start at the tangent plane: cos(γ + π/2) on side 0, cos(γ − π/2) on 1.
-            let mut horizon = [(gamma + FRAC_PI_2).cos(), (gamma - FRAC_PI_2).cos()];
+            // Horizons, as the largest elevation α of a sample above the tangent line in the
+            // slice (sin α = n·D / (|D| |n_p|) for D in the slice), per side; 0 when open.
+            let mut elevation = [0.0f32; 2];
             if r_px > 1.0 {
                 for t in 0..s.steps {
                     let offset = screen * (1.0 + (t as f32 + rp[1]) * step);
@@ -116,20 +129,22 @@ pub fn gtao_raw(g: &GBuffer, cam: &CameraMatrices, s: &GtaoSettings) -> AoImage 
                         if r2 >= r2_max || r2 == 0.0 {
                             continue;
                         }
-                        horizon[side] = horizon[side].max(dv.dot(v) / r2.sqrt());
+                        let e = (n.dot(dv) / (r2.sqrt() * len)).clamp(-1.0, 1.0).asin();
+                        elevation[side] = elevation[side].max(e);
                     }
                 }
             }
-            let h0 = -horizon[1].clamp(-1.0, 1.0).acos();
-            let h1 = horizon[0].clamp(-1.0, 1.0).acos();
-            let h0 = gamma + (h0 - gamma).clamp(-FRAC_PI_2, FRAC_PI_2);
-            let h1 = gamma + (h1 - gamma).clamp(-FRAC_PI_2, FRAC_PI_2);
+            // Horizon angles from v: the tangent line at γ ± π/2, lowered towards n by α.
+            let h0 = gamma - FRAC_PI_2 + elevation[1];
+            let h1 = gamma + FRAC_PI_2 - elevation[0];
             let sin_g = gamma.sin();
             let arc0 = (cos_n + 2.0 * h0 * sin_g - (2.0 * h0 - gamma).cos()) * 0.25;
             let arc1 = (cos_n + 2.0 * h1 * sin_g - (2.0 * h1 - gamma).cos()) * 0.25;
             visibility += len * (arc0 + arc1);
+            // The same slice with nothing above the tangent (h = γ ± π/2): |n_p|(cos γ + γ sin γ).
+            open += len * (cos_n + gamma * sin_g);
         }
-        visibility / s.slices as f32
+        if open > 0.0 { visibility / open } else { 1.0 }
     })
 }
 

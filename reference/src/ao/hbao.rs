@@ -3,17 +3,22 @@
 //!
 //! The depth buffer is a height field seen from the camera. Around p, N_d screen-space
 //! directions θ (rotated per pixel by the 4×4 tile pattern) are marched in N_s steps out to
-//! the radius R projected to pixels. In direction θ the surface's tangent has elevation
-//! t(θ) = atan(−(n·d_θ) / n_z) above the view plane (d_θ the unit view-space direction), raised
-//! by the angle bias. Walking outwards, each sample S with D = S − p, |D| < R, has elevation
-//! sin h = D_z / |D|; whenever it rises above the running horizon it adds the attenuated rise:
+//! the radius R projected to pixels. Each sample S, D = S − p with |D| < R, has an elevation α
+//! above p's tangent plane, sin α = n·D / |D|. Walking outwards, whenever a sample rises above
+//! the running horizon (which starts at the angle bias) it adds the attenuated rise:
 //!
-//!   AO(θ) = Σ W(r_i) (sin h_i − sin h_{i−1}),   W(r) = 1 − r²/R²,
+//!   AO(θ) = Σ W(r_i) (sin α_i − sin α_{i−1}),   W(r) = 1 − r²/R²,   α_0 = bias,
 //!
-//! with h_0 = t + bias, and A = 1 − (1/N_d) Σ_θ AO(θ). That is the discrete form of
-//! A = 1 − (1/2π) ∫_θ ∫_t^h W cos α dα dθ, an integral over solid angle with quadratic falloff,
-//! so the matched truth is `--weight uniform --falloff quadratic`. An open plane has no sample
-//! above its tangent: A = 1.
+//! and A = 1 − (1/N_d) Σ_θ AO(θ), the discrete form of A = 1 − (1/2π) ∫_θ ∫_0^α W cos α' dα' dθ:
+//! an integral over solid angle with quadratic falloff, so the matched truth is
+//! `--weight uniform --falloff quadratic`.
+//!
+//! The paper measures both the horizon h and the tangent t from the view plane and integrates
+//! from t to h (sin h − sin t); measuring from the tangent plane instead (as NVIDIA's later
+//! HBAO+ does) is the same integral in a rotated frame, and it stays exact where the paper's
+//! form is not: the samples are read at pixel centres, up to half a pixel off the marched line,
+//! so on a surface seen at a grazing angle their view-plane elevation differs from the
+//! tangent's along θ and an open plane would occlude itself. Here a plane gives n·D = 0: A = 1.
 
 use std::f32::consts::{FRAC_PI_2, TAU};
 
@@ -34,7 +39,8 @@ pub struct HbaoSettings {
     pub directions: u32,
     /// Steps N_s per direction (default 6).
     pub steps: u32,
-    /// Angle bias added to the tangent angle, radians (default 0.2).
+    /// Angle bias: the elevation above the tangent plane below which nothing occludes,
+    /// radians (default 0.2).
     pub angle_bias: f32,
     /// Use the attenuation W(r) = 1 − r²/R² (default true; false: W = 1).
     pub attenuation: bool,
@@ -103,10 +109,7 @@ pub fn hbao_raw(g: &GBuffer, cam: &CameraMatrices, s: &HbaoSettings) -> AoImage 
             let (sin, cos) = theta.sin_cos();
             // Screen y points down, view y up.
             let screen = Vec2::new(cos, -sin);
-            let tangent = (-(n.x * cos + n.y * sin))
-                .atan2(n.z)
-                .clamp(-FRAC_PI_2, FRAC_PI_2);
-            let mut sin_horizon = (tangent + s.angle_bias).min(FRAC_PI_2).sin();
+            let mut sin_horizon = s.angle_bias.sin();
             let mut ao = 0.0f32;
             for t in 0..s.steps {
                 let q = centre + screen * (1.0 + (t as f32 + rp[1]) * step);
@@ -121,7 +124,7 @@ pub fn hbao_raw(g: &GBuffer, cam: &CameraMatrices, s: &HbaoSettings) -> AoImage 
                 if r2 >= r2_max || r2 == 0.0 {
                     continue;
                 }
-                let sin_h = dv.z / r2.sqrt();
+                let sin_h = n.dot(dv) / r2.sqrt();
                 if sin_h > sin_horizon {
                     let w = if s.attenuation {
                         1.0 - r2 / r2_max

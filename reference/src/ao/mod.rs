@@ -104,6 +104,14 @@ impl Projection {
         )
     }
 
+    /// The view-space direction (z = −1) of the ray through pixel coordinates `q`: the
+    /// inverse of [`Projection::to_pixel`].
+    #[inline(always)]
+    pub fn ray(&self, q: Vec2) -> Vec3 {
+        let ndc = Vec2::new(q.x / self.width * 2.0 - 1.0, 1.0 - q.y / self.height * 2.0);
+        Vec3::new(ndc.x / self.p00, ndc.y / self.p11, -1.0)
+    }
+
     /// The pixel containing pixel coordinates `p`, if inside the image.
     #[inline(always)]
     pub fn pixel_index(&self, p: Vec2) -> Option<usize> {
@@ -113,6 +121,20 @@ impl Projection {
         } else {
             None
         }
+    }
+
+    /// How much the depth of the plane through view-space `p` with normal `n` can differ
+    /// between a point and the centre of the pixel containing it: half a pixel in x and y,
+    /// 0.5 (|∂z/∂x| + |∂z/∂y|). Along the ray through pixel (x, y) with direction d (d_z = −1)
+    /// the plane is at depth s = (n·p)/(n·d), so ∂s/∂x = −2 s² n_x / (W p00 (n·p)) at p, and
+    /// likewise in y. This is the slope-scaled depth bias of shadow mapping, for depth-buffer
+    /// lookups: infinite when the plane is seen edge-on (n·p = 0).
+    #[inline(always)]
+    pub fn depth_slope(&self, p: Vec3, n: Vec3) -> f32 {
+        let depth = -p.z;
+        let np = n.dot(p).abs();
+        depth * depth / np
+            * (n.x.abs() / (self.width * self.p00) + n.y.abs() / (self.height * self.p11))
     }
 
     /// Metres at depth `d` → pixels: a length r seen at depth d spans r · p11 · H / (2d).

@@ -9,7 +9,11 @@
 //! stored surface is in front of it by more than a bias b, and — with the range check — when
 //! that surface is within R of p's depth (distant occluders cause no halo):
 //!
-//!   occluded(q) = z_stored(q) < z_q − b  ∧  |z_stored(q) − z_p| < R.
+//!   occluded(q) = z_stored(q) < z_q − b − β  ∧  |z_stored(q) − z_p| < R.
+//!
+//! β is a slope-scaled bias ([`Projection::depth_slope`]): the depth buffer is read at the
+//! centre of q's pixel, up to half a pixel from q, and on a surface seen at a grazing angle
+//! that half pixel is a large change of depth; without β a plane occludes itself there.
 //!
 //! The sphere variant's kernel is symmetric (s and −s), so on an open plane exactly half its
 //! samples lie below the surface; accessibility is A = min(1, 2 · unoccluded / N), 1 on a plane.
@@ -147,6 +151,7 @@ pub fn ssao_raw(g: &GBuffer, cam: &CameraMatrices, s: &SsaoSettings) -> AoImage 
     AoImage::from_fn(g, |i, j, k| {
         let (p, n, zp) = (g.position[k], g.normal[k], g.depth[k]);
         let r = rotations[tile_index(i, j)];
+        let bias = s.bias + proj.depth_slope(p, n);
         let mut open = 0u32;
         for &s0 in &kernel {
             // Reflect about the plane with normal r: s − 2 (s·r) r.
@@ -159,7 +164,7 @@ pub fn ssao_raw(g: &GBuffer, cam: &CameraMatrices, s: &SsaoSettings) -> AoImage 
                 && match proj.pixel_index(proj.to_pixel(q)) {
                     Some(idx) if g.covered(idx) => {
                         let zs = g.depth[idx];
-                        zs < -q.z - s.bias && (!s.range_check || (zs - zp).abs() < s.radius)
+                        zs < -q.z - bias && (!s.range_check || (zs - zp).abs() < s.radius)
                     }
                     _ => false,
                 };

@@ -3,6 +3,7 @@
 mod bench;
 mod compare;
 mod gbuffer;
+mod render;
 mod report;
 mod truth;
 
@@ -17,6 +18,13 @@ pub fn run(cli: Cli) -> Result<()> {
             backend,
             out,
         } => gbuffer::run(&scene, backend, &out),
+        Command::Render {
+            scene,
+            technique,
+            backend,
+            sets,
+            out,
+        } => render::run(&scene, technique, backend, &sets, &out),
         Command::Truth {
             scene,
             quantity,

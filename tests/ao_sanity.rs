@@ -1,0 +1,192 @@
+//! Screen-space AO on the analytic scenes: an open plane must come out unoccluded for every
+//! technique, and each technique's bias on the corner (floor meeting a wall) is pinned to its
+//! measured value, next to the ray-traced truth of its own definition.
+
+mod common;
+
+use ssgi::reference::ao::AoImage;
+use ssgi::reference::ao::gtao::{GtaoSettings, gtao};
+use ssgi::reference::ao::hbao::{HbaoSettings, hbao};
+use ssgi::reference::ao::ssao::{SsaoSettings, ssao};
+use ssgi::reference::bvh::Tracer;
+use ssgi::reference::camera::CameraMatrices;
+use ssgi::reference::gbuffer::GBuffer;
+use ssgi::reference::scene::Scene;
+use ssgi::reference::truth::ao::{AoFalloff, AoTruthSettings, AoWeight, ao_truth_pixel};
+
+type Run = fn(&GBuffer, &CameraMatrices) -> AoImage;
+
+fn techniques() -> Vec<(&'static str, Run)> {
+    vec![
+        ("ssao", |g, c| ssao(g, c, &SsaoSettings::default()).unwrap()),
+        ("ssao-hemisphere", |g, c| {
+            ssao(
+                g,
+                c,
+                &SsaoSettings {
+                    hemisphere: true,
+                    ..Default::default()
+                },
+            )
+            .unwrap()
+        }),
+        ("hbao", |g, c| hbao(g, c, &HbaoSettings::default()).unwrap()),
+        ("gtao", |g, c| gtao(g, c, &GtaoSettings::default()).unwrap()),
+    ]
+}
+
+fn mean_over(img: &AoImage, pixels: impl Iterator<Item = usize>) -> (f64, f32, f32) {
+    let v: Vec<f32> = pixels
+        .filter(|&k| img.coverage[k])
+        .map(|k| img.value[k])
+        .collect();
+    let mean = v.iter().map(|&x| x as f64).sum::<f64>() / v.len() as f64;
+    let (lo, hi) = v
+        .iter()
+        .fold((f32::MAX, f32::MIN), |(a, b), &x| (a.min(x), b.max(x)));
+    (mean, lo, hi)
+}
+
+#[test]
+fn open_plane_is_unoccluded() {
+    let scene = common::shipped("plane", 128, 128);
+    let cam = scene.matrices().unwrap();
+    let g = GBuffer::rasterize(&scene.mesh, &cam);
+    // Away from the image border (where the 4×4 blur window is cut), every pixel.
+    let inner = |k: usize| {
+        let (i, j) = (k % 128, k / 128);
+        (4..124).contains(&i) && (4..124).contains(&j)
+    };
+    for (name, run) in techniques() {
+        let ao = run(&g, &cam);
+        let (mean, lo, hi) = mean_over(&ao, (0..g.len()).filter(|&k| inner(k)));
+        eprintln!("{name}: open plane mean {mean:.5}, min {lo:.5}, max {hi:.5}");
+        // Exactly 1 everywhere, up to the grazing far end of the plane: SSAO through its
+        // slope-scaled bias, HBAO and GTAO because they measure elevations from the tangent
+        // plane, and GTAO normalizes by its slices' open value (see each module).
+        assert_eq!(
+            lo, 1.0,
+            "{name}: open plane has accessibility {lo} somewhere"
+        );
+    }
+}
+
+struct Corner {
+    scene: Scene,
+    cam: CameraMatrices,
+    g: GBuffer,
+    tracer: Tracer,
+}
+
+impl Corner {
+    fn new() -> Corner {
+        let scene = common::shipped("corner", 128, 128);
+        let cam = scene.matrices().unwrap();
+        let g = GBuffer::rasterize(&scene.mesh, &cam);
+        let tracer = Tracer::build(&scene.mesh);
+        Corner {
+            scene,
+            cam,
+            g,
+            tracer,
+        }
+    }
+
+    /// Floor pixels of the middle column band at distance d ∈ [lo, hi) metres from the wall.
+    fn band(&self, lo: f32, hi: f32) -> Vec<usize> {
+        (0..self.g.len())
+            .filter(|&k| {
+                let (i, _) = (k % 128, k / 128);
+                let p = self.cam.to_world_point(self.g.position[k]);
+                (48..80).contains(&i)
+                    && self.g.covered(k)
+                    && p.y.abs() < 1e-4
+                    && p.z >= lo
+                    && p.z < hi
+            })
+            .collect()
+    }
+
+    fn truth(&self, pixels: &[usize], weight: AoWeight, falloff: AoFalloff) -> f64 {
+        let s = AoTruthSettings {
+            spp: 1024,
+            seed: 5,
+            radius: 0.5,
+            weight,
+            falloff,
+        };
+        let sum: f64 = pixels
+            .iter()
+            .map(|&k| {
+                let (i, j) = ((k % 128) as u32, (k / 128) as u32);
+                ao_truth_pixel(&self.tracer, &self.g, &self.cam, &s, i, j)
+                    .unwrap()
+                    .0 as f64
+            })
+            .sum();
+        sum / pixels.len() as f64
+    }
+}
+
+#[test]
+fn corner_bias_of_each_technique() {
+    let c = Corner::new();
+    assert_eq!(c.scene.name, "corner");
+    // The floor within 0.1–0.2 m of the wall, where R = 0.5 sees the wall strongly.
+    let band = c.band(0.1, 0.2);
+    assert!(band.len() > 50, "{} pixels in the band", band.len());
+    let cosine = c.truth(&band, AoWeight::Cosine, AoFalloff::None);
+    let uniform_quadratic = c.truth(&band, AoWeight::Uniform, AoFalloff::Quadratic);
+    eprintln!("truth: cosine {cosine:.4}, uniform+quadratic {uniform_quadratic:.4}");
+    // The truths, 1024 rays per pixel over ~200 pixels: standard error below 0.002.
+    assert!((cosine - 0.6812).abs() < 0.01 && (uniform_quadratic - 0.7456).abs() < 0.01);
+    // Measured values (CPU reference, default settings, R = 0.5 m, shipped corner scene at
+    // 128², floor band 0.1–0.2 m from the wall), pinned to ±0.002 so that a change of
+    // behaviour shows. Biases against the truth of each one's own definition:
+    //   ssao             0.9740  +0.23 vs uniform+quadratic: the range check and slope bias
+    //                             discard most wall samples at this viewing angle, and the
+    //                             sphere's ×2 normalization saturates;
+    //   ssao-hemisphere  0.8984  +0.15 vs uniform+quadratic;
+    //   hbao             0.8474  +0.10 vs uniform+quadratic: the 0.2 rad angle bias cuts the
+    //                             low part of the wall's horizon;
+    //   gtao             0.6597  −0.02 vs cosine: nearly exact, the wall is in the depth buffer.
+    let expected = [
+        ("ssao", 0.9740),
+        ("ssao-hemisphere", 0.8984),
+        ("hbao", 0.8474),
+        ("gtao", 0.6597),
+    ];
+    for ((name, run), (_, want)) in techniques().into_iter().zip(expected) {
+        let (mean, _, _) = mean_over(&run(&c.g, &c.cam), band.iter().copied());
+        eprintln!(
+            "{name}: corner band mean {mean:.4} (bias vs cosine truth {:+.4}, vs uniform+quadratic {:+.4})",
+            mean - cosine,
+            mean - uniform_quadratic
+        );
+        assert!(
+            (mean - want).abs() < 0.002,
+            "{name}: corner band mean {mean:.4}, measured {want}"
+        );
+    }
+}
+
+#[test]
+fn techniques_are_bit_identical_for_1_and_3_threads() {
+    let scene = common::shipped("courtyard", 128, 96);
+    let cam = scene.matrices().unwrap();
+    let g = GBuffer::rasterize(&scene.mesh, &cam);
+    for (name, run) in techniques() {
+        let on = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| run(&g, &cam))
+                .value
+                .iter()
+                .map(|x| x.to_bits())
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(on(1), on(3), "{name} depends on the thread count");
+    }
+}
