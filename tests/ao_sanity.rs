@@ -63,11 +63,10 @@ fn open_plane_is_unoccluded() {
         eprintln!("{name}: open plane mean {mean:.5}, min {lo:.5}, max {hi:.5}");
         // Exactly 1 everywhere, up to the grazing far end of the plane: SSAO through its
         // slope-scaled bias, HBAO and GTAO because they measure elevations from the tangent
-        // plane, and GTAO normalizes by its slices' open value (see each module).
-        assert_eq!(
-            lo, 1.0,
-            "{name}: open plane has accessibility {lo} somewhere"
-        );
+        // plane, and GTAO normalizes by its slices' open value (see each module), which leaves
+        // the rounding of that f32 ratio (a few ulps).
+        let tol = if name == "gtao" { 1e-6 } else { 0.0 };
+        assert!(lo >= 1.0 - tol, "{name}: open plane has accessibility {lo} somewhere");
     }
 }
 
