@@ -6,6 +6,16 @@
 //! When the reference carries a variance channel (`Y.var`, a Monte Carlo truth), its mean is
 //! reported too: E[mean e²] = (true MSE) + mean var(ref), so the noise of the reference can be
 //! subtracted from the MSE.
+//!
+//! Two perceptual figures complete them:
+//! - SSIM (Wang, Bovik, Sheikh and Simoncelli, IEEE TIP 2004) of the same quantity, with the
+//!   paper's 11×11 Gaussian window (σ = 1.5 pixels), C₁ = (0.01 L)², C₂ = (0.03 L)² and the
+//!   dynamic range L = 1 (accessibility; for radiance, the reference's peak). Window statistics
+//!   use only pixels covered in both images (weights renormalized), and the index is averaged
+//!   over those pixels: 1 means identical.
+//! - FLIP (Andersson et al., HPG 2020; NVIDIA's implementation through the `nv-flip` crate) of
+//!   the 8-bit sRGB previews (grey for `Y`, clamped to [0, 1]), at 67 pixels per degree (the
+//!   crate's default viewing condition), averaged over covered pixels: 0 means identical.
 
 use serde::Serialize;
 
@@ -32,6 +42,10 @@ pub struct Comparison {
     pub reference_variance: Option<f64>,
     /// √max(0, MSE − mean reference variance): the RMSE corrected for the reference's noise.
     pub rmse_noise_corrected: Option<f64>,
+    /// Mean SSIM over compared pixels (1 = identical).
+    pub ssim: f64,
+    /// Mean FLIP error over compared pixels (0 = identical).
+    pub flip: f64,
 }
 
 /// Per-pixel value of the quantity compared: `Y`, or the mean of `R`, `G`, `B`.
@@ -137,6 +151,10 @@ pub fn compare(reference: &Image, test: &Image) -> Result<Comparison> {
     let mse = sum_sq / pixels as f64;
     let peak = if peak > 0.0 { peak } else { 1.0 };
     let reference_variance = rvar.as_ref().map(|_| var_sum / pixels as f64);
+    let (w, h) = (reference.width as usize, reference.height as usize);
+    let range = if cr == "Y" { 1.0 } else { peak };
+    let ssim = ssim(&r, &t, &mask, w, h, range);
+    let flip = flip_mean(reference, test, &mask)?;
     Ok(Comparison {
         channel: cr.to_string(),
         width: reference.width,
@@ -153,7 +171,96 @@ pub fn compare(reference: &Image, test: &Image) -> Result<Comparison> {
         },
         reference_variance,
         rmse_noise_corrected: reference_variance.map(|v| (mse - v).max(0.0).sqrt()),
+        ssim,
+        flip,
     })
+}
+
+/// Mean SSIM over the masked pixels (see the module docs for window and constants).
+pub fn ssim(a: &[f32], b: &[f32], mask: &[bool], w: usize, h: usize, range: f64) -> f64 {
+    const RADIUS: i64 = 5;
+    const SIGMA: f64 = 1.5;
+    let kernel: Vec<f64> = (-RADIUS..=RADIUS).map(|d| (-(d * d) as f64 / (2.0 * SIGMA * SIGMA)).exp()).collect();
+    let (c1, c2) = ((0.01 * range).powi(2), (0.03 * range).powi(2));
+    let (mut sum, mut n) = (0.0f64, 0usize);
+    for y in 0..h as i64 {
+        for x in 0..w as i64 {
+            let k = y as usize * w + x as usize;
+            if !mask[k] {
+                continue;
+            }
+            // Gaussian-weighted means, variances and covariance over covered neighbours.
+            let (mut sw, mut ma, mut mb, mut saa, mut sbb, mut sab) = (0.0f64, 0.0, 0.0, 0.0, 0.0, 0.0);
+            for dy in -RADIUS..=RADIUS {
+                let yy = y + dy;
+                if yy < 0 || yy >= h as i64 {
+                    continue;
+                }
+                for dx in -RADIUS..=RADIUS {
+                    let xx = x + dx;
+                    if xx < 0 || xx >= w as i64 {
+                        continue;
+                    }
+                    let q = yy as usize * w + xx as usize;
+                    if !mask[q] {
+                        continue;
+                    }
+                    let wt = kernel[(dy + RADIUS) as usize] * kernel[(dx + RADIUS) as usize];
+                    let (va, vb) = (a[q] as f64, b[q] as f64);
+                    sw += wt;
+                    ma += wt * va;
+                    mb += wt * vb;
+                    saa += wt * va * va;
+                    sbb += wt * vb * vb;
+                    sab += wt * va * vb;
+                }
+            }
+            let (ma, mb) = (ma / sw, mb / sw);
+            let var_a = (saa / sw - ma * ma).max(0.0);
+            let var_b = (sbb / sw - mb * mb).max(0.0);
+            let cov = sab / sw - ma * mb;
+            sum += ((2.0 * ma * mb + c1) * (2.0 * cov + c2)) / ((ma * ma + mb * mb + c1) * (var_a + var_b + c2));
+            n += 1;
+        }
+    }
+    sum / n.max(1) as f64
+}
+
+/// 8-bit sRGB preview of an image's quantity: grey for `Y`, colour for `R`, `G`, `B`.
+fn srgb_preview(img: &Image) -> Option<Vec<u8>> {
+    use crate::image::png::linear_to_srgb;
+    let enc = |x: f32| (linear_to_srgb(x) * 255.0 + 0.5) as u8;
+    if let Some(y) = img.f32_channel("Y") {
+        return Some(y.iter().flat_map(|&v| [enc(v); 3]).collect());
+    }
+    let (r, g, b) = (img.f32_channel("R")?, img.f32_channel("G")?, img.f32_channel("B")?);
+    Some((0..r.len()).flat_map(|i| [enc(r[i]), enc(g[i]), enc(b[i])]).collect())
+}
+
+/// Mean FLIP over the masked pixels of the sRGB previews (uncovered pixels black in both).
+pub fn flip_mean(reference: &Image, test: &Image, mask: &[bool]) -> Result<f64> {
+    let blank = |img: &Image| -> Result<Vec<u8>> {
+        let mut rgb = srgb_preview(img).ok_or_else(|| no_quantity("image"))?;
+        for (k, &m) in mask.iter().enumerate() {
+            if !m {
+                rgb[3 * k..3 * k + 3].fill(0);
+            }
+        }
+        Ok(rgb)
+    };
+    let (w, h) = (reference.width, reference.height);
+    let map = nv_flip::flip(
+        nv_flip::FlipImageRgb8::with_data(w, h, &blank(reference)?),
+        nv_flip::FlipImageRgb8::with_data(w, h, &blank(test)?),
+        nv_flip::DEFAULT_PIXELS_PER_DEGREE,
+    )
+    .to_vec();
+    let (sum, n) = mask
+        .iter()
+        .zip(&map)
+        .filter(|(m, _)| **m)
+        .fold((0.0f64, 0usize), |(s, n), (_, &e)| (s + e as f64, n + 1));
+    Ok(sum / n.max(1) as f64)
 }
 
 #[cfg(test)]
@@ -179,6 +286,25 @@ mod tests {
         assert!((c.bias - 0.1 / 3.0).abs() < 1e-6);
         assert!((c.max_abs - 0.2).abs() < 1e-6);
         assert!((c.psnr - 10.0 * (1.0 / mse).log10()).abs() < 1e-4);
+    }
+
+    #[test]
+    fn ssim_and_flip_of_identical_and_different_images() {
+        let n = 32 * 32;
+        let y: Vec<f32> = (0..n).map(|i| ((i % 32) as f32 / 31.0) * 0.8 + 0.1).collect();
+        let mut a = Image::new(32, 32);
+        a.push(Channel::f32("A", vec![1.0; n]));
+        a.push(Channel::f32("Y", y.clone()));
+        let c = compare(&a, &a).unwrap();
+        assert!((c.ssim - 1.0).abs() < 1e-9 && c.flip == 0.0);
+        // Noise of amplitude 0.1 lowers SSIM and raises FLIP; a constant offset mostly the mean term.
+        let noisy: Vec<f32> = (0..n).map(|i| y[i] + if (i * 7919) % 3 == 0 { 0.1 } else { -0.05 }).collect();
+        let mut b = Image::new(32, 32);
+        b.push(Channel::f32("A", vec![1.0; n]));
+        b.push(Channel::f32("Y", noisy));
+        let c = compare(&a, &b).unwrap();
+        assert!(c.ssim < 0.9 && c.ssim > 0.0, "ssim {}", c.ssim);
+        assert!(c.flip > 0.01, "flip {}", c.flip);
     }
 
     #[test]

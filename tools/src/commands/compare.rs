@@ -37,6 +37,8 @@ pub fn run(reference: &Path, test: &Path, heatmap: Option<&Path>, json: bool) ->
         println!("bias      {:+.6}", c.bias);
         println!("max abs   {:.6}", c.max_abs);
         println!("psnr      {:.2} dB", c.psnr);
+        println!("ssim      {:.4}", c.ssim);
+        println!("flip      {:.4}", c.flip);
         if let (Some(v), Some(rc)) = (c.reference_variance, c.rmse_noise_corrected) {
             println!("reference noise: mean variance {v:.3e}; rmse corrected for it {rc:.6}");
         }
