@@ -66,7 +66,10 @@ fn open_plane_is_unoccluded() {
         // plane, and GTAO normalizes by its slices' open value (see each module), which leaves
         // the rounding of that f32 ratio (a few ulps).
         let tol = if name == "gtao" { 1e-6 } else { 0.0 };
-        assert!(lo >= 1.0 - tol, "{name}: open plane has accessibility {lo} somewhere");
+        assert!(
+            lo >= 1.0 - tol,
+            "{name}: open plane has accessibility {lo} somewhere"
+        );
     }
 }
 

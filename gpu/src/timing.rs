@@ -1,5 +1,10 @@
 //! Timing GPU passes: timestamp queries where the adapter has them, wall time around a
 //! submit-and-wait otherwise. Every figure says which it is.
+//!
+//! Software adapters are always timed by wall clock: on lavapipe (Mesa 22.3.6) compute-pass
+//! timestamps read about 0.04 ms for a pass that takes 40 ms once any render pass has run on
+//! the same device (measured with the HBAO pass at 512²); there the "GPU" is the CPU anyway,
+//! and submit-to-idle wall time is what the work costs.
 
 use serde::Serialize;
 
@@ -25,9 +30,10 @@ pub struct GpuTimer {
 }
 
 impl GpuTimer {
-    /// `None` when the device cannot write timestamps.
+    /// `None` when the device cannot write timestamps, or is a software adapter (see the
+    /// module docs): time by wall clock then.
     pub fn new(ctx: &GpuContext, label: &str) -> Option<GpuTimer> {
-        if !ctx.timestamps {
+        if !ctx.timestamps || ctx.description.is_software() {
             return None;
         }
         let set = ctx.device.create_query_set(&wgpu::QuerySetDescriptor {

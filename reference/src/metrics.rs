@@ -180,7 +180,9 @@ pub fn compare(reference: &Image, test: &Image) -> Result<Comparison> {
 pub fn ssim(a: &[f32], b: &[f32], mask: &[bool], w: usize, h: usize, range: f64) -> f64 {
     const RADIUS: i64 = 5;
     const SIGMA: f64 = 1.5;
-    let kernel: Vec<f64> = (-RADIUS..=RADIUS).map(|d| (-(d * d) as f64 / (2.0 * SIGMA * SIGMA)).exp()).collect();
+    let kernel: Vec<f64> = (-RADIUS..=RADIUS)
+        .map(|d| (-(d * d) as f64 / (2.0 * SIGMA * SIGMA)).exp())
+        .collect();
     let (c1, c2) = ((0.01 * range).powi(2), (0.03 * range).powi(2));
     let (mut sum, mut n) = (0.0f64, 0usize);
     for y in 0..h as i64 {
@@ -190,7 +192,8 @@ pub fn ssim(a: &[f32], b: &[f32], mask: &[bool], w: usize, h: usize, range: f64)
                 continue;
             }
             // Gaussian-weighted means, variances and covariance over covered neighbours.
-            let (mut sw, mut ma, mut mb, mut saa, mut sbb, mut sab) = (0.0f64, 0.0, 0.0, 0.0, 0.0, 0.0);
+            let (mut sw, mut ma, mut mb, mut saa, mut sbb, mut sab) =
+                (0.0f64, 0.0, 0.0, 0.0, 0.0, 0.0);
             for dy in -RADIUS..=RADIUS {
                 let yy = y + dy;
                 if yy < 0 || yy >= h as i64 {
@@ -219,7 +222,8 @@ pub fn ssim(a: &[f32], b: &[f32], mask: &[bool], w: usize, h: usize, range: f64)
             let var_a = (saa / sw - ma * ma).max(0.0);
             let var_b = (sbb / sw - mb * mb).max(0.0);
             let cov = sab / sw - ma * mb;
-            sum += ((2.0 * ma * mb + c1) * (2.0 * cov + c2)) / ((ma * ma + mb * mb + c1) * (var_a + var_b + c2));
+            sum += ((2.0 * ma * mb + c1) * (2.0 * cov + c2))
+                / ((ma * ma + mb * mb + c1) * (var_a + var_b + c2));
             n += 1;
         }
     }
@@ -233,8 +237,16 @@ fn srgb_preview(img: &Image) -> Option<Vec<u8>> {
     if let Some(y) = img.f32_channel("Y") {
         return Some(y.iter().flat_map(|&v| [enc(v); 3]).collect());
     }
-    let (r, g, b) = (img.f32_channel("R")?, img.f32_channel("G")?, img.f32_channel("B")?);
-    Some((0..r.len()).flat_map(|i| [enc(r[i]), enc(g[i]), enc(b[i])]).collect())
+    let (r, g, b) = (
+        img.f32_channel("R")?,
+        img.f32_channel("G")?,
+        img.f32_channel("B")?,
+    );
+    Some(
+        (0..r.len())
+            .flat_map(|i| [enc(r[i]), enc(g[i]), enc(b[i])])
+            .collect(),
+    )
 }
 
 /// Mean FLIP over the masked pixels of the sRGB previews (uncovered pixels black in both).
@@ -291,14 +303,18 @@ mod tests {
     #[test]
     fn ssim_and_flip_of_identical_and_different_images() {
         let n = 32 * 32;
-        let y: Vec<f32> = (0..n).map(|i| ((i % 32) as f32 / 31.0) * 0.8 + 0.1).collect();
+        let y: Vec<f32> = (0..n)
+            .map(|i| ((i % 32) as f32 / 31.0) * 0.8 + 0.1)
+            .collect();
         let mut a = Image::new(32, 32);
         a.push(Channel::f32("A", vec![1.0; n]));
         a.push(Channel::f32("Y", y.clone()));
         let c = compare(&a, &a).unwrap();
         assert!((c.ssim - 1.0).abs() < 1e-9 && c.flip == 0.0);
         // Noise of amplitude 0.1 lowers SSIM and raises FLIP; a constant offset mostly the mean term.
-        let noisy: Vec<f32> = (0..n).map(|i| y[i] + if (i * 7919) % 3 == 0 { 0.1 } else { -0.05 }).collect();
+        let noisy: Vec<f32> = (0..n)
+            .map(|i| y[i] + if (i * 7919) % 3 == 0 { 0.1 } else { -0.05 })
+            .collect();
         let mut b = Image::new(32, 32);
         b.push(Channel::f32("A", vec![1.0; n]));
         b.push(Channel::f32("Y", noisy));

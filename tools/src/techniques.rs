@@ -126,14 +126,6 @@ impl Technique {
         Ok(())
     }
 
-    pub fn radius(&self) -> f32 {
-        match self {
-            Technique::Ssao(s) => s.radius,
-            Technique::Hbao(s) => s.radius,
-            Technique::Gtao(s) => s.radius,
-        }
-    }
-
     /// The truth of this technique's own definition (see each module's docs).
     pub fn matched_truth(&self) -> (AoWeight, AoFalloff) {
         match self {

@@ -59,7 +59,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         }
         let cos_n = clamp(dot(n_proj, v) / len, -1.0, 1.0);
         let gamma = sign * acos(cos_n);
-        // Largest elevation of a sample above the tangent line, per side.
+        // Largest sine of a sample's elevation above the tangent line, per side.
         var elevation = array<f32, 2>(0.0, 0.0);
         if r_px > 1.0 {
             for (var t = 0u; t < params.steps; t++) {
@@ -82,13 +82,14 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
                     if r2 >= r2_max || r2 == 0.0 {
                         continue;
                     }
-                    let e = asin(clamp(dot(n, dv) / (sqrt(r2) * len), -1.0, 1.0));
+                    // asin is monotonic: keep the largest sine, take asin once per side.
+                    let e = clamp(dot(n, dv) / (sqrt(r2) * len), -1.0, 1.0);
                     elevation[side] = max(elevation[side], e);
                 }
             }
         }
-        let h0 = gamma - HALF_PI + elevation[1];
-        let h1 = gamma + HALF_PI - elevation[0];
+        let h0 = gamma - HALF_PI + asin(elevation[1]);
+        let h1 = gamma + HALF_PI - asin(elevation[0]);
         let sin_g = sin(gamma);
         let arc0 = (cos_n + 2.0 * h0 * sin_g - cos(2.0 * h0 - gamma)) * 0.25;
         let arc1 = (cos_n + 2.0 * h1 * sin_g - cos(2.0 * h1 - gamma)) * 0.25;

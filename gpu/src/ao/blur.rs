@@ -28,7 +28,7 @@ impl BlurPass {
         input: &wgpu::Buffer,
         s: &BlurSettings,
         timer: Option<&GpuTimer>,
-    ) -> Result<(wgpu::Buffer, Option<f64>)> {
+    ) -> Result<(wgpu::Buffer, f64)> {
         let params = upload::uniform(
             ctx,
             "ao_blur_params",

@@ -129,7 +129,8 @@ impl ComputePass {
     }
 
     /// Bind `bindings` to @binding(0), (1), … and run over `width × height` pixels; returns
-    /// the pass time from timestamps when `timer` is given.
+    /// the pass time in ms: from `timer`'s timestamps when given, else the wall time from
+    /// submission to idle.
     pub fn run(
         &self,
         ctx: &GpuContext,
@@ -137,7 +138,8 @@ impl ComputePass {
         width: u32,
         height: u32,
         timer: Option<&GpuTimer>,
-    ) -> Result<Option<f64>> {
+    ) -> Result<f64> {
+        let mut submitted = std::time::Instant::now();
         ctx.scoped(self.label, || {
             let views: Vec<Option<wgpu::TextureView>> = bindings
                 .iter()
@@ -181,12 +183,15 @@ impl ComputePass {
             if let Some(t) = timer {
                 t.resolve(&mut encoder);
             }
-            ctx.queue.submit([encoder.finish()]);
+            let commands = encoder.finish();
+            submitted = std::time::Instant::now();
+            ctx.queue.submit([commands]);
         })?;
         ctx.wait()?;
+        let wall = submitted.elapsed().as_secs_f64() * 1e3;
         match timer {
-            Some(t) => Ok(Some(t.read_ms(ctx)?)),
-            None => Ok(None),
+            Some(t) => t.read_ms(ctx),
+            None => Ok(wall),
         }
     }
 }
@@ -211,12 +216,20 @@ pub fn read_ao(ctx: &GpuContext, gb: &GpuGBuffer, buffer: &wgpu::Buffer) -> Resu
     })
 }
 
-/// What an AO technique's GPU run returns: the image and, when timed, the raw and blur pass
-/// times (ms, GPU timestamps).
+/// What an AO technique's GPU run returns: the image and the raw and blur pass times (ms;
+/// timestamps when a timer was given, else wall time from submission to idle).
 pub struct AoRun {
     pub image: AoImage,
-    pub raw_ms: Option<f64>,
+    pub raw_ms: f64,
+    /// `None` without the blur.
     pub blur_ms: Option<f64>,
+}
+
+impl AoRun {
+    /// Raw and blur passes together, ms.
+    pub fn total_ms(&self) -> f64 {
+        self.raw_ms + self.blur_ms.unwrap_or(0.0)
+    }
 }
 
 /// Run a technique's raw pass (`bindings` after the G-buffer textures, output last), then the
@@ -245,7 +258,7 @@ pub(crate) fn run_technique(
     let (image, blur_ms) = match blur {
         Some((pass, settings)) => {
             let (blurred, ms) = pass.run(ctx, gb, &out, settings, timer)?;
-            (read_ao(ctx, gb, &blurred)?, ms)
+            (read_ao(ctx, gb, &blurred)?, Some(ms))
         }
         None => {
             let mut img = read_ao(ctx, gb, &out)?;

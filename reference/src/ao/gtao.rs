@@ -86,6 +86,13 @@ impl GtaoSettings {
 pub fn gtao_raw(g: &GBuffer, cam: &CameraMatrices, s: &GtaoSettings) -> AoImage {
     let proj = Projection::new(cam);
     let pattern = rotation_pattern();
+    // (sin φ, cos φ) of every slice of every tile pattern, once per frame.
+    let dirs: Vec<(f32, f32)> = (0..16)
+        .flat_map(|r| {
+            let offset = pattern[r][0];
+            (0..s.slices).map(move |k| (PI * (k as f32 + offset) / s.slices as f32).sin_cos())
+        })
+        .collect();
     let r2_max = s.radius * s.radius;
     AoImage::from_fn(g, |i, j, k| {
         let (p, n) = (g.position[k], g.normal[k]);
@@ -95,9 +102,8 @@ pub fn gtao_raw(g: &GBuffer, cam: &CameraMatrices, s: &GtaoSettings) -> AoImage 
         let centre = Vec2::new(i as f32 + 0.5, j as f32 + 0.5);
         let step = (r_px - 1.0).max(0.0) / s.steps as f32;
         let (mut visibility, mut open) = (0.0f32, 0.0f32);
-        for slice in 0..s.slices {
-            let phi = PI * (slice as f32 + rp[0]) / s.slices as f32;
-            let (sin, cos) = phi.sin_cos();
+        let tile = tile_index(i, j);
+        for &(sin, cos) in &dirs[tile * s.slices as usize..(tile + 1) * s.slices as usize] {
             let screen = Vec2::new(cos, -sin);
             // The slice plane through v and the view-space direction (cos φ, sin φ, 0).
             let dir = Vec3::new(cos, sin, 0.0);
@@ -129,14 +135,15 @@ pub fn gtao_raw(g: &GBuffer, cam: &CameraMatrices, s: &GtaoSettings) -> AoImage 
                         if r2 >= r2_max || r2 == 0.0 {
                             continue;
                         }
-                        let e = (n.dot(dv) / (r2.sqrt() * len)).clamp(-1.0, 1.0).asin();
+                        // asin is monotonic: keep the largest sine, take asin once per side.
+                        let e = (n.dot(dv) / (r2.sqrt() * len)).clamp(-1.0, 1.0);
                         elevation[side] = elevation[side].max(e);
                     }
                 }
             }
             // Horizon angles from v: the tangent line at γ ± π/2, lowered towards n by α.
-            let h0 = gamma - FRAC_PI_2 + elevation[1];
-            let h1 = gamma + FRAC_PI_2 - elevation[0];
+            let h0 = gamma - FRAC_PI_2 + elevation[1].asin();
+            let h1 = gamma + FRAC_PI_2 - elevation[0].asin();
             let sin_g = gamma.sin();
             let arc0 = (cos_n + 2.0 * h0 * sin_g - (2.0 * h0 - gamma).cos()) * 0.25;
             let arc1 = (cos_n + 2.0 * h1 * sin_g - (2.0 * h1 - gamma).cos()) * 0.25;

@@ -92,6 +92,15 @@ impl HbaoSettings {
 pub fn hbao_raw(g: &GBuffer, cam: &CameraMatrices, s: &HbaoSettings) -> AoImage {
     let proj = Projection::new(cam);
     let pattern = rotation_pattern();
+    // (sin θ, cos θ) of every direction of every tile pattern, once per frame (the shader
+    // evaluates the same expression per pixel).
+    let dirs: Vec<(f32, f32)> = (0..16)
+        .flat_map(|r| {
+            let offset = pattern[r][0];
+            (0..s.directions)
+                .map(move |d| (TAU * (d as f32 + offset) / s.directions as f32).sin_cos())
+        })
+        .collect();
     let r2_max = s.radius * s.radius;
     AoImage::from_fn(g, |i, j, k| {
         let (p, n) = (g.position[k], g.normal[k]);
@@ -104,9 +113,8 @@ pub fn hbao_raw(g: &GBuffer, cam: &CameraMatrices, s: &HbaoSettings) -> AoImage 
         let centre = Vec2::new(i as f32 + 0.5, j as f32 + 0.5);
         let step = (r_px - 1.0) / s.steps as f32;
         let mut occlusion = 0.0f32;
-        for d in 0..s.directions {
-            let theta = TAU * (d as f32 + rp[0]) / s.directions as f32;
-            let (sin, cos) = theta.sin_cos();
+        let tile = tile_index(i, j);
+        for &(sin, cos) in &dirs[tile * s.directions as usize..(tile + 1) * s.directions as usize] {
             // Screen y points down, view y up.
             let screen = Vec2::new(cos, -sin);
             let mut sin_horizon = s.angle_bias.sin();

@@ -1,6 +1,8 @@
 //! `ssgi bench`: how fast the reference is, measured, with the machine named.
 //!
-//! Per scene at 1024×768: BVH build time, CPU G-buffer time, GPU G-buffer pass time (GPU
+//! Per scene at 1024×768: every screen-space technique (default settings, blur included) on
+//! the CPU reference and on the GPU, with the ratio; BVH build time, CPU G-buffer time, GPU
+//! G-buffer pass time (GPU
 //! timestamps where the adapter has them, wall time of submit-to-idle otherwise, labelled) and
 //! ground-truth AO rays per second with R = 0.5 m and R = ∞. Every figure is the median of
 //! several runs in this process. Without an adapter the GPU figures are absent and the reason
@@ -12,6 +14,7 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use serde::Serialize;
 use ssgi_gpu::GpuContext;
+use ssgi_gpu::ao::GpuGBuffer;
 use ssgi_gpu::gbuffer::{GBufferPass, GpuMesh};
 use ssgi_gpu::timing::{GpuTimer, TimingMethod};
 use ssgi_reference::bvh::Tracer;
@@ -25,6 +28,7 @@ use crate::cli::SceneArgs;
 use crate::machine::{Machine, describe};
 use crate::output::check_parent;
 use crate::scenes;
+use crate::techniques::{ALL, GpuTechniques, Technique};
 
 const SCENES: [&str; 2] = ["cornell-box", "courtyard"];
 
@@ -47,6 +51,17 @@ struct SceneBench {
     gbuffer_cpu_ms: f64,
     gbuffer_gpu: Option<GpuTime>,
     ao: Vec<AoBench>,
+    /// Each screen-space technique (default settings, blur included) on CPU and GPU.
+    techniques: Vec<TechniqueBench>,
+}
+
+#[derive(Serialize)]
+struct TechniqueBench {
+    technique: String,
+    cpu_ms: f64,
+    gpu: Option<GpuTime>,
+    /// CPU time / GPU time, measured in this run.
+    cpu_over_gpu: Option<f64>,
 }
 
 #[derive(Serialize)]
@@ -115,6 +130,40 @@ pub fn run(json: bool, out: Option<&Path>, quick: bool) -> Result<()> {
         };
         let tracer = Tracer::build(&scene.mesh);
         let g = GBuffer::rasterize(&scene.mesh, &cam);
+        let mut techniques = Vec::new();
+        let gpu_ao = match &gpu {
+            Ok((ctx, _)) => Some((ctx, GpuTechniques::new(ctx)?, GpuGBuffer::upload(ctx, &g))),
+            Err(_) => None,
+        };
+        for name in ALL {
+            let t = Technique::configure(name, &scene, &[])?;
+            let cpu_ms = time(reps, || t.run_cpu(&g, &cam)) * 1e3;
+            let gpu_time = match &gpu_ao {
+                Some((ctx, passes, gb)) => {
+                    let timer = GpuTimer::new(ctx, "bench_ao_timestamps");
+                    passes.run(ctx, &t, gb, &cam, timer.as_ref())?; // warm-up
+                    let mut ms = Vec::new();
+                    for _ in 0..reps {
+                        ms.push(passes.run(ctx, &t, gb, &cam, timer.as_ref())?.total_ms());
+                    }
+                    Some(GpuTime {
+                        ms: median(ms),
+                        method: if timer.is_some() {
+                            TimingMethod::GpuTimestamps
+                        } else {
+                            TimingMethod::WallClock
+                        },
+                    })
+                }
+                None => None,
+            };
+            techniques.push(TechniqueBench {
+                technique: name.as_str().to_string(),
+                cpu_ms,
+                cpu_over_gpu: gpu_time.as_ref().map(|g| cpu_ms / g.ms),
+                gpu: gpu_time,
+            });
+        }
         let mut ao = Vec::new();
         for radius in [0.5, f32::INFINITY] {
             let s = AoTruthSettings {
@@ -140,6 +189,7 @@ pub fn run(json: bool, out: Option<&Path>, quick: bool) -> Result<()> {
             gbuffer_cpu_ms: gbuffer_s * 1e3,
             gbuffer_gpu,
             ao,
+            techniques,
         });
     }
     let bench = Bench {
@@ -235,9 +285,39 @@ fn print_table(b: &Bench) {
             s.ao[1].rays_per_second / 1e6
         );
     }
+    println!();
+    println!(
+        "{:<12} {:<16} {:>10} {:>16} {:>12}",
+        "scene", "technique", "CPU ms", "GPU ms", "CPU / GPU"
+    );
+    for s in &b.scenes {
+        for t in &s.techniques {
+            let gpu = t.gpu.as_ref().map_or("-".to_string(), |g| {
+                format!(
+                    "{:.2}{}",
+                    g.ms,
+                    if g.method == TimingMethod::WallClock {
+                        " (wall)"
+                    } else {
+                        ""
+                    }
+                )
+            });
+            let ratio = t
+                .cpu_over_gpu
+                .map_or("-".to_string(), |r| format!("{r:.2}"));
+            println!(
+                "{:<12} {:<16} {:>10.2} {:>16} {:>12}",
+                s.scene, t.technique, t.cpu_ms, gpu, ratio
+            );
+        }
+    }
     if let Some(why) = &b.gpu_unavailable {
         println!("no GPU figures: {why}");
     } else {
-        println!("GPU times are from GPU timestamps unless marked (wall).");
+        println!(
+            "GPU times are from GPU timestamps unless marked (wall): submit-to-idle, used for \
+             software adapters, whose compute timestamps are unreliable."
+        );
     }
 }

@@ -5,6 +5,7 @@ mod compare;
 mod gbuffer;
 mod render;
 mod report;
+mod report_rows;
 mod truth;
 
 use anyhow::Result;

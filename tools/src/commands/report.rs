@@ -1,6 +1,7 @@
 //! `ssgi report`: everything known about a scene in one folder — the G-buffer views, the
-//! ray-traced truth, an index.html to look at and a report.json to read. Later issues add one
-//! row per technique to `techniques`.
+//! ray-traced truths, one row per screen-space technique (its image, its errors against the
+//! physical truth and against the truth of its own definition, CPU and GPU time, a signed-error
+//! heatmap), an index.html to look at and a report.json to read.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -16,6 +17,7 @@ use ssgi_reference::scene::Mesh;
 use ssgi_reference::truth::ao::AoTruthSettings;
 
 use crate::cli::SceneArgs;
+use crate::commands::report_rows::{TechniqueRow, Truths, technique_rows};
 use crate::commands::truth::truth_ao;
 use crate::machine::{Machine, describe};
 use crate::output::write_with_preview;
@@ -32,8 +34,8 @@ struct Report {
     /// Why there are no GPU figures, when there are none.
     gpu_unavailable: Option<String>,
     truth: TruthFacts,
-    /// One row per screen-space technique (none yet).
-    techniques: Vec<serde_json::Value>,
+    /// One row per screen-space technique.
+    techniques: Vec<TechniqueRow>,
 }
 
 #[derive(Serialize)]
@@ -100,7 +102,12 @@ pub fn run(args: &SceneArgs, out: Option<PathBuf>, spp: u32, radius: f32) -> Res
     let start = Instant::now();
     let g = GBuffer::rasterize(&scene.mesh, &cam);
     let gbuffer_ms = start.elapsed().as_secs_f64() * 1e3;
-    let (gpu, adapter) = match gpu_gbuffer(&scene.mesh, &cam) {
+    let ctx = GpuContext::new();
+    let (gpu, adapter) = match ctx
+        .as_ref()
+        .map_err(|e| e.to_string())
+        .and_then(|ctx| gpu_gbuffer(ctx, &scene.mesh, &cam).map_err(|e| e.to_string()))
+    {
         Ok((gpu_g, ms, adapter)) => (
             Ok(GpuFacts {
                 gbuffer_ms: ms,
@@ -108,9 +115,11 @@ pub fn run(args: &SceneArgs, out: Option<PathBuf>, spp: u32, radius: f32) -> Res
             }),
             Some(adapter),
         ),
-        Err(e) => (Err(e.to_string()), None),
+        Err(e) => (Err(e), None),
     };
     let ao = truth_ao(&scene, &settings)?;
+    let mut truths = Truths::new(&scene, settings, ao.estimate.clone());
+    let rows = technique_rows(&scene, &g, &cam, &mut truths, ctx.as_ref().ok())?;
     let gviews = views::gbuffer_views(&g);
     let e = &ao.estimate;
     let ao_view = Rgb8::scalar(e.width, e.height, &e.coverage, &e.mean);
@@ -124,6 +133,32 @@ pub fn run(args: &SceneArgs, out: Option<PathBuf>, spp: u32, radius: f32) -> Res
             .with_context(|| format!("writing {}", p.display()))?;
     }
     write_with_preview(&dir.join("ao-truth.exr"), &e.to_image(), &ao_view)?;
+    for (key, truth) in &truths.images {
+        let p = dir.join(format!("ao-truth-{key}.png"));
+        Rgb8::scalar(truth.width, truth.height, &truth.coverage, &truth.mean)
+            .write_png(&p)
+            .with_context(|| format!("writing {}", p.display()))?;
+    }
+    for (row, images) in &rows {
+        images
+            .ao
+            .write_png(&dir.join(&row.image))
+            .with_context(|| format!("writing {}", row.image))?;
+        images
+            .heatmap
+            .write_png(&dir.join(&row.heatmap))
+            .with_context(|| format!("writing {}", row.heatmap))?;
+    }
+    // The techniques beside the physical truth: truth, then each technique's image.
+    let mut strip = vec![&ao_view];
+    strip.extend(rows.iter().map(|(_, images)| &images.ao));
+    Rgb8::side_by_side(&strip, 4)
+        .write_png(&dir.join("techniques.png"))
+        .context("writing techniques.png")?;
+    let heat: Vec<&Rgb8> = rows.iter().map(|(_, images)| &images.heatmap).collect();
+    Rgb8::side_by_side(&heat, 4)
+        .write_png(&dir.join("techniques-error.png"))
+        .context("writing techniques-error.png")?;
     let overview = Rgb8::side_by_side(&[&gviews[3].1, &gviews[1].1, &gviews[0].1, &ao_view], 4);
     overview
         .write_png(&dir.join("overview.png"))
@@ -163,7 +198,7 @@ pub fn run(args: &SceneArgs, out: Option<PathBuf>, spp: u32, radius: f32) -> Res
                 rays_per_second: ao.rays as f64 / ao.seconds,
             },
         },
-        techniques: Vec::new(),
+        techniques: rows.into_iter().map(|(row, _)| row).collect(),
     };
     let json = serde_json::to_string_pretty(&report)?;
     std::fs::write(dir.join("report.json"), json).context("writing report.json")?;
@@ -184,15 +219,15 @@ pub fn run(args: &SceneArgs, out: Option<PathBuf>, spp: u32, radius: f32) -> Res
 
 /// The G-buffer on the GPU, its wall time and the adapter, or why not.
 fn gpu_gbuffer(
+    ctx: &GpuContext,
     mesh: &Mesh,
     cam: &CameraMatrices,
 ) -> ssgi_gpu::Result<(GBuffer, f64, AdapterDescription)> {
-    let ctx = GpuContext::new()?;
-    let pass = GBufferPass::new(&ctx)?;
-    let gpu_mesh = GpuMesh::upload(&ctx, mesh);
-    pass.render(&ctx, &gpu_mesh, cam)?; // warm-up: pipeline compilation
+    let pass = GBufferPass::new(ctx)?;
+    let gpu_mesh = GpuMesh::upload(ctx, mesh);
+    pass.render(ctx, &gpu_mesh, cam)?; // warm-up: pipeline compilation
     let start = Instant::now();
-    let g = pass.render(&ctx, &gpu_mesh, cam)?;
+    let g = pass.render(ctx, &gpu_mesh, cam)?;
     Ok((
         g,
         start.elapsed().as_secs_f64() * 1e3,
@@ -239,7 +274,15 @@ table {{ border-collapse: collapse; }} td, th {{ padding: 0.2em 0.8em; border-bo
 Mean A = {mean:.4}, mean standard error {se:.2e}; {secs:.2} s, {mrays:.1} million rays/s (BVH build {bvh:.1} ms).</p>
 <figure><img src="ao-truth.png"><figcaption>ao-truth.exr</figcaption></figure>
 <h2>Techniques</h2>
-<p>No screen-space technique is implemented yet; each one will add a row here with its error against the truth.</p>
+<p><img src="techniques.png" style="width: 100%"><br>Physical truth, then {names}.<br>
+<img src="techniques-error.png" style="width: 80%"><br>Signed error of each against the physical truth.</p>
+<p>Each technique on the CPU G-buffer with R = {radius}, against the physical truth (cosine-weighted, no falloff) and against the truth of its own definition.
+Times: CPU reference median of 3 (blur included); GPU passes on {adapter}, median of 3. The heatmap is the signed error against the physical truth (blue: darker than the truth, red: brighter; full scale ±0.5).</p>
+<table>
+<tr><th>technique</th><th>CPU ms</th><th>GPU ms</th><th>|GPU − CPU|</th><th>RMSE</th><th>bias</th><th>SSIM</th><th>FLIP</th><th>matched truth</th><th>RMSE</th><th>bias</th><th>SSIM</th><th>FLIP</th></tr>
+{rows}
+</table>
+{row_images}
 </body></html>
 "#,
         name = escape(&s.name),
@@ -271,5 +314,28 @@ Mean A = {mean:.4}, mean standard error {se:.2e}; {secs:.2} s, {mrays:.1} millio
         secs = ao.seconds,
         mrays = ao.rays_per_second / 1e6,
         bvh = ao.bvh_build_ms,
+        names = r.techniques.iter().map(|t| t.technique.as_str()).collect::<Vec<_>>().join(", "),
+        adapter = escape(&r.machine.adapter.as_ref().map_or("no adapter".to_string(), |a| a.to_string())),
+        rows = r
+            .techniques
+            .iter()
+            .map(|t| {
+                let opt = |v: Option<f64>, p: usize| v.map_or("–".to_string(), |v| format!("{v:.p$}"));
+                format!(
+                    "<tr><td>{}</td><td>{:.1}</td><td>{}</td><td>{}</td><td>{:.4}</td><td>{:+.4}</td><td>{:.3}</td><td>{:.3}</td><td>{}</td><td>{:.4}</td><td>{:+.4}</td><td>{:.3}</td><td>{:.3}</td></tr>\n",
+                    t.technique, t.cpu_ms, opt(t.gpu_ms, 2), t.gpu_vs_cpu_max_abs.map_or("–".into(), |v| format!("{v:.1e}")),
+                    t.physical.rmse, t.physical.bias, t.physical.ssim, t.physical.flip,
+                    t.matched.truth, t.matched.rmse, t.matched.bias, t.matched.ssim, t.matched.flip
+                )
+            })
+            .collect::<String>(),
+        row_images = r
+            .techniques
+            .iter()
+            .map(|t| format!(
+                "<h3>{name}</h3><figure><img src=\"{img}\"><figcaption>{name}</figcaption></figure><figure><img src=\"{truth}\"><figcaption>{mt} truth</figcaption></figure><figure><img src=\"{heat}\"><figcaption>error vs physical truth</figcaption></figure>\n",
+                name = t.technique, img = t.image, truth = t.matched_truth_image, mt = t.matched.truth, heat = t.heatmap
+            ))
+            .collect::<String>(),
     )
 }

@@ -1,0 +1,206 @@
+//! The report's technique rows: every screen-space technique run on the scene's CPU G-buffer
+//! (and on the GPU when an adapter is available), timed, and measured against the physical
+//! truth and against the truth of its own definition.
+
+use std::collections::BTreeMap;
+use std::time::Instant;
+
+use anyhow::Result;
+use serde::Serialize;
+use ssgi_gpu::GpuContext;
+use ssgi_gpu::ao::GpuGBuffer;
+use ssgi_gpu::timing::{GpuTimer, TimingMethod};
+use ssgi_reference::ao::AoImage;
+use ssgi_reference::camera::CameraMatrices;
+use ssgi_reference::gbuffer::GBuffer;
+use ssgi_reference::image::png::Rgb8;
+use ssgi_reference::metrics::{Comparison, compare, signed_error};
+use ssgi_reference::scene::Scene;
+use ssgi_reference::truth::Estimate;
+use ssgi_reference::truth::ao::{AoFalloff, AoTruthSettings, AoWeight};
+
+use crate::commands::truth::truth_ao;
+use crate::techniques::{ALL, GpuTechniques, Technique};
+
+/// Error figures against one truth.
+#[derive(Clone, Debug, Serialize)]
+pub struct Figures {
+    pub truth: String,
+    pub rmse: f64,
+    pub bias: f64,
+    pub ssim: f64,
+    pub flip: f64,
+}
+
+impl Figures {
+    fn new(truth: &str, c: &Comparison) -> Figures {
+        Figures {
+            truth: truth.to_string(),
+            rmse: c.rmse,
+            bias: c.bias,
+            ssim: c.ssim,
+            flip: c.flip,
+        }
+    }
+}
+
+/// One technique's row.
+#[derive(Clone, Debug, Serialize)]
+pub struct TechniqueRow {
+    pub technique: String,
+    pub settings: String,
+    /// Median CPU time of the technique (blur included; G-buffer not), ms.
+    pub cpu_ms: f64,
+    /// Median GPU time of its passes (raw and blur; upload and readback not), ms, and how it
+    /// was measured.
+    pub gpu_ms: Option<f64>,
+    pub gpu_timing: Option<TimingMethod>,
+    /// Largest |GPU − CPU| over covered pixels, both fed the CPU G-buffer.
+    pub gpu_vs_cpu_max_abs: Option<f64>,
+    /// Against A_R = (1/π) ∫ V_R cos θ dω.
+    pub physical: Figures,
+    /// Against the truth of the technique's own definition.
+    pub matched: Figures,
+    pub image: String,
+    pub heatmap: String,
+    pub matched_truth_image: String,
+}
+
+/// The pictures of a row, written by the caller.
+pub struct RowImages {
+    pub ao: Rgb8,
+    pub heatmap: Rgb8,
+}
+
+fn truth_name(w: AoWeight, f: AoFalloff) -> String {
+    format!(
+        "{}-{}",
+        format!("{w:?}").to_lowercase(),
+        format!("{f:?}").to_lowercase()
+    )
+}
+
+fn median_ms(mut f: impl FnMut() -> Result<f64>, reps: usize) -> Result<f64> {
+    let mut v = (0..reps).map(|_| f()).collect::<Result<Vec<f64>>>()?;
+    v.sort_by(f64::total_cmp);
+    Ok(v[v.len() / 2])
+}
+
+/// Truth images by (weight, falloff), computed on demand.
+pub struct Truths<'a> {
+    scene: &'a Scene,
+    base: AoTruthSettings,
+    pub images: BTreeMap<String, Estimate>,
+}
+
+impl<'a> Truths<'a> {
+    pub fn new(scene: &'a Scene, base: AoTruthSettings, physical: Estimate) -> Truths<'a> {
+        let mut images = BTreeMap::new();
+        images.insert(truth_name(base.weight, base.falloff), physical);
+        Truths {
+            scene,
+            base,
+            images,
+        }
+    }
+
+    fn get(&mut self, weight: AoWeight, falloff: AoFalloff) -> Result<&Estimate> {
+        let key = truth_name(weight, falloff);
+        if !self.images.contains_key(&key) {
+            let s = AoTruthSettings {
+                weight,
+                falloff,
+                ..self.base
+            };
+            self.images
+                .insert(key.clone(), truth_ao(self.scene, &s)?.estimate);
+        }
+        Ok(&self.images[&key])
+    }
+}
+
+/// Run every technique and measure it.
+pub fn technique_rows(
+    scene: &Scene,
+    g: &GBuffer,
+    cam: &CameraMatrices,
+    truths: &mut Truths,
+    gpu: Option<&GpuContext>,
+) -> Result<Vec<(TechniqueRow, RowImages)>> {
+    let physical_key = truth_name(AoWeight::Cosine, AoFalloff::None);
+    let gpu = match gpu {
+        Some(ctx) => Some((ctx, GpuTechniques::new(ctx)?, GpuGBuffer::upload(ctx, g))),
+        None => None,
+    };
+    let mut rows = Vec::new();
+    for name in ALL {
+        let sets = [format!("radius={}", truths.base.radius)];
+        let t = Technique::configure(name, scene, &sets)?;
+        let mut image = AoImage {
+            width: 0,
+            height: 0,
+            value: vec![],
+            coverage: vec![],
+        };
+        let cpu_ms = median_ms(
+            || {
+                let start = Instant::now();
+                image = t.run_cpu(g, cam)?;
+                Ok(start.elapsed().as_secs_f64() * 1e3)
+            },
+            3,
+        )?;
+        let (mut gpu_ms, mut gpu_timing, mut gpu_diff) = (None, None, None);
+        if let Some((ctx, passes, gb)) = &gpu {
+            let timer = GpuTimer::new(ctx, "report_timestamps");
+            let mut gpu_image = None;
+            gpu_ms = Some(median_ms(
+                || {
+                    let run = passes.run(ctx, &t, gb, cam, timer.as_ref())?;
+                    let ms = run.total_ms();
+                    gpu_image = Some(run.image);
+                    Ok(ms)
+                },
+                3,
+            )?);
+            gpu_timing = Some(if timer.is_some() {
+                TimingMethod::GpuTimestamps
+            } else {
+                TimingMethod::WallClock
+            });
+            gpu_diff = gpu_image.map(|gi| {
+                (0..gi.value.len())
+                    .filter(|&k| gi.coverage[k])
+                    .map(|k| (gi.value[k] - image.value[k]).abs() as f64)
+                    .fold(0.0, f64::max)
+            });
+        }
+        let test = image.to_image();
+        let physical_truth = truths.get(AoWeight::Cosine, AoFalloff::None)?.to_image();
+        let physical = compare(&physical_truth, &test)?;
+        let (mw, mf) = t.matched_truth();
+        let matched_key = truth_name(mw, mf);
+        let matched = compare(&truths.get(mw, mf)?.to_image(), &test)?;
+        let (err, mask) = signed_error(&physical_truth, &test)?;
+        let row = TechniqueRow {
+            technique: name.as_str().to_string(),
+            settings: format!("{t:?}"),
+            cpu_ms,
+            gpu_ms,
+            gpu_timing,
+            gpu_vs_cpu_max_abs: gpu_diff,
+            physical: Figures::new(&physical_key, &physical),
+            matched: Figures::new(&matched_key, &matched),
+            image: format!("{}.png", name.as_str()),
+            heatmap: format!("{}-error.png", name.as_str()),
+            matched_truth_image: format!("ao-truth-{matched_key}.png"),
+        };
+        let images = RowImages {
+            ao: Rgb8::scalar(image.width, image.height, &image.coverage, &image.value),
+            // Signed error against the physical truth, ±0.5 full scale for every technique.
+            heatmap: Rgb8::signed(image.width, image.height, &mask, &err, 0.5),
+        };
+        rows.push((row, images));
+    }
+    Ok(rows)
+}
