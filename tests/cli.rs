@@ -709,3 +709,218 @@ fn bench_quick_json() {
     assert!(v["machine"]["cpu"].as_str().is_some_and(|c| !c.is_empty()));
     assert!(out.is_file());
 }
+
+#[test]
+fn render_every_technique_on_cpu_and_gpu() {
+    let dir = tmp_dir("cli_render");
+    let scene = floor_scene(&dir);
+    let s = scene.to_str().unwrap();
+    for t in ["ssao", "ssao-hemisphere", "hbao", "gtao"] {
+        let (c, g) = (
+            dir.join(format!("{t}-cpu.exr")),
+            dir.join(format!("{t}-gpu.exr")),
+        );
+        ok(&[
+            "render",
+            "--scene",
+            s,
+            "--technique",
+            t,
+            "--out",
+            c.to_str().unwrap(),
+        ]);
+        ok(&[
+            "render",
+            "--scene",
+            s,
+            "--technique",
+            t,
+            "--backend",
+            "gpu",
+            "--out",
+            g.to_str().unwrap(),
+        ]);
+        let img = read_exr(&c).unwrap();
+        assert!(img.f32_channel("Y").is_some() && img.f32_channel("A").is_some());
+        assert!(dir.join(format!("{t}-cpu.png")).is_file());
+        let json = ok(&[
+            "compare",
+            c.to_str().unwrap(),
+            g.to_str().unwrap(),
+            "--json",
+        ]);
+        let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+        assert!(
+            v["max_abs"].as_f64().unwrap() < 0.3 && v["rmse"].as_f64().unwrap() < 0.01,
+            "{t}: {json}"
+        );
+    }
+}
+
+#[test]
+fn render_settings_errors_name_the_setting() {
+    let dir = tmp_dir("cli_render_errors");
+    let scene = floor_scene(&dir);
+    let s = scene.to_str().unwrap();
+    let out = dir.join("ao.exr");
+    let o = out.to_str().unwrap();
+    fn render<'a>(s: &'a str, set: &'a str, o: &'a str) -> Vec<&'a str> {
+        vec![
+            "render",
+            "--scene",
+            s,
+            "--technique",
+            "ssao",
+            "--set",
+            set,
+            "--out",
+            o,
+        ]
+    }
+    fails(
+        &render(s, "ssao.colour=3", o),
+        "ssao.colour: unknown setting (known: radius",
+        Some(&out),
+    );
+    fails(
+        &render(s, "radius=abc", o),
+        "ssao.radius: cannot parse `abc`",
+        Some(&out),
+    );
+    fails(
+        &render(s, "radius=0", o),
+        "ssao.radius: must be positive",
+        Some(&out),
+    );
+    fails(&render(s, "samples=15", o), "must be even", Some(&out));
+    fails(
+        &render(s, "hbao.radius=1", o),
+        "not the ssao technique's table",
+        Some(&out),
+    );
+    fails(&render(s, "radius", o), "expected key=value", Some(&out));
+    fails(
+        &[
+            "render",
+            "--scene",
+            s,
+            "--technique",
+            "hbao",
+            "--set",
+            "angle_bias=2",
+            "--out",
+            o,
+        ],
+        "hbao.angle_bias",
+        Some(&out),
+    );
+    // A bad key in the scene file's technique table names the file and the table.
+    let text = std::fs::read_to_string(&scene).unwrap() + "[gtao]\nslices = 0\n";
+    std::fs::write(&scene, text).unwrap();
+    fails(
+        &["render", "--scene", s, "--technique", "gtao", "--out", o],
+        "gtao.slices: must be in 1..=64, got 0",
+        Some(&out),
+    );
+}
+
+#[test]
+fn truth_weight_and_falloff() {
+    let dir = tmp_dir("cli_truth_weights");
+    let scene = floor_scene(&dir);
+    let s = scene.to_str().unwrap();
+    let out = dir.join("ao.exr");
+    let o = out.to_str().unwrap();
+    ok(&[
+        "truth",
+        "--scene",
+        s,
+        "--quantity",
+        "ao",
+        "--spp",
+        "8",
+        "--radius",
+        "0.5",
+        "--weight",
+        "uniform",
+        "--falloff",
+        "quadratic",
+        "--out",
+        o,
+    ]);
+    assert!(out.is_file());
+    std::fs::remove_file(&out).unwrap();
+    std::fs::remove_file(out.with_extension("png")).unwrap();
+    fails(
+        &[
+            "truth",
+            "--scene",
+            s,
+            "--quantity",
+            "ao",
+            "--falloff",
+            "quadratic",
+            "--out",
+            o,
+        ],
+        "quadratic falloff needs a finite radius",
+        Some(&out),
+    );
+    fails(
+        &[
+            "truth",
+            "--scene",
+            s,
+            "--quantity",
+            "ao",
+            "--weight",
+            "cos",
+            "--out",
+            o,
+        ],
+        "invalid value 'cos'",
+        Some(&out),
+    );
+}
+
+#[test]
+fn report_has_a_row_per_technique() {
+    let dir = tmp_dir("cli_report_rows");
+    let scene = floor_scene(&dir);
+    let out = dir.join("r");
+    ok(&[
+        "report",
+        "--scene",
+        scene.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--spp",
+        "16",
+    ]);
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    let rows = v["techniques"].as_array().unwrap();
+    let names: Vec<&str> = rows
+        .iter()
+        .map(|r| r["technique"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["ssao", "ssao-hemisphere", "hbao", "gtao"]);
+    for r in rows {
+        for key in ["rmse", "bias", "ssim", "flip"] {
+            assert!(
+                r["physical"][key].is_number() && r["matched"][key].is_number(),
+                "{r}"
+            );
+        }
+        assert!(r["cpu_ms"].as_f64().unwrap() > 0.0);
+        assert!(
+            r["gpu_ms"].as_f64().unwrap() > 0.0,
+            "an adapter is available in the test environment"
+        );
+        for f in ["image", "heatmap", "matched_truth_image"] {
+            assert!(out.join(r[f].as_str().unwrap()).is_file(), "{f} of {r}");
+        }
+    }
+    assert_eq!(rows[3]["matched"]["truth"], "cosine-none");
+    assert_eq!(rows[2]["matched"]["truth"], "uniform-quadratic");
+}
