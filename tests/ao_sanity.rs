@@ -192,3 +192,88 @@ fn techniques_are_bit_identical_for_1_and_3_threads() {
         assert_eq!(on(1), on(3), "{name} depends on the thread count");
     }
 }
+
+#[test]
+fn slab_floor_out_of_reach_is_unoccluded_and_in_reach_is_missed() {
+    // Floor under a ceiling at h = 1 m. With R = 0.5 < h nothing is in reach: every technique
+    // and the truth give 1 on the floor. With R = 2 the truth is (h/R)² = ¼, but the ceiling
+    // above a floor point is outside the camera's view, so no screen-space technique can see
+    // it: they all stay near 1 — the measured values are pinned (±0.002).
+    let scene = common::shipped("slab", 128, 128);
+    let cam = scene.matrices().unwrap();
+    let g = GBuffer::rasterize(&scene.mesh, &cam);
+    let floor: Vec<usize> = (0..g.len())
+        .filter(|&k| {
+            let (i, j) = (k % 128, k / 128);
+            g.covered(k)
+                && cam.to_world_point(g.position[k]).y.abs() < 1e-4
+                && (16..112).contains(&i)
+                && (64..120).contains(&j)
+        })
+        .collect();
+    assert!(floor.len() > 2000);
+    for (name, run) in techniques() {
+        let (_, lo, _) = mean_over(&run(&g, &cam), floor.iter().copied());
+        assert!(
+            lo >= 1.0 - 1e-6,
+            "{name}: floor out of reach has accessibility {lo}"
+        );
+    }
+    let with_radius = |name: &str, r: f32| -> AoImage {
+        match name {
+            "ssao" => ssao(
+                &g,
+                &cam,
+                &SsaoSettings {
+                    radius: r,
+                    ..Default::default()
+                },
+            )
+            .unwrap(),
+            "ssao-hemisphere" => ssao(
+                &g,
+                &cam,
+                &SsaoSettings {
+                    radius: r,
+                    hemisphere: true,
+                    ..Default::default()
+                },
+            )
+            .unwrap(),
+            "hbao" => hbao(
+                &g,
+                &cam,
+                &HbaoSettings {
+                    radius: r,
+                    ..Default::default()
+                },
+            )
+            .unwrap(),
+            _ => gtao(
+                &g,
+                &cam,
+                &GtaoSettings {
+                    radius: r,
+                    ..Default::default()
+                },
+            )
+            .unwrap(),
+        }
+    };
+    // Bias +0.75 for all: the far part of the floor sees a sliver of ceiling at the top of
+    // the image, which is all HBAO and GTAO pick up.
+    let measured = [
+        ("ssao", 1.0),
+        ("ssao-hemisphere", 1.0),
+        ("hbao", 0.9980),
+        ("gtao", 0.9906),
+    ];
+    for (name, want) in measured {
+        let (mean, _, _) = mean_over(&with_radius(name, 2.0), floor.iter().copied());
+        eprintln!("{name}: slab floor with R = 2: mean {mean:.4} (truth 0.25)");
+        assert!(
+            (mean - want).abs() < 0.002,
+            "{name}: slab floor mean {mean:.4}, measured {want}"
+        );
+    }
+}
