@@ -260,8 +260,8 @@ fn slab_floor_out_of_reach_is_unoccluded_and_in_reach_is_missed() {
             .unwrap(),
         }
     };
-    // Bias +0.75 for all: the far part of the floor sees a sliver of ceiling at the top of
-    // the image, which is all HBAO and GTAO pick up.
+    // Bias about +0.75 for all four; the little that HBAO and GTAO pick up is ceiling their
+    // 2 m march reaches where the ceiling shows near the top of the image.
     let measured = [
         ("ssao", 1.0),
         ("ssao-hemisphere", 1.0),
