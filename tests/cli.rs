@@ -924,3 +924,32 @@ fn report_has_a_row_per_technique() {
     assert_eq!(rows[3]["matched"]["truth"], "cosine-none");
     assert_eq!(rows[2]["matched"]["truth"], "uniform-quadratic");
 }
+
+#[test]
+fn truth_direct_and_one_bounce() {
+    let dir = tmp_dir("cli_truth_light");
+    let out = dir.join("l.exr");
+    for q in ["direct", "onebounce", "onebounce-novis"] {
+        ok(&[
+            "truth",
+            "--scene",
+            "cornell-box",
+            "--quantity",
+            q,
+            "--spp",
+            "4",
+            "--width",
+            "32",
+            "--height",
+            "32",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        let img = read_exr(&out).unwrap();
+        for c in ["A", "R", "G", "B", "R.var", "G.var", "B.var"] {
+            assert!(img.f32_channel(c).is_some(), "{q} lacks {c}");
+        }
+        let r = img.f32_channel("R").unwrap();
+        assert!(r.iter().any(|&v| v > 0.0), "{q}: all black");
+    }
+}

@@ -61,3 +61,33 @@ fn rmse_falls_like_one_over_sqrt_n() {
         "slope {slope:.3}, expected −0.5"
     );
 }
+
+#[test]
+fn one_bounce_rmse_falls_like_one_over_sqrt_n() {
+    use ssgi::reference::truth::bounce::{Visibility, bounce_truth};
+    let scene = common::shipped("cornell-box", 24, 24);
+    let cam = scene.matrices().unwrap();
+    let g = GBuffer::rasterize(&scene.mesh, &cam);
+    let tracer = Tracer::build(&scene.mesh);
+    let run = |spp, seed| {
+        let s = AoTruthSettings {
+            spp,
+            seed,
+            ..Default::default()
+        };
+        bounce_truth(&scene, &tracer, &g, &cam, &s, Visibility::Full, &|_| {}).unwrap()
+    };
+    let reference = run(8192, 1).to_image();
+    let mut points = Vec::new();
+    for n in [16u32, 64, 256] {
+        let test = run(n, 2);
+        let c = compare(&reference, &test.to_image()).unwrap();
+        let rmse = c.rmse_noise_corrected.unwrap();
+        points.push(((n as f64).ln(), rmse.ln()));
+    }
+    let slope = (points[2].1 - points[0].1) / (points[2].0 - points[0].0);
+    assert!(
+        (slope + 0.5).abs() < 0.08,
+        "one-bounce RMSE slope {slope:.3}, expected −0.5"
+    );
+}

@@ -103,6 +103,28 @@ impl Tracer {
             })
     }
 
+    /// Call `f(t, prim)` for every intersection along unit `dir` with t ∈ (0, tmax], in the
+    /// traversal's (deterministic, unsorted) order, ignoring primitive `skip`.
+    pub fn for_each_hit(
+        &self,
+        origin: Vec3,
+        dir: Vec3,
+        tmax: f32,
+        skip: u32,
+        mut f: impl FnMut(f32, u32),
+    ) {
+        let ray = Ray::new(origin.into(), dir.into(), 0.0, tmax);
+        self.bvh.ray_traverse_anyhit(ray, |r, id| {
+            let prim = self.prim_of[id];
+            if prim != skip {
+                let t = self.tris[id].intersect(r);
+                if t.is_finite() {
+                    f(t, prim);
+                }
+            }
+        });
+    }
+
     /// The closest hit along unit `dir` with t ∈ [tmin, tmax].
     pub fn closest(&self, origin: Vec3, dir: Vec3, tmin: f32, tmax: f32) -> Option<Hit> {
         let ray = Ray::new(origin.into(), dir.into(), tmin, tmax);

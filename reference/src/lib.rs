@@ -13,6 +13,7 @@ pub mod error;
 pub mod gbuffer;
 pub mod hash;
 pub mod image;
+pub mod light;
 pub mod metrics;
 pub mod params;
 pub mod raster;

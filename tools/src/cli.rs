@@ -106,7 +106,8 @@ pub struct AoArgs {
     /// Seed of the per-pixel hash; different seeds give independent estimates.
     #[arg(long, default_value_t = 0)]
     pub seed: u32,
-    /// AO radius R in metres, or `inf` for unbounded.
+    /// AO radius R in metres, or `inf` for unbounded (for `direct`: only occluders of the
+    /// environment within R count).
     #[arg(long, default_value = "inf", allow_negative_numbers = true)]
     pub radius: f32,
     /// Direction weighting: cosine (1/π ∫ V cos θ dω) or uniform (1/2π ∫ V dω).
@@ -174,4 +175,10 @@ pub enum Backend {
 pub enum Quantity {
     /// Ambient occlusion as accessibility, (1/π) ∫ V_R cos θ dω.
     Ao,
+    /// Direct light from the lights (exact) and the environment (occluders within --radius).
+    Direct,
+    /// One diffuse bounce of direct light, full visibility.
+    Onebounce,
+    /// One bounce without visibility between the bounce surface and the receiver.
+    OnebounceNovis,
 }

@@ -2,12 +2,17 @@
 //! G-buffer sees.
 //!
 //! - [`ao`]: ambient occlusion as accessibility, A_R(x) = (1/π) ∫ V_R(x, ω) cos θ dω.
+//! - [`direct`]: direct light from the scene's lights and environment, exact visibility;
+//! - [`bounce`]: the one-bounce indirect integral, with and without visibility between the
+//!   bounce surface and the receiver;
 //! - [`primary`]: a G-buffer ray-cast through the pixel centres, to check the rasterizer.
 //!
 //! Every estimator returns the mean and the variance of the mean per pixel ([`Estimate`]), so
 //! that error metrics can account for the reference's own noise.
 
 pub mod ao;
+pub mod bounce;
+pub mod direct;
 pub mod primary;
 
 use crate::image::{Channel, Image};
@@ -35,6 +40,68 @@ impl Estimate {
         img.push(Channel::f32("A", a));
         img.push(Channel::f32("Y", self.mean.clone()));
         img.push(Channel::f32("Y.var", self.variance.clone()));
+        img
+    }
+}
+
+/// A Monte Carlo estimate of a colour per pixel: mean and variance of the mean per channel.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ColorEstimate {
+    pub width: u32,
+    pub height: u32,
+    pub mean: Vec<glam::Vec3>,
+    pub variance: Vec<glam::Vec3>,
+    pub coverage: Vec<bool>,
+}
+
+impl ColorEstimate {
+    /// Evaluate `f(i, j)` → (mean, variance) for every pixel, rows in parallel.
+    pub(crate) fn per_pixel(
+        g: &crate::gbuffer::GBuffer,
+        progress: &(dyn Fn(u64) + Sync),
+        f: impl Fn(u32, u32) -> Option<(glam::Vec3, glam::Vec3)> + Sync,
+    ) -> ColorEstimate {
+        use rayon::prelude::*;
+        let w = g.width as usize;
+        let mut mean = vec![glam::Vec3::ZERO; g.len()];
+        let mut variance = vec![glam::Vec3::ZERO; g.len()];
+        mean.par_chunks_mut(w)
+            .zip(variance.par_chunks_mut(w))
+            .enumerate()
+            .for_each(|(j, (m, v))| {
+                for i in 0..w {
+                    if let Some((a, b)) = f(i as u32, j as u32) {
+                        m[i] = a;
+                        v[i] = b;
+                    }
+                }
+                progress(1);
+            });
+        ColorEstimate {
+            width: g.width,
+            height: g.height,
+            mean,
+            variance,
+            coverage: (0..g.len()).map(|k| g.covered(k)).collect(),
+        }
+    }
+
+    /// The EXR layout: `A`, `R`, `G`, `B` and `R.var`, `G.var`, `B.var`.
+    pub fn to_image(&self) -> Image {
+        let mut img = Image::new(self.width, self.height);
+        let a = self
+            .coverage
+            .iter()
+            .map(|&c| if c { 1.0 } else { 0.0 })
+            .collect();
+        img.push(Channel::f32("A", a));
+        for (k, name) in ["R", "G", "B"].iter().enumerate() {
+            img.push(Channel::f32(name, self.mean.iter().map(|v| v[k]).collect()));
+            img.push(Channel::f32(
+                &format!("{name}.var"),
+                self.variance.iter().map(|v| v[k]).collect(),
+            ));
+        }
         img
     }
 }

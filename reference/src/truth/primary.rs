@@ -44,7 +44,7 @@ pub fn raycast_gbuffer(mesh: &Mesh, tracer: &Tracer, cam: &CameraMatrices) -> GB
 }
 
 /// Barycentric coordinates of point p (on the triangle's plane) from sub-triangle areas.
-fn barycentrics(t: [Vec3; 3], p: Vec3) -> Vec3 {
+pub(crate) fn barycentrics(t: [Vec3; 3], p: Vec3) -> Vec3 {
     let n = (t[1] - t[0]).cross(t[2] - t[0]);
     let inv = 1.0 / n.length_squared();
     let b1 = (p - t[0]).cross(t[2] - t[0]).dot(n) * inv;

@@ -1,4 +1,5 @@
-//! `ssgi truth`: ray-traced ground truth as EXR (`Y` mean, `Y.var` variance of the mean, `A`).
+//! `ssgi truth`: ray-traced ground truth as EXR: `Y` and `Y.var` (AO) or `R`, `G`, `B` and
+//! their `.var` (direct, one-bounce), with the coverage `A`.
 
 use std::path::Path;
 use std::time::Instant;
@@ -10,6 +11,8 @@ use ssgi_reference::image::png::Rgb8;
 use ssgi_reference::scene::Scene;
 use ssgi_reference::truth::Estimate;
 use ssgi_reference::truth::ao::{AoTruthSettings, ao_truth};
+use ssgi_reference::truth::bounce::{Visibility, bounce_truth};
+use ssgi_reference::truth::direct::direct_truth;
 
 use crate::cli::{AoArgs, Quantity, SceneArgs};
 use crate::output::{check_exr_path, write_with_preview};
@@ -35,6 +38,9 @@ pub fn run(args: &SceneArgs, quantity: Quantity, ao: &AoArgs, out: &Path) -> Res
     let scene = scenes::load(args)?;
     let result = match quantity {
         Quantity::Ao => truth_ao(&scene, &settings)?,
+        Quantity::Direct | Quantity::Onebounce | Quantity::OnebounceNovis => {
+            return truth_light(&scene, quantity, &settings, out);
+        }
     };
     let e = &result.estimate;
     let cov = &e.coverage;
@@ -55,6 +61,49 @@ pub fn run(args: &SceneArgs, quantity: Quantity, ao: &AoArgs, out: &Path) -> Res
         result.bvh_ms,
         result.seconds,
         result.rays as f64 / result.seconds / 1e6,
+        out.display()
+    );
+    Ok(())
+}
+
+/// Direct or one-bounce radiance (RGB) with a progress bar, written as EXR + PNG.
+fn truth_light(scene: &Scene, quantity: Quantity, s: &AoTruthSettings, out: &Path) -> Result<()> {
+    let cam = scene.matrices()?;
+    let g = GBuffer::rasterize(&scene.mesh, &cam);
+    let tracer = Tracer::build(&scene.mesh);
+    let name = match quantity {
+        Quantity::Direct => "direct",
+        Quantity::Onebounce => "onebounce",
+        _ => "onebounce-novis",
+    };
+    let bar = progress::bar(g.height as u64, name);
+    let start = Instant::now();
+    let step = &|rows| bar.inc(rows);
+    let e = match quantity {
+        Quantity::Direct => direct_truth(scene, &tracer, &g, &cam, s, step)?,
+        Quantity::Onebounce => bounce_truth(scene, &tracer, &g, &cam, s, Visibility::Full, step)?,
+        _ => bounce_truth(scene, &tracer, &g, &cam, s, Visibility::None, step)?,
+    };
+    let seconds = start.elapsed().as_secs_f64();
+    bar.finish_and_clear();
+    let preview = Rgb8::color(e.width, e.height, &e.coverage, &e.mean);
+    write_with_preview(out, &e.to_image(), &preview)?;
+    let covered: Vec<usize> = (0..e.mean.len()).filter(|&k| e.coverage[k]).collect();
+    let mean = covered
+        .iter()
+        .map(|&k| e.mean[k].as_dvec3())
+        .sum::<glam::DVec3>()
+        / covered.len().max(1) as f64;
+    eprintln!(
+        "truth {name}: {} {}×{}, {} spp: mean radiance ({:.4}, {:.4}, {:.4}); {:.2} s → {}",
+        scene.name,
+        e.width,
+        e.height,
+        s.spp,
+        mean.x,
+        mean.y,
+        mean.z,
+        seconds,
         out.display()
     );
     Ok(())

@@ -1,0 +1,78 @@
+//! Direct light arriving at a surface point from the scene's lights, with exact visibility
+//! (shadow rays through the BVH). Shared by the ray-traced truths.
+//!
+//! Irradiance on a surface with unit normal n at x from each kind of light (linear RGB):
+//! - point, intensity I (W/sr) at p:  E = I · max(0, n·l) / d², l = (p − x)/d, d = |p − x|;
+//! - spot: the same inside the cone (angle between −l and the spot direction at most half the
+//!   cone angle), zero outside (a hard edge);
+//! - directional, irradiance E₀ travelling along w:  E = E₀ · max(0, −n·w);
+//!
+//! each times the visibility V of the light from x (1 when the shadow ray reaches it).
+
+use glam::Vec3;
+
+use crate::bvh::{Tracer, offset_origin};
+use crate::scene::Light;
+
+/// Irradiance at x (normal n, geometric normal ng, on primitive `prim`) from all `lights`.
+pub fn irradiance(
+    tracer: &Tracer,
+    lights: &[Light],
+    x: Vec3,
+    n: Vec3,
+    ng: Vec3,
+    prim: u32,
+) -> Vec3 {
+    let origin = offset_origin(x, ng);
+    let mut e = Vec3::ZERO;
+    for light in lights {
+        let (l, dist, incident) = match *light {
+            Light::Point {
+                position,
+                intensity,
+            } => {
+                let d = position - x;
+                let dist = d.length();
+                (d / dist, dist, intensity / (dist * dist))
+            }
+            Light::Spot {
+                position,
+                direction,
+                cone_degrees,
+                intensity,
+            } => {
+                let d = position - x;
+                let dist = d.length();
+                let l = d / dist;
+                let inside = (-l).dot(direction) >= (0.5 * cone_degrees).to_radians().cos();
+                (
+                    l,
+                    dist,
+                    if inside {
+                        intensity / (dist * dist)
+                    } else {
+                        Vec3::ZERO
+                    },
+                )
+            }
+            Light::Directional {
+                direction,
+                irradiance,
+            } => (-direction, f32::INFINITY, irradiance),
+        };
+        let cos = n.dot(l);
+        if cos <= 0.0 || l.dot(ng) <= 0.0 || incident == Vec3::ZERO {
+            continue;
+        }
+        // The shadow ray stops just short of a point light.
+        let tmax = if dist.is_finite() {
+            dist * (1.0 - 1e-5)
+        } else {
+            f32::INFINITY
+        };
+        if !tracer.occluded(origin, l, tmax, prim) {
+            e += incident * cos;
+        }
+    }
+    e
+}

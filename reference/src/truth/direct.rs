@@ -1,0 +1,92 @@
+//! Ground-truth direct light: the radiance a Lambertian surface sends to the camera,
+//!
+//!   L_d(x) = ρ(x)/π · ( Σ_lights E_l(x) + ∫_{Ω⁺} L_env(ω) V_R(x, ω) cos θ dω ),
+//!
+//! the lights exact (one shadow ray each, see [`crate::light`]), the environment by cosine-
+//! weighted Monte Carlo: with p(ω) = cos θ/π each sample contributes π L_env V, so
+//! L_d = ρ/π Σ E_l + ρ · mean(L_env V). V_R counts only occluders within R (R = ∞: all), the
+//! visibility SSDO approximates. A white open plane under a constant environment L therefore
+//! reflects ρ L exactly.
+
+use glam::Vec3;
+
+use crate::bvh::{Tracer, offset_origin};
+use crate::camera::CameraMatrices;
+use crate::error::Result;
+use crate::gbuffer::GBuffer;
+use crate::hash::{pcg4d, unit_float};
+use crate::light::irradiance;
+use crate::sampling::{cosine_hemisphere, orthonormal_basis};
+use crate::scene::{Environment, Scene};
+use crate::truth::ColorEstimate;
+use crate::truth::ao::AoTruthSettings;
+
+/// The environment's radiance arriving from direction `w` (world space).
+#[inline]
+pub fn environment_radiance(env: &Environment, _w: Vec3) -> Vec3 {
+    match env {
+        Environment::Constant { radiance } => *radiance,
+    }
+}
+
+/// Direct radiance toward the camera at one pixel: (mean, variance of the mean) per channel.
+pub fn direct_pixel(
+    scene: &Scene,
+    tracer: &Tracer,
+    g: &GBuffer,
+    cam: &CameraMatrices,
+    s: &AoTruthSettings,
+    i: u32,
+    j: u32,
+) -> Option<(Vec3, Vec3)> {
+    let k = (j * g.width + i) as usize;
+    if !g.covered(k) {
+        return None;
+    }
+    let x = cam.to_world_point(g.position[k]);
+    let n = cam.to_world_dir(g.normal[k]).normalize();
+    let ng = cam.to_world_dir(g.geo_normal[k]).normalize();
+    let prim = g.prim[k];
+    let albedo = g.albedo[k];
+    // Lights: exact, no variance.
+    let lights = albedo / std::f32::consts::PI * irradiance(tracer, &scene.lights, x, n, ng, prim);
+    // Environment: ρ · L_env V per cosine-distributed sample.
+    let origin = offset_origin(x, ng);
+    let (t, b) = orthonormal_basis(n);
+    let (mut sum, mut sum_sq) = (Vec3::ZERO.as_dvec3(), Vec3::ZERO.as_dvec3());
+    for sample in 0..s.spp {
+        let h = pcg4d([i, j, sample, s.seed]);
+        let l = cosine_hemisphere(unit_float(h[0]), unit_float(h[1]));
+        let w = t * l.x + b * l.y + n * l.z;
+        let v = if w.dot(ng) > 0.0 && !tracer.occluded(origin, w, s.radius, prim) {
+            albedo * environment_radiance(&scene.environment, w)
+        } else {
+            Vec3::ZERO
+        };
+        sum += v.as_dvec3();
+        sum_sq += (v * v).as_dvec3();
+    }
+    let nf = s.spp as f64;
+    let mean = sum / nf;
+    let var = if s.spp > 1 {
+        ((sum_sq - nf * mean * mean) / (nf - 1.0)).max(glam::DVec3::ZERO) / nf
+    } else {
+        glam::DVec3::ZERO
+    };
+    Some((lights + mean.as_vec3(), var.as_vec3()))
+}
+
+/// Direct radiance for every covered pixel.
+pub fn direct_truth(
+    scene: &Scene,
+    tracer: &Tracer,
+    g: &GBuffer,
+    cam: &CameraMatrices,
+    s: &AoTruthSettings,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<ColorEstimate> {
+    s.validate()?;
+    Ok(ColorEstimate::per_pixel(g, progress, |i, j| {
+        direct_pixel(scene, tracer, g, cam, s, i, j)
+    }))
+}
