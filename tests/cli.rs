@@ -452,7 +452,7 @@ fn zero_samples_and_bad_radius() {
         Some(&out),
     );
     fails(
-        &["truth", "--scene", s, "--quantity", "direct", "--out", o],
+        &["truth", "--scene", s, "--quantity", "radiosity", "--out", o],
         "invalid value",
         Some(&out),
     );
