@@ -11,7 +11,7 @@ use ssgi::reference::gbuffer::GBuffer;
 use ssgi::reference::scene::Scene;
 use ssgi::reference::truth::ao::AoTruthSettings;
 use ssgi::reference::truth::bounce::{Visibility, bounce_pixel, bounce_truth};
-use ssgi::reference::truth::direct::direct_pixel;
+use ssgi::reference::truth::direct::{DirectSources, direct_pixel};
 
 const L: f32 = 500.0;
 
@@ -58,7 +58,17 @@ fn white_plane_under_constant_sky_reflects_albedo_times_radiance() {
     let g = GBuffer::rasterize(&scene.mesh, &cam);
     let tracer = Tracer::build(&scene.mesh);
     for (i, j) in [(32, 32), (5, 60), (60, 40)] {
-        let (m, v) = direct_pixel(&scene, &tracer, &g, &cam, &settings(256), i, j).unwrap();
+        let (m, v) = direct_pixel(
+            &scene,
+            &tracer,
+            &g,
+            &cam,
+            &settings(256),
+            DirectSources::All,
+            i,
+            j,
+        )
+        .unwrap();
         let want = glam::Vec3::new(0.8, 0.4, 0.2);
         assert!(
             (m - want).abs().max_element() < 1e-6,
@@ -94,7 +104,17 @@ fn point_and_spot_lights_are_exact_and_shadowed() {
         let x = cam.to_world_point(g.position[k]);
         let d = glam::Vec3::new(0.0, h, 0.0) - x;
         let want = 0.8 / std::f32::consts::PI * i_w * (d.y / d.length()) / d.length_squared();
-        let (m, _) = direct_pixel(&scene, &tracer, &g, &cam, &settings(1), i, j).unwrap();
+        let (m, _) = direct_pixel(
+            &scene,
+            &tracer,
+            &g,
+            &cam,
+            &settings(1),
+            DirectSources::All,
+            i,
+            j,
+        )
+        .unwrap();
         assert!(
             (m.x - want).abs() <= 1e-5 * want,
             "({i}, {j}): {} vs {want}",
@@ -125,7 +145,17 @@ fn point_and_spot_lights_are_exact_and_shadowed() {
         x.y.abs() < 1e-4 && x.x.abs() < 0.2 && x.z.abs() < 0.2,
         "centre pixel on the floor under the roof: {x}"
     );
-    let (m, _) = direct_pixel(&shadowed, &tracer, &g, &cam, &settings(1), 32, 32).unwrap();
+    let (m, _) = direct_pixel(
+        &shadowed,
+        &tracer,
+        &g,
+        &cam,
+        &settings(1),
+        DirectSources::All,
+        32,
+        32,
+    )
+    .unwrap();
     assert_eq!(
         m,
         glam::Vec3::ZERO,
@@ -149,6 +179,7 @@ fn point_and_spot_lights_are_exact_and_shadowed() {
         &g,
         &cam,
         &settings(1),
+        DirectSources::All,
         32,
         32,
     )

@@ -97,6 +97,26 @@ gpu_params! {
 }
 
 gpu_params! {
+    /// SSDO (`ssgi_reference::ssdo`).
+    pub struct SsdoParams {
+        pub projection: [f32; 4],
+        /// Columns of the view → world rotation (xyz; w unused).
+        pub view_to_world_x: [f32; 4],
+        pub view_to_world_y: [f32; 4],
+        pub view_to_world_z: [f32; 4],
+        pub radius: f32,
+        pub bias: f32,
+        pub samples: u32,
+        /// Size of the lat-long environment (1×1 for a constant).
+        pub env_width: u32,
+        pub env_height: u32,
+        pub pad0: u32,
+        pub pad1: u32,
+        pub pad2: u32,
+    }
+}
+
+gpu_params! {
     /// The geometry-aware blur (`ssgi_reference::ao::blur`).
     pub struct BlurParams {
         pub depth_threshold: f32,

@@ -116,6 +116,9 @@ pub struct AoArgs {
     /// Distance falloff of occlusion within R: none, or quadratic W(t) = 1 − t²/R².
     #[arg(long, value_enum, default_value_t = Falloff::None)]
     pub falloff: Falloff,
+    /// `direct` only: leave the scene's lights out (the environment alone, what SSDO computes).
+    #[arg(long)]
+    pub environment_only: bool,
 }
 
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]

@@ -43,28 +43,43 @@ impl BlurSettings {
     }
 }
 
-/// Blur `ao` over 4×4 windows, respecting the geometry of `g`.
-pub fn blur(g: &GBuffer, ao: &AoImage, s: &BlurSettings) -> AoImage {
+/// Call `f(q)` for every pixel q of the 4×4 window of pixel (i, j) = k that the blur averages.
+#[inline]
+pub(crate) fn for_each_similar(
+    g: &GBuffer,
+    s: &BlurSettings,
+    i: u32,
+    j: u32,
+    k: usize,
+    mut f: impl FnMut(usize),
+) {
     let (w, h) = (g.width as i32, g.height as i32);
-    AoImage::from_fn(g, |i, j, k| {
-        let (z, n) = (g.depth[k], g.normal[k]);
-        let (mut sum, mut weight) = (0.0f32, 0.0f32);
-        for dy in -2..=1 {
-            for dx in -2..=1 {
-                let (x, y) = (i as i32 + dx, j as i32 + dy);
-                if x < 0 || y < 0 || x >= w || y >= h {
-                    continue;
-                }
-                let q = (y * w + x) as usize;
-                let similar = g.covered(q)
-                    && (g.depth[q] - z).abs() <= s.depth_threshold * z
-                    && g.normal[q].dot(n) >= s.normal_threshold;
-                if q == k || similar {
-                    sum += ao.value[q];
-                    weight += 1.0;
-                }
+    let (z, n) = (g.depth[k], g.normal[k]);
+    for dy in -2..=1 {
+        for dx in -2..=1 {
+            let (x, y) = (i as i32 + dx, j as i32 + dy);
+            if x < 0 || y < 0 || x >= w || y >= h {
+                continue;
+            }
+            let q = (y * w + x) as usize;
+            let similar = g.covered(q)
+                && (g.depth[q] - z).abs() <= s.depth_threshold * z
+                && g.normal[q].dot(n) >= s.normal_threshold;
+            if q == k || similar {
+                f(q);
             }
         }
+    }
+}
+
+/// Blur `ao` over 4×4 windows, respecting the geometry of `g`.
+pub fn blur(g: &GBuffer, ao: &AoImage, s: &BlurSettings) -> AoImage {
+    AoImage::from_fn(g, |i, j, k| {
+        let (mut sum, mut weight) = (0.0f32, 0.0f32);
+        for_each_similar(g, s, i, j, k, |q| {
+            sum += ao.value[q];
+            weight += 1.0;
+        });
         (sum / weight).clamp(0.0, 1.0)
     })
 }

@@ -11,7 +11,7 @@ use toml::Spanned;
 
 use crate::camera::Camera;
 use crate::error::{Error, Result};
-use crate::scene::{Environment, Light};
+use crate::scene::{Environment, LatLong, Light};
 
 /// Largest accepted image side, pixels.
 pub const MAX_IMAGE_SIDE: u32 = 16384;
@@ -253,11 +253,28 @@ impl SceneFile {
                     radiance: at.non_negative(radiance, "environment.radiance")?,
                 })
             }
-            "latlong" => Err(at.field(
-                env.path.as_ref().unwrap_or(&env.kind),
-                "environment.kind",
-                "lat-long environment maps are not supported yet; use kind = \"constant\"",
-            )),
+            "latlong" => {
+                let path = env.path.as_ref().ok_or_else(|| {
+                    at.field(
+                        &env.kind,
+                        "environment.path",
+                        "is required for kind = \"latlong\"",
+                    )
+                })?;
+                let file = at
+                    .path
+                    .parent()
+                    .unwrap_or(Path::new("."))
+                    .join(path.get_ref());
+                if !file.is_file() {
+                    return Err(at.field(
+                        path,
+                        "environment.path",
+                        format!("{} does not exist", file.display()),
+                    ));
+                }
+                Ok(Environment::LatLong(LatLong::load(&file)?))
+            }
             other => Err(at.field(
                 &env.kind,
                 "environment.kind",

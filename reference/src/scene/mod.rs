@@ -1,6 +1,7 @@
 //! Scenes: a triangle mesh, a camera, an image size, lights and an environment, read from the
 //! TOML format of DESIGN.md (see [`file`]) with the mesh from OBJ + MTL (see [`obj`]).
 
+pub mod environment;
 mod file;
 pub mod obj;
 
@@ -10,6 +11,7 @@ use glam::Vec3;
 
 use crate::camera::Camera;
 use crate::error::{Error, Result};
+pub use crate::scene::environment::{Environment, LatLong};
 pub use crate::scene::file::MAX_IMAGE_SIDE;
 use crate::scene::file::{Located, SceneFile};
 pub use crate::scene::obj::{DEFAULT_ALBEDO, Mesh};
@@ -30,13 +32,6 @@ pub enum Light {
     Directional { direction: Vec3, irradiance: Vec3 },
     /// An isotropic point light of radiant intensity `intensity` (W/sr).
     Point { position: Vec3, intensity: Vec3 },
-}
-
-/// Light arriving from infinitely far away.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Environment {
-    /// The same radiance (W/(m² sr)) from every direction.
-    Constant { radiance: Vec3 },
 }
 
 /// A loaded scene.

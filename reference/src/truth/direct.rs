@@ -23,19 +23,28 @@ use crate::truth::ao::AoTruthSettings;
 
 /// The environment's radiance arriving from direction `w` (world space).
 #[inline]
-pub fn environment_radiance(env: &Environment, _w: Vec3) -> Vec3 {
-    match env {
-        Environment::Constant { radiance } => *radiance,
-    }
+pub fn environment_radiance(env: &Environment, w: Vec3) -> Vec3 {
+    env.radiance(w)
+}
+
+/// Which light a direct-light truth includes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DirectSources {
+    /// The scene's lights and its environment.
+    All,
+    /// The environment alone (what SSDO's direct pass computes).
+    EnvironmentOnly,
 }
 
 /// Direct radiance toward the camera at one pixel: (mean, variance of the mean) per channel.
+#[allow(clippy::too_many_arguments)]
 pub fn direct_pixel(
     scene: &Scene,
     tracer: &Tracer,
     g: &GBuffer,
     cam: &CameraMatrices,
     s: &AoTruthSettings,
+    sources: DirectSources,
     i: u32,
     j: u32,
 ) -> Option<(Vec3, Vec3)> {
@@ -49,7 +58,12 @@ pub fn direct_pixel(
     let prim = g.prim[k];
     let albedo = g.albedo[k];
     // Lights: exact, no variance.
-    let lights = albedo / std::f32::consts::PI * irradiance(tracer, &scene.lights, x, n, ng, prim);
+    let lights = match sources {
+        DirectSources::All => {
+            albedo / std::f32::consts::PI * irradiance(tracer, &scene.lights, x, n, ng, prim)
+        }
+        DirectSources::EnvironmentOnly => Vec3::ZERO,
+    };
     // Environment: ρ · L_env V per cosine-distributed sample.
     let origin = offset_origin(x, ng);
     let (t, b) = orthonormal_basis(n);
@@ -83,10 +97,11 @@ pub fn direct_truth(
     g: &GBuffer,
     cam: &CameraMatrices,
     s: &AoTruthSettings,
+    sources: DirectSources,
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<ColorEstimate> {
     s.validate()?;
     Ok(ColorEstimate::per_pixel(g, progress, |i, j| {
-        direct_pixel(scene, tracer, g, cam, s, i, j)
+        direct_pixel(scene, tracer, g, cam, s, sources, i, j)
     }))
 }

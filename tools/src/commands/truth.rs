@@ -12,7 +12,7 @@ use ssgi_reference::scene::Scene;
 use ssgi_reference::truth::Estimate;
 use ssgi_reference::truth::ao::{AoTruthSettings, ao_truth};
 use ssgi_reference::truth::bounce::{Visibility, bounce_truth};
-use ssgi_reference::truth::direct::direct_truth;
+use ssgi_reference::truth::direct::{DirectSources, direct_truth};
 
 use crate::cli::{AoArgs, Quantity, SceneArgs};
 use crate::output::{check_exr_path, write_with_preview};
@@ -25,6 +25,7 @@ pub fn run(args: &SceneArgs, quantity: Quantity, ao: &AoArgs, out: &Path) -> Res
         radius,
         weight,
         falloff,
+        ..
     } = *ao;
     check_exr_path(out)?;
     let settings = AoTruthSettings {
@@ -39,7 +40,12 @@ pub fn run(args: &SceneArgs, quantity: Quantity, ao: &AoArgs, out: &Path) -> Res
     let result = match quantity {
         Quantity::Ao => truth_ao(&scene, &settings)?,
         Quantity::Direct | Quantity::Onebounce | Quantity::OnebounceNovis => {
-            return truth_light(&scene, quantity, &settings, out);
+            let sources = if ao.environment_only {
+                DirectSources::EnvironmentOnly
+            } else {
+                DirectSources::All
+            };
+            return truth_light(&scene, quantity, &settings, sources, out);
         }
     };
     let e = &result.estimate;
@@ -67,7 +73,13 @@ pub fn run(args: &SceneArgs, quantity: Quantity, ao: &AoArgs, out: &Path) -> Res
 }
 
 /// Direct or one-bounce radiance (RGB) with a progress bar, written as EXR + PNG.
-fn truth_light(scene: &Scene, quantity: Quantity, s: &AoTruthSettings, out: &Path) -> Result<()> {
+fn truth_light(
+    scene: &Scene,
+    quantity: Quantity,
+    s: &AoTruthSettings,
+    sources: DirectSources,
+    out: &Path,
+) -> Result<()> {
     let cam = scene.matrices()?;
     let g = GBuffer::rasterize(&scene.mesh, &cam);
     let tracer = Tracer::build(&scene.mesh);
@@ -80,7 +92,7 @@ fn truth_light(scene: &Scene, quantity: Quantity, s: &AoTruthSettings, out: &Pat
     let start = Instant::now();
     let step = &|rows| bar.inc(rows);
     let e = match quantity {
-        Quantity::Direct => direct_truth(scene, &tracer, &g, &cam, s, step)?,
+        Quantity::Direct => direct_truth(scene, &tracer, &g, &cam, s, sources, step)?,
         Quantity::Onebounce => bounce_truth(scene, &tracer, &g, &cam, s, Visibility::Full, step)?,
         _ => bounce_truth(scene, &tracer, &g, &cam, s, Visibility::None, step)?,
     };

@@ -1,0 +1,253 @@
+//! Screen-space directional occlusion (Ritschel, Grosch and Seidel, "Approximating Dynamic
+//! Global Illumination in Image Space", I3D 2009), its direct-light part.
+//!
+//! Ambient occlusion darkens the lighting by one scalar; SSDO instead integrates the incoming
+//! radiance over the directions the depth buffer leaves open, so shadows keep their
+//! direction and colour. N sample points q_k = x + λ_k R ω_k around the view-space point x, the
+//! ω_k cosine-distributed in the normal's hemisphere (rotated per pixel by the 4×4 tile pattern
+//! about n) and λ_k ∈ (0, 1] their distances, are projected into the depth buffer; a sample is
+//! blocked when the stored surface is in front of it (the test of [`crate::ao::ssao`], with the
+//! same slope-scaled bias). Each unblocked direction brings the environment's radiance:
+//!
+//!   L_ssdo(x) = ρ/π ∫ L_env(ω) V(ω) cos θ dω  ≈  ρ · (1/N) Σ_k L_env(ω_k) V_k,
+//!
+//! cosine sampling cancelling the cosine and π. The matched truth is the ray-traced direct
+//! light from the environment with occluders within R (`ssgi truth --quantity direct
+//! --environment-only --radius R`). The 4×4 geometry-aware blur of the AO techniques then
+//! removes the pattern's noise.
+
+use glam::{Mat3, Vec2, Vec3};
+use rayon::prelude::*;
+
+use crate::ao::blur::{BlurSettings, for_each_similar};
+use crate::ao::{Projection, count, parse, positive, rotation_pattern, tile_index, unknown};
+use crate::camera::CameraMatrices;
+use crate::gbuffer::GBuffer;
+use crate::hash::{pcg4d, unit_float};
+use crate::image::{Channel, Image};
+use crate::params::SsdoParams;
+use crate::sampling::{cosine_hemisphere, orthonormal_basis};
+use crate::scene::Environment;
+
+/// A linear RGB image with coverage (`R`, `G`, `B`, `A` in EXR).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ColorImage {
+    pub width: u32,
+    pub height: u32,
+    pub value: Vec<Vec3>,
+    pub coverage: Vec<bool>,
+}
+
+impl ColorImage {
+    pub fn to_image(&self) -> Image {
+        let mut img = Image::new(self.width, self.height);
+        let a = self
+            .coverage
+            .iter()
+            .map(|&c| if c { 1.0 } else { 0.0 })
+            .collect();
+        img.push(Channel::f32("A", a));
+        for (k, name) in ["R", "G", "B"].iter().enumerate() {
+            img.push(Channel::f32(
+                name,
+                self.value.iter().map(|v| v[k]).collect(),
+            ));
+        }
+        img
+    }
+
+    fn from_fn(g: &GBuffer, f: impl Fn(u32, u32, usize) -> Vec3 + Sync) -> ColorImage {
+        let w = g.width as usize;
+        let mut value = vec![Vec3::ZERO; g.len()];
+        value.par_chunks_mut(w).enumerate().for_each(|(j, row)| {
+            for (i, v) in row.iter_mut().enumerate() {
+                let k = j * w + i;
+                if g.covered(k) {
+                    *v = f(i as u32, j as u32, k);
+                }
+            }
+        });
+        ColorImage {
+            width: g.width,
+            height: g.height,
+            value,
+            coverage: (0..g.len()).map(|k| g.covered(k)).collect(),
+        }
+    }
+}
+
+/// Settings of SSDO.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SsdoSettings {
+    /// Radius R of the sampled hemisphere, metres (default 0.5).
+    pub radius: f32,
+    /// Samples per pixel (default 16).
+    pub samples: u32,
+    /// Depth bias, metres (default 0.02), plus the slope-scaled bias of SSAO.
+    pub bias: f32,
+    /// Apply the geometry-aware 4×4 blur (default true).
+    pub blur: bool,
+    pub blur_settings: BlurSettings,
+}
+
+impl Default for SsdoSettings {
+    fn default() -> Self {
+        SsdoSettings {
+            radius: 0.5,
+            samples: 16,
+            bias: 0.02,
+            blur: true,
+            blur_settings: BlurSettings::default(),
+        }
+    }
+}
+
+impl SsdoSettings {
+    pub fn validate(&self) -> crate::Result<()> {
+        positive("ssdo.radius", self.radius)?;
+        count("ssdo.samples", self.samples, 256)?;
+        if !(self.bias >= 0.0 && self.bias.is_finite()) {
+            return Err(crate::Error::Setting {
+                name: "ssdo.bias".into(),
+                message: format!("must be non-negative, got {}", self.bias),
+            });
+        }
+        Ok(())
+    }
+
+    /// Set one setting by name (`radius`, `samples`, `bias`, `blur`, `blur_depth`,
+    /// `blur_normal`) from its text.
+    pub fn set(&mut self, key: &str, value: &str) -> crate::Result<()> {
+        let name = format!("ssdo.{key}");
+        match key {
+            "radius" => self.radius = parse(&name, value)?,
+            "samples" => self.samples = parse(&name, value)?,
+            "bias" => self.bias = parse(&name, value)?,
+            "blur" => self.blur = parse(&name, value)?,
+            _ if self.blur_settings.set("ssdo", key, value)? => {}
+            _ => {
+                return Err(unknown(
+                    "ssdo",
+                    key,
+                    &[
+                        "radius",
+                        "samples",
+                        "bias",
+                        "blur",
+                        "blur_depth",
+                        "blur_normal",
+                    ],
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    pub fn params(&self, cam: &CameraMatrices, env_size: (u32, u32)) -> SsdoParams {
+        let r = Mat3::from_mat4(cam.inv_view);
+        SsdoParams {
+            projection: Projection::new(cam).to_array(),
+            view_to_world_x: r.x_axis.extend(0.0).to_array(),
+            view_to_world_y: r.y_axis.extend(0.0).to_array(),
+            view_to_world_z: r.z_axis.extend(0.0).to_array(),
+            radius: self.radius,
+            bias: self.bias,
+            samples: self.samples,
+            env_width: env_size.0,
+            env_height: env_size.1,
+            pad0: 0,
+            pad1: 0,
+            pad2: 0,
+        }
+    }
+}
+
+/// The kernel: N cosine-distributed directions about +z with distances λ ∈ (0, 1] in `w`,
+/// λ_k = 0.1 + 0.9 (k + ½)/N, spread evenly out to R.
+pub fn kernel(samples: u32) -> Vec<[f32; 4]> {
+    (0..samples)
+        .map(|k| {
+            let h = pcg4d([k, 2, 0, 0x55d0]);
+            let d = cosine_hemisphere(unit_float(h[0]), unit_float(h[1]));
+            let t = (k as f32 + 0.5) / samples as f32;
+            [d.x, d.y, d.z, 0.1 + 0.9 * t]
+        })
+        .collect()
+}
+
+/// The environment as the GPU reads it: (width, height) and texels (a 1×1 map for a constant).
+pub fn environment_texels(env: &Environment) -> ((u32, u32), Vec<[f32; 4]>) {
+    match env {
+        Environment::Constant { radiance } => ((1, 1), vec![radiance.extend(0.0).to_array()]),
+        Environment::LatLong(map) => (
+            (map.width, map.height),
+            map.texels
+                .iter()
+                .map(|t| t.extend(0.0).to_array())
+                .collect(),
+        ),
+    }
+}
+
+/// SSDO before the blur.
+pub fn ssdo_raw(
+    g: &GBuffer,
+    cam: &CameraMatrices,
+    env: &Environment,
+    s: &SsdoSettings,
+) -> ColorImage {
+    let proj = Projection::new(cam);
+    let kernel = kernel(s.samples);
+    let pattern = rotation_pattern();
+    let to_world = Mat3::from_mat4(cam.inv_view);
+    ColorImage::from_fn(g, |i, j, k| {
+        let (p, n) = (g.position[k], g.normal[k]);
+        let bias = s.bias + proj.depth_slope(p, n);
+        let (tb, bb) = orthonormal_basis(n);
+        // Rotate the kernel about n by the tile pattern's angle.
+        let (sa, ca) = (std::f32::consts::TAU * pattern[tile_index(i, j)][0]).sin_cos();
+        let mut sum = Vec3::ZERO;
+        for kv in &kernel {
+            let l = Vec2::new(kv[0] * ca - kv[1] * sa, kv[0] * sa + kv[1] * ca);
+            let w = tb * l.x + bb * l.y + n * kv[2];
+            let q = p + w * (kv[3] * s.radius);
+            let blocked = q.z < 0.0
+                && match proj.pixel_index(proj.to_pixel(q)) {
+                    Some(idx) if g.covered(idx) => g.depth[idx] < -q.z - bias,
+                    _ => false,
+                };
+            if !blocked {
+                sum += env.radiance(to_world * w);
+            }
+        }
+        g.albedo[k] * sum / s.samples as f32
+    })
+}
+
+/// The 4×4 geometry-aware blur of [`crate::ao::blur`], on colour.
+pub fn blur_color(g: &GBuffer, img: &ColorImage, s: &BlurSettings) -> ColorImage {
+    ColorImage::from_fn(g, |i, j, k| {
+        let (mut sum, mut weight) = (Vec3::ZERO, 0.0f32);
+        for_each_similar(g, s, i, j, k, |q| {
+            sum += img.value[q];
+            weight += 1.0;
+        });
+        sum / weight
+    })
+}
+
+/// SSDO, blurred when the settings ask for it.
+pub fn ssdo(
+    g: &GBuffer,
+    cam: &CameraMatrices,
+    env: &Environment,
+    s: &SsdoSettings,
+) -> crate::Result<ColorImage> {
+    s.validate()?;
+    let raw = ssdo_raw(g, cam, env, s);
+    Ok(if s.blur {
+        blur_color(g, &raw, &s.blur_settings)
+    } else {
+        raw
+    })
+}
