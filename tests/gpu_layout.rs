@@ -3,7 +3,7 @@
 
 use ssgi::gpu::shaders;
 use ssgi::reference::params::{
-    BlurParams, CameraParams, GpuParams, GtaoParams, HashParams, HbaoParams, SsaoParams,
+    BlurParams, CameraParams, GpuParams, GtaoParams, HashParams, HbaoParams, SsaoParams, SsdoParams,
 };
 
 /// Compare a Rust block with the WGSL struct of the same name in `source`.
@@ -38,6 +38,8 @@ fn parameter_blocks_match_their_wgsl_twins() {
     layout_matches::<HbaoParams>(&shaders::hbao()).unwrap();
     layout_matches::<GtaoParams>(&shaders::gtao()).unwrap();
     layout_matches::<BlurParams>(&shaders::ao_blur()).unwrap();
+    layout_matches::<BlurParams>(&shaders::ssdo_blur()).unwrap();
+    layout_matches::<SsdoParams>(&shaders::ssdo()).unwrap();
 }
 
 #[test]

@@ -203,6 +203,7 @@ impl GBufferPass {
         Ok(GpuGBuffer {
             position: targets[0].clone(),
             normal: targets[1].clone(),
+            albedo: targets[3].clone(),
             width: cam.width,
             height: cam.height,
             coverage: prim.iter().map(|&p| p != NO_PRIMITIVE).collect(),

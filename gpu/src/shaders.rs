@@ -34,6 +34,19 @@ pub fn ao_blur() -> String {
     [SCREEN, include_str!("../shaders/ao/blur.wgsl")].concat()
 }
 
+/// Duff et al.'s orthonormal basis (twin of `ssgi_reference::sampling::orthonormal_basis`).
+pub const BASIS: &str = include_str!("../shaders/common/basis.wgsl");
+
+/// SSDO's direct light (`shaders/ssdo.wgsl`).
+pub fn ssdo() -> String {
+    [SCREEN, BASIS, include_str!("../shaders/ssdo.wgsl")].concat()
+}
+
+/// The geometry-aware blur on colour (`shaders/ssdo_blur.wgsl`).
+pub fn ssdo_blur() -> String {
+    [SCREEN, include_str!("../shaders/ssdo_blur.wgsl")].concat()
+}
+
 /// The hash-evaluation compute pass (`shaders/hash.wgsl`).
 pub fn hash() -> String {
     [HASH, include_str!("../shaders/hash.wgsl")].concat()
@@ -48,6 +61,8 @@ pub fn all() -> Vec<(&'static str, String)> {
         ("hbao", hbao()),
         ("gtao", gtao()),
         ("ao_blur", ao_blur()),
+        ("ssdo", ssdo()),
+        ("ssdo_blur", ssdo_blur()),
     ]
 }
 

@@ -26,7 +26,9 @@ pub fn uniform_hemisphere(u1: f32, u2: f32) -> Vec3 {
 /// Duff et al., "Building an Orthonormal Basis, Revisited", JCGT 6(1), 2017.
 #[inline(always)]
 pub fn orthonormal_basis(n: Vec3) -> (Vec3, Vec3) {
-    let sign = 1.0f32.copysign(n.z);
+    // The paper's copysign(1, n_z), written as a comparison so that −0 gives +1 as in the
+    // WGSL twin.
+    let sign = if n.z >= 0.0 { 1.0f32 } else { -1.0 };
     let a = -1.0 / (sign + n.z);
     let b = n.x * n.y * a;
     (

@@ -137,3 +137,31 @@ pub const AO_PIPELINE: Tolerance = Tolerance {
     ids_agree: None,
     why: "sample comparisons flipped by G-buffer rounding at a few pixels",
 };
+
+/// SSDO's direct light fed the CPU's own G-buffer. Measured on lavapipe: bit-identical on the
+/// red-green scene (lat-long sky) and the Cornell box (constant sky).
+pub const SSDO: Tolerance = Tolerance {
+    name: "ssdo",
+    coverage_fraction: 0.0,
+    // A sample direction on a texel boundary of the sky map may land in the neighbouring texel
+    // when the adapter's atan2/acos round differently: one sample of 16 changing colour moves
+    // a pixel by at most L/16 (0.1 for the 1.5 W/(m² sr) red-green sky). Everywhere else the
+    // operations match the reference's, so the 99.9th percentile must stay tiny.
+    channel_max_scaled: &[("R", 0.1), ("G", 0.1), ("B", 0.1)],
+    channel_p999: &[("R", 1e-4), ("G", 1e-4), ("B", 1e-4)],
+    id_fraction: 0.0,
+    ids_agree: None,
+    why: "same inputs; sky-texel choice at region boundaries",
+};
+
+/// GPU G-buffer → GPU SSDO against the CPU pipeline: like [`AO_PIPELINE`], a sample whose
+/// depth comparison lands on the G-buffers' rounding difference flips at a few pixels.
+pub const SSDO_PIPELINE: Tolerance = Tolerance {
+    name: "ssdo_pipeline",
+    coverage_fraction: 1e-4,
+    channel_max_scaled: &[("R", 0.25), ("G", 0.25), ("B", 0.25)],
+    channel_p999: &[("R", 1e-3), ("G", 1e-3), ("B", 1e-3)],
+    id_fraction: 0.0,
+    ids_agree: None,
+    why: "sample comparisons flipped by G-buffer rounding at a few pixels",
+};

@@ -20,6 +20,8 @@ use crate::timing::GpuTimer;
 pub struct GpuGBuffer {
     pub position: wgpu::Texture,
     pub normal: wgpu::Texture,
+    /// Linear RGB albedo (f32 bits).
+    pub albedo: wgpu::Texture,
     pub width: u32,
     pub height: u32,
     pub coverage: Vec<bool>,
@@ -39,9 +41,14 @@ impl GpuGBuffer {
             let n = g.normal[i];
             [n.x, n.y, n.z, 0.0]
         });
+        let albedo = texels(&|i| {
+            let a = g.albedo[i];
+            [a.x, a.y, a.z, 1.0]
+        });
         GpuGBuffer {
             position: texture_with(ctx, "ao_gbuffer_position", g.width, g.height, &position),
             normal: texture_with(ctx, "ao_gbuffer_normal", g.width, g.height, &normal),
+            albedo: texture_with(ctx, "ao_gbuffer_albedo", g.width, g.height, &albedo),
             width: g.width,
             height: g.height,
             coverage: (0..g.len()).map(|i| g.covered(i)).collect(),

@@ -1,0 +1,84 @@
+// Screen-space directional occlusion, direct light: twin of ssgi_reference::ssdo (see it for
+// the equations). The environment is a lat-long map read at the nearest texel (1x1 for a
+// constant), with the convention of ssgi_reference::scene::environment.
+
+const PI: f32 = 3.141592653589793;
+const TAU: f32 = 6.283185307179586;
+
+struct SsdoParams {
+    projection: vec4<f32>,
+    view_to_world_x: vec4<f32>,
+    view_to_world_y: vec4<f32>,
+    view_to_world_z: vec4<f32>,
+    radius: f32,
+    bias: f32,
+    samples: u32,
+    env_width: u32,
+    env_height: u32,
+    pad0: u32,
+    pad1: u32,
+    pad2: u32,
+}
+
+@group(0) @binding(0) var<uniform> params: SsdoParams;
+@group(0) @binding(1) var gbuffer_position: texture_2d<u32>;
+@group(0) @binding(2) var gbuffer_normal: texture_2d<u32>;
+@group(0) @binding(3) var gbuffer_albedo: texture_2d<u32>;
+@group(0) @binding(4) var<storage, read> kernel: array<vec4<f32>>;
+@group(0) @binding(5) var<storage, read> pattern: array<vec4<f32>, 16>;
+@group(0) @binding(6) var<storage, read> environment: array<vec4<f32>>;
+@group(0) @binding(7) var<storage, read_write> radiance: array<vec4<f32>>;
+
+fn environment_radiance(d: vec3<f32>) -> vec3<f32> {
+    let phi = atan2(d.x, -d.z);
+    let theta = acos(clamp(d.y, -1.0, 1.0));
+    let u = phi * (0.5 / PI) + 0.5;
+    let v = theta * (1.0 / PI);
+    let w = i32(params.env_width);
+    let x = ((i32(floor(u * f32(params.env_width))) % w) + w) % w;
+    let y = min(u32(floor(v * f32(params.env_height))), params.env_height - 1u);
+    return environment[y * params.env_width + u32(x)].xyz;
+}
+
+@compute @workgroup_size(8, 8)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let size = vec2<u32>(params.projection.zw);
+    if id.x >= size.x || id.y >= size.y {
+        return;
+    }
+    let k = id.y * size.x + id.x;
+    let pd = load_f32x4(gbuffer_position, vec2<i32>(id.xy));
+    if pd.w <= 0.0 {
+        radiance[k] = vec4<f32>(0.0);
+        return;
+    }
+    let p = pd.xyz;
+    let n = load_f32x4(gbuffer_normal, vec2<i32>(id.xy)).xyz;
+    let albedo = load_f32x4(gbuffer_albedo, vec2<i32>(id.xy)).xyz;
+    let bias = params.bias + depth_slope(params.projection, p, n);
+    let tb = basis_t(n);
+    let bb = basis_b(n);
+    let angle = TAU * pattern[tile_index(id.xy)].x;
+    let sa = sin(angle);
+    let ca = cos(angle);
+    let to_world = mat3x3<f32>(params.view_to_world_x.xyz, params.view_to_world_y.xyz, params.view_to_world_z.xyz);
+    var sum = vec3<f32>(0.0);
+    for (var s = 0u; s < params.samples; s++) {
+        let kv = kernel[s];
+        let l = vec2<f32>(kv.x * ca - kv.y * sa, kv.x * sa + kv.y * ca);
+        let w = tb * l.x + bb * l.y + n * kv.z;
+        let q = p + w * (kv.w * params.radius);
+        var blocked = false;
+        if q.z < 0.0 {
+            let pix = pixel_of(params.projection, to_pixel(params.projection, q));
+            if pix.x >= 0 {
+                let zs = load_f32x4(gbuffer_position, pix).w;
+                blocked = zs > 0.0 && zs < -q.z - bias;
+            }
+        }
+        if !blocked {
+            sum += environment_radiance(to_world * w);
+        }
+    }
+    radiance[k] = vec4<f32>(albedo * sum / f32(params.samples), 0.0);
+}

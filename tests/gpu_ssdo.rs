@@ -1,0 +1,118 @@
+//! Parity of the GPU SSDO pass (and its colour blur) with the CPU reference, fed the CPU's
+//! G-buffer and end to end, with mutation checks.
+
+mod common;
+mod parity;
+
+use parity::tolerances::{SSDO, SSDO_PIPELINE};
+use parity::{assert_mutation_caught, assert_parity, gpu};
+use ssgi::gpu::ao::GpuGBuffer;
+use ssgi::gpu::gbuffer::{GBufferPass, GpuMesh};
+use ssgi::gpu::ssdo::SsdoPass;
+use ssgi::reference::gbuffer::GBuffer;
+use ssgi::reference::ssdo::{SsdoSettings, ssdo, ssdo_raw};
+
+#[test]
+fn ssdo_parity() {
+    let ctx = gpu();
+    let pass = SsdoPass::new(&ctx).unwrap();
+    for scene in [
+        common::shipped("red-green", 160, 160),
+        common::shipped("cornell-box", 160, 160),
+    ] {
+        let cam = scene.matrices().unwrap();
+        let g = GBuffer::rasterize(&scene.mesh, &cam);
+        let gb = GpuGBuffer::upload(&ctx, &g);
+        let env = &scene.environment;
+        let s = SsdoSettings::default();
+        let test = format!("ssdo_{}", scene.name);
+        let cpu_raw = ssdo_raw(&g, &cam, env, &s).to_image();
+        let gpu_raw = pass
+            .run(&ctx, &gb, &cam, env, &s, true, None)
+            .unwrap()
+            .image
+            .to_image();
+        assert_parity(
+            &format!("{test}_raw"),
+            &ctx.description,
+            &cpu_raw,
+            &gpu_raw,
+            &SSDO,
+        );
+        let cpu_final = ssdo(&g, &cam, env, &s).unwrap().to_image();
+        let gpu_final = pass
+            .run(&ctx, &gb, &cam, env, &s, false, None)
+            .unwrap()
+            .image
+            .to_image();
+        assert_parity(
+            &format!("{test}_blurred"),
+            &ctx.description,
+            &cpu_final,
+            &gpu_final,
+            &SSDO,
+        );
+        for (what, wrong) in [
+            (
+                "radius × 1.05",
+                SsdoSettings {
+                    radius: s.radius * 1.05,
+                    ..s
+                },
+            ),
+            (
+                "one sample dropped",
+                SsdoSettings {
+                    samples: s.samples - 1,
+                    ..s
+                },
+            ),
+            (
+                "bias × 2",
+                SsdoSettings {
+                    bias: s.bias * 2.0,
+                    ..s
+                },
+            ),
+        ] {
+            let img = pass
+                .run(&ctx, &gb, &cam, env, &wrong, true, None)
+                .unwrap()
+                .image
+                .to_image();
+            assert_mutation_caught(&format!("{test}: {what}"), &cpu_raw, &img, &SSDO);
+        }
+        // End to end: GPU G-buffer → GPU SSDO against the CPU pipeline.
+        let gpu_gb = GBufferPass::new(&ctx)
+            .unwrap()
+            .render_for_passes(&ctx, &GpuMesh::upload(&ctx, &scene.mesh), &cam)
+            .unwrap();
+        let end = pass
+            .run(&ctx, &gpu_gb, &cam, env, &s, false, None)
+            .unwrap()
+            .image
+            .to_image();
+        assert_parity(
+            &format!("{test}_pipeline"),
+            &ctx.description,
+            &cpu_final,
+            &end,
+            &SSDO_PIPELINE,
+        );
+        let wrong = SsdoSettings {
+            radius: s.radius * 1.05,
+            ..s
+        };
+        let end_wrong = pass
+            .run(&ctx, &gpu_gb, &cam, env, &wrong, false, None)
+            .unwrap()
+            .image
+            .to_image();
+        assert_mutation_caught(
+            &format!("{test} pipeline: radius × 1.05"),
+            &cpu_final,
+            &end_wrong,
+            &SSDO_PIPELINE,
+        );
+    }
+}
