@@ -8,13 +8,17 @@ use ssgi_gpu::ao::gtao::GtaoPass;
 use ssgi_gpu::ao::hbao::HbaoPass;
 use ssgi_gpu::ao::ssao::SsaoPass;
 use ssgi_gpu::ao::{AoRun, GpuGBuffer};
+use ssgi_gpu::ssdo::SsdoPass;
 use ssgi_reference::ao::AoImage;
 use ssgi_reference::ao::gtao::{GtaoSettings, gtao};
 use ssgi_reference::ao::hbao::{HbaoSettings, hbao};
 use ssgi_reference::ao::ssao::{SsaoSettings, ssao};
 use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::gbuffer::GBuffer;
-use ssgi_reference::scene::Scene;
+use ssgi_reference::image::Image;
+use ssgi_reference::image::png::Rgb8;
+use ssgi_reference::scene::{Environment, Scene};
+use ssgi_reference::ssdo::{ColorImage, SsdoSettings, ssdo};
 use ssgi_reference::truth::ao::{AoFalloff, AoWeight};
 
 /// A technique's name on the command line.
@@ -28,14 +32,80 @@ pub enum TechniqueName {
     Hbao,
     /// Ground-truth AO (Jimenez et al. 2016).
     Gtao,
+    /// Screen-space directional occlusion, direct light (Ritschel et al. 2009).
+    Ssdo,
 }
 
-pub const ALL: [TechniqueName; 4] = [
+pub const ALL: [TechniqueName; 5] = [
     TechniqueName::Ssao,
     TechniqueName::SsaoHemisphere,
     TechniqueName::Hbao,
     TechniqueName::Gtao,
+    TechniqueName::Ssdo,
 ];
+
+/// What a technique produces.
+pub enum Output {
+    /// Accessibility.
+    Ao(AoImage),
+    /// Radiance (linear RGB).
+    Color(ColorImage),
+}
+
+impl Output {
+    pub fn to_image(&self) -> Image {
+        match self {
+            Output::Ao(a) => a.to_image(),
+            Output::Color(c) => c.to_image(),
+        }
+    }
+
+    pub fn preview(&self) -> Rgb8 {
+        match self {
+            Output::Ao(a) => Rgb8::scalar(a.width, a.height, &a.coverage, &a.value),
+            Output::Color(c) => Rgb8::color(c.width, c.height, &c.coverage, &c.value),
+        }
+    }
+
+    /// Mean over covered pixels of the value (AO) or of the channel mean (colour).
+    pub fn mean(&self) -> f64 {
+        let (sum, n) = match self {
+            Output::Ao(a) => (0..a.value.len())
+                .filter(|&k| a.coverage[k])
+                .fold((0.0, 0), |(s, n), k| (s + a.value[k] as f64, n + 1)),
+            Output::Color(c) => (0..c.value.len())
+                .filter(|&k| c.coverage[k])
+                .fold((0.0, 0), |(s, n), k| {
+                    (s + c.value[k].element_sum() as f64 / 3.0, n + 1)
+                }),
+        };
+        sum / (n as f64).max(1.0)
+    }
+}
+
+/// The truth a technique's image is compared with.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum TruthKind {
+    /// Ground-truth AO with a weighting and a falloff, radius R.
+    Ao(AoWeight, AoFalloff),
+    /// Direct light from the environment alone, occluders within R (`finite`) or all.
+    DirectEnvironment { finite: bool },
+}
+
+impl TruthKind {
+    /// A short name for files and tables.
+    pub fn name(&self) -> String {
+        match self {
+            TruthKind::Ao(w, f) => format!(
+                "{}-{}",
+                format!("{w:?}").to_lowercase(),
+                format!("{f:?}").to_lowercase()
+            ),
+            TruthKind::DirectEnvironment { finite: true } => "direct-environment-r".into(),
+            TruthKind::DirectEnvironment { finite: false } => "direct-environment".into(),
+        }
+    }
+}
 
 /// A technique with its settings.
 #[derive(Clone, Copy, Debug)]
@@ -43,6 +113,7 @@ pub enum Technique {
     Ssao(SsaoSettings),
     Hbao(HbaoSettings),
     Gtao(GtaoSettings),
+    Ssdo(SsdoSettings),
 }
 
 impl TechniqueName {
@@ -52,6 +123,7 @@ impl TechniqueName {
             TechniqueName::SsaoHemisphere => "ssao-hemisphere",
             TechniqueName::Hbao => "hbao",
             TechniqueName::Gtao => "gtao",
+            TechniqueName::Ssdo => "ssdo",
         }
     }
 
@@ -62,6 +134,7 @@ impl TechniqueName {
             TechniqueName::Ssao | TechniqueName::SsaoHemisphere => "ssao",
             TechniqueName::Hbao => "hbao",
             TechniqueName::Gtao => "gtao",
+            TechniqueName::Ssdo => "ssdo",
         }
     }
 }
@@ -77,6 +150,7 @@ impl Technique {
             }),
             TechniqueName::Hbao => Technique::Hbao(HbaoSettings::default()),
             TechniqueName::Gtao => Technique::Gtao(GtaoSettings::default()),
+            TechniqueName::Ssdo => Technique::Ssdo(SsdoSettings::default()),
         };
         let table = name.table();
         if let Some(toml::Value::Table(entries)) = scene.settings.get(table) {
@@ -113,6 +187,7 @@ impl Technique {
             Technique::Ssao(s) => s.set(key, value)?,
             Technique::Hbao(s) => s.set(key, value)?,
             Technique::Gtao(s) => s.set(key, value)?,
+            Technique::Ssdo(s) => s.set(key, value)?,
         }
         Ok(())
     }
@@ -122,25 +197,38 @@ impl Technique {
             Technique::Ssao(s) => s.validate()?,
             Technique::Hbao(s) => s.validate()?,
             Technique::Gtao(s) => s.validate()?,
+            Technique::Ssdo(s) => s.validate()?,
         }
         Ok(())
     }
 
-    /// The truth of this technique's own definition (see each module's docs).
-    pub fn matched_truth(&self) -> (AoWeight, AoFalloff) {
+    /// The physical quantity this technique approximates (at R = ∞ for SSDO's light).
+    pub fn physical_truth(&self) -> TruthKind {
         match self {
-            Technique::Ssao(_) => (AoWeight::Uniform, AoFalloff::Quadratic),
-            Technique::Hbao(s) if s.attenuation => (AoWeight::Uniform, AoFalloff::Quadratic),
-            Technique::Hbao(_) => (AoWeight::Uniform, AoFalloff::None),
-            Technique::Gtao(_) => (AoWeight::Cosine, AoFalloff::None),
+            Technique::Ssdo(_) => TruthKind::DirectEnvironment { finite: false },
+            _ => TruthKind::Ao(AoWeight::Cosine, AoFalloff::None),
         }
     }
 
-    pub fn run_cpu(&self, g: &GBuffer, cam: &CameraMatrices) -> Result<AoImage> {
+    /// The truth of this technique's own definition (see each module's docs).
+    pub fn matched_truth(&self) -> TruthKind {
+        match self {
+            Technique::Ssao(_) => TruthKind::Ao(AoWeight::Uniform, AoFalloff::Quadratic),
+            Technique::Hbao(s) if s.attenuation => {
+                TruthKind::Ao(AoWeight::Uniform, AoFalloff::Quadratic)
+            }
+            Technique::Hbao(_) => TruthKind::Ao(AoWeight::Uniform, AoFalloff::None),
+            Technique::Gtao(_) => TruthKind::Ao(AoWeight::Cosine, AoFalloff::None),
+            Technique::Ssdo(_) => TruthKind::DirectEnvironment { finite: true },
+        }
+    }
+
+    pub fn run_cpu(&self, g: &GBuffer, cam: &CameraMatrices, env: &Environment) -> Result<Output> {
         Ok(match self {
-            Technique::Ssao(s) => ssao(g, cam, s)?,
-            Technique::Hbao(s) => hbao(g, cam, s)?,
-            Technique::Gtao(s) => gtao(g, cam, s)?,
+            Technique::Ssao(s) => Output::Ao(ssao(g, cam, s)?),
+            Technique::Hbao(s) => Output::Ao(hbao(g, cam, s)?),
+            Technique::Gtao(s) => Output::Ao(gtao(g, cam, s)?),
+            Technique::Ssdo(s) => Output::Color(ssdo(g, cam, env, s)?),
         })
     }
 }
@@ -150,6 +238,7 @@ pub struct GpuTechniques {
     ssao: SsaoPass,
     hbao: HbaoPass,
     gtao: GtaoPass,
+    ssdo: SsdoPass,
 }
 
 impl GpuTechniques {
@@ -158,6 +247,7 @@ impl GpuTechniques {
             ssao: SsaoPass::new(ctx)?,
             hbao: HbaoPass::new(ctx)?,
             gtao: GtaoPass::new(ctx)?,
+            ssdo: SsdoPass::new(ctx)?,
         })
     }
 
@@ -167,12 +257,24 @@ impl GpuTechniques {
         t: &Technique,
         gb: &GpuGBuffer,
         cam: &CameraMatrices,
+        env: &Environment,
         timer: Option<&ssgi_gpu::timing::GpuTimer>,
-    ) -> Result<AoRun> {
+    ) -> Result<(Output, f64)> {
+        let ao = |run: AoRun| {
+            let ms = run.total_ms();
+            (Output::Ao(run.image), ms)
+        };
         Ok(match t {
-            Technique::Ssao(s) => self.ssao.run(ctx, gb, cam, s, false, timer)?,
-            Technique::Hbao(s) => self.hbao.run(ctx, gb, cam, s, false, timer)?,
-            Technique::Gtao(s) => self.gtao.run(ctx, gb, cam, s, false, timer)?,
+            Technique::Ssao(s) => ao(self.ssao.run(ctx, gb, cam, s, false, timer)?),
+            Technique::Hbao(s) => ao(self.hbao.run(ctx, gb, cam, s, false, timer)?),
+            Technique::Gtao(s) => ao(self.gtao.run(ctx, gb, cam, s, false, timer)?),
+            Technique::Ssdo(s) => {
+                let run = self.ssdo.run(ctx, gb, cam, env, s, false, timer)?;
+                (
+                    Output::Color(run.image),
+                    run.raw_ms + run.blur_ms.unwrap_or(0.0),
+                )
+            }
         })
     }
 }

@@ -85,6 +85,23 @@ impl Rgb8 {
         })
     }
 
+    /// The preview of an image's quantity: `Y` as grey, else `R`, `G`, `B` as colour, black
+    /// where `A` says uncovered.
+    pub fn preview(img: &crate::image::Image) -> Option<Rgb8> {
+        let n = img.pixel_count();
+        let cov = img.coverage().unwrap_or_else(|| vec![true; n]);
+        if let Some(y) = img.f32_channel("Y") {
+            return Some(Rgb8::scalar(img.width, img.height, &cov, y));
+        }
+        let (r, g, b) = (
+            img.f32_channel("R")?,
+            img.f32_channel("G")?,
+            img.f32_channel("B")?,
+        );
+        let c: Vec<Vec3> = (0..n).map(|i| Vec3::new(r[i], g[i], b[i])).collect();
+        Some(Rgb8::color(img.width, img.height, &cov, &c))
+    }
+
     /// Place pictures side by side with a `gap`-pixel black border.
     pub fn side_by_side(pictures: &[&Rgb8], gap: u32) -> Rgb8 {
         let height = pictures.iter().map(|p| p.height).max().unwrap_or(0) + 2 * gap;

@@ -53,6 +53,9 @@ struct SceneBench {
     ao: Vec<AoBench>,
     /// Each screen-space technique (default settings, blur included) on CPU and GPU.
     techniques: Vec<TechniqueBench>,
+    /// SSDO's cost relative to SSAO's on each backend (the paper reports a few percent more).
+    ssdo_over_ssao_cpu: f64,
+    ssdo_over_ssao_gpu: Option<f64>,
 }
 
 #[derive(Serialize)]
@@ -77,6 +80,12 @@ struct AoBench {
     rays: u64,
     seconds: f64,
     rays_per_second: f64,
+}
+
+fn by_name<'a>(rows: &'a [TechniqueBench], name: &str) -> &'a TechniqueBench {
+    rows.iter()
+        .find(|t| t.technique == name)
+        .expect("every technique of techniques::ALL is benchmarked")
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -137,14 +146,18 @@ pub fn run(json: bool, out: Option<&Path>, quick: bool) -> Result<()> {
         };
         for name in ALL {
             let t = Technique::configure(name, &scene, &[])?;
-            let cpu_ms = time(reps, || t.run_cpu(&g, &cam)) * 1e3;
+            let cpu_ms = time(reps, || t.run_cpu(&g, &cam, &scene.environment)) * 1e3;
             let gpu_time = match &gpu_ao {
                 Some((ctx, passes, gb)) => {
                     let timer = GpuTimer::new(ctx, "bench_ao_timestamps");
-                    passes.run(ctx, &t, gb, &cam, timer.as_ref())?; // warm-up
+                    passes.run(ctx, &t, gb, &cam, &scene.environment, timer.as_ref())?; // warm-up
                     let mut ms = Vec::new();
                     for _ in 0..reps {
-                        ms.push(passes.run(ctx, &t, gb, &cam, timer.as_ref())?.total_ms());
+                        ms.push(
+                            passes
+                                .run(ctx, &t, gb, &cam, &scene.environment, timer.as_ref())?
+                                .1,
+                        );
                     }
                     Some(GpuTime {
                         ms: median(ms),
@@ -189,6 +202,15 @@ pub fn run(json: bool, out: Option<&Path>, quick: bool) -> Result<()> {
             gbuffer_cpu_ms: gbuffer_s * 1e3,
             gbuffer_gpu,
             ao,
+            ssdo_over_ssao_cpu: by_name(&techniques, "ssdo").cpu_ms
+                / by_name(&techniques, "ssao").cpu_ms,
+            ssdo_over_ssao_gpu: match (
+                &by_name(&techniques, "ssdo").gpu,
+                &by_name(&techniques, "ssao").gpu,
+            ) {
+                (Some(a), Some(b)) => Some(a.ms / b.ms),
+                _ => None,
+            },
             techniques,
         });
     }
@@ -311,6 +333,15 @@ fn print_table(b: &Bench) {
                 s.scene, t.technique, t.cpu_ms, gpu, ratio
             );
         }
+    }
+    for s in &b.scenes {
+        println!(
+            "{:<12} SSDO / SSAO cost: CPU {:.2}×, GPU {}",
+            s.scene,
+            s.ssdo_over_ssao_cpu,
+            s.ssdo_over_ssao_gpu
+                .map_or("-".to_string(), |r| format!("{r:.2}×"))
+        );
     }
     if let Some(why) = &b.gpu_unavailable {
         println!("no GPU figures: {why}");

@@ -118,7 +118,7 @@ pub fn run(args: &SceneArgs, out: Option<PathBuf>, spp: u32, radius: f32) -> Res
         Err(e) => (Err(e), None),
     };
     let ao = truth_ao(&scene, &settings)?;
-    let mut truths = Truths::new(&scene, settings, ao.estimate.clone());
+    let mut truths = Truths::new(&scene, settings, &ao.estimate);
     let rows = technique_rows(&scene, &g, &cam, &mut truths, ctx.as_ref().ok())?;
     let gviews = views::gbuffer_views(&g);
     let e = &ao.estimate;
@@ -134,8 +134,9 @@ pub fn run(args: &SceneArgs, out: Option<PathBuf>, spp: u32, radius: f32) -> Res
     }
     write_with_preview(&dir.join("ao-truth.exr"), &e.to_image(), &ao_view)?;
     for (key, truth) in &truths.images {
-        let p = dir.join(format!("ao-truth-{key}.png"));
-        Rgb8::scalar(truth.width, truth.height, &truth.coverage, &truth.mean)
+        let p = dir.join(format!("truth-{key}.png"));
+        Rgb8::preview(truth)
+            .ok_or_else(|| anyhow::anyhow!("truth {key} has neither Y nor RGB"))?
             .write_png(&p)
             .with_context(|| format!("writing {}", p.display()))?;
     }

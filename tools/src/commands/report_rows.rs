@@ -10,17 +10,19 @@ use serde::Serialize;
 use ssgi_gpu::GpuContext;
 use ssgi_gpu::ao::GpuGBuffer;
 use ssgi_gpu::timing::{GpuTimer, TimingMethod};
-use ssgi_reference::ao::AoImage;
+use ssgi_reference::bvh::Tracer;
 use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::gbuffer::GBuffer;
+use ssgi_reference::image::Image;
 use ssgi_reference::image::png::Rgb8;
 use ssgi_reference::metrics::{Comparison, compare, signed_error};
 use ssgi_reference::scene::Scene;
 use ssgi_reference::truth::Estimate;
-use ssgi_reference::truth::ao::{AoFalloff, AoTruthSettings, AoWeight};
+use ssgi_reference::truth::ao::AoTruthSettings;
+use ssgi_reference::truth::direct::{DirectSources, direct_truth};
 
 use crate::commands::truth::truth_ao;
-use crate::techniques::{ALL, GpuTechniques, Technique};
+use crate::techniques::{ALL, GpuTechniques, Technique, TruthKind};
 
 /// Error figures against one truth.
 #[derive(Clone, Debug, Serialize)]
@@ -72,31 +74,26 @@ pub struct RowImages {
     pub heatmap: Rgb8,
 }
 
-fn truth_name(w: AoWeight, f: AoFalloff) -> String {
-    format!(
-        "{}-{}",
-        format!("{w:?}").to_lowercase(),
-        format!("{f:?}").to_lowercase()
-    )
-}
-
 fn median_ms(mut f: impl FnMut() -> Result<f64>, reps: usize) -> Result<f64> {
     let mut v = (0..reps).map(|_| f()).collect::<Result<Vec<f64>>>()?;
     v.sort_by(f64::total_cmp);
     Ok(v[v.len() / 2])
 }
 
-/// Truth images by (weight, falloff), computed on demand.
+/// Truth images by kind, computed on demand.
 pub struct Truths<'a> {
     scene: &'a Scene,
     base: AoTruthSettings,
-    pub images: BTreeMap<String, Estimate>,
+    pub images: BTreeMap<String, Image>,
 }
 
 impl<'a> Truths<'a> {
-    pub fn new(scene: &'a Scene, base: AoTruthSettings, physical: Estimate) -> Truths<'a> {
+    pub fn new(scene: &'a Scene, base: AoTruthSettings, physical_ao: &Estimate) -> Truths<'a> {
         let mut images = BTreeMap::new();
-        images.insert(truth_name(base.weight, base.falloff), physical);
+        images.insert(
+            TruthKind::Ao(base.weight, base.falloff).name(),
+            physical_ao.to_image(),
+        );
         Truths {
             scene,
             base,
@@ -104,16 +101,43 @@ impl<'a> Truths<'a> {
         }
     }
 
-    fn get(&mut self, weight: AoWeight, falloff: AoFalloff) -> Result<&Estimate> {
-        let key = truth_name(weight, falloff);
+    fn get(&mut self, kind: TruthKind) -> Result<&Image> {
+        let key = kind.name();
         if !self.images.contains_key(&key) {
-            let s = AoTruthSettings {
-                weight,
-                falloff,
-                ..self.base
+            let image = match kind {
+                TruthKind::Ao(weight, falloff) => {
+                    let s = AoTruthSettings {
+                        weight,
+                        falloff,
+                        ..self.base
+                    };
+                    truth_ao(self.scene, &s)?.estimate.to_image()
+                }
+                TruthKind::DirectEnvironment { finite } => {
+                    let s = AoTruthSettings {
+                        radius: if finite {
+                            self.base.radius
+                        } else {
+                            f32::INFINITY
+                        },
+                        ..self.base
+                    };
+                    let cam = self.scene.matrices()?;
+                    let g = GBuffer::rasterize(&self.scene.mesh, &cam);
+                    let tracer = Tracer::build(&self.scene.mesh);
+                    direct_truth(
+                        self.scene,
+                        &tracer,
+                        &g,
+                        &cam,
+                        &s,
+                        DirectSources::EnvironmentOnly,
+                        &|_| {},
+                    )?
+                    .to_image()
+                }
             };
-            self.images
-                .insert(key.clone(), truth_ao(self.scene, &s)?.estimate);
+            self.images.insert(key.clone(), image);
         }
         Ok(&self.images[&key])
     }
@@ -127,38 +151,34 @@ pub fn technique_rows(
     truths: &mut Truths,
     gpu: Option<&GpuContext>,
 ) -> Result<Vec<(TechniqueRow, RowImages)>> {
-    let physical_key = truth_name(AoWeight::Cosine, AoFalloff::None);
     let gpu = match gpu {
         Some(ctx) => Some((ctx, GpuTechniques::new(ctx)?, GpuGBuffer::upload(ctx, g))),
         None => None,
     };
+    let env = &scene.environment;
     let mut rows = Vec::new();
     for name in ALL {
         let sets = [format!("radius={}", truths.base.radius)];
         let t = Technique::configure(name, scene, &sets)?;
-        let mut image = AoImage {
-            width: 0,
-            height: 0,
-            value: vec![],
-            coverage: vec![],
-        };
+        let mut output = None;
         let cpu_ms = median_ms(
             || {
                 let start = Instant::now();
-                image = t.run_cpu(g, cam)?;
+                output = Some(t.run_cpu(g, cam, env)?);
                 Ok(start.elapsed().as_secs_f64() * 1e3)
             },
             3,
         )?;
+        let output = output.expect("median_ms ran the technique");
+        let test = output.to_image();
         let (mut gpu_ms, mut gpu_timing, mut gpu_diff) = (None, None, None);
         if let Some((ctx, passes, gb)) = &gpu {
             let timer = GpuTimer::new(ctx, "report_timestamps");
             let mut gpu_image = None;
             gpu_ms = Some(median_ms(
                 || {
-                    let run = passes.run(ctx, &t, gb, cam, timer.as_ref())?;
-                    let ms = run.total_ms();
-                    gpu_image = Some(run.image);
+                    let (image, ms) = passes.run(ctx, &t, gb, cam, env, timer.as_ref())?;
+                    gpu_image = Some(image.to_image());
                     Ok(ms)
                 },
                 3,
@@ -168,19 +188,16 @@ pub fn technique_rows(
             } else {
                 TimingMethod::WallClock
             });
-            gpu_diff = gpu_image.map(|gi| {
-                (0..gi.value.len())
-                    .filter(|&k| gi.coverage[k])
-                    .map(|k| (gi.value[k] - image.value[k]).abs() as f64)
-                    .fold(0.0, f64::max)
-            });
+            gpu_diff = match gpu_image {
+                Some(gi) => Some(compare(&test, &gi)?.max_abs),
+                None => None,
+            };
         }
-        let test = image.to_image();
-        let physical_truth = truths.get(AoWeight::Cosine, AoFalloff::None)?.to_image();
+        let physical_kind = t.physical_truth();
+        let matched_kind = t.matched_truth();
+        let physical_truth = truths.get(physical_kind)?.clone();
         let physical = compare(&physical_truth, &test)?;
-        let (mw, mf) = t.matched_truth();
-        let matched_key = truth_name(mw, mf);
-        let matched = compare(&truths.get(mw, mf)?.to_image(), &test)?;
+        let matched = compare(truths.get(matched_kind)?, &test)?;
         let (err, mask) = signed_error(&physical_truth, &test)?;
         let row = TechniqueRow {
             technique: name.as_str().to_string(),
@@ -189,16 +206,16 @@ pub fn technique_rows(
             gpu_ms,
             gpu_timing,
             gpu_vs_cpu_max_abs: gpu_diff,
-            physical: Figures::new(&physical_key, &physical),
-            matched: Figures::new(&matched_key, &matched),
+            physical: Figures::new(&physical_kind.name(), &physical),
+            matched: Figures::new(&matched_kind.name(), &matched),
             image: format!("{}.png", name.as_str()),
             heatmap: format!("{}-error.png", name.as_str()),
-            matched_truth_image: format!("ao-truth-{matched_key}.png"),
+            matched_truth_image: format!("truth-{}.png", matched_kind.name()),
         };
         let images = RowImages {
-            ao: Rgb8::scalar(image.width, image.height, &image.coverage, &image.value),
+            ao: output.preview(),
             // Signed error against the physical truth, ±0.5 full scale for every technique.
-            heatmap: Rgb8::signed(image.width, image.height, &mask, &err, 0.5),
+            heatmap: Rgb8::signed(test.width, test.height, &mask, &err, 0.5),
         };
         rows.push((row, images));
     }
