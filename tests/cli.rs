@@ -741,7 +741,7 @@ fn render_every_technique_on_cpu_and_gpu() {
             g.to_str().unwrap(),
         ]);
         let img = read_exr(&c).unwrap();
-        let quantity = if t == "ssdo" { "R" } else { "Y" };
+        let quantity = if t.starts_with("ssdo") { "R" } else { "Y" };
         assert!(img.f32_channel(quantity).is_some() && img.f32_channel("A").is_some());
         assert!(dir.join(format!("{t}-cpu.png")).is_file());
         let json = ok(&[
@@ -905,7 +905,17 @@ fn report_has_a_row_per_technique() {
         .iter()
         .map(|r| r["technique"].as_str().unwrap())
         .collect();
-    assert_eq!(names, ["ssao", "ssao-hemisphere", "hbao", "gtao", "ssdo"]);
+    assert_eq!(
+        names,
+        [
+            "ssao",
+            "ssao-hemisphere",
+            "hbao",
+            "gtao",
+            "ssdo",
+            "ssdo-indirect"
+        ]
+    );
     for r in rows {
         for key in ["rmse", "bias", "ssim", "flip"] {
             assert!(
@@ -926,6 +936,7 @@ fn report_has_a_row_per_technique() {
     assert_eq!(rows[2]["matched"]["truth"], "uniform-quadratic");
     assert_eq!(rows[4]["physical"]["truth"], "direct-environment");
     assert_eq!(rows[4]["matched"]["truth"], "direct-environment-r");
+    assert_eq!(rows[5]["matched"]["truth"], "onebounce");
 }
 
 #[test]

@@ -116,3 +116,103 @@ fn ssdo_parity() {
         );
     }
 }
+
+#[test]
+fn ssdo_indirect_parity() {
+    use ssgi::reference::ssdo::{ssdo_indirect, ssdo_indirect_raw};
+    let ctx = gpu();
+    let pass = SsdoPass::new(&ctx).unwrap();
+    for scene in [
+        common::shipped("red-green", 160, 160),
+        common::shipped("cornell-box", 160, 160),
+    ] {
+        let cam = scene.matrices().unwrap();
+        let g = GBuffer::rasterize(&scene.mesh, &cam);
+        let gb = GpuGBuffer::upload(&ctx, &g);
+        let env = &scene.environment;
+        let s = SsdoSettings::default();
+        let test = format!("ssdo_indirect_{}", scene.name);
+        // Level 1: both fed the CPU's G-buffer and the CPU's direct buffer.
+        let direct = ssdo(&g, &cam, env, &s).unwrap();
+        let cpu_raw = ssdo_indirect_raw(&g, &cam, &direct, &s).to_image();
+        let gpu_raw = pass
+            .run_indirect_from(&ctx, &gb, &cam, &direct, &s, true)
+            .unwrap()
+            .image
+            .to_image();
+        assert_parity(
+            &format!("{test}_raw"),
+            &ctx.description,
+            &cpu_raw,
+            &gpu_raw,
+            &SSDO,
+        );
+        let cpu_final = ssdo_indirect(&g, &cam, &direct, &s).unwrap().to_image();
+        let gpu_final = pass
+            .run_indirect_from(&ctx, &gb, &cam, &direct, &s, false)
+            .unwrap()
+            .image
+            .to_image();
+        assert_parity(
+            &format!("{test}_blurred"),
+            &ctx.description,
+            &cpu_final,
+            &gpu_final,
+            &SSDO,
+        );
+        for (what, wrong) in [
+            (
+                "radius × 1.05",
+                SsdoSettings {
+                    radius: s.radius * 1.05,
+                    ..s
+                },
+            ),
+            (
+                "one sample dropped",
+                SsdoSettings {
+                    samples: s.samples - 1,
+                    ..s
+                },
+            ),
+        ] {
+            let img = pass
+                .run_indirect_from(&ctx, &gb, &cam, &direct, &wrong, true)
+                .unwrap()
+                .image
+                .to_image();
+            assert_mutation_caught(&format!("{test}: {what}"), &cpu_raw, &img, &SSDO);
+        }
+        // A direct buffer dimmed by 2 % must be caught too (the senders' radiance is read).
+        let mut dim = direct.clone();
+        for v in &mut dim.value {
+            *v *= 0.98;
+        }
+        let img = pass
+            .run_indirect_from(&ctx, &gb, &cam, &dim, &s, true)
+            .unwrap()
+            .image
+            .to_image();
+        assert_mutation_caught(
+            &format!("{test}: direct buffer × 0.98"),
+            &cpu_raw,
+            &img,
+            &SSDO,
+        );
+        // Level 2: GPU G-buffer → GPU direct → GPU indirect against the CPU pipeline.
+        let gpu_gb = GBufferPass::new(&ctx)
+            .unwrap()
+            .render_for_passes(&ctx, &GpuMesh::upload(&ctx, &scene.mesh), &cam)
+            .unwrap();
+        let (_, end) = pass
+            .run_with_indirect(&ctx, &gpu_gb, &cam, env, &s, None)
+            .unwrap();
+        assert_parity(
+            &format!("{test}_pipeline"),
+            &ctx.description,
+            &cpu_final,
+            &end.image.to_image(),
+            &SSDO_PIPELINE,
+        );
+    }
+}

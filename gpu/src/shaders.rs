@@ -42,6 +42,11 @@ pub fn ssdo() -> String {
     [SCREEN, BASIS, include_str!("../shaders/ssdo.wgsl")].concat()
 }
 
+/// SSDO's indirect bounce (`shaders/ssdo_indirect.wgsl`).
+pub fn ssdo_indirect() -> String {
+    [SCREEN, BASIS, include_str!("../shaders/ssdo_indirect.wgsl")].concat()
+}
+
 /// The geometry-aware blur on colour (`shaders/ssdo_blur.wgsl`).
 pub fn ssdo_blur() -> String {
     [SCREEN, include_str!("../shaders/ssdo_blur.wgsl")].concat()
@@ -63,6 +68,7 @@ pub fn all() -> Vec<(&'static str, String)> {
         ("ao_blur", ao_blur()),
         ("ssdo", ssdo()),
         ("ssdo_blur", ssdo_blur()),
+        ("ssdo_indirect", ssdo_indirect()),
     ]
 }
 

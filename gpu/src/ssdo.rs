@@ -12,9 +12,10 @@ use crate::readback::read_buffer;
 use crate::timing::GpuTimer;
 use crate::{shaders, upload};
 
-/// The compiled SSDO and colour-blur passes.
+/// The compiled SSDO (direct and indirect) and colour-blur passes.
 pub struct SsdoPass {
     raw: ComputePass,
+    indirect: ComputePass,
     blur: ComputePass,
 }
 
@@ -38,11 +39,13 @@ impl SsdoPass {
     pub fn new(ctx: &GpuContext) -> Result<SsdoPass> {
         Ok(SsdoPass {
             raw: ComputePass::new(ctx, "ssdo", shaders::ssdo())?,
+            indirect: ComputePass::new(ctx, "ssdo_indirect", shaders::ssdo_indirect())?,
             blur: ComputePass::new(ctx, "ssdo_blur", shaders::ssdo_blur())?,
         })
     }
 
     /// SSDO with the settings' blur; `raw_only` skips the blur.
+    #[allow(clippy::too_many_arguments)]
     pub fn run(
         &self,
         ctx: &GpuContext,
@@ -53,13 +56,111 @@ impl SsdoPass {
         raw_only: bool,
         timer: Option<&GpuTimer>,
     ) -> Result<SsdoRun> {
+        let (buffer, raw_ms, blur_ms) =
+            self.direct_buffer(ctx, gb, cam, env, s, raw_only, timer)?;
+        Ok(SsdoRun {
+            image: read_color(ctx, gb, &buffer)?,
+            raw_ms,
+            blur_ms,
+        })
+    }
+
+    /// The indirect bounce with senders lit by `direct` (the CPU's direct buffer, for testing
+    /// the pass on exactly the reference's input).
+    pub fn run_indirect_from(
+        &self,
+        ctx: &GpuContext,
+        gb: &GpuGBuffer,
+        cam: &CameraMatrices,
+        direct: &ColorImage,
+        s: &SsdoSettings,
+        raw_only: bool,
+    ) -> Result<SsdoRun> {
+        let texels: Vec<[f32; 4]> = direct
+            .value
+            .iter()
+            .map(|v| v.extend(0.0).to_array())
+            .collect();
+        let buffer = upload::storage(ctx, "ssdo_direct_in", &texels);
+        self.indirect_from_buffer(ctx, gb, cam, &buffer, s, raw_only, None)
+    }
+
+    /// Direct then indirect, the direct buffer staying on the GPU: (direct, indirect).
+    pub fn run_with_indirect(
+        &self,
+        ctx: &GpuContext,
+        gb: &GpuGBuffer,
+        cam: &CameraMatrices,
+        env: &Environment,
+        s: &SsdoSettings,
+        timer: Option<&GpuTimer>,
+    ) -> Result<(SsdoRun, SsdoRun)> {
+        let (buffer, raw_ms, blur_ms) = self.direct_buffer(ctx, gb, cam, env, s, false, timer)?;
+        let indirect = self.indirect_from_buffer(ctx, gb, cam, &buffer, s, false, timer)?;
+        let direct = SsdoRun {
+            image: read_color(ctx, gb, &buffer)?,
+            raw_ms,
+            blur_ms,
+        };
+        Ok((direct, indirect))
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn indirect_from_buffer(
+        &self,
+        ctx: &GpuContext,
+        gb: &GpuGBuffer,
+        cam: &CameraMatrices,
+        direct: &wgpu::Buffer,
+        s: &SsdoSettings,
+        raw_only: bool,
+        timer: Option<&GpuTimer>,
+    ) -> Result<SsdoRun> {
+        let params = upload::uniform(ctx, "ssdo_indirect_params", &s.params(cam, (1, 1)));
+        let kernel = upload::storage(ctx, "ssdo_kernel", &kernel(s.samples));
+        let pattern = upload::storage(ctx, "ssdo_pattern", &ssgi_reference::ao::rotation_pattern());
+        let out = color_buffer(ctx, "ssdo_indirect_out", gb.pixel_count());
+        let raw_ms = self.indirect.run(
+            ctx,
+            &[
+                Binding::Buffer(&params),
+                Binding::Texture(&gb.position),
+                Binding::Texture(&gb.normal),
+                Binding::Texture(&gb.albedo),
+                Binding::Buffer(&kernel),
+                Binding::Buffer(&pattern),
+                Binding::Buffer(direct),
+                Binding::Buffer(&out),
+            ],
+            gb.width,
+            gb.height,
+            timer,
+        )?;
+        let (result, blur_ms) = self.maybe_blur(ctx, gb, out, s, raw_only, timer)?;
+        Ok(SsdoRun {
+            image: read_color(ctx, gb, &result)?,
+            raw_ms,
+            blur_ms,
+        })
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn direct_buffer(
+        &self,
+        ctx: &GpuContext,
+        gb: &GpuGBuffer,
+        cam: &CameraMatrices,
+        env: &Environment,
+        s: &SsdoSettings,
+        raw_only: bool,
+        timer: Option<&GpuTimer>,
+    ) -> Result<(wgpu::Buffer, f64, Option<f64>)> {
         let (size, texels) = environment_texels(env);
         let params = upload::uniform(ctx, "ssdo_params", &s.params(cam, size));
         let kernel = upload::storage(ctx, "ssdo_kernel", &kernel(s.samples));
         let pattern = upload::storage(ctx, "ssdo_pattern", &ssgi_reference::ao::rotation_pattern());
         let env_buffer = upload::storage(ctx, "ssdo_environment", &texels);
-        let n = gb.pixel_count();
-        let out = color_buffer(ctx, "ssdo_out", n);
+        let out = color_buffer(ctx, "ssdo_out", gb.pixel_count());
         let raw_ms = self.raw.run(
             ctx,
             &[
@@ -76,48 +177,61 @@ impl SsdoPass {
             gb.height,
             timer,
         )?;
-        let (result, blur_ms) = if s.blur && !raw_only {
-            let blur_params = upload::uniform(
-                ctx,
-                "ssdo_blur_params",
-                &BlurParams {
-                    depth_threshold: s.blur_settings.depth_threshold,
-                    normal_threshold: s.blur_settings.normal_threshold,
-                    width: gb.width,
-                    height: gb.height,
-                },
-            );
-            let blurred = color_buffer(ctx, "ssdo_blur_out", n);
-            let ms = self.blur.run(
-                ctx,
-                &[
-                    Binding::Buffer(&blur_params),
-                    Binding::Texture(&gb.position),
-                    Binding::Texture(&gb.normal),
-                    Binding::Buffer(&out),
-                    Binding::Buffer(&blurred),
-                ],
-                gb.width,
-                gb.height,
-                timer,
-            )?;
-            (blurred, Some(ms))
-        } else {
-            (out, None)
-        };
-        let values: Vec<[f32; 4]> = read_buffer(ctx, &result, n)?;
-        Ok(SsdoRun {
-            image: ColorImage {
+        let (result, blur_ms) = self.maybe_blur(ctx, gb, out, s, raw_only, timer)?;
+        Ok((result, raw_ms, blur_ms))
+    }
+
+    /// The colour blur of `input` when the settings ask for it and `raw_only` is false.
+    fn maybe_blur(
+        &self,
+        ctx: &GpuContext,
+        gb: &GpuGBuffer,
+        input: wgpu::Buffer,
+        s: &SsdoSettings,
+        raw_only: bool,
+        timer: Option<&GpuTimer>,
+    ) -> Result<(wgpu::Buffer, Option<f64>)> {
+        if !s.blur || raw_only {
+            return Ok((input, None));
+        }
+        let blur_params = upload::uniform(
+            ctx,
+            "ssdo_blur_params",
+            &BlurParams {
+                depth_threshold: s.blur_settings.depth_threshold,
+                normal_threshold: s.blur_settings.normal_threshold,
                 width: gb.width,
                 height: gb.height,
-                value: values
-                    .iter()
-                    .map(|v| glam::Vec3::new(v[0], v[1], v[2]))
-                    .collect(),
-                coverage: gb.coverage.clone(),
             },
-            raw_ms,
-            blur_ms,
-        })
+        );
+        let blurred = color_buffer(ctx, "ssdo_blur_out", gb.pixel_count());
+        let ms = self.blur.run(
+            ctx,
+            &[
+                Binding::Buffer(&blur_params),
+                Binding::Texture(&gb.position),
+                Binding::Texture(&gb.normal),
+                Binding::Buffer(&input),
+                Binding::Buffer(&blurred),
+            ],
+            gb.width,
+            gb.height,
+            timer,
+        )?;
+        Ok((blurred, Some(ms)))
     }
+}
+
+/// Read a colour buffer back as the reference's image type.
+fn read_color(ctx: &GpuContext, gb: &GpuGBuffer, buffer: &wgpu::Buffer) -> Result<ColorImage> {
+    let values: Vec<[f32; 4]> = read_buffer(ctx, buffer, gb.pixel_count())?;
+    Ok(ColorImage {
+        width: gb.width,
+        height: gb.height,
+        value: values
+            .iter()
+            .map(|v| glam::Vec3::new(v[0], v[1], v[2]))
+            .collect(),
+        coverage: gb.coverage.clone(),
+    })
 }

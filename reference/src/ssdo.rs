@@ -251,3 +251,78 @@ pub fn ssdo(
         raw
     })
 }
+
+/// Smallest sender distance, as a fraction of R: d² is clamped to (0.1 R)² so that a sender
+/// next to the receiver does not blow up the 1/d² of the form factor.
+pub const MIN_DISTANCE: f32 = 0.1;
+
+/// SSDO's one indirect bounce before the blur (Ritschel et al. 2009, section 3.2).
+///
+/// Every sample of the direct pass that is blocked marks the surface patch seen at its
+/// projected pixel as a small diffuse sender: position p_s and normal n_s from the G-buffer,
+/// outgoing radiance L_s from the direct-lit buffer `direct`, area A_s = π R² / N. Its
+/// contribution to the receiver x (normal n) is that of a small patch,
+///
+///   L_ind(x) = ρ/π Σ_{blocked k} L_s · A_s · max(0, n_s·(x − p_s)/d) · max(0, n·(p_s − x)/d) / d²,
+///
+/// with d = |p_s − x| and d² clamped below at (0.1 R)² ([`MIN_DISTANCE`]). The matched truth is
+/// the ray-traced one-bounce light (`ssgi truth --quantity onebounce`), whose bounce surfaces
+/// are lit by the same sources (here: the environment through SSDO's direct pass).
+pub fn ssdo_indirect_raw(
+    g: &GBuffer,
+    cam: &CameraMatrices,
+    direct: &ColorImage,
+    s: &SsdoSettings,
+) -> ColorImage {
+    let proj = Projection::new(cam);
+    let kernel = kernel(s.samples);
+    let pattern = rotation_pattern();
+    let area = std::f32::consts::PI * s.radius * s.radius / s.samples as f32;
+    let d2_min = (MIN_DISTANCE * s.radius).powi(2);
+    ColorImage::from_fn(g, |i, j, k| {
+        let (p, n) = (g.position[k], g.normal[k]);
+        let bias = s.bias + proj.depth_slope(p, n);
+        let (tb, bb) = orthonormal_basis(n);
+        let (sa, ca) = (std::f32::consts::TAU * pattern[tile_index(i, j)][0]).sin_cos();
+        let mut sum = Vec3::ZERO;
+        for kv in &kernel {
+            let l = Vec2::new(kv[0] * ca - kv[1] * sa, kv[0] * sa + kv[1] * ca);
+            let w = tb * l.x + bb * l.y + n * kv[2];
+            let q = p + w * (kv[3] * s.radius);
+            if q.z >= 0.0 {
+                continue;
+            }
+            let Some(idx) = proj.pixel_index(proj.to_pixel(q)) else {
+                continue;
+            };
+            if !g.covered(idx) || g.depth[idx] >= -q.z - bias {
+                continue; // not blocked: no sender
+            }
+            let ps = g.position[idx];
+            let dv = p - ps;
+            let d2 = dv.length_squared().max(d2_min);
+            let d = d2.sqrt();
+            let cos_s = (g.normal[idx].dot(dv) / d).max(0.0);
+            let cos_r = (n.dot(-dv) / d).max(0.0);
+            sum += direct.value[idx] * (area * cos_s * cos_r / d2);
+        }
+        g.albedo[k] * std::f32::consts::FRAC_1_PI * sum
+    })
+}
+
+/// SSDO's indirect bounce, blurred when the settings ask for it; `direct` is the direct-lit
+/// buffer the senders' radiance is read from (normally [`ssdo`]'s result).
+pub fn ssdo_indirect(
+    g: &GBuffer,
+    cam: &CameraMatrices,
+    direct: &ColorImage,
+    s: &SsdoSettings,
+) -> crate::Result<ColorImage> {
+    s.validate()?;
+    let raw = ssdo_indirect_raw(g, cam, direct, s);
+    Ok(if s.blur {
+        blur_color(g, &raw, &s.blur_settings)
+    } else {
+        raw
+    })
+}

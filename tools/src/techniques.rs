@@ -18,7 +18,7 @@ use ssgi_reference::gbuffer::GBuffer;
 use ssgi_reference::image::Image;
 use ssgi_reference::image::png::Rgb8;
 use ssgi_reference::scene::{Environment, Scene};
-use ssgi_reference::ssdo::{ColorImage, SsdoSettings, ssdo};
+use ssgi_reference::ssdo::{ColorImage, SsdoSettings, ssdo, ssdo_indirect};
 use ssgi_reference::truth::ao::{AoFalloff, AoWeight};
 
 /// A technique's name on the command line.
@@ -34,14 +34,17 @@ pub enum TechniqueName {
     Gtao,
     /// Screen-space directional occlusion, direct light (Ritschel et al. 2009).
     Ssdo,
+    /// SSDO's one indirect bounce from nearby geometry (the output is the bounce alone).
+    SsdoIndirect,
 }
 
-pub const ALL: [TechniqueName; 5] = [
+pub const ALL: [TechniqueName; 6] = [
     TechniqueName::Ssao,
     TechniqueName::SsaoHemisphere,
     TechniqueName::Hbao,
     TechniqueName::Gtao,
     TechniqueName::Ssdo,
+    TechniqueName::SsdoIndirect,
 ];
 
 /// What a technique produces.
@@ -90,6 +93,8 @@ pub enum TruthKind {
     Ao(AoWeight, AoFalloff),
     /// Direct light from the environment alone, occluders within R (`finite`) or all.
     DirectEnvironment { finite: bool },
+    /// One diffuse bounce of direct light, full visibility.
+    OneBounce,
 }
 
 impl TruthKind {
@@ -103,6 +108,7 @@ impl TruthKind {
             ),
             TruthKind::DirectEnvironment { finite: true } => "direct-environment-r".into(),
             TruthKind::DirectEnvironment { finite: false } => "direct-environment".into(),
+            TruthKind::OneBounce => "onebounce".into(),
         }
     }
 }
@@ -114,6 +120,7 @@ pub enum Technique {
     Hbao(HbaoSettings),
     Gtao(GtaoSettings),
     Ssdo(SsdoSettings),
+    SsdoIndirect(SsdoSettings),
 }
 
 impl TechniqueName {
@@ -124,6 +131,7 @@ impl TechniqueName {
             TechniqueName::Hbao => "hbao",
             TechniqueName::Gtao => "gtao",
             TechniqueName::Ssdo => "ssdo",
+            TechniqueName::SsdoIndirect => "ssdo-indirect",
         }
     }
 
@@ -134,7 +142,7 @@ impl TechniqueName {
             TechniqueName::Ssao | TechniqueName::SsaoHemisphere => "ssao",
             TechniqueName::Hbao => "hbao",
             TechniqueName::Gtao => "gtao",
-            TechniqueName::Ssdo => "ssdo",
+            TechniqueName::Ssdo | TechniqueName::SsdoIndirect => "ssdo",
         }
     }
 }
@@ -151,6 +159,7 @@ impl Technique {
             TechniqueName::Hbao => Technique::Hbao(HbaoSettings::default()),
             TechniqueName::Gtao => Technique::Gtao(GtaoSettings::default()),
             TechniqueName::Ssdo => Technique::Ssdo(SsdoSettings::default()),
+            TechniqueName::SsdoIndirect => Technique::SsdoIndirect(SsdoSettings::default()),
         };
         let table = name.table();
         if let Some(toml::Value::Table(entries)) = scene.settings.get(table) {
@@ -187,7 +196,7 @@ impl Technique {
             Technique::Ssao(s) => s.set(key, value)?,
             Technique::Hbao(s) => s.set(key, value)?,
             Technique::Gtao(s) => s.set(key, value)?,
-            Technique::Ssdo(s) => s.set(key, value)?,
+            Technique::Ssdo(s) | Technique::SsdoIndirect(s) => s.set(key, value)?,
         }
         Ok(())
     }
@@ -197,7 +206,7 @@ impl Technique {
             Technique::Ssao(s) => s.validate()?,
             Technique::Hbao(s) => s.validate()?,
             Technique::Gtao(s) => s.validate()?,
-            Technique::Ssdo(s) => s.validate()?,
+            Technique::Ssdo(s) | Technique::SsdoIndirect(s) => s.validate()?,
         }
         Ok(())
     }
@@ -206,6 +215,7 @@ impl Technique {
     pub fn physical_truth(&self) -> TruthKind {
         match self {
             Technique::Ssdo(_) => TruthKind::DirectEnvironment { finite: false },
+            Technique::SsdoIndirect(_) => TruthKind::OneBounce,
             _ => TruthKind::Ao(AoWeight::Cosine, AoFalloff::None),
         }
     }
@@ -220,6 +230,9 @@ impl Technique {
             Technique::Hbao(_) => TruthKind::Ao(AoWeight::Uniform, AoFalloff::None),
             Technique::Gtao(_) => TruthKind::Ao(AoWeight::Cosine, AoFalloff::None),
             Technique::Ssdo(_) => TruthKind::DirectEnvironment { finite: true },
+            // Its senders are lit by SSDO's direct pass (the environment), the truth's by the
+            // lights too: in scenes with lights the bounce of their light is missing.
+            Technique::SsdoIndirect(_) => TruthKind::OneBounce,
         }
     }
 
@@ -229,6 +242,10 @@ impl Technique {
             Technique::Hbao(s) => Output::Ao(hbao(g, cam, s)?),
             Technique::Gtao(s) => Output::Ao(gtao(g, cam, s)?),
             Technique::Ssdo(s) => Output::Color(ssdo(g, cam, env, s)?),
+            Technique::SsdoIndirect(s) => {
+                let direct = ssdo(g, cam, env, s)?;
+                Output::Color(ssdo_indirect(g, cam, &direct, s)?)
+            }
         })
     }
 }
@@ -274,6 +291,15 @@ impl GpuTechniques {
                     Output::Color(run.image),
                     run.raw_ms + run.blur_ms.unwrap_or(0.0),
                 )
+            }
+            Technique::SsdoIndirect(s) => {
+                let (direct, indirect) =
+                    self.ssdo.run_with_indirect(ctx, gb, cam, env, s, timer)?;
+                let ms = direct.raw_ms
+                    + direct.blur_ms.unwrap_or(0.0)
+                    + indirect.raw_ms
+                    + indirect.blur_ms.unwrap_or(0.0);
+                (Output::Color(indirect.image), ms)
             }
         })
     }

@@ -19,6 +19,7 @@ use ssgi_reference::metrics::{Comparison, compare, signed_error};
 use ssgi_reference::scene::Scene;
 use ssgi_reference::truth::Estimate;
 use ssgi_reference::truth::ao::AoTruthSettings;
+use ssgi_reference::truth::bounce::{Visibility, bounce_truth};
 use ssgi_reference::truth::direct::{DirectSources, direct_truth};
 
 use crate::commands::truth::truth_ao;
@@ -135,6 +136,17 @@ impl<'a> Truths<'a> {
                         &|_| {},
                     )?
                     .to_image()
+                }
+                TruthKind::OneBounce => {
+                    let cam = self.scene.matrices()?;
+                    let g = GBuffer::rasterize(&self.scene.mesh, &cam);
+                    let tracer = Tracer::build(&self.scene.mesh);
+                    let s = AoTruthSettings {
+                        radius: f32::INFINITY,
+                        ..self.base
+                    };
+                    bounce_truth(self.scene, &tracer, &g, &cam, &s, Visibility::Full, &|_| {})?
+                        .to_image()
                 }
             };
             self.images.insert(key.clone(), image);

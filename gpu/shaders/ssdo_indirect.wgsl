@@ -1,0 +1,82 @@
+// SSDO's one indirect bounce: twin of ssgi_reference::ssdo::ssdo_indirect_raw (see it for the
+// equation). Blocked samples' pixels are small diffuse senders lit by the direct buffer.
+
+const PI: f32 = 3.141592653589793;
+const TAU: f32 = 6.283185307179586;
+const MIN_DISTANCE: f32 = 0.1;
+
+struct SsdoParams {
+    projection: vec4<f32>,
+    view_to_world_x: vec4<f32>,
+    view_to_world_y: vec4<f32>,
+    view_to_world_z: vec4<f32>,
+    radius: f32,
+    bias: f32,
+    samples: u32,
+    env_width: u32,
+    env_height: u32,
+    pad0: u32,
+    pad1: u32,
+    pad2: u32,
+}
+
+@group(0) @binding(0) var<uniform> params: SsdoParams;
+@group(0) @binding(1) var gbuffer_position: texture_2d<u32>;
+@group(0) @binding(2) var gbuffer_normal: texture_2d<u32>;
+@group(0) @binding(3) var gbuffer_albedo: texture_2d<u32>;
+@group(0) @binding(4) var<storage, read> kernel: array<vec4<f32>>;
+@group(0) @binding(5) var<storage, read> pattern: array<vec4<f32>, 16>;
+@group(0) @binding(6) var<storage, read> direct: array<vec4<f32>>;
+@group(0) @binding(7) var<storage, read_write> radiance: array<vec4<f32>>;
+
+@compute @workgroup_size(8, 8)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let size = vec2<u32>(params.projection.zw);
+    if id.x >= size.x || id.y >= size.y {
+        return;
+    }
+    let k = id.y * size.x + id.x;
+    let pd = load_f32x4(gbuffer_position, vec2<i32>(id.xy));
+    if pd.w <= 0.0 {
+        radiance[k] = vec4<f32>(0.0);
+        return;
+    }
+    let p = pd.xyz;
+    let n = load_f32x4(gbuffer_normal, vec2<i32>(id.xy)).xyz;
+    let albedo = load_f32x4(gbuffer_albedo, vec2<i32>(id.xy)).xyz;
+    let bias = params.bias + depth_slope(params.projection, p, n);
+    let tb = basis_t(n);
+    let bb = basis_b(n);
+    let angle = TAU * pattern[tile_index(id.xy)].x;
+    let sa = sin(angle);
+    let ca = cos(angle);
+    let area = PI * params.radius * params.radius / f32(params.samples);
+    let d2_min = (MIN_DISTANCE * params.radius) * (MIN_DISTANCE * params.radius);
+    var sum = vec3<f32>(0.0);
+    for (var s = 0u; s < params.samples; s++) {
+        let kv = kernel[s];
+        let l = vec2<f32>(kv.x * ca - kv.y * sa, kv.x * sa + kv.y * ca);
+        let w = tb * l.x + bb * l.y + n * kv.z;
+        let q = p + w * (kv.w * params.radius);
+        if q.z >= 0.0 {
+            continue;
+        }
+        let pix = pixel_of(params.projection, to_pixel(params.projection, q));
+        if pix.x < 0 {
+            continue;
+        }
+        let sd = load_f32x4(gbuffer_position, pix);
+        if sd.w <= 0.0 || sd.w >= -q.z - bias {
+            continue;
+        }
+        let dv = p - sd.xyz;
+        let d2 = max(dot(dv, dv), d2_min);
+        let d = sqrt(d2);
+        let ns = load_f32x4(gbuffer_normal, pix).xyz;
+        let cos_s = max(dot(ns, dv) / d, 0.0);
+        let cos_r = max(dot(n, -dv) / d, 0.0);
+        let idx = u32(pix.y) * size.x + u32(pix.x);
+        sum += direct[idx].xyz * (area * cos_s * cos_r / d2);
+    }
+    radiance[k] = vec4<f32>(albedo * (1.0 / PI) * sum, 0.0);
+}
