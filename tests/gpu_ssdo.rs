@@ -82,6 +82,44 @@ fn ssdo_parity() {
                 .to_image();
             assert_mutation_caught(&format!("{test}: {what}"), &cpu_raw, &img, &SSDO);
         }
+        // The ray-marched variant (the paper's proposed fix), and a march that skips a step.
+        let marched = SsdoSettings {
+            march_steps: 8,
+            ..s
+        };
+        let cpu_marched = ssdo_raw(&g, &cam, env, &marched).to_image();
+        let gpu_marched = pass
+            .run(&ctx, &gb, &cam, env, &marched, true, None)
+            .unwrap()
+            .image
+            .to_image();
+        assert_parity(
+            &format!("{test}_marched"),
+            &ctx.description,
+            &cpu_marched,
+            &gpu_marched,
+            &SSDO,
+        );
+        let fewer = pass
+            .run(
+                &ctx,
+                &gb,
+                &cam,
+                env,
+                &SsdoSettings {
+                    march_steps: 7,
+                    ..s
+                },
+                true,
+                None,
+            )
+            .unwrap();
+        assert_mutation_caught(
+            &format!("{test}: march of 7 steps"),
+            &cpu_marched,
+            &fewer.image.to_image(),
+            &SSDO,
+        );
         // End to end: GPU G-buffer → GPU SSDO against the CPU pipeline.
         let gpu_gb = GBufferPass::new(&ctx)
             .unwrap()

@@ -84,6 +84,19 @@ fn next_to_the_wall_the_floor_is_green_not_brown() {
     )
     .unwrap();
     let ssdo_mean = band.iter().map(|&k| ssdo_img.value[k]).sum::<Vec3>() / band.len() as f32;
+    let marched = ssdo(
+        &g,
+        &cam,
+        &scene.environment,
+        &SsdoSettings {
+            radius,
+            march_steps: 8,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let marched_mean = band.iter().map(|&k| marched.value[k]).sum::<Vec3>() / band.len() as f32;
+    eprintln!("SSDO marched (8 steps) {marched_mean}");
     eprintln!(
         "truth {truth}, SSDO {ssdo_mean}, AO × lighting {ao_lit} (AO {:.3}, unoccluded {unoccluded})",
         ao.x
@@ -96,6 +109,13 @@ fn next_to_the_wall_the_floor_is_green_not_brown() {
     assert!(
         ssdo_mean.y > 1.5 * ssdo_mean.x,
         "SSDO {ssdo_mean} is not green"
+    );
+    // Marching each direction out to R tests what the truth tests, V_R(ω): most of SSDO's red
+    // error (its short sample points stop before the wall) goes away. Measured: red 0.357
+    // (SSDO) → 0.187 (marched, 8 steps), truth 0.154.
+    assert!(
+        (marched_mean.x - truth.x).abs() < 0.25 * (ssdo_mean.x - truth.x).abs(),
+        "marching must remove most of the red error: {marched_mean} vs {ssdo_mean}, truth {truth}"
     );
     // Brown (dark yellow): red and green within 20 % of each other, and darker than unoccluded.
     assert!(

@@ -15,7 +15,7 @@ struct SsdoParams {
     samples: u32,
     env_width: u32,
     env_height: u32,
-    pad0: u32,
+    march_steps: u32,
     pad1: u32,
     pad2: u32,
 }
@@ -67,13 +67,23 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         let kv = kernel[s];
         let l = vec2<f32>(kv.x * ca - kv.y * sa, kv.x * sa + kv.y * ca);
         let w = tb * l.x + bb * l.y + n * kv.z;
-        let q = p + w * (kv.w * params.radius);
+        // The sample point at lambda R alone (march_steps = 0), or march_steps points along the
+        // whole direction out to R.
+        var steps = params.march_steps;
+        var length = params.radius;
+        if steps == 0u {
+            steps = 1u;
+            length = kv.w * params.radius;
+        }
         var blocked = false;
-        if q.z < 0.0 {
-            let pix = pixel_of(params.projection, to_pixel(params.projection, q));
-            if pix.x >= 0 {
-                let zs = load_f32x4(gbuffer_position, pix).w;
-                blocked = zs > 0.0 && zs < -q.z - bias;
+        for (var m = 1u; m <= steps && !blocked; m++) {
+            let q = p + w * (length * f32(m) / f32(steps));
+            if q.z < 0.0 {
+                let pix = pixel_of(params.projection, to_pixel(params.projection, q));
+                if pix.x >= 0 {
+                    let zs = load_f32x4(gbuffer_position, pix).w;
+                    blocked = zs > 0.0 && zs < -q.z - bias;
+                }
             }
         }
         if !blocked {

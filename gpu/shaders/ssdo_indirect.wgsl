@@ -15,7 +15,7 @@ struct SsdoParams {
     samples: u32,
     env_width: u32,
     env_height: u32,
-    pad0: u32,
+    march_steps: u32,
     pad1: u32,
     pad2: u32,
 }

@@ -110,7 +110,8 @@ gpu_params! {
         /// Size of the lat-long environment (1×1 for a constant).
         pub env_width: u32,
         pub env_height: u32,
-        pub pad0: u32,
+        /// Ray-march steps along each sample direction (0: the sample point alone).
+        pub march_steps: u32,
         pub pad1: u32,
         pub pad2: u32,
     }

@@ -85,6 +85,11 @@ pub struct SsdoSettings {
     pub samples: u32,
     /// Depth bias, metres (default 0.02), plus the slope-scaled bias of SSAO.
     pub bias: f32,
+    /// Ray-march steps along each sample direction (default 0: the paper's test of the sample
+    /// point at distance λR alone). With M ≥ 1, M points evenly spaced out to R are tested
+    /// and the direction is blocked when any is behind the depth buffer — the fix its
+    /// limitations section proposes, an estimate of V_R(ω) itself.
+    pub march_steps: u32,
     /// Apply the geometry-aware 4×4 blur (default true).
     pub blur: bool,
     pub blur_settings: BlurSettings,
@@ -96,6 +101,7 @@ impl Default for SsdoSettings {
             radius: 0.5,
             samples: 16,
             bias: 0.02,
+            march_steps: 0,
             blur: true,
             blur_settings: BlurSettings::default(),
         }
@@ -106,6 +112,12 @@ impl SsdoSettings {
     pub fn validate(&self) -> crate::Result<()> {
         positive("ssdo.radius", self.radius)?;
         count("ssdo.samples", self.samples, 256)?;
+        if self.march_steps > 64 {
+            return Err(crate::Error::Setting {
+                name: "ssdo.march_steps".into(),
+                message: format!("must be in 0..=64, got {}", self.march_steps),
+            });
+        }
         if !(self.bias >= 0.0 && self.bias.is_finite()) {
             return Err(crate::Error::Setting {
                 name: "ssdo.bias".into(),
@@ -123,6 +135,7 @@ impl SsdoSettings {
             "radius" => self.radius = parse(&name, value)?,
             "samples" => self.samples = parse(&name, value)?,
             "bias" => self.bias = parse(&name, value)?,
+            "march_steps" => self.march_steps = parse(&name, value)?,
             "blur" => self.blur = parse(&name, value)?,
             _ if self.blur_settings.set("ssdo", key, value)? => {}
             _ => {
@@ -133,6 +146,7 @@ impl SsdoSettings {
                         "radius",
                         "samples",
                         "bias",
+                        "march_steps",
                         "blur",
                         "blur_depth",
                         "blur_normal",
@@ -155,7 +169,7 @@ impl SsdoSettings {
             samples: self.samples,
             env_width: env_size.0,
             env_height: env_size.1,
-            pad0: 0,
+            march_steps: self.march_steps,
             pad1: 0,
             pad2: 0,
         }
@@ -210,12 +224,21 @@ pub fn ssdo_raw(
         for kv in &kernel {
             let l = Vec2::new(kv[0] * ca - kv[1] * sa, kv[0] * sa + kv[1] * ca);
             let w = tb * l.x + bb * l.y + n * kv[2];
-            let q = p + w * (kv[3] * s.radius);
-            let blocked = q.z < 0.0
-                && match proj.pixel_index(proj.to_pixel(q)) {
-                    Some(idx) if g.covered(idx) => g.depth[idx] < -q.z - bias,
-                    _ => false,
-                };
+            // The paper's test: the sample point at λR alone. Ray-marched (march_steps = M ≥ 1):
+            // M points along the whole direction out to R, the visibility V_R(ω) itself.
+            let (steps, length) = if s.march_steps == 0 {
+                (1, kv[3] * s.radius)
+            } else {
+                (s.march_steps, s.radius)
+            };
+            let blocked = (1..=steps).any(|m| {
+                let q = p + w * (length * m as f32 / steps as f32);
+                q.z < 0.0
+                    && match proj.pixel_index(proj.to_pixel(q)) {
+                        Some(idx) if g.covered(idx) => g.depth[idx] < -q.z - bias,
+                        _ => false,
+                    }
+            });
             if !blocked {
                 sum += env.radiance(to_world * w);
             }
