@@ -936,7 +936,8 @@ fn report_has_a_row_per_technique() {
     assert_eq!(rows[2]["matched"]["truth"], "uniform-quadratic");
     assert_eq!(rows[4]["physical"]["truth"], "direct-environment");
     assert_eq!(rows[4]["matched"]["truth"], "direct-environment-r");
-    assert_eq!(rows[5]["matched"]["truth"], "onebounce");
+    assert_eq!(rows[5]["matched"]["truth"], "direct-environment-r");
+    assert_eq!(rows[6]["matched"]["truth"], "onebounce");
 }
 
 #[test]

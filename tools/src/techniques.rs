@@ -34,16 +34,19 @@ pub enum TechniqueName {
     Gtao,
     /// Screen-space directional occlusion, direct light (Ritschel et al. 2009).
     Ssdo,
+    /// SSDO with each direction ray-marched out to R (its limitations section's fix).
+    SsdoMarched,
     /// SSDO's one indirect bounce from nearby geometry (the output is the bounce alone).
     SsdoIndirect,
 }
 
-pub const ALL: [TechniqueName; 6] = [
+pub const ALL: [TechniqueName; 7] = [
     TechniqueName::Ssao,
     TechniqueName::SsaoHemisphere,
     TechniqueName::Hbao,
     TechniqueName::Gtao,
     TechniqueName::Ssdo,
+    TechniqueName::SsdoMarched,
     TechniqueName::SsdoIndirect,
 ];
 
@@ -131,6 +134,7 @@ impl TechniqueName {
             TechniqueName::Hbao => "hbao",
             TechniqueName::Gtao => "gtao",
             TechniqueName::Ssdo => "ssdo",
+            TechniqueName::SsdoMarched => "ssdo-marched",
             TechniqueName::SsdoIndirect => "ssdo-indirect",
         }
     }
@@ -142,7 +146,9 @@ impl TechniqueName {
             TechniqueName::Ssao | TechniqueName::SsaoHemisphere => "ssao",
             TechniqueName::Hbao => "hbao",
             TechniqueName::Gtao => "gtao",
-            TechniqueName::Ssdo | TechniqueName::SsdoIndirect => "ssdo",
+            TechniqueName::Ssdo | TechniqueName::SsdoMarched | TechniqueName::SsdoIndirect => {
+                "ssdo"
+            }
         }
     }
 }
@@ -159,6 +165,10 @@ impl Technique {
             TechniqueName::Hbao => Technique::Hbao(HbaoSettings::default()),
             TechniqueName::Gtao => Technique::Gtao(GtaoSettings::default()),
             TechniqueName::Ssdo => Technique::Ssdo(SsdoSettings::default()),
+            TechniqueName::SsdoMarched => Technique::Ssdo(SsdoSettings {
+                march_steps: 8,
+                ..Default::default()
+            }),
             TechniqueName::SsdoIndirect => Technique::SsdoIndirect(SsdoSettings::default()),
         };
         let table = name.table();
