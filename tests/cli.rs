@@ -715,7 +715,15 @@ fn render_every_technique_on_cpu_and_gpu() {
     let dir = tmp_dir("cli_render");
     let scene = floor_scene(&dir);
     let s = scene.to_str().unwrap();
-    for t in ["ssao", "ssao-hemisphere", "hbao", "gtao"] {
+    for t in [
+        "ssao",
+        "ssao-hemisphere",
+        "hbao",
+        "gtao",
+        "ssdo",
+        "ssdo-marched",
+        "ssdo-indirect",
+    ] {
         let (c, g) = (
             dir.join(format!("{t}-cpu.exr")),
             dir.join(format!("{t}-gpu.exr")),
@@ -913,6 +921,7 @@ fn report_has_a_row_per_technique() {
             "hbao",
             "gtao",
             "ssdo",
+            "ssdo-marched",
             "ssdo-indirect"
         ]
     );
