@@ -19,6 +19,7 @@ pub mod params;
 pub mod raster;
 pub mod sampling;
 pub mod scene;
+pub mod shadow;
 pub mod ssdo;
 pub mod truth;
 

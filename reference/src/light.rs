@@ -14,6 +14,39 @@ use glam::Vec3;
 use crate::bvh::{Tracer, offset_origin};
 use crate::scene::Light;
 
+/// The light arriving at x from one light, before visibility: (unit direction to the light,
+/// distance (∞ for directional), irradiance on a surface facing it). `None` outside a spot's
+/// cone.
+#[inline]
+pub fn incident(light: &Light, x: Vec3) -> Option<(Vec3, f32, Vec3)> {
+    match *light {
+        Light::Point {
+            position,
+            intensity,
+        } => {
+            let d = position - x;
+            let dist = d.length();
+            Some((d / dist, dist, intensity / (dist * dist)))
+        }
+        Light::Spot {
+            position,
+            direction,
+            cone_degrees,
+            intensity,
+        } => {
+            let d = position - x;
+            let dist = d.length();
+            let l = d / dist;
+            let inside = (-l).dot(direction) >= (0.5 * cone_degrees).to_radians().cos();
+            inside.then_some((l, dist, intensity / (dist * dist)))
+        }
+        Light::Directional {
+            direction,
+            irradiance,
+        } => Some((-direction, f32::INFINITY, irradiance)),
+    }
+}
+
 /// Irradiance at x (normal n, geometric normal ng, on primitive `prim`) from all `lights`.
 pub fn irradiance(
     tracer: &Tracer,
@@ -26,39 +59,8 @@ pub fn irradiance(
     let origin = offset_origin(x, ng);
     let mut e = Vec3::ZERO;
     for light in lights {
-        let (l, dist, incident) = match *light {
-            Light::Point {
-                position,
-                intensity,
-            } => {
-                let d = position - x;
-                let dist = d.length();
-                (d / dist, dist, intensity / (dist * dist))
-            }
-            Light::Spot {
-                position,
-                direction,
-                cone_degrees,
-                intensity,
-            } => {
-                let d = position - x;
-                let dist = d.length();
-                let l = d / dist;
-                let inside = (-l).dot(direction) >= (0.5 * cone_degrees).to_radians().cos();
-                (
-                    l,
-                    dist,
-                    if inside {
-                        intensity / (dist * dist)
-                    } else {
-                        Vec3::ZERO
-                    },
-                )
-            }
-            Light::Directional {
-                direction,
-                irradiance,
-            } => (-direction, f32::INFINITY, irradiance),
+        let Some((l, dist, incident)) = incident(light, x) else {
+            continue;
         };
         let cos = n.dot(l);
         if cos <= 0.0 || l.dot(ng) <= 0.0 || incident == Vec3::ZERO {

@@ -56,7 +56,7 @@ impl ColorImage {
         img
     }
 
-    fn from_fn(g: &GBuffer, f: impl Fn(u32, u32, usize) -> Vec3 + Sync) -> ColorImage {
+    pub(crate) fn from_fn(g: &GBuffer, f: impl Fn(u32, u32, usize) -> Vec3 + Sync) -> ColorImage {
         let w = g.width as usize;
         let mut value = vec![Vec3::ZERO; g.len()];
         value.par_chunks_mut(w).enumerate().for_each(|(j, row)| {

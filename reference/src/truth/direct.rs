@@ -34,6 +34,8 @@ pub enum DirectSources {
     All,
     /// The environment alone (what SSDO's direct pass computes).
     EnvironmentOnly,
+    /// The lights alone (what shadow-mapped direct light computes).
+    LightsOnly,
 }
 
 /// Direct radiance toward the camera at one pixel: (mean, variance of the mean) per channel.
@@ -63,6 +65,11 @@ pub fn direct_pixel(
             albedo / std::f32::consts::PI * irradiance(tracer, &scene.lights, x, n, ng, prim)
         }
         DirectSources::EnvironmentOnly => Vec3::ZERO,
+        DirectSources::LightsOnly => {
+            let lights =
+                albedo / std::f32::consts::PI * irradiance(tracer, &scene.lights, x, n, ng, prim);
+            return Some((lights, Vec3::ZERO));
+        }
     };
     // Environment: ρ · L_env V per cosine-distributed sample.
     let origin = offset_origin(x, ng);
