@@ -36,9 +36,9 @@ const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
 /// A mesh uploaded once: interleaved (position, normal) vertices and per-triangle data.
 pub struct GpuMesh {
-    vertices: wgpu::Buffer,
+    pub(crate) vertices: wgpu::Buffer,
     triangles: wgpu::Buffer,
-    vertex_count: u32,
+    pub(crate) vertex_count: u32,
 }
 
 impl GpuMesh {

@@ -14,6 +14,7 @@ pub mod gbuffer;
 pub mod hash;
 pub mod readback;
 pub mod shaders;
+pub mod shadow;
 pub mod ssdo;
 pub mod timing;
 pub mod upload;

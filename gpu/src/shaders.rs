@@ -52,6 +52,16 @@ pub fn ssdo_blur() -> String {
     [SCREEN, include_str!("../shaders/ssdo_blur.wgsl")].concat()
 }
 
+/// Shadow-map depth from a light (`shaders/shadow_depth.wgsl`).
+pub fn shadow_depth() -> String {
+    include_str!("../shaders/shadow_depth.wgsl").to_string()
+}
+
+/// Shadow-mapped direct light (`shaders/direct_lights.wgsl`).
+pub fn direct_lights() -> String {
+    [SCREEN, include_str!("../shaders/direct_lights.wgsl")].concat()
+}
+
 /// The hash-evaluation compute pass (`shaders/hash.wgsl`).
 pub fn hash() -> String {
     [HASH, include_str!("../shaders/hash.wgsl")].concat()
@@ -69,6 +79,8 @@ pub fn all() -> Vec<(&'static str, String)> {
         ("ssdo", ssdo()),
         ("ssdo_blur", ssdo_blur()),
         ("ssdo_indirect", ssdo_indirect()),
+        ("shadow_depth", shadow_depth()),
+        ("direct_lights", direct_lights()),
     ]
 }
 

@@ -118,6 +118,50 @@ gpu_params! {
 }
 
 gpu_params! {
+    /// One light of the shadow-mapped direct pass (`ssgi_reference::shadow`), an element of a
+    /// storage array.
+    pub struct LightParams {
+        /// World position (point, spot).
+        pub position: [f32; 4],
+        /// Unit direction (spot, directional) in xyz; w: cos(half cone angle) of a spot.
+        pub direction: [f32; 4],
+        /// Intensity (W/sr) or irradiance (directional), RGB.
+        pub intensity: [f32; 4],
+        /// 0 point, 1 spot, 2 directional.
+        pub kind: u32,
+        /// Index of its first shadow map.
+        pub first_map: u32,
+        pub pad0: u32,
+        pub pad1: u32,
+    }
+}
+
+gpu_params! {
+    /// The shadow-mapped direct pass (`ssgi_reference::shadow::direct_lights`).
+    pub struct ShadowParams {
+        /// Columns of the view → world matrix.
+        pub inv_view_x: [f32; 4],
+        pub inv_view_y: [f32; 4],
+        pub inv_view_z: [f32; 4],
+        pub inv_view_w: [f32; 4],
+        /// (width, height) of the image in zw (xy unused).
+        pub image: [f32; 4],
+        pub normal_offset: f32,
+        pub depth_bias: f32,
+        /// Side of every shadow map, texels.
+        pub map_size: u32,
+        pub light_count: u32,
+    }
+}
+
+gpu_params! {
+    /// The view-projection of one shadow-map render.
+    pub struct ShadowViewParams {
+        pub view_proj: [[f32; 4]; 4],
+    }
+}
+
+gpu_params! {
     /// The geometry-aware blur (`ssgi_reference::ao::blur`).
     pub struct BlurParams {
         pub depth_threshold: f32,

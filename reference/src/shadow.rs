@@ -204,3 +204,47 @@ pub fn direct_lights(
         g.albedo[k] * std::f32::consts::FRAC_1_PI * e
     })
 }
+
+/// The lights as the GPU pass reads them, with the index of each one's first map.
+pub fn light_params(lights: &[Light]) -> Vec<crate::params::LightParams> {
+    let mut first = 0u32;
+    lights
+        .iter()
+        .map(|light| {
+            let (kind, position, direction, cos_half, intensity, maps) = match *light {
+                Light::Point {
+                    position,
+                    intensity,
+                } => (0, position, Vec3::ZERO, 0.0, intensity, 6),
+                Light::Spot {
+                    position,
+                    direction,
+                    cone_degrees,
+                    intensity,
+                } => (
+                    1,
+                    position,
+                    direction,
+                    (0.5 * cone_degrees).to_radians().cos(),
+                    intensity,
+                    1,
+                ),
+                Light::Directional {
+                    direction,
+                    irradiance,
+                } => (2, Vec3::ZERO, direction, 0.0, irradiance, 1),
+            };
+            let p = crate::params::LightParams {
+                position: position.extend(0.0).to_array(),
+                direction: direction.extend(cos_half).to_array(),
+                intensity: intensity.extend(0.0).to_array(),
+                kind,
+                first_map: first,
+                pad0: 0,
+                pad1: 0,
+            };
+            first += maps;
+            p
+        })
+        .collect()
+}

@@ -165,3 +165,30 @@ pub const SSDO_PIPELINE: Tolerance = Tolerance {
     ids_agree: None,
     why: "sample comparisons flipped by G-buffer rounding at a few pixels",
 };
+
+/// Shadow-map depth rendered by the GPU against the CPU rasterizer: the G-buffer's rules
+/// (same snapping and fill rule), depth only.
+pub const SHADOW_DEPTH: Tolerance = Tolerance {
+    name: "shadow_depth",
+    coverage_fraction: 1e-4,
+    // NDC depth interpolated in f32 on both sides (measured below 1e-6).
+    channel_max_scaled: &[("Z", 1e-5)],
+    channel_p999: &[],
+    id_fraction: 0.0,
+    ids_agree: None,
+    why: "f32 depth interpolation; snapping ties at silhouettes",
+};
+
+/// Shadow-mapped direct light on the GPU against the CPU, same maps and G-buffer (level 1)
+/// or the GPU's own maps (level 2).
+pub const DIRECT_LIGHTS: Tolerance = Tolerance {
+    name: "direct_lights",
+    coverage_fraction: 1e-4,
+    // A pixel whose shadow-map depth comparison sits within rounding of the bias flips
+    // between lit and shadowed: bounded at one light's full contribution, and rare.
+    channel_max_scaled: &[("R", 1.0), ("G", 1.0), ("B", 1.0)],
+    channel_p999: &[("R", 1e-4), ("G", 1e-4), ("B", 1e-4)],
+    id_fraction: 0.0,
+    ids_agree: None,
+    why: "lit/shadowed flips where a depth comparison is within rounding",
+};

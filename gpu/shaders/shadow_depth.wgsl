@@ -1,0 +1,13 @@
+// Shadow-map depth: the mesh rasterized from a light's view (twin of the CPU rasterizer run
+// by ssgi_reference::shadow::render_shadow_maps); depth only.
+
+struct ShadowViewParams {
+    view_proj: mat4x4<f32>,
+}
+
+@group(0) @binding(0) var<uniform> view: ShadowViewParams;
+
+@vertex
+fn vs_main(@location(0) position: vec3<f32>) -> @builtin(position) vec4<f32> {
+    return view.view_proj * vec4<f32>(position, 1.0);
+}
