@@ -749,7 +749,11 @@ fn render_every_technique_on_cpu_and_gpu() {
             g.to_str().unwrap(),
         ]);
         let img = read_exr(&c).unwrap();
-        let quantity = if t.starts_with("ssdo") { "R" } else { "Y" };
+        let quantity = if t.starts_with("ssdo") || t == "direct-lights" {
+            "R"
+        } else {
+            "Y"
+        };
         assert!(img.f32_channel(quantity).is_some() && img.f32_channel("A").is_some());
         assert!(dir.join(format!("{t}-cpu.png")).is_file());
         let json = ok(&[
@@ -922,7 +926,8 @@ fn report_has_a_row_per_technique() {
             "gtao",
             "ssdo",
             "ssdo-marched",
-            "ssdo-indirect"
+            "ssdo-indirect",
+            "direct-lights"
         ]
     );
     for r in rows {
@@ -947,6 +952,7 @@ fn report_has_a_row_per_technique() {
     assert_eq!(rows[4]["matched"]["truth"], "direct-environment-r");
     assert_eq!(rows[5]["matched"]["truth"], "direct-environment-r");
     assert_eq!(rows[6]["matched"]["truth"], "onebounce");
+    assert_eq!(rows[7]["matched"]["truth"], "direct-lights");
 }
 
 #[test]

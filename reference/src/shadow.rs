@@ -248,3 +248,23 @@ pub fn light_params(lights: &[Light]) -> Vec<crate::params::LightParams> {
         })
         .collect()
 }
+
+impl ShadowSettings {
+    /// Set one setting by name (`resolution`, `normal_offset`, `depth_bias`) from its text.
+    pub fn set(&mut self, key: &str, value: &str) -> crate::Result<()> {
+        let name = format!("shadow.{key}");
+        match key {
+            "resolution" => self.resolution = crate::ao::parse(&name, value)?,
+            "normal_offset" => self.normal_offset = crate::ao::parse(&name, value)?,
+            "depth_bias" => self.depth_bias = crate::ao::parse(&name, value)?,
+            _ => {
+                return Err(crate::ao::unknown(
+                    "shadow",
+                    key,
+                    &["resolution", "normal_offset", "depth_bias"],
+                ));
+            }
+        }
+        Ok(())
+    }
+}

@@ -8,6 +8,8 @@ use ssgi_gpu::ao::gtao::GtaoPass;
 use ssgi_gpu::ao::hbao::HbaoPass;
 use ssgi_gpu::ao::ssao::SsaoPass;
 use ssgi_gpu::ao::{AoRun, GpuGBuffer};
+use ssgi_gpu::gbuffer::GpuMesh;
+use ssgi_gpu::shadow::ShadowPass;
 use ssgi_gpu::ssdo::SsdoPass;
 use ssgi_reference::ao::AoImage;
 use ssgi_reference::ao::gtao::{GtaoSettings, gtao};
@@ -17,7 +19,8 @@ use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::gbuffer::GBuffer;
 use ssgi_reference::image::Image;
 use ssgi_reference::image::png::Rgb8;
-use ssgi_reference::scene::{Environment, Scene};
+use ssgi_reference::scene::Scene;
+use ssgi_reference::shadow::{ShadowSettings, direct_lights, render_shadow_maps};
 use ssgi_reference::ssdo::{ColorImage, SsdoSettings, ssdo, ssdo_indirect};
 use ssgi_reference::truth::ao::{AoFalloff, AoWeight};
 
@@ -38,9 +41,11 @@ pub enum TechniqueName {
     SsdoMarched,
     /// SSDO's one indirect bounce from nearby geometry (the output is the bounce alone).
     SsdoIndirect,
+    /// Direct light from the scene's lights through shadow maps.
+    DirectLights,
 }
 
-pub const ALL: [TechniqueName; 7] = [
+pub const ALL: [TechniqueName; 8] = [
     TechniqueName::Ssao,
     TechniqueName::SsaoHemisphere,
     TechniqueName::Hbao,
@@ -48,6 +53,7 @@ pub const ALL: [TechniqueName; 7] = [
     TechniqueName::Ssdo,
     TechniqueName::SsdoMarched,
     TechniqueName::SsdoIndirect,
+    TechniqueName::DirectLights,
 ];
 
 /// What a technique produces.
@@ -98,6 +104,8 @@ pub enum TruthKind {
     DirectEnvironment { finite: bool },
     /// One diffuse bounce of direct light, full visibility.
     OneBounce,
+    /// Direct light from the scene's lights, exact shadows.
+    DirectLights,
 }
 
 impl TruthKind {
@@ -112,6 +120,7 @@ impl TruthKind {
             TruthKind::DirectEnvironment { finite: true } => "direct-environment-r".into(),
             TruthKind::DirectEnvironment { finite: false } => "direct-environment".into(),
             TruthKind::OneBounce => "onebounce".into(),
+            TruthKind::DirectLights => "direct-lights".into(),
         }
     }
 }
@@ -123,7 +132,8 @@ pub enum Technique {
     Hbao(HbaoSettings),
     Gtao(GtaoSettings),
     Ssdo(SsdoSettings),
-    SsdoIndirect(SsdoSettings),
+    SsdoIndirect(SsdoSettings, ShadowSettings),
+    DirectLights(ShadowSettings),
 }
 
 impl TechniqueName {
@@ -136,6 +146,7 @@ impl TechniqueName {
             TechniqueName::Ssdo => "ssdo",
             TechniqueName::SsdoMarched => "ssdo-marched",
             TechniqueName::SsdoIndirect => "ssdo-indirect",
+            TechniqueName::DirectLights => "direct-lights",
         }
     }
 
@@ -149,6 +160,7 @@ impl TechniqueName {
             TechniqueName::Ssdo | TechniqueName::SsdoMarched | TechniqueName::SsdoIndirect => {
                 "ssdo"
             }
+            TechniqueName::DirectLights => "shadow",
         }
     }
 }
@@ -169,7 +181,10 @@ impl Technique {
                 march_steps: 8,
                 ..Default::default()
             }),
-            TechniqueName::SsdoIndirect => Technique::SsdoIndirect(SsdoSettings::default()),
+            TechniqueName::SsdoIndirect => {
+                Technique::SsdoIndirect(SsdoSettings::default(), ShadowSettings::default())
+            }
+            TechniqueName::DirectLights => Technique::DirectLights(ShadowSettings::default()),
         };
         let table = name.table();
         if let Some(toml::Value::Table(entries)) = scene.settings.get(table) {
@@ -206,7 +221,8 @@ impl Technique {
             Technique::Ssao(s) => s.set(key, value)?,
             Technique::Hbao(s) => s.set(key, value)?,
             Technique::Gtao(s) => s.set(key, value)?,
-            Technique::Ssdo(s) | Technique::SsdoIndirect(s) => s.set(key, value)?,
+            Technique::Ssdo(s) | Technique::SsdoIndirect(s, _) => s.set(key, value)?,
+            Technique::DirectLights(s) => s.set(key, value)?,
         }
         Ok(())
     }
@@ -216,7 +232,12 @@ impl Technique {
             Technique::Ssao(s) => s.validate()?,
             Technique::Hbao(s) => s.validate()?,
             Technique::Gtao(s) => s.validate()?,
-            Technique::Ssdo(s) | Technique::SsdoIndirect(s) => s.validate()?,
+            Technique::Ssdo(s) => s.validate()?,
+            Technique::SsdoIndirect(s, sh) => {
+                s.validate()?;
+                sh.validate()?
+            }
+            Technique::DirectLights(s) => s.validate()?,
         }
         Ok(())
     }
@@ -225,7 +246,8 @@ impl Technique {
     pub fn physical_truth(&self) -> TruthKind {
         match self {
             Technique::Ssdo(_) => TruthKind::DirectEnvironment { finite: false },
-            Technique::SsdoIndirect(_) => TruthKind::OneBounce,
+            Technique::SsdoIndirect(..) => TruthKind::OneBounce,
+            Technique::DirectLights(_) => TruthKind::DirectLights,
             _ => TruthKind::Ao(AoWeight::Cosine, AoFalloff::None),
         }
     }
@@ -242,19 +264,31 @@ impl Technique {
             Technique::Ssdo(_) => TruthKind::DirectEnvironment { finite: true },
             // Its senders are lit by SSDO's direct pass (the environment), the truth's by the
             // lights too: in scenes with lights the bounce of their light is missing.
-            Technique::SsdoIndirect(_) => TruthKind::OneBounce,
+            Technique::SsdoIndirect(..) => TruthKind::OneBounce,
+            Technique::DirectLights(_) => TruthKind::DirectLights,
         }
     }
 
-    pub fn run_cpu(&self, g: &GBuffer, cam: &CameraMatrices, env: &Environment) -> Result<Output> {
+    pub fn run_cpu(&self, g: &GBuffer, cam: &CameraMatrices, scene: &Scene) -> Result<Output> {
+        let env = &scene.environment;
         Ok(match self {
             Technique::Ssao(s) => Output::Ao(ssao(g, cam, s)?),
             Technique::Hbao(s) => Output::Ao(hbao(g, cam, s)?),
             Technique::Gtao(s) => Output::Ao(gtao(g, cam, s)?),
             Technique::Ssdo(s) => Output::Color(ssdo(g, cam, env, s)?),
-            Technique::SsdoIndirect(s) => {
-                let direct = ssdo(g, cam, env, s)?;
+            Technique::SsdoIndirect(s, sh) => {
+                // The direct-lit buffer: SSDO's environment light plus the shadow-mapped lights.
+                let mut direct = ssdo(g, cam, env, s)?;
+                let maps = render_shadow_maps(&scene.mesh, &scene.lights, sh);
+                let lights = direct_lights(g, cam, &scene.lights, &maps, sh);
+                for (d, l) in direct.value.iter_mut().zip(&lights.value) {
+                    *d += *l;
+                }
                 Output::Color(ssdo_indirect(g, cam, &direct, s)?)
+            }
+            Technique::DirectLights(sh) => {
+                let maps = render_shadow_maps(&scene.mesh, &scene.lights, sh);
+                Output::Color(direct_lights(g, cam, &scene.lights, &maps, sh))
             }
         })
     }
@@ -266,6 +300,7 @@ pub struct GpuTechniques {
     hbao: HbaoPass,
     gtao: GtaoPass,
     ssdo: SsdoPass,
+    shadow: ShadowPass,
 }
 
 impl GpuTechniques {
@@ -275,6 +310,7 @@ impl GpuTechniques {
             hbao: HbaoPass::new(ctx)?,
             gtao: GtaoPass::new(ctx)?,
             ssdo: SsdoPass::new(ctx)?,
+            shadow: ShadowPass::new(ctx)?,
         })
     }
 
@@ -284,9 +320,10 @@ impl GpuTechniques {
         t: &Technique,
         gb: &GpuGBuffer,
         cam: &CameraMatrices,
-        env: &Environment,
+        scene: &Scene,
         timer: Option<&ssgi_gpu::timing::GpuTimer>,
     ) -> Result<(Output, f64)> {
+        let env = &scene.environment;
         let ao = |run: AoRun| {
             let ms = run.total_ms();
             (Output::Ao(run.image), ms)
@@ -302,14 +339,39 @@ impl GpuTechniques {
                     run.raw_ms + run.blur_ms.unwrap_or(0.0),
                 )
             }
-            Technique::SsdoIndirect(s) => {
-                let (direct, indirect) =
-                    self.ssdo.run_with_indirect(ctx, gb, cam, env, s, timer)?;
-                let ms = direct.raw_ms
+            Technique::SsdoIndirect(s, sh) => {
+                // Environment light (SSDO) plus shadow-mapped lights, summed into the
+                // direct-lit buffer the bounce reads (read back and re-uploaded).
+                let gpu_mesh = GpuMesh::upload(ctx, &scene.mesh);
+                let maps =
+                    self.shadow
+                        .render_maps(ctx, &scene.mesh, &gpu_mesh, &scene.lights, sh)?;
+                let (lights, lights_ms) =
+                    self.shadow
+                        .direct(ctx, gb, cam, &scene.lights, &maps, sh, timer)?;
+                let mut direct = self.ssdo.run(ctx, gb, cam, env, s, false, timer)?;
+                for (d, l) in direct.image.value.iter_mut().zip(&lights.value) {
+                    *d += *l;
+                }
+                let indirect =
+                    self.ssdo
+                        .run_indirect_from(ctx, gb, cam, &direct.image, s, false)?;
+                let ms = lights_ms
+                    + direct.raw_ms
                     + direct.blur_ms.unwrap_or(0.0)
                     + indirect.raw_ms
                     + indirect.blur_ms.unwrap_or(0.0);
                 (Output::Color(indirect.image), ms)
+            }
+            Technique::DirectLights(sh) => {
+                let gpu_mesh = GpuMesh::upload(ctx, &scene.mesh);
+                let maps =
+                    self.shadow
+                        .render_maps(ctx, &scene.mesh, &gpu_mesh, &scene.lights, sh)?;
+                let (image, ms) =
+                    self.shadow
+                        .direct(ctx, gb, cam, &scene.lights, &maps, sh, timer)?;
+                (Output::Color(image), ms)
             }
         })
     }

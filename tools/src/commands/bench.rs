@@ -146,18 +146,14 @@ pub fn run(json: bool, out: Option<&Path>, quick: bool) -> Result<()> {
         };
         for name in ALL {
             let t = Technique::configure(name, &scene, &[])?;
-            let cpu_ms = time(reps, || t.run_cpu(&g, &cam, &scene.environment)) * 1e3;
+            let cpu_ms = time(reps, || t.run_cpu(&g, &cam, &scene)) * 1e3;
             let gpu_time = match &gpu_ao {
                 Some((ctx, passes, gb)) => {
                     let timer = GpuTimer::new(ctx, "bench_ao_timestamps");
-                    passes.run(ctx, &t, gb, &cam, &scene.environment, timer.as_ref())?; // warm-up
+                    passes.run(ctx, &t, gb, &cam, &scene, timer.as_ref())?; // warm-up
                     let mut ms = Vec::new();
                     for _ in 0..reps {
-                        ms.push(
-                            passes
-                                .run(ctx, &t, gb, &cam, &scene.environment, timer.as_ref())?
-                                .1,
-                        );
+                        ms.push(passes.run(ctx, &t, gb, &cam, &scene, timer.as_ref())?.1);
                     }
                     Some(GpuTime {
                         ms: median(ms),

@@ -29,10 +29,7 @@ pub fn run(
     let (image, device) = match backend {
         Backend::Cpu => {
             let g = GBuffer::rasterize(&scene.mesh, &cam);
-            (
-                technique.run_cpu(&g, &cam, &scene.environment)?,
-                "cpu".to_string(),
-            )
+            (technique.run_cpu(&g, &cam, &scene)?, "cpu".to_string())
         }
         Backend::Gpu => {
             let ctx = GpuContext::new()?;
@@ -40,7 +37,7 @@ pub fn run(
             let mesh = GpuMesh::upload(&ctx, &scene.mesh);
             let gb = GBufferPass::new(&ctx)?.render_for_passes(&ctx, &mesh, &cam)?;
             let passes = GpuTechniques::new(&ctx)?;
-            let (image, _) = passes.run(&ctx, &technique, &gb, &cam, &scene.environment, None)?;
+            let (image, _) = passes.run(&ctx, &technique, &gb, &cam, &scene, None)?;
             (image, ctx.description.name.clone())
         }
     };

@@ -23,7 +23,7 @@ use ssgi_reference::truth::bounce::{Visibility, bounce_truth};
 use ssgi_reference::truth::direct::{DirectSources, direct_truth};
 
 use crate::commands::truth::truth_ao;
-use crate::techniques::{ALL, GpuTechniques, Technique, TruthKind};
+use crate::techniques::{ALL, GpuTechniques, Technique, TechniqueName, TruthKind};
 
 /// Error figures against one truth.
 #[derive(Clone, Debug, Serialize)]
@@ -148,6 +148,25 @@ impl<'a> Truths<'a> {
                     bounce_truth(self.scene, &tracer, &g, &cam, &s, Visibility::Full, &|_| {})?
                         .to_image()
                 }
+                TruthKind::DirectLights => {
+                    let cam = self.scene.matrices()?;
+                    let g = GBuffer::rasterize(&self.scene.mesh, &cam);
+                    let tracer = Tracer::build(&self.scene.mesh);
+                    let s = AoTruthSettings {
+                        spp: 1,
+                        ..self.base
+                    };
+                    direct_truth(
+                        self.scene,
+                        &tracer,
+                        &g,
+                        &cam,
+                        &s,
+                        DirectSources::LightsOnly,
+                        &|_| {},
+                    )?
+                    .to_image()
+                }
             };
             self.images.insert(key.clone(), image);
         }
@@ -167,16 +186,19 @@ pub fn technique_rows(
         Some(ctx) => Some((ctx, GpuTechniques::new(ctx)?, GpuGBuffer::upload(ctx, g))),
         None => None,
     };
-    let env = &scene.environment;
     let mut rows = Vec::new();
     for name in ALL {
-        let sets = [format!("radius={}", truths.base.radius)];
+        // Every technique with a radius uses the report's (the truths' R).
+        let sets = match name {
+            TechniqueName::DirectLights => vec![],
+            _ => vec![format!("radius={}", truths.base.radius)],
+        };
         let t = Technique::configure(name, scene, &sets)?;
         let mut output = None;
         let cpu_ms = median_ms(
             || {
                 let start = Instant::now();
-                output = Some(t.run_cpu(g, cam, env)?);
+                output = Some(t.run_cpu(g, cam, scene)?);
                 Ok(start.elapsed().as_secs_f64() * 1e3)
             },
             3,
@@ -189,7 +211,7 @@ pub fn technique_rows(
             let mut gpu_image = None;
             gpu_ms = Some(median_ms(
                 || {
-                    let (image, ms) = passes.run(ctx, &t, gb, cam, env, timer.as_ref())?;
+                    let (image, ms) = passes.run(ctx, &t, gb, cam, scene, timer.as_ref())?;
                     gpu_image = Some(image.to_image());
                     Ok(ms)
                 },
