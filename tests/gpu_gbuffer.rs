@@ -115,3 +115,55 @@ fn analytic_scenes() {
         parity_on(&format!("gbuffer_{name}"), &common::shipped(name, 128, 128));
     }
 }
+
+#[test]
+fn second_layer_by_depth_peeling() {
+    // The back layer of a two-layer G-buffer, GPU (fs_peel) against CPU (rasterize_behind).
+    let ctx = gpu();
+    let pass = GBufferPass::new(&ctx).unwrap();
+    for scene in [
+        common::shipped("cornell-box", 160, 160),
+        common::shipped("courtyard", 160, 120),
+    ] {
+        let cam = scene.matrices().unwrap();
+        let mesh = GpuMesh::upload(&ctx, &scene.mesh);
+        let (cpu_front, cpu_back) = GBuffer::rasterize_layers(&scene.mesh, &cam);
+        let (gpu_front, gpu_back) = pass.render_layers(&ctx, &mesh, &cam).unwrap();
+        assert_parity(
+            &format!("gbuffer_front_{}", scene.name),
+            &ctx.description,
+            &cpu_front.to_image(),
+            &gpu_front.to_image(),
+            &GBUFFER,
+        );
+        assert!(
+            cpu_back.coverage_count() > cpu_back.len() / 50,
+            "{}: the back layer is nearly empty",
+            scene.name
+        );
+        assert_parity(
+            &format!("gbuffer_back_{}", scene.name),
+            &ctx.description,
+            &cpu_back.to_image(),
+            &gpu_back.to_image(),
+            &GBUFFER,
+        );
+        // Every back-layer pixel lies behind the front one.
+        for k in 0..cpu_back.len() {
+            if cpu_back.covered(k) {
+                assert!(
+                    cpu_back.depth[k] > cpu_front.depth[k],
+                    "{}: pixel {k}",
+                    scene.name
+                );
+            }
+        }
+        // Mutation: the front layer passed off as the back one must fail.
+        assert_mutation_caught(
+            "front layer as back layer",
+            &cpu_back.to_image(),
+            &gpu_front.to_image(),
+            &GBUFFER,
+        );
+    }
+}

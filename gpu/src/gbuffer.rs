@@ -66,6 +66,8 @@ impl GpuMesh {
 /// The compiled G-buffer pipeline.
 pub struct GBufferPass {
     pipeline: wgpu::RenderPipeline,
+    /// The depth-peeling variant (second layer), `fs_peel`.
+    peel: wgpu::RenderPipeline,
 }
 
 impl GBufferPass {
@@ -82,24 +84,25 @@ impl GBufferPass {
         for format in TARGETS {
             ctx.require_render_target(format)?;
         }
-        let pipeline = ctx.scoped("gbuffer_pipeline", || {
-            let module = ctx
-                .device
-                .create_shader_module(wgpu::ShaderModuleDescriptor {
-                    label: Some("gbuffer_shader"),
-                    source: wgpu::ShaderSource::Wgsl(shaders::gbuffer().into()),
-                });
-            let targets: Vec<Option<wgpu::ColorTargetState>> = TARGETS
-                .iter()
-                .map(|&format| {
-                    Some(wgpu::ColorTargetState {
-                        format,
-                        blend: None,
-                        write_mask: wgpu::ColorWrites::ALL,
+        let build = |label: &str, entry: &str, constants: &[(&str, f64)]| {
+            ctx.scoped(label, || {
+                let module = ctx
+                    .device
+                    .create_shader_module(wgpu::ShaderModuleDescriptor {
+                        label: Some("gbuffer_shader"),
+                        source: wgpu::ShaderSource::Wgsl(shaders::gbuffer().into()),
+                    });
+                let targets: Vec<Option<wgpu::ColorTargetState>> = TARGETS
+                    .iter()
+                    .map(|&format| {
+                        Some(wgpu::ColorTargetState {
+                            format,
+                            blend: None,
+                            write_mask: wgpu::ColorWrites::ALL,
+                        })
                     })
-                })
-                .collect();
-            ctx.device
+                    .collect();
+                ctx.device
                 .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                     label: Some("gbuffer_pipeline"),
                     layout: None,
@@ -128,15 +131,25 @@ impl GBufferPass {
                     multisample: Default::default(),
                     fragment: Some(wgpu::FragmentState {
                         module: &module,
-                        entry_point: Some("fs_main"),
-                        compilation_options: Default::default(),
+                        entry_point: Some(entry),
+                        compilation_options: wgpu::PipelineCompilationOptions {
+                            constants,
+                            ..Default::default()
+                        },
                         targets: &targets,
                     }),
                     multiview_mask: None,
                     cache: None,
                 })
-        })?;
-        Ok(GBufferPass { pipeline })
+            })
+        };
+        let pipeline = build("gbuffer_pipeline", "fs_main", &[])?;
+        let peel = build(
+            "gbuffer_peel_pipeline",
+            "fs_peel",
+            &[("peel_epsilon", ssgi_reference::gbuffer::PEEL_EPSILON as f64)],
+        )?;
+        Ok(GBufferPass { pipeline, peel })
     }
 
     /// Render and read back the G-buffer.
@@ -218,6 +231,47 @@ impl GBufferPass {
         cam: &CameraMatrices,
         timer: Option<&GpuTimer>,
     ) -> Result<(Vec<wgpu::Texture>, Option<f64>)> {
+        let (targets, _, ms) = self.draw_layer(ctx, mesh, cam, timer, None)?;
+        Ok((targets, ms))
+    }
+
+    /// Both layers of a two-layer G-buffer (twin of
+    /// `ssgi_reference::gbuffer::GBuffer::rasterize_layers`), read back.
+    pub fn render_layers(
+        &self,
+        ctx: &GpuContext,
+        mesh: &GpuMesh,
+        cam: &CameraMatrices,
+    ) -> Result<(GBuffer, GBuffer)> {
+        let (front, depth, _) = self.draw_layer(ctx, mesh, cam, None, None)?;
+        let (back, _, _) = self.draw_layer(ctx, mesh, cam, None, Some(&depth))?;
+        Ok((
+            read_gbuffer(ctx, &front, cam)?,
+            read_gbuffer(ctx, &back, cam)?,
+        ))
+    }
+
+    /// Both layers, kept on the GPU for the passes that read them.
+    pub fn render_layers_for_passes(
+        &self,
+        ctx: &GpuContext,
+        mesh: &GpuMesh,
+        cam: &CameraMatrices,
+    ) -> Result<(GpuGBuffer, GpuGBuffer)> {
+        let (front, depth, _) = self.draw_layer(ctx, mesh, cam, None, None)?;
+        let (back, _, _) = self.draw_layer(ctx, mesh, cam, None, Some(&depth))?;
+        Ok((for_passes(ctx, front, cam)?, for_passes(ctx, back, cam)?))
+    }
+
+    /// Draw one layer; with `front` (the first layer's depth) only fragments behind it.
+    fn draw_layer(
+        &self,
+        ctx: &GpuContext,
+        mesh: &GpuMesh,
+        cam: &CameraMatrices,
+        timer: Option<&GpuTimer>,
+        front: Option<&wgpu::Texture>,
+    ) -> Result<(Vec<wgpu::Texture>, wgpu::Texture, Option<f64>)> {
         let size = wgpu::Extent3d {
             width: cam.width,
             height: cam.height,
@@ -256,25 +310,38 @@ impl GBufferPass {
                 .map(|(n, f)| texture(n, f))
                 .collect();
             let depth = texture("gbuffer_depth", DEPTH_FORMAT);
+            let pipeline = if front.is_some() {
+                &self.peel
+            } else {
+                &self.pipeline
+            };
+            let front_view = front.map(|t| t.create_view(&Default::default()));
             let views: Vec<wgpu::TextureView> = targets
                 .iter()
                 .map(|t| t.create_view(&Default::default()))
                 .collect();
             let depth_view = depth.create_view(&Default::default());
             let camera = upload::uniform(ctx, "gbuffer_camera", &CameraParams::new(cam));
+            let mut entries = vec![
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: camera.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: mesh.triangles.as_entire_binding(),
+                },
+            ];
+            if let Some(view) = &front_view {
+                entries.push(wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::TextureView(view),
+                });
+            }
             let bind_group = ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("gbuffer_bind_group"),
-                layout: &self.pipeline.get_bind_group_layout(0),
-                entries: &[
-                    wgpu::BindGroupEntry {
-                        binding: 0,
-                        resource: camera.as_entire_binding(),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 1,
-                        resource: mesh.triangles.as_entire_binding(),
-                    },
-                ],
+                layout: &pipeline.get_bind_group_layout(0),
+                entries: &entries,
             });
             let clear = |value: f64| wgpu::Operations {
                 load: wgpu::LoadOp::Clear(wgpu::Color {
@@ -319,7 +386,7 @@ impl GBufferPass {
                     occlusion_query_set: None,
                     multiview_mask: None,
                 });
-                pass.set_pipeline(&self.pipeline);
+                pass.set_pipeline(pipeline);
                 pass.set_bind_group(0, &bind_group, &[]);
                 pass.set_vertex_buffer(0, mesh.vertices.slice(..));
                 pass.draw(0..mesh.vertex_count, 0..1);
@@ -328,13 +395,64 @@ impl GBufferPass {
                 t.resolve(&mut encoder);
             }
             ctx.queue.submit([encoder.finish()]);
-            targets
+            (targets, depth)
         })?;
         ctx.wait()?;
         let ms = match timer {
             Some(t) => Some(t.read_ms(ctx)?),
             None => None,
         };
-        Ok((targets, ms))
+        let (targets, depth) = targets;
+        Ok((targets, depth, ms))
     }
+}
+
+/// Read G-buffer targets back into the reference's type.
+fn read_gbuffer(
+    ctx: &GpuContext,
+    targets: &[wgpu::Texture],
+    cam: &CameraMatrices,
+) -> Result<GBuffer> {
+    let floats = |t: &wgpu::Texture| -> Result<Vec<f32>> {
+        Ok(read_texture_u32(ctx, t)?
+            .into_iter()
+            .map(f32::from_bits)
+            .collect())
+    };
+    let (pos, normal, geo, albedo) = (
+        floats(&targets[0])?,
+        floats(&targets[1])?,
+        floats(&targets[2])?,
+        floats(&targets[3])?,
+    );
+    let prim = read_texture_u32(ctx, &targets[4])?;
+    let v3 = |v: &[f32], i: usize| Vec3::new(v[4 * i], v[4 * i + 1], v[4 * i + 2]);
+    let n = (cam.width * cam.height) as usize;
+    Ok(GBuffer {
+        width: cam.width,
+        height: cam.height,
+        position: (0..n).map(|i| v3(&pos, i)).collect(),
+        depth: (0..n).map(|i| pos[4 * i + 3]).collect(),
+        normal: (0..n).map(|i| v3(&normal, i)).collect(),
+        geo_normal: (0..n).map(|i| v3(&geo, i)).collect(),
+        albedo: (0..n).map(|i| v3(&albedo, i)).collect(),
+        prim,
+    })
+}
+
+/// Targets kept on the GPU as the passes read them (only the coverage is read back).
+fn for_passes(
+    ctx: &GpuContext,
+    targets: Vec<wgpu::Texture>,
+    cam: &CameraMatrices,
+) -> Result<GpuGBuffer> {
+    let prim = read_texture_u32(ctx, &targets[4])?;
+    Ok(GpuGBuffer {
+        position: targets[0].clone(),
+        normal: targets[1].clone(),
+        albedo: targets[3].clone(),
+        width: cam.width,
+        height: cam.height,
+        coverage: prim.iter().map(|&p| p != NO_PRIMITIVE).collect(),
+    })
 }

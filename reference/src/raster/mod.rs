@@ -86,6 +86,36 @@ pub fn rasterize(mesh: &Mesh, cam: &CameraMatrices) -> Fragments {
 
 /// [`rasterize`] into existing buffers (no allocation when the size is unchanged).
 pub fn rasterize_into(mesh: &Mesh, cam: &CameraMatrices, out: &mut Fragments) {
+    rasterize_layer(mesh, cam, out, None);
+}
+
+/// Depth peeling (Everitt, "Interactive Order-Independent Transparency", NVIDIA 2001): the
+/// nearest fragments strictly behind `front`'s, those with NDC depth z > z_front + ε — the
+/// second layer of a two-layer G-buffer. Pixels without a second surface stay empty.
+pub fn rasterize_behind(
+    mesh: &Mesh,
+    cam: &CameraMatrices,
+    front: &Fragments,
+    epsilon: f32,
+) -> Fragments {
+    let mut out = Fragments {
+        width: 0,
+        height: 0,
+        prim: Vec::new(),
+        bary: Vec::new(),
+        depth: Vec::new(),
+    };
+    rasterize_layer(mesh, cam, &mut out, Some((&front.depth, epsilon)));
+    out
+}
+
+/// Rasterize, keeping only fragments behind `floor` (depth, ε) when given.
+fn rasterize_layer(
+    mesh: &Mesh,
+    cam: &CameraMatrices,
+    out: &mut Fragments,
+    floor: Option<(&[f32], f32)>,
+) {
     let (w, h) = (cam.width as usize, cam.height as usize);
     let tris = setup_all(mesh, cam);
 
@@ -115,8 +145,19 @@ pub fn rasterize_into(mesh: &Mesh, cam: &CameraMatrices, out: &mut Fragments) {
         .for_each(|(band, (((prim, bary), depth), bin))| {
             let row0 = band * BAND_ROWS;
             let rows = prim.len() / w;
+            // This band's slice of the floor depths (peeling), empty otherwise.
+            let band_floor = floor.map(|(f, eps)| (&f[row0 * w..row0 * w + rows * w], eps));
             for &k in bin {
-                scan(&tris[k as usize], w, row0, rows, prim, bary, depth);
+                scan(
+                    &tris[k as usize],
+                    w,
+                    row0,
+                    rows,
+                    prim,
+                    bary,
+                    depth,
+                    band_floor,
+                );
             }
         });
 }
@@ -235,6 +276,7 @@ fn top_left_bias(ax: i64, ay: i64, bx: i64, by: i64) -> i64 {
 }
 
 /// Scan-convert one triangle into the rows [row0, row0 + rows) of the band buffers.
+#[allow(clippy::too_many_arguments)]
 fn scan(
     t: &ScreenTri,
     w: usize,
@@ -243,6 +285,7 @@ fn scan(
     prim: &mut [u32],
     bary: &mut [Vec3],
     depth: &mut [f32],
+    floor: Option<(&[f32], f32)>,
 ) {
     let y_start = (t.y0 as usize).max(row0);
     let y_end = (t.y1 as usize).min(row0 + rows - 1);
@@ -283,7 +326,8 @@ fn scan(
                 ];
                 let z = l[0] * t.z[0] + l[1] * t.z[1] + l[2] * t.z[2];
                 let i = base + px;
-                if z < depth[i] && (0.0..=1.0).contains(&z) {
+                let behind_floor = floor.is_none_or(|(f, eps)| z > f[i] + eps);
+                if z < depth[i] && (0.0..=1.0).contains(&z) && behind_floor {
                     // Perspective-correct: b = Σ l_k b_k / w_k ÷ Σ l_k / w_k.
                     let one_over_w = l[0] * t.inv_w[0] + l[1] * t.inv_w[1] + l[2] * t.inv_w[2];
                     let b =
