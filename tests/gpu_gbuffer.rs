@@ -146,7 +146,7 @@ fn second_layer_by_depth_peeling() {
             &ctx.description,
             &cpu_back.to_image(),
             &gpu_back.to_image(),
-            &GBUFFER,
+            &parity::tolerances::GBUFFER_BACK,
         );
         // Every back-layer pixel lies behind the front one.
         for k in 0..cpu_back.len() {

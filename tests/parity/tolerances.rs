@@ -192,3 +192,13 @@ pub const DIRECT_LIGHTS: Tolerance = Tolerance {
     ids_agree: None,
     why: "lit/shadowed flips where a depth comparison is within rounding",
 };
+
+/// The back layer of the two-layer G-buffer: [`GBUFFER`]'s bounds, except that a fragment
+/// whose depth lies within rounding of the peel threshold (front depth + ε, each side with its
+/// own front depth) is kept on one side and discarded on the other, so a few more pixels see
+/// another primitive. Measured: 43 of 15 798 courtyard pixels (0.27 %), 0 on the Cornell box.
+pub const GBUFFER_BACK: Tolerance = Tolerance {
+    name: "gbuffer_back",
+    id_fraction: 5e-3,
+    ..GBUFFER
+};
