@@ -722,7 +722,9 @@ fn render_every_technique_on_cpu_and_gpu() {
         "gtao",
         "ssdo",
         "ssdo-marched",
+        "ssdo-two-layer",
         "ssdo-indirect",
+        "direct-lights",
     ] {
         let (c, g) = (
             dir.join(format!("{t}-cpu.exr")),
@@ -926,6 +928,7 @@ fn report_has_a_row_per_technique() {
             "gtao",
             "ssdo",
             "ssdo-marched",
+            "ssdo-two-layer",
             "ssdo-indirect",
             "direct-lights"
         ]
@@ -951,8 +954,9 @@ fn report_has_a_row_per_technique() {
     assert_eq!(rows[4]["physical"]["truth"], "direct-environment");
     assert_eq!(rows[4]["matched"]["truth"], "direct-environment-r");
     assert_eq!(rows[5]["matched"]["truth"], "direct-environment-r");
-    assert_eq!(rows[6]["matched"]["truth"], "onebounce");
-    assert_eq!(rows[7]["matched"]["truth"], "direct-lights");
+    assert_eq!(rows[6]["matched"]["truth"], "direct-environment-r");
+    assert_eq!(rows[7]["matched"]["truth"], "onebounce");
+    assert_eq!(rows[8]["matched"]["truth"], "direct-lights");
 }
 
 #[test]

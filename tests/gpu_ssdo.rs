@@ -254,3 +254,71 @@ fn ssdo_indirect_parity() {
         );
     }
 }
+
+#[test]
+fn two_layer_ssdo_parity() {
+    use ssgi::reference::ssdo::{ssdo_layers, ssdo_raw_layers};
+    let ctx = gpu();
+    let pass = SsdoPass::new(&ctx).unwrap();
+    let gpass = GBufferPass::new(&ctx).unwrap();
+    for scene in [
+        common::shipped("courtyard", 160, 120),
+        common::shipped("cornell-box", 128, 128),
+    ] {
+        let cam = scene.matrices().unwrap();
+        let (front, back) = GBuffer::rasterize_layers(&scene.mesh, &cam);
+        let (gf, gbk) = (
+            GpuGBuffer::upload(&ctx, &front),
+            GpuGBuffer::upload(&ctx, &back),
+        );
+        let env = &scene.environment;
+        let s = SsdoSettings::default();
+        let test = format!("ssdo_two_layer_{}", scene.name);
+        let cpu_raw = ssdo_raw_layers(&front, Some(&back), &cam, env, &s).to_image();
+        let gpu_raw = pass
+            .run_layers(&ctx, &gf, &gbk, &cam, env, &s, true, None)
+            .unwrap()
+            .image
+            .to_image();
+        assert_parity(
+            &format!("{test}_raw"),
+            &ctx.description,
+            &cpu_raw,
+            &gpu_raw,
+            &SSDO,
+        );
+        // Mutation: ignoring the back layer (plain SSDO) must fail where it matters.
+        if scene.name == "courtyard" {
+            let single = pass
+                .run(&ctx, &gf, &cam, env, &s, true, None)
+                .unwrap()
+                .image
+                .to_image();
+            assert_mutation_caught(
+                &format!("{test}: back layer ignored"),
+                &cpu_raw,
+                &single,
+                &SSDO,
+            );
+        }
+        // End to end: both layers peeled on the GPU.
+        let (pf, pb) = gpass
+            .render_layers_for_passes(&ctx, &GpuMesh::upload(&ctx, &scene.mesh), &cam)
+            .unwrap();
+        let end = pass
+            .run_layers(&ctx, &pf, &pb, &cam, env, &s, false, None)
+            .unwrap()
+            .image
+            .to_image();
+        let cpu_final = ssdo_layers(&front, &back, &cam, env, &s)
+            .unwrap()
+            .to_image();
+        assert_parity(
+            &format!("{test}_pipeline"),
+            &ctx.description,
+            &cpu_final,
+            &end,
+            &SSDO_PIPELINE,
+        );
+    }
+}

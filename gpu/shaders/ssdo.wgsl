@@ -16,7 +16,7 @@ struct SsdoParams {
     env_width: u32,
     env_height: u32,
     march_steps: u32,
-    pad1: u32,
+    layers: u32,
     pad2: u32,
 }
 
@@ -28,6 +28,8 @@ struct SsdoParams {
 @group(0) @binding(5) var<storage, read> pattern: array<vec4<f32>, 16>;
 @group(0) @binding(6) var<storage, read> environment: array<vec4<f32>>;
 @group(0) @binding(7) var<storage, read_write> radiance: array<vec4<f32>>;
+// The depth-peeled back layer (read only when params.layers == 2).
+@group(0) @binding(8) var gbuffer_back_position: texture_2d<u32>;
 
 fn environment_radiance(d: vec3<f32>) -> vec3<f32> {
     let phi = atan2(d.x, -d.z);
@@ -83,6 +85,11 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
                 if pix.x >= 0 {
                     let zs = load_f32x4(gbuffer_position, pix).w;
                     blocked = zs > 0.0 && zs < -q.z - bias;
+                    if blocked && params.layers == 2u {
+                        // Behind the object's back surface the sample is in the open again.
+                        let zb = load_f32x4(gbuffer_back_position, pix).w;
+                        blocked = zb <= 0.0 || -q.z < zb + bias;
+                    }
                 }
             }
         }

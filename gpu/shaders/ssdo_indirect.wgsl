@@ -16,7 +16,7 @@ struct SsdoParams {
     env_width: u32,
     env_height: u32,
     march_steps: u32,
-    pad1: u32,
+    layers: u32,
     pad2: u32,
 }
 

@@ -57,9 +57,40 @@ impl SsdoPass {
         timer: Option<&GpuTimer>,
     ) -> Result<SsdoRun> {
         let (buffer, raw_ms, blur_ms) =
-            self.direct_buffer(ctx, gb, cam, env, s, raw_only, timer)?;
+            self.direct_buffer(ctx, gb, None, cam, env, s, raw_only, timer)?;
         Ok(SsdoRun {
             image: read_color(ctx, gb, &buffer)?,
+            raw_ms,
+            blur_ms,
+        })
+    }
+
+    /// Two-layer SSDO (twin of `ssgi_reference::ssdo::ssdo_layers`): `back` is the
+    /// depth-peeled second layer.
+    #[allow(clippy::too_many_arguments)]
+    pub fn run_layers(
+        &self,
+        ctx: &GpuContext,
+        front: &GpuGBuffer,
+        back: &GpuGBuffer,
+        cam: &CameraMatrices,
+        env: &Environment,
+        s: &SsdoSettings,
+        raw_only: bool,
+        timer: Option<&GpuTimer>,
+    ) -> Result<SsdoRun> {
+        let (buffer, raw_ms, blur_ms) = self.direct_buffer(
+            ctx,
+            front,
+            Some(&back.position),
+            cam,
+            env,
+            s,
+            raw_only,
+            timer,
+        )?;
+        Ok(SsdoRun {
+            image: read_color(ctx, front, &buffer)?,
             raw_ms,
             blur_ms,
         })
@@ -95,7 +126,8 @@ impl SsdoPass {
         s: &SsdoSettings,
         timer: Option<&GpuTimer>,
     ) -> Result<(SsdoRun, SsdoRun)> {
-        let (buffer, raw_ms, blur_ms) = self.direct_buffer(ctx, gb, cam, env, s, false, timer)?;
+        let (buffer, raw_ms, blur_ms) =
+            self.direct_buffer(ctx, gb, None, cam, env, s, false, timer)?;
         let indirect = self.indirect_from_buffer(ctx, gb, cam, &buffer, s, false, timer)?;
         let direct = SsdoRun {
             image: read_color(ctx, gb, &buffer)?,
@@ -149,6 +181,7 @@ impl SsdoPass {
         &self,
         ctx: &GpuContext,
         gb: &GpuGBuffer,
+        back: Option<&wgpu::Texture>,
         cam: &CameraMatrices,
         env: &Environment,
         s: &SsdoSettings,
@@ -156,7 +189,9 @@ impl SsdoPass {
         timer: Option<&GpuTimer>,
     ) -> Result<(wgpu::Buffer, f64, Option<f64>)> {
         let (size, texels) = environment_texels(env);
-        let params = upload::uniform(ctx, "ssdo_params", &s.params(cam, size));
+        let mut block = s.params(cam, size);
+        block.layers = if back.is_some() { 2 } else { 1 };
+        let params = upload::uniform(ctx, "ssdo_params", &block);
         let kernel = upload::storage(ctx, "ssdo_kernel", &kernel(s.samples));
         let pattern = upload::storage(ctx, "ssdo_pattern", &ssgi_reference::ao::rotation_pattern());
         let env_buffer = upload::storage(ctx, "ssdo_environment", &texels);
@@ -172,6 +207,8 @@ impl SsdoPass {
                 Binding::Buffer(&pattern),
                 Binding::Buffer(&env_buffer),
                 Binding::Buffer(&out),
+                // Unused (layers = 1) without a back layer: the front one stands in.
+                Binding::Texture(back.unwrap_or(&gb.position)),
             ],
             gb.width,
             gb.height,

@@ -112,7 +112,8 @@ gpu_params! {
         pub env_height: u32,
         /// Ray-march steps along each sample direction (0: the sample point alone).
         pub march_steps: u32,
-        pub pad1: u32,
+        /// 2: a back layer is bound and used (two-layer SSDO); 1: the front layer alone.
+        pub layers: u32,
         pub pad2: u32,
     }
 }

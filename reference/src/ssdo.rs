@@ -170,7 +170,7 @@ impl SsdoSettings {
             env_width: env_size.0,
             env_height: env_size.1,
             march_steps: self.march_steps,
-            pad1: 0,
+            layers: 1,
             pad2: 0,
         }
     }
@@ -210,6 +210,20 @@ pub fn ssdo_raw(
     env: &Environment,
     s: &SsdoSettings,
 ) -> ColorImage {
+    ssdo_raw_layers(g, None, cam, env, s)
+}
+
+/// SSDO before the blur with a second, depth-peeled G-buffer layer `back` (the other fix of
+/// the paper's limitations section): a sample point is blocked only when it lies between the
+/// front surface and the surface behind it, z_front < z_q − b and (no back layer there or
+/// z_q < z_back + b), so that the space behind a thin object lets light through.
+pub fn ssdo_raw_layers(
+    g: &GBuffer,
+    back: Option<&GBuffer>,
+    cam: &CameraMatrices,
+    env: &Environment,
+    s: &SsdoSettings,
+) -> ColorImage {
     let proj = Projection::new(cam);
     let kernel = kernel(s.samples);
     let pattern = rotation_pattern();
@@ -235,7 +249,11 @@ pub fn ssdo_raw(
                 let q = p + w * (length * m as f32 / steps as f32);
                 q.z < 0.0
                     && match proj.pixel_index(proj.to_pixel(q)) {
-                        Some(idx) if g.covered(idx) => g.depth[idx] < -q.z - bias,
+                        Some(idx) if g.covered(idx) => {
+                            g.depth[idx] < -q.z - bias
+                                && back
+                                    .is_none_or(|b| !b.covered(idx) || -q.z < b.depth[idx] + bias)
+                        }
                         _ => false,
                     }
             });
@@ -256,6 +274,23 @@ pub fn blur_color(g: &GBuffer, img: &ColorImage, s: &BlurSettings) -> ColorImage
             weight += 1.0;
         });
         sum / weight
+    })
+}
+
+/// Two-layer SSDO, blurred when the settings ask for it (see [`ssdo_raw_layers`]).
+pub fn ssdo_layers(
+    front: &GBuffer,
+    back: &GBuffer,
+    cam: &CameraMatrices,
+    env: &Environment,
+    s: &SsdoSettings,
+) -> crate::Result<ColorImage> {
+    s.validate()?;
+    let raw = ssdo_raw_layers(front, Some(back), cam, env, s);
+    Ok(if s.blur {
+        blur_color(front, &raw, &s.blur_settings)
+    } else {
+        raw
     })
 }
 

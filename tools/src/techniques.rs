@@ -8,7 +8,7 @@ use ssgi_gpu::ao::gtao::GtaoPass;
 use ssgi_gpu::ao::hbao::HbaoPass;
 use ssgi_gpu::ao::ssao::SsaoPass;
 use ssgi_gpu::ao::{AoRun, GpuGBuffer};
-use ssgi_gpu::gbuffer::GpuMesh;
+use ssgi_gpu::gbuffer::{GBufferPass, GpuMesh};
 use ssgi_gpu::shadow::ShadowPass;
 use ssgi_gpu::ssdo::SsdoPass;
 use ssgi_reference::ao::AoImage;
@@ -21,7 +21,7 @@ use ssgi_reference::image::Image;
 use ssgi_reference::image::png::Rgb8;
 use ssgi_reference::scene::Scene;
 use ssgi_reference::shadow::{ShadowSettings, direct_lights, render_shadow_maps};
-use ssgi_reference::ssdo::{ColorImage, SsdoSettings, ssdo, ssdo_indirect};
+use ssgi_reference::ssdo::{ColorImage, SsdoSettings, ssdo, ssdo_indirect, ssdo_layers};
 use ssgi_reference::truth::ao::{AoFalloff, AoWeight};
 
 /// A technique's name on the command line.
@@ -39,19 +39,22 @@ pub enum TechniqueName {
     Ssdo,
     /// SSDO with each direction ray-marched out to R (its limitations section's fix).
     SsdoMarched,
+    /// SSDO with a depth-peeled second G-buffer layer (its limitations section's other fix).
+    SsdoTwoLayer,
     /// SSDO's one indirect bounce from nearby geometry (the output is the bounce alone).
     SsdoIndirect,
     /// Direct light from the scene's lights through shadow maps.
     DirectLights,
 }
 
-pub const ALL: [TechniqueName; 8] = [
+pub const ALL: [TechniqueName; 9] = [
     TechniqueName::Ssao,
     TechniqueName::SsaoHemisphere,
     TechniqueName::Hbao,
     TechniqueName::Gtao,
     TechniqueName::Ssdo,
     TechniqueName::SsdoMarched,
+    TechniqueName::SsdoTwoLayer,
     TechniqueName::SsdoIndirect,
     TechniqueName::DirectLights,
 ];
@@ -132,6 +135,7 @@ pub enum Technique {
     Hbao(HbaoSettings),
     Gtao(GtaoSettings),
     Ssdo(SsdoSettings),
+    SsdoTwoLayer(SsdoSettings),
     SsdoIndirect(SsdoSettings, ShadowSettings),
     DirectLights(ShadowSettings),
 }
@@ -145,6 +149,7 @@ impl TechniqueName {
             TechniqueName::Gtao => "gtao",
             TechniqueName::Ssdo => "ssdo",
             TechniqueName::SsdoMarched => "ssdo-marched",
+            TechniqueName::SsdoTwoLayer => "ssdo-two-layer",
             TechniqueName::SsdoIndirect => "ssdo-indirect",
             TechniqueName::DirectLights => "direct-lights",
         }
@@ -157,9 +162,10 @@ impl TechniqueName {
             TechniqueName::Ssao | TechniqueName::SsaoHemisphere => "ssao",
             TechniqueName::Hbao => "hbao",
             TechniqueName::Gtao => "gtao",
-            TechniqueName::Ssdo | TechniqueName::SsdoMarched | TechniqueName::SsdoIndirect => {
-                "ssdo"
-            }
+            TechniqueName::Ssdo
+            | TechniqueName::SsdoMarched
+            | TechniqueName::SsdoTwoLayer
+            | TechniqueName::SsdoIndirect => "ssdo",
             TechniqueName::DirectLights => "shadow",
         }
     }
@@ -181,6 +187,7 @@ impl Technique {
                 march_steps: 8,
                 ..Default::default()
             }),
+            TechniqueName::SsdoTwoLayer => Technique::SsdoTwoLayer(SsdoSettings::default()),
             TechniqueName::SsdoIndirect => {
                 Technique::SsdoIndirect(SsdoSettings::default(), ShadowSettings::default())
             }
@@ -221,7 +228,9 @@ impl Technique {
             Technique::Ssao(s) => s.set(key, value)?,
             Technique::Hbao(s) => s.set(key, value)?,
             Technique::Gtao(s) => s.set(key, value)?,
-            Technique::Ssdo(s) | Technique::SsdoIndirect(s, _) => s.set(key, value)?,
+            Technique::Ssdo(s) | Technique::SsdoTwoLayer(s) | Technique::SsdoIndirect(s, _) => {
+                s.set(key, value)?
+            }
             Technique::DirectLights(s) => s.set(key, value)?,
         }
         Ok(())
@@ -232,7 +241,7 @@ impl Technique {
             Technique::Ssao(s) => s.validate()?,
             Technique::Hbao(s) => s.validate()?,
             Technique::Gtao(s) => s.validate()?,
-            Technique::Ssdo(s) => s.validate()?,
+            Technique::Ssdo(s) | Technique::SsdoTwoLayer(s) => s.validate()?,
             Technique::SsdoIndirect(s, sh) => {
                 s.validate()?;
                 sh.validate()?
@@ -245,7 +254,9 @@ impl Technique {
     /// The physical quantity this technique approximates (at R = ∞ for SSDO's light).
     pub fn physical_truth(&self) -> TruthKind {
         match self {
-            Technique::Ssdo(_) => TruthKind::DirectEnvironment { finite: false },
+            Technique::Ssdo(_) | Technique::SsdoTwoLayer(_) => {
+                TruthKind::DirectEnvironment { finite: false }
+            }
             Technique::SsdoIndirect(..) => TruthKind::OneBounce,
             Technique::DirectLights(_) => TruthKind::DirectLights,
             _ => TruthKind::Ao(AoWeight::Cosine, AoFalloff::None),
@@ -261,7 +272,9 @@ impl Technique {
             }
             Technique::Hbao(_) => TruthKind::Ao(AoWeight::Uniform, AoFalloff::None),
             Technique::Gtao(_) => TruthKind::Ao(AoWeight::Cosine, AoFalloff::None),
-            Technique::Ssdo(_) => TruthKind::DirectEnvironment { finite: true },
+            Technique::Ssdo(_) | Technique::SsdoTwoLayer(_) => {
+                TruthKind::DirectEnvironment { finite: true }
+            }
             // Its senders are lit by SSDO's direct pass (the environment), the truth's by the
             // lights too: in scenes with lights the bounce of their light is missing.
             Technique::SsdoIndirect(..) => TruthKind::OneBounce,
@@ -276,6 +289,10 @@ impl Technique {
             Technique::Hbao(s) => Output::Ao(hbao(g, cam, s)?),
             Technique::Gtao(s) => Output::Ao(gtao(g, cam, s)?),
             Technique::Ssdo(s) => Output::Color(ssdo(g, cam, env, s)?),
+            Technique::SsdoTwoLayer(s) => {
+                let (front, back) = GBuffer::rasterize_layers(&scene.mesh, cam);
+                Output::Color(ssdo_layers(&front, &back, cam, env, s)?)
+            }
             Technique::SsdoIndirect(s, sh) => {
                 // The direct-lit buffer: SSDO's environment light plus the shadow-mapped lights.
                 let mut direct = ssdo(g, cam, env, s)?;
@@ -301,6 +318,7 @@ pub struct GpuTechniques {
     gtao: GtaoPass,
     ssdo: SsdoPass,
     shadow: ShadowPass,
+    gbuffer: GBufferPass,
 }
 
 impl GpuTechniques {
@@ -311,6 +329,7 @@ impl GpuTechniques {
             gtao: GtaoPass::new(ctx)?,
             ssdo: SsdoPass::new(ctx)?,
             shadow: ShadowPass::new(ctx)?,
+            gbuffer: GBufferPass::new(ctx)?,
         })
     }
 
@@ -334,6 +353,18 @@ impl GpuTechniques {
             Technique::Gtao(s) => ao(self.gtao.run(ctx, gb, cam, s, false, timer)?),
             Technique::Ssdo(s) => {
                 let run = self.ssdo.run(ctx, gb, cam, env, s, false, timer)?;
+                (
+                    Output::Color(run.image),
+                    run.raw_ms + run.blur_ms.unwrap_or(0.0),
+                )
+            }
+            Technique::SsdoTwoLayer(s) => {
+                // Both layers peeled on the GPU (the given G-buffer is the front one).
+                let mesh = GpuMesh::upload(ctx, &scene.mesh);
+                let (front, back) = self.gbuffer.render_layers_for_passes(ctx, &mesh, cam)?;
+                let run = self
+                    .ssdo
+                    .run_layers(ctx, &front, &back, cam, env, s, false, timer)?;
                 (
                     Output::Color(run.image),
                     run.raw_ms + run.blur_ms.unwrap_or(0.0),
