@@ -56,6 +56,10 @@ struct SceneBench {
     /// SSDO's cost relative to SSAO's on each backend (the paper reports a few percent more).
     ssdo_over_ssao_cpu: f64,
     ssdo_over_ssao_gpu: Option<f64>,
+    /// SSDO direct + indirect (with its shadow-mapped lights) relative to SSAO (the paper
+    /// reports about 30 % more for the bounce).
+    ssdo_indirect_over_ssao_cpu: f64,
+    ssdo_indirect_over_ssao_gpu: Option<f64>,
 }
 
 #[derive(Serialize)]
@@ -80,6 +84,16 @@ struct AoBench {
     rays: u64,
     seconds: f64,
     rays_per_second: f64,
+}
+
+/// (CPU, GPU) time of `name` relative to SSAO's.
+fn cost_ratio(rows: &[TechniqueBench], name: &str) -> (f64, Option<f64>) {
+    let (t, ssao) = (by_name(rows, name), by_name(rows, "ssao"));
+    let gpu = match (&t.gpu, &ssao.gpu) {
+        (Some(a), Some(b)) => Some(a.ms / b.ms),
+        _ => None,
+    };
+    (t.cpu_ms / ssao.cpu_ms, gpu)
 }
 
 fn by_name<'a>(rows: &'a [TechniqueBench], name: &str) -> &'a TechniqueBench {
@@ -198,15 +212,10 @@ pub fn run(json: bool, out: Option<&Path>, quick: bool) -> Result<()> {
             gbuffer_cpu_ms: gbuffer_s * 1e3,
             gbuffer_gpu,
             ao,
-            ssdo_over_ssao_cpu: by_name(&techniques, "ssdo").cpu_ms
-                / by_name(&techniques, "ssao").cpu_ms,
-            ssdo_over_ssao_gpu: match (
-                &by_name(&techniques, "ssdo").gpu,
-                &by_name(&techniques, "ssao").gpu,
-            ) {
-                (Some(a), Some(b)) => Some(a.ms / b.ms),
-                _ => None,
-            },
+            ssdo_over_ssao_cpu: cost_ratio(&techniques, "ssdo").0,
+            ssdo_over_ssao_gpu: cost_ratio(&techniques, "ssdo").1,
+            ssdo_indirect_over_ssao_cpu: cost_ratio(&techniques, "ssdo-indirect").0,
+            ssdo_indirect_over_ssao_gpu: cost_ratio(&techniques, "ssdo-indirect").1,
             techniques,
         });
     }
@@ -331,12 +340,14 @@ fn print_table(b: &Bench) {
         }
     }
     for s in &b.scenes {
+        let gpu = |r: Option<f64>| r.map_or("-".to_string(), |r| format!("{r:.2}×"));
         println!(
-            "{:<12} SSDO / SSAO cost: CPU {:.2}×, GPU {}",
+            "{:<12} cost relative to SSAO: SSDO CPU {:.2}×, GPU {}; SSDO + indirect CPU {:.2}×, GPU {}",
             s.scene,
             s.ssdo_over_ssao_cpu,
-            s.ssdo_over_ssao_gpu
-                .map_or("-".to_string(), |r| format!("{r:.2}×"))
+            gpu(s.ssdo_over_ssao_gpu),
+            s.ssdo_indirect_over_ssao_cpu,
+            gpu(s.ssdo_indirect_over_ssao_gpu)
         );
     }
     if let Some(why) = &b.gpu_unavailable {

@@ -160,6 +160,12 @@ pub fn run(args: &SceneArgs, out: Option<PathBuf>, spp: u32, radius: f32) -> Res
     Rgb8::side_by_side(&heat, 4)
         .write_png(&dir.join("techniques-error.png"))
         .context("writing techniques-error.png")?;
+    // The SSDO figure of the course notes: the truth, SSDO, and AO times the unoccluded light.
+    if let Some(strip) = ssdo_figure(&scene, &g, &cam, &ao.estimate, &truths, &rows)? {
+        strip
+            .write_png(&dir.join("ssdo-vs-ao.png"))
+            .context("writing ssdo-vs-ao.png")?;
+    }
     let overview = Rgb8::side_by_side(&[&gviews[3].1, &gviews[1].1, &gviews[0].1, &ao_view], 4);
     overview
         .write_png(&dir.join("overview.png"))
@@ -218,6 +224,50 @@ pub fn run(args: &SceneArgs, out: Option<PathBuf>, spp: u32, radius: f32) -> Res
     Ok(())
 }
 
+/// [environment direct light (truth, R = ∞) | SSDO | AO truth × unoccluded environment light],
+/// when the report has the first two.
+fn ssdo_figure(
+    scene: &ssgi_reference::scene::Scene,
+    g: &GBuffer,
+    cam: &CameraMatrices,
+    ao: &ssgi_reference::truth::Estimate,
+    truths: &Truths,
+    rows: &[(TechniqueRow, crate::commands::report_rows::RowImages)],
+) -> Result<Option<Rgb8>> {
+    let (Some(truth), Some(ssdo_row)) = (
+        truths.images.get("direct-environment"),
+        rows.iter().find(|(r, _)| r.technique == "ssdo"),
+    ) else {
+        return Ok(None);
+    };
+    // ρ/π ∫ L_env cos θ dω without occlusion: the direct truth with a vanishing radius.
+    let open = ssgi_reference::truth::ao::AoTruthSettings {
+        spp: 64,
+        radius: 1e-6,
+        ..Default::default()
+    };
+    let tracer = ssgi_reference::bvh::Tracer::build(&scene.mesh);
+    let lit = ssgi_reference::truth::direct::direct_truth(
+        scene,
+        &tracer,
+        g,
+        cam,
+        &open,
+        ssgi_reference::truth::direct::DirectSources::EnvironmentOnly,
+        &|_| {},
+    )?;
+    let ao_lit: Vec<glam::Vec3> = (0..g.len()).map(|k| lit.mean[k] * ao.mean[k]).collect();
+    let cov: Vec<bool> = (0..g.len()).map(|k| g.covered(k)).collect();
+    let Some(truth_view) = Rgb8::preview(truth) else {
+        return Ok(None);
+    };
+    let ao_view = Rgb8::color(g.width, g.height, &cov, &ao_lit);
+    Ok(Some(Rgb8::side_by_side(
+        &[&truth_view, &ssdo_row.1.ao, &ao_view],
+        4,
+    )))
+}
+
 /// The G-buffer on the GPU, its wall time and the adapter, or why not.
 fn gpu_gbuffer(
     ctx: &GpuContext,
@@ -274,6 +324,8 @@ table {{ border-collapse: collapse; }} td, th {{ padding: 0.2em 0.8em; border-bo
 <p>Accessibility A<sub>R</sub>(x) = (1/π) ∫ V<sub>R</sub>(x, ω) cos θ dω, ray traced with {spp} cosine-distributed rays per pixel, R = {radius}.
 Mean A = {mean:.4}, mean standard error {se:.2e}; {secs:.2} s, {mrays:.1} million rays/s (BVH build {bvh:.1} ms).</p>
 <figure><img src="ao-truth.png"><figcaption>ao-truth.exr</figcaption></figure>
+<h2>Directional occlusion</h2>
+<p><img src="ssdo-vs-ao.png" style="width: 75%"><br>Environment light with exact visibility (truth), SSDO, and ambient occlusion times the unoccluded environment light: where occlusion depends on direction, AO greys out what SSDO keeps coloured.</p>
 <h2>Techniques</h2>
 <p><img src="techniques.png" style="width: 100%"><br>Physical truth, then {names}.<br>
 <img src="techniques-error.png" style="width: 80%"><br>Signed error of each against the physical truth.</p>
