@@ -5,21 +5,6 @@
 const PI: f32 = 3.141592653589793;
 const TAU: f32 = 6.283185307179586;
 
-struct SsdoParams {
-    projection: vec4<f32>,
-    view_to_world_x: vec4<f32>,
-    view_to_world_y: vec4<f32>,
-    view_to_world_z: vec4<f32>,
-    radius: f32,
-    bias: f32,
-    samples: u32,
-    env_width: u32,
-    env_height: u32,
-    march_steps: u32,
-    layers: u32,
-    pad2: u32,
-}
-
 @group(0) @binding(0) var<uniform> params: SsdoParams;
 @group(0) @binding(1) var gbuffer_position: texture_2d<u32>;
 @group(0) @binding(2) var gbuffer_normal: texture_2d<u32>;

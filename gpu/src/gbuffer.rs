@@ -172,29 +172,7 @@ impl GBufferPass {
         timer: Option<&GpuTimer>,
     ) -> Result<(GBuffer, Option<f64>)> {
         let (targets, ms) = self.draw(ctx, mesh, cam, timer)?;
-        let floats = |t: &wgpu::Texture| -> Result<Vec<f32>> {
-            Ok(read_texture_u32(ctx, t)?
-                .into_iter()
-                .map(f32::from_bits)
-                .collect())
-        };
-        let pos = floats(&targets[0])?;
-        let normal = floats(&targets[1])?;
-        let geo = floats(&targets[2])?;
-        let albedo = floats(&targets[3])?;
-        let prim = read_texture_u32(ctx, &targets[4])?;
-        let v3 = |v: &[f32], i: usize| Vec3::new(v[4 * i], v[4 * i + 1], v[4 * i + 2]);
-        let n = (cam.width * cam.height) as usize;
-        let g = GBuffer {
-            width: cam.width,
-            height: cam.height,
-            position: (0..n).map(|i| v3(&pos, i)).collect(),
-            depth: (0..n).map(|i| pos[4 * i + 3]).collect(),
-            normal: (0..n).map(|i| v3(&normal, i)).collect(),
-            geo_normal: (0..n).map(|i| v3(&geo, i)).collect(),
-            albedo: (0..n).map(|i| v3(&albedo, i)).collect(),
-            prim,
-        };
+        let g = read_gbuffer(ctx, &targets, cam)?;
         debug_assert!(
             g.prim
                 .iter()
@@ -212,15 +190,7 @@ impl GBufferPass {
         cam: &CameraMatrices,
     ) -> Result<GpuGBuffer> {
         let (targets, _) = self.draw(ctx, mesh, cam, None)?;
-        let prim = read_texture_u32(ctx, &targets[4])?;
-        Ok(GpuGBuffer {
-            position: targets[0].clone(),
-            normal: targets[1].clone(),
-            albedo: targets[3].clone(),
-            width: cam.width,
-            height: cam.height,
-            coverage: prim.iter().map(|&p| p != NO_PRIMITIVE).collect(),
-        })
+        for_passes(ctx, targets, cam)
     }
 
     /// Record, submit and wait for the pass; returns the render targets.

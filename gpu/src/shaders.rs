@@ -37,14 +37,29 @@ pub fn ao_blur() -> String {
 /// Duff et al.'s orthonormal basis (twin of `ssgi_reference::sampling::orthonormal_basis`).
 pub const BASIS: &str = include_str!("../shaders/common/basis.wgsl");
 
+/// Twin of `ssgi_reference::params::SsdoParams`.
+pub const SSDO_PARAMS: &str = include_str!("../shaders/common/ssdo_params.wgsl");
+
 /// SSDO's direct light (`shaders/ssdo.wgsl`).
 pub fn ssdo() -> String {
-    [SCREEN, BASIS, include_str!("../shaders/ssdo.wgsl")].concat()
+    [
+        SCREEN,
+        BASIS,
+        SSDO_PARAMS,
+        include_str!("../shaders/ssdo.wgsl"),
+    ]
+    .concat()
 }
 
 /// SSDO's indirect bounce (`shaders/ssdo_indirect.wgsl`).
 pub fn ssdo_indirect() -> String {
-    [SCREEN, BASIS, include_str!("../shaders/ssdo_indirect.wgsl")].concat()
+    [
+        SCREEN,
+        BASIS,
+        SSDO_PARAMS,
+        include_str!("../shaders/ssdo_indirect.wgsl"),
+    ]
+    .concat()
 }
 
 /// The geometry-aware blur on colour (`shaders/ssdo_blur.wgsl`).

@@ -273,18 +273,6 @@ impl ShadowPass {
             gb.height,
             timer,
         )?;
-        let values: Vec<[f32; 4]> = read_buffer(ctx, &out, gb.pixel_count())?;
-        Ok((
-            ColorImage {
-                width: gb.width,
-                height: gb.height,
-                value: values
-                    .iter()
-                    .map(|v| glam::Vec3::new(v[0], v[1], v[2]))
-                    .collect(),
-                coverage: gb.coverage.clone(),
-            },
-            ms,
-        ))
+        Ok((crate::ssdo::read_color(ctx, gb, &out)?, ms))
     }
 }

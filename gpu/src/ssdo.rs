@@ -260,7 +260,11 @@ impl SsdoPass {
 }
 
 /// Read a colour buffer back as the reference's image type.
-fn read_color(ctx: &GpuContext, gb: &GpuGBuffer, buffer: &wgpu::Buffer) -> Result<ColorImage> {
+pub(crate) fn read_color(
+    ctx: &GpuContext,
+    gb: &GpuGBuffer,
+    buffer: &wgpu::Buffer,
+) -> Result<ColorImage> {
     let values: Vec<[f32; 4]> = read_buffer(ctx, buffer, gb.pixel_count())?;
     Ok(ColorImage {
         width: gb.width,

@@ -22,10 +22,10 @@ use crate::hash::{pcg4d, unit_float};
 use crate::light::irradiance;
 use crate::sampling::{cosine_hemisphere, orthonormal_basis};
 use crate::scene::Scene;
-use crate::truth::ColorEstimate;
 use crate::truth::ao::AoTruthSettings;
 use crate::truth::direct::environment_radiance;
 use crate::truth::primary::barycentrics;
+use crate::truth::{ColorEstimate, Receiver, mean_and_variance3};
 
 /// Whether the receiver must see the bounce surface.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -84,44 +84,42 @@ pub fn bounce_pixel(
     if !g.covered(k) {
         return None;
     }
-    let x = cam.to_world_point(g.position[k]);
-    let n = cam.to_world_dir(g.normal[k]).normalize();
-    let ng = cam.to_world_dir(g.geo_normal[k]).normalize();
-    let prim = g.prim[k];
-    let albedo = g.albedo[k];
-    let origin = offset_origin(x, ng);
-    let (t, b) = orthonormal_basis(n);
+    let r = Receiver::at(g, cam, k);
     let (mut sum, mut sum_sq) = (glam::DVec3::ZERO, glam::DVec3::ZERO);
     for sample in 0..s.spp {
         let h = pcg4d([i, j, sample, s.seed]);
-        let l = cosine_hemisphere(unit_float(h[0]), unit_float(h[1]));
-        let w = t * l.x + b * l.y + n * l.z;
+        let w = r.world(cosine_hemisphere(unit_float(h[0]), unit_float(h[1])));
         let (u, v) = (unit_float(h[2]), unit_float(h[3]));
         let mut value = Vec3::ZERO;
-        if w.dot(ng) > 0.0 {
+        if w.dot(r.ng) > 0.0 {
             match visibility {
                 Visibility::Full => {
-                    if let Some(hit) = tracer.closest_skipping(origin, w, f32::INFINITY, prim) {
-                        value = albedo
-                            * bounce_radiance(scene, tracer, origin + w * hit.t, hit.prim, w, u, v);
+                    if let Some(hit) = tracer.closest_skipping(r.origin, w, f32::INFINITY, r.prim) {
+                        value = r.albedo
+                            * bounce_radiance(
+                                scene,
+                                tracer,
+                                r.origin + w * hit.t,
+                                hit.prim,
+                                w,
+                                u,
+                                v,
+                            );
                     }
                 }
-                Visibility::None => tracer.for_each_hit(origin, w, f32::INFINITY, prim, |t, p| {
-                    value += albedo * bounce_radiance(scene, tracer, origin + w * t, p, w, u, v);
-                }),
+                Visibility::None => {
+                    tracer.for_each_hit(r.origin, w, f32::INFINITY, r.prim, |t, p| {
+                        value +=
+                            r.albedo * bounce_radiance(scene, tracer, r.origin + w * t, p, w, u, v);
+                    })
+                }
             }
         }
         sum += value.as_dvec3();
         sum_sq += (value * value).as_dvec3();
     }
-    let nf = s.spp as f64;
-    let mean = sum / nf;
-    let var = if s.spp > 1 {
-        ((sum_sq - nf * mean * mean) / (nf - 1.0)).max(glam::DVec3::ZERO) / nf
-    } else {
-        glam::DVec3::ZERO
-    };
-    Some((mean.as_vec3(), var.as_vec3()))
+    let (mean, var) = mean_and_variance3(sum, sum_sq, s.spp);
+    Some((mean, var))
 }
 
 /// One-bounce indirect radiance for every covered pixel.

@@ -10,16 +10,16 @@
 
 use glam::Vec3;
 
-use crate::bvh::{Tracer, offset_origin};
+use crate::bvh::Tracer;
 use crate::camera::CameraMatrices;
 use crate::error::Result;
 use crate::gbuffer::GBuffer;
 use crate::hash::{pcg4d, unit_float};
 use crate::light::irradiance;
-use crate::sampling::{cosine_hemisphere, orthonormal_basis};
+use crate::sampling::cosine_hemisphere;
 use crate::scene::{Environment, Scene};
-use crate::truth::ColorEstimate;
 use crate::truth::ao::AoTruthSettings;
+use crate::truth::{ColorEstimate, Receiver, mean_and_variance3};
 
 /// The environment's radiance arriving from direction `w` (world space).
 #[inline]
@@ -54,47 +54,31 @@ pub fn direct_pixel(
     if !g.covered(k) {
         return None;
     }
-    let x = cam.to_world_point(g.position[k]);
-    let n = cam.to_world_dir(g.normal[k]).normalize();
-    let ng = cam.to_world_dir(g.geo_normal[k]).normalize();
-    let prim = g.prim[k];
-    let albedo = g.albedo[k];
+    let r = Receiver::at(g, cam, k);
     // Lights: exact, no variance.
+    let from_lights = || {
+        r.albedo / std::f32::consts::PI * irradiance(tracer, &scene.lights, r.x, r.n, r.ng, r.prim)
+    };
     let lights = match sources {
-        DirectSources::All => {
-            albedo / std::f32::consts::PI * irradiance(tracer, &scene.lights, x, n, ng, prim)
-        }
+        DirectSources::All => from_lights(),
         DirectSources::EnvironmentOnly => Vec3::ZERO,
-        DirectSources::LightsOnly => {
-            let lights =
-                albedo / std::f32::consts::PI * irradiance(tracer, &scene.lights, x, n, ng, prim);
-            return Some((lights, Vec3::ZERO));
-        }
+        DirectSources::LightsOnly => return Some((from_lights(), Vec3::ZERO)),
     };
     // Environment: ρ · L_env V per cosine-distributed sample.
-    let origin = offset_origin(x, ng);
-    let (t, b) = orthonormal_basis(n);
-    let (mut sum, mut sum_sq) = (Vec3::ZERO.as_dvec3(), Vec3::ZERO.as_dvec3());
+    let (mut sum, mut sum_sq) = (glam::DVec3::ZERO, glam::DVec3::ZERO);
     for sample in 0..s.spp {
         let h = pcg4d([i, j, sample, s.seed]);
-        let l = cosine_hemisphere(unit_float(h[0]), unit_float(h[1]));
-        let w = t * l.x + b * l.y + n * l.z;
-        let v = if w.dot(ng) > 0.0 && !tracer.occluded(origin, w, s.radius, prim) {
-            albedo * environment_radiance(&scene.environment, w)
+        let w = r.world(cosine_hemisphere(unit_float(h[0]), unit_float(h[1])));
+        let v = if w.dot(r.ng) > 0.0 && !tracer.occluded(r.origin, w, s.radius, r.prim) {
+            r.albedo * environment_radiance(&scene.environment, w)
         } else {
             Vec3::ZERO
         };
         sum += v.as_dvec3();
         sum_sq += (v * v).as_dvec3();
     }
-    let nf = s.spp as f64;
-    let mean = sum / nf;
-    let var = if s.spp > 1 {
-        ((sum_sq - nf * mean * mean) / (nf - 1.0)).max(glam::DVec3::ZERO) / nf
-    } else {
-        glam::DVec3::ZERO
-    };
-    Some((lights + mean.as_vec3(), var.as_vec3()))
+    let (mean, var) = mean_and_variance3(sum, sum_sq, s.spp);
+    Some((lights + mean, var))
 }
 
 /// Direct radiance for every covered pixel.

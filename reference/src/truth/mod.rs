@@ -106,6 +106,66 @@ impl ColorEstimate {
     }
 }
 
+/// The world-space surface a G-buffer pixel sees, as the light truths start from it.
+pub(crate) struct Receiver {
+    pub x: glam::Vec3,
+    /// Shading normal, geometric normal.
+    pub n: glam::Vec3,
+    pub ng: glam::Vec3,
+    pub prim: u32,
+    pub albedo: glam::Vec3,
+    /// Ray origin off the surface (see [`crate::bvh::offset_origin`]).
+    pub origin: glam::Vec3,
+    /// Tangent frame of n.
+    pub t: glam::Vec3,
+    pub b: glam::Vec3,
+}
+
+impl Receiver {
+    pub fn at(
+        g: &crate::gbuffer::GBuffer,
+        cam: &crate::camera::CameraMatrices,
+        k: usize,
+    ) -> Receiver {
+        let x = cam.to_world_point(g.position[k]);
+        let n = cam.to_world_dir(g.normal[k]).normalize();
+        let ng = cam.to_world_dir(g.geo_normal[k]).normalize();
+        let (t, b) = crate::sampling::orthonormal_basis(n);
+        Receiver {
+            x,
+            n,
+            ng,
+            prim: g.prim[k],
+            albedo: g.albedo[k],
+            origin: crate::bvh::offset_origin(x, ng),
+            t,
+            b,
+        }
+    }
+
+    /// World direction of local direction `l` (z along n).
+    #[inline]
+    pub fn world(&self, l: glam::Vec3) -> glam::Vec3 {
+        self.t * l.x + self.b * l.y + self.n * l.z
+    }
+}
+
+/// Per-channel mean and variance of the mean from sums of `n` colour samples.
+pub(crate) fn mean_and_variance3(
+    sum: glam::DVec3,
+    sum_sq: glam::DVec3,
+    n: u32,
+) -> (glam::Vec3, glam::Vec3) {
+    let nf = n as f64;
+    let mean = sum / nf;
+    let var = if n > 1 {
+        ((sum_sq - nf * mean * mean) / (nf - 1.0)).max(glam::DVec3::ZERO) / nf
+    } else {
+        glam::DVec3::ZERO
+    };
+    (mean.as_vec3(), var.as_vec3())
+}
+
 /// Mean and variance of the mean from a sum and a sum of squares of `n` samples:
 /// m = Σx / n, s² = (Σx² − n m²) / (n − 1), var(m) = s² / n.
 #[inline]
