@@ -46,21 +46,6 @@ fn fs_main(in: VertexOut) -> GBufferOut {
     return shade(in);
 }
 
-// Depth peeling (twin of ssgi_reference::raster::rasterize_behind): keep only fragments more
-// than peel_epsilon (NDC) behind the first layer's depth. Set from Rust when the pipeline is
-// built (ssgi_reference::gbuffer::PEEL_EPSILON).
-override peel_epsilon: f32;
-@group(0) @binding(2) var front_depth: texture_depth_2d;
-
-@fragment
-fn fs_peel(in: VertexOut) -> GBufferOut {
-    let front = textureLoad(front_depth, vec2<i32>(in.clip.xy), 0);
-    if in.clip.z <= front + peel_epsilon {
-        discard;
-    }
-    return shade(in);
-}
-
 fn shade(in: VertexOut) -> GBufferOut {
     let tri = triangles[in.prim];
     let p = in.view_position;

@@ -160,16 +160,18 @@ impl GpuContext {
         })
     }
 
-    /// Run `f` (which records and submits GPU work) inside validation and out-of-memory error
-    /// scopes, so that a wgpu error becomes a [`GpuError::Validation`] naming `pass` instead of
+    /// Run `f` (which records and submits GPU work) inside validation, out-of-memory and
+    /// internal error scopes, so that a wgpu error becomes a [`GpuError::Validation`] naming `pass` instead of
     /// a panic from the default handler.
     pub fn scoped<T>(&self, pass: &str, f: impl FnOnce() -> T) -> Result<T> {
+        let internal = self.device.push_error_scope(wgpu::ErrorFilter::Internal);
         let oom = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         let validation = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let value = f();
         let errors = [
             pollster::block_on(validation.pop()),
             pollster::block_on(oom.pop()),
+            pollster::block_on(internal.pop()),
         ];
         match errors.into_iter().flatten().next() {
             Some(e) => Err(GpuError::Validation {

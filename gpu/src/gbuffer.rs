@@ -84,13 +84,13 @@ impl GBufferPass {
         for format in TARGETS {
             ctx.require_render_target(format)?;
         }
-        let build = |label: &str, entry: &str, constants: &[(&str, f64)]| {
+        let build = |label: &str, source: String, entry: &str, constants: &[(&str, f64)]| {
             ctx.scoped(label, || {
                 let module = ctx
                     .device
                     .create_shader_module(wgpu::ShaderModuleDescriptor {
                         label: Some("gbuffer_shader"),
-                        source: wgpu::ShaderSource::Wgsl(shaders::gbuffer().into()),
+                        source: wgpu::ShaderSource::Wgsl(source.into()),
                     });
                 let targets: Vec<Option<wgpu::ColorTargetState>> = TARGETS
                     .iter()
@@ -143,9 +143,10 @@ impl GBufferPass {
                 })
             })
         };
-        let pipeline = build("gbuffer_pipeline", "fs_main", &[])?;
+        let pipeline = build("gbuffer_pipeline", shaders::gbuffer(), "fs_main", &[])?;
         let peel = build(
             "gbuffer_peel_pipeline",
+            shaders::gbuffer_peel(),
             "fs_peel",
             &[("peel_epsilon", ssgi_reference::gbuffer::PEEL_EPSILON as f64)],
         )?;
@@ -213,8 +214,8 @@ impl GBufferPass {
         mesh: &GpuMesh,
         cam: &CameraMatrices,
     ) -> Result<(GBuffer, GBuffer)> {
-        let (front, depth, _) = self.draw_layer(ctx, mesh, cam, None, None)?;
-        let (back, _, _) = self.draw_layer(ctx, mesh, cam, None, Some(&depth))?;
+        let (front, _, _) = self.draw_layer(ctx, mesh, cam, None, None)?;
+        let (back, _, _) = self.draw_layer(ctx, mesh, cam, None, Some(&front[0]))?;
         Ok((
             read_gbuffer(ctx, &front, cam)?,
             read_gbuffer(ctx, &back, cam)?,
@@ -228,12 +229,13 @@ impl GBufferPass {
         mesh: &GpuMesh,
         cam: &CameraMatrices,
     ) -> Result<(GpuGBuffer, GpuGBuffer)> {
-        let (front, depth, _) = self.draw_layer(ctx, mesh, cam, None, None)?;
-        let (back, _, _) = self.draw_layer(ctx, mesh, cam, None, Some(&depth))?;
+        let (front, _, _) = self.draw_layer(ctx, mesh, cam, None, None)?;
+        let (back, _, _) = self.draw_layer(ctx, mesh, cam, None, Some(&front[0]))?;
         Ok((for_passes(ctx, front, cam)?, for_passes(ctx, back, cam)?))
     }
 
-    /// Draw one layer; with `front` (the first layer's depth) only fragments behind it.
+    /// Draw one layer; with `front` (the first layer's position target) only fragments
+    /// behind it.
     fn draw_layer(
         &self,
         ctx: &GpuContext,

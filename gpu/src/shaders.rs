@@ -11,6 +11,15 @@ pub fn gbuffer() -> String {
     [CAMERA, include_str!("../shaders/gbuffer.wgsl")].concat()
 }
 
+/// The depth-peeling variant of the G-buffer pass (`shaders/gbuffer_peel.wgsl`).
+pub fn gbuffer_peel() -> String {
+    [
+        gbuffer().as_str(),
+        include_str!("../shaders/gbuffer_peel.wgsl"),
+    ]
+    .concat()
+}
+
 /// Screen-space helpers of the AO passes (twin of `ssgi_reference::ao`).
 pub const SCREEN: &str = include_str!("../shaders/common/screen.wgsl");
 
@@ -86,6 +95,7 @@ pub fn hash() -> String {
 pub fn all() -> Vec<(&'static str, String)> {
     vec![
         ("gbuffer", gbuffer()),
+        ("gbuffer_peel", gbuffer_peel()),
         ("hash", hash()),
         ("ssao", ssao()),
         ("hbao", hbao()),

@@ -92,7 +92,16 @@ impl ShadowPass {
                         bias: Default::default(),
                     }),
                     multisample: Default::default(),
-                    fragment: None,
+                    fragment: Some(wgpu::FragmentState {
+                        module: &module,
+                        entry_point: Some("fs_main"),
+                        compilation_options: Default::default(),
+                        targets: &[Some(wgpu::ColorTargetState {
+                            format: wgpu::TextureFormat::R32Uint,
+                            blend: None,
+                            write_mask: wgpu::ColorWrites::ALL,
+                        })],
+                    }),
                     multiview_mask: None,
                     cache: None,
                 })
@@ -147,6 +156,21 @@ impl ShadowPass {
                 view_formats: &[],
             });
             let target = texture.create_view(&Default::default());
+            let depth_bits = ctx.device.create_texture(&wgpu::TextureDescriptor {
+                label: Some("shadow_map_bits"),
+                size: wgpu::Extent3d {
+                    width: size,
+                    height: size,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: wgpu::TextureFormat::R32Uint,
+                usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+                view_formats: &[],
+            });
+            let bits_view = depth_bits.create_view(&Default::default());
             for (k, v) in views.iter().enumerate() {
                 let params = upload::uniform(
                     ctx,
@@ -171,7 +195,21 @@ impl ShadowPass {
                 {
                     let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                         label: Some("shadow_pass"),
-                        color_attachments: &[],
+                        // Cleared to the bits of 1.0, the far plane.
+                        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                            view: &bits_view,
+                            depth_slice: None,
+                            resolve_target: None,
+                            ops: wgpu::Operations {
+                                load: wgpu::LoadOp::Clear(wgpu::Color {
+                                    r: 1.0f32.to_bits() as f64,
+                                    g: 0.0,
+                                    b: 0.0,
+                                    a: 0.0,
+                                }),
+                                store: wgpu::StoreOp::Store,
+                            },
+                        })],
                         depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                             view: &target,
                             depth_ops: Some(wgpu::Operations {
@@ -191,10 +229,10 @@ impl ShadowPass {
                 }
                 encoder.copy_texture_to_buffer(
                     wgpu::TexelCopyTextureInfo {
-                        texture: &texture,
+                        texture: &depth_bits,
                         mip_level: 0,
                         origin: wgpu::Origin3d::ZERO,
-                        aspect: wgpu::TextureAspect::DepthOnly,
+                        aspect: wgpu::TextureAspect::All,
                     },
                     wgpu::TexelCopyBufferInfo {
                         buffer: &depth,

@@ -14,9 +14,9 @@ use crate::image::{Channel, Image};
 use crate::raster::{Fragments, NO_PRIMITIVE, rasterize};
 use crate::scene::Mesh;
 
-/// NDC depth by which a second layer must lie behind the first (about 2 mm at 3 m with the
-/// default near plane; see [`GBuffer::rasterize_layers`]).
-pub const PEEL_EPSILON: f32 = 1e-5;
+/// Relative linear depth by which a second layer must lie behind the first (0.3 mm at 3 m;
+/// see [`GBuffer::rasterize_layers`]).
+pub const PEEL_EPSILON: f32 = 1e-4;
 
 /// Per-pixel surface data, row-major, row 0 at the top.
 #[derive(Clone, Debug)]
@@ -51,15 +51,13 @@ impl GBuffer {
     }
 
     /// A two-layer G-buffer: the visible surface and, by depth peeling, the nearest surface
-    /// more than [`PEEL_EPSILON`] behind it in each pixel (the back layer of SSDO's
-    /// limitations section; uncovered where there is none).
+    /// whose linear depth exceeds it by more than the fraction [`PEEL_EPSILON`] in each pixel
+    /// (the back layer of SSDO's limitations section; uncovered where there is none).
     pub fn rasterize_layers(mesh: &Mesh, cam: &CameraMatrices) -> (GBuffer, GBuffer) {
-        let front = rasterize(mesh, cam);
-        let back = crate::raster::rasterize_behind(mesh, cam, &front, PEEL_EPSILON);
-        (
-            Self::from_fragments(mesh, cam, &front),
-            Self::from_fragments(mesh, cam, &back),
-        )
+        let front = Self::from_fragments(mesh, cam, &rasterize(mesh, cam));
+        let back = crate::raster::rasterize_behind(mesh, cam, &front.depth, PEEL_EPSILON);
+        let back = Self::from_fragments(mesh, cam, &back);
+        (front, back)
     }
 
     /// A 0×0 G-buffer, to be filled by [`GBuffer::rasterize_into`].

@@ -90,12 +90,15 @@ pub fn rasterize_into(mesh: &Mesh, cam: &CameraMatrices, out: &mut Fragments) {
 }
 
 /// Depth peeling (Everitt, "Interactive Order-Independent Transparency", NVIDIA 2001): the
-/// nearest fragments strictly behind `front`'s, those with NDC depth z > z_front + ε — the
-/// second layer of a two-layer G-buffer. Pixels without a second surface stay empty.
+/// nearest fragments behind the first layer, those whose linear depth d = w exceeds the first
+/// layer's `front_depth` (linear, 0 where uncovered) by more than the fraction ε:
+/// d > d_front (1 + ε) — the second layer of a two-layer G-buffer. Linear rather than NDC depth
+/// because that is what the GPU twin can read on every backend (GL cannot load a depth
+/// texture). Pixels without a second surface stay empty.
 pub fn rasterize_behind(
     mesh: &Mesh,
     cam: &CameraMatrices,
-    front: &Fragments,
+    front_depth: &[f32],
     epsilon: f32,
 ) -> Fragments {
     let mut out = Fragments {
@@ -105,7 +108,7 @@ pub fn rasterize_behind(
         bary: Vec::new(),
         depth: Vec::new(),
     };
-    rasterize_layer(mesh, cam, &mut out, Some((&front.depth, epsilon)));
+    rasterize_layer(mesh, cam, &mut out, Some((front_depth, epsilon)));
     out
 }
 
@@ -326,7 +329,11 @@ fn scan(
                 ];
                 let z = l[0] * t.z[0] + l[1] * t.z[1] + l[2] * t.z[2];
                 let i = base + px;
-                let behind_floor = floor.is_none_or(|(f, eps)| z > f[i] + eps);
+                // Peeling: the fragment's linear depth 1 / Σ l_k / w_k against the floor's.
+                let behind_floor = floor.is_none_or(|(f, eps)| {
+                    let d = 1.0 / (l[0] * t.inv_w[0] + l[1] * t.inv_w[1] + l[2] * t.inv_w[2]);
+                    f[i] <= 0.0 || d > f[i] * (1.0 + eps)
+                });
                 if z < depth[i] && (0.0..=1.0).contains(&z) && behind_floor {
                     // Perspective-correct: b = Σ l_k b_k / w_k ÷ Σ l_k / w_k.
                     let one_over_w = l[0] * t.inv_w[0] + l[1] * t.inv_w[1] + l[2] * t.inv_w[2];

@@ -1,0 +1,78 @@
+//! Reflective shadow maps against the ray-traced one bounce, with the error split of the RSM
+//! issue: sampling (gathering vs exhaustive), discretisation (exhaustive vs the one bounce
+//! without visibility) and missing visibility (without vs with visibility).
+
+mod common;
+
+use common::tmp_dir;
+use ssgi::reference::bvh::Tracer;
+use ssgi::reference::gbuffer::GBuffer;
+use ssgi::reference::metrics::compare;
+use ssgi::reference::rsm::{RsmSettings, exhaustive, gather, generate};
+use ssgi::reference::scene::Scene;
+use ssgi::reference::truth::ao::AoTruthSettings;
+use ssgi::reference::truth::bounce::{Visibility, bounce_truth};
+
+/// The Cornell box lit by its spot light alone (no sky, whose bounce an RSM does not carry).
+fn dark_cornell() -> Scene {
+    let dir = tmp_dir("rsm_cornell");
+    let mesh = common::scenes_dir().join("cornell-box.obj");
+    let toml = format!(
+        "mesh = {:?}\n[camera]\neye = [0.0, 1.0, 3.4]\ntarget = [0.0, 1.0, 0.0]\nfov_y_degrees = 40.0\n[image]\nwidth = 40\nheight = 40\n[[lights]]\nkind = \"spot\"\nposition = [0.0, 1.95, 0.0]\ndirection = [0.0, -1.0, 0.0]\ncone_degrees = 70.0\nintensity = [8.0, 8.0, 8.0]\n",
+        mesh.to_str().unwrap()
+    );
+    let path = dir.join("dark.toml");
+    std::fs::write(&path, toml).unwrap();
+    Scene::load(&path).unwrap()
+}
+
+#[test]
+fn error_split_on_the_cornell_box() {
+    let scene = dark_cornell();
+    let cam = scene.matrices().unwrap();
+    let g = GBuffer::rasterize(&scene.mesh, &cam);
+    let tracer = Tracer::build(&scene.mesh);
+    let s = AoTruthSettings {
+        spp: 1024,
+        seed: 2,
+        ..Default::default()
+    };
+    let vis = bounce_truth(&scene, &tracer, &g, &cam, &s, Visibility::Full, &|_| {})
+        .unwrap()
+        .to_image();
+    let novis = bounce_truth(&scene, &tracer, &g, &cam, &s, Visibility::None, &|_| {})
+        .unwrap()
+        .to_image();
+    let settings = RsmSettings {
+        resolution: 64,
+        samples: 400,
+        radius: 0.3,
+    };
+    let views = generate(&scene.mesh, &scene.lights, &settings);
+    let full = exhaustive(&g, &cam, &views).to_image();
+    let gathered = gather(&g, &cam, &views, &settings).to_image();
+    let sampling = compare(&full, &gathered).unwrap();
+    let discretisation = compare(&novis, &full).unwrap();
+    let visibility = compare(&vis, &novis).unwrap();
+    let mean = |img: &ssgi::reference::image::Image| {
+        let r = img.f32_channel("R").unwrap();
+        r.iter().map(|&x| x as f64).sum::<f64>() / r.len() as f64
+    };
+    eprintln!(
+        "means: one bounce {:.4}, without visibility {:.4}, RSM exhaustive {:.4}, gathered {:.4}",
+        mean(&vis),
+        mean(&novis),
+        mean(&full),
+        mean(&gathered)
+    );
+    eprintln!(
+        "RMSE: sampling {:.4} (bias {:+.4}), discretisation {:.4} (bias {:+.4}, noise-corrected {:.4}), visibility {:.4} (bias {:+.4})",
+        sampling.rmse,
+        sampling.bias,
+        discretisation.rmse,
+        discretisation.bias,
+        discretisation.rmse_noise_corrected.unwrap(),
+        visibility.rmse,
+        visibility.bias
+    );
+}
