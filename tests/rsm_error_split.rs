@@ -76,3 +76,43 @@ fn error_split_on_the_cornell_box() {
         visibility.bias
     );
 }
+
+#[test]
+fn gathering_the_whole_map_converges_to_the_exhaustive_sum() {
+    // With a disk that covers every texel from anywhere (r_max = 1.5 map sides) the gathered
+    // estimate is unbiased for the exhaustive sum; 4096 samples bring it within a few percent.
+    let scene = dark_cornell();
+    let cam = scene.matrices().unwrap();
+    let g = GBuffer::rasterize(&scene.mesh, &cam);
+    let settings = RsmSettings {
+        resolution: 32,
+        samples: 4096,
+        radius: 1.5,
+    };
+    let views = generate(&scene.mesh, &scene.lights, &settings);
+    let full = exhaustive(&g, &cam, &views).to_image();
+    let gathered = gather(&g, &cam, &views, &settings).to_image();
+    let c = compare(&full, &gathered).unwrap();
+    let mean = full
+        .f32_channel("R")
+        .unwrap()
+        .iter()
+        .map(|&x| x as f64)
+        .sum::<f64>()
+        / (40.0 * 40.0);
+    eprintln!(
+        "whole-map gathering: bias {:+.5}, RMSE {:.5}, exhaustive mean {mean:.5}",
+        c.bias, c.rmse
+    );
+    // Measured: bias −0.0003 and RMSE 0.0025 against a mean of 0.0506.
+    assert!(
+        c.bias.abs() < 0.02 * mean,
+        "bias {} against a mean of {mean}",
+        c.bias
+    );
+    assert!(
+        c.rmse < 0.1 * mean,
+        "RMSE {} against a mean of {mean}",
+        c.rmse
+    );
+}

@@ -17,6 +17,7 @@ pub mod light;
 pub mod metrics;
 pub mod params;
 pub mod raster;
+pub mod rsm;
 pub mod sampling;
 pub mod scene;
 pub mod shadow;

@@ -100,12 +100,22 @@ fn texel_power(light: &Light, view: &CameraMatrices, tx: u32, ty: u32) -> Vec3 {
         }
         Light::Point { intensity, .. } | Light::Spot { intensity, .. } => {
             let t = 1.0 / view.proj.y_axis.y;
-            let uv = Vec2::new((2.0 * (tx as f32 + 0.5) / n - 1.0) * t, (1.0 - 2.0 * (ty as f32 + 0.5) / n) * t);
+            let uv = Vec2::new(
+                (2.0 * (tx as f32 + 0.5) / n - 1.0) * t,
+                (1.0 - 2.0 * (ty as f32 + 0.5) / n) * t,
+            );
             let dw = (2.0 * t / n).powi(2) / (1.0 + uv.length_squared()).powf(1.5);
             let inside = match *light {
-                Light::Spot { direction, cone_degrees, .. } => {
+                Light::Spot {
+                    direction,
+                    cone_degrees,
+                    ..
+                } => {
                     // The texel's direction in world space against the spot's axis.
-                    let d = view.inv_view.transform_vector3(Vec3::new(uv.x, uv.y, -1.0)).normalize();
+                    let d = view
+                        .inv_view
+                        .transform_vector3(Vec3::new(uv.x, uv.y, -1.0))
+                        .normalize();
                     d.dot(direction) >= (0.5 * cone_degrees).to_radians().cos()
                 }
                 _ => true,
@@ -193,7 +203,12 @@ pub fn gather_pattern(s: &RsmSettings) -> Vec<[f32; 4]> {
             let (xi1, xi2) = (unit_float(h[0]), unit_float(h[1]));
             let (sn, cs) = (std::f32::consts::TAU * xi2).sin_cos();
             let r = r_max * xi1;
-            [r * sn, r * cs, std::f32::consts::TAU * r_max * r / s.samples as f32, 0.0]
+            [
+                r * sn,
+                r * cs,
+                std::f32::consts::TAU * r_max * r / s.samples as f32,
+                0.0,
+            ]
         })
         .collect()
 }
@@ -208,11 +223,19 @@ pub fn gather(g: &GBuffer, cam: &CameraMatrices, views: &[RsmView], s: &RsmSetti
         let n = cam.to_world_dir(g.normal[k]).normalize();
         let mut e = Vec3::ZERO;
         for v in views {
+            // The pattern is centred on the receiver's projection into the map, clamped to the
+            // map; a receiver behind the light (a ceiling above a spot) has no projection and
+            // gathers around the map's centre.
             let c = v.view.view_proj * x.extend(1.0);
-            if c.w <= 0.0 {
-                continue;
-            }
-            let centre = Vec2::new((c.x / c.w * 0.5 + 0.5) * size, (0.5 - c.y / c.w * 0.5) * size);
+            let centre = if c.w > 0.0 {
+                Vec2::new(
+                    (c.x / c.w * 0.5 + 0.5) * size,
+                    (0.5 - c.y / c.w * 0.5) * size,
+                )
+                .clamp(Vec2::ZERO, Vec2::splat(size))
+            } else {
+                Vec2::splat(0.5 * size)
+            };
             for p in &pattern {
                 let q = (centre + Vec2::new(p[0], p[1])).floor();
                 if q.x < 0.0 || q.y < 0.0 || q.x >= size || q.y >= size {
