@@ -3,7 +3,8 @@
 
 use ssgi::gpu::shaders;
 use ssgi::reference::params::{
-    BlurParams, CameraParams, GpuParams, GtaoParams, HashParams, HbaoParams, SsaoParams, SsdoParams,
+    BlurParams, CameraParams, GpuParams, GtaoParams, HashParams, HbaoParams, RsmViewParams,
+    SsaoParams, SsdoParams,
 };
 
 /// Compare a Rust block with the WGSL struct of the same name in `source`.
@@ -40,6 +41,7 @@ fn parameter_blocks_match_their_wgsl_twins() {
     layout_matches::<BlurParams>(&shaders::ao_blur()).unwrap();
     layout_matches::<BlurParams>(&shaders::ssdo_blur()).unwrap();
     layout_matches::<SsdoParams>(&shaders::ssdo()).unwrap();
+    layout_matches::<RsmViewParams>(&shaders::rsm()).unwrap();
 }
 
 #[test]

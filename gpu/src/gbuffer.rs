@@ -37,7 +37,7 @@ const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 /// A mesh uploaded once: interleaved (position, normal) vertices and per-triangle data.
 pub struct GpuMesh {
     pub(crate) vertices: wgpu::Buffer,
-    triangles: wgpu::Buffer,
+    pub(crate) triangles: wgpu::Buffer,
     pub(crate) vertex_count: u32,
 }
 

@@ -13,6 +13,7 @@ pub mod error;
 pub mod gbuffer;
 pub mod hash;
 pub mod readback;
+pub mod rsm;
 pub mod shaders;
 pub mod shadow;
 pub mod ssdo;

@@ -86,6 +86,11 @@ pub fn direct_lights() -> String {
     [SCREEN, include_str!("../shaders/direct_lights.wgsl")].concat()
 }
 
+/// Reflective shadow map generation (`shaders/rsm.wgsl`).
+pub fn rsm() -> String {
+    include_str!("../shaders/rsm.wgsl").to_string()
+}
+
 /// The hash-evaluation compute pass (`shaders/hash.wgsl`).
 pub fn hash() -> String {
     [HASH, include_str!("../shaders/hash.wgsl")].concat()
@@ -106,6 +111,7 @@ pub fn all() -> Vec<(&'static str, String)> {
         ("ssdo_indirect", ssdo_indirect()),
         ("shadow_depth", shadow_depth()),
         ("direct_lights", direct_lights()),
+        ("rsm", rsm()),
     ]
 }
 

@@ -163,6 +163,29 @@ gpu_params! {
 }
 
 gpu_params! {
+    /// One light view of the RSM render pass (`ssgi_reference::rsm::generate`).
+    pub struct RsmViewParams {
+        pub view_proj: [[f32; 4]; 4],
+        /// View → world, for the texel's direction (a spot's cone).
+        pub inv_view: [[f32; 4]; 4],
+        /// World position of the light (point, spot).
+        pub light_position: [f32; 4],
+        /// Unit direction (spot, directional) in xyz; w: cos(half cone) of a spot.
+        pub light_direction: [f32; 4],
+        /// Intensity or irradiance, RGB.
+        pub intensity: [f32; 4],
+        /// 0 point, 1 spot, 2 directional.
+        pub kind: u32,
+        /// Map side, texels.
+        pub size: u32,
+        /// tan(fov/2) of a perspective view.
+        pub tan_half: f32,
+        /// Texel side of an orthographic view, metres.
+        pub texel_side: f32,
+    }
+}
+
+gpu_params! {
     /// The geometry-aware blur (`ssgi_reference::ao::blur`).
     pub struct BlurParams {
         pub depth_threshold: f32,

@@ -248,3 +248,19 @@ pub fn gather(g: &GBuffer, cam: &CameraMatrices, views: &[RsmView], s: &RsmSetti
         g.albedo[k] * std::f32::consts::FRAC_1_PI * e
     })
 }
+
+/// The parameter block of one RSM view for the GPU twin.
+pub fn view_params(light: &Light, view: &CameraMatrices) -> crate::params::RsmViewParams {
+    let lp = &crate::shadow::light_params(std::slice::from_ref(light))[0];
+    crate::params::RsmViewParams {
+        view_proj: view.view_proj.to_cols_array_2d(),
+        inv_view: view.inv_view.to_cols_array_2d(),
+        light_position: lp.position,
+        light_direction: lp.direction,
+        intensity: lp.intensity,
+        kind: lp.kind,
+        size: view.width,
+        tan_half: 1.0 / view.proj.y_axis.y,
+        texel_side: 2.0 / view.proj.x_axis.x / view.width as f32,
+    }
+}

@@ -202,3 +202,19 @@ pub const GBUFFER_BACK: Tolerance = Tolerance {
     id_fraction: 5e-3,
     ..GBUFFER
 };
+
+/// RSM texels rendered by the GPU against the CPU rasterizer: the G-buffer's rules; positions
+/// interpolated in f32; flux from the same texel formula (pow and normalize rounded by WGSL).
+/// Measured on lavapipe: Cornell box within 2e-6 m and 2e-10 W everywhere; courtyard p99.9
+/// 2.6e-4 m, but a handful of texels (depth ties of coplanar triangles, as in GBUFFER) see
+/// another surface. Texels carry no primitive id, so the bound is on the 99.9th percentile;
+/// the flux of a texel is tiny (watts per texel), so its bound is effectively absolute.
+pub const RSM: Tolerance = Tolerance {
+    name: "rsm",
+    coverage_fraction: 1e-4,
+    channel_max_scaled: &[("P.", 1.0), ("N.", 2.0), ("Phi.", 1.0)],
+    channel_p999: &[("P.", 1e-3), ("N.", 1e-6), ("Phi.", 1e-8)],
+    id_fraction: 0.0,
+    ids_agree: None,
+    why: "f32 interpolation; WGSL pow rounding in the texel's solid angle",
+};

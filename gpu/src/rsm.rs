@@ -1,0 +1,215 @@
+//! Reflective shadow maps on the GPU: twin of `ssgi_reference::rsm::generate`. Each light
+//! view is a render pass with the reference's matrices writing world position, normal and
+//! flux (f32 bits in Rgba32Uint targets) over a Depth32Float buffer; read back into the
+//! reference's [`RsmView`] type.
+
+use glam::Vec3;
+use ssgi_reference::camera::CameraMatrices;
+use ssgi_reference::rsm::{RsmSettings, RsmTexel, RsmView, view_params};
+use ssgi_reference::scene::{Light, Mesh};
+use ssgi_reference::shadow::light_views;
+
+use crate::context::GpuContext;
+use crate::error::Result;
+use crate::gbuffer::GpuMesh;
+use crate::readback::read_texture_u32;
+use crate::{shaders, upload};
+
+const TARGET: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;
+
+/// The compiled RSM pipeline.
+pub struct RsmPass {
+    pipeline: wgpu::RenderPipeline,
+}
+
+impl RsmPass {
+    pub fn new(ctx: &GpuContext) -> Result<RsmPass> {
+        ctx.require_render_target(TARGET)?;
+        let pipeline = ctx.scoped("rsm_pipeline", || {
+            let module = ctx
+                .device
+                .create_shader_module(wgpu::ShaderModuleDescriptor {
+                    label: Some("rsm_shader"),
+                    source: wgpu::ShaderSource::Wgsl(shaders::rsm().into()),
+                });
+            let target = Some(wgpu::ColorTargetState {
+                format: TARGET,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            });
+            ctx.device
+                .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                    label: Some("rsm_pipeline"),
+                    layout: None,
+                    vertex: wgpu::VertexState {
+                        module: &module,
+                        entry_point: Some("vs_main"),
+                        compilation_options: Default::default(),
+                        buffers: &[Some(wgpu::VertexBufferLayout {
+                            array_stride: 24,
+                            step_mode: wgpu::VertexStepMode::Vertex,
+                            attributes: &wgpu::vertex_attr_array![0 => Float32x3],
+                        })],
+                    },
+                    primitive: wgpu::PrimitiveState {
+                        topology: wgpu::PrimitiveTopology::TriangleList,
+                        cull_mode: None,
+                        ..Default::default()
+                    },
+                    depth_stencil: Some(wgpu::DepthStencilState {
+                        format: wgpu::TextureFormat::Depth32Float,
+                        depth_write_enabled: Some(true),
+                        depth_compare: Some(wgpu::CompareFunction::Less),
+                        stencil: Default::default(),
+                        bias: Default::default(),
+                    }),
+                    multisample: Default::default(),
+                    fragment: Some(wgpu::FragmentState {
+                        module: &module,
+                        entry_point: Some("fs_main"),
+                        compilation_options: Default::default(),
+                        targets: &[target.clone(), target.clone(), target],
+                    }),
+                    multiview_mask: None,
+                    cache: None,
+                })
+        })?;
+        Ok(RsmPass { pipeline })
+    }
+
+    /// Render every light's RSM views and read them back.
+    pub fn generate(
+        &self,
+        ctx: &GpuContext,
+        mesh: &Mesh,
+        gpu_mesh: &GpuMesh,
+        lights: &[Light],
+        s: &RsmSettings,
+    ) -> Result<Vec<RsmView>> {
+        let bounds = mesh.bounds();
+        let mut out = Vec::new();
+        for light in lights {
+            for view in light_views(light, bounds, s.resolution) {
+                let targets = self.draw(ctx, gpu_mesh, light, &view)?;
+                let read = |k: usize| -> Result<Vec<f32>> {
+                    Ok(read_texture_u32(ctx, &targets[k])?
+                        .into_iter()
+                        .map(f32::from_bits)
+                        .collect())
+                };
+                let (p, n, f) = (read(0)?, read(1)?, read(2)?);
+                let v3 = |v: &[f32], i: usize| Vec3::new(v[4 * i], v[4 * i + 1], v[4 * i + 2]);
+                let texels = (0..(s.resolution * s.resolution) as usize)
+                    .map(|i| RsmTexel {
+                        position: v3(&p, i),
+                        normal: v3(&n, i),
+                        flux: v3(&f, i),
+                    })
+                    .collect();
+                out.push(RsmView { view, texels });
+            }
+        }
+        Ok(out)
+    }
+
+    fn draw(
+        &self,
+        ctx: &GpuContext,
+        mesh: &GpuMesh,
+        light: &Light,
+        view: &CameraMatrices,
+    ) -> Result<Vec<wgpu::Texture>> {
+        let size = wgpu::Extent3d {
+            width: view.width,
+            height: view.height,
+            depth_or_array_layers: 1,
+        };
+        let targets = ctx.scoped("rsm_pass", || {
+            let texture = |label: &str, format, extra| {
+                ctx.device.create_texture(&wgpu::TextureDescriptor {
+                    label: Some(label),
+                    size,
+                    mip_level_count: 1,
+                    sample_count: 1,
+                    dimension: wgpu::TextureDimension::D2,
+                    format,
+                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT | extra,
+                    view_formats: &[],
+                })
+            };
+            let targets: Vec<wgpu::Texture> = ["rsm_position", "rsm_normal", "rsm_flux"]
+                .iter()
+                .map(|l| texture(l, TARGET, wgpu::TextureUsages::COPY_SRC))
+                .collect();
+            let depth = texture(
+                "rsm_depth",
+                wgpu::TextureFormat::Depth32Float,
+                wgpu::TextureUsages::empty(),
+            );
+            let views: Vec<wgpu::TextureView> = targets
+                .iter()
+                .map(|t| t.create_view(&Default::default()))
+                .collect();
+            let depth_view = depth.create_view(&Default::default());
+            let params = upload::uniform(ctx, "rsm_params", &view_params(light, view));
+            let bind_group = ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("rsm_bind_group"),
+                layout: &self.pipeline.get_bind_group_layout(0),
+                entries: &[
+                    wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: params.as_entire_binding(),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: mesh.triangles.as_entire_binding(),
+                    },
+                ],
+            });
+            let attachments: Vec<Option<wgpu::RenderPassColorAttachment>> = views
+                .iter()
+                .map(|v| {
+                    Some(wgpu::RenderPassColorAttachment {
+                        view: v,
+                        depth_slice: None,
+                        resolve_target: None,
+                        ops: wgpu::Operations {
+                            load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                            store: wgpu::StoreOp::Store,
+                        },
+                    })
+                })
+                .collect();
+            let mut encoder = ctx
+                .device
+                .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                    label: Some("rsm_encoder"),
+                });
+            {
+                let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                    label: Some("rsm_pass"),
+                    color_attachments: &attachments,
+                    depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                        view: &depth_view,
+                        depth_ops: Some(wgpu::Operations {
+                            load: wgpu::LoadOp::Clear(1.0),
+                            store: wgpu::StoreOp::Store,
+                        }),
+                        stencil_ops: None,
+                    }),
+                    timestamp_writes: None,
+                    occlusion_query_set: None,
+                    multiview_mask: None,
+                });
+                pass.set_pipeline(&self.pipeline);
+                pass.set_bind_group(0, &bind_group, &[]);
+                pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+                pass.draw(0..mesh.vertex_count, 0..1);
+            }
+            ctx.queue.submit([encoder.finish()]);
+            targets
+        })?;
+        ctx.wait()?;
+        Ok(targets)
+    }
+}
