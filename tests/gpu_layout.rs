@@ -3,8 +3,8 @@
 
 use ssgi::gpu::shaders;
 use ssgi::reference::params::{
-    BlurParams, CameraParams, GpuParams, GtaoParams, HashParams, HbaoParams, RsmViewParams,
-    SsaoParams, SsdoParams,
+    BlurParams, CameraParams, GpuParams, GtaoParams, HashParams, HbaoParams, RsmGatherParams,
+    RsmViewParams, SsaoParams, SsdoParams,
 };
 
 /// Compare a Rust block with the WGSL struct of the same name in `source`.
@@ -42,6 +42,7 @@ fn parameter_blocks_match_their_wgsl_twins() {
     layout_matches::<BlurParams>(&shaders::ssdo_blur()).unwrap();
     layout_matches::<SsdoParams>(&shaders::ssdo()).unwrap();
     layout_matches::<RsmViewParams>(&shaders::rsm()).unwrap();
+    layout_matches::<RsmGatherParams>(&shaders::rsm_gather()).unwrap();
 }
 
 #[test]

@@ -101,3 +101,98 @@ fn rsm_generation_parity() {
         );
     }
 }
+
+/// The indirect image of the CPU's RSM views, on both sides from the CPU's G-buffer and the
+/// CPU's views: exhaustive (every texel a light) and gathered (the pattern around each
+/// receiver's projection).
+#[test]
+fn rsm_indirect_parity() {
+    use parity::tolerances::RSM_INDIRECT;
+    use ssgi::gpu::ao::GpuGBuffer;
+    use ssgi::reference::gbuffer::GBuffer;
+    use ssgi::reference::rsm::{exhaustive, gather};
+    let ctx = gpu();
+    let pass = RsmPass::new(&ctx).unwrap();
+    let s = RsmSettings {
+        resolution: 32,
+        ..Default::default()
+    };
+    for scene in [
+        common::shipped("cornell-box", 64, 64),
+        common::shipped("courtyard", 64, 48),
+    ] {
+        let cam = scene.matrices().unwrap();
+        let g = GBuffer::rasterize(&scene.mesh, &cam);
+        let gb = GpuGBuffer::upload(&ctx, &g);
+        let views = generate(&scene.mesh, &scene.lights, &s);
+        let test = format!("rsm_indirect_{}", scene.name);
+        let cpu_all = exhaustive(&g, &cam, &views).to_image();
+        let (gpu_all, _) = pass.indirect(&ctx, &gb, &cam, &views, &s, true).unwrap();
+        let gpu_all = gpu_all.to_image();
+        assert_parity(
+            &format!("{test}_exhaustive"),
+            &ctx.description,
+            &cpu_all,
+            &gpu_all,
+            &RSM_INDIRECT,
+        );
+        let cpu_gather = gather(&g, &cam, &views, &s).to_image();
+        let (gpu_gather, _) = pass.indirect(&ctx, &gb, &cam, &views, &s, false).unwrap();
+        assert_parity(
+            &format!("{test}_gathered"),
+            &ctx.description,
+            &cpu_gather,
+            &gpu_gather.to_image(),
+            &RSM_INDIRECT,
+        );
+        // Mutations: every texel's flux 2 % higher; the gather with one sample fewer and
+        // with a 5 % wider disk.
+        let brighter: Vec<RsmView> = views
+            .iter()
+            .map(|v| RsmView {
+                view: v.view,
+                texels: v
+                    .texels
+                    .iter()
+                    .map(|t| ssgi::reference::rsm::RsmTexel {
+                        flux: t.flux * 1.02,
+                        ..*t
+                    })
+                    .collect(),
+            })
+            .collect();
+        let (wrong, _) = pass.indirect(&ctx, &gb, &cam, &brighter, &s, true).unwrap();
+        assert_mutation_caught(
+            &format!("{test}: flux × 1.02"),
+            &cpu_all,
+            &wrong.to_image(),
+            &RSM_INDIRECT,
+        );
+        for (what, wrong_s) in [
+            (
+                "one sample dropped",
+                RsmSettings {
+                    samples: s.samples - 1,
+                    ..s
+                },
+            ),
+            (
+                "radius × 1.05",
+                RsmSettings {
+                    radius: s.radius * 1.05,
+                    ..s
+                },
+            ),
+        ] {
+            let (wrong, _) = pass
+                .indirect(&ctx, &gb, &cam, &views, &wrong_s, false)
+                .unwrap();
+            assert_mutation_caught(
+                &format!("{test}: {what}"),
+                &cpu_gather,
+                &wrong.to_image(),
+                &RSM_INDIRECT,
+            );
+        }
+    }
+}

@@ -5,21 +5,26 @@
 
 use glam::Vec3;
 use ssgi_reference::camera::CameraMatrices;
-use ssgi_reference::rsm::{RsmSettings, RsmTexel, RsmView, view_params};
+use ssgi_reference::params::RsmGatherParams;
+use ssgi_reference::rsm::{RsmSettings, RsmTexel, RsmView, gather_pattern, view_params};
 use ssgi_reference::scene::{Light, Mesh};
 use ssgi_reference::shadow::light_views;
+use ssgi_reference::ssdo::ColorImage;
 
+use crate::ao::{Binding, ComputePass, GpuGBuffer};
 use crate::context::GpuContext;
 use crate::error::Result;
 use crate::gbuffer::GpuMesh;
 use crate::readback::read_texture_u32;
+use crate::ssdo::{color_buffer, read_color};
 use crate::{shaders, upload};
 
 const TARGET: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;
 
-/// The compiled RSM pipeline.
+/// The compiled RSM pipelines: generation and gathering.
 pub struct RsmPass {
     pipeline: wgpu::RenderPipeline,
+    gather: ComputePass,
 }
 
 impl RsmPass {
@@ -74,7 +79,10 @@ impl RsmPass {
                     cache: None,
                 })
         })?;
-        Ok(RsmPass { pipeline })
+        Ok(RsmPass {
+            pipeline,
+            gather: ComputePass::new(ctx, "rsm_gather", shaders::rsm_gather())?,
+        })
     }
 
     /// Render every light's RSM views and read them back.
@@ -110,6 +118,80 @@ impl RsmPass {
             }
         }
         Ok(out)
+    }
+
+    /// Indirect radiance at the camera's pixels from `views`: every texel a light when
+    /// `exhaustive`, else the gathering pattern of `s` (twins of `rsm::exhaustive` and
+    /// `rsm::gather`). Returns the image and the pass time, ms (wall time).
+    pub fn indirect(
+        &self,
+        ctx: &GpuContext,
+        gb: &GpuGBuffer,
+        cam: &CameraMatrices,
+        views: &[RsmView],
+        s: &RsmSettings,
+        exhaustive: bool,
+    ) -> Result<(ColorImage, f64)> {
+        let inv = cam.inv_view.to_cols_array_2d();
+        let params = RsmGatherParams {
+            inv_view_x: inv[0],
+            inv_view_y: inv[1],
+            inv_view_z: inv[2],
+            inv_view_w: inv[3],
+            image: [0.0, 0.0, gb.width as f32, gb.height as f32],
+            view_count: views.len() as u32,
+            size: s.resolution,
+            samples: s.samples,
+            mode: if exhaustive { 0 } else { 1 },
+        };
+        let vec4 = |v: Vec3| v.extend(0.0).to_array();
+        let texels = |f: &dyn Fn(&RsmTexel) -> Vec3| -> Vec<[f32; 4]> {
+            let mut out: Vec<[f32; 4]> = views
+                .iter()
+                .flat_map(|v| v.texels.iter().map(|t| vec4(f(t))))
+                .collect();
+            if out.is_empty() {
+                out.push([0.0; 4]);
+            }
+            out
+        };
+        let mut matrices: Vec<[f32; 16]> = views
+            .iter()
+            .map(|v| v.view.view_proj.to_cols_array())
+            .collect();
+        if matrices.is_empty() {
+            matrices.push([0.0; 16]);
+        }
+        let mut pattern = gather_pattern(s);
+        if pattern.is_empty() {
+            pattern.push([0.0; 4]);
+        }
+        let params = upload::uniform(ctx, "rsm_gather_params", &params);
+        let position = upload::storage(ctx, "rsm_texel_position", &texels(&|t| t.position));
+        let normal = upload::storage(ctx, "rsm_texel_normal", &texels(&|t| t.normal));
+        let flux = upload::storage(ctx, "rsm_texel_flux", &texels(&|t| t.flux));
+        let matrices = upload::storage(ctx, "rsm_view_proj", &matrices);
+        let pattern = upload::storage(ctx, "rsm_pattern", &pattern);
+        let out = color_buffer(ctx, "rsm_indirect", gb.pixel_count());
+        let ms = self.gather.run(
+            ctx,
+            &[
+                Binding::Buffer(&params),
+                Binding::Texture(&gb.position),
+                Binding::Texture(&gb.normal),
+                Binding::Texture(&gb.albedo),
+                Binding::Buffer(&position),
+                Binding::Buffer(&normal),
+                Binding::Buffer(&flux),
+                Binding::Buffer(&matrices),
+                Binding::Buffer(&pattern),
+                Binding::Buffer(&out),
+            ],
+            gb.width,
+            gb.height,
+            None,
+        )?;
+        Ok((read_color(ctx, gb, &out)?, ms))
     }
 
     fn draw(

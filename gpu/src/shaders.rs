@@ -91,6 +91,11 @@ pub fn rsm() -> String {
     include_str!("../shaders/rsm.wgsl").to_string()
 }
 
+/// Indirect light from RSMs, exhaustive or gathered (`shaders/rsm_gather.wgsl`).
+pub fn rsm_gather() -> String {
+    [SCREEN, include_str!("../shaders/rsm_gather.wgsl")].concat()
+}
+
 /// The hash-evaluation compute pass (`shaders/hash.wgsl`).
 pub fn hash() -> String {
     [HASH, include_str!("../shaders/hash.wgsl")].concat()
@@ -112,6 +117,7 @@ pub fn all() -> Vec<(&'static str, String)> {
         ("shadow_depth", shadow_depth()),
         ("direct_lights", direct_lights()),
         ("rsm", rsm()),
+        ("rsm_gather", rsm_gather()),
     ]
 }
 

@@ -26,7 +26,7 @@ pub struct SsdoRun {
     pub blur_ms: Option<f64>,
 }
 
-fn color_buffer(ctx: &GpuContext, label: &str, pixels: usize) -> wgpu::Buffer {
+pub(crate) fn color_buffer(ctx: &GpuContext, label: &str, pixels: usize) -> wgpu::Buffer {
     ctx.device.create_buffer(&wgpu::BufferDescriptor {
         label: Some(label),
         size: (pixels.max(1) * 16) as u64,

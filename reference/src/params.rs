@@ -186,6 +186,25 @@ gpu_params! {
 }
 
 gpu_params! {
+    /// RSM gathering or exhaustive evaluation (`ssgi_reference::rsm::{gather, exhaustive}`).
+    pub struct RsmGatherParams {
+        /// Columns of the camera's view → world matrix.
+        pub inv_view_x: [f32; 4],
+        pub inv_view_y: [f32; 4],
+        pub inv_view_z: [f32; 4],
+        pub inv_view_w: [f32; 4],
+        /// (width, height) of the image in zw.
+        pub image: [f32; 4],
+        pub view_count: u32,
+        /// Side of every map, texels.
+        pub size: u32,
+        pub samples: u32,
+        /// 0: exhaustive (every texel); 1: gather with the pattern.
+        pub mode: u32,
+    }
+}
+
+gpu_params! {
     /// The geometry-aware blur (`ssgi_reference::ao::blur`).
     pub struct BlurParams {
         pub depth_threshold: f32,
