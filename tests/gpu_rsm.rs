@@ -118,8 +118,8 @@ fn rsm_indirect_parity() {
         ..Default::default()
     };
     for scene in [
-        common::shipped("cornell-box", 64, 64),
-        common::shipped("courtyard", 64, 48),
+        common::shipped("cornell-box", 256, 256),
+        common::shipped("courtyard", 256, 192),
     ] {
         let cam = scene.matrices().unwrap();
         let g = GBuffer::rasterize(&scene.mesh, &cam);

@@ -220,14 +220,15 @@ pub const RSM: Tolerance = Tolerance {
 };
 
 /// Indirect light from the CPU's RSM views, CPU G-buffer on both sides: the same loops in the
-/// same order over the same f32 inputs. Measured (64² images, 32² maps): Cornell box
-/// bit-identical on lavapipe; courtyard max scaled 5.9e-6, p99.9 2.9e-6 on lavapipe (its
-/// LLVM contracts multiply-adds) and 1e-7 on llvmpipe GL. Bounds ~17× and ~7× above that; the
-/// weakest mutation (one gather sample of 400 dropped) moves a pixel by 1.2e-3 scaled.
+/// same order over the same f32 inputs. Measured (256² Cornell box, 256×192 courtyard, 32²
+/// maps, lavapipe): Cornell box bit-identical; courtyard max scaled 4.3e-5, p99.9 4.1e-6
+/// (lavapipe's LLVM contracts multiply-adds; llvmpipe GL is within 1e-7). Bounds ~7× and ~5×
+/// above that; the weakest mutation (one gather sample of 400 dropped) moves a pixel by
+/// 3.9e-3 scaled.
 pub const RSM_INDIRECT: Tolerance = Tolerance {
     name: "rsm_indirect",
     coverage_fraction: 0.0,
-    channel_max_scaled: &[("R", 1e-4), ("G", 1e-4), ("B", 1e-4)],
+    channel_max_scaled: &[("R", 3e-4), ("G", 3e-4), ("B", 3e-4)],
     channel_p999: &[("R", 2e-5), ("G", 2e-5), ("B", 2e-5)],
     id_fraction: 0.0,
     ids_agree: None,

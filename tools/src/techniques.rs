@@ -9,6 +9,7 @@ use ssgi_gpu::ao::hbao::HbaoPass;
 use ssgi_gpu::ao::ssao::SsaoPass;
 use ssgi_gpu::ao::{AoRun, GpuGBuffer};
 use ssgi_gpu::gbuffer::{GBufferPass, GpuMesh};
+use ssgi_gpu::rsm::RsmPass;
 use ssgi_gpu::shadow::ShadowPass;
 use ssgi_gpu::ssdo::SsdoPass;
 use ssgi_reference::ao::AoImage;
@@ -19,6 +20,7 @@ use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::gbuffer::GBuffer;
 use ssgi_reference::image::Image;
 use ssgi_reference::image::png::Rgb8;
+use ssgi_reference::rsm::{RsmSettings, exhaustive, gather, generate};
 use ssgi_reference::scene::Scene;
 use ssgi_reference::shadow::{ShadowSettings, direct_lights, render_shadow_maps};
 use ssgi_reference::ssdo::{ColorImage, SsdoSettings, ssdo, ssdo_indirect, ssdo_layers};
@@ -45,9 +47,16 @@ pub enum TechniqueName {
     SsdoIndirect,
     /// Direct light from the scene's lights through shadow maps.
     DirectLights,
+    /// One bounce of the lights' light gathered from reflective shadow maps (Dachsbacher and
+    /// Stamminger 2005): a few hundred texels around the receiver's projection, no visibility.
+    RsmGather,
+    /// Every RSM texel of every view a pixel light: the gather's limit without sampling error
+    /// (slow: texels × pixels, so 64² maps by default; not in the report or bench).
+    RsmExhaustive,
 }
 
-pub const ALL: [TechniqueName; 9] = [
+/// The techniques the report and bench run (all but the exhaustive RSM sum).
+pub const ALL: [TechniqueName; 10] = [
     TechniqueName::Ssao,
     TechniqueName::SsaoHemisphere,
     TechniqueName::Hbao,
@@ -57,6 +66,7 @@ pub const ALL: [TechniqueName; 9] = [
     TechniqueName::SsdoTwoLayer,
     TechniqueName::SsdoIndirect,
     TechniqueName::DirectLights,
+    TechniqueName::RsmGather,
 ];
 
 /// What a technique produces.
@@ -107,6 +117,8 @@ pub enum TruthKind {
     DirectEnvironment { finite: bool },
     /// One diffuse bounce of direct light, full visibility.
     OneBounce,
+    /// One diffuse bounce, no visibility between the bounce surface and the receiver.
+    OneBounceNoVis,
     /// Direct light from the scene's lights, exact shadows.
     DirectLights,
 }
@@ -123,6 +135,7 @@ impl TruthKind {
             TruthKind::DirectEnvironment { finite: true } => "direct-environment-r".into(),
             TruthKind::DirectEnvironment { finite: false } => "direct-environment".into(),
             TruthKind::OneBounce => "onebounce".into(),
+            TruthKind::OneBounceNoVis => "onebounce-novis".into(),
             TruthKind::DirectLights => "direct-lights".into(),
         }
     }
@@ -138,6 +151,8 @@ pub enum Technique {
     SsdoTwoLayer(SsdoSettings),
     SsdoIndirect(SsdoSettings, ShadowSettings),
     DirectLights(ShadowSettings),
+    RsmGather(RsmSettings),
+    RsmExhaustive(RsmSettings),
 }
 
 impl TechniqueName {
@@ -152,6 +167,8 @@ impl TechniqueName {
             TechniqueName::SsdoTwoLayer => "ssdo-two-layer",
             TechniqueName::SsdoIndirect => "ssdo-indirect",
             TechniqueName::DirectLights => "direct-lights",
+            TechniqueName::RsmGather => "rsm-gather",
+            TechniqueName::RsmExhaustive => "rsm-exhaustive",
         }
     }
 
@@ -167,6 +184,7 @@ impl TechniqueName {
             | TechniqueName::SsdoTwoLayer
             | TechniqueName::SsdoIndirect => "ssdo",
             TechniqueName::DirectLights => "shadow",
+            TechniqueName::RsmGather | TechniqueName::RsmExhaustive => "rsm",
         }
     }
 }
@@ -192,6 +210,11 @@ impl Technique {
                 Technique::SsdoIndirect(SsdoSettings::default(), ShadowSettings::default())
             }
             TechniqueName::DirectLights => Technique::DirectLights(ShadowSettings::default()),
+            TechniqueName::RsmGather => Technique::RsmGather(RsmSettings::default()),
+            TechniqueName::RsmExhaustive => Technique::RsmExhaustive(RsmSettings {
+                resolution: 64,
+                ..Default::default()
+            }),
         };
         let table = name.table();
         if let Some(toml::Value::Table(entries)) = scene.settings.get(table) {
@@ -232,6 +255,7 @@ impl Technique {
                 s.set(key, value)?
             }
             Technique::DirectLights(s) => s.set(key, value)?,
+            Technique::RsmGather(s) | Technique::RsmExhaustive(s) => s.set(key, value)?,
         }
         Ok(())
     }
@@ -247,6 +271,7 @@ impl Technique {
                 sh.validate()?
             }
             Technique::DirectLights(s) => s.validate()?,
+            Technique::RsmGather(s) | Technique::RsmExhaustive(s) => s.validate()?,
         }
         Ok(())
     }
@@ -257,7 +282,9 @@ impl Technique {
             Technique::Ssdo(_) | Technique::SsdoTwoLayer(_) => {
                 TruthKind::DirectEnvironment { finite: false }
             }
-            Technique::SsdoIndirect(..) => TruthKind::OneBounce,
+            Technique::SsdoIndirect(..) | Technique::RsmGather(_) | Technique::RsmExhaustive(_) => {
+                TruthKind::OneBounce
+            }
             Technique::DirectLights(_) => TruthKind::DirectLights,
             _ => TruthKind::Ao(AoWeight::Cosine, AoFalloff::None),
         }
@@ -279,6 +306,9 @@ impl Technique {
             // lights too: in scenes with lights the bounce of their light is missing.
             Technique::SsdoIndirect(..) => TruthKind::OneBounce,
             Technique::DirectLights(_) => TruthKind::DirectLights,
+            // RSMs carry no visibility for the bounce; their senders are lit by the lights
+            // alone, so in scenes with a sky the sky's bounce is missing too.
+            Technique::RsmGather(_) | Technique::RsmExhaustive(_) => TruthKind::OneBounceNoVis,
         }
     }
 
@@ -307,6 +337,14 @@ impl Technique {
                 let maps = render_shadow_maps(&scene.mesh, &scene.lights, sh);
                 Output::Color(direct_lights(g, cam, &scene.lights, &maps, sh))
             }
+            Technique::RsmGather(s) => {
+                let views = generate(&scene.mesh, &scene.lights, s);
+                Output::Color(gather(g, cam, &views, s))
+            }
+            Technique::RsmExhaustive(s) => {
+                let views = generate(&scene.mesh, &scene.lights, s);
+                Output::Color(exhaustive(g, cam, &views))
+            }
         })
     }
 }
@@ -318,6 +356,7 @@ pub struct GpuTechniques {
     gtao: GtaoPass,
     ssdo: SsdoPass,
     shadow: ShadowPass,
+    rsm: RsmPass,
     gbuffer: GBufferPass,
 }
 
@@ -329,6 +368,7 @@ impl GpuTechniques {
             gtao: GtaoPass::new(ctx)?,
             ssdo: SsdoPass::new(ctx)?,
             shadow: ShadowPass::new(ctx)?,
+            rsm: RsmPass::new(ctx)?,
             gbuffer: GBufferPass::new(ctx)?,
         })
     }
@@ -403,6 +443,20 @@ impl GpuTechniques {
                     self.shadow
                         .direct(ctx, gb, cam, &scene.lights, &maps, sh, timer)?;
                 (Output::Color(image), ms)
+            }
+            Technique::RsmGather(s) | Technique::RsmExhaustive(s) => {
+                // The maps are rendered on the GPU, read back and uploaded as storage buffers
+                // for the gather (a renderer would keep them resident): the time is the
+                // generation's wall time plus the gather pass's.
+                let start = std::time::Instant::now();
+                let gpu_mesh = GpuMesh::upload(ctx, &scene.mesh);
+                let views = self
+                    .rsm
+                    .generate(ctx, &scene.mesh, &gpu_mesh, &scene.lights, s)?;
+                let generate_ms = start.elapsed().as_secs_f64() * 1e3;
+                let all = matches!(t, Technique::RsmExhaustive(_));
+                let (image, ms) = self.rsm.indirect(ctx, gb, cam, &views, s, all)?;
+                (Output::Color(image), generate_ms + ms)
             }
         })
     }

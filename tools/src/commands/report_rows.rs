@@ -148,6 +148,17 @@ impl<'a> Truths<'a> {
                     bounce_truth(self.scene, &tracer, &g, &cam, &s, Visibility::Full, &|_| {})?
                         .to_image()
                 }
+                TruthKind::OneBounceNoVis => {
+                    let cam = self.scene.matrices()?;
+                    let g = GBuffer::rasterize(&self.scene.mesh, &cam);
+                    let tracer = Tracer::build(&self.scene.mesh);
+                    let s = AoTruthSettings {
+                        radius: f32::INFINITY,
+                        ..self.base
+                    };
+                    bounce_truth(self.scene, &tracer, &g, &cam, &s, Visibility::None, &|_| {})?
+                        .to_image()
+                }
                 TruthKind::DirectLights => {
                     let cam = self.scene.matrices()?;
                     let g = GBuffer::rasterize(&self.scene.mesh, &cam);
@@ -190,7 +201,11 @@ pub fn technique_rows(
     for name in ALL {
         // Every technique with a radius uses the report's (the truths' R).
         let sets = match name {
-            TechniqueName::DirectLights => vec![],
+            TechniqueName::DirectLights
+            | TechniqueName::RsmGather
+            | TechniqueName::RsmExhaustive => {
+                vec![]
+            }
             _ => vec![format!("radius={}", truths.base.radius)],
         };
         let t = Technique::configure(name, scene, &sets)?;
