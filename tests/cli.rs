@@ -930,7 +930,8 @@ fn report_has_a_row_per_technique() {
             "ssdo-marched",
             "ssdo-two-layer",
             "ssdo-indirect",
-            "direct-lights"
+            "direct-lights",
+            "rsm-gather"
         ]
     );
     for r in rows {

@@ -154,8 +154,8 @@ impl From<Falloff> for ssgi_reference::truth::ao::AoFalloff {
 /// The scene and its resolution.
 #[derive(Args, Debug, Clone)]
 pub struct SceneArgs {
-    /// A scene file, or the name of a scene in scenes/ (cornell-box, courtyard, plane, slab,
-    /// corner).
+    /// A scene file, or the name of a scene in scenes/ (cornell-box, cornell-box-dark,
+    /// courtyard, plane, slab, corner, red-green).
     #[arg(long)]
     pub scene: String,
     /// Override the scene's image width.
