@@ -75,6 +75,40 @@ fn error_split_on_the_cornell_box() {
         visibility.rmse,
         visibility.bias
     );
+    // Measured (40² image, 64² maps, 1024 rays per pixel): means 0.0439 (one bounce), 0.0499
+    // (no visibility), 0.0495 (exhaustive), 0.0212 (gathered, radius 0.3).
+    // Visibility only removes light, by far more than the truths' noise.
+    assert!(
+        visibility.bias > 0.003,
+        "visibility bias {}",
+        visibility.bias
+    );
+    // The exhaustive sum converges to the visibility-free integral: what is left is the
+    // texels' discretisation, small next to the signal.
+    let signal = mean(&novis);
+    assert!(
+        discretisation.bias.abs() < 0.03 * signal,
+        "{discretisation:?}"
+    );
+    assert!(
+        discretisation.rmse_noise_corrected.unwrap() < 0.2 * signal,
+        "{discretisation:?}"
+    );
+    // The disk misses every texel outside it (the weights are unbiased inside), so the gather
+    // is darker than the exhaustive sum, and a wider disk misses less.
+    assert!(sampling.bias < -0.1 * signal, "{sampling:?}");
+    let wider = RsmSettings {
+        radius: 0.5,
+        ..settings
+    };
+    let wider_bias = compare(&full, &gather(&g, &cam, &views, &wider).to_image())
+        .unwrap()
+        .bias;
+    assert!(
+        sampling.bias < wider_bias && wider_bias < 0.0,
+        "radius 0.3 bias {}, radius 0.5 bias {wider_bias}",
+        sampling.bias
+    );
 }
 
 #[test]

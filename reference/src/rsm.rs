@@ -54,7 +54,12 @@ pub struct RsmSettings {
     pub resolution: u32,
     /// Pixel lights gathered per receiver (default 400).
     pub samples: u32,
-    /// Gathering radius, as a fraction of the map's side (default 0.1).
+    /// Gathering radius, as a fraction of the map's side (default 0.5). Measured on
+    /// `cornell-box-dark` (128² image, 128² map, 400 samples), error against the exhaustive
+    /// sum: radius 0.1 → RMSE 0.057, bias −0.042 (the walls' texels lie far from the floor's
+    /// projection and are never gathered); 0.3 → 0.035, −0.026; 0.5 → 0.016, −0.009;
+    /// 0.7 → 0.011, −0.003. 0.5 keeps the pattern denser near the centre while reaching most
+    /// of a light's map.
     pub radius: f32,
 }
 
@@ -63,7 +68,7 @@ impl Default for RsmSettings {
         RsmSettings {
             resolution: 256,
             samples: 400,
-            radius: 0.1,
+            radius: 0.5,
         }
     }
 }

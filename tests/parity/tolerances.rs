@@ -224,7 +224,7 @@ pub const RSM: Tolerance = Tolerance {
 /// maps, lavapipe): Cornell box bit-identical; courtyard max scaled 4.3e-5, p99.9 4.1e-6
 /// (lavapipe's LLVM contracts multiply-adds; llvmpipe GL is within 1e-7). Bounds ~7× and ~5×
 /// above that; the weakest mutation (one gather sample of 400 dropped) moves a pixel by
-/// 3.9e-3 scaled.
+/// 2.4e-3 scaled (courtyard, radius 0.5).
 pub const RSM_INDIRECT: Tolerance = Tolerance {
     name: "rsm_indirect",
     coverage_fraction: 0.0,
