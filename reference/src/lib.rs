@@ -18,6 +18,7 @@ pub mod metrics;
 pub mod params;
 pub mod raster;
 pub mod rsm;
+pub mod rsm_lowres;
 pub mod sampling;
 pub mod scene;
 pub mod shadow;

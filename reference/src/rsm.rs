@@ -222,36 +222,48 @@ pub fn gather_pattern(s: &RsmSettings) -> Vec<[f32; 4]> {
 /// projection into each view (see [`gather_pattern`]).
 pub fn gather(g: &GBuffer, cam: &CameraMatrices, views: &[RsmView], s: &RsmSettings) -> ColorImage {
     let pattern = gather_pattern(s);
-    let size = s.resolution as f32;
     ColorImage::from_fn(g, |_, _, k| {
         let x = cam.to_world_point(g.position[k]);
         let n = cam.to_world_dir(g.normal[k]).normalize();
-        let mut e = Vec3::ZERO;
-        for v in views {
-            // The pattern is centred on the receiver's projection into the map, clamped to the
-            // map; a receiver behind the light (a ceiling above a spot) has no projection and
-            // gathers around the map's centre.
-            let c = v.view.view_proj * x.extend(1.0);
-            let centre = if c.w > 0.0 {
-                Vec2::new(
-                    (c.x / c.w * 0.5 + 0.5) * size,
-                    (0.5 - c.y / c.w * 0.5) * size,
-                )
-                .clamp(Vec2::ZERO, Vec2::splat(size))
-            } else {
-                Vec2::splat(0.5 * size)
-            };
-            for p in &pattern {
-                let q = (centre + Vec2::new(p[0], p[1])).floor();
-                if q.x < 0.0 || q.y < 0.0 || q.x >= size || q.y >= size {
-                    continue;
-                }
-                let t = &v.texels[q.y as usize * s.resolution as usize + q.x as usize];
-                e += pixel_light(t, x, n) * p[2];
-            }
-        }
-        g.albedo[k] * std::f32::consts::FRAC_1_PI * e
+        g.albedo[k] * std::f32::consts::FRAC_1_PI * gather_at(x, n, views, &pattern, s)
     })
+}
+
+/// Σ_i w_i E_{p_i}(x, n) over the pattern in every view: the gathered irradiance at one
+/// receiver (world position and unit normal), before ρ/π.
+pub fn gather_at(
+    x: Vec3,
+    n: Vec3,
+    views: &[RsmView],
+    pattern: &[[f32; 4]],
+    s: &RsmSettings,
+) -> Vec3 {
+    let size = s.resolution as f32;
+    let mut e = Vec3::ZERO;
+    for v in views {
+        // The pattern is centred on the receiver's projection into the map, clamped to the
+        // map; a receiver behind the light (a ceiling above a spot) has no projection and
+        // gathers around the map's centre.
+        let c = v.view.view_proj * x.extend(1.0);
+        let centre = if c.w > 0.0 {
+            Vec2::new(
+                (c.x / c.w * 0.5 + 0.5) * size,
+                (0.5 - c.y / c.w * 0.5) * size,
+            )
+            .clamp(Vec2::ZERO, Vec2::splat(size))
+        } else {
+            Vec2::splat(0.5 * size)
+        };
+        for p in pattern {
+            let q = (centre + Vec2::new(p[0], p[1])).floor();
+            if q.x < 0.0 || q.y < 0.0 || q.x >= size || q.y >= size {
+                continue;
+            }
+            let t = &v.texels[q.y as usize * s.resolution as usize + q.x as usize];
+            e += pixel_light(t, x, n) * p[2];
+        }
+    }
+    e
 }
 
 /// The parameter block of one RSM view for the GPU twin.

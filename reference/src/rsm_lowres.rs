@@ -1,0 +1,178 @@
+//! RSM gathering at low resolution with interpolation: the speed-up of Dachsbacher and
+//! Stamminger 2005 (section 4, "screen-space interpolation").
+//!
+//! Indirect irradiance varies slowly over smooth surfaces, so it is gathered
+//! ([`crate::rsm::gather_at`]) only at a coarse grid of samples, one per `factor × factor`
+//! block (the block's centre pixel, (i f + ⌊f/2⌋, j f + ⌊f/2⌋), clamped to the image). A
+//! full-resolution pixel at x takes its four surrounding samples (low-res coordinate
+//! u = (x − ⌊f/2⌋) / f, split in integers into the index ⌊u⌋ and the weight frac(u), clamped
+//! at the borders) and checks each for suitability:
+//!
+//!   suitable(s) ⇔ s covered, |n · (p_s − p)| ≤ τ_p · z, n_s · n ≥ τ_n
+//!
+//! (view-space positions and normals, z the pixel's linear depth): the sample lies on the
+//! pixel's plane, within a fraction of the depth, and faces the same way. If all four are suitable
+//! the irradiance is their bilinear blend, E = Σ w_s E_s; otherwise, at a discontinuity, the
+//! pixel is gathered at full resolution. The radiance is ρ/π E with the pixel's own albedo
+//! (irradiance, not radiance, is interpolated, so texture detail survives). The paper keeps
+//! the pixels that fail for a second pass; we follow it, and count them.
+
+use glam::Vec3;
+
+use crate::ao::{count, parse, positive, unknown};
+use crate::camera::CameraMatrices;
+use crate::gbuffer::GBuffer;
+use crate::rsm::{RsmSettings, RsmView, gather_at, gather_pattern};
+use crate::ssdo::ColorImage;
+
+/// Settings of the low-resolution gather.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LowResSettings {
+    /// Side of the block one sample stands for, pixels (default 4; 1 gathers every pixel).
+    pub factor: u32,
+    /// τ_p: largest distance of the sample from the pixel's tangent plane, as a fraction of the
+    /// pixel's depth (default 0.02).
+    pub position_threshold: f32,
+    /// τ_n: smallest cosine between the sample's and the pixel's normals (default 0.9).
+    pub normal_threshold: f32,
+}
+
+impl Default for LowResSettings {
+    fn default() -> Self {
+        LowResSettings {
+            factor: 4,
+            position_threshold: 0.02,
+            normal_threshold: 0.9,
+        }
+    }
+}
+
+impl LowResSettings {
+    pub fn validate(&self) -> crate::Result<()> {
+        count("rsm.factor", self.factor, 64)?;
+        positive("rsm.position_threshold", self.position_threshold)?;
+        if !(-1.0..=1.0).contains(&self.normal_threshold) {
+            return Err(crate::Error::Setting {
+                name: "rsm.normal_threshold".into(),
+                message: format!("must be a cosine in [-1, 1], got {}", self.normal_threshold),
+            });
+        }
+        Ok(())
+    }
+
+    /// Set one setting by name (`factor`, `position_threshold`, `normal_threshold`).
+    pub fn set(&mut self, key: &str, value: &str) -> crate::Result<()> {
+        let name = format!("rsm.{key}");
+        match key {
+            "factor" => self.factor = parse(&name, value)?,
+            "position_threshold" => self.position_threshold = parse(&name, value)?,
+            "normal_threshold" => self.normal_threshold = parse(&name, value)?,
+            _ => {
+                return Err(unknown(
+                    "rsm",
+                    key,
+                    &["factor", "position_threshold", "normal_threshold"],
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Side of the sample grid for an image of `width × height`.
+    pub fn grid(&self, width: u32, height: u32) -> (u32, u32) {
+        (width.div_ceil(self.factor), height.div_ceil(self.factor))
+    }
+}
+
+/// The pixel sample (i, j) of the grid stands for.
+pub fn sample_pixel(l: &LowResSettings, g: &GBuffer, i: u32, j: u32) -> usize {
+    let x = (i * l.factor + l.factor / 2).min(g.width - 1);
+    let y = (j * l.factor + l.factor / 2).min(g.height - 1);
+    (y * g.width + x) as usize
+}
+
+/// The two samples bracketing pixel column (or row) `x` and the weight of the second.
+pub fn bracket(l: &LowResSettings, x: u32, samples: u32) -> (u32, u32, f32) {
+    let num = x as i64 - (l.factor / 2) as i64;
+    if num < 0 {
+        return (0, 0, 0.0);
+    }
+    let (i0, rem) = (
+        (num / l.factor as i64) as u32,
+        (num % l.factor as i64) as u32,
+    );
+    if i0 + 1 >= samples {
+        return (samples - 1, samples - 1, 0.0);
+    }
+    (i0, i0 + 1, rem as f32 / l.factor as f32)
+}
+
+/// The sample grid's gathered irradiance (zero where the sample pixel is uncovered).
+pub fn gather_samples(
+    g: &GBuffer,
+    cam: &CameraMatrices,
+    views: &[RsmView],
+    s: &RsmSettings,
+    l: &LowResSettings,
+) -> Vec<Vec3> {
+    use rayon::prelude::*;
+    let pattern = gather_pattern(s);
+    let (lw, lh) = l.grid(g.width, g.height);
+    (0..lw * lh)
+        .into_par_iter()
+        .map(|k| {
+            let p = sample_pixel(l, g, k % lw, k / lw);
+            if !g.covered(p) {
+                return Vec3::ZERO;
+            }
+            let x = cam.to_world_point(g.position[p]);
+            let n = cam.to_world_dir(g.normal[p]).normalize();
+            gather_at(x, n, views, &pattern, s)
+        })
+        .collect()
+}
+
+/// Indirect radiance gathered at low resolution and interpolated, refined at full resolution
+/// at discontinuities; also returns how many pixels were refined.
+pub fn gather_interpolated(
+    g: &GBuffer,
+    cam: &CameraMatrices,
+    views: &[RsmView],
+    s: &RsmSettings,
+    l: &LowResSettings,
+) -> (ColorImage, usize) {
+    let samples = gather_samples(g, cam, views, s, l);
+    let pattern = gather_pattern(s);
+    let (lw, lh) = l.grid(g.width, g.height);
+    let refined = std::sync::atomic::AtomicUsize::new(0);
+    let image = ColorImage::from_fn(g, |x, y, k| {
+        let (i0, i1, tx) = bracket(l, x, lw);
+        let (j0, j1, ty) = bracket(l, y, lh);
+        let (p, n) = (g.position[k], g.normal[k]);
+        let reach = l.position_threshold * g.depth[k];
+        let mut e = Vec3::ZERO;
+        let mut all = true;
+        for (i, j, w) in [
+            (i0, j0, (1.0 - tx) * (1.0 - ty)),
+            (i1, j0, tx * (1.0 - ty)),
+            (i0, j1, (1.0 - tx) * ty),
+            (i1, j1, tx * ty),
+        ] {
+            let q = sample_pixel(l, g, i, j);
+            let off_plane = n.dot(g.position[q] - p).abs();
+            if !g.covered(q) || off_plane > reach || g.normal[q].dot(n) < l.normal_threshold {
+                all = false;
+                break;
+            }
+            e += samples[(j * lw + i) as usize] * w;
+        }
+        if !all {
+            refined.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            let xw = cam.to_world_point(p);
+            let nw = cam.to_world_dir(n).normalize();
+            e = gather_at(xw, nw, views, &pattern, s);
+        }
+        g.albedo[k] * std::f32::consts::FRAC_1_PI * e
+    });
+    (image, refined.into_inner())
+}

@@ -1,0 +1,84 @@
+//! Low-resolution RSM gathering with interpolation (`reference::rsm_lowres`): its limits are
+//! the full-resolution gather, and on a real scene it stays close to it while refining only
+//! the discontinuities.
+
+mod common;
+
+use ssgi::reference::gbuffer::GBuffer;
+use ssgi::reference::metrics::compare;
+use ssgi::reference::rsm::{RsmSettings, gather, generate};
+use ssgi::reference::rsm_lowres::{LowResSettings, gather_interpolated};
+
+fn settings() -> RsmSettings {
+    RsmSettings {
+        resolution: 64,
+        ..Default::default()
+    }
+}
+
+#[test]
+fn factor_one_and_impossible_thresholds_are_the_full_gather() {
+    let scene = common::shipped("cornell-box-dark", 48, 48);
+    let cam = scene.matrices().unwrap();
+    let g = GBuffer::rasterize(&scene.mesh, &cam);
+    let s = settings();
+    let views = generate(&scene.mesh, &scene.lights, &s);
+    let full = gather(&g, &cam, &views, &s);
+    // One sample per pixel: each pixel's own sample carries weight 1.
+    let (one, _) = gather_interpolated(
+        &g,
+        &cam,
+        &views,
+        &s,
+        &LowResSettings {
+            factor: 1,
+            ..Default::default()
+        },
+    );
+    assert_eq!(one.value, full.value);
+    // No sample is ever suitable (no cosine reaches 2; validate() would refuse it): every
+    // pixel is refined.
+    let (strict, refined) = gather_interpolated(
+        &g,
+        &cam,
+        &views,
+        &s,
+        &LowResSettings {
+            normal_threshold: 2.0,
+            ..Default::default()
+        },
+    );
+    assert_eq!(refined, g.coverage_count());
+    assert_eq!(strict.value, full.value);
+}
+
+#[test]
+fn interpolation_stays_close_to_the_full_gather() {
+    let scene = common::shipped("cornell-box-dark", 128, 128);
+    let cam = scene.matrices().unwrap();
+    let g = GBuffer::rasterize(&scene.mesh, &cam);
+    let s = settings();
+    let views = generate(&scene.mesh, &scene.lights, &s);
+    let full = gather(&g, &cam, &views, &s).to_image();
+    let l = LowResSettings::default();
+    let (low, refined) = gather_interpolated(&g, &cam, &views, &s, &l);
+    let c = compare(&full, &low.to_image()).unwrap();
+    let fraction = refined as f64 / g.coverage_count() as f64;
+    let mean = {
+        let r = full.f32_channel("R").unwrap();
+        r.iter().map(|&x| x as f64).sum::<f64>() / r.len() as f64
+    };
+    eprintln!(
+        "factor 4: {:.1} % of pixels refined; vs full gather RMSE {:.5}, bias {:+.5}, mean {mean:.4}",
+        100.0 * fraction,
+        c.rmse,
+        c.bias
+    );
+    // Most of the Cornell box is flat walls: few pixels lie at a discontinuity, and the
+    // interpolated irradiance of the rest differs from the gathered one only by the
+    // pattern's noise moving between samples.
+    assert!(fraction > 0.01 && fraction < 0.5, "refined {fraction}");
+    // Measured: 19.8 % refined, RMSE 0.0022 (5.6 % of the mean), bias −0.00003.
+    assert!(c.rmse < 0.1 * mean, "{c:?}");
+    assert!(c.bias.abs() < 0.02 * mean, "{c:?}");
+}
