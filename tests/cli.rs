@@ -931,7 +931,8 @@ fn report_has_a_row_per_technique() {
             "ssdo-two-layer",
             "ssdo-indirect",
             "direct-lights",
-            "rsm-gather"
+            "rsm-gather",
+            "rsm-interpolated"
         ]
     );
     for r in rows {

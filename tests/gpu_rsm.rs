@@ -7,7 +7,7 @@ use glam::Vec3;
 use parity::tolerances::RSM;
 use parity::{assert_mutation_caught, assert_parity, gpu};
 use ssgi::gpu::gbuffer::GpuMesh;
-use ssgi::gpu::rsm::RsmPass;
+use ssgi::gpu::rsm::{RsmIndirect, RsmPass};
 use ssgi::reference::image::{Channel, Image};
 use ssgi::reference::rsm::{RsmSettings, RsmView, generate};
 use ssgi::reference::scene::Light;
@@ -127,7 +127,9 @@ fn rsm_indirect_parity() {
         let views = generate(&scene.mesh, &scene.lights, &s);
         let test = format!("rsm_indirect_{}", scene.name);
         let cpu_all = exhaustive(&g, &cam, &views).to_image();
-        let (gpu_all, _) = pass.indirect(&ctx, &gb, &cam, &views, &s, true).unwrap();
+        let (gpu_all, _) = pass
+            .indirect(&ctx, &gb, &cam, &views, &s, &RsmIndirect::Exhaustive)
+            .unwrap();
         let gpu_all = gpu_all.to_image();
         assert_parity(
             &format!("{test}_exhaustive"),
@@ -137,7 +139,9 @@ fn rsm_indirect_parity() {
             &RSM_INDIRECT,
         );
         let cpu_gather = gather(&g, &cam, &views, &s).to_image();
-        let (gpu_gather, _) = pass.indirect(&ctx, &gb, &cam, &views, &s, false).unwrap();
+        let (gpu_gather, _) = pass
+            .indirect(&ctx, &gb, &cam, &views, &s, &RsmIndirect::Gather)
+            .unwrap();
         assert_parity(
             &format!("{test}_gathered"),
             &ctx.description,
@@ -161,7 +165,9 @@ fn rsm_indirect_parity() {
                     .collect(),
             })
             .collect();
-        let (wrong, _) = pass.indirect(&ctx, &gb, &cam, &brighter, &s, true).unwrap();
+        let (wrong, _) = pass
+            .indirect(&ctx, &gb, &cam, &brighter, &s, &RsmIndirect::Exhaustive)
+            .unwrap();
         assert_mutation_caught(
             &format!("{test}: flux × 1.02"),
             &cpu_all,
@@ -185,7 +191,7 @@ fn rsm_indirect_parity() {
             ),
         ] {
             let (wrong, _) = pass
-                .indirect(&ctx, &gb, &cam, &views, &wrong_s, false)
+                .indirect(&ctx, &gb, &cam, &views, &wrong_s, &RsmIndirect::Gather)
                 .unwrap();
             assert_mutation_caught(
                 &format!("{test}: {what}"),
@@ -193,6 +199,57 @@ fn rsm_indirect_parity() {
                 &wrong.to_image(),
                 &RSM_INDIRECT,
             );
+        }
+    }
+}
+
+/// The low-resolution gather with interpolation (`rsm_lowres`), CPU G-buffer and views on
+/// both sides; the suitability tests compare the same f32 values on both sides.
+#[test]
+fn rsm_interpolated_parity() {
+    use parity::tolerances::RSM_INDIRECT;
+    use ssgi::gpu::ao::GpuGBuffer;
+    use ssgi::reference::gbuffer::GBuffer;
+    use ssgi::reference::rsm_lowres::{LowResSettings, gather_interpolated};
+    let ctx = gpu();
+    let pass = RsmPass::new(&ctx).unwrap();
+    let s = RsmSettings {
+        resolution: 32,
+        ..Default::default()
+    };
+    let l = LowResSettings::default();
+    for scene in [
+        common::shipped("cornell-box", 256, 256),
+        common::shipped("courtyard", 256, 192),
+    ] {
+        let cam = scene.matrices().unwrap();
+        let g = GBuffer::rasterize(&scene.mesh, &cam);
+        let gb = GpuGBuffer::upload(&ctx, &g);
+        let views = generate(&scene.mesh, &scene.lights, &s);
+        let test = format!("rsm_interpolated_{}", scene.name);
+        let cpu = gather_interpolated(&g, &cam, &views, &s, &l).0.to_image();
+        let run = |l: LowResSettings| {
+            pass.indirect(&ctx, &gb, &cam, &views, &s, &RsmIndirect::Interpolated(l))
+                .unwrap()
+                .0
+                .to_image()
+        };
+        assert_parity(&test, &ctx.description, &cpu, &run(l), &RSM_INDIRECT);
+        // Mutations: blocks of 3 instead of 4; the suitability test off (every sample
+        // interpolated, across edges too). (Halving τ_p changes nothing on the Cornell box,
+        // whose surfaces are planes.)
+        for (what, wrong) in [
+            ("factor 3", LowResSettings { factor: 3, ..l }),
+            (
+                "suitability off",
+                LowResSettings {
+                    position_threshold: 1e3,
+                    normal_threshold: -1.0,
+                    ..l
+                },
+            ),
+        ] {
+            assert_mutation_caught(&format!("{test}: {what}"), &cpu, &run(wrong), &RSM_INDIRECT);
         }
     }
 }

@@ -1,6 +1,8 @@
 // Indirect light from reflective shadow maps: twin of ssgi_reference::rsm::{exhaustive,
 // gather} (see it for E_p and the pattern). mode 0 sums every texel of every view, mode 1
-// gathers the pattern around the receiver's (clamped) projection into each view.
+// gathers the pattern around the receiver's (clamped) projection into each view; mode 2
+// gathers the irradiance of the low-resolution sample grid and mode 3 interpolates it (or
+// gathers where the samples are unsuitable): twin of ssgi_reference::rsm_lowres.
 
 const PI: f32 = 3.141592653589793;
 
@@ -14,6 +16,12 @@ struct RsmGatherParams {
     size: u32,
     samples: u32,
     mode: u32,
+    factor: u32,
+    grid_width: u32,
+    grid_height: u32,
+    pad: u32,
+    /// (τ_p, τ_n, 0, 0).
+    thresholds: vec4<f32>,
 }
 
 @group(0) @binding(0) var<uniform> params: RsmGatherParams;
@@ -26,6 +34,7 @@ struct RsmGatherParams {
 @group(0) @binding(7) var<storage, read> view_proj: array<mat4x4<f32>>;
 @group(0) @binding(8) var<storage, read> pattern: array<vec4<f32>>;
 @group(0) @binding(9) var<storage, read_write> radiance: array<vec4<f32>>;
+@group(0) @binding(10) var<storage, read> grid: array<vec4<f32>>;
 
 fn pixel_light(t: u32, x: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
     let d = x - texel_position[t].xyz;
@@ -38,9 +47,90 @@ fn pixel_light(t: u32, x: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
     return texel_flux[t].xyz * ((1.0 / PI) * cos_p * cos_x / (d2 * d2));
 }
 
+fn sum_all(x: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
+    let texels = params.size * params.size;
+    var e = vec3<f32>(0.0);
+    for (var v = 0u; v < params.view_count; v++) {
+        for (var t = 0u; t < texels; t++) {
+            e += pixel_light(v * texels + t, x, n);
+        }
+    }
+    return e;
+}
+
+// Σ_i w_i E_{p_i}(x, n) over the pattern in every view (rsm::gather_at).
+fn gather_at(x: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
+    let texels = params.size * params.size;
+    let side = f32(params.size);
+    var e = vec3<f32>(0.0);
+    for (var v = 0u; v < params.view_count; v++) {
+        let c = view_proj[v] * vec4<f32>(x, 1.0);
+        var centre = vec2<f32>(0.5 * side);
+        if c.w > 0.0 {
+            centre = clamp(vec2<f32>((c.x / c.w * 0.5 + 0.5) * side, (0.5 - c.y / c.w * 0.5) * side), vec2<f32>(0.0), vec2<f32>(side));
+        }
+        for (var i = 0u; i < params.samples; i++) {
+            let p = pattern[i];
+            let q = floor(centre + p.xy);
+            if q.x < 0.0 || q.y < 0.0 || q.x >= side || q.y >= side {
+                continue;
+            }
+            e += pixel_light(v * texels + u32(q.y) * params.size + u32(q.x), x, n) * p.z;
+        }
+    }
+    return e;
+}
+
+fn inv_view() -> mat4x4<f32> {
+    return mat4x4<f32>(params.inv_view_x, params.inv_view_y, params.inv_view_z, params.inv_view_w);
+}
+
+fn world_point(p: vec3<f32>) -> vec3<f32> {
+    return (inv_view() * vec4<f32>(p, 1.0)).xyz;
+}
+
+fn world_normal(n: vec3<f32>) -> vec3<f32> {
+    return normalize((inv_view() * vec4<f32>(n, 0.0)).xyz);
+}
+
+// The pixel the grid sample (i, j) stands for (rsm_lowres::sample_pixel).
+fn sample_pixel(i: u32, j: u32, size: vec2<u32>) -> vec2<i32> {
+    let f = params.factor;
+    return vec2<i32>(vec2<u32>(min(i * f + f / 2u, size.x - 1u), min(j * f + f / 2u, size.y - 1u)));
+}
+
+// (first sample, second sample, weight of the second) around pixel column or row x
+// (rsm_lowres::bracket).
+fn bracket(x: u32, count: u32) -> vec3<f32> {
+    let f = params.factor;
+    if x < f / 2u {
+        return vec3<f32>(0.0, 0.0, 0.0);
+    }
+    let num = x - f / 2u;
+    let i0 = num / f;
+    if i0 + 1u >= count {
+        return vec3<f32>(f32(count - 1u), f32(count - 1u), 0.0);
+    }
+    return vec3<f32>(f32(i0), f32(i0 + 1u), f32(num % f) / f32(f));
+}
+
 @compute @workgroup_size(8, 8)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let size = vec2<u32>(params.image.zw);
+    if params.mode == 2u {
+        // One thread per grid sample: its irradiance, before ρ/π.
+        if id.x >= params.grid_width || id.y >= params.grid_height {
+            return;
+        }
+        let q = sample_pixel(id.x, id.y, size);
+        let pd = load_f32x4(gbuffer_position, q);
+        var e = vec3<f32>(0.0);
+        if pd.w > 0.0 {
+            e = gather_at(world_point(pd.xyz), world_normal(load_f32x4(gbuffer_normal, q).xyz));
+        }
+        radiance[id.y * params.grid_width + id.x] = vec4<f32>(e, 0.0);
+        return;
+    }
     if id.x >= size.x || id.y >= size.y {
         return;
     }
@@ -50,32 +140,34 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         radiance[k] = vec4<f32>(0.0);
         return;
     }
-    let inv_view = mat4x4<f32>(params.inv_view_x, params.inv_view_y, params.inv_view_z, params.inv_view_w);
-    let x = (inv_view * vec4<f32>(pd.xyz, 1.0)).xyz;
-    let n = normalize((inv_view * vec4<f32>(load_f32x4(gbuffer_normal, vec2<i32>(id.xy)).xyz, 0.0)).xyz);
+    let n_view = load_f32x4(gbuffer_normal, vec2<i32>(id.xy)).xyz;
     let albedo = load_f32x4(gbuffer_albedo, vec2<i32>(id.xy)).xyz;
-    let texels = params.size * params.size;
-    let side = f32(params.size);
     var e = vec3<f32>(0.0);
-    for (var v = 0u; v < params.view_count; v++) {
-        if params.mode == 0u {
-            for (var t = 0u; t < texels; t++) {
-                e += pixel_light(v * texels + t, x, n);
+    if params.mode == 0u {
+        e = sum_all(world_point(pd.xyz), world_normal(n_view));
+    } else if params.mode == 1u {
+        e = gather_at(world_point(pd.xyz), world_normal(n_view));
+    } else {
+        let bx = bracket(id.x, params.grid_width);
+        let by = bracket(id.y, params.grid_height);
+        let reach = params.thresholds.x * pd.w;
+        var all = true;
+        for (var c = 0u; c < 4u; c++) {
+            let sx = select(bx.x, bx.y, (c & 1u) == 1u);
+            let sy = select(by.x, by.y, c >= 2u);
+            let wx = select(1.0 - bx.z, bx.z, (c & 1u) == 1u);
+            let wy = select(1.0 - by.z, by.z, c >= 2u);
+            let q = sample_pixel(u32(sx), u32(sy), size);
+            let qd = load_f32x4(gbuffer_position, q);
+            let off_plane = abs(dot(n_view, qd.xyz - pd.xyz));
+            if qd.w <= 0.0 || off_plane > reach || dot(load_f32x4(gbuffer_normal, q).xyz, n_view) < params.thresholds.y {
+                all = false;
+                break;
             }
-        } else {
-            let c = view_proj[v] * vec4<f32>(x, 1.0);
-            var centre = vec2<f32>(0.5 * side);
-            if c.w > 0.0 {
-                centre = clamp(vec2<f32>((c.x / c.w * 0.5 + 0.5) * side, (0.5 - c.y / c.w * 0.5) * side), vec2<f32>(0.0), vec2<f32>(side));
-            }
-            for (var i = 0u; i < params.samples; i++) {
-                let p = pattern[i];
-                let q = floor(centre + p.xy);
-                if q.x < 0.0 || q.y < 0.0 || q.x >= side || q.y >= side {
-                    continue;
-                }
-                e += pixel_light(v * texels + u32(q.y) * params.size + u32(q.x), x, n) * p.z;
-            }
+            e += grid[u32(sy) * params.grid_width + u32(sx)].xyz * (wx * wy);
+        }
+        if !all {
+            e = gather_at(world_point(pd.xyz), world_normal(n_view));
         }
     }
     radiance[k] = vec4<f32>(albedo * (1.0 / PI) * e, 0.0);

@@ -7,6 +7,7 @@ use glam::Vec3;
 use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::params::RsmGatherParams;
 use ssgi_reference::rsm::{RsmSettings, RsmTexel, RsmView, gather_pattern, view_params};
+use ssgi_reference::rsm_lowres::LowResSettings;
 use ssgi_reference::scene::{Light, Mesh};
 use ssgi_reference::shadow::light_views;
 use ssgi_reference::ssdo::ColorImage;
@@ -20,6 +21,17 @@ use crate::ssdo::{color_buffer, read_color};
 use crate::{shaders, upload};
 
 const TARGET: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;
+
+/// How [`RsmPass::indirect`] evaluates the maps.
+#[derive(Clone, Copy, Debug)]
+pub enum RsmIndirect {
+    /// Every texel of every view a pixel light.
+    Exhaustive,
+    /// The gathering pattern at every pixel.
+    Gather,
+    /// The gathering pattern on a low-resolution grid, interpolated (`rsm_lowres`).
+    Interpolated(LowResSettings),
+}
 
 /// The compiled RSM pipelines: generation and gathering.
 pub struct RsmPass {
@@ -120,9 +132,9 @@ impl RsmPass {
         Ok(out)
     }
 
-    /// Indirect radiance at the camera's pixels from `views`: every texel a light when
-    /// `exhaustive`, else the gathering pattern of `s` (twins of `rsm::exhaustive` and
-    /// `rsm::gather`). Returns the image and the pass time, ms (wall time).
+    /// Indirect radiance at the camera's pixels from `views` (twins of `rsm::exhaustive`,
+    /// `rsm::gather` and `rsm_lowres::gather_interpolated`). Returns the image and the
+    /// passes' time, ms (wall time).
     pub fn indirect(
         &self,
         ctx: &GpuContext,
@@ -130,10 +142,18 @@ impl RsmPass {
         cam: &CameraMatrices,
         views: &[RsmView],
         s: &RsmSettings,
-        exhaustive: bool,
+        how: &RsmIndirect,
     ) -> Result<(ColorImage, f64)> {
         let inv = cam.inv_view.to_cols_array_2d();
-        let params = RsmGatherParams {
+        let (factor, (grid_width, grid_height), thresholds) = match how {
+            RsmIndirect::Interpolated(l) => (
+                l.factor,
+                l.grid(gb.width, gb.height),
+                [l.position_threshold, l.normal_threshold, 0.0, 0.0],
+            ),
+            _ => (1, (1, 1), [0.0; 4]),
+        };
+        let block = |mode: u32| RsmGatherParams {
             inv_view_x: inv[0],
             inv_view_y: inv[1],
             inv_view_z: inv[2],
@@ -142,7 +162,12 @@ impl RsmPass {
             view_count: views.len() as u32,
             size: s.resolution,
             samples: s.samples,
-            mode: if exhaustive { 0 } else { 1 },
+            mode,
+            factor,
+            grid_width,
+            grid_height,
+            pad: 0,
+            thresholds,
         };
         let vec4 = |v: Vec3| v.extend(0.0).to_array();
         let texels = |f: &dyn Fn(&RsmTexel) -> Vec3| -> Vec<[f32; 4]> {
@@ -166,31 +191,51 @@ impl RsmPass {
         if pattern.is_empty() {
             pattern.push([0.0; 4]);
         }
-        let params = upload::uniform(ctx, "rsm_gather_params", &params);
         let position = upload::storage(ctx, "rsm_texel_position", &texels(&|t| t.position));
         let normal = upload::storage(ctx, "rsm_texel_normal", &texels(&|t| t.normal));
         let flux = upload::storage(ctx, "rsm_texel_flux", &texels(&|t| t.flux));
         let matrices = upload::storage(ctx, "rsm_view_proj", &matrices);
         let pattern = upload::storage(ctx, "rsm_pattern", &pattern);
         let out = color_buffer(ctx, "rsm_indirect", gb.pixel_count());
-        let ms = self.gather.run(
-            ctx,
-            &[
-                Binding::Buffer(&params),
-                Binding::Texture(&gb.position),
-                Binding::Texture(&gb.normal),
-                Binding::Texture(&gb.albedo),
-                Binding::Buffer(&position),
-                Binding::Buffer(&normal),
-                Binding::Buffer(&flux),
-                Binding::Buffer(&matrices),
-                Binding::Buffer(&pattern),
-                Binding::Buffer(&out),
-            ],
-            gb.width,
-            gb.height,
-            None,
-        )?;
+        let dispatch = |mode: u32, target: &wgpu::Buffer, grid: &wgpu::Buffer, w, h| {
+            let params = upload::uniform(ctx, "rsm_gather_params", &block(mode));
+            self.gather.run(
+                ctx,
+                &[
+                    Binding::Buffer(&params),
+                    Binding::Texture(&gb.position),
+                    Binding::Texture(&gb.normal),
+                    Binding::Texture(&gb.albedo),
+                    Binding::Buffer(&position),
+                    Binding::Buffer(&normal),
+                    Binding::Buffer(&flux),
+                    Binding::Buffer(&matrices),
+                    Binding::Buffer(&pattern),
+                    Binding::Buffer(target),
+                    Binding::Buffer(grid),
+                ],
+                w,
+                h,
+                None,
+            )
+        };
+        let ms = match how {
+            RsmIndirect::Exhaustive | RsmIndirect::Gather => {
+                let unused = color_buffer(ctx, "rsm_grid_unused", 1);
+                let mode = if matches!(how, RsmIndirect::Exhaustive) {
+                    0
+                } else {
+                    1
+                };
+                dispatch(mode, &out, &unused, gb.width, gb.height)?
+            }
+            RsmIndirect::Interpolated(_) => {
+                let grid = color_buffer(ctx, "rsm_grid", (grid_width * grid_height) as usize);
+                let unused = color_buffer(ctx, "rsm_grid_unused", 1);
+                dispatch(2, &grid, &unused, grid_width, grid_height)?
+                    + dispatch(3, &out, &grid, gb.width, gb.height)?
+            }
+        };
         Ok((read_color(ctx, gb, &out)?, ms))
     }
 

@@ -199,8 +199,16 @@ gpu_params! {
         /// Side of every map, texels.
         pub size: u32,
         pub samples: u32,
-        /// 0: exhaustive (every texel); 1: gather with the pattern.
+        /// 0: exhaustive (every texel); 1: gather with the pattern; 2: gather the
+        /// low-resolution grid's irradiance; 3: interpolate it (`rsm_lowres`).
         pub mode: u32,
+        /// Low-resolution block side and grid size (modes 2 and 3).
+        pub factor: u32,
+        pub grid_width: u32,
+        pub grid_height: u32,
+        pub pad: u32,
+        /// (τ_p, τ_n, 0, 0).
+        pub thresholds: [f32; 4],
     }
 }
 

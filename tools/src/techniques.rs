@@ -9,7 +9,7 @@ use ssgi_gpu::ao::hbao::HbaoPass;
 use ssgi_gpu::ao::ssao::SsaoPass;
 use ssgi_gpu::ao::{AoRun, GpuGBuffer};
 use ssgi_gpu::gbuffer::{GBufferPass, GpuMesh};
-use ssgi_gpu::rsm::RsmPass;
+use ssgi_gpu::rsm::{RsmIndirect, RsmPass};
 use ssgi_gpu::shadow::ShadowPass;
 use ssgi_gpu::ssdo::SsdoPass;
 use ssgi_reference::ao::AoImage;
@@ -21,6 +21,7 @@ use ssgi_reference::gbuffer::GBuffer;
 use ssgi_reference::image::Image;
 use ssgi_reference::image::png::Rgb8;
 use ssgi_reference::rsm::{RsmSettings, exhaustive, gather, generate};
+use ssgi_reference::rsm_lowres::{LowResSettings, gather_interpolated};
 use ssgi_reference::scene::Scene;
 use ssgi_reference::shadow::{ShadowSettings, direct_lights, render_shadow_maps};
 use ssgi_reference::ssdo::{ColorImage, SsdoSettings, ssdo, ssdo_indirect, ssdo_layers};
@@ -50,13 +51,16 @@ pub enum TechniqueName {
     /// One bounce of the lights' light gathered from reflective shadow maps (Dachsbacher and
     /// Stamminger 2005): a few hundred texels around the receiver's projection, no visibility.
     RsmGather,
+    /// The gather on a low-resolution grid, interpolated where the grid's samples lie on the
+    /// pixel's surface and gathered at full resolution elsewhere (the paper's speed-up).
+    RsmInterpolated,
     /// Every RSM texel of every view a pixel light: the gather's limit without sampling error
     /// (slow: texels × pixels, so 64² maps by default; not in the report or bench).
     RsmExhaustive,
 }
 
 /// The techniques the report and bench run (all but the exhaustive RSM sum).
-pub const ALL: [TechniqueName; 10] = [
+pub const ALL: [TechniqueName; 11] = [
     TechniqueName::Ssao,
     TechniqueName::SsaoHemisphere,
     TechniqueName::Hbao,
@@ -67,6 +71,7 @@ pub const ALL: [TechniqueName; 10] = [
     TechniqueName::SsdoIndirect,
     TechniqueName::DirectLights,
     TechniqueName::RsmGather,
+    TechniqueName::RsmInterpolated,
 ];
 
 /// What a technique produces.
@@ -152,6 +157,7 @@ pub enum Technique {
     SsdoIndirect(SsdoSettings, ShadowSettings),
     DirectLights(ShadowSettings),
     RsmGather(RsmSettings),
+    RsmInterpolated(RsmSettings, LowResSettings),
     RsmExhaustive(RsmSettings),
 }
 
@@ -168,6 +174,7 @@ impl TechniqueName {
             TechniqueName::SsdoIndirect => "ssdo-indirect",
             TechniqueName::DirectLights => "direct-lights",
             TechniqueName::RsmGather => "rsm-gather",
+            TechniqueName::RsmInterpolated => "rsm-interpolated",
             TechniqueName::RsmExhaustive => "rsm-exhaustive",
         }
     }
@@ -184,7 +191,9 @@ impl TechniqueName {
             | TechniqueName::SsdoTwoLayer
             | TechniqueName::SsdoIndirect => "ssdo",
             TechniqueName::DirectLights => "shadow",
-            TechniqueName::RsmGather | TechniqueName::RsmExhaustive => "rsm",
+            TechniqueName::RsmGather
+            | TechniqueName::RsmInterpolated
+            | TechniqueName::RsmExhaustive => "rsm",
         }
     }
 }
@@ -211,6 +220,9 @@ impl Technique {
             }
             TechniqueName::DirectLights => Technique::DirectLights(ShadowSettings::default()),
             TechniqueName::RsmGather => Technique::RsmGather(RsmSettings::default()),
+            TechniqueName::RsmInterpolated => {
+                Technique::RsmInterpolated(RsmSettings::default(), LowResSettings::default())
+            }
             TechniqueName::RsmExhaustive => Technique::RsmExhaustive(RsmSettings {
                 resolution: 64,
                 ..Default::default()
@@ -256,6 +268,10 @@ impl Technique {
             }
             Technique::DirectLights(s) => s.set(key, value)?,
             Technique::RsmGather(s) | Technique::RsmExhaustive(s) => s.set(key, value)?,
+            Technique::RsmInterpolated(s, l) => match key {
+                "factor" | "position_threshold" | "normal_threshold" => l.set(key, value)?,
+                _ => s.set(key, value)?,
+            },
         }
         Ok(())
     }
@@ -272,6 +288,10 @@ impl Technique {
             }
             Technique::DirectLights(s) => s.validate()?,
             Technique::RsmGather(s) | Technique::RsmExhaustive(s) => s.validate()?,
+            Technique::RsmInterpolated(s, l) => {
+                s.validate()?;
+                l.validate()?
+            }
         }
         Ok(())
     }
@@ -282,9 +302,10 @@ impl Technique {
             Technique::Ssdo(_) | Technique::SsdoTwoLayer(_) => {
                 TruthKind::DirectEnvironment { finite: false }
             }
-            Technique::SsdoIndirect(..) | Technique::RsmGather(_) | Technique::RsmExhaustive(_) => {
-                TruthKind::OneBounce
-            }
+            Technique::SsdoIndirect(..)
+            | Technique::RsmGather(_)
+            | Technique::RsmInterpolated(..)
+            | Technique::RsmExhaustive(_) => TruthKind::OneBounce,
             Technique::DirectLights(_) => TruthKind::DirectLights,
             _ => TruthKind::Ao(AoWeight::Cosine, AoFalloff::None),
         }
@@ -308,7 +329,9 @@ impl Technique {
             Technique::DirectLights(_) => TruthKind::DirectLights,
             // RSMs carry no visibility for the bounce; their senders are lit by the lights
             // alone, so in scenes with a sky the sky's bounce is missing too.
-            Technique::RsmGather(_) | Technique::RsmExhaustive(_) => TruthKind::OneBounceNoVis,
+            Technique::RsmGather(_)
+            | Technique::RsmInterpolated(..)
+            | Technique::RsmExhaustive(_) => TruthKind::OneBounceNoVis,
         }
     }
 
@@ -340,6 +363,10 @@ impl Technique {
             Technique::RsmGather(s) => {
                 let views = generate(&scene.mesh, &scene.lights, s);
                 Output::Color(gather(g, cam, &views, s))
+            }
+            Technique::RsmInterpolated(s, l) => {
+                let views = generate(&scene.mesh, &scene.lights, s);
+                Output::Color(gather_interpolated(g, cam, &views, s, l).0)
             }
             Technique::RsmExhaustive(s) => {
                 let views = generate(&scene.mesh, &scene.lights, s);
@@ -444,7 +471,9 @@ impl GpuTechniques {
                         .direct(ctx, gb, cam, &scene.lights, &maps, sh, timer)?;
                 (Output::Color(image), ms)
             }
-            Technique::RsmGather(s) | Technique::RsmExhaustive(s) => {
+            Technique::RsmGather(s)
+            | Technique::RsmInterpolated(s, _)
+            | Technique::RsmExhaustive(s) => {
                 // The maps are rendered on the GPU, read back and uploaded as storage buffers
                 // for the gather (a renderer would keep them resident): the time is the
                 // generation's wall time plus the gather pass's.
@@ -454,8 +483,12 @@ impl GpuTechniques {
                     .rsm
                     .generate(ctx, &scene.mesh, &gpu_mesh, &scene.lights, s)?;
                 let generate_ms = start.elapsed().as_secs_f64() * 1e3;
-                let all = matches!(t, Technique::RsmExhaustive(_));
-                let (image, ms) = self.rsm.indirect(ctx, gb, cam, &views, s, all)?;
+                let how = match t {
+                    Technique::RsmExhaustive(_) => RsmIndirect::Exhaustive,
+                    Technique::RsmInterpolated(_, l) => RsmIndirect::Interpolated(*l),
+                    _ => RsmIndirect::Gather,
+                };
+                let (image, ms) = self.rsm.indirect(ctx, gb, cam, &views, s, &how)?;
                 (Output::Color(image), generate_ms + ms)
             }
         })

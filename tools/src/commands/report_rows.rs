@@ -203,6 +203,7 @@ pub fn technique_rows(
         let sets = match name {
             TechniqueName::DirectLights
             | TechniqueName::RsmGather
+            | TechniqueName::RsmInterpolated
             | TechniqueName::RsmExhaustive => {
                 vec![]
             }
