@@ -171,7 +171,7 @@ pub fn generate(mesh: &Mesh, lights: &[Light], s: &RsmSettings) -> Vec<RsmView> 
 
 /// E_p(x, n) of one pixel light (see the module docs).
 #[inline(always)]
-fn pixel_light(t: &RsmTexel, x: Vec3, n: Vec3) -> Vec3 {
+pub fn pixel_light(t: &RsmTexel, x: Vec3, n: Vec3) -> Vec3 {
     let d = x - t.position;
     let d2 = d.length_squared();
     if d2 <= 0.0 {

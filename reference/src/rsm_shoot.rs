@@ -1,0 +1,175 @@
+//! RSM shooting: virtual point lights (VPLs) taken from the maps and splatted over the screen
+//! with deferred shading, each restricted to the screen rectangle where its contribution
+//! exceeds a cut-off (Dachsbacher and Stamminger 2005, section 5; no occlusion for indirect
+//! light).
+//!
+//! Selection: the map is cut into `stride × stride` blocks and each block gives one VPL, its
+//! texel picked by `pcg4d(block, view, 0x5407)` (stratified jitter) and its flux multiplied by
+//! stride² so that the VPLs' sum estimates the exhaustive sum without bias. Texels that reflect
+//! nothing give no VPL.
+//!
+//! Cut-off: a VPL of flux Φ has intensity at most I₀ = |Φ|/π (along its normal), so the
+//! irradiance it can give at distance d is at most I₀/d². It is splatted only where that
+//! exceeds the fraction c of its value at the reference distance d₀ = 1 m, i.e. within
+//! r = d₀/√c of the VPL (c = 1 % → 10 m, 5 % → 4.5 m, 7 % → 3.8 m; c = 0: everywhere). The
+//! splat covers the screen rectangle of the cube of half-side r around the VPL (the whole
+//! screen when a corner lies behind the eye), and inside the rectangle every pixel gets the
+//! VPL's full E_p (see [`crate::rsm`]) — the rectangle, not the sphere, is what a splat
+//! clips to, so light beyond r inside the rectangle is kept and light outside it is lost.
+//!
+//! The rectangles are computed once on the CPU ([`splat_rects`]) and shared with the GPU
+//! twin, so both backends make the same choice; the per-pixel sum runs over the VPLs in index
+//! order on both sides.
+
+use glam::Vec3;
+
+use crate::ao::{count, parse, unknown};
+use crate::camera::CameraMatrices;
+use crate::gbuffer::GBuffer;
+use crate::hash::pcg4d;
+use crate::rsm::{RsmTexel, RsmView, pixel_light};
+use crate::ssdo::ColorImage;
+
+/// Settings of VPL shooting.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ShootSettings {
+    /// Side of the map block one VPL stands for, texels (default 8: 1024 VPLs per 256² map).
+    pub stride: u32,
+    /// c: the cut-off as a fraction of the VPL's irradiance at 1 m (default 0.05; 0 = none).
+    pub cutoff: f32,
+}
+
+impl Default for ShootSettings {
+    fn default() -> Self {
+        ShootSettings {
+            stride: 8,
+            cutoff: 0.05,
+        }
+    }
+}
+
+impl ShootSettings {
+    pub fn validate(&self) -> crate::Result<()> {
+        count("rsm.stride", self.stride, 4096)?;
+        if !(self.cutoff >= 0.0 && self.cutoff <= 1.0) {
+            return Err(crate::Error::Setting {
+                name: "rsm.cutoff".into(),
+                message: format!("must be a fraction in [0, 1], got {}", self.cutoff),
+            });
+        }
+        Ok(())
+    }
+
+    /// Set one setting by name (`stride`, `cutoff`).
+    pub fn set(&mut self, key: &str, value: &str) -> crate::Result<()> {
+        let name = format!("rsm.{key}");
+        match key {
+            "stride" => self.stride = parse(&name, value)?,
+            "cutoff" => self.cutoff = parse(&name, value)?,
+            _ => return Err(unknown("rsm", key, &["stride", "cutoff"])),
+        }
+        Ok(())
+    }
+
+    /// r = 1 m / √c, infinite without a cut-off.
+    pub fn radius(&self) -> f32 {
+        if self.cutoff > 0.0 {
+            1.0 / self.cutoff.sqrt()
+        } else {
+            f32::INFINITY
+        }
+    }
+}
+
+/// One VPL per block of every view (see the module docs).
+pub fn select_vpls(views: &[RsmView], s: &ShootSettings) -> Vec<RsmTexel> {
+    let mut out = Vec::new();
+    for (v, view) in views.iter().enumerate() {
+        let n = view.view.width;
+        let blocks = n.div_ceil(s.stride);
+        for by in 0..blocks {
+            for bx in 0..blocks {
+                let h = pcg4d([bx, by, v as u32, 0x5407]);
+                let x = (bx * s.stride + h[0] % s.stride).min(n - 1);
+                let y = (by * s.stride + h[1] % s.stride).min(n - 1);
+                let t = view.texels[(y * n + x) as usize];
+                if t.flux == Vec3::ZERO {
+                    continue;
+                }
+                out.push(RsmTexel {
+                    flux: t.flux * (s.stride * s.stride) as f32,
+                    ..t
+                });
+            }
+        }
+    }
+    out
+}
+
+/// Each VPL's splat rectangle [x0, y0, x1, y1] in pixels, inclusive (x0 > x1: empty).
+pub fn splat_rects(vpls: &[RsmTexel], cam: &CameraMatrices, s: &ShootSettings) -> Vec<[u32; 4]> {
+    let (w, h) = (cam.width, cam.height);
+    let full = [0, 0, w - 1, h - 1];
+    let r = s.radius();
+    vpls.iter()
+        .map(|t| {
+            if !r.is_finite() {
+                return full;
+            }
+            let (mut lo, mut hi) = (
+                glam::Vec2::splat(f32::INFINITY),
+                glam::Vec2::splat(-f32::INFINITY),
+            );
+            for k in 0..8 {
+                let corner = t.position
+                    + Vec3::new(
+                        if k & 1 == 0 { -r } else { r },
+                        if k & 2 == 0 { -r } else { r },
+                        if k & 4 == 0 { -r } else { r },
+                    );
+                let c = cam.to_clip(corner);
+                if c.w <= 1e-6 {
+                    return full;
+                }
+                let p = glam::Vec2::new(
+                    (c.x / c.w * 0.5 + 0.5) * w as f32,
+                    (0.5 - c.y / c.w * 0.5) * h as f32,
+                );
+                lo = lo.min(p);
+                hi = hi.max(p);
+            }
+            if hi.x < 0.0 || hi.y < 0.0 || lo.x >= w as f32 || lo.y >= h as f32 {
+                return [1, 1, 0, 0];
+            }
+            let clamp = |v: f32, n: u32| (v.max(0.0).floor() as u32).min(n - 1);
+            [
+                clamp(lo.x, w),
+                clamp(lo.y, h),
+                clamp(hi.x, w),
+                clamp(hi.y, h),
+            ]
+        })
+        .collect()
+}
+
+/// Indirect radiance from the VPLs, each added where its rectangle covers the pixel.
+pub fn shoot(
+    g: &GBuffer,
+    cam: &CameraMatrices,
+    views: &[RsmView],
+    s: &ShootSettings,
+) -> ColorImage {
+    let vpls = select_vpls(views, s);
+    let rects = splat_rects(&vpls, cam, s);
+    ColorImage::from_fn(g, |i, j, k| {
+        let x = cam.to_world_point(g.position[k]);
+        let n = cam.to_world_dir(g.normal[k]).normalize();
+        let mut e = Vec3::ZERO;
+        for (t, r) in vpls.iter().zip(&rects) {
+            if i >= r[0] && i <= r[2] && j >= r[1] && j <= r[3] {
+                e += pixel_light(t, x, n);
+            }
+        }
+        g.albedo[k] * std::f32::consts::FRAC_1_PI * e
+    })
+}

@@ -1,0 +1,91 @@
+//! VPL shooting from RSMs (`reference::rsm_shoot`): without cut-off and with one VPL per
+//! texel it is the exhaustive sum; the cut-off only removes light; stratified VPLs estimate
+//! the exhaustive sum without bias.
+
+mod common;
+
+use ssgi::reference::gbuffer::GBuffer;
+use ssgi::reference::metrics::compare;
+use ssgi::reference::rsm::{RsmSettings, exhaustive, generate};
+use ssgi::reference::rsm_shoot::{ShootSettings, shoot};
+
+fn mean(img: &ssgi::reference::image::Image) -> f64 {
+    let r = img.f32_channel("R").unwrap();
+    r.iter().map(|&x| x as f64).sum::<f64>() / r.len() as f64
+}
+
+#[test]
+fn every_texel_without_cutoff_is_the_exhaustive_sum() {
+    let scene = common::shipped("cornell-box-dark", 40, 40);
+    let cam = scene.matrices().unwrap();
+    let g = GBuffer::rasterize(&scene.mesh, &cam);
+    let s = RsmSettings {
+        resolution: 32,
+        ..Default::default()
+    };
+    let views = generate(&scene.mesh, &scene.lights, &s);
+    let all = ShootSettings {
+        stride: 1,
+        cutoff: 0.0,
+    };
+    assert_eq!(
+        shoot(&g, &cam, &views, &all).value,
+        exhaustive(&g, &cam, &views).value
+    );
+}
+
+#[test]
+fn the_cutoff_removes_light_and_strided_vpls_are_unbiased() {
+    let scene = common::shipped("courtyard", 96, 72);
+    let cam = scene.matrices().unwrap();
+    let g = GBuffer::rasterize(&scene.mesh, &cam);
+    let s = RsmSettings {
+        resolution: 128,
+        ..Default::default()
+    };
+    let views = generate(&scene.mesh, &scene.lights, &s);
+    let full = exhaustive(&g, &cam, &views).to_image();
+    let none = shoot(
+        &g,
+        &cam,
+        &views,
+        &ShootSettings {
+            cutoff: 0.0,
+            ..Default::default()
+        },
+    );
+    // 256 VPLs (stride 8 on a 128² map) estimate the 16 384-texel sum.
+    let c = compare(&full, &none.to_image()).unwrap();
+    eprintln!(
+        "stride 8, no cut-off vs exhaustive: RMSE {:.4}, bias {:+.5}, mean {:.4}",
+        c.rmse,
+        c.bias,
+        mean(&full)
+    );
+    assert!(c.bias.abs() < 0.05 * mean(&full), "{c:?}");
+    let mut previous = mean(&none.to_image());
+    for cutoff in [0.01, 0.05, 0.07, 0.5] {
+        let cut = shoot(
+            &g,
+            &cam,
+            &views,
+            &ShootSettings {
+                cutoff,
+                ..Default::default()
+            },
+        );
+        // A subset of non-negative terms summed in the same order: never more, pixel by pixel.
+        for (a, b) in cut.value.iter().zip(&none.value) {
+            assert!(a.cmple(*b).all(), "cut-off {cutoff} added light: {a} > {b}");
+        }
+        let m = mean(&cut.to_image());
+        eprintln!(
+            "cut-off {cutoff}: mean {m:.5} (no cut-off {:.5})",
+            mean(&none.to_image())
+        );
+        assert!(m <= previous);
+        previous = m;
+    }
+    // At c = 0.5 (r = 1.4 m) the courtyard's long-range bounce is visibly cut.
+    assert!(previous < 0.95 * mean(&none.to_image()), "{previous}");
+}
