@@ -932,7 +932,8 @@ fn report_has_a_row_per_technique() {
             "ssdo-indirect",
             "direct-lights",
             "rsm-gather",
-            "rsm-interpolated"
+            "rsm-interpolated",
+            "rsm-shoot"
         ]
     );
     for r in rows {

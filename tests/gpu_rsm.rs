@@ -253,3 +253,47 @@ fn rsm_interpolated_parity() {
         }
     }
 }
+
+/// VPL shooting (`rsm_shoot`): the CPU's VPLs and rectangles on both sides, the per-pixel sum
+/// in VPL order on both.
+#[test]
+fn rsm_shoot_parity() {
+    use parity::tolerances::RSM_INDIRECT;
+    use ssgi::gpu::ao::GpuGBuffer;
+    use ssgi::reference::gbuffer::GBuffer;
+    use ssgi::reference::rsm_shoot::{ShootSettings, shoot};
+    let ctx = gpu();
+    let pass = RsmPass::new(&ctx).unwrap();
+    let s = RsmSettings {
+        resolution: 128,
+        ..Default::default()
+    };
+    let sh = ShootSettings::default();
+    for scene in [
+        common::shipped("cornell-box", 128, 128),
+        common::shipped("courtyard", 128, 96),
+    ] {
+        let cam = scene.matrices().unwrap();
+        let g = GBuffer::rasterize(&scene.mesh, &cam);
+        let gb = GpuGBuffer::upload(&ctx, &g);
+        let views = generate(&scene.mesh, &scene.lights, &s);
+        let test = format!("rsm_shoot_{}", scene.name);
+        let cpu = shoot(&g, &cam, &views, &sh).to_image();
+        let run = |sh: ShootSettings| {
+            pass.indirect(&ctx, &gb, &cam, &views, &s, &RsmIndirect::Shoot(sh))
+                .unwrap()
+                .0
+                .to_image()
+        };
+        assert_parity(&test, &ctx.description, &cpu, &run(sh), &RSM_INDIRECT);
+        // Mutations: another VPL stride; a 7 % cut-off for 5 % (the courtyard's rectangles
+        // shrink; the 2 m Cornell box lies within both radii, so its mutation is the stride).
+        let mut wrongs = vec![("stride 7", ShootSettings { stride: 7, ..sh })];
+        if scene.name == "courtyard" {
+            wrongs.push(("cut-off 7 %", ShootSettings { cutoff: 0.07, ..sh }));
+        }
+        for (what, wrong) in wrongs {
+            assert_mutation_caught(&format!("{test}: {what}"), &cpu, &run(wrong), &RSM_INDIRECT);
+        }
+    }
+}

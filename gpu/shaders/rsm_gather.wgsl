@@ -2,7 +2,9 @@
 // gather} (see it for E_p and the pattern). mode 0 sums every texel of every view, mode 1
 // gathers the pattern around the receiver's (clamped) projection into each view; mode 2
 // gathers the irradiance of the low-resolution sample grid and mode 3 interpolates it (or
-// gathers where the samples are unsuitable): twin of ssgi_reference::rsm_lowres.
+// gathers where the samples are unsuitable): twin of ssgi_reference::rsm_lowres. Mode 4
+// sums the VPLs (in the texel buffers, `samples` of them) whose splat rectangle (in `grid`,
+// as exact f32 integers x0, y0, x1, y1) covers the pixel: twin of rsm_shoot::shoot.
 
 const PI: f32 = 3.141592653589793;
 
@@ -145,6 +147,16 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     var e = vec3<f32>(0.0);
     if params.mode == 0u {
         e = sum_all(world_point(pd.xyz), world_normal(n_view));
+    } else if params.mode == 4u {
+        let x = world_point(pd.xyz);
+        let n = world_normal(n_view);
+        let px = vec2<f32>(id.xy);
+        for (var v = 0u; v < params.samples; v++) {
+            let r = grid[v];
+            if px.x >= r.x && px.x <= r.z && px.y >= r.y && px.y <= r.w {
+                e += pixel_light(v, x, n);
+            }
+        }
     } else if params.mode == 1u {
         e = gather_at(world_point(pd.xyz), world_normal(n_view));
     } else {

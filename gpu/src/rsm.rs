@@ -8,6 +8,7 @@ use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::params::RsmGatherParams;
 use ssgi_reference::rsm::{RsmSettings, RsmTexel, RsmView, gather_pattern, view_params};
 use ssgi_reference::rsm_lowres::LowResSettings;
+use ssgi_reference::rsm_shoot::{ShootSettings, select_vpls, splat_rects};
 use ssgi_reference::scene::{Light, Mesh};
 use ssgi_reference::shadow::light_views;
 use ssgi_reference::ssdo::ColorImage;
@@ -31,6 +32,8 @@ pub enum RsmIndirect {
     Gather,
     /// The gathering pattern on a low-resolution grid, interpolated (`rsm_lowres`).
     Interpolated(LowResSettings),
+    /// VPLs splatted within their cut-off rectangles (`rsm_shoot`).
+    Shoot(ShootSettings),
 }
 
 /// The compiled RSM pipelines: generation and gathering.
@@ -153,6 +156,25 @@ impl RsmPass {
             ),
             _ => (1, (1, 1), [0.0; 4]),
         };
+        // Shooting uploads the selected VPLs in place of the maps' texels, and their splat
+        // rectangles (computed once, on the CPU, for both backends) in the grid binding.
+        let (vpls, rects): (Vec<RsmTexel>, Vec<[f32; 4]>) = match how {
+            RsmIndirect::Shoot(sh) => {
+                let vpls = select_vpls(views, sh);
+                let rects = splat_rects(&vpls, cam, sh)
+                    .iter()
+                    .map(|r| r.map(|v| v as f32))
+                    .collect();
+                (vpls, rects)
+            }
+            _ => (
+                views
+                    .iter()
+                    .flat_map(|v| v.texels.iter().copied())
+                    .collect(),
+                Vec::new(),
+            ),
+        };
         let block = |mode: u32| RsmGatherParams {
             inv_view_x: inv[0],
             inv_view_y: inv[1],
@@ -161,7 +183,10 @@ impl RsmPass {
             image: [0.0, 0.0, gb.width as f32, gb.height as f32],
             view_count: views.len() as u32,
             size: s.resolution,
-            samples: s.samples,
+            samples: match how {
+                RsmIndirect::Shoot(_) => vpls.len() as u32,
+                _ => s.samples,
+            },
             mode,
             factor,
             grid_width,
@@ -171,10 +196,7 @@ impl RsmPass {
         };
         let vec4 = |v: Vec3| v.extend(0.0).to_array();
         let texels = |f: &dyn Fn(&RsmTexel) -> Vec3| -> Vec<[f32; 4]> {
-            let mut out: Vec<[f32; 4]> = views
-                .iter()
-                .flat_map(|v| v.texels.iter().map(|t| vec4(f(t))))
-                .collect();
+            let mut out: Vec<[f32; 4]> = vpls.iter().map(|t| vec4(f(t))).collect();
             if out.is_empty() {
                 out.push([0.0; 4]);
             }
@@ -228,6 +250,14 @@ impl RsmPass {
                     1
                 };
                 dispatch(mode, &out, &unused, gb.width, gb.height)?
+            }
+            RsmIndirect::Shoot(_) => {
+                let mut rects = rects;
+                if rects.is_empty() {
+                    rects.push([1.0, 1.0, 0.0, 0.0]);
+                }
+                let rects = upload::storage(ctx, "rsm_splat_rects", &rects);
+                dispatch(4, &out, &rects, gb.width, gb.height)?
             }
             RsmIndirect::Interpolated(_) => {
                 let grid = color_buffer(ctx, "rsm_grid", (grid_width * grid_height) as usize);

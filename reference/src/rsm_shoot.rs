@@ -152,24 +152,42 @@ pub fn splat_rects(vpls: &[RsmTexel], cam: &CameraMatrices, s: &ShootSettings) -
         .collect()
 }
 
-/// Indirect radiance from the VPLs, each added where its rectangle covers the pixel.
+/// Indirect radiance from the VPLs, each added where its rectangle covers the pixel. Splatted
+/// row by row: a row visits only the VPLs whose rectangle spans it and adds each over its
+/// columns, so the work is the splats' area; every pixel still sums its VPLs in index order.
 pub fn shoot(
     g: &GBuffer,
     cam: &CameraMatrices,
     views: &[RsmView],
     s: &ShootSettings,
 ) -> ColorImage {
+    use rayon::prelude::*;
     let vpls = select_vpls(views, s);
     let rects = splat_rects(&vpls, cam, s);
-    ColorImage::from_fn(g, |i, j, k| {
-        let x = cam.to_world_point(g.position[k]);
-        let n = cam.to_world_dir(g.normal[k]).normalize();
-        let mut e = Vec3::ZERO;
+    let w = g.width as usize;
+    let mut e = vec![Vec3::ZERO; g.len()];
+    e.par_chunks_mut(w).enumerate().for_each(|(j, row)| {
+        let j = j as u32;
+        let receivers: Vec<(Vec3, Vec3)> = (0..w)
+            .map(|i| {
+                let k = j as usize * w + i;
+                (
+                    cam.to_world_point(g.position[k]),
+                    cam.to_world_dir(g.normal[k]).normalize(),
+                )
+            })
+            .collect();
         for (t, r) in vpls.iter().zip(&rects) {
-            if i >= r[0] && i <= r[2] && j >= r[1] && j <= r[3] {
-                e += pixel_light(t, x, n);
+            if j < r[1] || j > r[3] {
+                continue;
+            }
+            for i in r[0]..=r[2] {
+                let (x, n) = receivers[i as usize];
+                row[i as usize] += pixel_light(t, x, n);
             }
         }
-        g.albedo[k] * std::f32::consts::FRAC_1_PI * e
+    });
+    ColorImage::from_fn(g, |_, _, k| {
+        g.albedo[k] * std::f32::consts::FRAC_1_PI * e[k]
     })
 }

@@ -222,7 +222,9 @@ pub const RSM: Tolerance = Tolerance {
 /// Indirect light from the CPU's RSM views, CPU G-buffer on both sides: the same loops in the
 /// same order over the same f32 inputs. Measured (256² Cornell box, 256×192 courtyard, 32²
 /// maps, lavapipe): Cornell box bit-identical; courtyard max scaled 4.3e-5, p99.9 4.1e-6
-/// (lavapipe's LLVM contracts multiply-adds; llvmpipe GL is within 1e-7). Bounds ~7× and ~5×
+/// (lavapipe's LLVM contracts multiply-adds; llvmpipe GL is within 1e-7). VPL shooting
+/// (128×96 courtyard, 128² map): max scaled 1.1e-4, p99.9 4.5e-6 — a VPL next to its receiver
+/// (the 1/d⁴ of E_p) amplifies the rounding most. Bounds ~7× and ~5×
 /// above that; the weakest mutation (one gather sample of 400 dropped) moves a pixel by
 /// 2.4e-3 scaled (courtyard, radius 0.5).
 pub const RSM_INDIRECT: Tolerance = Tolerance {

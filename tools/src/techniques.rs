@@ -22,6 +22,7 @@ use ssgi_reference::image::Image;
 use ssgi_reference::image::png::Rgb8;
 use ssgi_reference::rsm::{RsmSettings, exhaustive, gather, generate};
 use ssgi_reference::rsm_lowres::{LowResSettings, gather_interpolated};
+use ssgi_reference::rsm_shoot::{ShootSettings, shoot};
 use ssgi_reference::scene::Scene;
 use ssgi_reference::shadow::{ShadowSettings, direct_lights, render_shadow_maps};
 use ssgi_reference::ssdo::{ColorImage, SsdoSettings, ssdo, ssdo_indirect, ssdo_layers};
@@ -54,13 +55,15 @@ pub enum TechniqueName {
     /// The gather on a low-resolution grid, interpolated where the grid's samples lie on the
     /// pixel's surface and gathered at full resolution elsewhere (the paper's speed-up).
     RsmInterpolated,
+    /// VPLs from the maps splatted within the screen rectangle of their cut-off radius.
+    RsmShoot,
     /// Every RSM texel of every view a pixel light: the gather's limit without sampling error
     /// (slow: texels × pixels, so 64² maps by default; not in the report or bench).
     RsmExhaustive,
 }
 
 /// The techniques the report and bench run (all but the exhaustive RSM sum).
-pub const ALL: [TechniqueName; 11] = [
+pub const ALL: [TechniqueName; 12] = [
     TechniqueName::Ssao,
     TechniqueName::SsaoHemisphere,
     TechniqueName::Hbao,
@@ -72,6 +75,7 @@ pub const ALL: [TechniqueName; 11] = [
     TechniqueName::DirectLights,
     TechniqueName::RsmGather,
     TechniqueName::RsmInterpolated,
+    TechniqueName::RsmShoot,
 ];
 
 /// What a technique produces.
@@ -158,6 +162,7 @@ pub enum Technique {
     DirectLights(ShadowSettings),
     RsmGather(RsmSettings),
     RsmInterpolated(RsmSettings, LowResSettings),
+    RsmShoot(RsmSettings, ShootSettings),
     RsmExhaustive(RsmSettings),
 }
 
@@ -175,6 +180,7 @@ impl TechniqueName {
             TechniqueName::DirectLights => "direct-lights",
             TechniqueName::RsmGather => "rsm-gather",
             TechniqueName::RsmInterpolated => "rsm-interpolated",
+            TechniqueName::RsmShoot => "rsm-shoot",
             TechniqueName::RsmExhaustive => "rsm-exhaustive",
         }
     }
@@ -193,6 +199,7 @@ impl TechniqueName {
             TechniqueName::DirectLights => "shadow",
             TechniqueName::RsmGather
             | TechniqueName::RsmInterpolated
+            | TechniqueName::RsmShoot
             | TechniqueName::RsmExhaustive => "rsm",
         }
     }
@@ -222,6 +229,9 @@ impl Technique {
             TechniqueName::RsmGather => Technique::RsmGather(RsmSettings::default()),
             TechniqueName::RsmInterpolated => {
                 Technique::RsmInterpolated(RsmSettings::default(), LowResSettings::default())
+            }
+            TechniqueName::RsmShoot => {
+                Technique::RsmShoot(RsmSettings::default(), ShootSettings::default())
             }
             TechniqueName::RsmExhaustive => Technique::RsmExhaustive(RsmSettings {
                 resolution: 64,
@@ -272,6 +282,10 @@ impl Technique {
                 "factor" | "position_threshold" | "normal_threshold" => l.set(key, value)?,
                 _ => s.set(key, value)?,
             },
+            Technique::RsmShoot(s, sh) => match key {
+                "stride" | "cutoff" => sh.set(key, value)?,
+                _ => s.set(key, value)?,
+            },
         }
         Ok(())
     }
@@ -292,6 +306,10 @@ impl Technique {
                 s.validate()?;
                 l.validate()?
             }
+            Technique::RsmShoot(s, sh) => {
+                s.validate()?;
+                sh.validate()?
+            }
         }
         Ok(())
     }
@@ -305,6 +323,7 @@ impl Technique {
             Technique::SsdoIndirect(..)
             | Technique::RsmGather(_)
             | Technique::RsmInterpolated(..)
+            | Technique::RsmShoot(..)
             | Technique::RsmExhaustive(_) => TruthKind::OneBounce,
             Technique::DirectLights(_) => TruthKind::DirectLights,
             _ => TruthKind::Ao(AoWeight::Cosine, AoFalloff::None),
@@ -331,6 +350,7 @@ impl Technique {
             // alone, so in scenes with a sky the sky's bounce is missing too.
             Technique::RsmGather(_)
             | Technique::RsmInterpolated(..)
+            | Technique::RsmShoot(..)
             | Technique::RsmExhaustive(_) => TruthKind::OneBounceNoVis,
         }
     }
@@ -367,6 +387,10 @@ impl Technique {
             Technique::RsmInterpolated(s, l) => {
                 let views = generate(&scene.mesh, &scene.lights, s);
                 Output::Color(gather_interpolated(g, cam, &views, s, l).0)
+            }
+            Technique::RsmShoot(s, sh) => {
+                let views = generate(&scene.mesh, &scene.lights, s);
+                Output::Color(shoot(g, cam, &views, sh))
             }
             Technique::RsmExhaustive(s) => {
                 let views = generate(&scene.mesh, &scene.lights, s);
@@ -473,6 +497,7 @@ impl GpuTechniques {
             }
             Technique::RsmGather(s)
             | Technique::RsmInterpolated(s, _)
+            | Technique::RsmShoot(s, _)
             | Technique::RsmExhaustive(s) => {
                 // The maps are rendered on the GPU, read back and uploaded as storage buffers
                 // for the gather (a renderer would keep them resident): the time is the
@@ -486,6 +511,7 @@ impl GpuTechniques {
                 let how = match t {
                     Technique::RsmExhaustive(_) => RsmIndirect::Exhaustive,
                     Technique::RsmInterpolated(_, l) => RsmIndirect::Interpolated(*l),
+                    Technique::RsmShoot(_, sh) => RsmIndirect::Shoot(*sh),
                     _ => RsmIndirect::Gather,
                 };
                 let (image, ms) = self.rsm.indirect(ctx, gb, cam, &views, s, &how)?;

@@ -204,6 +204,7 @@ pub fn technique_rows(
             TechniqueName::DirectLights
             | TechniqueName::RsmGather
             | TechniqueName::RsmInterpolated
+            | TechniqueName::RsmShoot
             | TechniqueName::RsmExhaustive => {
                 vec![]
             }
