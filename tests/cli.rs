@@ -990,3 +990,49 @@ fn truth_direct_and_one_bounce() {
         assert!(r.iter().any(|&v| v > 0.0), "{q}: all black");
     }
 }
+
+#[test]
+fn lights_only_bounce_is_the_scene_without_its_environment() {
+    let dir = tmp_dir("cli_lights_only");
+    let run = |scene: &str, extra: &[&str], name: &str| -> Vec<f32> {
+        let out = dir.join(name);
+        let mut args = vec![
+            "truth",
+            "--scene",
+            scene,
+            "--width",
+            "16",
+            "--height",
+            "16",
+            "--quantity",
+            "onebounce-novis",
+            "--spp",
+            "4",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        ok(&args);
+        read_exr(&out).unwrap().f32_channel("R").unwrap().to_vec()
+    };
+    let lit = run("cornell-box", &[], "sky.exr");
+    let lights = run("cornell-box", &["--lights-only"], "lights.exr");
+    let dark = run("cornell-box-dark", &[], "dark.exr");
+    assert_eq!(lights, dark);
+    // The sky's bounce is really left out.
+    assert!(lights.iter().sum::<f32>() < lit.iter().sum::<f32>());
+    fails(
+        &[
+            "truth",
+            "--scene",
+            "cornell-box",
+            "--quantity",
+            "onebounce",
+            "--environment-only",
+            "--out",
+            dir.join("x.exr").to_str().unwrap(),
+        ],
+        "--environment-only applies to --quantity direct only",
+        Some(&dir.join("x.exr")),
+    );
+}

@@ -117,8 +117,12 @@ pub struct AoArgs {
     #[arg(long, value_enum, default_value_t = Falloff::None)]
     pub falloff: Falloff,
     /// `direct` only: leave the scene's lights out (the environment alone, what SSDO computes).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "lights_only")]
     pub environment_only: bool,
+    /// `direct`, `onebounce`, `onebounce-novis`: leave the environment out (the lights alone,
+    /// what reflective shadow maps carry).
+    #[arg(long)]
+    pub lights_only: bool,
 }
 
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]

@@ -126,8 +126,9 @@ pub enum TruthKind {
     DirectEnvironment { finite: bool },
     /// One diffuse bounce of direct light, full visibility.
     OneBounce,
-    /// One diffuse bounce, no visibility between the bounce surface and the receiver.
-    OneBounceNoVis,
+    /// One diffuse bounce of the lights alone, no visibility between the bounce surface and
+    /// the receiver (what an RSM converges to).
+    OneBounceNoVisLights,
     /// Direct light from the scene's lights, exact shadows.
     DirectLights,
 }
@@ -144,7 +145,7 @@ impl TruthKind {
             TruthKind::DirectEnvironment { finite: true } => "direct-environment-r".into(),
             TruthKind::DirectEnvironment { finite: false } => "direct-environment".into(),
             TruthKind::OneBounce => "onebounce".into(),
-            TruthKind::OneBounceNoVis => "onebounce-novis".into(),
+            TruthKind::OneBounceNoVisLights => "onebounce-novis-lights".into(),
             TruthKind::DirectLights => "direct-lights".into(),
         }
     }
@@ -346,12 +347,12 @@ impl Technique {
             // lights too: in scenes with lights the bounce of their light is missing.
             Technique::SsdoIndirect(..) => TruthKind::OneBounce,
             Technique::DirectLights(_) => TruthKind::DirectLights,
-            // RSMs carry no visibility for the bounce; their senders are lit by the lights
-            // alone, so in scenes with a sky the sky's bounce is missing too.
+            // RSMs carry no visibility for the bounce and their senders are lit by the lights
+            // alone (the physical truth keeps the sky's bounce).
             Technique::RsmGather(_)
             | Technique::RsmInterpolated(..)
             | Technique::RsmShoot(..)
-            | Technique::RsmExhaustive(_) => TruthKind::OneBounceNoVis,
+            | Technique::RsmExhaustive(_) => TruthKind::OneBounceNoVisLights,
         }
     }
 

@@ -53,6 +53,17 @@ pub struct Scene {
 }
 
 impl Scene {
+    /// The same scene without its environment (black): the light reflective shadow maps
+    /// carry, so that their truths (`onebounce --lights-only`) leave the sky's bounce out.
+    pub fn lights_only(&self) -> Scene {
+        Scene {
+            environment: Environment::Constant {
+                radiance: Vec3::ZERO,
+            },
+            ..self.clone()
+        }
+    }
+
     /// Read a scene file and the mesh it names (relative to the scene file).
     pub fn load(path: &Path) -> Result<Scene> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;

@@ -148,7 +148,7 @@ impl<'a> Truths<'a> {
                     bounce_truth(self.scene, &tracer, &g, &cam, &s, Visibility::Full, &|_| {})?
                         .to_image()
                 }
-                TruthKind::OneBounceNoVis => {
+                TruthKind::OneBounceNoVisLights => {
                     let cam = self.scene.matrices()?;
                     let g = GBuffer::rasterize(&self.scene.mesh, &cam);
                     let tracer = Tracer::build(&self.scene.mesh);
@@ -156,7 +156,8 @@ impl<'a> Truths<'a> {
                         radius: f32::INFINITY,
                         ..self.base
                     };
-                    bounce_truth(self.scene, &tracer, &g, &cam, &s, Visibility::None, &|_| {})?
+                    let scene = self.scene.lights_only();
+                    bounce_truth(&scene, &tracer, &g, &cam, &s, Visibility::None, &|_| {})?
                         .to_image()
                 }
                 TruthKind::DirectLights => {

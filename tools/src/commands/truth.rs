@@ -42,8 +42,19 @@ pub fn run(args: &SceneArgs, quantity: Quantity, ao: &AoArgs, out: &Path) -> Res
         Quantity::Direct | Quantity::Onebounce | Quantity::OnebounceNovis => {
             let sources = if ao.environment_only {
                 DirectSources::EnvironmentOnly
+            } else if ao.lights_only {
+                DirectSources::LightsOnly
             } else {
                 DirectSources::All
+            };
+            if ao.environment_only && quantity != Quantity::Direct {
+                anyhow::bail!("--environment-only applies to --quantity direct only");
+            }
+            // The bounce's senders are lit by the lights alone without the environment.
+            let scene = if ao.lights_only {
+                scene.lights_only()
+            } else {
+                scene
             };
             return truth_light(&scene, quantity, &settings, sources, out);
         }
