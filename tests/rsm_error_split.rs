@@ -4,7 +4,6 @@
 
 mod common;
 
-use common::tmp_dir;
 use ssgi::reference::bvh::Tracer;
 use ssgi::reference::gbuffer::GBuffer;
 use ssgi::reference::metrics::compare;
@@ -15,15 +14,7 @@ use ssgi::reference::truth::bounce::{Visibility, bounce_truth};
 
 /// The Cornell box lit by its spot light alone (no sky, whose bounce an RSM does not carry).
 fn dark_cornell() -> Scene {
-    let dir = tmp_dir("rsm_cornell");
-    let mesh = common::scenes_dir().join("cornell-box.obj");
-    let toml = format!(
-        "mesh = {:?}\n[camera]\neye = [0.0, 1.0, 3.4]\ntarget = [0.0, 1.0, 0.0]\nfov_y_degrees = 40.0\n[image]\nwidth = 40\nheight = 40\n[[lights]]\nkind = \"spot\"\nposition = [0.0, 1.95, 0.0]\ndirection = [0.0, -1.0, 0.0]\ncone_degrees = 70.0\nintensity = [8.0, 8.0, 8.0]\n",
-        mesh.to_str().unwrap()
-    );
-    let path = dir.join("dark.toml");
-    std::fs::write(&path, toml).unwrap();
-    Scene::load(&path).unwrap()
+    common::shipped("cornell-box-dark", 40, 40)
 }
 
 #[test]
