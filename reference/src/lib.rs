@@ -19,6 +19,7 @@ pub mod params;
 pub mod raster;
 pub mod rsm;
 pub mod rsm_lowres;
+pub mod rsm_multires;
 pub mod rsm_shoot;
 pub mod sampling;
 pub mod scene;

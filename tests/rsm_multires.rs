@@ -1,0 +1,98 @@
+//! Multi-resolution splatting (`reference::rsm_multires`): its patches tile the covered
+//! screen, one level is the full-resolution splat, and the default pyramid stays close to it
+//! with far fewer shading points.
+
+mod common;
+
+use ssgi::reference::gbuffer::GBuffer;
+use ssgi::reference::metrics::compare;
+use ssgi::reference::rsm::{RsmSettings, generate};
+use ssgi::reference::rsm_multires::{MultiresSettings, multires, patches};
+use ssgi::reference::rsm_shoot::{ShootSettings, shoot};
+
+fn setup(
+    name: &str,
+    w: u32,
+    h: u32,
+) -> (
+    GBuffer,
+    ssgi::reference::camera::CameraMatrices,
+    Vec<ssgi::reference::rsm::RsmView>,
+) {
+    let scene = common::shipped(name, w, h);
+    let cam = scene.matrices().unwrap();
+    let g = GBuffer::rasterize(&scene.mesh, &cam);
+    let s = RsmSettings {
+        resolution: 64,
+        ..Default::default()
+    };
+    let views = generate(&scene.mesh, &scene.lights, &s);
+    (g, cam, views)
+}
+
+#[test]
+fn patches_tile_the_covered_pixels_once() {
+    let (g, _, _) = setup("courtyard", 100, 75);
+    let mut hits = vec![0u32; g.len()];
+    for p in patches(&g, &MultiresSettings::default()) {
+        let side = 1u32 << p.level;
+        for j in p.y * side..((p.y + 1) * side).min(g.height) {
+            for i in p.x * side..((p.x + 1) * side).min(g.width) {
+                hits[(j * g.width + i) as usize] += 1;
+            }
+        }
+    }
+    for (k, &h) in hits.iter().enumerate() {
+        assert_eq!(h, u32::from(g.covered(k)), "pixel {k}");
+    }
+}
+
+#[test]
+fn one_level_is_the_full_resolution_splat_and_the_pyramid_stays_close() {
+    let (g, cam, views) = setup("cornell-box-dark", 128, 128);
+    let sh = ShootSettings {
+        cutoff: 0.0,
+        ..Default::default()
+    };
+    let full = shoot(&g, &cam, &views, &sh);
+    let flat = MultiresSettings {
+        levels: 0,
+        ..Default::default()
+    };
+    let (one, count) = multires(&g, &cam, &views, &sh, &flat);
+    assert_eq!(count, g.coverage_count());
+    // Same VPLs, same order; the patch normal is renormalised (an ulp apart).
+    for (a, b) in one.value.iter().zip(&full.value) {
+        assert!(
+            (*a - *b).abs().max_element() <= 1e-5 * (1.0 + b.max_element()),
+            "{a} vs {b}"
+        );
+    }
+    let (pyramid, count) = multires(&g, &cam, &views, &sh, &MultiresSettings::default());
+    let c = compare(&full.to_image(), &pyramid.to_image()).unwrap();
+    let mean = full.value.iter().map(|v| v.x as f64).sum::<f64>() / g.coverage_count() as f64;
+    let fraction = count as f64 / g.coverage_count() as f64;
+    eprintln!(
+        "multires: {count} patches for {} pixels ({:.1} %); vs full splat RMSE {:.4}, bias {:+.5}, mean {mean:.4}",
+        g.coverage_count(),
+        100.0 * fraction,
+        c.rmse,
+        c.bias
+    );
+    // Measured: 17.9 % of the pixels as patches, RMSE 0.0102 (20 % of the mean: the full
+    // splat's VPL spikes next to walls are averaged over patches), bias +0.0002.
+    assert!(fraction < 0.35, "{fraction}");
+    assert!(c.rmse < 0.25 * mean, "{c:?}");
+    assert!(c.bias.abs() < 0.03 * mean, "{c:?}");
+    // Refinement is what keeps it close: the same pyramid refined only at coverage edges
+    // (no depth or normal test) is further from the full splat.
+    let coarse = MultiresSettings {
+        depth_threshold: 1e6,
+        normal_threshold: -1.0,
+        ..Default::default()
+    };
+    let (blocky, _) = multires(&g, &cam, &views, &sh, &coarse);
+    let cb = compare(&full.to_image(), &blocky.to_image()).unwrap();
+    eprintln!("without depth/normal refinement: RMSE {:.4}", cb.rmse);
+    assert!(cb.rmse > 1.5 * c.rmse, "{cb:?}");
+}
