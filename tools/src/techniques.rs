@@ -22,6 +22,7 @@ use ssgi_reference::image::Image;
 use ssgi_reference::image::png::Rgb8;
 use ssgi_reference::rsm::{RsmSettings, exhaustive, gather, generate};
 use ssgi_reference::rsm_lowres::{LowResSettings, gather_interpolated};
+use ssgi_reference::rsm_multires::{MultiresSettings, multires};
 use ssgi_reference::rsm_shoot::{ShootSettings, shoot};
 use ssgi_reference::scene::Scene;
 use ssgi_reference::shadow::{ShadowSettings, direct_lights, render_shadow_maps};
@@ -57,6 +58,9 @@ pub enum TechniqueName {
     RsmInterpolated,
     /// VPLs from the maps splatted within the screen rectangle of their cut-off radius.
     RsmShoot,
+    /// The VPLs splatted into a multi-resolution pyramid refined at depth and normal edges
+    /// (Nichols and Wyman 2009; CPU only so far, not in the report or bench).
+    RsmMultires,
     /// Every RSM texel of every view a pixel light: the gather's limit without sampling error
     /// (slow: texels × pixels, so 64² maps by default; not in the report or bench).
     RsmExhaustive,
@@ -164,6 +168,7 @@ pub enum Technique {
     RsmGather(RsmSettings),
     RsmInterpolated(RsmSettings, LowResSettings),
     RsmShoot(RsmSettings, ShootSettings),
+    RsmMultires(RsmSettings, ShootSettings, MultiresSettings),
     RsmExhaustive(RsmSettings),
 }
 
@@ -182,6 +187,7 @@ impl TechniqueName {
             TechniqueName::RsmGather => "rsm-gather",
             TechniqueName::RsmInterpolated => "rsm-interpolated",
             TechniqueName::RsmShoot => "rsm-shoot",
+            TechniqueName::RsmMultires => "rsm-multires",
             TechniqueName::RsmExhaustive => "rsm-exhaustive",
         }
     }
@@ -201,6 +207,7 @@ impl TechniqueName {
             TechniqueName::RsmGather
             | TechniqueName::RsmInterpolated
             | TechniqueName::RsmShoot
+            | TechniqueName::RsmMultires
             | TechniqueName::RsmExhaustive => "rsm",
         }
     }
@@ -234,6 +241,15 @@ impl Technique {
             TechniqueName::RsmShoot => {
                 Technique::RsmShoot(RsmSettings::default(), ShootSettings::default())
             }
+            TechniqueName::RsmMultires => Technique::RsmMultires(
+                RsmSettings::default(),
+                // Every VPL reaches the whole screen.
+                ShootSettings {
+                    cutoff: 0.0,
+                    ..Default::default()
+                },
+                MultiresSettings::default(),
+            ),
             TechniqueName::RsmExhaustive => Technique::RsmExhaustive(RsmSettings {
                 resolution: 64,
                 ..Default::default()
@@ -287,6 +303,11 @@ impl Technique {
                 "stride" | "cutoff" => sh.set(key, value)?,
                 _ => s.set(key, value)?,
             },
+            Technique::RsmMultires(s, sh, m) => match key {
+                "stride" => sh.set(key, value)?,
+                "levels" | "depth_threshold" | "normal_threshold" => m.set(key, value)?,
+                _ => s.set(key, value)?,
+            },
         }
         Ok(())
     }
@@ -311,6 +332,11 @@ impl Technique {
                 s.validate()?;
                 sh.validate()?
             }
+            Technique::RsmMultires(s, sh, m) => {
+                s.validate()?;
+                sh.validate()?;
+                m.validate()?
+            }
         }
         Ok(())
     }
@@ -325,6 +351,7 @@ impl Technique {
             | Technique::RsmGather(_)
             | Technique::RsmInterpolated(..)
             | Technique::RsmShoot(..)
+            | Technique::RsmMultires(..)
             | Technique::RsmExhaustive(_) => TruthKind::OneBounce,
             Technique::DirectLights(_) => TruthKind::DirectLights,
             _ => TruthKind::Ao(AoWeight::Cosine, AoFalloff::None),
@@ -352,6 +379,7 @@ impl Technique {
             Technique::RsmGather(_)
             | Technique::RsmInterpolated(..)
             | Technique::RsmShoot(..)
+            | Technique::RsmMultires(..)
             | Technique::RsmExhaustive(_) => TruthKind::OneBounceNoVisLights,
         }
     }
@@ -392,6 +420,10 @@ impl Technique {
             Technique::RsmShoot(s, sh) => {
                 let views = generate(&scene.mesh, &scene.lights, s);
                 Output::Color(shoot(g, cam, &views, sh))
+            }
+            Technique::RsmMultires(s, sh, m) => {
+                let views = generate(&scene.mesh, &scene.lights, s);
+                Output::Color(multires(g, cam, &views, sh, m).0)
             }
             Technique::RsmExhaustive(s) => {
                 let views = generate(&scene.mesh, &scene.lights, s);
@@ -440,6 +472,9 @@ impl GpuTechniques {
             (Output::Ao(run.image), ms)
         };
         Ok(match t {
+            Technique::RsmMultires(..) => {
+                bail!("rsm-multires has no GPU pass yet: use --backend cpu")
+            }
             Technique::Ssao(s) => ao(self.ssao.run(ctx, gb, cam, s, false, timer)?),
             Technique::Hbao(s) => ao(self.hbao.run(ctx, gb, cam, s, false, timer)?),
             Technique::Gtao(s) => ao(self.gtao.run(ctx, gb, cam, s, false, timer)?),
