@@ -19,6 +19,7 @@ use ssgi_reference::scene::Mesh;
 use crate::ao::GpuGBuffer;
 use crate::context::GpuContext;
 use crate::error::Result;
+use crate::raster_pipeline::{DEPTH_FORMAT, triangle_pipeline};
 use crate::readback::read_texture_u32;
 use crate::timing::GpuTimer;
 use crate::{shaders, upload};
@@ -32,7 +33,6 @@ const TARGETS: [wgpu::TextureFormat; 5] = [
     wgpu::TextureFormat::R32Uint,    // primitive id
 ];
 const TARGET_BYTES: u32 = 4 * 16 + 4;
-const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
 /// A mesh uploaded once: interleaved (position, normal) vertices and per-triangle data.
 pub struct GpuMesh {
@@ -85,63 +85,15 @@ impl GBufferPass {
             ctx.require_render_target(format)?;
         }
         let build = |label: &str, source: String, entry: &str, constants: &[(&str, f64)]| {
-            ctx.scoped(label, || {
-                let module = ctx
-                    .device
-                    .create_shader_module(wgpu::ShaderModuleDescriptor {
-                        label: Some("gbuffer_shader"),
-                        source: wgpu::ShaderSource::Wgsl(source.into()),
-                    });
-                let targets: Vec<Option<wgpu::ColorTargetState>> = TARGETS
-                    .iter()
-                    .map(|&format| {
-                        Some(wgpu::ColorTargetState {
-                            format,
-                            blend: None,
-                            write_mask: wgpu::ColorWrites::ALL,
-                        })
-                    })
-                    .collect();
-                ctx.device
-                .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                    label: Some("gbuffer_pipeline"),
-                    layout: None,
-                    vertex: wgpu::VertexState {
-                        module: &module,
-                        entry_point: Some("vs_main"),
-                        compilation_options: Default::default(),
-                        buffers: &[Some(wgpu::VertexBufferLayout {
-                            array_stride: 24,
-                            step_mode: wgpu::VertexStepMode::Vertex,
-                            attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
-                        })],
-                    },
-                    primitive: wgpu::PrimitiveState {
-                        topology: wgpu::PrimitiveTopology::TriangleList,
-                        cull_mode: None,
-                        ..Default::default()
-                    },
-                    depth_stencil: Some(wgpu::DepthStencilState {
-                        format: DEPTH_FORMAT,
-                        depth_write_enabled: Some(true),
-                        depth_compare: Some(wgpu::CompareFunction::Less),
-                        stencil: Default::default(),
-                        bias: Default::default(),
-                    }),
-                    multisample: Default::default(),
-                    fragment: Some(wgpu::FragmentState {
-                        module: &module,
-                        entry_point: Some(entry),
-                        compilation_options: wgpu::PipelineCompilationOptions {
-                            constants,
-                            ..Default::default()
-                        },
-                        targets: &targets,
-                    }),
-                    multiview_mask: None,
-                    cache: None,
-                })
-            })
+            triangle_pipeline(
+                ctx,
+                label,
+                source,
+                entry,
+                constants,
+                &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
+                &TARGETS,
+            )
         };
         let pipeline = build("gbuffer_pipeline", shaders::gbuffer(), "fs_main", &[])?;
         let peel = build(

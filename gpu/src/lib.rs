@@ -12,6 +12,7 @@ pub mod context;
 pub mod error;
 pub mod gbuffer;
 pub mod hash;
+pub mod raster_pipeline;
 pub mod readback;
 pub mod rsm;
 pub mod shaders;

@@ -17,6 +17,7 @@ use crate::ao::{Binding, ComputePass, GpuGBuffer};
 use crate::context::GpuContext;
 use crate::error::Result;
 use crate::gbuffer::GpuMesh;
+use crate::raster_pipeline::{DEPTH_FORMAT, triangle_pipeline};
 use crate::readback::read_texture_u32;
 use crate::ssdo::{color_buffer, read_color};
 use crate::{shaders, upload};
@@ -45,55 +46,15 @@ pub struct RsmPass {
 impl RsmPass {
     pub fn new(ctx: &GpuContext) -> Result<RsmPass> {
         ctx.require_render_target(TARGET)?;
-        let pipeline = ctx.scoped("rsm_pipeline", || {
-            let module = ctx
-                .device
-                .create_shader_module(wgpu::ShaderModuleDescriptor {
-                    label: Some("rsm_shader"),
-                    source: wgpu::ShaderSource::Wgsl(shaders::rsm().into()),
-                });
-            let target = Some(wgpu::ColorTargetState {
-                format: TARGET,
-                blend: None,
-                write_mask: wgpu::ColorWrites::ALL,
-            });
-            ctx.device
-                .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                    label: Some("rsm_pipeline"),
-                    layout: None,
-                    vertex: wgpu::VertexState {
-                        module: &module,
-                        entry_point: Some("vs_main"),
-                        compilation_options: Default::default(),
-                        buffers: &[Some(wgpu::VertexBufferLayout {
-                            array_stride: 24,
-                            step_mode: wgpu::VertexStepMode::Vertex,
-                            attributes: &wgpu::vertex_attr_array![0 => Float32x3],
-                        })],
-                    },
-                    primitive: wgpu::PrimitiveState {
-                        topology: wgpu::PrimitiveTopology::TriangleList,
-                        cull_mode: None,
-                        ..Default::default()
-                    },
-                    depth_stencil: Some(wgpu::DepthStencilState {
-                        format: wgpu::TextureFormat::Depth32Float,
-                        depth_write_enabled: Some(true),
-                        depth_compare: Some(wgpu::CompareFunction::Less),
-                        stencil: Default::default(),
-                        bias: Default::default(),
-                    }),
-                    multisample: Default::default(),
-                    fragment: Some(wgpu::FragmentState {
-                        module: &module,
-                        entry_point: Some("fs_main"),
-                        compilation_options: Default::default(),
-                        targets: &[target.clone(), target.clone(), target],
-                    }),
-                    multiview_mask: None,
-                    cache: None,
-                })
-        })?;
+        let pipeline = triangle_pipeline(
+            ctx,
+            "rsm_pipeline",
+            shaders::rsm(),
+            "fs_main",
+            &[],
+            &wgpu::vertex_attr_array![0 => Float32x3],
+            &[TARGET; 3],
+        )?;
         Ok(RsmPass {
             pipeline,
             gather: ComputePass::new(ctx, "rsm_gather", shaders::rsm_gather())?,
@@ -298,11 +259,7 @@ impl RsmPass {
                 .iter()
                 .map(|l| texture(l, TARGET, wgpu::TextureUsages::COPY_SRC))
                 .collect();
-            let depth = texture(
-                "rsm_depth",
-                wgpu::TextureFormat::Depth32Float,
-                wgpu::TextureUsages::empty(),
-            );
+            let depth = texture("rsm_depth", DEPTH_FORMAT, wgpu::TextureUsages::empty());
             let views: Vec<wgpu::TextureView> = targets
                 .iter()
                 .map(|t| t.create_view(&Default::default()))

@@ -13,6 +13,7 @@ use crate::ao::{Binding, ComputePass, GpuGBuffer};
 use crate::context::GpuContext;
 use crate::error::Result;
 use crate::gbuffer::GpuMesh;
+use crate::raster_pipeline::{DEPTH_FORMAT, triangle_pipeline};
 use crate::readback::read_buffer;
 use crate::timing::GpuTimer;
 use crate::{shaders, upload};
@@ -58,54 +59,15 @@ pub struct ShadowPass {
 
 impl ShadowPass {
     pub fn new(ctx: &GpuContext) -> Result<ShadowPass> {
-        let depth = ctx.scoped("shadow_depth_pipeline", || {
-            let module = ctx
-                .device
-                .create_shader_module(wgpu::ShaderModuleDescriptor {
-                    label: Some("shadow_depth_shader"),
-                    source: wgpu::ShaderSource::Wgsl(shaders::shadow_depth().into()),
-                });
-            ctx.device
-                .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                    label: Some("shadow_depth_pipeline"),
-                    layout: None,
-                    vertex: wgpu::VertexState {
-                        module: &module,
-                        entry_point: Some("vs_main"),
-                        compilation_options: Default::default(),
-                        buffers: &[Some(wgpu::VertexBufferLayout {
-                            array_stride: 24,
-                            step_mode: wgpu::VertexStepMode::Vertex,
-                            attributes: &wgpu::vertex_attr_array![0 => Float32x3],
-                        })],
-                    },
-                    primitive: wgpu::PrimitiveState {
-                        topology: wgpu::PrimitiveTopology::TriangleList,
-                        cull_mode: None,
-                        ..Default::default()
-                    },
-                    depth_stencil: Some(wgpu::DepthStencilState {
-                        format: wgpu::TextureFormat::Depth32Float,
-                        depth_write_enabled: Some(true),
-                        depth_compare: Some(wgpu::CompareFunction::Less),
-                        stencil: Default::default(),
-                        bias: Default::default(),
-                    }),
-                    multisample: Default::default(),
-                    fragment: Some(wgpu::FragmentState {
-                        module: &module,
-                        entry_point: Some("fs_main"),
-                        compilation_options: Default::default(),
-                        targets: &[Some(wgpu::ColorTargetState {
-                            format: wgpu::TextureFormat::R32Uint,
-                            blend: None,
-                            write_mask: wgpu::ColorWrites::ALL,
-                        })],
-                    }),
-                    multiview_mask: None,
-                    cache: None,
-                })
-        })?;
+        let depth = triangle_pipeline(
+            ctx,
+            "shadow_depth_pipeline",
+            shaders::shadow_depth(),
+            "fs_main",
+            &[],
+            &wgpu::vertex_attr_array![0 => Float32x3],
+            &[wgpu::TextureFormat::R32Uint],
+        )?;
         Ok(ShadowPass {
             depth,
             direct: ComputePass::new(ctx, "direct_lights", shaders::direct_lights())?,
@@ -151,7 +113,7 @@ impl ShadowPass {
                 mip_level_count: 1,
                 sample_count: 1,
                 dimension: wgpu::TextureDimension::D2,
-                format: wgpu::TextureFormat::Depth32Float,
+                format: DEPTH_FORMAT,
                 usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
                 view_formats: &[],
             });
