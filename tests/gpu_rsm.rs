@@ -6,8 +6,10 @@ mod parity;
 use glam::Vec3;
 use parity::tolerances::RSM;
 use parity::{assert_mutation_caught, assert_parity, gpu};
+use ssgi::gpu::ao::GpuGBuffer;
 use ssgi::gpu::gbuffer::GpuMesh;
 use ssgi::gpu::rsm::{RsmIndirect, RsmPass};
+use ssgi::reference::gbuffer::GBuffer;
 use ssgi::reference::image::{Channel, Image};
 use ssgi::reference::rsm::{RsmSettings, RsmView, generate};
 use ssgi::reference::scene::Light;
@@ -59,37 +61,7 @@ fn rsm_generation_parity() {
             );
         }
         // Mutation: the light 2 % brighter.
-        let brighter: Vec<Light> = scene
-            .lights
-            .iter()
-            .map(|l| match *l {
-                Light::Spot {
-                    position,
-                    direction,
-                    cone_degrees,
-                    intensity,
-                } => Light::Spot {
-                    position,
-                    direction,
-                    cone_degrees,
-                    intensity: intensity * 1.02,
-                },
-                Light::Point {
-                    position,
-                    intensity,
-                } => Light::Point {
-                    position,
-                    intensity: intensity * 1.02,
-                },
-                Light::Directional {
-                    direction,
-                    irradiance,
-                } => Light::Directional {
-                    direction,
-                    irradiance: irradiance * 1.02,
-                },
-            })
-            .collect();
+        let brighter: Vec<Light> = scene.lights.iter().map(|l| l.scaled(1.02)).collect();
         let wrong = pass
             .generate(&ctx, &scene.mesh, &mesh, &brighter, &s)
             .unwrap();
@@ -105,11 +77,40 @@ fn rsm_generation_parity() {
 /// The indirect image of the CPU's RSM views, on both sides from the CPU's G-buffer and the
 /// CPU's views: exhaustive (every texel a light) and gathered (the pattern around each
 /// receiver's projection).
+/// One scene of the indirect-light parity tests: the CPU's G-buffer (also uploaded) and the
+/// CPU's RSM views, so that both backends gather from the same inputs.
+struct Case {
+    name: String,
+    cam: ssgi::reference::camera::CameraMatrices,
+    g: GBuffer,
+    gb: GpuGBuffer,
+    views: Vec<RsmView>,
+}
+
+/// The Cornell box and the courtyard at the given sizes.
+fn cases(ctx: &ssgi::gpu::GpuContext, sizes: [(u32, u32); 2], s: &RsmSettings) -> Vec<Case> {
+    [("cornell-box", sizes[0]), ("courtyard", sizes[1])]
+        .into_iter()
+        .map(|(name, (w, h))| {
+            let scene = common::shipped(name, w, h);
+            let cam = scene.matrices().unwrap();
+            let g = GBuffer::rasterize(&scene.mesh, &cam);
+            let gb = GpuGBuffer::upload(ctx, &g);
+            let views = generate(&scene.mesh, &scene.lights, s);
+            Case {
+                name: name.to_string(),
+                cam,
+                g,
+                gb,
+                views,
+            }
+        })
+        .collect()
+}
+
 #[test]
 fn rsm_indirect_parity() {
     use parity::tolerances::RSM_INDIRECT;
-    use ssgi::gpu::ao::GpuGBuffer;
-    use ssgi::reference::gbuffer::GBuffer;
     use ssgi::reference::rsm::{exhaustive, gather};
     let ctx = gpu();
     let pass = RsmPass::new(&ctx).unwrap();
@@ -117,15 +118,15 @@ fn rsm_indirect_parity() {
         resolution: 32,
         ..Default::default()
     };
-    for scene in [
-        common::shipped("cornell-box", 256, 256),
-        common::shipped("courtyard", 256, 192),
-    ] {
-        let cam = scene.matrices().unwrap();
-        let g = GBuffer::rasterize(&scene.mesh, &cam);
-        let gb = GpuGBuffer::upload(&ctx, &g);
-        let views = generate(&scene.mesh, &scene.lights, &s);
-        let test = format!("rsm_indirect_{}", scene.name);
+    for Case {
+        name,
+        cam,
+        g,
+        gb,
+        views,
+    } in cases(&ctx, [(256, 256), (256, 192)], &s)
+    {
+        let test = format!("rsm_indirect_{}", name);
         let cpu_all = exhaustive(&g, &cam, &views).to_image();
         let (gpu_all, _) = pass
             .indirect(&ctx, &gb, &cam, &views, &s, &RsmIndirect::Exhaustive)
@@ -208,8 +209,6 @@ fn rsm_indirect_parity() {
 #[test]
 fn rsm_interpolated_parity() {
     use parity::tolerances::RSM_INDIRECT;
-    use ssgi::gpu::ao::GpuGBuffer;
-    use ssgi::reference::gbuffer::GBuffer;
     use ssgi::reference::rsm_lowres::{LowResSettings, gather_interpolated};
     let ctx = gpu();
     let pass = RsmPass::new(&ctx).unwrap();
@@ -218,15 +217,15 @@ fn rsm_interpolated_parity() {
         ..Default::default()
     };
     let l = LowResSettings::default();
-    for scene in [
-        common::shipped("cornell-box", 256, 256),
-        common::shipped("courtyard", 256, 192),
-    ] {
-        let cam = scene.matrices().unwrap();
-        let g = GBuffer::rasterize(&scene.mesh, &cam);
-        let gb = GpuGBuffer::upload(&ctx, &g);
-        let views = generate(&scene.mesh, &scene.lights, &s);
-        let test = format!("rsm_interpolated_{}", scene.name);
+    for Case {
+        name,
+        cam,
+        g,
+        gb,
+        views,
+    } in cases(&ctx, [(256, 256), (256, 192)], &s)
+    {
+        let test = format!("rsm_interpolated_{}", name);
         let cpu = gather_interpolated(&g, &cam, &views, &s, &l).0.to_image();
         let run = |l: LowResSettings| {
             pass.indirect(&ctx, &gb, &cam, &views, &s, &RsmIndirect::Interpolated(l))
@@ -259,8 +258,6 @@ fn rsm_interpolated_parity() {
 #[test]
 fn rsm_shoot_parity() {
     use parity::tolerances::RSM_INDIRECT;
-    use ssgi::gpu::ao::GpuGBuffer;
-    use ssgi::reference::gbuffer::GBuffer;
     use ssgi::reference::rsm_shoot::{ShootSettings, shoot};
     let ctx = gpu();
     let pass = RsmPass::new(&ctx).unwrap();
@@ -269,15 +266,15 @@ fn rsm_shoot_parity() {
         ..Default::default()
     };
     let sh = ShootSettings::default();
-    for scene in [
-        common::shipped("cornell-box", 128, 128),
-        common::shipped("courtyard", 128, 96),
-    ] {
-        let cam = scene.matrices().unwrap();
-        let g = GBuffer::rasterize(&scene.mesh, &cam);
-        let gb = GpuGBuffer::upload(&ctx, &g);
-        let views = generate(&scene.mesh, &scene.lights, &s);
-        let test = format!("rsm_shoot_{}", scene.name);
+    for Case {
+        name,
+        cam,
+        g,
+        gb,
+        views,
+    } in cases(&ctx, [(128, 128), (128, 96)], &s)
+    {
+        let test = format!("rsm_shoot_{}", name);
         let cpu = shoot(&g, &cam, &views, &sh).to_image();
         let run = |sh: ShootSettings| {
             pass.indirect(&ctx, &gb, &cam, &views, &s, &RsmIndirect::Shoot(sh))
@@ -289,7 +286,7 @@ fn rsm_shoot_parity() {
         // Mutations: another VPL stride; a 7 % cut-off for 5 % (the courtyard's rectangles
         // shrink; the 2 m Cornell box lies within both radii, so its mutation is the stride).
         let mut wrongs = vec![("stride 7", ShootSettings { stride: 7, ..sh })];
-        if scene.name == "courtyard" {
+        if name == "courtyard" {
             wrongs.push(("cut-off 7 %", ShootSettings { cutoff: 0.07, ..sh }));
         }
         for (what, wrong) in wrongs {

@@ -75,37 +75,7 @@ fn shadow_maps_and_direct_light() {
             &DIRECT_LIGHTS,
         );
         // Mutations: a light 2 % brighter; a depth bias a hundred times larger.
-        let brighter: Vec<Light> = scene
-            .lights
-            .iter()
-            .map(|l| match *l {
-                Light::Spot {
-                    position,
-                    direction,
-                    cone_degrees,
-                    intensity,
-                } => Light::Spot {
-                    position,
-                    direction,
-                    cone_degrees,
-                    intensity: intensity * 1.02,
-                },
-                Light::Point {
-                    position,
-                    intensity,
-                } => Light::Point {
-                    position,
-                    intensity: intensity * 1.02,
-                },
-                Light::Directional {
-                    direction,
-                    irradiance,
-                } => Light::Directional {
-                    direction,
-                    irradiance: irradiance * 1.02,
-                },
-            })
-            .collect();
+        let brighter: Vec<Light> = scene.lights.iter().map(|l| l.scaled(1.02)).collect();
         let (wrong, _) = pass
             .direct(&ctx, &gb, &cam, &brighter, &uploaded, &s, None)
             .unwrap();

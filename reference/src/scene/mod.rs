@@ -34,6 +34,39 @@ pub enum Light {
     Point { position: Vec3, intensity: Vec3 },
 }
 
+impl Light {
+    /// The same light with its intensity (or irradiance) multiplied by `k`.
+    pub fn scaled(&self, k: f32) -> Light {
+        match *self {
+            Light::Spot {
+                position,
+                direction,
+                cone_degrees,
+                intensity,
+            } => Light::Spot {
+                position,
+                direction,
+                cone_degrees,
+                intensity: intensity * k,
+            },
+            Light::Directional {
+                direction,
+                irradiance,
+            } => Light::Directional {
+                direction,
+                irradiance: irradiance * k,
+            },
+            Light::Point {
+                position,
+                intensity,
+            } => Light::Point {
+                position,
+                intensity: intensity * k,
+            },
+        }
+    }
+}
+
 /// A loaded scene.
 #[derive(Clone, Debug)]
 pub struct Scene {
