@@ -1036,3 +1036,46 @@ fn lights_only_bounce_is_the_scene_without_its_environment() {
         Some(&dir.join("x.exr")),
     );
 }
+
+#[test]
+fn rsm_settings_are_shared_by_the_rsm_techniques() {
+    let dir = tmp_dir("cli_rsm_settings");
+    let out = dir.join("g.exr");
+    let o = out.to_str().unwrap();
+    let base = [
+        "render",
+        "--scene",
+        "cornell-box",
+        "--width",
+        "16",
+        "--height",
+        "16",
+    ];
+    // A key of another RSM technique (as a scene's shared [rsm] table holds) is passed over.
+    ok(&[
+        &base[..],
+        &["--technique", "rsm-gather", "--set", "factor=2", "--out", o],
+    ]
+    .concat());
+    // A key no RSM technique knows, or a bad value, is refused and names the setting.
+    std::fs::remove_file(&out).unwrap();
+    std::fs::remove_file(out.with_extension("png")).unwrap();
+    fails(
+        &[
+            &base[..],
+            &["--technique", "rsm-shoot", "--set", "cutof=0.1", "--out", o],
+        ]
+        .concat(),
+        "rsm.cutof: unknown setting (known: resolution, samples, radius, factor",
+        Some(&out),
+    );
+    fails(
+        &[
+            &base[..],
+            &["--technique", "rsm-shoot", "--set", "cutoff=2", "--out", o],
+        ]
+        .concat(),
+        "rsm.cutoff: must be a fraction in [0, 1], got 2",
+        Some(&out),
+    );
+}

@@ -294,20 +294,50 @@ impl Technique {
                 s.set(key, value)?
             }
             Technique::DirectLights(s) => s.set(key, value)?,
-            Technique::RsmGather(s) | Technique::RsmExhaustive(s) => s.set(key, value)?,
-            Technique::RsmInterpolated(s, l) => match key {
-                "factor" | "position_threshold" | "normal_threshold" => l.set(key, value)?,
-                _ => s.set(key, value)?,
-            },
-            Technique::RsmShoot(s, sh) => match key {
-                "stride" | "cutoff" => sh.set(key, value)?,
-                _ => s.set(key, value)?,
-            },
-            Technique::RsmMultires(s, sh, m) => match key {
-                "stride" => sh.set(key, value)?,
-                "levels" | "depth_threshold" | "normal_threshold" => m.set(key, value)?,
-                _ => s.set(key, value)?,
-            },
+            Technique::RsmGather(_)
+            | Technique::RsmExhaustive(_)
+            | Technique::RsmInterpolated(..)
+            | Technique::RsmShoot(..)
+            | Technique::RsmMultires(..) => self.set_rsm(key, value)?,
+        }
+        Ok(())
+    }
+
+    /// The `[rsm]` table is shared by every RSM technique: each applies the keys it uses and
+    /// passes over the others' (a scene may set `factor` for `rsm-interpolated` and still
+    /// render `rsm-gather`); a key no RSM technique knows is an error naming them all.
+    fn set_rsm(&mut self, key: &str, value: &str) -> Result<()> {
+        const MAPS: [&str; 3] = ["resolution", "samples", "radius"];
+        const LOW_RES: [&str; 3] = ["factor", "position_threshold", "normal_threshold"];
+        const SHOOT: [&str; 2] = ["stride", "cutoff"];
+        const MULTIRES: [&str; 3] = ["levels", "depth_threshold", "normal_threshold"];
+        const KNOWN: [&str; 10] = [
+            "resolution",
+            "samples",
+            "radius",
+            "factor",
+            "position_threshold",
+            "normal_threshold",
+            "stride",
+            "cutoff",
+            "levels",
+            "depth_threshold",
+        ];
+        if !KNOWN.contains(&key) {
+            bail!("rsm.{key}: unknown setting (known: {})", KNOWN.join(", "));
+        }
+        let maps = MAPS.contains(&key);
+        match self {
+            Technique::RsmGather(s) | Technique::RsmExhaustive(s) if maps => s.set(key, value)?,
+            Technique::RsmInterpolated(s, _) if maps => s.set(key, value)?,
+            Technique::RsmInterpolated(_, l) if LOW_RES.contains(&key) => l.set(key, value)?,
+            Technique::RsmShoot(s, _) if maps => s.set(key, value)?,
+            Technique::RsmShoot(_, sh) if SHOOT.contains(&key) => sh.set(key, value)?,
+            // Splatting keeps every VPL's reach: its cut-off stays 0.
+            Technique::RsmMultires(s, _, _) if maps => s.set(key, value)?,
+            Technique::RsmMultires(_, sh, _) if key == "stride" => sh.set(key, value)?,
+            Technique::RsmMultires(_, _, m) if MULTIRES.contains(&key) => m.set(key, value)?,
+            _ => {}
         }
         Ok(())
     }
