@@ -8,6 +8,13 @@
 
 const PI: f32 = 3.141592653589793;
 
+// The modes (same names in gpu/src/rsm.rs).
+const MODE_EXHAUSTIVE: u32 = 0u;
+const MODE_GATHER: u32 = 1u;
+const MODE_GRID: u32 = 2u;
+const MODE_INTERPOLATE: u32 = 3u;
+const MODE_SHOOT: u32 = 4u;
+
 struct RsmGatherParams {
     inv_view_x: vec4<f32>,
     inv_view_y: vec4<f32>,
@@ -119,7 +126,7 @@ fn bracket(x: u32, count: u32) -> vec3<f32> {
 @compute @workgroup_size(8, 8)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let size = vec2<u32>(params.image.zw);
-    if params.mode == 2u {
+    if params.mode == MODE_GRID {
         // One thread per grid sample: its irradiance, before ρ/π.
         if id.x >= params.grid_width || id.y >= params.grid_height {
             return;
@@ -145,9 +152,9 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let n_view = load_f32x4(gbuffer_normal, vec2<i32>(id.xy)).xyz;
     let albedo = load_f32x4(gbuffer_albedo, vec2<i32>(id.xy)).xyz;
     var e = vec3<f32>(0.0);
-    if params.mode == 0u {
+    if params.mode == MODE_EXHAUSTIVE {
         e = sum_all(world_point(pd.xyz), world_normal(n_view));
-    } else if params.mode == 4u {
+    } else if params.mode == MODE_SHOOT {
         let x = world_point(pd.xyz);
         let n = world_normal(n_view);
         let px = vec2<f32>(id.xy);
@@ -157,9 +164,9 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
                 e += pixel_light(v, x, n);
             }
         }
-    } else if params.mode == 1u {
+    } else if params.mode == MODE_GATHER {
         e = gather_at(world_point(pd.xyz), world_normal(n_view));
-    } else {
+    } else if params.mode == MODE_INTERPOLATE {
         let bx = bracket(id.x, params.grid_width);
         let by = bracket(id.y, params.grid_height);
         let reach = params.thresholds.x * pd.w;

@@ -24,6 +24,13 @@ use crate::{shaders, upload};
 
 const TARGET: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;
 
+// The modes of `rsm_gather.wgsl` (same names there).
+const MODE_EXHAUSTIVE: u32 = 0;
+const MODE_GATHER: u32 = 1;
+const MODE_GRID: u32 = 2;
+const MODE_INTERPOLATE: u32 = 3;
+const MODE_SHOOT: u32 = 4;
+
 /// How [`RsmPass::indirect`] evaluates the maps.
 #[derive(Clone, Copy, Debug)]
 pub enum RsmIndirect {
@@ -156,24 +163,15 @@ impl RsmPass {
             thresholds,
         };
         let vec4 = |v: Vec3| v.extend(0.0).to_array();
+        // (upload::storage pads empty slices: a scene without lights has no views.)
         let texels = |f: &dyn Fn(&RsmTexel) -> Vec3| -> Vec<[f32; 4]> {
-            let mut out: Vec<[f32; 4]> = vpls.iter().map(|t| vec4(f(t))).collect();
-            if out.is_empty() {
-                out.push([0.0; 4]);
-            }
-            out
+            vpls.iter().map(|t| vec4(f(t))).collect()
         };
-        let mut matrices: Vec<[f32; 16]> = views
+        let matrices: Vec<[f32; 16]> = views
             .iter()
             .map(|v| v.view.view_proj.to_cols_array())
             .collect();
-        if matrices.is_empty() {
-            matrices.push([0.0; 16]);
-        }
-        let mut pattern = gather_pattern(s);
-        if pattern.is_empty() {
-            pattern.push([0.0; 4]);
-        }
+        let pattern = gather_pattern(s);
         let position = upload::storage(ctx, "rsm_texel_position", &texels(&|t| t.position));
         let normal = upload::storage(ctx, "rsm_texel_normal", &texels(&|t| t.normal));
         let flux = upload::storage(ctx, "rsm_texel_flux", &texels(&|t| t.flux));
@@ -206,25 +204,21 @@ impl RsmPass {
             RsmIndirect::Exhaustive | RsmIndirect::Gather => {
                 let unused = color_buffer(ctx, "rsm_grid_unused", 1);
                 let mode = if matches!(how, RsmIndirect::Exhaustive) {
-                    0
+                    MODE_EXHAUSTIVE
                 } else {
-                    1
+                    MODE_GATHER
                 };
                 dispatch(mode, &out, &unused, gb.width, gb.height)?
             }
             RsmIndirect::Shoot(_) => {
-                let mut rects = rects;
-                if rects.is_empty() {
-                    rects.push([1.0, 1.0, 0.0, 0.0]);
-                }
                 let rects = upload::storage(ctx, "rsm_splat_rects", &rects);
-                dispatch(4, &out, &rects, gb.width, gb.height)?
+                dispatch(MODE_SHOOT, &out, &rects, gb.width, gb.height)?
             }
             RsmIndirect::Interpolated(_) => {
                 let grid = color_buffer(ctx, "rsm_grid", (grid_width * grid_height) as usize);
                 let unused = color_buffer(ctx, "rsm_grid_unused", 1);
-                dispatch(2, &grid, &unused, grid_width, grid_height)?
-                    + dispatch(3, &out, &grid, gb.width, gb.height)?
+                dispatch(MODE_GRID, &grid, &unused, grid_width, grid_height)?
+                    + dispatch(MODE_INTERPOLATE, &out, &grid, gb.width, gb.height)?
             }
         };
         Ok((read_color(ctx, gb, &out)?, ms))

@@ -198,6 +198,7 @@ gpu_params! {
         pub view_count: u32,
         /// Side of every map, texels.
         pub size: u32,
+        /// Gather samples per view; in the shooting mode, the VPL count.
         pub samples: u32,
         /// 0: exhaustive (every texel); 1: gather with the pattern; 2: gather the
         /// low-resolution grid's irradiance; 3: interpolate it (`rsm_lowres`).
