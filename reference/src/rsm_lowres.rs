@@ -19,7 +19,7 @@
 
 use glam::Vec3;
 
-use crate::ao::{count, parse, positive, unknown};
+use crate::ao::{cosine, count, parse, positive, unknown};
 use crate::camera::CameraMatrices;
 use crate::gbuffer::GBuffer;
 use crate::rsm::{RsmSettings, RsmView, gather_at, gather_pattern};
@@ -51,13 +51,7 @@ impl LowResSettings {
     pub fn validate(&self) -> crate::Result<()> {
         count("rsm.factor", self.factor, 64)?;
         positive("rsm.position_threshold", self.position_threshold)?;
-        if !(-1.0..=1.0).contains(&self.normal_threshold) {
-            return Err(crate::Error::Setting {
-                name: "rsm.normal_threshold".into(),
-                message: format!("must be a cosine in [-1, 1], got {}", self.normal_threshold),
-            });
-        }
-        Ok(())
+        cosine("rsm.normal_threshold", self.normal_threshold)
     }
 
     /// Set one setting by name (`factor`, `position_threshold`, `normal_threshold`).

@@ -22,7 +22,7 @@
 
 use glam::Vec3;
 
-use crate::ao::{parse, positive, unknown};
+use crate::ao::{cosine, parse, positive, unknown};
 use crate::camera::CameraMatrices;
 use crate::gbuffer::GBuffer;
 use crate::rsm::{RsmView, pixel_light};
@@ -59,13 +59,7 @@ impl MultiresSettings {
             });
         }
         positive("rsm.depth_threshold", self.depth_threshold)?;
-        if !(-1.0..=1.0).contains(&self.normal_threshold) {
-            return Err(crate::Error::Setting {
-                name: "rsm.normal_threshold".into(),
-                message: format!("must be a cosine in [-1, 1], got {}", self.normal_threshold),
-            });
-        }
-        Ok(())
+        cosine("rsm.normal_threshold", self.normal_threshold)
     }
 
     /// Set one setting by name (`levels`, `depth_threshold`, `normal_threshold`).

@@ -180,6 +180,18 @@ pub(crate) fn positive(name: &str, v: f32) -> crate::Result<()> {
     }
 }
 
+/// Check a setting is a cosine, in [-1, 1].
+pub(crate) fn cosine(name: &str, v: f32) -> crate::Result<()> {
+    if (-1.0..=1.0).contains(&v) {
+        Ok(())
+    } else {
+        Err(crate::Error::Setting {
+            name: name.to_string(),
+            message: format!("must be a cosine in [-1, 1], got {v}"),
+        })
+    }
+}
+
 /// Check a count is in 1..=max.
 pub(crate) fn count(name: &str, v: u32, max: u32) -> crate::Result<()> {
     if (1..=max).contains(&v) {
@@ -212,8 +224,16 @@ impl blur::BlurSettings {
     /// Set `blur_depth` or `blur_normal` by name; `false` if the key is not a blur setting.
     pub(crate) fn set(&mut self, technique: &str, key: &str, value: &str) -> crate::Result<bool> {
         match key {
-            "blur_depth" => self.depth_threshold = parse(&format!("{technique}.{key}"), value)?,
-            "blur_normal" => self.normal_threshold = parse(&format!("{technique}.{key}"), value)?,
+            "blur_depth" => {
+                let name = format!("{technique}.{key}");
+                self.depth_threshold = parse(&name, value)?;
+                positive(&name, self.depth_threshold)?
+            }
+            "blur_normal" => {
+                let name = format!("{technique}.{key}");
+                self.normal_threshold = parse(&name, value)?;
+                cosine(&name, self.normal_threshold)?
+            }
             _ => return Ok(false),
         }
         Ok(true)
