@@ -128,6 +128,29 @@ impl GBuffer {
         self.prim.is_empty()
     }
 
+    /// The coverage mask, one flag per pixel.
+    pub fn coverage(&self) -> Vec<bool> {
+        (0..self.len()).map(|k| self.covered(k)).collect()
+    }
+
+    /// `f(i, j, k)` at every covered pixel (rows in parallel), `T::default()` elsewhere.
+    pub fn map_covered<T: Copy + Default + Send>(
+        &self,
+        f: impl Fn(u32, u32, usize) -> T + Sync,
+    ) -> Vec<T> {
+        let w = self.width as usize;
+        let mut value = vec![T::default(); self.len()];
+        value.par_chunks_mut(w).enumerate().for_each(|(j, row)| {
+            for (i, v) in row.iter_mut().enumerate() {
+                let k = j * w + i;
+                if self.covered(k) {
+                    *v = f(i as u32, j as u32, k);
+                }
+            }
+        });
+        value
+    }
+
     #[inline]
     pub fn covered(&self, i: usize) -> bool {
         self.prim[i] != NO_PRIMITIVE

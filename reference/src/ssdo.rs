@@ -17,7 +17,6 @@
 //! removes the pattern's noise.
 
 use glam::{Mat3, Vec2, Vec3};
-use rayon::prelude::*;
 
 use crate::ao::blur::{BlurSettings, for_each_similar};
 use crate::ao::{Projection, count, parse, positive, rotation_pattern, tile_index, unknown};
@@ -41,12 +40,7 @@ pub struct ColorImage {
 impl ColorImage {
     pub fn to_image(&self) -> Image {
         let mut img = Image::new(self.width, self.height);
-        let a = self
-            .coverage
-            .iter()
-            .map(|&c| if c { 1.0 } else { 0.0 })
-            .collect();
-        img.push(Channel::f32("A", a));
+        img.push(Channel::coverage(&self.coverage));
         for (k, name) in ["R", "G", "B"].iter().enumerate() {
             img.push(Channel::f32(
                 name,
@@ -57,21 +51,11 @@ impl ColorImage {
     }
 
     pub(crate) fn from_fn(g: &GBuffer, f: impl Fn(u32, u32, usize) -> Vec3 + Sync) -> ColorImage {
-        let w = g.width as usize;
-        let mut value = vec![Vec3::ZERO; g.len()];
-        value.par_chunks_mut(w).enumerate().for_each(|(j, row)| {
-            for (i, v) in row.iter_mut().enumerate() {
-                let k = j * w + i;
-                if g.covered(k) {
-                    *v = f(i as u32, j as u32, k);
-                }
-            }
-        });
         ColorImage {
             width: g.width,
             height: g.height,
-            value,
-            coverage: (0..g.len()).map(|k| g.covered(k)).collect(),
+            value: g.map_covered(f),
+            coverage: g.coverage(),
         }
     }
 }

@@ -7,7 +7,7 @@ use ssgi_reference::image::png::Rgb8;
 /// Named pictures of every G-buffer channel: depth (near white, far black over the covered
 /// range), shading normal, geometric normal, albedo, primitive id (hashed colours).
 pub fn gbuffer_views(g: &GBuffer) -> Vec<(&'static str, Rgb8)> {
-    let cov: Vec<bool> = (0..g.len()).map(|i| g.covered(i)).collect();
+    let cov: Vec<bool> = g.coverage();
     let (lo, hi) = (0..g.len())
         .filter(|&i| cov[i])
         .fold((f32::INFINITY, 0.0f32), |(lo, hi), i| {

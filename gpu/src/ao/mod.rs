@@ -51,7 +51,7 @@ impl GpuGBuffer {
             albedo: texture_with(ctx, "ao_gbuffer_albedo", g.width, g.height, &albedo),
             width: g.width,
             height: g.height,
-            coverage: (0..g.len()).map(|i| g.covered(i)).collect(),
+            coverage: g.coverage(),
         }
     }
 

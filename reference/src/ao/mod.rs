@@ -35,34 +35,18 @@ pub struct AoImage {
 impl AoImage {
     pub fn to_image(&self) -> Image {
         let mut img = Image::new(self.width, self.height);
-        let a = self
-            .coverage
-            .iter()
-            .map(|&c| if c { 1.0 } else { 0.0 })
-            .collect();
-        img.push(Channel::f32("A", a));
+        img.push(Channel::coverage(&self.coverage));
         img.push(Channel::f32("Y", self.value.clone()));
         img
     }
 
     /// Build from a G-buffer's coverage and a per-pixel function (0 where uncovered).
     pub(crate) fn from_fn(g: &GBuffer, f: impl Fn(u32, u32, usize) -> f32 + Sync) -> AoImage {
-        use rayon::prelude::*;
-        let w = g.width as usize;
-        let mut value = vec![0.0f32; g.len()];
-        value.par_chunks_mut(w).enumerate().for_each(|(j, row)| {
-            for (i, v) in row.iter_mut().enumerate() {
-                let k = j * w + i;
-                if g.covered(k) {
-                    *v = f(i as u32, j as u32, k);
-                }
-            }
-        });
         AoImage {
             width: g.width,
             height: g.height,
-            value,
-            coverage: (0..g.len()).map(|k| g.covered(k)).collect(),
+            value: g.map_covered(f),
+            coverage: g.coverage(),
         }
     }
 }

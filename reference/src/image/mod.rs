@@ -28,6 +28,14 @@ pub struct Channel {
 }
 
 impl Channel {
+    /// The coverage channel `A`: 1 where covered, 0 elsewhere.
+    pub fn coverage(mask: &[bool]) -> Channel {
+        Channel::f32(
+            "A",
+            mask.iter().map(|&c| if c { 1.0 } else { 0.0 }).collect(),
+        )
+    }
+
     pub fn f32(name: &str, data: Vec<f32>) -> Channel {
         Channel {
             name: name.to_string(),

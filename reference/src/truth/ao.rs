@@ -189,6 +189,6 @@ pub fn ao_truth(
         height: g.height,
         mean,
         variance,
-        coverage: (0..w * h).map(|k| g.covered(k)).collect(),
+        coverage: g.coverage(),
     })
 }

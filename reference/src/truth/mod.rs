@@ -32,12 +32,7 @@ impl Estimate {
     /// The EXR layout: `A` coverage, `Y` mean, `Y.var` variance of the mean.
     pub fn to_image(&self) -> Image {
         let mut img = Image::new(self.width, self.height);
-        let a = self
-            .coverage
-            .iter()
-            .map(|&c| if c { 1.0 } else { 0.0 })
-            .collect();
-        img.push(Channel::f32("A", a));
+        img.push(Channel::coverage(&self.coverage));
         img.push(Channel::f32("Y", self.mean.clone()));
         img.push(Channel::f32("Y.var", self.variance.clone()));
         img
@@ -82,19 +77,14 @@ impl ColorEstimate {
             height: g.height,
             mean,
             variance,
-            coverage: (0..g.len()).map(|k| g.covered(k)).collect(),
+            coverage: g.coverage(),
         }
     }
 
     /// The EXR layout: `A`, `R`, `G`, `B` and `R.var`, `G.var`, `B.var`.
     pub fn to_image(&self) -> Image {
         let mut img = Image::new(self.width, self.height);
-        let a = self
-            .coverage
-            .iter()
-            .map(|&c| if c { 1.0 } else { 0.0 })
-            .collect();
-        img.push(Channel::f32("A", a));
+        img.push(Channel::coverage(&self.coverage));
         for (k, name) in ["R", "G", "B"].iter().enumerate() {
             img.push(Channel::f32(name, self.mean.iter().map(|v| v[k]).collect()));
             img.push(Channel::f32(

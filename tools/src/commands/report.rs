@@ -257,7 +257,7 @@ fn ssdo_figure(
         &|_| {},
     )?;
     let ao_lit: Vec<glam::Vec3> = (0..g.len()).map(|k| lit.mean[k] * ao.mean[k]).collect();
-    let cov: Vec<bool> = (0..g.len()).map(|k| g.covered(k)).collect();
+    let cov: Vec<bool> = g.coverage();
     let Some(truth_view) = Rgb8::preview(truth) else {
         return Ok(None);
     };
