@@ -96,3 +96,48 @@ fn one_level_is_the_full_resolution_splat_and_the_pyramid_stays_close() {
     eprintln!("without depth/normal refinement: RMSE {:.4}", cb.rmse);
     assert!(cb.rmse > 1.5 * c.rmse, "{cb:?}");
 }
+
+/// The per-texel rule (uniform here, not uniform one level up) is the paper's coarsest-first
+/// refinement: split a splat into four sub-splats wherever it fails the tests.
+#[test]
+fn the_per_texel_rule_is_the_coarsest_first_refinement() {
+    use ssgi::reference::rsm_multires::Pyramid;
+    let (g, _, _) = setup("courtyard", 100, 75);
+    for s in [
+        MultiresSettings::default(),
+        MultiresSettings {
+            levels: 6,
+            depth_threshold: 0.2,
+            normal_threshold: 0.5,
+        },
+    ] {
+        let pyramid = Pyramid::build(&g, s.levels);
+        let mut expected = Vec::new();
+        let top = s.levels;
+        let (w, h, _) = &pyramid.levels[top as usize];
+        let mut stack: Vec<(u32, u32, u32)> = (0..*h)
+            .flat_map(|y| (0..*w).map(move |x| (top, x, y)))
+            .collect();
+        while let Some((level, x, y)) = stack.pop() {
+            let (lw, lh, _) = &pyramid.levels[level as usize];
+            if x >= *lw || y >= *lh {
+                continue;
+            }
+            if pyramid.node(level, x, y).uniform(level, &s) {
+                expected.push((level, x, y));
+            } else if level > 0 {
+                for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+                    stack.push((level - 1, 2 * x + dx, 2 * y + dy));
+                }
+            }
+        }
+        let mut got: Vec<(u32, u32, u32)> = patches(&g, &s)
+            .iter()
+            .map(|p| (p.level, p.x, p.y))
+            .collect();
+        expected.sort();
+        got.sort();
+        assert!(got.len() > 100);
+        assert_eq!(got, expected, "{s:?}");
+    }
+}

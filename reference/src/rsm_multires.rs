@@ -2,30 +2,43 @@
 //! Indirect Illumination", I3D 2009).
 //!
 //! Indirect light is smooth except where the geometry is not, so the screen is shaded at
-//! several resolutions: a pyramid of the G-buffer, level ℓ covering 2^ℓ × 2^ℓ pixels per
-//! texel, stores per texel the covered pixels' minimum and maximum linear depth and the
-//! smallest cosine between their normals and the texel's mean normal. Starting from the
-//! coarsest level L, a texel is refined into its four children when
+//! several resolutions. A min-max pyramid of the G-buffer ([`Pyramid`]) holds, for every
+//! level ℓ texel (2^ℓ × 2^ℓ pixels), the covered pixels' minimum and maximum linear depth,
+//! the component-wise minimum and maximum of their view-space normals (a box around the
+//! normals: the normal-variation measure), whether every pixel in the image is covered, and
+//! the sums of their positions and normals. Each level is built from the four texels below
+//! it — min of mins, max of maxes, sums of sums, in the order (0,0), (1,0), (0,1), (1,1) — so
+//! the GPU twin builds the same bits.
 //!
-//!   not every pixel covered,  or  z_max − z_min > τ_z · z_min,  or  min_k n_k · n̄ < τ_n,
+//! A texel may be shaded as one patch (it is *uniform*) when every pixel is covered and, above
+//! level 0,
 //!
-//! and kept otherwise; at level 0 a covered pixel is always kept. The kept texels (the
-//! patches) tile the covered screen. The refinement depends only on the G-buffer, so the
-//! paper refines once and splats every VPL into every patch: each patch is shaded once per
-//! VPL at its mean position and normal, E_patch = Σ_v E_v(x̄, n̄) — no clamping, every VPL
-//! reaches the whole screen. The patches are then merged into the final image (each pixel
-//! takes its patch's irradiance, nearest-neighbour: the paper upsamples each level
-//! bilinearly before merging) and L = ρ(pixel)/π · E_patch.
+//!   z_max − z_min ≤ τ_z · z_min   and   ‖n_max − n_min‖² ≤ 2 (1 − τ_n).
 //!
-//! With L = 0 (or thresholds no region passes) every patch is a pixel and the result is the
-//! full-resolution splat of the same VPLs, [`crate::rsm_shoot::shoot`] without cut-off.
+//! The second bound keeps any two normals n_a, n_b of the patch within the angle arccos τ_n:
+//! their chord ‖n_a − n_b‖² = 2 − 2 n_a·n_b is at most the box's squared diagonal. Both tests
+//! only get easier towards finer levels (a child's ranges lie inside its parent's and its
+//! z_min is no smaller), so uniformity is monotone and
+//!
+//!   patch(ℓ, x, y)  ⇔  uniform(ℓ, x, y)  and  (ℓ = L  or  not uniform(ℓ + 1, ⌊x/2⌋, ⌊y/2⌋)),
+//!
+//! which is the paper's coarsest-first refinement (a splat that fails a test is split into
+//! four sub-splats one level finer) decided per texel with no list to walk. The refinement
+//! depends only on the G-buffer, so every VPL is splatted into every patch: each patch is
+//! shaded once per VPL at its mean position and normal, E_patch = Σ_v E_v(x̄, n̄) — no
+//! clamping, every VPL reaches the whole screen. The levels are then merged: each pixel takes
+//! the irradiance of the patch above it (nearest-neighbour upsampling; the paper upsamples
+//! each level bilinearly before merging) and L = ρ(pixel)/π · E_patch.
+//!
+//! With L = 0 every patch is a pixel and the result is the full-resolution splat of the same
+//! VPLs, [`crate::rsm_shoot::shoot`] without cut-off.
 
 use glam::Vec3;
 
 use crate::ao::{cosine, parse, positive, unknown};
 use crate::camera::CameraMatrices;
 use crate::gbuffer::GBuffer;
-use crate::rsm::{RsmView, pixel_light};
+use crate::rsm::{RsmTexel, RsmView, pixel_light};
 use crate::rsm_shoot::{ShootSettings, select_vpls};
 use crate::ssdo::ColorImage;
 
@@ -36,7 +49,8 @@ pub struct MultiresSettings {
     pub levels: u32,
     /// τ_z: largest depth range of a patch, as a fraction of its nearest depth (default 0.05).
     pub depth_threshold: f32,
-    /// τ_n: smallest cosine between a pixel's normal and its patch's mean (default 0.9).
+    /// τ_n: smallest cosine between two normals of one patch, kept by the normal box's
+    /// diagonal (default 0.9, about 26°).
     pub normal_threshold: f32,
 }
 
@@ -81,7 +95,161 @@ impl MultiresSettings {
     }
 }
 
-/// A kept pyramid texel: level, texel coordinates, mean view-space position and normal.
+/// One texel of the pyramid (see the module docs). Pixels outside the image are absent:
+/// they count neither as covered nor as uncovered.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Node {
+    pub z_min: f32,
+    pub z_max: f32,
+    pub n_min: Vec3,
+    pub n_max: Vec3,
+    /// Every present pixel covered.
+    pub all_covered: bool,
+    /// Covered pixels.
+    pub count: u32,
+    pub position_sum: Vec3,
+    pub normal_sum: Vec3,
+}
+
+impl Node {
+    /// The identity of [`Node::merge`]: no pixel.
+    pub const EMPTY: Node = Node {
+        z_min: f32::MAX,
+        z_max: 0.0,
+        n_min: Vec3::splat(f32::MAX),
+        n_max: Vec3::splat(-f32::MAX),
+        all_covered: true,
+        count: 0,
+        position_sum: Vec3::ZERO,
+        normal_sum: Vec3::ZERO,
+    };
+
+    /// Level 0: one pixel.
+    fn pixel(g: &GBuffer, k: usize) -> Node {
+        if !g.covered(k) {
+            return Node {
+                all_covered: false,
+                ..Node::EMPTY
+            };
+        }
+        Node {
+            z_min: g.depth[k],
+            z_max: g.depth[k],
+            n_min: g.normal[k],
+            n_max: g.normal[k],
+            all_covered: true,
+            count: 1,
+            position_sum: g.position[k],
+            normal_sum: g.normal[k],
+        }
+    }
+
+    fn merge(self, o: Node) -> Node {
+        Node {
+            z_min: self.z_min.min(o.z_min),
+            z_max: self.z_max.max(o.z_max),
+            n_min: self.n_min.min(o.n_min),
+            n_max: self.n_max.max(o.n_max),
+            all_covered: self.all_covered && o.all_covered,
+            count: self.count + o.count,
+            position_sum: self.position_sum + o.position_sum,
+            normal_sum: self.normal_sum + o.normal_sum,
+        }
+    }
+
+    /// Whether the texel may be shaded as one patch at `level`.
+    pub fn uniform(&self, level: u32, s: &MultiresSettings) -> bool {
+        if !self.all_covered || self.count == 0 {
+            return false;
+        }
+        if level == 0 {
+            return true;
+        }
+        let d = self.n_max - self.n_min;
+        self.z_max - self.z_min <= s.depth_threshold * self.z_min
+            && d.x * d.x + d.y * d.y + d.z * d.z <= 2.0 * (1.0 - s.normal_threshold)
+    }
+
+    /// Mean view-space position and normal of the covered pixels.
+    pub fn mean(&self) -> (Vec3, Vec3) {
+        (
+            self.position_sum / self.count as f32,
+            self.normal_sum.normalize_or_zero(),
+        )
+    }
+}
+
+/// The min-max pyramid: level ℓ is ⌈W/2^ℓ⌉ × ⌈H/2^ℓ⌉ texels, rows from the top.
+pub struct Pyramid {
+    pub levels: Vec<(u32, u32, Vec<Node>)>,
+}
+
+impl Pyramid {
+    /// Levels 0..=`top`.
+    pub fn build(g: &GBuffer, top: u32) -> Pyramid {
+        use rayon::prelude::*;
+        let base: Vec<Node> = (0..g.len())
+            .into_par_iter()
+            .map(|k| Node::pixel(g, k))
+            .collect();
+        let mut levels = vec![(g.width, g.height, base)];
+        for _ in 0..top {
+            let (w, h, below) = levels.last().expect("level 0 exists");
+            let (w, h) = (*w, *h);
+            let (nw, nh) = (w.div_ceil(2), h.div_ceil(2));
+            let nodes: Vec<Node> = (0..(nw * nh) as usize)
+                .into_par_iter()
+                .map(|i| {
+                    let (x, y) = (i as u32 % nw, i as u32 / nw);
+                    let mut n = Node::EMPTY;
+                    for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+                        let (cx, cy) = (2 * x + dx, 2 * y + dy);
+                        if cx < w && cy < h {
+                            n = n.merge(below[(cy * w + cx) as usize]);
+                        }
+                    }
+                    n
+                })
+                .collect();
+            levels.push((nw, nh, nodes));
+        }
+        Pyramid { levels }
+    }
+
+    pub fn node(&self, level: u32, x: u32, y: u32) -> &Node {
+        let (w, _, nodes) = &self.levels[level as usize];
+        &nodes[(y * w + x) as usize]
+    }
+
+    pub fn top(&self) -> u32 {
+        self.levels.len() as u32 - 1
+    }
+
+    /// Whether texel (level, x, y) is a patch (see the module docs).
+    pub fn is_patch(&self, level: u32, x: u32, y: u32, s: &MultiresSettings) -> bool {
+        self.node(level, x, y).uniform(level, s)
+            && (level == self.top() || !self.node(level + 1, x / 2, y / 2).uniform(level + 1, s))
+    }
+
+    /// The level of the patch over pixel (i, j), `None` where the pixel is not covered:
+    /// the highest level whose texel above it is uniform.
+    pub fn patch_level(&self, i: u32, j: u32, s: &MultiresSettings) -> Option<u32> {
+        if !self.node(0, i, j).uniform(0, s) {
+            return None;
+        }
+        let mut level = 0;
+        while level < self.top()
+            && self
+                .node(level + 1, i >> (level + 1), j >> (level + 1))
+                .uniform(level + 1, s)
+        {
+            level += 1;
+        }
+        Some(level)
+    }
+}
+
+/// A patch: level, texel coordinates, mean view-space position and normal.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Patch {
     pub level: u32,
@@ -91,73 +259,45 @@ pub struct Patch {
     pub normal: Vec3,
 }
 
-/// The covered pixels of a level-ℓ texel, clipped to the image.
-fn pixels(g: &GBuffer, level: u32, x: u32, y: u32) -> impl Iterator<Item = usize> + '_ {
-    let side = 1u32 << level;
-    let (x0, y0) = (x * side, y * side);
-    let (x1, y1) = ((x0 + side).min(g.width), (y0 + side).min(g.height));
-    (y0..y1).flat_map(move |j| (x0..x1).map(move |i| (j * g.width + i) as usize))
-}
-
-/// Whether a texel may be shaded as one patch; its mean position and normal if so.
-fn uniform(g: &GBuffer, level: u32, x: u32, y: u32, s: &MultiresSettings) -> Option<(Vec3, Vec3)> {
-    let (mut zmin, mut zmax) = (f32::INFINITY, 0.0f32);
-    let (mut p, mut n, mut count) = (Vec3::ZERO, Vec3::ZERO, 0u32);
-    for k in pixels(g, level, x, y) {
-        if !g.covered(k) {
-            return None;
-        }
-        zmin = zmin.min(g.depth[k]);
-        zmax = zmax.max(g.depth[k]);
-        p += g.position[k];
-        n += g.normal[k];
-        count += 1;
-    }
-    if count == 0 {
-        return None;
-    }
-    let mean_n = n.try_normalize()?;
-    if level > 0 {
-        if zmax - zmin > s.depth_threshold * zmin {
-            return None;
-        }
-        if pixels(g, level, x, y).any(|k| g.normal[k].dot(mean_n) < s.normal_threshold) {
-            return None;
-        }
-    }
-    Some((p / count as f32, mean_n))
-}
-
-/// Refine from the coarsest level down: the patches tiling the covered screen, coarse first.
+/// The patches tiling the covered screen, coarsest level first, rows from the top.
 pub fn patches(g: &GBuffer, s: &MultiresSettings) -> Vec<Patch> {
-    let top = s.levels;
-    let side = 1u32 << top;
-    let mut stack: Vec<(u32, u32, u32)> = Vec::new();
-    for y in (0..g.height.div_ceil(side)).rev() {
-        for x in (0..g.width.div_ceil(side)).rev() {
-            stack.push((top, x, y));
-        }
-    }
+    patches_of(&Pyramid::build(g, s.levels), s)
+}
+
+fn patches_of(pyramid: &Pyramid, s: &MultiresSettings) -> Vec<Patch> {
     let mut out = Vec::new();
-    while let Some((level, x, y)) = stack.pop() {
-        if (x << level) >= g.width || (y << level) >= g.height {
-            continue;
-        }
-        if let Some((position, normal)) = uniform(g, level, x, y, s) {
-            out.push(Patch {
-                level,
-                x,
-                y,
-                position,
-                normal,
-            });
-        } else if level > 0 {
-            for (dx, dy) in [(1, 1), (0, 1), (1, 0), (0, 0)] {
-                stack.push((level - 1, 2 * x + dx, 2 * y + dy));
+    for level in (0..=pyramid.top()).rev() {
+        let (w, h, _) = &pyramid.levels[level as usize];
+        for y in 0..*h {
+            for x in 0..*w {
+                if pyramid.is_patch(level, x, y, s) {
+                    let (position, normal) = pyramid.node(level, x, y).mean();
+                    out.push(Patch {
+                        level,
+                        x,
+                        y,
+                        position,
+                        normal,
+                    });
+                }
             }
         }
     }
     out
+}
+
+/// E_patch = Σ_v E_v(x̄, n̄) over the VPLs in index order, x̄ and n̄ taken to world space.
+pub fn patch_irradiance(
+    cam: &CameraMatrices,
+    vpls: &[RsmTexel],
+    position: Vec3,
+    normal: Vec3,
+) -> Vec3 {
+    let x = cam.to_world_point(position);
+    let n = cam.to_world_dir(normal).normalize();
+    vpls.iter()
+        .map(|t| pixel_light(t, x, n))
+        .fold(Vec3::ZERO, |a, b| a + b)
 }
 
 /// Indirect radiance of the VPLs (`shoot`'s selection, no cut-off) splatted into the patches;
@@ -171,25 +311,29 @@ pub fn multires(
 ) -> (ColorImage, usize) {
     use rayon::prelude::*;
     let vpls = select_vpls(views, sh);
-    let list = patches(g, s);
+    let pyramid = Pyramid::build(g, s.levels);
+    let list = patches_of(&pyramid, s);
     let irradiance: Vec<Vec3> = list
         .par_iter()
-        .map(|p| {
-            let x = cam.to_world_point(p.position);
-            let n = cam.to_world_dir(p.normal).normalize();
-            vpls.iter()
-                .map(|t| pixel_light(t, x, n))
-                .fold(Vec3::ZERO, |a, b| a + b)
-        })
+        .map(|p| patch_irradiance(cam, &vpls, p.position, p.normal))
         .collect();
-    let mut e = vec![Vec3::ZERO; g.len()];
-    for (p, v) in list.iter().zip(&irradiance) {
-        for k in pixels(g, p.level, p.x, p.y) {
-            e[k] = *v;
-        }
+    // Each level's shaded texels, then every pixel reads the level of its patch.
+    let mut shaded: Vec<Vec<Vec3>> = pyramid
+        .levels
+        .iter()
+        .map(|(w, h, _)| vec![Vec3::ZERO; (w * h) as usize])
+        .collect();
+    for (p, e) in list.iter().zip(&irradiance) {
+        let w = pyramid.levels[p.level as usize].0;
+        shaded[p.level as usize][(p.y * w + p.x) as usize] = *e;
     }
-    let image = ColorImage::from_fn(g, |_, _, k| {
-        g.albedo[k] * std::f32::consts::FRAC_1_PI * e[k]
+    let image = ColorImage::from_fn(g, |i, j, k| {
+        let level = pyramid
+            .patch_level(i, j, s)
+            .expect("from_fn visits covered pixels");
+        let w = pyramid.levels[level as usize].0;
+        let e = shaded[level as usize][((j >> level) * w + (i >> level)) as usize];
+        g.albedo[k] * std::f32::consts::FRAC_1_PI * e
     });
     (image, list.len())
 }
