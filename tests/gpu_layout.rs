@@ -4,6 +4,7 @@
 use ssgi::gpu::shaders;
 use ssgi::reference::params::{
     BlurParams, CameraParams, GpuParams, GtaoParams, HashParams, HbaoParams, RsmGatherParams,
+    RsmMultiresParams,
     RsmViewParams, SsaoParams, SsdoParams,
 };
 
@@ -43,6 +44,7 @@ fn parameter_blocks_match_their_wgsl_twins() {
     layout_matches::<SsdoParams>(&shaders::ssdo()).unwrap();
     layout_matches::<RsmViewParams>(&shaders::rsm()).unwrap();
     layout_matches::<RsmGatherParams>(&shaders::rsm_gather()).unwrap();
+    layout_matches::<RsmMultiresParams>(&shaders::rsm_multires()).unwrap();
 }
 
 #[test]

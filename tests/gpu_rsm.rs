@@ -294,3 +294,71 @@ fn rsm_shoot_parity() {
         }
     }
 }
+
+/// Multi-resolution splatting (`rsm_multires`): the CPU's G-buffer and views on both sides.
+/// The pyramid is built by the same f32 operations in the same order on both sides, so the
+/// patches must agree exactly (their count is compared); the shaded image within the
+/// indirect-light tolerance.
+#[test]
+fn rsm_multires_parity() {
+    use parity::tolerances::RSM_INDIRECT;
+    use ssgi::gpu::rsm_multires::MultiresPass;
+    use ssgi::reference::rsm_multires::{MultiresSettings, multires};
+    use ssgi::reference::rsm_shoot::ShootSettings;
+    let ctx = gpu();
+    let pass = MultiresPass::new(&ctx).unwrap();
+    let s = RsmSettings {
+        resolution: 64,
+        ..Default::default()
+    };
+    let sh = ShootSettings {
+        cutoff: 0.0,
+        ..Default::default()
+    };
+    let m = MultiresSettings::default();
+    for Case {
+        name,
+        cam,
+        g,
+        gb,
+        views,
+    } in cases(&ctx, [(256, 256), (200, 150)], &s)
+    {
+        let test = format!("rsm_multires_{}", name);
+        let (cpu, cpu_patches) = multires(&g, &cam, &views, &sh, &m);
+        let cpu = cpu.to_image();
+        let run = |m: MultiresSettings| pass.run(&ctx, &gb, &cam, &views, &sh, &m).unwrap();
+        let gpu_run = run(m);
+        assert_eq!(gpu_run.patches, cpu_patches, "{test}: patch count");
+        assert!(cpu_patches < g.coverage_count() / 2, "{test}: {cpu_patches} patches");
+        assert_parity(&test, &ctx.description, &cpu, &gpu_run.image.to_image(), &RSM_INDIRECT);
+        // Mutations: patches of at most 2×2 pixels (the courtyard has no uniform 16×16 or
+        // 8×8 texel at this size, so one level fewer changes nothing there); the depth test
+        // at twice its threshold; no normal test.
+        for (what, wrong) in [
+            ("1 level", MultiresSettings { levels: 1, ..m }),
+            (
+                "τ_z × 2",
+                MultiresSettings {
+                    depth_threshold: 2.0 * m.depth_threshold,
+                    ..m
+                },
+            ),
+            (
+                "normal test off",
+                MultiresSettings {
+                    normal_threshold: -1.0,
+                    ..m
+                },
+            ),
+        ] {
+            let wrong = run(wrong);
+            assert_mutation_caught(
+                &format!("{test}: {what}"),
+                &cpu,
+                &wrong.image.to_image(),
+                &RSM_INDIRECT,
+            );
+        }
+    }
+}

@@ -5,8 +5,7 @@
 // gathers where the samples are unsuitable): twin of ssgi_reference::rsm_lowres. Mode 4
 // sums the VPLs (in the texel buffers, `samples` of them) whose splat rectangle (in `grid`,
 // as exact f32 integers x0, y0, x1, y1) covers the pixel: twin of rsm_shoot::shoot.
-
-const PI: f32 = 3.141592653589793;
+// E_p and the world transforms are in common/rsm_light.wgsl.
 
 // The modes (same names in gpu/src/rsm.rs).
 const MODE_EXHAUSTIVE: u32 = 0u;
@@ -45,17 +44,6 @@ struct RsmGatherParams {
 @group(0) @binding(9) var<storage, read_write> radiance: array<vec4<f32>>;
 @group(0) @binding(10) var<storage, read> grid: array<vec4<f32>>;
 
-fn pixel_light(t: u32, x: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
-    let d = x - texel_position[t].xyz;
-    let d2 = dot(d, d);
-    if d2 <= 0.0 {
-        return vec3<f32>(0.0);
-    }
-    let cos_p = max(dot(texel_normal[t].xyz, d), 0.0);
-    let cos_x = max(dot(n, -d), 0.0);
-    return texel_flux[t].xyz * ((1.0 / PI) * cos_p * cos_x / (d2 * d2));
-}
-
 fn sum_all(x: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
     let texels = params.size * params.size;
     var e = vec3<f32>(0.0);
@@ -88,18 +76,6 @@ fn gather_at(x: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
         }
     }
     return e;
-}
-
-fn inv_view() -> mat4x4<f32> {
-    return mat4x4<f32>(params.inv_view_x, params.inv_view_y, params.inv_view_z, params.inv_view_w);
-}
-
-fn world_point(p: vec3<f32>) -> vec3<f32> {
-    return (inv_view() * vec4<f32>(p, 1.0)).xyz;
-}
-
-fn world_normal(n: vec3<f32>) -> vec3<f32> {
-    return normalize((inv_view() * vec4<f32>(n, 0.0)).xyz);
 }
 
 // The pixel the grid sample (i, j) stands for (rsm_lowres::sample_pixel).

@@ -91,9 +91,17 @@ pub fn rsm() -> String {
     include_str!("../shaders/rsm.wgsl").to_string()
 }
 
+/// E_p of an RSM texel and the view → world transforms (twin of `ssgi_reference::rsm::pixel_light`).
+pub const RSM_LIGHT: &str = include_str!("../shaders/common/rsm_light.wgsl");
+
+/// Multi-resolution splatting (`shaders/rsm_multires.wgsl`).
+pub fn rsm_multires() -> String {
+    [SCREEN, RSM_LIGHT, include_str!("../shaders/rsm_multires.wgsl")].concat()
+}
+
 /// Indirect light from RSMs, exhaustive or gathered (`shaders/rsm_gather.wgsl`).
 pub fn rsm_gather() -> String {
-    [SCREEN, include_str!("../shaders/rsm_gather.wgsl")].concat()
+    [SCREEN, RSM_LIGHT, include_str!("../shaders/rsm_gather.wgsl")].concat()
 }
 
 /// The hash-evaluation compute pass (`shaders/hash.wgsl`).
@@ -118,6 +126,7 @@ pub fn all() -> Vec<(&'static str, String)> {
         ("direct_lights", direct_lights()),
         ("rsm", rsm()),
         ("rsm_gather", rsm_gather()),
+        ("rsm_multires", rsm_multires()),
     ]
 }
 

@@ -233,3 +233,30 @@ impl CameraParams {
         }
     }
 }
+
+gpu_params! {
+    /// Multi-resolution splatting (`ssgi_reference::rsm_multires`).
+    pub struct RsmMultiresParams {
+        /// Columns of the camera's view → world matrix.
+        pub inv_view_x: [f32; 4],
+        pub inv_view_y: [f32; 4],
+        pub inv_view_z: [f32; 4],
+        pub inv_view_w: [f32; 4],
+        pub width: u32,
+        pub height: u32,
+        /// Coarsest level L.
+        pub top: u32,
+        /// Which pass (`MODE_*` in `rsm_multires.wgsl`).
+        pub mode: u32,
+        /// The level a pass works on.
+        pub level: u32,
+        pub vpl_count: u32,
+        /// Patches in the list (the shading pass).
+        pub patch_count: u32,
+        pub pad: u32,
+        /// (τ_z, τ_n, 0, 0).
+        pub thresholds: [f32; 4],
+        /// Per level ℓ ≤ 10: (width, height, index of its first node, 0).
+        pub levels: [[u32; 4]; 11],
+    }
+}

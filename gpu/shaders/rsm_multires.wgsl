@@ -1,0 +1,180 @@
+// Multi-resolution splatting: twin of ssgi_reference::rsm_multires (see it for the pyramid,
+// the uniformity tests and the per-texel patch rule). One module, five modes, dispatched in
+// this order by gpu/src/rsm_multires.rs:
+//   MODE_BASE    one thread per pixel: the level-0 node of the pyramid;
+//   MODE_REDUCE  one thread per level-ℓ texel (ℓ = 1..L): merge the four nodes below;
+//   MODE_LIST    one thread per level-ℓ texel (every ℓ): append the patches to a list;
+//   MODE_SHADE   one thread per listed patch: E_patch = Σ_v E_v(x̄, n̄), VPLs in index order;
+//   MODE_MERGE   one thread per pixel: L = ρ/π · E of the patch above it.
+// The list's order depends on the atomics, but every patch writes its own texel's slot, so
+// the image does not.
+
+// The modes (same names in gpu/src/rsm_multires.rs).
+const MODE_BASE: u32 = 0u;
+const MODE_REDUCE: u32 = 1u;
+const MODE_LIST: u32 = 2u;
+const MODE_SHADE: u32 = 3u;
+const MODE_MERGE: u32 = 4u;
+
+// Threads per row of the MODE_SHADE dispatch.
+const SHADE_ROW: u32 = 1024u;
+
+const F32_MAX: f32 = 3.40282347e38;
+
+struct RsmMultiresParams {
+    inv_view_x: vec4<f32>,
+    inv_view_y: vec4<f32>,
+    inv_view_z: vec4<f32>,
+    inv_view_w: vec4<f32>,
+    width: u32,
+    height: u32,
+    top: u32,
+    mode: u32,
+    level: u32,
+    vpl_count: u32,
+    patch_count: u32,
+    pad: u32,
+    /// (τ_z, τ_n, 0, 0).
+    thresholds: vec4<f32>,
+    /// Per level: (width, height, index of its first node, 0).
+    levels: array<vec4<u32>, 11>,
+}
+
+@group(0) @binding(0) var<uniform> params: RsmMultiresParams;
+@group(0) @binding(1) var gbuffer_position: texture_2d<u32>;
+@group(0) @binding(2) var gbuffer_normal: texture_2d<u32>;
+@group(0) @binding(3) var gbuffer_albedo: texture_2d<u32>;
+@group(0) @binding(4) var<storage, read> texel_position: array<vec4<f32>>;
+@group(0) @binding(5) var<storage, read> texel_normal: array<vec4<f32>>;
+@group(0) @binding(6) var<storage, read> texel_flux: array<vec4<f32>>;
+// Five vec4 per node: (z_min, z_max, count, all covered), n_min, n_max, Σ position, Σ normal.
+@group(0) @binding(7) var<storage, read_write> pyramid: array<vec4<f32>>;
+// E of each node that is a patch.
+@group(0) @binding(8) var<storage, read_write> irradiance: array<vec4<f32>>;
+// The patches: (level, node index).
+@group(0) @binding(9) var<storage, read_write> patches: array<vec2<u32>>;
+@group(0) @binding(10) var<storage, read_write> patch_counter: array<atomic<u32>>;
+@group(0) @binding(11) var<storage, read_write> radiance: array<vec4<f32>>;
+
+struct Node {
+    z: vec4<f32>,
+    n_min: vec3<f32>,
+    n_max: vec3<f32>,
+    position_sum: vec3<f32>,
+    normal_sum: vec3<f32>,
+}
+
+// Node::EMPTY: no pixel.
+fn empty_node() -> Node {
+    return Node(vec4<f32>(F32_MAX, 0.0, 0.0, 1.0), vec3<f32>(F32_MAX), vec3<f32>(-F32_MAX), vec3<f32>(0.0), vec3<f32>(0.0));
+}
+
+fn node_index(level: u32, x: u32, y: u32) -> u32 {
+    let l = params.levels[level];
+    return l.z + y * l.x + x;
+}
+
+fn load_node(i: u32) -> Node {
+    let b = 5u * i;
+    return Node(pyramid[b], pyramid[b + 1u].xyz, pyramid[b + 2u].xyz, pyramid[b + 3u].xyz, pyramid[b + 4u].xyz);
+}
+
+fn store_node(i: u32, n: Node) {
+    let b = 5u * i;
+    pyramid[b] = n.z;
+    pyramid[b + 1u] = vec4<f32>(n.n_min, 0.0);
+    pyramid[b + 2u] = vec4<f32>(n.n_max, 0.0);
+    pyramid[b + 3u] = vec4<f32>(n.position_sum, 0.0);
+    pyramid[b + 4u] = vec4<f32>(n.normal_sum, 0.0);
+}
+
+fn merge(a: Node, o: Node) -> Node {
+    return Node(
+        vec4<f32>(min(a.z.x, o.z.x), max(a.z.y, o.z.y), a.z.z + o.z.z, min(a.z.w, o.z.w)),
+        min(a.n_min, o.n_min),
+        max(a.n_max, o.n_max),
+        a.position_sum + o.position_sum,
+        a.normal_sum + o.normal_sum,
+    );
+}
+
+// Node::uniform: every pixel covered and, above level 0,
+// z_max − z_min ≤ τ_z z_min and ‖n_max − n_min‖² ≤ 2 (1 − τ_n).
+fn is_uniform(level: u32, x: u32, y: u32) -> bool {
+    let n = load_node(node_index(level, x, y));
+    if n.z.w == 0.0 || n.z.z == 0.0 {
+        return false;
+    }
+    if level == 0u {
+        return true;
+    }
+    let d = n.n_max - n.n_min;
+    return n.z.y - n.z.x <= params.thresholds.x * n.z.x
+        && d.x * d.x + d.y * d.y + d.z * d.z <= 2.0 * (1.0 - params.thresholds.y);
+}
+
+fn is_patch(level: u32, x: u32, y: u32) -> bool {
+    return is_uniform(level, x, y) && (level == params.top || !is_uniform(level + 1u, x / 2u, y / 2u));
+}
+
+@compute @workgroup_size(8, 8)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    if params.mode == MODE_SHADE {
+        let t = id.y * SHADE_ROW + id.x;
+        if id.x >= SHADE_ROW || t >= params.patch_count {
+            return;
+        }
+        let i = patches[t].y;
+        let n = load_node(i);
+        let x = world_point(n.position_sum / n.z.z);
+        let normal = world_normal(normalize(n.normal_sum));
+        var e = vec3<f32>(0.0);
+        for (var v = 0u; v < params.vpl_count; v++) {
+            e += pixel_light(v, x, normal);
+        }
+        irradiance[i] = vec4<f32>(e, 0.0);
+        return;
+    }
+    let size = params.levels[params.level].xy;
+    if id.x >= size.x || id.y >= size.y {
+        return;
+    }
+    if params.mode == MODE_BASE {
+        let pd = load_f32x4(gbuffer_position, vec2<i32>(id.xy));
+        var n = empty_node();
+        n.z.w = 0.0;
+        if pd.w > 0.0 {
+            let normal = load_f32x4(gbuffer_normal, vec2<i32>(id.xy)).xyz;
+            n = Node(vec4<f32>(pd.w, pd.w, 1.0, 1.0), normal, normal, pd.xyz, normal);
+        }
+        store_node(node_index(0u, id.x, id.y), n);
+    } else if params.mode == MODE_REDUCE {
+        let below = params.levels[params.level - 1u].xy;
+        var n = empty_node();
+        for (var c = 0u; c < 4u; c++) {
+            let child = 2u * id.xy + vec2<u32>(c & 1u, c >> 1u);
+            if child.x < below.x && child.y < below.y {
+                n = merge(n, load_node(node_index(params.level - 1u, child.x, child.y)));
+            }
+        }
+        store_node(node_index(params.level, id.x, id.y), n);
+    } else if params.mode == MODE_LIST {
+        if is_patch(params.level, id.x, id.y) {
+            let slot = atomicAdd(&patch_counter[0], 1u);
+            patches[slot] = vec2<u32>(params.level, node_index(params.level, id.x, id.y));
+        }
+    } else if params.mode == MODE_MERGE {
+        let k = id.y * params.width + id.x;
+        if !is_uniform(0u, id.x, id.y) {
+            radiance[k] = vec4<f32>(0.0);
+            return;
+        }
+        var level = 0u;
+        while level < params.top && is_uniform(level + 1u, id.x >> (level + 1u), id.y >> (level + 1u)) {
+            level += 1u;
+        }
+        let e = irradiance[node_index(level, id.x >> level, id.y >> level)].xyz;
+        let albedo = load_f32x4(gbuffer_albedo, vec2<i32>(id.xy)).xyz;
+        radiance[k] = vec4<f32>(albedo * (1.0 / PI) * e, 0.0);
+    }
+}

@@ -1,0 +1,158 @@
+//! Multi-resolution splatting on the GPU: twin of `ssgi_reference::rsm_multires` (Nichols and
+//! Wyman 2009). Five compute modes of `shaders/rsm_multires.wgsl`: the pyramid's level 0 from
+//! the G-buffer, levels 1..=L each from the one below, the patch list (an atomic append per
+//! level), the shading of every listed patch by every VPL, and the merge into the image. The
+//! VPLs are the reference's selection (`rsm_shoot::select_vpls`), uploaded once.
+
+use glam::Vec3;
+use ssgi_reference::camera::CameraMatrices;
+use ssgi_reference::params::RsmMultiresParams;
+use ssgi_reference::rsm::RsmView;
+use ssgi_reference::rsm_multires::MultiresSettings;
+use ssgi_reference::rsm_shoot::{ShootSettings, select_vpls};
+use ssgi_reference::ssdo::ColorImage;
+
+use crate::ao::{Binding, ComputePass, GpuGBuffer};
+use crate::context::GpuContext;
+use crate::error::Result;
+use crate::readback::read_buffer;
+use crate::ssdo::{color_buffer, read_color};
+use crate::{shaders, upload};
+
+// The modes of `rsm_multires.wgsl` (same names there).
+const MODE_BASE: u32 = 0;
+const MODE_REDUCE: u32 = 1;
+const MODE_LIST: u32 = 2;
+const MODE_SHADE: u32 = 3;
+const MODE_MERGE: u32 = 4;
+
+/// Threads per row of the shading dispatch (`SHADE_ROW` there).
+const SHADE_ROW: u32 = 1024;
+
+/// Vec4s per pyramid node.
+const NODE_VEC4S: usize = 5;
+
+/// What [`MultiresPass::run`] returns.
+pub struct MultiresRun {
+    pub image: ColorImage,
+    /// Patches shaded (the GPU's count; the reference's `multires` returns its own).
+    pub patches: usize,
+    /// The passes' wall time, ms (the patch count's readback between list and shading
+    /// included).
+    pub ms: f64,
+}
+
+/// The compiled multi-resolution splatting pass.
+pub struct MultiresPass {
+    pass: ComputePass,
+}
+
+impl MultiresPass {
+    pub fn new(ctx: &GpuContext) -> Result<MultiresPass> {
+        Ok(MultiresPass {
+            pass: ComputePass::new(ctx, "rsm_multires", shaders::rsm_multires())?,
+        })
+    }
+
+    /// Indirect radiance of the VPLs `sh` selects from `views`, splatted into the patches of
+    /// the G-buffer's pyramid (twin of `rsm_multires::multires`).
+    pub fn run(
+        &self,
+        ctx: &GpuContext,
+        gb: &GpuGBuffer,
+        cam: &CameraMatrices,
+        views: &[RsmView],
+        sh: &ShootSettings,
+        s: &MultiresSettings,
+    ) -> Result<MultiresRun> {
+        // Level ℓ: ⌈W/2^ℓ⌉ × ⌈H/2^ℓ⌉ nodes, stored one level after another.
+        let mut levels = [[0u32; 4]; 11];
+        let mut nodes = 0u32;
+        for (l, level) in levels.iter_mut().enumerate().take(s.levels as usize + 1) {
+            let (w, h) = (gb.width.div_ceil(1 << l), gb.height.div_ceil(1 << l));
+            *level = [w, h, nodes, 0];
+            nodes += w * h;
+        }
+        let vpls = select_vpls(views, sh);
+        let inv = cam.inv_view.to_cols_array_2d();
+        let block = |mode: u32, level: u32, patch_count: u32| RsmMultiresParams {
+            inv_view_x: inv[0],
+            inv_view_y: inv[1],
+            inv_view_z: inv[2],
+            inv_view_w: inv[3],
+            width: gb.width,
+            height: gb.height,
+            top: s.levels,
+            mode,
+            level,
+            vpl_count: vpls.len() as u32,
+            patch_count,
+            pad: 0,
+            thresholds: [s.depth_threshold, s.normal_threshold, 0.0, 0.0],
+            levels,
+        };
+        let vec4 = |v: Vec3| v.extend(0.0).to_array();
+        let texels = |f: &dyn Fn(&ssgi_reference::rsm::RsmTexel) -> Vec3| -> Vec<[f32; 4]> {
+            vpls.iter().map(|t| vec4(f(t))).collect()
+        };
+        let position = upload::storage(ctx, "multires_vpl_position", &texels(&|t| t.position));
+        let normal = upload::storage(ctx, "multires_vpl_normal", &texels(&|t| t.normal));
+        let flux = upload::storage(ctx, "multires_vpl_flux", &texels(&|t| t.flux));
+        let pyramid = color_buffer(ctx, "multires_pyramid", nodes as usize * NODE_VEC4S);
+        let irradiance = color_buffer(ctx, "multires_irradiance", nodes as usize);
+        // (level, node) per patch: 8 bytes each, half a color_buffer element.
+        let list = color_buffer(ctx, "multires_patches", (nodes as usize).div_ceil(2));
+        let counter = upload::storage(ctx, "multires_patch_counter", &[0u32]);
+        let out = color_buffer(ctx, "multires_radiance", gb.pixel_count());
+        let dispatch = |mode: u32, level: u32, patch_count: u32, w: u32, h: u32| {
+            let params = upload::uniform(ctx, "multires_params", &block(mode, level, patch_count));
+            self.pass.run(
+                ctx,
+                &[
+                    Binding::Buffer(&params),
+                    Binding::Texture(&gb.position),
+                    Binding::Texture(&gb.normal),
+                    Binding::Texture(&gb.albedo),
+                    Binding::Buffer(&position),
+                    Binding::Buffer(&normal),
+                    Binding::Buffer(&flux),
+                    Binding::Buffer(&pyramid),
+                    Binding::Buffer(&irradiance),
+                    Binding::Buffer(&list),
+                    Binding::Buffer(&counter),
+                    Binding::Buffer(&out),
+                ],
+                w,
+                h,
+                None,
+            )
+        };
+        let mut ms = dispatch(MODE_BASE, 0, 0, gb.width, gb.height)?;
+        for l in 1..=s.levels {
+            let [w, h, _, _] = levels[l as usize];
+            ms += dispatch(MODE_REDUCE, l, 0, w, h)?;
+        }
+        for l in 0..=s.levels {
+            let [w, h, _, _] = levels[l as usize];
+            ms += dispatch(MODE_LIST, l, 0, w, h)?;
+        }
+        let start = std::time::Instant::now();
+        let patches = read_buffer::<u32>(ctx, &counter, 1)?[0];
+        ms += start.elapsed().as_secs_f64() * 1e3;
+        if patches > 0 {
+            ms += dispatch(
+                MODE_SHADE,
+                0,
+                patches,
+                SHADE_ROW,
+                patches.div_ceil(SHADE_ROW),
+            )?;
+        }
+        ms += dispatch(MODE_MERGE, 0, 0, gb.width, gb.height)?;
+        Ok(MultiresRun {
+            image: read_color(ctx, gb, &out)?,
+            patches: patches as usize,
+            ms,
+        })
+    }
+}
