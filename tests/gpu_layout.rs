@@ -4,8 +4,7 @@
 use ssgi::gpu::shaders;
 use ssgi::reference::params::{
     BlurParams, CameraParams, GpuParams, GtaoParams, HashParams, HbaoParams, RsmGatherParams,
-    RsmMultiresParams,
-    RsmViewParams, SsaoParams, SsdoParams,
+    RsmMultiresParams, RsmViewParams, SsaoParams, SsdoParams,
 };
 
 /// Compare a Rust block with the WGSL struct of the same name in `source`.

@@ -330,8 +330,17 @@ fn rsm_multires_parity() {
         let run = |m: MultiresSettings| pass.run(&ctx, &gb, &cam, &views, &sh, &m).unwrap();
         let gpu_run = run(m);
         assert_eq!(gpu_run.patches, cpu_patches, "{test}: patch count");
-        assert!(cpu_patches < g.coverage_count() / 2, "{test}: {cpu_patches} patches");
-        assert_parity(&test, &ctx.description, &cpu, &gpu_run.image.to_image(), &RSM_INDIRECT);
+        assert!(
+            cpu_patches < g.coverage_count() / 2,
+            "{test}: {cpu_patches} patches"
+        );
+        assert_parity(
+            &test,
+            &ctx.description,
+            &cpu,
+            &gpu_run.image.to_image(),
+            &RSM_INDIRECT,
+        );
         // Mutations: patches of at most 2×2 pixels (the courtyard has no uniform 16×16 or
         // 8×8 texel at this size, so one level fewer changes nothing there); the depth test
         // at twice its threshold; no normal test.

@@ -96,12 +96,22 @@ pub const RSM_LIGHT: &str = include_str!("../shaders/common/rsm_light.wgsl");
 
 /// Multi-resolution splatting (`shaders/rsm_multires.wgsl`).
 pub fn rsm_multires() -> String {
-    [SCREEN, RSM_LIGHT, include_str!("../shaders/rsm_multires.wgsl")].concat()
+    [
+        SCREEN,
+        RSM_LIGHT,
+        include_str!("../shaders/rsm_multires.wgsl"),
+    ]
+    .concat()
 }
 
 /// Indirect light from RSMs, exhaustive or gathered (`shaders/rsm_gather.wgsl`).
 pub fn rsm_gather() -> String {
-    [SCREEN, RSM_LIGHT, include_str!("../shaders/rsm_gather.wgsl")].concat()
+    [
+        SCREEN,
+        RSM_LIGHT,
+        include_str!("../shaders/rsm_gather.wgsl"),
+    ]
+    .concat()
 }
 
 /// The hash-evaluation compute pass (`shaders/hash.wgsl`).

@@ -10,6 +10,7 @@ use ssgi_gpu::ao::ssao::SsaoPass;
 use ssgi_gpu::ao::{AoRun, GpuGBuffer};
 use ssgi_gpu::gbuffer::{GBufferPass, GpuMesh};
 use ssgi_gpu::rsm::{RsmIndirect, RsmPass};
+use ssgi_gpu::rsm_multires::MultiresPass;
 use ssgi_gpu::shadow::ShadowPass;
 use ssgi_gpu::ssdo::SsdoPass;
 use ssgi_reference::ao::AoImage;
@@ -58,8 +59,8 @@ pub enum TechniqueName {
     RsmInterpolated,
     /// VPLs from the maps splatted within the screen rectangle of their cut-off radius.
     RsmShoot,
-    /// The VPLs splatted into a multi-resolution pyramid refined at depth and normal edges
-    /// (Nichols and Wyman 2009; CPU only so far, not in the report or bench).
+    /// The VPLs splatted, without cut-off, into the patches of a min-max pyramid of the
+    /// G-buffer refined at depth and normal edges (Nichols and Wyman 2009).
     RsmMultires,
     /// Every RSM texel of every view a pixel light: the gather's limit without sampling error
     /// (slow: texels × pixels, so 64² maps by default; not in the report or bench).
@@ -67,7 +68,7 @@ pub enum TechniqueName {
 }
 
 /// The techniques the report and bench run (all but the exhaustive RSM sum).
-pub const ALL: [TechniqueName; 12] = [
+pub const ALL: [TechniqueName; 13] = [
     TechniqueName::Ssao,
     TechniqueName::SsaoHemisphere,
     TechniqueName::Hbao,
@@ -80,6 +81,7 @@ pub const ALL: [TechniqueName; 12] = [
     TechniqueName::RsmGather,
     TechniqueName::RsmInterpolated,
     TechniqueName::RsmShoot,
+    TechniqueName::RsmMultires,
 ];
 
 /// What a technique produces.
@@ -471,6 +473,7 @@ pub struct GpuTechniques {
     ssdo: SsdoPass,
     shadow: ShadowPass,
     rsm: RsmPass,
+    multires: MultiresPass,
     gbuffer: GBufferPass,
 }
 
@@ -483,6 +486,7 @@ impl GpuTechniques {
             ssdo: SsdoPass::new(ctx)?,
             shadow: ShadowPass::new(ctx)?,
             rsm: RsmPass::new(ctx)?,
+            multires: MultiresPass::new(ctx)?,
             gbuffer: GBufferPass::new(ctx)?,
         })
     }
@@ -502,9 +506,6 @@ impl GpuTechniques {
             (Output::Ao(run.image), ms)
         };
         Ok(match t {
-            Technique::RsmMultires(..) => {
-                bail!("rsm-multires has no GPU pass yet: use --backend cpu")
-            }
             Technique::Ssao(s) => ao(self.ssao.run(ctx, gb, cam, s, false, timer)?),
             Technique::Hbao(s) => ao(self.hbao.run(ctx, gb, cam, s, false, timer)?),
             Technique::Gtao(s) => ao(self.gtao.run(ctx, gb, cam, s, false, timer)?),
@@ -564,6 +565,7 @@ impl GpuTechniques {
             Technique::RsmGather(s)
             | Technique::RsmInterpolated(s, _)
             | Technique::RsmShoot(s, _)
+            | Technique::RsmMultires(s, _, _)
             | Technique::RsmExhaustive(s) => {
                 // The maps are rendered on the GPU, read back and uploaded as storage buffers
                 // for the gather (a renderer would keep them resident): the time is the
@@ -574,6 +576,10 @@ impl GpuTechniques {
                     .rsm
                     .generate(ctx, &scene.mesh, &gpu_mesh, &scene.lights, s)?;
                 let generate_ms = start.elapsed().as_secs_f64() * 1e3;
+                if let Technique::RsmMultires(_, sh, m) = t {
+                    let run = self.multires.run(ctx, gb, cam, &views, sh, m)?;
+                    return Ok((Output::Color(run.image), generate_ms + run.ms));
+                }
                 let how = match t {
                     Technique::RsmExhaustive(_) => RsmIndirect::Exhaustive,
                     Technique::RsmInterpolated(_, l) => RsmIndirect::Interpolated(*l),

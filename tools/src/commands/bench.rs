@@ -28,7 +28,7 @@ use crate::cli::SceneArgs;
 use crate::machine::{Machine, describe};
 use crate::output::check_parent;
 use crate::scenes;
-use crate::techniques::{ALL, GpuTechniques, Technique};
+use crate::techniques::{ALL, GpuTechniques, Technique, TechniqueName};
 
 const SCENES: [&str; 2] = ["cornell-box", "courtyard"];
 
@@ -60,11 +60,16 @@ struct SceneBench {
     /// reports about 30 % more for the bounce).
     ssdo_indirect_over_ssao_cpu: f64,
     ssdo_indirect_over_ssao_gpu: Option<f64>,
+    /// (CPU, GPU) time of full-resolution splatting over multi-resolution splatting of the
+    /// same VPLs (the paper's speed-up; their error is compared in the report).
+    full_splat_over_multires: (f64, Option<f64>),
 }
 
 #[derive(Serialize)]
 struct TechniqueBench {
     technique: String,
+    /// The settings benchmarked (map resolution, VPL stride, thresholds, …).
+    settings: String,
     cpu_ms: f64,
     gpu: Option<GpuTime>,
     /// CPU time / GPU time, measured in this run.
@@ -86,14 +91,14 @@ struct AoBench {
     rays_per_second: f64,
 }
 
-/// (CPU, GPU) time of `name` relative to SSAO's.
-fn cost_ratio(rows: &[TechniqueBench], name: &str) -> (f64, Option<f64>) {
-    let (t, ssao) = (by_name(rows, name), by_name(rows, "ssao"));
-    let gpu = match (&t.gpu, &ssao.gpu) {
+/// (CPU, GPU) time of `name` relative to `base`'s.
+fn cost_ratio(rows: &[TechniqueBench], name: &str, base: &str) -> (f64, Option<f64>) {
+    let (t, base) = (by_name(rows, name), by_name(rows, base));
+    let gpu = match (&t.gpu, &base.gpu) {
         (Some(a), Some(b)) => Some(a.ms / b.ms),
         _ => None,
     };
-    (t.cpu_ms / ssao.cpu_ms, gpu)
+    (t.cpu_ms / base.cpu_ms, gpu)
 }
 
 fn by_name<'a>(rows: &'a [TechniqueBench], name: &str) -> &'a TechniqueBench {
@@ -158,8 +163,18 @@ pub fn run(json: bool, out: Option<&Path>, quick: bool) -> Result<()> {
             Ok((ctx, _)) => Some((ctx, GpuTechniques::new(ctx)?, GpuGBuffer::upload(ctx, &g))),
             Err(_) => None,
         };
-        for name in ALL {
-            let t = Technique::configure(name, &scene, &[])?;
+        // Every technique at its defaults, and full-resolution splatting (shooting without
+        // cut-off): the baseline multi-resolution splatting is measured against.
+        let runs = ALL
+            .iter()
+            .map(|&n| (n, n.as_str().to_string(), vec![]))
+            .chain([(
+                TechniqueName::RsmShoot,
+                "rsm-shoot cutoff=0".to_string(),
+                vec!["cutoff=0".to_string()],
+            )]);
+        for (name, label, sets) in runs {
+            let t = Technique::configure(name, &scene, &sets)?;
             let cpu_ms = time(reps, || t.run_cpu(&g, &cam, &scene)) * 1e3;
             let gpu_time = match &gpu_ao {
                 Some((ctx, passes, gb)) => {
@@ -181,7 +196,8 @@ pub fn run(json: bool, out: Option<&Path>, quick: bool) -> Result<()> {
                 None => None,
             };
             techniques.push(TechniqueBench {
-                technique: name.as_str().to_string(),
+                technique: label,
+                settings: format!("{t:?}"),
                 cpu_ms,
                 cpu_over_gpu: gpu_time.as_ref().map(|g| cpu_ms / g.ms),
                 gpu: gpu_time,
@@ -212,10 +228,11 @@ pub fn run(json: bool, out: Option<&Path>, quick: bool) -> Result<()> {
             gbuffer_cpu_ms: gbuffer_s * 1e3,
             gbuffer_gpu,
             ao,
-            ssdo_over_ssao_cpu: cost_ratio(&techniques, "ssdo").0,
-            ssdo_over_ssao_gpu: cost_ratio(&techniques, "ssdo").1,
-            ssdo_indirect_over_ssao_cpu: cost_ratio(&techniques, "ssdo-indirect").0,
-            ssdo_indirect_over_ssao_gpu: cost_ratio(&techniques, "ssdo-indirect").1,
+            ssdo_over_ssao_cpu: cost_ratio(&techniques, "ssdo", "ssao").0,
+            ssdo_over_ssao_gpu: cost_ratio(&techniques, "ssdo", "ssao").1,
+            ssdo_indirect_over_ssao_cpu: cost_ratio(&techniques, "ssdo-indirect", "ssao").0,
+            ssdo_indirect_over_ssao_gpu: cost_ratio(&techniques, "ssdo-indirect", "ssao").1,
+            full_splat_over_multires: cost_ratio(&techniques, "rsm-shoot cutoff=0", "rsm-multires"),
             techniques,
         });
     }
@@ -314,7 +331,7 @@ fn print_table(b: &Bench) {
     }
     println!();
     println!(
-        "{:<12} {:<16} {:>10} {:>16} {:>12}",
+        "{:<12} {:<20} {:>10} {:>16} {:>12}",
         "scene", "technique", "CPU ms", "GPU ms", "CPU / GPU"
     );
     for s in &b.scenes {
@@ -334,7 +351,7 @@ fn print_table(b: &Bench) {
                 .cpu_over_gpu
                 .map_or("-".to_string(), |r| format!("{r:.2}"));
             println!(
-                "{:<12} {:<16} {:>10.2} {:>16} {:>12}",
+                "{:<12} {:<20} {:>10.2} {:>16} {:>12}",
                 s.scene, t.technique, t.cpu_ms, gpu, ratio
             );
         }
@@ -348,6 +365,12 @@ fn print_table(b: &Bench) {
             gpu(s.ssdo_over_ssao_gpu),
             s.ssdo_indirect_over_ssao_cpu,
             gpu(s.ssdo_indirect_over_ssao_gpu)
+        );
+        println!(
+            "{:<12} multi-resolution splatting's speed-up over full-resolution splatting of the same VPLs: CPU {:.2}×, GPU {}",
+            s.scene,
+            s.full_splat_over_multires.0,
+            gpu(s.full_splat_over_multires.1)
         );
     }
     if let Some(why) = &b.gpu_unavailable {

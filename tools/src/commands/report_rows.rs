@@ -206,6 +206,7 @@ pub fn technique_rows(
             | TechniqueName::RsmGather
             | TechniqueName::RsmInterpolated
             | TechniqueName::RsmShoot
+            | TechniqueName::RsmMultires
             | TechniqueName::RsmExhaustive => {
                 vec![]
             }
