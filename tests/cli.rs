@@ -933,7 +933,8 @@ fn report_has_a_row_per_technique() {
             "direct-lights",
             "rsm-gather",
             "rsm-interpolated",
-            "rsm-shoot"
+            "rsm-shoot",
+            "rsm-multires"
         ]
     );
     for r in rows {
@@ -1078,4 +1079,63 @@ fn rsm_settings_are_shared_by_the_rsm_techniques() {
         "rsm.cutoff: must be a fraction in [0, 1], got 2",
         Some(&out),
     );
+}
+
+/// The report's RSM study on a small lit scene: the split for every RSM technique (table and
+/// stacked bars), the cut-off sweep, and full- against multi-resolution splatting.
+#[test]
+fn report_rsm_study() {
+    let dir = tmp_dir("cli_report_rsm");
+    let out = dir.join("r");
+    ok(&[
+        "report",
+        "--scene",
+        "cornell-box-dark",
+        "--width",
+        "48",
+        "--height",
+        "48",
+        "--out",
+        out.to_str().unwrap(),
+        "--spp",
+        "8",
+    ]);
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    let rsm = &v["rsm"];
+    let split = rsm["split"].as_array().unwrap();
+    let names: Vec<&str> = split
+        .iter()
+        .map(|r| r["technique"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "rsm-gather",
+            "rsm-interpolated",
+            "rsm-shoot",
+            "rsm-multires"
+        ]
+    );
+    for r in split {
+        assert!(r["sampling"]["rmse"].as_f64().unwrap() > 0.0, "{r}");
+        assert!(r["total"]["rmse"].as_f64().unwrap() > 0.0, "{r}");
+    }
+    assert!(rsm["discretisation"]["rmse"].as_f64().unwrap() > 0.0);
+    assert!(rsm["missing_visibility"]["rmse"].as_f64().unwrap() > 0.0);
+    let sweep = rsm["cutoff_sweep"].as_array().unwrap();
+    assert_eq!(sweep[0]["cutoff"].as_f64(), Some(0.0));
+    assert_eq!(sweep[0]["lost"]["rmse"].as_f64(), Some(0.0));
+    // 50 %: r = 1.4 m inside a 2 m room loses light.
+    assert!(sweep.last().unwrap()["lost"]["rmse"].as_f64().unwrap() > 0.0);
+    let splats = rsm["splatting"].as_array().unwrap();
+    assert_eq!(splats[0]["stride"].as_u64(), Some(1));
+    // Stride 1 is every texel: its full splat is the exhaustive sum.
+    assert!(splats[0]["full"]["rmse"].as_f64().unwrap() < 1e-6);
+    for r in splats {
+        assert!(r["multires_gpu_ms"].as_f64().unwrap() > 0.0, "{r}");
+        assert!(r["equal_error_speedup_cpu"].is_number(), "{r}");
+    }
+    let html = std::fs::read_to_string(out.join("index.html")).unwrap();
+    assert!(html.contains("<svg") && html.contains("where the error comes from"));
 }

@@ -132,6 +132,8 @@ pub enum TruthKind {
     DirectEnvironment { finite: bool },
     /// One diffuse bounce of direct light, full visibility.
     OneBounce,
+    /// One diffuse bounce of the lights alone, full visibility (the RSM error split's truth).
+    OneBounceLights,
     /// One diffuse bounce of the lights alone, no visibility between the bounce surface and
     /// the receiver (what an RSM converges to).
     OneBounceNoVisLights,
@@ -151,6 +153,7 @@ impl TruthKind {
             TruthKind::DirectEnvironment { finite: true } => "direct-environment-r".into(),
             TruthKind::DirectEnvironment { finite: false } => "direct-environment".into(),
             TruthKind::OneBounce => "onebounce".into(),
+            TruthKind::OneBounceLights => "onebounce-lights".into(),
             TruthKind::OneBounceNoVisLights => "onebounce-novis-lights".into(),
             TruthKind::DirectLights => "direct-lights".into(),
         }

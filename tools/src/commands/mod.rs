@@ -6,6 +6,7 @@ mod gbuffer;
 mod render;
 mod report;
 mod report_rows;
+mod report_rsm;
 mod truth;
 
 use anyhow::Result;

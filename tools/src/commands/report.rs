@@ -18,6 +18,7 @@ use ssgi_reference::truth::ao::AoTruthSettings;
 
 use crate::cli::SceneArgs;
 use crate::commands::report_rows::{TechniqueRow, Truths, technique_rows};
+use crate::commands::report_rsm::{self, RsmStudy};
 use crate::commands::truth::truth_ao;
 use crate::machine::{Machine, describe};
 use crate::output::write_with_preview;
@@ -36,6 +37,9 @@ struct Report {
     truth: TruthFacts,
     /// One row per screen-space technique.
     techniques: Vec<TechniqueRow>,
+    /// The reflective-shadow-map study (error split, cut-off sweep, multi-resolution
+    /// splatting at equal error); `None` for a scene without lights.
+    rsm: Option<RsmStudy>,
 }
 
 #[derive(Serialize)]
@@ -120,6 +124,7 @@ pub fn run(args: &SceneArgs, out: Option<PathBuf>, spp: u32, radius: f32) -> Res
     let ao = truth_ao(&scene, &settings)?;
     let mut truths = Truths::new(&scene, settings, &ao.estimate);
     let rows = technique_rows(&scene, &g, &cam, &mut truths, ctx.as_ref().ok())?;
+    let rsm = report_rsm::study(&scene, &g, &cam, &mut truths, ctx.as_ref().ok())?;
     let gviews = views::gbuffer_views(&g);
     let e = &ao.estimate;
     let ao_view = Rgb8::scalar(e.width, e.height, &e.coverage, &e.mean);
@@ -206,6 +211,7 @@ pub fn run(args: &SceneArgs, out: Option<PathBuf>, spp: u32, radius: f32) -> Res
             },
         },
         techniques: rows.into_iter().map(|(row, _)| row).collect(),
+        rsm,
     };
     let json = serde_json::to_string_pretty(&report)?;
     std::fs::write(dir.join("report.json"), json).context("writing report.json")?;
@@ -286,7 +292,7 @@ fn gpu_gbuffer(
     ))
 }
 
-fn escape(s: &str) -> String {
+pub(super) fn escape(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
@@ -336,6 +342,7 @@ Times: CPU reference median of 3 (blur included); GPU passes on {adapter}, media
 {rows}
 </table>
 {row_images}
+{rsm}
 </body></html>
 "#,
         name = escape(&s.name),
@@ -382,6 +389,7 @@ Times: CPU reference median of 3 (blur included); GPU passes on {adapter}, media
                 )
             })
             .collect::<String>(),
+        rsm = r.rsm.as_ref().map_or(String::new(), report_rsm::html),
         row_images = r
             .techniques
             .iter()

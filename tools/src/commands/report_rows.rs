@@ -75,7 +75,7 @@ pub struct RowImages {
     pub heatmap: Rgb8,
 }
 
-fn median_ms(mut f: impl FnMut() -> Result<f64>, reps: usize) -> Result<f64> {
+pub(crate) fn median_ms(mut f: impl FnMut() -> Result<f64>, reps: usize) -> Result<f64> {
     let mut v = (0..reps).map(|_| f()).collect::<Result<Vec<f64>>>()?;
     v.sort_by(f64::total_cmp);
     Ok(v[v.len() / 2])
@@ -102,7 +102,7 @@ impl<'a> Truths<'a> {
         }
     }
 
-    fn get(&mut self, kind: TruthKind) -> Result<&Image> {
+    pub(crate) fn get(&mut self, kind: TruthKind) -> Result<&Image> {
         let key = kind.name();
         if !self.images.contains_key(&key) {
             let image = match kind {
@@ -137,7 +137,9 @@ impl<'a> Truths<'a> {
                     )?
                     .to_image()
                 }
-                TruthKind::OneBounce => {
+                TruthKind::OneBounce
+                | TruthKind::OneBounceLights
+                | TruthKind::OneBounceNoVisLights => {
                     let cam = self.scene.matrices()?;
                     let g = GBuffer::rasterize(&self.scene.mesh, &cam);
                     let tracer = Tracer::build(&self.scene.mesh);
@@ -145,20 +147,12 @@ impl<'a> Truths<'a> {
                         radius: f32::INFINITY,
                         ..self.base
                     };
-                    bounce_truth(self.scene, &tracer, &g, &cam, &s, Visibility::Full, &|_| {})?
-                        .to_image()
-                }
-                TruthKind::OneBounceNoVisLights => {
-                    let cam = self.scene.matrices()?;
-                    let g = GBuffer::rasterize(&self.scene.mesh, &cam);
-                    let tracer = Tracer::build(&self.scene.mesh);
-                    let s = AoTruthSettings {
-                        radius: f32::INFINITY,
-                        ..self.base
+                    let (scene, visibility) = match kind {
+                        TruthKind::OneBounce => (self.scene.clone(), Visibility::Full),
+                        TruthKind::OneBounceLights => (self.scene.lights_only(), Visibility::Full),
+                        _ => (self.scene.lights_only(), Visibility::None),
                     };
-                    let scene = self.scene.lights_only();
-                    bounce_truth(&scene, &tracer, &g, &cam, &s, Visibility::None, &|_| {})?
-                        .to_image()
+                    bounce_truth(&scene, &tracer, &g, &cam, &s, visibility, &|_| {})?.to_image()
                 }
                 TruthKind::DirectLights => {
                     let cam = self.scene.matrices()?;

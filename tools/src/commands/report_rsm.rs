@@ -1,0 +1,476 @@
+//! The report's reflective-shadow-map study, on one set of maps (64² per light view, so that
+//! the exhaustive sum — every texel a pixel light at every pixel — stays affordable):
+//!
+//! 1. the error split of every RSM technique: sampling (the technique against the exhaustive
+//!    sum), discretisation (the exhaustive sum against `onebounce-novis-lights`) and missing
+//!    visibility (`onebounce-novis-lights` against `onebounce-lights`), beside the total
+//!    (the technique against `onebounce-lights`); a table and a stacked bar chart;
+//! 2. the cut-off sweep of VPL shooting (Dachsbacher and Stamminger 2005, section 5): each
+//!    threshold's error against the same VPLs without cut-off, and its time;
+//! 3. multi-resolution splatting (Nichols and Wyman 2009) against full-resolution splatting
+//!    of the same maps at several VPL counts, error against the exhaustive sum, and the
+//!    speed-up at equal error: the time of the fastest full splat measured whose RMSE is no
+//!    larger than the multi-resolution splat's, over the multi-resolution time. (VPL error
+//!    is heavy-tailed — a VPL next to a receiver spikes — so full splatting's RMSE need not
+//!    fall monotonically with the VPL count, and interpolating between counts would not be
+//!    meaningful.)
+//!
+//! Times are of the indirect pass alone (maps given; on the GPU, upload and readback of the
+//! pass's own buffers included, wall clock), medians of three.
+
+use anyhow::Result;
+use serde::Serialize;
+use ssgi_gpu::GpuContext;
+use ssgi_gpu::ao::GpuGBuffer;
+use ssgi_gpu::rsm::{RsmIndirect, RsmPass};
+use ssgi_gpu::rsm_multires::MultiresPass;
+use ssgi_reference::camera::CameraMatrices;
+use ssgi_reference::gbuffer::GBuffer;
+use ssgi_reference::image::Image;
+use ssgi_reference::metrics::compare;
+use ssgi_reference::rsm::{RsmSettings, exhaustive, gather, generate};
+use ssgi_reference::rsm_lowres::{LowResSettings, gather_interpolated};
+use ssgi_reference::rsm_multires::{MultiresSettings, multires};
+use ssgi_reference::rsm_shoot::{ShootSettings, shoot};
+use ssgi_reference::scene::Scene;
+use ssgi_reference::ssdo::ColorImage;
+
+use crate::commands::report_rows::{Truths, median_ms};
+use crate::techniques::TruthKind;
+
+/// Map side of the study.
+const MAPS: u32 = 64;
+/// VPL stride of the study's shooting and splatting: 1024 VPLs per 64² view, as many as the
+/// defaults take from a 256² view.
+const STRIDE: u32 = 2;
+/// Repetitions of each timing.
+const REPS: usize = 3;
+
+/// RMSE and bias of one comparison.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Error {
+    pub rmse: f64,
+    pub bias: f64,
+}
+
+fn error(reference: &Image, test: &Image) -> Result<Error> {
+    let c = compare(reference, test)?;
+    Ok(Error {
+        rmse: c.rmse,
+        bias: c.bias,
+    })
+}
+
+/// One technique's error split.
+#[derive(Debug, Serialize)]
+pub struct SplitRow {
+    pub technique: String,
+    pub settings: String,
+    /// Against the exhaustive sum over the same maps.
+    pub sampling: Error,
+    /// Against `onebounce-lights`.
+    pub total: Error,
+}
+
+/// One cut-off threshold of VPL shooting.
+#[derive(Debug, Serialize)]
+pub struct CutoffRow {
+    /// c, as a fraction of a VPL's irradiance at 1 m.
+    pub cutoff: f32,
+    /// r = 1 m / √c, `None` for no cut-off.
+    pub radius_m: Option<f32>,
+    /// Against the same VPLs without cut-off (what the cut-off loses).
+    pub lost: Error,
+    /// Against `onebounce-novis-lights`.
+    pub vs_truth: Error,
+    pub cpu_ms: f64,
+    pub gpu_ms: Option<f64>,
+}
+
+/// One VPL count of full- and multi-resolution splatting.
+#[derive(Debug, Serialize)]
+pub struct SplatRow {
+    pub stride: u32,
+    pub vpls: usize,
+    /// Full-resolution splatting (no cut-off) against the exhaustive sum.
+    pub full: Error,
+    pub full_cpu_ms: f64,
+    pub full_gpu_ms: Option<f64>,
+    /// Multi-resolution splatting (default pyramid) against the exhaustive sum.
+    pub multires: Error,
+    pub patches: usize,
+    pub multires_cpu_ms: f64,
+    pub multires_gpu_ms: Option<f64>,
+    /// The fastest measured full splat with an RMSE no larger than this row's
+    /// multi-resolution splat, its time over the multi-resolution time; `None` when no full
+    /// splat measured is that accurate.
+    pub equal_error_speedup_cpu: Option<f64>,
+    pub equal_error_speedup_gpu: Option<f64>,
+}
+
+#[derive(Debug, Serialize)]
+pub struct RsmStudy {
+    pub map_resolution: u32,
+    pub views: usize,
+    pub exhaustive_cpu_ms: f64,
+    /// `onebounce-novis-lights` against the exhaustive sum's limit: the exhaustive sum
+    /// against the no-visibility truth.
+    pub discretisation: Error,
+    /// `onebounce-lights` against `onebounce-novis-lights`.
+    pub missing_visibility: Error,
+    pub split: Vec<SplitRow>,
+    pub cutoff_sweep: Vec<CutoffRow>,
+    pub splatting: Vec<SplatRow>,
+}
+
+/// The study, or `None` for a scene without lights (an RSM has nothing to carry).
+pub fn study(
+    scene: &Scene,
+    g: &GBuffer,
+    cam: &CameraMatrices,
+    truths: &mut Truths,
+    gpu: Option<&GpuContext>,
+) -> Result<Option<RsmStudy>> {
+    if scene.lights.is_empty() {
+        return Ok(None);
+    }
+    let s = RsmSettings {
+        resolution: MAPS,
+        ..Default::default()
+    };
+    let views = generate(&scene.mesh, &scene.lights, &s);
+    let passes = match gpu {
+        Some(ctx) => Some((
+            ctx,
+            RsmPass::new(ctx)?,
+            MultiresPass::new(ctx)?,
+            GpuGBuffer::upload(ctx, g),
+        )),
+        None => None,
+    };
+    let novis = truths.get(TruthKind::OneBounceNoVisLights)?.clone();
+    let full_vis = truths.get(TruthKind::OneBounceLights)?.clone();
+
+    // Every pass below is timed by the same pattern: median of REPS runs, last image kept.
+    fn timed(mut f: impl FnMut() -> ColorImage) -> Result<(Image, f64)> {
+        let mut image = None;
+        let ms = median_ms(
+            || {
+                let start = std::time::Instant::now();
+                image = Some(f());
+                Ok(start.elapsed().as_secs_f64() * 1e3)
+            },
+            REPS,
+        )?;
+        Ok((image.expect("median_ms ran the pass").to_image(), ms))
+    }
+    let gpu_ms = |how: &dyn Fn(
+        &GpuContext,
+        &RsmPass,
+        &MultiresPass,
+        &GpuGBuffer,
+    ) -> Result<f64>|
+     -> Result<Option<f64>> {
+        match &passes {
+            Some((ctx, rsm, mr, gb)) => Ok(Some(median_ms(|| how(ctx, rsm, mr, gb), REPS)?)),
+            None => Ok(None),
+        }
+    };
+
+    let (all, exhaustive_cpu_ms) = timed(|| exhaustive(g, cam, &views))?;
+    let shoot_settings = |stride: u32, cutoff: f32| ShootSettings { stride, cutoff };
+    let m = MultiresSettings::default();
+
+    // 1. The split.
+    let techniques: [(&str, String, Image); 4] = [
+        (
+            "rsm-gather",
+            format!("{} samples, radius {}", s.samples, s.radius),
+            gather(g, cam, &views, &s).to_image(),
+        ),
+        (
+            "rsm-interpolated",
+            format!("{:?}", LowResSettings::default()),
+            gather_interpolated(g, cam, &views, &s, &LowResSettings::default())
+                .0
+                .to_image(),
+        ),
+        (
+            "rsm-shoot",
+            format!("stride {STRIDE}, cut-off 5 %"),
+            shoot(g, cam, &views, &shoot_settings(STRIDE, 0.05)).to_image(),
+        ),
+        (
+            "rsm-multires",
+            format!("stride {STRIDE}, {m:?}"),
+            multires(g, cam, &views, &shoot_settings(STRIDE, 0.0), &m)
+                .0
+                .to_image(),
+        ),
+    ];
+    let split = techniques
+        .iter()
+        .map(|(name, settings, image)| {
+            Ok(SplitRow {
+                technique: name.to_string(),
+                settings: settings.clone(),
+                sampling: error(&all, image)?,
+                total: error(&full_vis, image)?,
+            })
+        })
+        .collect::<Result<Vec<_>>>()?;
+
+    // 2. The cut-off sweep.
+    let (uncut, _) = timed(|| shoot(g, cam, &views, &shoot_settings(STRIDE, 0.0)))?;
+    let mut cutoff_sweep = Vec::new();
+    // (The notes show 1 %, 5 % and 7 %; 20 % and 50 %, r = 2.2 m and 1.4 m, reach into a
+    // room-sized scene.)
+    for c in [0.0, 0.01, 0.05, 0.07, 0.2, 0.5] {
+        let sh = shoot_settings(STRIDE, c);
+        let (image, cpu_ms) = timed(|| shoot(g, cam, &views, &sh))?;
+        let gpu_ms = gpu_ms(&|ctx, rsm, _, gb| {
+            Ok(rsm
+                .indirect(ctx, gb, cam, &views, &s, &RsmIndirect::Shoot(sh))?
+                .1)
+        })?;
+        cutoff_sweep.push(CutoffRow {
+            cutoff: c,
+            radius_m: sh.radius().is_finite().then_some(sh.radius()),
+            lost: error(&uncut, &image)?,
+            vs_truth: error(&novis, &image)?,
+            cpu_ms,
+            gpu_ms,
+        });
+    }
+
+    // 3. Full- against multi-resolution splatting, VPL counts from every texel down.
+    let mut splatting = Vec::new();
+    for stride in [1, 2, 4, 8] {
+        let sh = shoot_settings(stride, 0.0);
+        let (full, full_cpu_ms) = timed(|| shoot(g, cam, &views, &sh))?;
+        let mut patches = 0;
+        let (pyramid, multires_cpu_ms) = timed(|| {
+            let (image, n) = multires(g, cam, &views, &sh, &m);
+            patches = n;
+            image
+        })?;
+        splatting.push(SplatRow {
+            stride,
+            vpls: ssgi_reference::rsm_shoot::select_vpls(&views, &sh).len(),
+            full: error(&all, &full)?,
+            full_cpu_ms,
+            full_gpu_ms: gpu_ms(&|ctx, rsm, _, gb| {
+                Ok(rsm
+                    .indirect(ctx, gb, cam, &views, &s, &RsmIndirect::Shoot(sh))?
+                    .1)
+            })?,
+            multires: error(&all, &pyramid)?,
+            patches,
+            multires_cpu_ms,
+            multires_gpu_ms: gpu_ms(&|ctx, _, mr, gb| {
+                Ok(mr.run(ctx, gb, cam, &views, &sh, &m)?.ms)
+            })?,
+            equal_error_speedup_cpu: None,
+            equal_error_speedup_gpu: None,
+        });
+    }
+    let full_cpu: Vec<(f64, f64)> = splatting
+        .iter()
+        .map(|r| (r.full.rmse, r.full_cpu_ms))
+        .collect();
+    let full_gpu: Option<Vec<(f64, f64)>> = splatting
+        .iter()
+        .map(|r| r.full_gpu_ms.map(|t| (r.full.rmse, t)))
+        .collect();
+    for r in &mut splatting {
+        r.equal_error_speedup_cpu =
+            time_at_error(&full_cpu, r.multires.rmse).map(|t| t / r.multires_cpu_ms);
+        r.equal_error_speedup_gpu = match (&full_gpu, r.multires_gpu_ms) {
+            (Some(curve), Some(ms)) => time_at_error(curve, r.multires.rmse).map(|t| t / ms),
+            _ => None,
+        };
+    }
+
+    Ok(Some(RsmStudy {
+        map_resolution: MAPS,
+        views: views.len(),
+        exhaustive_cpu_ms,
+        discretisation: error(&novis, &all)?,
+        missing_visibility: error(&full_vis, &novis)?,
+        split,
+        cutoff_sweep,
+        splatting,
+    }))
+}
+
+/// The least time on a measured (RMSE, time) list among the points with RMSE ≤ `e`.
+pub fn time_at_error(curve: &[(f64, f64)], e: f64) -> Option<f64> {
+    curve
+        .iter()
+        .filter(|(rmse, _)| *rmse <= e)
+        .map(|(_, t)| *t)
+        .min_by(f64::total_cmp)
+}
+
+/// The study as HTML: the split's table and stacked bars, the sweep and the splatting table.
+pub fn html(r: &RsmStudy) -> String {
+    let opt = |v: Option<f64>, p: usize| v.map_or("–".to_string(), |v| format!("{v:.p$}"));
+    let split_rows: String = r
+        .split
+        .iter()
+        .map(|t| {
+            format!(
+                "<tr><td>{}</td><td>{}</td><td>{:.4}</td><td>{:+.4}</td><td>{:.4}</td><td>{:.4}</td><td>{:.4}</td><td>{:+.4}</td></tr>\n",
+                t.technique,
+                super::report::escape(&t.settings),
+                t.sampling.rmse,
+                t.sampling.bias,
+                r.discretisation.rmse,
+                r.missing_visibility.rmse,
+                t.total.rmse,
+                t.total.bias
+            )
+        })
+        .collect();
+    let sweep_rows: String = r
+        .cutoff_sweep
+        .iter()
+        .map(|c| {
+            format!(
+                "<tr><td>{}</td><td>{}</td><td>{:.4}</td><td>{:+.5}</td><td>{:.4}</td><td>{:.1}</td><td>{}</td></tr>\n",
+                if c.cutoff == 0.0 { "0 (none)".to_string() } else { format!("{} %", c.cutoff * 100.0) },
+                c.radius_m.map_or("∞".to_string(), |r| format!("{r:.1} m")),
+                c.lost.rmse,
+                c.lost.bias,
+                c.vs_truth.rmse,
+                c.cpu_ms,
+                opt(c.gpu_ms, 1)
+            )
+        })
+        .collect();
+    let splat_rows: String = r
+        .splatting
+        .iter()
+        .map(|s| {
+            format!(
+                "<tr><td>{}</td><td>{}</td><td>{:.4}</td><td>{:.1}</td><td>{}</td><td>{}</td><td>{:.4}</td><td>{:.1}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+                s.stride,
+                s.vpls,
+                s.full.rmse,
+                s.full_cpu_ms,
+                opt(s.full_gpu_ms, 1),
+                s.patches,
+                s.multires.rmse,
+                s.multires_cpu_ms,
+                opt(s.multires_gpu_ms, 1),
+                opt(s.equal_error_speedup_cpu, 1),
+                opt(s.equal_error_speedup_gpu, 1)
+            )
+        })
+        .collect();
+    format!(
+        r#"<h2>Reflective shadow maps: where the error comes from</h2>
+<p>{maps}² maps per light view ({views} view(s)); the exhaustive sum (every texel a pixel light at every pixel) took {ex:.0} ms on the CPU.
+Each error is measured against the next-better estimate: <b>sampling</b> (the technique against the exhaustive sum over the same maps),
+<b>discretisation</b> (the exhaustive sum against <code>onebounce-novis-lights</code>: texels as point lights) and
+<b>missing visibility</b> (<code>onebounce-novis-lights</code> against <code>onebounce-lights</code>: no occlusion between the bounce surface and the receiver).
+RMSE is a norm, so the three stacked bound the total (the black tick, the technique against <code>onebounce-lights</code>) from above.</p>
+{chart}
+<table>
+<tr><th>technique</th><th>settings</th><th>sampling RMSE</th><th>bias</th><th>discretisation RMSE</th><th>visibility RMSE</th><th>total RMSE</th><th>bias</th></tr>
+{split_rows}</table>
+<p>Biases of the shared parts: discretisation {db:+.4}, missing visibility {vb:+.4}.</p>
+<h3>VPL shooting: the cut-off</h3>
+<p>Each VPL splatted within the screen rectangle of the sphere where its irradiance exceeds c times its value at 1 m (r = 1 m/√c); stride {stride} (one VPL per {stride}×{stride} texels).
+“Lost” is the error against the same VPLs without cut-off: the long-range light the threshold drops.</p>
+<table>
+<tr><th>cut-off c</th><th>radius</th><th>lost RMSE</th><th>lost bias</th><th>RMSE vs onebounce-novis-lights</th><th>CPU ms</th><th>GPU ms</th></tr>
+{sweep_rows}</table>
+<h3>Multi-resolution splatting against full-resolution splatting</h3>
+<p>The same VPLs without cut-off, splatted at every pixel or into the patches of the G-buffer's min-max pyramid; RMSE against the exhaustive sum.
+The speed-up at equal error divides the time of the fastest full splat in this table whose RMSE is no larger than the multi-resolution splat's by the multi-resolution time (– where none is).
+Stride 1 makes every texel a VPL: its full splat is the exhaustive sum.</p>
+<table>
+<tr><th>stride</th><th>VPLs</th><th>full RMSE</th><th>full CPU ms</th><th>full GPU ms</th><th>patches</th><th>multires RMSE</th><th>multires CPU ms</th><th>multires GPU ms</th><th>equal-error speed-up CPU</th><th>GPU</th></tr>
+{splat_rows}</table>
+"#,
+        maps = r.map_resolution,
+        views = r.views,
+        ex = r.exhaustive_cpu_ms,
+        chart = stacked_bars(r),
+        db = r.discretisation.bias,
+        vb = r.missing_visibility.bias,
+        stride = STRIDE,
+    )
+}
+
+/// One horizontal bar per technique: sampling, discretisation and visibility RMSE stacked,
+/// the total RMSE as a tick.
+fn stacked_bars(r: &RsmStudy) -> String {
+    const WIDTH: f64 = 560.0;
+    const LABEL: f64 = 130.0;
+    const ROW: f64 = 28.0;
+    let colours = [
+        ("sampling", "#4878d0"),
+        ("discretisation", "#ee854a"),
+        ("visibility", "#8c8c8c"),
+    ];
+    let longest = r
+        .split
+        .iter()
+        .map(|t| {
+            (t.sampling.rmse + r.discretisation.rmse + r.missing_visibility.rmse).max(t.total.rmse)
+        })
+        .fold(1e-12, f64::max);
+    let scale = WIDTH / longest;
+    let mut svg = String::new();
+    for (i, t) in r.split.iter().enumerate() {
+        let y = 10.0 + i as f64 * ROW;
+        svg += &format!(
+            "<text x=\"{}\" y=\"{}\" text-anchor=\"end\" font-size=\"13\">{}</text>\n",
+            LABEL - 8.0,
+            y + 15.0,
+            t.technique
+        );
+        let mut x = LABEL;
+        for (v, (_, colour)) in [
+            t.sampling.rmse,
+            r.discretisation.rmse,
+            r.missing_visibility.rmse,
+        ]
+        .iter()
+        .zip(colours)
+        {
+            let w = v * scale;
+            svg += &format!(
+                "<rect x=\"{x:.1}\" y=\"{y:.1}\" width=\"{w:.1}\" height=\"20\" fill=\"{colour}\"/>\n"
+            );
+            x += w;
+        }
+        let tx = LABEL + t.total.rmse * scale;
+        svg += &format!(
+            "<line x1=\"{tx:.1}\" x2=\"{tx:.1}\" y1=\"{:.1}\" y2=\"{:.1}\" stroke=\"black\" stroke-width=\"2\"/>\n",
+            y - 3.0,
+            y + 23.0
+        );
+    }
+    let ly = 10.0 + r.split.len() as f64 * ROW + 6.0;
+    for (k, (name, colour)) in colours.iter().enumerate() {
+        let x = LABEL + k as f64 * 140.0;
+        svg += &format!(
+            "<rect x=\"{x}\" y=\"{ly}\" width=\"12\" height=\"12\" fill=\"{colour}\"/><text x=\"{}\" y=\"{}\" font-size=\"12\">{name}</text>\n",
+            x + 16.0,
+            ly + 11.0
+        );
+    }
+    svg += &format!(
+        "<text x=\"{}\" y=\"{}\" font-size=\"12\">| total; full bar = RMSE {longest:.4}</text>\n",
+        LABEL + 3.0 * 140.0,
+        ly + 11.0
+    );
+    format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" role=\"img\" aria-label=\"RSM error split\">\n{svg}</svg>\n",
+        LABEL + WIDTH + 20.0,
+        ly + 24.0
+    )
+}
