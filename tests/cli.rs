@@ -1132,9 +1132,12 @@ fn report_rsm_study() {
     assert_eq!(splats[0]["stride"].as_u64(), Some(1));
     // Stride 1 is every texel: its full splat is the exhaustive sum.
     assert!(splats[0]["full"]["rmse"].as_f64().unwrap() < 1e-6);
+    assert!(splats[0]["error_ratio"].is_null());
+    assert!(splats[1]["error_ratio"].as_f64().unwrap() > 0.0);
     for r in splats {
         assert!(r["multires_gpu_ms"].as_f64().unwrap() > 0.0, "{r}");
-        assert!(r["equal_error_speedup_cpu"].is_number(), "{r}");
+        assert!(r["speedup_cpu"].as_f64().unwrap() > 0.0, "{r}");
+        assert!(r["speedup_gpu"].as_f64().unwrap() > 0.0, "{r}");
     }
     let html = std::fs::read_to_string(out.join("index.html")).unwrap();
     assert!(html.contains("<svg") && html.contains("where the error comes from"));

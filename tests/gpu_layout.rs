@@ -43,6 +43,7 @@ fn parameter_blocks_match_their_wgsl_twins() {
     layout_matches::<SsdoParams>(&shaders::ssdo()).unwrap();
     layout_matches::<RsmViewParams>(&shaders::rsm()).unwrap();
     layout_matches::<RsmGatherParams>(&shaders::rsm_gather()).unwrap();
+    layout_matches::<RsmGatherParams>(&shaders::rsm_shoot()).unwrap();
     layout_matches::<RsmMultiresParams>(&shaders::rsm_multires()).unwrap();
 }
 

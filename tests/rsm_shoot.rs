@@ -89,3 +89,36 @@ fn the_cutoff_removes_light_and_strided_vpls_are_unbiased() {
     // At c = 0.5 (r = 1.4 m) the courtyard's long-range bounce is visibly cut.
     assert!(previous < 0.95 * mean(&none.to_image()), "{previous}");
 }
+
+/// The GPU twin's tile lists: a VPL is listed in a tile exactly when its rectangle meets the
+/// tile, in index order.
+#[test]
+fn tile_lists_hold_the_rectangles_that_meet_each_tile() {
+    use ssgi::reference::rsm_shoot::{TILE, tile_lists};
+    let (w, h) = (70, 40);
+    let rects = [
+        [0, 0, 69, 39],
+        [1, 1, 0, 0],
+        [15, 15, 16, 16],
+        [40, 20, 40, 20],
+        [33, 0, 47, 10],
+    ];
+    let (ranges, entries) = tile_lists(&rects, w, h);
+    let tw = w.div_ceil(TILE);
+    assert_eq!(ranges.len() as u32, tw * h.div_ceil(TILE));
+    for (t, [first, count]) in ranges.iter().enumerate() {
+        let (tx, ty) = (t as u32 % tw, t as u32 / tw);
+        let (x0, y0) = (tx * TILE, ty * TILE);
+        let (x1, y1) = (x0 + TILE - 1, y0 + TILE - 1);
+        let expected: Vec<u32> = rects
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| r[0] <= r[2] && r[0] <= x1 && r[2] >= x0 && r[1] <= y1 && r[3] >= y0)
+            .map(|(v, _)| v as u32)
+            .collect();
+        let got = &entries[*first as usize..(*first + *count) as usize];
+        assert_eq!(got, &expected[..], "tile ({tx}, {ty})");
+    }
+    // The 2×2 rectangle at (15, 15) straddles four tiles.
+    assert_eq!(entries.iter().filter(|&&v| v == 2).count(), 4);
+}

@@ -2,35 +2,16 @@
 // gather} (see it for E_p and the pattern). mode 0 sums every texel of every view, mode 1
 // gathers the pattern around the receiver's (clamped) projection into each view; mode 2
 // gathers the irradiance of the low-resolution sample grid and mode 3 interpolates it (or
-// gathers where the samples are unsuitable): twin of ssgi_reference::rsm_lowres. Mode 4
-// sums the VPLs (in the texel buffers, `samples` of them) whose splat rectangle (in `grid`,
-// as exact f32 integers x0, y0, x1, y1) covers the pixel: twin of rsm_shoot::shoot.
-// E_p and the world transforms are in common/rsm_light.wgsl.
+// gathers where the samples are unsuitable): twin of ssgi_reference::rsm_lowres. (Mode 4,
+// shooting, is rsm_shoot.wgsl.) The parameter block is in common/rsm_gather_params.wgsl,
+// E_p and the world transforms in common/rsm_light.wgsl.
 
 // The modes (same names in gpu/src/rsm.rs).
 const MODE_EXHAUSTIVE: u32 = 0u;
 const MODE_GATHER: u32 = 1u;
 const MODE_GRID: u32 = 2u;
 const MODE_INTERPOLATE: u32 = 3u;
-const MODE_SHOOT: u32 = 4u;
 
-struct RsmGatherParams {
-    inv_view_x: vec4<f32>,
-    inv_view_y: vec4<f32>,
-    inv_view_z: vec4<f32>,
-    inv_view_w: vec4<f32>,
-    image: vec4<f32>,
-    view_count: u32,
-    size: u32,
-    samples: u32,
-    mode: u32,
-    factor: u32,
-    grid_width: u32,
-    grid_height: u32,
-    pad: u32,
-    /// (τ_p, τ_n, 0, 0).
-    thresholds: vec4<f32>,
-}
 
 @group(0) @binding(0) var<uniform> params: RsmGatherParams;
 @group(0) @binding(1) var gbuffer_position: texture_2d<u32>;
@@ -130,16 +111,6 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     var e = vec3<f32>(0.0);
     if params.mode == MODE_EXHAUSTIVE {
         e = sum_all(world_point(pd.xyz), world_normal(n_view));
-    } else if params.mode == MODE_SHOOT {
-        let x = world_point(pd.xyz);
-        let n = world_normal(n_view);
-        let px = vec2<f32>(id.xy);
-        for (var v = 0u; v < params.samples; v++) {
-            let r = grid[v];
-            if px.x >= r.x && px.x <= r.z && px.y >= r.y && px.y <= r.w {
-                e += pixel_light(v, x, n);
-            }
-        }
     } else if params.mode == MODE_GATHER {
         e = gather_at(world_point(pd.xyz), world_normal(n_view));
     } else if params.mode == MODE_INTERPOLATE {

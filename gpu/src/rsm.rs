@@ -8,7 +8,7 @@ use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::params::RsmGatherParams;
 use ssgi_reference::rsm::{RsmSettings, RsmTexel, RsmView, gather_pattern, view_params};
 use ssgi_reference::rsm_lowres::LowResSettings;
-use ssgi_reference::rsm_shoot::{ShootSettings, select_vpls, splat_rects};
+use ssgi_reference::rsm_shoot::{ShootSettings, TILE, select_vpls, splat_rects, tile_lists};
 use ssgi_reference::scene::{Light, Mesh};
 use ssgi_reference::shadow::light_views;
 use ssgi_reference::ssdo::ColorImage;
@@ -29,7 +29,6 @@ const MODE_EXHAUSTIVE: u32 = 0;
 const MODE_GATHER: u32 = 1;
 const MODE_GRID: u32 = 2;
 const MODE_INTERPOLATE: u32 = 3;
-const MODE_SHOOT: u32 = 4;
 
 /// How [`RsmPass::indirect`] evaluates the maps.
 #[derive(Clone, Copy, Debug)]
@@ -44,10 +43,11 @@ pub enum RsmIndirect {
     Shoot(ShootSettings),
 }
 
-/// The compiled RSM pipelines: generation and gathering.
+/// The compiled RSM pipelines: generation, gathering and shooting.
 pub struct RsmPass {
     pipeline: wgpu::RenderPipeline,
     gather: ComputePass,
+    shoot: ComputePass,
 }
 
 impl RsmPass {
@@ -65,6 +65,7 @@ impl RsmPass {
         Ok(RsmPass {
             pipeline,
             gather: ComputePass::new(ctx, "rsm_gather", shaders::rsm_gather())?,
+            shoot: ComputePass::new(ctx, "rsm_shoot", shaders::rsm_shoot())?,
         })
     }
 
@@ -122,17 +123,15 @@ impl RsmPass {
                 l.grid(gb.width, gb.height),
                 [l.position_threshold, l.normal_threshold, 0.0, 0.0],
             ),
+            RsmIndirect::Shoot(_) => (1, (gb.width.div_ceil(TILE), 1), [0.0; 4]),
             _ => (1, (1, 1), [0.0; 4]),
         };
         // Shooting uploads the selected VPLs in place of the maps' texels, and their splat
-        // rectangles (computed once, on the CPU, for both backends) in the grid binding.
-        let (vpls, rects): (Vec<RsmTexel>, Vec<[f32; 4]>) = match how {
+        // rectangles (computed once, on the CPU, for both backends).
+        let (vpls, rects): (Vec<RsmTexel>, Vec<[u32; 4]>) = match how {
             RsmIndirect::Shoot(sh) => {
                 let vpls = select_vpls(views, sh);
-                let rects = splat_rects(&vpls, cam, sh)
-                    .iter()
-                    .map(|r| r.map(|v| v as f32))
-                    .collect();
+                let rects = splat_rects(&vpls, cam, sh);
                 (vpls, rects)
             }
             _ => (
@@ -211,8 +210,31 @@ impl RsmPass {
                 dispatch(mode, &out, &unused, gb.width, gb.height)?
             }
             RsmIndirect::Shoot(_) => {
+                let (ranges, entries) = tile_lists(&rects, gb.width, gb.height);
+                let rects: Vec<[f32; 4]> = rects.iter().map(|r| r.map(|v| v as f32)).collect();
+                let params = upload::uniform(ctx, "rsm_shoot_params", &block(0));
                 let rects = upload::storage(ctx, "rsm_splat_rects", &rects);
-                dispatch(MODE_SHOOT, &out, &rects, gb.width, gb.height)?
+                let ranges = upload::storage(ctx, "rsm_tile_ranges", &ranges);
+                let entries = upload::storage(ctx, "rsm_tile_vpls", &entries);
+                self.shoot.run(
+                    ctx,
+                    &[
+                        Binding::Buffer(&params),
+                        Binding::Texture(&gb.position),
+                        Binding::Texture(&gb.normal),
+                        Binding::Texture(&gb.albedo),
+                        Binding::Buffer(&position),
+                        Binding::Buffer(&normal),
+                        Binding::Buffer(&flux),
+                        Binding::Buffer(&rects),
+                        Binding::Buffer(&ranges),
+                        Binding::Buffer(&entries),
+                        Binding::Buffer(&out),
+                    ],
+                    gb.width,
+                    gb.height,
+                    None,
+                )?
             }
             RsmIndirect::Interpolated(_) => {
                 let grid = color_buffer(ctx, "rsm_grid", (grid_width * grid_height) as usize);

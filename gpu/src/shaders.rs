@@ -108,11 +108,26 @@ pub fn rsm_multires() -> String {
 pub fn rsm_gather() -> String {
     [
         SCREEN,
+        RSM_GATHER_PARAMS,
         RSM_LIGHT,
         include_str!("../shaders/rsm_gather.wgsl"),
     ]
     .concat()
 }
+
+/// VPL shooting, binned into tiles (`shaders/rsm_shoot.wgsl`).
+pub fn rsm_shoot() -> String {
+    [
+        SCREEN,
+        RSM_GATHER_PARAMS,
+        RSM_LIGHT,
+        include_str!("../shaders/rsm_shoot.wgsl"),
+    ]
+    .concat()
+}
+
+/// Twin of `ssgi_reference::params::RsmGatherParams`.
+pub const RSM_GATHER_PARAMS: &str = include_str!("../shaders/common/rsm_gather_params.wgsl");
 
 /// The hash-evaluation compute pass (`shaders/hash.wgsl`).
 pub fn hash() -> String {
@@ -136,6 +151,7 @@ pub fn all() -> Vec<(&'static str, String)> {
         ("direct_lights", direct_lights()),
         ("rsm", rsm()),
         ("rsm_gather", rsm_gather()),
+        ("rsm_shoot", rsm_shoot()),
         ("rsm_multires", rsm_multires()),
     ]
 }

@@ -186,7 +186,8 @@ gpu_params! {
 }
 
 gpu_params! {
-    /// RSM gathering or exhaustive evaluation (`ssgi_reference::rsm::{gather, exhaustive}`).
+    /// RSM gathering or exhaustive evaluation (`ssgi_reference::rsm::{gather, exhaustive}`),
+    /// and VPL shooting (`rsm_shoot.wgsl`).
     pub struct RsmGatherParams {
         /// Columns of the camera's view → world matrix.
         pub inv_view_x: [f32; 4],
@@ -203,7 +204,8 @@ gpu_params! {
         /// 0: exhaustive (every texel); 1: gather with the pattern; 2: gather the
         /// low-resolution grid's irradiance; 3: interpolate it (`rsm_lowres`).
         pub mode: u32,
-        /// Low-resolution block side and grid size (modes 2 and 3).
+        /// Low-resolution block side and grid size (modes 2 and 3); for shooting, the number
+        /// of tile columns in `grid_width`.
         pub factor: u32,
         pub grid_width: u32,
         pub grid_height: u32,

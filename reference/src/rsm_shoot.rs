@@ -19,7 +19,9 @@
 //!
 //! The rectangles are computed once on the CPU ([`splat_rects`]) and shared with the GPU
 //! twin, so both backends make the same choice; the per-pixel sum runs over the VPLs in index
-//! order on both sides.
+//! order on both sides. The GPU twin bins the rectangles into screen tiles ([`tile_lists`]) so
+//! that a pixel visits only the VPLs whose rectangle meets its tile: its work, like a
+//! rasterized splat's, is the splats' area.
 
 use glam::Vec3;
 
@@ -190,4 +192,31 @@ pub fn shoot(
     ColorImage::from_fn(g, |_, _, k| {
         g.albedo[k] * std::f32::consts::FRAC_1_PI * e[k]
     })
+}
+
+/// Side of the GPU twin's tiles, pixels.
+pub const TILE: u32 = 16;
+
+/// For every `TILE`-pixel tile (rows from the top) the VPLs whose rectangle meets it, in
+/// index order: (first entry, count) per tile and the entries.
+pub fn tile_lists(rects: &[[u32; 4]], width: u32, height: u32) -> (Vec<[u32; 2]>, Vec<u32>) {
+    let (tw, th) = (width.div_ceil(TILE), height.div_ceil(TILE));
+    let mut lists: Vec<Vec<u32>> = vec![Vec::new(); (tw * th) as usize];
+    for (v, r) in rects.iter().enumerate() {
+        if r[0] > r[2] || r[1] > r[3] {
+            continue;
+        }
+        for ty in r[1] / TILE..=r[3] / TILE {
+            for tx in r[0] / TILE..=r[2] / TILE {
+                lists[(ty * tw + tx) as usize].push(v as u32);
+            }
+        }
+    }
+    let mut ranges = Vec::with_capacity(lists.len());
+    let mut entries = Vec::new();
+    for l in &lists {
+        ranges.push([entries.len() as u32, l.len() as u32]);
+        entries.extend_from_slice(l);
+    }
+    (ranges, entries)
 }

@@ -8,12 +8,10 @@
 //! 2. the cut-off sweep of VPL shooting (Dachsbacher and Stamminger 2005, section 5): each
 //!    threshold's error against the same VPLs without cut-off, and its time;
 //! 3. multi-resolution splatting (Nichols and Wyman 2009) against full-resolution splatting
-//!    of the same maps at several VPL counts, error against the exhaustive sum, and the
-//!    speed-up at equal error: the time of the fastest full splat measured whose RMSE is no
-//!    larger than the multi-resolution splat's, over the multi-resolution time. (VPL error
-//!    is heavy-tailed — a VPL next to a receiver spikes — so full splatting's RMSE need not
-//!    fall monotonically with the VPL count, and interpolating between counts would not be
-//!    meaningful.)
+//!    of the same VPLs, as the paper compares them, at several VPL counts: both errors
+//!    against the exhaustive sum, their ratio, and the speed-up. (Across VPL counts the error
+//!    is no guide to time: VPL error is heavy-tailed — a VPL next to a receiver spikes by
+//!    1/d⁴ — so on one VPL set full splatting's RMSE need not fall with the VPL count.)
 //!
 //! Times are of the indirect pass alone (maps given; on the GPU, upload and readback of the
 //! pass's own buffers included, wall clock), medians of three.
@@ -101,11 +99,12 @@ pub struct SplatRow {
     pub patches: usize,
     pub multires_cpu_ms: f64,
     pub multires_gpu_ms: Option<f64>,
-    /// The fastest measured full splat with an RMSE no larger than this row's
-    /// multi-resolution splat, its time over the multi-resolution time; `None` when no full
-    /// splat measured is that accurate.
-    pub equal_error_speedup_cpu: Option<f64>,
-    pub equal_error_speedup_gpu: Option<f64>,
+    /// Multi-resolution RMSE over full-resolution RMSE (≤ 1: no less accurate); `None` at
+    /// stride 1, whose full splat is the exhaustive sum itself.
+    pub error_ratio: Option<f64>,
+    /// Full-resolution time over multi-resolution time.
+    pub speedup_cpu: f64,
+    pub speedup_gpu: Option<f64>,
 }
 
 #[derive(Debug, Serialize)]
@@ -254,43 +253,29 @@ pub fn study(
             patches = n;
             image
         })?;
+        let full_gpu_ms = gpu_ms(&|ctx, rsm, _, gb| {
+            Ok(rsm
+                .indirect(ctx, gb, cam, &views, &s, &RsmIndirect::Shoot(sh))?
+                .1)
+        })?;
+        let multires_gpu_ms =
+            gpu_ms(&|ctx, _, mr, gb| Ok(mr.run(ctx, gb, cam, &views, &sh, &m)?.ms))?;
+        let (full, multires) = (error(&all, &full)?, error(&all, &pyramid)?);
         splatting.push(SplatRow {
             stride,
             vpls: ssgi_reference::rsm_shoot::select_vpls(&views, &sh).len(),
-            full: error(&all, &full)?,
+            full,
             full_cpu_ms,
-            full_gpu_ms: gpu_ms(&|ctx, rsm, _, gb| {
-                Ok(rsm
-                    .indirect(ctx, gb, cam, &views, &s, &RsmIndirect::Shoot(sh))?
-                    .1)
-            })?,
-            multires: error(&all, &pyramid)?,
+            full_gpu_ms,
+            multires,
             patches,
             multires_cpu_ms,
-            multires_gpu_ms: gpu_ms(&|ctx, _, mr, gb| {
-                Ok(mr.run(ctx, gb, cam, &views, &sh, &m)?.ms)
-            })?,
-            equal_error_speedup_cpu: None,
-            equal_error_speedup_gpu: None,
+            multires_gpu_ms,
+            error_ratio: (stride > 1).then_some(multires.rmse / full.rmse),
+            speedup_cpu: full_cpu_ms / multires_cpu_ms,
+            speedup_gpu: full_gpu_ms.zip(multires_gpu_ms).map(|(f, m)| f / m),
         });
     }
-    let full_cpu: Vec<(f64, f64)> = splatting
-        .iter()
-        .map(|r| (r.full.rmse, r.full_cpu_ms))
-        .collect();
-    let full_gpu: Option<Vec<(f64, f64)>> = splatting
-        .iter()
-        .map(|r| r.full_gpu_ms.map(|t| (r.full.rmse, t)))
-        .collect();
-    for r in &mut splatting {
-        r.equal_error_speedup_cpu =
-            time_at_error(&full_cpu, r.multires.rmse).map(|t| t / r.multires_cpu_ms);
-        r.equal_error_speedup_gpu = match (&full_gpu, r.multires_gpu_ms) {
-            (Some(curve), Some(ms)) => time_at_error(curve, r.multires.rmse).map(|t| t / ms),
-            _ => None,
-        };
-    }
-
     Ok(Some(RsmStudy {
         map_resolution: MAPS,
         views: views.len(),
@@ -301,15 +286,6 @@ pub fn study(
         cutoff_sweep,
         splatting,
     }))
-}
-
-/// The least time on a measured (RMSE, time) list among the points with RMSE ≤ `e`.
-pub fn time_at_error(curve: &[(f64, f64)], e: f64) -> Option<f64> {
-    curve
-        .iter()
-        .filter(|(rmse, _)| *rmse <= e)
-        .map(|(_, t)| *t)
-        .min_by(f64::total_cmp)
 }
 
 /// The study as HTML: the split's table and stacked bars, the sweep and the splatting table.
@@ -353,7 +329,7 @@ pub fn html(r: &RsmStudy) -> String {
         .iter()
         .map(|s| {
             format!(
-                "<tr><td>{}</td><td>{}</td><td>{:.4}</td><td>{:.1}</td><td>{}</td><td>{}</td><td>{:.4}</td><td>{:.1}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+                "<tr><td>{}</td><td>{}</td><td>{:.4}</td><td>{:.1}</td><td>{}</td><td>{}</td><td>{:.4}</td><td>{:.1}</td><td>{}</td><td>{}</td><td>{:.1}</td><td>{}</td></tr>\n",
                 s.stride,
                 s.vpls,
                 s.full.rmse,
@@ -363,8 +339,9 @@ pub fn html(r: &RsmStudy) -> String {
                 s.multires.rmse,
                 s.multires_cpu_ms,
                 opt(s.multires_gpu_ms, 1),
-                opt(s.equal_error_speedup_cpu, 1),
-                opt(s.equal_error_speedup_gpu, 1)
+                opt(s.error_ratio, 2),
+                s.speedup_cpu,
+                opt(s.speedup_gpu, 1)
             )
         })
         .collect();
@@ -388,10 +365,10 @@ RMSE is a norm, so the three stacked bound the total (the black tick, the techni
 {sweep_rows}</table>
 <h3>Multi-resolution splatting against full-resolution splatting</h3>
 <p>The same VPLs without cut-off, splatted at every pixel or into the patches of the G-buffer's min-max pyramid; RMSE against the exhaustive sum.
-The speed-up at equal error divides the time of the fastest full splat in this table whose RMSE is no larger than the multi-resolution splat's by the multi-resolution time (– where none is).
-Stride 1 makes every texel a VPL: its full splat is the exhaustive sum.</p>
+As in the paper, both splat the same VPLs: the error ratio (multi-resolution RMSE over full RMSE; ≤ 1 is no less accurate) says whether the speed-up comes at equal error.
+Stride 1 makes every texel a VPL: its full splat is the exhaustive sum, so the multi-resolution RMSE there is the pyramid's own error.</p>
 <table>
-<tr><th>stride</th><th>VPLs</th><th>full RMSE</th><th>full CPU ms</th><th>full GPU ms</th><th>patches</th><th>multires RMSE</th><th>multires CPU ms</th><th>multires GPU ms</th><th>equal-error speed-up CPU</th><th>GPU</th></tr>
+<tr><th>stride</th><th>VPLs</th><th>full RMSE</th><th>full CPU ms</th><th>full GPU ms</th><th>patches</th><th>multires RMSE</th><th>multires CPU ms</th><th>multires GPU ms</th><th>error ratio</th><th>speed-up CPU</th><th>GPU</th></tr>
 {splat_rows}</table>
 "#,
         maps = r.map_resolution,
