@@ -51,3 +51,44 @@ fn gbuffer_and_truth_are_bit_identical_for_1_and_3_threads() {
     let e = ao_truth(&Tracer::build(&scene.mesh), &g1, &cam, &s, &|_| {}).unwrap();
     assert_ne!(bits(&e.mean), bits(&e1.mean));
 }
+
+/// The RSM techniques (maps, gather, shooting, multi-resolution splatting) for 1 and 3
+/// threads.
+#[test]
+fn rsm_techniques_are_bit_identical_for_1_and_3_threads() {
+    use ssgi::reference::rsm::{RsmSettings, gather, generate};
+    use ssgi::reference::rsm_multires::{MultiresSettings, multires};
+    use ssgi::reference::rsm_shoot::{ShootSettings, shoot};
+    let scene = common::shipped("courtyard", 96, 72);
+    let cam = scene.matrices().unwrap();
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let g = GBuffer::rasterize(&scene.mesh, &cam);
+            let s = RsmSettings {
+                resolution: 64,
+                ..Default::default()
+            };
+            let views = generate(&scene.mesh, &scene.lights, &s);
+            let sh = ShootSettings {
+                stride: 4,
+                ..Default::default()
+            };
+            let flat = |v: &[glam::Vec3]| v.iter().flat_map(|p| p.to_array()).collect::<Vec<_>>();
+            [
+                flat(&views[0].texels.iter().map(|t| t.flux).collect::<Vec<_>>()),
+                flat(&gather(&g, &cam, &views, &s).value),
+                flat(&shoot(&g, &cam, &views, &sh).value),
+                flat(&multires(&g, &cam, &views, &sh, &MultiresSettings::default()).0.value),
+            ]
+        })
+    };
+    let (one, three) = (run(1), run(3));
+    for (k, (a, b)) in one.iter().zip(&three).enumerate() {
+        assert!(a.iter().any(|&v| v > 0.0), "output {k} is black");
+        assert_eq!(bits(a), bits(b), "output {k}");
+    }
+}

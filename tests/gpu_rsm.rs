@@ -330,6 +330,12 @@ fn rsm_multires_parity() {
         let run = |m: MultiresSettings| pass.run(&ctx, &gb, &cam, &views, &sh, &m).unwrap();
         let gpu_run = run(m);
         assert_eq!(gpu_run.patches, cpu_patches, "{test}: patch count");
+        // The patch list's order depends on the atomics; the image must not.
+        let again = run(m);
+        let bits = |c: &ssgi::reference::ssdo::ColorImage| -> Vec<u32> {
+            c.value.iter().flat_map(|v| v.to_array().map(f32::to_bits)).collect()
+        };
+        assert_eq!(bits(&again.image), bits(&gpu_run.image), "{test}: run to run");
         assert!(
             cpu_patches < g.coverage_count() / 2,
             "{test}: {cpu_patches} patches"
