@@ -82,7 +82,11 @@ fn rsm_techniques_are_bit_identical_for_1_and_3_threads() {
                 flat(&views[0].texels.iter().map(|t| t.flux).collect::<Vec<_>>()),
                 flat(&gather(&g, &cam, &views, &s).value),
                 flat(&shoot(&g, &cam, &views, &sh).value),
-                flat(&multires(&g, &cam, &views, &sh, &MultiresSettings::default()).0.value),
+                flat(
+                    &multires(&g, &cam, &views, &sh, &MultiresSettings::default())
+                        .0
+                        .value,
+                ),
             ]
         })
     };

@@ -333,9 +333,16 @@ fn rsm_multires_parity() {
         // The patch list's order depends on the atomics; the image must not.
         let again = run(m);
         let bits = |c: &ssgi::reference::ssdo::ColorImage| -> Vec<u32> {
-            c.value.iter().flat_map(|v| v.to_array().map(f32::to_bits)).collect()
+            c.value
+                .iter()
+                .flat_map(|v| v.to_array().map(f32::to_bits))
+                .collect()
         };
-        assert_eq!(bits(&again.image), bits(&gpu_run.image), "{test}: run to run");
+        assert_eq!(
+            bits(&again.image),
+            bits(&gpu_run.image),
+            "{test}: run to run"
+        );
         assert!(
             cpu_patches < g.coverage_count() / 2,
             "{test}: {cpu_patches} patches"
@@ -376,4 +383,90 @@ fn rsm_multires_parity() {
             );
         }
     }
+}
+
+/// A scene file of its own with one light of each kind (a point light's six cube faces, a
+/// directional light's orthographic view, a spot light's cone): generation, the exhaustive
+/// sum, shooting and multi-resolution splatting, CPU inputs on both sides.
+#[test]
+fn rsm_parity_with_every_light_kind() {
+    use parity::tolerances::RSM_INDIRECT;
+    use ssgi::gpu::rsm_multires::MultiresPass;
+    use ssgi::reference::rsm::exhaustive;
+    use ssgi::reference::rsm_multires::{MultiresSettings, multires};
+    use ssgi::reference::rsm_shoot::{ShootSettings, shoot};
+    use ssgi::reference::scene::Scene;
+    let dir = common::tmp_dir("gpu_rsm_every_light");
+    let mesh = common::scenes_dir().join("cornell-box.obj");
+    let path = dir.join("mixed.toml");
+    std::fs::write(
+        &path,
+        format!(
+            "mesh = {mesh:?}\n[camera]\neye = [0.6, 1.3, 3.0]\ntarget = [-0.2, 0.8, 0.0]\n\
+             fov_y_degrees = 50.0\n[image]\nwidth = 120\nheight = 90\n\
+             [[lights]]\nkind = \"point\"\nposition = [0.5, 1.6, 0.4]\nintensity = [3.0, 2.5, 2.0]\n\
+             [[lights]]\nkind = \"directional\"\ndirection = [0.3, -1.0, -0.4]\nintensity = [1.0, 1.0, 1.0]\n\
+             [[lights]]\nkind = \"spot\"\nposition = [-0.5, 1.9, 0.2]\ndirection = [0.2, -1.0, 0.1]\n\
+             cone_degrees = 50.0\nintensity = [2.0, 4.0, 2.0]\n"
+        ),
+    )
+    .unwrap();
+    let scene = Scene::load(&path).unwrap();
+    let ctx = gpu();
+    let pass = RsmPass::new(&ctx).unwrap();
+    let s = RsmSettings {
+        resolution: 32,
+        ..Default::default()
+    };
+    let gpu_mesh = GpuMesh::upload(&ctx, &scene.mesh);
+    let views = generate(&scene.mesh, &scene.lights, &s);
+    assert_eq!(views.len(), 8, "6 cube faces, 1 orthographic view, 1 cone");
+    let gpu_views = pass
+        .generate(&ctx, &scene.mesh, &gpu_mesh, &scene.lights, &s)
+        .unwrap();
+    for (k, (c, g)) in views.iter().zip(&gpu_views).enumerate() {
+        assert_parity(
+            &format!("rsm_mixed_view_{k}"),
+            &ctx.description,
+            &image(c),
+            &image(g),
+            &RSM,
+        );
+    }
+    let cam = scene.matrices().unwrap();
+    let g = GBuffer::rasterize(&scene.mesh, &cam);
+    let gb = GpuGBuffer::upload(&ctx, &g);
+    let run = |how: RsmIndirect| pass.indirect(&ctx, &gb, &cam, &views, &s, &how).unwrap().0;
+    assert_parity(
+        "rsm_mixed_exhaustive",
+        &ctx.description,
+        &exhaustive(&g, &cam, &views).to_image(),
+        &run(RsmIndirect::Exhaustive).to_image(),
+        &RSM_INDIRECT,
+    );
+    let sh = ShootSettings {
+        stride: 2,
+        cutoff: 0.3,
+    };
+    assert_parity(
+        "rsm_mixed_shoot",
+        &ctx.description,
+        &shoot(&g, &cam, &views, &sh).to_image(),
+        &run(RsmIndirect::Shoot(sh)).to_image(),
+        &RSM_INDIRECT,
+    );
+    let m = MultiresSettings::default();
+    let (cpu, patches) = multires(&g, &cam, &views, &sh, &m);
+    let gpu_run = MultiresPass::new(&ctx)
+        .unwrap()
+        .run(&ctx, &gb, &cam, &views, &sh, &m)
+        .unwrap();
+    assert_eq!(gpu_run.patches, patches);
+    assert_parity(
+        "rsm_mixed_multires",
+        &ctx.description,
+        &cpu.to_image(),
+        &gpu_run.image.to_image(),
+        &RSM_INDIRECT,
+    );
 }
