@@ -1141,4 +1141,10 @@ fn report_rsm_study() {
     }
     let html = std::fs::read_to_string(out.join("index.html")).unwrap();
     assert!(html.contains("<svg") && html.contains("where the error comes from"));
+    let svg = std::fs::read_to_string(out.join("rsm-error-split.svg")).unwrap();
+    assert_eq!(
+        svg.matches("<rect").count(),
+        4 * 3 + 3,
+        "3 segments per technique + legend"
+    );
 }

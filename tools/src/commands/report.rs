@@ -171,6 +171,13 @@ pub fn run(args: &SceneArgs, out: Option<PathBuf>, spp: u32, radius: f32) -> Res
             .write_png(&dir.join("ssdo-vs-ao.png"))
             .context("writing ssdo-vs-ao.png")?;
     }
+    if let Some(study) = &rsm {
+        std::fs::write(
+            dir.join("rsm-error-split.svg"),
+            report_rsm::stacked_bars(study),
+        )
+        .context("writing rsm-error-split.svg")?;
+    }
     let overview = Rgb8::side_by_side(&[&gviews[3].1, &gviews[1].1, &gviews[0].1, &ao_view], 4);
     overview
         .write_png(&dir.join("overview.png"))

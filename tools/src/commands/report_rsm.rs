@@ -14,7 +14,7 @@
 //!    1/d⁴ — so on one VPL set full splatting's RMSE need not fall with the VPL count.)
 //!
 //! Times are of the indirect pass alone (maps given; on the GPU, upload and readback of the
-//! pass's own buffers included, wall clock), medians of three.
+//! pass's own buffers included, wall clock), medians of three (one run for passes over 1 s).
 
 use anyhow::Result;
 use serde::Serialize;
@@ -33,7 +33,7 @@ use ssgi_reference::rsm_shoot::{ShootSettings, shoot};
 use ssgi_reference::scene::Scene;
 use ssgi_reference::ssdo::ColorImage;
 
-use crate::commands::report_rows::{Truths, median_ms};
+use crate::commands::report_rows::Truths;
 use crate::techniques::TruthKind;
 
 /// Map side of the study.
@@ -41,8 +41,25 @@ const MAPS: u32 = 64;
 /// VPL stride of the study's shooting and splatting: 1024 VPLs per 64² view, as many as the
 /// defaults take from a 256² view.
 const STRIDE: u32 = 2;
-/// Repetitions of each timing.
+/// Repetitions of each timing, unless the first run takes over `LONG_MS`: the study's long
+/// passes (the exhaustive sum, full splats of thousands of VPLs) are timed once, since their
+/// run-to-run spread is small beside them and three runs would triple the report's time.
 const REPS: usize = 3;
+const LONG_MS: f64 = 1000.0;
+
+/// The median of up to `REPS` runs of `f` (one when the first is long).
+fn median_ms(mut f: impl FnMut() -> Result<f64>) -> Result<f64> {
+    let first = f()?;
+    if first > LONG_MS {
+        return Ok(first);
+    }
+    let mut v = vec![first];
+    for _ in 1..REPS {
+        v.push(f()?);
+    }
+    v.sort_by(f64::total_cmp);
+    Ok(v[v.len() / 2])
+}
 
 /// RMSE and bias of one comparison.
 #[derive(Clone, Copy, Debug, Serialize)]
@@ -153,14 +170,11 @@ pub fn study(
     // Every pass below is timed by the same pattern: median of REPS runs, last image kept.
     fn timed(mut f: impl FnMut() -> ColorImage) -> Result<(Image, f64)> {
         let mut image = None;
-        let ms = median_ms(
-            || {
-                let start = std::time::Instant::now();
-                image = Some(f());
-                Ok(start.elapsed().as_secs_f64() * 1e3)
-            },
-            REPS,
-        )?;
+        let ms = median_ms(|| {
+            let start = std::time::Instant::now();
+            image = Some(f());
+            Ok(start.elapsed().as_secs_f64() * 1e3)
+        })?;
         Ok((image.expect("median_ms ran the pass").to_image(), ms))
     }
     let gpu_ms = |how: &dyn Fn(
@@ -171,7 +185,7 @@ pub fn study(
     ) -> Result<f64>|
      -> Result<Option<f64>> {
         match &passes {
-            Some((ctx, rsm, mr, gb)) => Ok(Some(median_ms(|| how(ctx, rsm, mr, gb), REPS)?)),
+            Some((ctx, rsm, mr, gb)) => Ok(Some(median_ms(|| how(ctx, rsm, mr, gb))?)),
             None => Ok(None),
         }
     };
@@ -381,9 +395,9 @@ Stride 1 makes every texel a VPL: its full splat is the exhaustive sum, so the m
     )
 }
 
-/// One horizontal bar per technique: sampling, discretisation and visibility RMSE stacked,
+/// The split's figure (`rsm-error-split.svg`, also inline in the page): one horizontal bar per technique: sampling, discretisation and visibility RMSE stacked,
 /// the total RMSE as a tick.
-fn stacked_bars(r: &RsmStudy) -> String {
+pub fn stacked_bars(r: &RsmStudy) -> String {
     const WIDTH: f64 = 560.0;
     const LABEL: f64 = 130.0;
     const ROW: f64 = 28.0;
