@@ -356,7 +356,7 @@ fn rsm_multires_parity() {
         );
         // Mutations: patches of at most 2×2 pixels (the courtyard has no uniform 16×16 or
         // 8×8 texel at this size, so one level fewer changes nothing there); the depth test
-        // at twice its threshold; no normal test.
+        // at twice its threshold; no normal test; the nearest-neighbour merge.
         for (what, wrong) in [
             ("1 level", MultiresSettings { levels: 1, ..m }),
             (
@@ -370,6 +370,13 @@ fn rsm_multires_parity() {
                 "normal test off",
                 MultiresSettings {
                     normal_threshold: -1.0,
+                    ..m
+                },
+            ),
+            (
+                "nearest merge",
+                MultiresSettings {
+                    bilinear: false,
                     ..m
                 },
             ),

@@ -79,7 +79,7 @@ fn one_level_is_the_full_resolution_splat_and_the_pyramid_stays_close() {
         c.rmse,
         c.bias
     );
-    // Measured: 17.9 % of the pixels as patches, RMSE 0.0102 (20 % of the mean: the full
+    // Measured: 17.9 % of the pixels as patches, RMSE 0.0092 (18 % of the mean: the full
     // splat's VPL spikes next to walls are averaged over patches), bias +0.0002.
     assert!(fraction < 0.35, "{fraction}");
     assert!(c.rmse < 0.25 * mean, "{c:?}");
@@ -109,6 +109,7 @@ fn the_per_texel_rule_is_the_coarsest_first_refinement() {
             levels: 6,
             depth_threshold: 0.2,
             normal_threshold: 0.5,
+            ..Default::default()
         },
     ] {
         let pyramid = Pyramid::build(&g, s.levels);
@@ -139,5 +140,45 @@ fn the_per_texel_rule_is_the_coarsest_first_refinement() {
         got.sort();
         assert!(got.len() > 100);
         assert_eq!(got, expected, "{s:?}");
+    }
+}
+
+/// The bilinear merge against the nearest-neighbour one: closer to the exhaustive sum over the
+/// same maps (the pyramid's own error, every texel a VPL), and identical at level 0.
+#[test]
+fn the_bilinear_merge_is_closer_than_the_nearest() {
+    use ssgi::reference::rsm::exhaustive;
+    for (name, w, h) in [("cornell-box-dark", 128, 128), ("courtyard", 160, 120)] {
+        let (g, cam, views) = setup(name, w, h);
+        let all = exhaustive(&g, &cam, &views).to_image();
+        let sh = ShootSettings {
+            stride: 1,
+            cutoff: 0.0,
+        };
+        let m = MultiresSettings::default();
+        let rmse = |m: MultiresSettings| {
+            compare(&all, &multires(&g, &cam, &views, &sh, &m).0.to_image())
+                .unwrap()
+                .rmse
+        };
+        let (bilinear, nearest) = (
+            rmse(m),
+            rmse(MultiresSettings {
+                bilinear: false,
+                ..m
+            }),
+        );
+        eprintln!(
+            "{name}: pyramid RMSE against the exhaustive sum, bilinear {bilinear:.5}, nearest {nearest:.5}"
+        );
+        assert!(bilinear < nearest, "{name}: {bilinear} vs {nearest}");
+        let flat = |bilinear| MultiresSettings {
+            levels: 0,
+            bilinear,
+            ..m
+        };
+        let a = multires(&g, &cam, &views, &sh, &flat(true)).0;
+        let b = multires(&g, &cam, &views, &sh, &flat(false)).0;
+        assert_eq!(a.value, b.value, "{name}: level 0");
     }
 }

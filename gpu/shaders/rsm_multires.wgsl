@@ -5,7 +5,8 @@
 //   MODE_REDUCE  one thread per level-ℓ texel (ℓ = 1..L): merge the four nodes below;
 //   MODE_LIST    one thread per level-ℓ texel (every ℓ): append the patches to a list;
 //   MODE_SHADE   one thread per listed patch: E_patch = Σ_v E_v(x̄, n̄), VPLs in index order;
-//   MODE_MERGE   one thread per pixel: L = ρ/π · E of the patch above it.
+//   MODE_MERGE   one thread per pixel: L = ρ/π · E, E of the patch above it or interpolated
+//                between the patches of its level around it (rsm_multires::merge_bilinear).
 // The list's order depends on the atomics, but every patch writes its own texel's slot, so
 // the image does not.
 
@@ -33,7 +34,8 @@ struct RsmMultiresParams {
     level: u32,
     vpl_count: u32,
     patch_count: u32,
-    pad: u32,
+    /// 1: merge bilinearly, 0: nearest.
+    bilinear: u32,
     /// (τ_z, τ_n, 0, 0).
     thresholds: vec4<f32>,
     /// Per level: (width, height, index of its first node, 0).
@@ -117,6 +119,37 @@ fn is_patch(level: u32, x: u32, y: u32) -> bool {
     return is_uniform(level, x, y) && (level == params.top || !is_uniform(level + 1u, x / 2u, y / 2u));
 }
 
+// Twin of rsm_multires::merge_bilinear: bilinear between the four level texels around the
+// pixel centre that are patches at that level, weights renormalised.
+fn merge_bilinear(level: u32, pixel: vec2<u32>) -> vec3<f32> {
+    let size = params.levels[level].xy;
+    let side = f32(1u << level);
+    let u = (f32(pixel.x) + 0.5) / side - 0.5;
+    let v = (f32(pixel.y) + 0.5) / side - 0.5;
+    let x0 = floor(u);
+    let y0 = floor(v);
+    let fx = u - x0;
+    let fy = v - y0;
+    var sum = vec3<f32>(0.0);
+    var weight = 0.0;
+    for (var c = 0u; c < 4u; c++) {
+        let dx = c & 1u;
+        let dy = c >> 1u;
+        let x = x0 + f32(dx);
+        let y = y0 + f32(dy);
+        if x < 0.0 || y < 0.0 || x >= f32(size.x) || y >= f32(size.y) {
+            continue;
+        }
+        if !is_patch(level, u32(x), u32(y)) {
+            continue;
+        }
+        let wt = select(fx, 1.0 - fx, dx == 0u) * select(fy, 1.0 - fy, dy == 0u);
+        sum += irradiance[node_index(level, u32(x), u32(y))].xyz * wt;
+        weight += wt;
+    }
+    return sum / weight;
+}
+
 @compute @workgroup_size(8, 8)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     if params.mode == MODE_SHADE {
@@ -173,7 +206,10 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         while level < params.top && is_uniform(level + 1u, id.x >> (level + 1u), id.y >> (level + 1u)) {
             level += 1u;
         }
-        let e = irradiance[node_index(level, id.x >> level, id.y >> level)].xyz;
+        var e = irradiance[node_index(level, id.x >> level, id.y >> level)].xyz;
+        if params.bilinear == 1u {
+            e = merge_bilinear(level, id.xy);
+        }
         let albedo = load_f32x4(gbuffer_albedo, vec2<i32>(id.xy)).xyz;
         radiance[k] = vec4<f32>(albedo * (1.0 / PI) * e, 0.0);
     }

@@ -87,7 +87,7 @@ impl MultiresPass {
             level,
             vpl_count: vpls.len() as u32,
             patch_count,
-            pad: 0,
+            bilinear: u32::from(s.bilinear),
             thresholds: [s.depth_threshold, s.normal_threshold, 0.0, 0.0],
             levels,
         };

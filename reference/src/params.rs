@@ -255,7 +255,8 @@ gpu_params! {
         pub vpl_count: u32,
         /// Patches in the list (the shading pass).
         pub patch_count: u32,
-        pub pad: u32,
+        /// 1: merge bilinearly (`MultiresSettings::bilinear`), 0: nearest.
+        pub bilinear: u32,
         /// (τ_z, τ_n, 0, 0).
         pub thresholds: [f32; 4],
         /// Per level ℓ ≤ 10: (width, height, index of its first node, 0).

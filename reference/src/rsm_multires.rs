@@ -26,9 +26,11 @@
 //! four sub-splats one level finer) decided per texel with no list to walk. The refinement
 //! depends only on the G-buffer, so every VPL is splatted into every patch: each patch is
 //! shaded once per VPL at its mean position and normal, E_patch = Σ_v E_v(x̄, n̄) — no
-//! clamping, every VPL reaches the whole screen. The levels are then merged: each pixel takes
-//! the irradiance of the patch above it (nearest-neighbour upsampling; the paper upsamples
-//! each level bilinearly before merging) and L = ρ(pixel)/π · E_patch.
+//! clamping, every VPL reaches the whole screen. The levels are then merged: each pixel
+//! interpolates bilinearly between the patches of its own patch's level around it (only
+//! those that are patches, so light does not bleed across a refined edge; see
+//! [`merge_bilinear`]), or with `bilinear = false` takes its own patch's irradiance (the
+//! nearest-neighbour merge the course notes show), and L = ρ(pixel)/π · E.
 //!
 //! With L = 0 every patch is a pixel and the result is the full-resolution splat of the same
 //! VPLs, [`crate::rsm_shoot::shoot`] without cut-off.
@@ -52,6 +54,9 @@ pub struct MultiresSettings {
     /// τ_n: smallest cosine between two normals of one patch, kept by the normal box's
     /// diagonal (default 0.9, about 26°).
     pub normal_threshold: f32,
+    /// Merge by bilinear interpolation between the patches of a pixel's level (default), or
+    /// take the pixel's own patch (nearest neighbour).
+    pub bilinear: bool,
 }
 
 impl Default for MultiresSettings {
@@ -60,6 +65,7 @@ impl Default for MultiresSettings {
             levels: 4,
             depth_threshold: 0.05,
             normal_threshold: 0.9,
+            bilinear: true,
         }
     }
 }
@@ -76,18 +82,19 @@ impl MultiresSettings {
         cosine("rsm.normal_threshold", self.normal_threshold)
     }
 
-    /// Set one setting by name (`levels`, `depth_threshold`, `normal_threshold`).
+    /// Set one setting by name (`levels`, `depth_threshold`, `normal_threshold`, `bilinear`).
     pub fn set(&mut self, key: &str, value: &str) -> crate::Result<()> {
         let name = format!("rsm.{key}");
         match key {
             "levels" => self.levels = parse(&name, value)?,
             "depth_threshold" => self.depth_threshold = parse(&name, value)?,
             "normal_threshold" => self.normal_threshold = parse(&name, value)?,
+            "bilinear" => self.bilinear = parse(&name, value)?,
             _ => {
                 return Err(unknown(
                     "rsm",
                     key,
-                    &["levels", "depth_threshold", "normal_threshold"],
+                    &["levels", "depth_threshold", "normal_threshold", "bilinear"],
                 ));
             }
         }
@@ -332,8 +339,52 @@ pub fn multires(
             .patch_level(i, j, s)
             .expect("from_fn visits covered pixels");
         let w = pyramid.levels[level as usize].0;
-        let e = shaded[level as usize][((j >> level) * w + (i >> level)) as usize];
+        let at = |x: u32, y: u32| shaded[level as usize][(y * w + x) as usize];
+        let e = if s.bilinear {
+            merge_bilinear(&pyramid, level, i, j, s, at)
+        } else {
+            at(i >> level, j >> level)
+        };
         g.albedo[k] * std::f32::consts::FRAC_1_PI * e
     });
     (image, list.len())
+}
+
+/// The merge's upsampling at pixel (i, j) whose patch is at `level`: bilinear between the
+/// four level texels around the pixel centre, over those that are patches at that level,
+/// weights renormalised — so light is never interpolated across a refined edge,
+///
+///   E = Σ_t w_t E_t / Σ_t w_t,  w_t = (1 − |u − u_t|)(1 − |v − v_t|),
+///
+/// with (u, v) = ((i + ½)/2^ℓ − ½, (j + ½)/2^ℓ − ½) the pixel centre in texel units. The
+/// pixel's own texel always weighs at least ¼; at level 0 it is the only one (nearest).
+pub fn merge_bilinear(
+    pyramid: &Pyramid,
+    level: u32,
+    i: u32,
+    j: u32,
+    s: &MultiresSettings,
+    at: impl Fn(u32, u32) -> Vec3,
+) -> Vec3 {
+    let (w, h, _) = &pyramid.levels[level as usize];
+    let side = (1u32 << level) as f32;
+    let u = (i as f32 + 0.5) / side - 0.5;
+    let v = (j as f32 + 0.5) / side - 0.5;
+    let (x0, y0) = (u.floor(), v.floor());
+    let (fx, fy) = (u - x0, v - y0);
+    let (mut sum, mut weight) = (Vec3::ZERO, 0.0f32);
+    for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+        let (x, y) = (x0 + dx as f32, y0 + dy as f32);
+        if x < 0.0 || y < 0.0 || x >= *w as f32 || y >= *h as f32 {
+            continue;
+        }
+        let (x, y) = (x as u32, y as u32);
+        if !pyramid.is_patch(level, x, y, s) {
+            continue;
+        }
+        let wt = (if dx == 0 { 1.0 - fx } else { fx }) * (if dy == 0 { 1.0 - fy } else { fy });
+        sum += at(x, y) * wt;
+        weight += wt;
+    }
+    sum / weight
 }

@@ -315,8 +315,8 @@ impl Technique {
         const MAPS: [&str; 3] = ["resolution", "samples", "radius"];
         const LOW_RES: [&str; 3] = ["factor", "position_threshold", "normal_threshold"];
         const SHOOT: [&str; 2] = ["stride", "cutoff"];
-        const MULTIRES: [&str; 3] = ["levels", "depth_threshold", "normal_threshold"];
-        const KNOWN: [&str; 10] = [
+        const MULTIRES: [&str; 4] = ["levels", "depth_threshold", "normal_threshold", "bilinear"];
+        const KNOWN: [&str; 11] = [
             "resolution",
             "samples",
             "radius",
@@ -327,6 +327,7 @@ impl Technique {
             "cutoff",
             "levels",
             "depth_threshold",
+            "bilinear",
         ];
         if !KNOWN.contains(&key) {
             bail!("rsm.{key}: unknown setting (known: {})", KNOWN.join(", "));
