@@ -43,6 +43,49 @@ pub enum RsmIndirect {
     Shoot(ShootSettings),
 }
 
+/// RSM texels (or VPLs) in storage buffers — position, normal and flux, a vec4 each, the views
+/// one after another — and the views' light matrices: what the gathering pass reads.
+pub struct GpuTexels {
+    pub position: wgpu::Buffer,
+    pub normal: wgpu::Buffer,
+    pub flux: wgpu::Buffer,
+    view_proj: wgpu::Buffer,
+    pub view_count: u32,
+}
+
+impl GpuTexels {
+    /// Upload texels computed elsewhere (the CPU's maps, or selected VPLs).
+    pub fn upload(ctx: &GpuContext, texels: &[RsmTexel], views: &[CameraMatrices]) -> GpuTexels {
+        let vec4 = |v: Vec3| v.extend(0.0).to_array();
+        // (upload::storage pads empty slices: a scene without lights has no views.)
+        let each = |f: &dyn Fn(&RsmTexel) -> Vec3| -> Vec<[f32; 4]> {
+            texels.iter().map(|t| vec4(f(t))).collect()
+        };
+        GpuTexels {
+            position: upload::storage(ctx, "rsm_texel_position", &each(&|t| t.position)),
+            normal: upload::storage(ctx, "rsm_texel_normal", &each(&|t| t.normal)),
+            flux: upload::storage(ctx, "rsm_texel_flux", &each(&|t| t.flux)),
+            view_proj: view_proj(ctx, views),
+            view_count: views.len() as u32,
+        }
+    }
+
+    /// The CPU's (or read-back) maps.
+    pub fn from_views(ctx: &GpuContext, views: &[RsmView]) -> GpuTexels {
+        let texels: Vec<RsmTexel> = views
+            .iter()
+            .flat_map(|v| v.texels.iter().copied())
+            .collect();
+        let cams: Vec<CameraMatrices> = views.iter().map(|v| v.view).collect();
+        GpuTexels::upload(ctx, &texels, &cams)
+    }
+}
+
+fn view_proj(ctx: &GpuContext, views: &[CameraMatrices]) -> wgpu::Buffer {
+    let matrices: Vec<[f32; 16]> = views.iter().map(|v| v.view_proj.to_cols_array()).collect();
+    upload::storage(ctx, "rsm_view_proj", &matrices)
+}
+
 /// The compiled RSM pipelines: generation, gathering and shooting.
 pub struct RsmPass {
     pipeline: wgpu::RenderPipeline,
@@ -104,6 +147,87 @@ impl RsmPass {
         Ok(out)
     }
 
+    /// Render every light's RSM views into storage buffers that stay on the GPU (each target
+    /// copied in place, no readback), for [`RsmPass::gather_from`]. Rows of a copy must be
+    /// 256-byte aligned, so a resolution that is not a multiple of 16 is read back and
+    /// uploaded instead (same bits).
+    pub fn generate_resident(
+        &self,
+        ctx: &GpuContext,
+        mesh: &Mesh,
+        gpu_mesh: &GpuMesh,
+        lights: &[Light],
+        s: &RsmSettings,
+    ) -> Result<GpuTexels> {
+        let n = s.resolution;
+        let row = n * 16;
+        if row % wgpu::COPY_BYTES_PER_ROW_ALIGNMENT != 0 {
+            let views = self.generate(ctx, mesh, gpu_mesh, lights, s)?;
+            return Ok(GpuTexels::from_views(ctx, &views));
+        }
+        let bounds = mesh.bounds();
+        let views: Vec<(&Light, CameraMatrices)> = lights
+            .iter()
+            .flat_map(|l| light_views(l, bounds, n).into_iter().map(move |v| (l, v)))
+            .collect();
+        let cams: Vec<CameraMatrices> = views.iter().map(|(_, v)| *v).collect();
+        let map_bytes = n as u64 * n as u64 * 16;
+        let buffer = |label: &str| {
+            ctx.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: views.len().max(1) as u64 * map_bytes,
+                usage: wgpu::BufferUsages::STORAGE
+                    | wgpu::BufferUsages::COPY_DST
+                    | wgpu::BufferUsages::COPY_SRC,
+                mapped_at_creation: false,
+            })
+        };
+        let maps = GpuTexels {
+            position: buffer("rsm_resident_position"),
+            normal: buffer("rsm_resident_normal"),
+            flux: buffer("rsm_resident_flux"),
+            view_proj: view_proj(ctx, &cams),
+            view_count: cams.len() as u32,
+        };
+        for (k, (light, cam)) in views.iter().enumerate() {
+            let targets = self.draw(ctx, gpu_mesh, light, cam)?;
+            let mut encoder = ctx
+                .device
+                .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                    label: Some("rsm_resident_copy"),
+                });
+            for (target, dst) in targets
+                .iter()
+                .zip([&maps.position, &maps.normal, &maps.flux])
+            {
+                encoder.copy_texture_to_buffer(
+                    wgpu::TexelCopyTextureInfo {
+                        texture: target,
+                        mip_level: 0,
+                        origin: wgpu::Origin3d::ZERO,
+                        aspect: wgpu::TextureAspect::All,
+                    },
+                    wgpu::TexelCopyBufferInfo {
+                        buffer: dst,
+                        layout: wgpu::TexelCopyBufferLayout {
+                            offset: k as u64 * map_bytes,
+                            bytes_per_row: Some(row),
+                            rows_per_image: Some(n),
+                        },
+                    },
+                    wgpu::Extent3d {
+                        width: n,
+                        height: n,
+                        depth_or_array_layers: 1,
+                    },
+                );
+            }
+            ctx.queue.submit([encoder.finish()]);
+        }
+        ctx.wait()?;
+        Ok(maps)
+    }
+
     /// Indirect radiance at the camera's pixels from `views` (twins of `rsm::exhaustive`,
     /// `rsm::gather` and `rsm_lowres::gather_interpolated`). Returns the image and the
     /// passes' time, ms (wall time).
@@ -116,6 +240,21 @@ impl RsmPass {
         s: &RsmSettings,
         how: &RsmIndirect,
     ) -> Result<(ColorImage, f64)> {
+        match how {
+            RsmIndirect::Shoot(sh) => self.shoot(ctx, gb, cam, views, s, sh),
+            _ => self.gather_from(ctx, gb, cam, &GpuTexels::from_views(ctx, views), s, how),
+        }
+    }
+
+    /// The parameter block for this image and these maps.
+    fn block(
+        cam: &CameraMatrices,
+        gb: &GpuGBuffer,
+        view_count: u32,
+        s: &RsmSettings,
+        how: &RsmIndirect,
+        mode: u32,
+    ) -> RsmGatherParams {
         let inv = cam.inv_view.to_cols_array_2d();
         let (factor, (grid_width, grid_height), thresholds) = match how {
             RsmIndirect::Interpolated(l) => (
@@ -126,59 +265,41 @@ impl RsmPass {
             RsmIndirect::Shoot(_) => (1, (gb.width.div_ceil(TILE), 1), [0.0; 4]),
             _ => (1, (1, 1), [0.0; 4]),
         };
-        // Shooting uploads the selected VPLs in place of the maps' texels, and their splat
-        // rectangles (computed once, on the CPU, for both backends).
-        let (vpls, rects): (Vec<RsmTexel>, Vec<[u32; 4]>) = match how {
-            RsmIndirect::Shoot(sh) => {
-                let vpls = select_vpls(views, sh);
-                let rects = splat_rects(&vpls, cam, sh);
-                (vpls, rects)
-            }
-            _ => (
-                views
-                    .iter()
-                    .flat_map(|v| v.texels.iter().copied())
-                    .collect(),
-                Vec::new(),
-            ),
-        };
-        let block = |mode: u32| RsmGatherParams {
+        RsmGatherParams {
             inv_view_x: inv[0],
             inv_view_y: inv[1],
             inv_view_z: inv[2],
             inv_view_w: inv[3],
             image: [0.0, 0.0, gb.width as f32, gb.height as f32],
-            view_count: views.len() as u32,
+            view_count,
             size: s.resolution,
-            samples: match how {
-                RsmIndirect::Shoot(_) => vpls.len() as u32,
-                _ => s.samples,
-            },
+            samples: s.samples,
             mode,
             factor,
             grid_width,
             grid_height,
             pad: 0,
             thresholds,
-        };
-        let vec4 = |v: Vec3| v.extend(0.0).to_array();
-        // (upload::storage pads empty slices: a scene without lights has no views.)
-        let texels = |f: &dyn Fn(&RsmTexel) -> Vec3| -> Vec<[f32; 4]> {
-            vpls.iter().map(|t| vec4(f(t))).collect()
-        };
-        let matrices: Vec<[f32; 16]> = views
-            .iter()
-            .map(|v| v.view.view_proj.to_cols_array())
-            .collect();
-        let pattern = gather_pattern(s);
-        let position = upload::storage(ctx, "rsm_texel_position", &texels(&|t| t.position));
-        let normal = upload::storage(ctx, "rsm_texel_normal", &texels(&|t| t.normal));
-        let flux = upload::storage(ctx, "rsm_texel_flux", &texels(&|t| t.flux));
-        let matrices = upload::storage(ctx, "rsm_view_proj", &matrices);
-        let pattern = upload::storage(ctx, "rsm_pattern", &pattern);
+        }
+    }
+
+    /// Exhaustive, gathered or interpolated indirect radiance from maps already on the GPU
+    /// (uploaded, or rendered by [`RsmPass::generate_resident`]). Shooting needs the CPU's VPL
+    /// selection: it goes through [`RsmPass::indirect`].
+    pub fn gather_from(
+        &self,
+        ctx: &GpuContext,
+        gb: &GpuGBuffer,
+        cam: &CameraMatrices,
+        maps: &GpuTexels,
+        s: &RsmSettings,
+        how: &RsmIndirect,
+    ) -> Result<(ColorImage, f64)> {
+        let pattern = upload::storage(ctx, "rsm_pattern", &gather_pattern(s));
         let out = color_buffer(ctx, "rsm_indirect", gb.pixel_count());
         let dispatch = |mode: u32, target: &wgpu::Buffer, grid: &wgpu::Buffer, w, h| {
-            let params = upload::uniform(ctx, "rsm_gather_params", &block(mode));
+            let block = Self::block(cam, gb, maps.view_count, s, how, mode);
+            let params = upload::uniform(ctx, "rsm_gather_params", &block);
             self.gather.run(
                 ctx,
                 &[
@@ -186,10 +307,10 @@ impl RsmPass {
                     Binding::Texture(&gb.position),
                     Binding::Texture(&gb.normal),
                     Binding::Texture(&gb.albedo),
-                    Binding::Buffer(&position),
-                    Binding::Buffer(&normal),
-                    Binding::Buffer(&flux),
-                    Binding::Buffer(&matrices),
+                    Binding::Buffer(&maps.position),
+                    Binding::Buffer(&maps.normal),
+                    Binding::Buffer(&maps.flux),
+                    Binding::Buffer(&maps.view_proj),
                     Binding::Buffer(&pattern),
                     Binding::Buffer(target),
                     Binding::Buffer(grid),
@@ -199,50 +320,70 @@ impl RsmPass {
                 None,
             )
         };
+        let unused = color_buffer(ctx, "rsm_grid_unused", 1);
         let ms = match how {
-            RsmIndirect::Exhaustive | RsmIndirect::Gather => {
-                let unused = color_buffer(ctx, "rsm_grid_unused", 1);
-                let mode = if matches!(how, RsmIndirect::Exhaustive) {
-                    MODE_EXHAUSTIVE
-                } else {
-                    MODE_GATHER
-                };
-                dispatch(mode, &out, &unused, gb.width, gb.height)?
+            RsmIndirect::Exhaustive => {
+                dispatch(MODE_EXHAUSTIVE, &out, &unused, gb.width, gb.height)?
             }
-            RsmIndirect::Shoot(_) => {
-                let (ranges, entries) = tile_lists(&rects, gb.width, gb.height);
-                let rects: Vec<[f32; 4]> = rects.iter().map(|r| r.map(|v| v as f32)).collect();
-                let params = upload::uniform(ctx, "rsm_shoot_params", &block(0));
-                let rects = upload::storage(ctx, "rsm_splat_rects", &rects);
-                let ranges = upload::storage(ctx, "rsm_tile_ranges", &ranges);
-                let entries = upload::storage(ctx, "rsm_tile_vpls", &entries);
-                self.shoot.run(
-                    ctx,
-                    &[
-                        Binding::Buffer(&params),
-                        Binding::Texture(&gb.position),
-                        Binding::Texture(&gb.normal),
-                        Binding::Texture(&gb.albedo),
-                        Binding::Buffer(&position),
-                        Binding::Buffer(&normal),
-                        Binding::Buffer(&flux),
-                        Binding::Buffer(&rects),
-                        Binding::Buffer(&ranges),
-                        Binding::Buffer(&entries),
-                        Binding::Buffer(&out),
-                    ],
-                    gb.width,
-                    gb.height,
-                    None,
-                )?
-            }
-            RsmIndirect::Interpolated(_) => {
-                let grid = color_buffer(ctx, "rsm_grid", (grid_width * grid_height) as usize);
-                let unused = color_buffer(ctx, "rsm_grid_unused", 1);
-                dispatch(MODE_GRID, &grid, &unused, grid_width, grid_height)?
+            RsmIndirect::Gather => dispatch(MODE_GATHER, &out, &unused, gb.width, gb.height)?,
+            RsmIndirect::Interpolated(l) => {
+                let (w, h) = l.grid(gb.width, gb.height);
+                let grid = color_buffer(ctx, "rsm_grid", (w * h) as usize);
+                dispatch(MODE_GRID, &grid, &unused, w, h)?
                     + dispatch(MODE_INTERPOLATE, &out, &grid, gb.width, gb.height)?
             }
+            RsmIndirect::Shoot(_) => {
+                return Err(crate::error::GpuError::Unsupported {
+                    adapter: ctx.description.to_string(),
+                    what: "shooting from resident maps (its VPLs are selected on the CPU: \
+                           use RsmPass::indirect)"
+                        .into(),
+                });
+            }
         };
+        Ok((read_color(ctx, gb, &out)?, ms))
+    }
+
+    /// VPL shooting: the CPU's VPLs and splat rectangles, binned into tiles.
+    fn shoot(
+        &self,
+        ctx: &GpuContext,
+        gb: &GpuGBuffer,
+        cam: &CameraMatrices,
+        views: &[RsmView],
+        s: &RsmSettings,
+        sh: &ShootSettings,
+    ) -> Result<(ColorImage, f64)> {
+        let vpls = select_vpls(views, sh);
+        let rects = splat_rects(&vpls, cam, sh);
+        let (ranges, entries) = tile_lists(&rects, gb.width, gb.height);
+        let rects: Vec<[f32; 4]> = rects.iter().map(|r| r.map(|v| v as f32)).collect();
+        let texels = GpuTexels::upload(ctx, &vpls, &[]);
+        let block = Self::block(cam, gb, 0, s, &RsmIndirect::Shoot(*sh), 0);
+        let params = upload::uniform(ctx, "rsm_shoot_params", &block);
+        let rects = upload::storage(ctx, "rsm_splat_rects", &rects);
+        let ranges = upload::storage(ctx, "rsm_tile_ranges", &ranges);
+        let entries = upload::storage(ctx, "rsm_tile_vpls", &entries);
+        let out = color_buffer(ctx, "rsm_indirect", gb.pixel_count());
+        let ms = self.shoot.run(
+            ctx,
+            &[
+                Binding::Buffer(&params),
+                Binding::Texture(&gb.position),
+                Binding::Texture(&gb.normal),
+                Binding::Texture(&gb.albedo),
+                Binding::Buffer(&texels.position),
+                Binding::Buffer(&texels.normal),
+                Binding::Buffer(&texels.flux),
+                Binding::Buffer(&rects),
+                Binding::Buffer(&ranges),
+                Binding::Buffer(&entries),
+                Binding::Buffer(&out),
+            ],
+            gb.width,
+            gb.height,
+            None,
+        )?;
         Ok((read_color(ctx, gb, &out)?, ms))
     }
 
