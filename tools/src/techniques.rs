@@ -495,6 +495,21 @@ impl GpuTechniques {
         })
     }
 
+    /// The scene's RSMs rendered on the GPU and read back, and the wall time, ms.
+    fn read_back_maps(
+        &self,
+        ctx: &GpuContext,
+        scene: &Scene,
+        s: &RsmSettings,
+    ) -> Result<(Vec<ssgi_reference::rsm::RsmView>, f64)> {
+        let start = std::time::Instant::now();
+        let gpu_mesh = GpuMesh::upload(ctx, &scene.mesh);
+        let views = self
+            .rsm
+            .generate(ctx, &scene.mesh, &gpu_mesh, &scene.lights, s)?;
+        Ok((views, start.elapsed().as_secs_f64() * 1e3))
+    }
+
     pub fn run(
         &self,
         ctx: &GpuContext,
@@ -568,30 +583,36 @@ impl GpuTechniques {
             }
             Technique::RsmGather(s)
             | Technique::RsmInterpolated(s, _)
-            | Technique::RsmShoot(s, _)
-            | Technique::RsmMultires(s, _, _)
             | Technique::RsmExhaustive(s) => {
-                // The maps are rendered on the GPU, read back and uploaded as storage buffers
-                // for the gather (a renderer would keep them resident): the time is the
-                // generation's wall time plus the gather pass's.
+                // The maps stay on the GPU: rendered, copied into storage buffers and
+                // gathered from there. The time is the generation's wall time plus the
+                // gather passes'.
                 let start = std::time::Instant::now();
                 let gpu_mesh = GpuMesh::upload(ctx, &scene.mesh);
-                let views = self
-                    .rsm
-                    .generate(ctx, &scene.mesh, &gpu_mesh, &scene.lights, s)?;
+                let maps =
+                    self.rsm
+                        .generate_resident(ctx, &scene.mesh, &gpu_mesh, &scene.lights, s)?;
                 let generate_ms = start.elapsed().as_secs_f64() * 1e3;
-                if let Technique::RsmMultires(_, sh, m) = t {
-                    let run = self.multires.run(ctx, gb, cam, &views, sh, m)?;
-                    return Ok((Output::Color(run.image), generate_ms + run.ms));
-                }
                 let how = match t {
                     Technique::RsmExhaustive(_) => RsmIndirect::Exhaustive,
                     Technique::RsmInterpolated(_, l) => RsmIndirect::Interpolated(*l),
-                    Technique::RsmShoot(_, sh) => RsmIndirect::Shoot(*sh),
                     _ => RsmIndirect::Gather,
                 };
+                let (image, ms) = self.rsm.gather_from(ctx, gb, cam, &maps, s, &how)?;
+                (Output::Color(image), generate_ms + ms)
+            }
+            // The VPLs are selected from the maps on the CPU (the same selection on both
+            // backends), so the maps are read back: the time includes that readback.
+            Technique::RsmShoot(s, sh) => {
+                let (views, generate_ms) = self.read_back_maps(ctx, scene, s)?;
+                let how = RsmIndirect::Shoot(*sh);
                 let (image, ms) = self.rsm.indirect(ctx, gb, cam, &views, s, &how)?;
                 (Output::Color(image), generate_ms + ms)
+            }
+            Technique::RsmMultires(s, sh, m) => {
+                let (views, generate_ms) = self.read_back_maps(ctx, scene, s)?;
+                let run = self.multires.run(ctx, gb, cam, &views, sh, m)?;
+                (Output::Color(run.image), generate_ms + run.ms)
             }
         })
     }
