@@ -705,6 +705,23 @@ fn bench_quick_json() {
     for s in scenes {
         assert!(s["ao"][0]["rays_per_second"].as_f64().unwrap() > 0.0);
         assert!(s["bvh_build_ms"].as_f64().unwrap() > 0.0);
+        let rows = s["techniques"].as_array().unwrap();
+        let row = |name: &str| {
+            rows.iter()
+                .find(|r| r["technique"] == name)
+                .unwrap_or_else(|| panic!("bench lacks {name}"))
+        };
+        // Multi-resolution splatting and its baseline, with their VPL counts and settings.
+        for name in ["rsm-multires", "rsm-shoot cutoff=0"] {
+            assert!(row(name)["vpls"].as_u64().unwrap() > 0, "{name}");
+            assert!(row(name)["settings"].as_str().unwrap().contains("stride"));
+        }
+        assert_eq!(
+            row("rsm-multires")["vpls"],
+            row("rsm-shoot cutoff=0")["vpls"]
+        );
+        assert!(row("ssao")["vpls"].is_null());
+        assert!(s["full_splat_over_multires"][0].as_f64().unwrap() > 0.0);
     }
     assert!(v["machine"]["cpu"].as_str().is_some_and(|c| !c.is_empty()));
     assert!(out.is_file());

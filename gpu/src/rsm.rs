@@ -161,7 +161,7 @@ impl RsmPass {
     ) -> Result<GpuTexels> {
         let n = s.resolution;
         let row = n * 16;
-        if row % wgpu::COPY_BYTES_PER_ROW_ALIGNMENT != 0 {
+        if !row.is_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) {
             let views = self.generate(ctx, mesh, gpu_mesh, lights, s)?;
             return Ok(GpuTexels::from_views(ctx, &views));
         }

@@ -172,16 +172,16 @@ pub fn reflect(source: &str) -> Result<(naga::Module, naga::valid::ModuleInfo), 
 pub fn struct_layout(source: &str, name: &str) -> Result<(u32, Vec<(String, u32)>), String> {
     let (module, _) = reflect(source)?;
     for (_, ty) in module.types.iter() {
-        if ty.name.as_deref() == Some(name) {
-            if let naga::TypeInner::Struct { members, span } = &ty.inner {
-                return Ok((
-                    *span,
-                    members
-                        .iter()
-                        .map(|m| (m.name.clone().unwrap_or_default(), m.offset))
-                        .collect(),
-                ));
-            }
+        if ty.name.as_deref() == Some(name)
+            && let naga::TypeInner::Struct { members, span } = &ty.inner
+        {
+            return Ok((
+                *span,
+                members
+                    .iter()
+                    .map(|m| (m.name.clone().unwrap_or_default(), m.offset))
+                    .collect(),
+            ));
         }
     }
     Err(format!("no struct {name} in the module"))

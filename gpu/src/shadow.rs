@@ -86,7 +86,7 @@ impl ShadowPass {
         let size = s.resolution;
         ctx.require(
             &format!("shadow maps of {size}² texels (a multiple of 64, at most the texture limit)"),
-            size % 64 == 0 && size <= ctx.device.limits().max_texture_dimension_2d,
+            size.is_multiple_of(64) && size <= ctx.device.limits().max_texture_dimension_2d,
         )?;
         let bounds = mesh.bounds();
         let views: Vec<CameraMatrices> = lights

@@ -52,13 +52,13 @@ impl Tolerance {
                 .channel_p999
                 .iter()
                 .find(|(prefix, _)| c.name.starts_with(prefix));
-            if let Some((_, p)) = p999 {
-                if c.p999 > *p {
-                    return Err(format!(
-                        "channel {}: 99.9th percentile error {:.3e} > {p:.1e}",
-                        c.name, c.p999
-                    ));
-                }
+            if let Some((_, p)) = p999
+                && c.p999 > *p
+            {
+                return Err(format!(
+                    "channel {}: 99.9th percentile error {:.3e} > {p:.1e}",
+                    c.name, c.p999
+                ));
             }
         }
         for (name, n) in &d.id_mismatch {

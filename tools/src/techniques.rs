@@ -420,6 +420,16 @@ impl Technique {
         }
     }
 
+    /// The number of VPLs a shooting or splatting technique takes from the scene's maps.
+    pub fn vpl_count(&self, scene: &Scene) -> Option<usize> {
+        let (s, sh) = match self {
+            Technique::RsmShoot(s, sh) | Technique::RsmMultires(s, sh, _) => (s, sh),
+            _ => return None,
+        };
+        let views = generate(&scene.mesh, &scene.lights, s);
+        Some(ssgi_reference::rsm_shoot::select_vpls(&views, sh).len())
+    }
+
     pub fn run_cpu(&self, g: &GBuffer, cam: &CameraMatrices, scene: &Scene) -> Result<Output> {
         let env = &scene.environment;
         Ok(match self {

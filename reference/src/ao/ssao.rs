@@ -73,7 +73,7 @@ impl SsaoSettings {
     pub fn validate(&self) -> crate::Result<()> {
         positive("ssao.radius", self.radius)?;
         count("ssao.samples", self.samples, MAX_SAMPLES)?;
-        if self.samples % 2 != 0 {
+        if !self.samples.is_multiple_of(2) {
             return Err(crate::Error::Setting {
                 name: "ssao.samples".into(),
                 message: format!(

@@ -70,6 +70,8 @@ struct TechniqueBench {
     technique: String,
     /// The settings benchmarked (map resolution, VPL stride, thresholds, …).
     settings: String,
+    /// VPLs taken from the maps (shooting and splatting).
+    vpls: Option<usize>,
     cpu_ms: f64,
     gpu: Option<GpuTime>,
     /// CPU time / GPU time, measured in this run.
@@ -198,6 +200,7 @@ pub fn run(json: bool, out: Option<&Path>, quick: bool) -> Result<()> {
             techniques.push(TechniqueBench {
                 technique: label,
                 settings: format!("{t:?}"),
+                vpls: t.vpl_count(&scene),
                 cpu_ms,
                 cpu_over_gpu: gpu_time.as_ref().map(|g| cpu_ms / g.ms),
                 gpu: gpu_time,
@@ -334,6 +337,7 @@ fn print_table(b: &Bench) {
         "{:<12} {:<20} {:>10} {:>16} {:>12}",
         "scene", "technique", "CPU ms", "GPU ms", "CPU / GPU"
     );
+    println!("(settings of each row: `settings` in the JSON)");
     for s in &b.scenes {
         for t in &s.techniques {
             let gpu = t.gpu.as_ref().map_or("-".to_string(), |g| {
@@ -350,8 +354,9 @@ fn print_table(b: &Bench) {
             let ratio = t
                 .cpu_over_gpu
                 .map_or("-".to_string(), |r| format!("{r:.2}"));
+            let vpls = t.vpls.map_or(String::new(), |n| format!("  ({n} VPLs)"));
             println!(
-                "{:<12} {:<20} {:>10.2} {:>16} {:>12}",
+                "{:<12} {:<20} {:>10.2} {:>16} {:>12}{vpls}",
                 s.scene, t.technique, t.cpu_ms, gpu, ratio
             );
         }
