@@ -59,6 +59,11 @@ pub struct GpuContext {
     pub description: AdapterDescription,
     /// Whether render and compute passes can be timed with timestamp queries.
     pub timestamps: bool,
+    /// The first wgpu error no error scope caught since the last report (a buffer over the
+    /// adapter's limits made outside [`GpuContext::scoped`], …), reported once by the next
+    /// [`GpuContext::wait`] or [`GpuContext::scoped`] instead of by wgpu's default handler,
+    /// which panics.
+    uncaptured: std::sync::Arc<std::sync::Mutex<Option<String>>>,
 }
 
 impl GpuContext {
@@ -151,12 +156,20 @@ impl GpuContext {
                 adapter: description.to_string(),
                 message: e.to_string(),
             })?;
+        let uncaptured = std::sync::Arc::new(std::sync::Mutex::new(None));
+        let slot = uncaptured.clone();
+        device.on_uncaptured_error(std::sync::Arc::new(move |e: wgpu::Error| {
+            if let Ok(mut first) = slot.lock() {
+                first.get_or_insert_with(|| e.to_string());
+            }
+        }));
         Ok(GpuContext {
             adapter,
             device,
             queue,
             description,
             timestamps,
+            uncaptured,
         })
     }
 
@@ -164,6 +177,8 @@ impl GpuContext {
     /// internal error scopes, so that a wgpu error becomes a [`GpuError::Validation`] naming `pass` instead of
     /// a panic from the default handler.
     pub fn scoped<T>(&self, pass: &str, f: impl FnOnce() -> T) -> Result<T> {
+        // An earlier error outside any scope is the cause of whatever this one would catch.
+        self.uncaptured_error()?;
         let internal = self.device.push_error_scope(wgpu::ErrorFilter::Internal);
         let oom = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         let validation = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
@@ -186,11 +201,23 @@ impl GpuContext {
     pub fn wait(&self) -> Result<()> {
         self.device
             .poll(wgpu::PollType::wait_indefinitely())
-            .map(|_| ())
             .map_err(|e| GpuError::Validation {
                 pass: "poll".into(),
                 message: e.to_string(),
-            })
+            })?;
+        self.uncaptured_error()
+    }
+
+    /// The first error no scope caught since the last call, if any (see `uncaptured`).
+    pub fn uncaptured_error(&self) -> Result<()> {
+        let first = self.uncaptured.lock().ok().and_then(|mut e| e.take());
+        match first {
+            Some(message) => Err(GpuError::Validation {
+                pass: "GPU work".into(),
+                message,
+            }),
+            None => Ok(()),
+        }
     }
 
     /// Check up front that `format` can be rendered to, with a message instead of a wgpu

@@ -25,3 +25,5 @@ pub mod upload;
 
 pub use context::{AdapterDescription, GpuContext};
 pub use error::{GpuError, Result};
+/// The wgpu this crate is built on, for callers that create their own resources.
+pub use wgpu;
