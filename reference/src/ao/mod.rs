@@ -192,7 +192,15 @@ pub(crate) fn count(name: &str, v: u32, max: u32) -> crate::Result<()> {
 pub(crate) fn parse<T: std::str::FromStr>(name: &str, value: &str) -> crate::Result<T> {
     value.trim().parse().map_err(|_| crate::Error::Setting {
         name: name.to_string(),
-        message: format!("cannot parse `{value}` as {}", std::any::type_name::<T>()),
+        message: format!(
+            "cannot parse `{value}` as {}",
+            match std::any::type_name::<T>() {
+                "bool" => "bool (true or false)",
+                "u32" => "a whole number",
+                "f32" => "a number",
+                other => other,
+            }
+        ),
     })
 }
 
