@@ -177,6 +177,11 @@ pub fn run(args: &SceneArgs, out: Option<PathBuf>, spp: u32, radius: f32) -> Res
             report_rsm::stacked_bars(study),
         )
         .context("writing rsm-error-split.svg")?;
+        for (file, picture) in study.images.iter().zip(&study.previews) {
+            picture
+                .write_png(&dir.join(file))
+                .with_context(|| format!("writing {file}"))?;
+        }
     }
     let overview = Rgb8::side_by_side(&[&gviews[3].1, &gviews[1].1, &gviews[0].1, &ao_view], 4);
     overview

@@ -25,6 +25,7 @@ use ssgi_gpu::rsm_multires::MultiresPass;
 use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::gbuffer::GBuffer;
 use ssgi_reference::image::Image;
+use ssgi_reference::image::png::Rgb8;
 use ssgi_reference::metrics::compare;
 use ssgi_reference::rsm::{RsmSettings, exhaustive, gather, generate};
 use ssgi_reference::rsm_lowres::{LowResSettings, gather_interpolated};
@@ -137,6 +138,12 @@ pub struct RsmStudy {
     pub split: Vec<SplitRow>,
     pub cutoff_sweep: Vec<CutoffRow>,
     pub splatting: Vec<SplatRow>,
+    /// The study's images (PNG files in the report folder): the exhaustive sum, then each
+    /// technique of the split.
+    pub images: Vec<String>,
+    /// Their pictures, written by the caller.
+    #[serde(skip)]
+    pub previews: Vec<Rgb8>,
 }
 
 /// The study, or `None` for a scene without lights (an RSM has nothing to carry).
@@ -168,14 +175,14 @@ pub fn study(
     let full_vis = truths.get(TruthKind::OneBounceLights)?.clone();
 
     // Every pass below is timed by the same pattern: median of REPS runs, last image kept.
-    fn timed(mut f: impl FnMut() -> ColorImage) -> Result<(Image, f64)> {
+    fn timed(mut f: impl FnMut() -> ColorImage) -> Result<(ColorImage, f64)> {
         let mut image = None;
         let ms = median_ms(|| {
             let start = std::time::Instant::now();
             image = Some(f());
             Ok(start.elapsed().as_secs_f64() * 1e3)
         })?;
-        Ok((image.expect("median_ms ran the pass").to_image(), ms))
+        Ok((image.expect("median_ms ran the pass"), ms))
     }
     let gpu_ms = |how: &dyn Fn(
         &GpuContext,
@@ -190,57 +197,63 @@ pub fn study(
         }
     };
 
-    let (all, exhaustive_cpu_ms) = timed(|| exhaustive(g, cam, &views))?;
+    let (all_colour, exhaustive_cpu_ms) = timed(|| exhaustive(g, cam, &views))?;
+    let all = all_colour.to_image();
     let shoot_settings = |stride: u32, cutoff: f32| ShootSettings { stride, cutoff };
     let m = MultiresSettings::default();
 
     // 1. The split.
-    let techniques: [(&str, String, Image); 4] = [
+    let techniques: [(&str, String, ColorImage); 4] = [
         (
             "rsm-gather",
             format!("{} samples, radius {}", s.samples, s.radius),
-            gather(g, cam, &views, &s).to_image(),
+            gather(g, cam, &views, &s),
         ),
         (
             "rsm-interpolated",
             format!("{:?}", LowResSettings::default()),
-            gather_interpolated(g, cam, &views, &s, &LowResSettings::default())
-                .0
-                .to_image(),
+            gather_interpolated(g, cam, &views, &s, &LowResSettings::default()).0,
         ),
         (
             "rsm-shoot",
             format!("stride {STRIDE}, cut-off 5 %"),
-            shoot(g, cam, &views, &shoot_settings(STRIDE, 0.05)).to_image(),
+            shoot(g, cam, &views, &shoot_settings(STRIDE, 0.05)),
         ),
         (
             "rsm-multires",
             format!("stride {STRIDE}, {m:?}"),
-            multires(g, cam, &views, &shoot_settings(STRIDE, 0.0), &m)
-                .0
-                .to_image(),
+            multires(g, cam, &views, &shoot_settings(STRIDE, 0.0), &m).0,
         ),
     ];
     let split = techniques
         .iter()
         .map(|(name, settings, image)| {
+            let image = image.to_image();
             Ok(SplitRow {
                 technique: name.to_string(),
                 settings: settings.clone(),
-                sampling: error(&all, image)?,
-                total: error(&full_vis, image)?,
+                sampling: error(&all, &image)?,
+                total: error(&full_vis, &image)?,
             })
         })
         .collect::<Result<Vec<_>>>()?;
+    let preview = |c: &ColorImage| Rgb8::color(c.width, c.height, &c.coverage, &c.value);
+    let mut images = vec!["rsm-study-exhaustive.png".to_string()];
+    let mut previews = vec![preview(&all_colour)];
+    for (name, _, image) in &techniques {
+        images.push(format!("rsm-study-{}.png", name.trim_start_matches("rsm-")));
+        previews.push(preview(image));
+    }
 
     // 2. The cut-off sweep.
-    let (uncut, _) = timed(|| shoot(g, cam, &views, &shoot_settings(STRIDE, 0.0)))?;
+    let uncut = shoot(g, cam, &views, &shoot_settings(STRIDE, 0.0)).to_image();
     let mut cutoff_sweep = Vec::new();
     // (The notes show 1 %, 5 % and 7 %; 20 % and 50 %, r = 2.2 m and 1.4 m, reach into a
     // room-sized scene.)
     for c in [0.0, 0.01, 0.05, 0.07, 0.2, 0.5] {
         let sh = shoot_settings(STRIDE, c);
         let (image, cpu_ms) = timed(|| shoot(g, cam, &views, &sh))?;
+        let image = image.to_image();
         let gpu_ms = gpu_ms(&|ctx, rsm, _, gb| {
             Ok(rsm
                 .indirect(ctx, gb, cam, &views, &s, &RsmIndirect::Shoot(sh))?
@@ -261,12 +274,14 @@ pub fn study(
     for stride in [1, 2, 4, 8] {
         let sh = shoot_settings(stride, 0.0);
         let (full, full_cpu_ms) = timed(|| shoot(g, cam, &views, &sh))?;
+        let full = full.to_image();
         let mut patches = 0;
         let (pyramid, multires_cpu_ms) = timed(|| {
             let (image, n) = multires(g, cam, &views, &sh, &m);
             patches = n;
             image
         })?;
+        let pyramid = pyramid.to_image();
         let full_gpu_ms = gpu_ms(&|ctx, rsm, _, gb| {
             Ok(rsm
                 .indirect(ctx, gb, cam, &views, &s, &RsmIndirect::Shoot(sh))?
@@ -299,6 +314,8 @@ pub fn study(
         split,
         cutoff_sweep,
         splatting,
+        images,
+        previews,
     }))
 }
 
@@ -367,6 +384,7 @@ Each error is measured against the next-better estimate: <b>sampling</b> (the te
 <b>missing visibility</b> (<code>onebounce-novis-lights</code> against <code>onebounce-lights</code>: no occlusion between the bounce surface and the receiver).
 RMSE is a norm, so the three stacked bound the total (the black tick, the technique against <code>onebounce-lights</code>) from above.</p>
 {chart}
+{figures}
 <table>
 <tr><th>technique</th><th>settings</th><th>sampling RMSE</th><th>bias</th><th>discretisation RMSE</th><th>visibility RMSE</th><th>total RMSE</th><th>bias</th></tr>
 {split_rows}</table>
@@ -389,6 +407,11 @@ Stride 1 makes every texel a VPL: its full splat is the exhaustive sum, so the m
         views = r.views,
         ex = r.exhaustive_cpu_ms,
         chart = stacked_bars(r),
+        figures = r
+            .images
+            .iter()
+            .map(|f| format!("<figure><img src=\"{f}\"><figcaption>{f}</figcaption></figure>\n"))
+            .collect::<String>(),
         db = r.discretisation.bias,
         vb = r.missing_visibility.bias,
         stride = STRIDE,
