@@ -1159,7 +1159,11 @@ fn report_rsm_study() {
     let html = std::fs::read_to_string(out.join("index.html")).unwrap();
     assert!(html.contains("<svg") && html.contains("where the error comes from"));
     let images = rsm["images"].as_array().unwrap();
-    assert_eq!(images.len(), 5, "the exhaustive sum and the four techniques");
+    assert_eq!(
+        images.len(),
+        5,
+        "the exhaustive sum and the four techniques"
+    );
     for f in images {
         let f = f.as_str().unwrap();
         assert!(out.join(f).is_file() && html.contains(f), "{f}");

@@ -19,7 +19,7 @@ use ssgi_reference::scene::Mesh;
 use crate::ao::GpuGBuffer;
 use crate::context::GpuContext;
 use crate::error::Result;
-use crate::raster_pipeline::{DEPTH_FORMAT, triangle_pipeline};
+use crate::raster_pipeline::{DEPTH_FORMAT, encode_draw, triangle_pipeline};
 use crate::readback::read_texture_u32;
 use crate::timing::GpuTimer;
 use crate::{shaders, upload};
@@ -267,54 +267,27 @@ impl GBufferPass {
                 layout: &pipeline.get_bind_group_layout(0),
                 entries: &entries,
             });
-            let clear = |value: f64| wgpu::Operations {
-                load: wgpu::LoadOp::Clear(wgpu::Color {
-                    r: value,
-                    g: value,
-                    b: value,
-                    a: value,
-                }),
-                store: wgpu::StoreOp::Store,
-            };
-            let attachments: Vec<Option<wgpu::RenderPassColorAttachment>> = views
+            // Uncovered pixels: zeros, and the primitive id 2³² − 1.
+            let colours: Vec<(&wgpu::TextureView, f64)> = views
                 .iter()
                 .enumerate()
-                .map(|(k, view)| {
-                    Some(wgpu::RenderPassColorAttachment {
-                        view,
-                        depth_slice: None,
-                        resolve_target: None,
-                        // Uncovered pixels: zeros, and the primitive id 2³² − 1.
-                        ops: clear(if k == 4 { NO_PRIMITIVE as f64 } else { 0.0 }),
-                    })
-                })
+                .map(|(k, view)| (view, if k == 4 { NO_PRIMITIVE as f64 } else { 0.0 }))
                 .collect();
             let mut encoder = ctx
                 .device
                 .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                     label: Some("gbuffer_encoder"),
                 });
-            {
-                let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                    label: Some("gbuffer_pass"),
-                    color_attachments: &attachments,
-                    depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                        view: &depth_view,
-                        depth_ops: Some(wgpu::Operations {
-                            load: wgpu::LoadOp::Clear(1.0),
-                            store: wgpu::StoreOp::Store,
-                        }),
-                        stencil_ops: None,
-                    }),
-                    timestamp_writes: timer.map(|t| t.render_pass_writes()),
-                    occlusion_query_set: None,
-                    multiview_mask: None,
-                });
-                pass.set_pipeline(pipeline);
-                pass.set_bind_group(0, &bind_group, &[]);
-                pass.set_vertex_buffer(0, mesh.vertices.slice(..));
-                pass.draw(0..mesh.vertex_count, 0..1);
-            }
+            encode_draw(
+                &mut encoder,
+                "gbuffer_pass",
+                pipeline,
+                &bind_group,
+                mesh,
+                &colours,
+                &depth_view,
+                timer.map(|t| t.render_pass_writes()),
+            );
             if let Some(t) = timer {
                 t.resolve(&mut encoder);
             }

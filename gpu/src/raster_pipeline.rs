@@ -78,3 +78,57 @@ pub fn triangle_pipeline(
             })
     })
 }
+
+/// Record one draw of `mesh` with `pipeline` and `bind_group` (at group 0): each colour target
+/// cleared to its value in every channel, the depth buffer cleared to 1 (LESS keeps the
+/// nearest), optionally timed.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn encode_draw(
+    encoder: &mut wgpu::CommandEncoder,
+    label: &str,
+    pipeline: &wgpu::RenderPipeline,
+    bind_group: &wgpu::BindGroup,
+    mesh: &crate::gbuffer::GpuMesh,
+    colours: &[(&wgpu::TextureView, f64)],
+    depth: &wgpu::TextureView,
+    timestamps: Option<wgpu::RenderPassTimestampWrites>,
+) {
+    let attachments: Vec<Option<wgpu::RenderPassColorAttachment>> = colours
+        .iter()
+        .map(|(view, value)| {
+            Some(wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color {
+                        r: *value,
+                        g: *value,
+                        b: *value,
+                        a: *value,
+                    }),
+                    store: wgpu::StoreOp::Store,
+                },
+            })
+        })
+        .collect();
+    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some(label),
+        color_attachments: &attachments,
+        depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+            view: depth,
+            depth_ops: Some(wgpu::Operations {
+                load: wgpu::LoadOp::Clear(1.0),
+                store: wgpu::StoreOp::Store,
+            }),
+            stencil_ops: None,
+        }),
+        timestamp_writes: timestamps,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    });
+    pass.set_pipeline(pipeline);
+    pass.set_bind_group(0, bind_group, &[]);
+    pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+    pass.draw(0..mesh.vertex_count, 0..1);
+}

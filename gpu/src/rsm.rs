@@ -17,7 +17,7 @@ use crate::ao::{Binding, ComputePass, GpuGBuffer};
 use crate::context::GpuContext;
 use crate::error::Result;
 use crate::gbuffer::GpuMesh;
-use crate::raster_pipeline::{DEPTH_FORMAT, triangle_pipeline};
+use crate::raster_pipeline::{DEPTH_FORMAT, encode_draw, triangle_pipeline};
 use crate::readback::read_texture_u32;
 use crate::ssdo::{color_buffer, read_color};
 use crate::{shaders, upload};
@@ -437,46 +437,22 @@ impl RsmPass {
                     },
                 ],
             });
-            let attachments: Vec<Option<wgpu::RenderPassColorAttachment>> = views
-                .iter()
-                .map(|v| {
-                    Some(wgpu::RenderPassColorAttachment {
-                        view: v,
-                        depth_slice: None,
-                        resolve_target: None,
-                        ops: wgpu::Operations {
-                            load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
-                            store: wgpu::StoreOp::Store,
-                        },
-                    })
-                })
-                .collect();
+            let colours: Vec<(&wgpu::TextureView, f64)> = views.iter().map(|v| (v, 0.0)).collect();
             let mut encoder = ctx
                 .device
                 .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                     label: Some("rsm_encoder"),
                 });
-            {
-                let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                    label: Some("rsm_pass"),
-                    color_attachments: &attachments,
-                    depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                        view: &depth_view,
-                        depth_ops: Some(wgpu::Operations {
-                            load: wgpu::LoadOp::Clear(1.0),
-                            store: wgpu::StoreOp::Store,
-                        }),
-                        stencil_ops: None,
-                    }),
-                    timestamp_writes: None,
-                    occlusion_query_set: None,
-                    multiview_mask: None,
-                });
-                pass.set_pipeline(&self.pipeline);
-                pass.set_bind_group(0, &bind_group, &[]);
-                pass.set_vertex_buffer(0, mesh.vertices.slice(..));
-                pass.draw(0..mesh.vertex_count, 0..1);
-            }
+            encode_draw(
+                &mut encoder,
+                "rsm_pass",
+                &self.pipeline,
+                &bind_group,
+                mesh,
+                &colours,
+                &depth_view,
+                None,
+            );
             ctx.queue.submit([encoder.finish()]);
             targets
         })?;
