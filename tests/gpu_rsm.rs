@@ -528,3 +528,93 @@ fn resident_maps_are_the_read_back_maps() {
         }
     }
 }
+
+/// Level 2: the whole GPU pipeline (GPU G-buffer, GPU maps — kept resident for the gathers,
+/// read back for the CPU's VPL selection in shooting and splatting — and the GPU pass) against
+/// the whole CPU pipeline, for every RSM technique; mutation: the lights 2 % brighter on the
+/// GPU side.
+#[test]
+fn rsm_pipeline_parity() {
+    use parity::tolerances::RSM_PIPELINE;
+    use ssgi::gpu::gbuffer::GBufferPass;
+    use ssgi::gpu::rsm_multires::MultiresPass;
+    use ssgi::reference::rsm::gather;
+    use ssgi::reference::rsm_lowres::{LowResSettings, gather_interpolated};
+    use ssgi::reference::rsm_multires::{MultiresSettings, multires};
+    use ssgi::reference::rsm_shoot::{ShootSettings, shoot};
+    let ctx = gpu();
+    let pass = RsmPass::new(&ctx).unwrap();
+    let mr = MultiresPass::new(&ctx).unwrap();
+    let gbuffer = GBufferPass::new(&ctx).unwrap();
+    let s = RsmSettings {
+        resolution: 64,
+        ..Default::default()
+    };
+    let (l, sh, m) = (
+        LowResSettings::default(),
+        ShootSettings {
+            stride: 4,
+            ..Default::default()
+        },
+        MultiresSettings::default(),
+    );
+    for (name, w, h) in [("cornell-box", 128, 128), ("courtyard", 128, 96)] {
+        let scene = common::shipped(name, w, h);
+        let cam = scene.matrices().unwrap();
+        let g = GBuffer::rasterize(&scene.mesh, &cam);
+        let views = generate(&scene.mesh, &scene.lights, &s);
+        let cpu = [
+            gather(&g, &cam, &views, &s).to_image(),
+            gather_interpolated(&g, &cam, &views, &s, &l).0.to_image(),
+            shoot(&g, &cam, &views, &sh).to_image(),
+            multires(&g, &cam, &views, &sh, &m).0.to_image(),
+        ];
+        let mesh = GpuMesh::upload(&ctx, &scene.mesh);
+        let gb = gbuffer.render_for_passes(&ctx, &mesh, &cam).unwrap();
+        let run = |lights: &[Light]| {
+            let resident = pass
+                .generate_resident(&ctx, &scene.mesh, &mesh, lights, &s)
+                .unwrap();
+            let read_back = pass.generate(&ctx, &scene.mesh, &mesh, lights, &s).unwrap();
+            let gathered = |how| {
+                pass.gather_from(&ctx, &gb, &cam, &resident, &s, &how)
+                    .unwrap()
+                    .0
+            };
+            [
+                gathered(RsmIndirect::Gather).to_image(),
+                gathered(RsmIndirect::Interpolated(l)).to_image(),
+                pass.indirect(&ctx, &gb, &cam, &read_back, &s, &RsmIndirect::Shoot(sh))
+                    .unwrap()
+                    .0
+                    .to_image(),
+                mr.run(&ctx, &gb, &cam, &read_back, &sh, &m)
+                    .unwrap()
+                    .image
+                    .to_image(),
+            ]
+        };
+        let gpu_images = run(&scene.lights);
+        let brighter: Vec<Light> = scene.lights.iter().map(|l| l.scaled(1.02)).collect();
+        let wrong = run(&brighter);
+        for (k, technique) in ["gather", "interpolated", "shoot", "multires"]
+            .iter()
+            .enumerate()
+        {
+            let test = format!("rsm_pipeline_{name}_{technique}");
+            assert_parity(
+                &test,
+                &ctx.description,
+                &cpu[k],
+                &gpu_images[k],
+                &RSM_PIPELINE,
+            );
+            assert_mutation_caught(
+                &format!("{test}: lights × 1.02"),
+                &cpu[k],
+                &wrong[k],
+                &RSM_PIPELINE,
+            );
+        }
+    }
+}

@@ -236,3 +236,22 @@ pub const RSM_INDIRECT: Tolerance = Tolerance {
     ids_agree: None,
     why: "same inputs and operations; f32 rounding (contracted multiply-adds) in the sums",
 };
+
+/// The whole GPU RSM pipeline (GPU G-buffer → GPU maps → GPU pass) against the whole CPU
+/// pipeline: the passes' rounding ([`RSM_INDIRECT`]) on top of the G-buffers' and the maps'
+/// ([`GBUFFER`], [`RSM`]); a map texel that sees another surface (a depth tie) moves the
+/// receivers near it, so the maximum is loose and the 99.9th percentile is what binds.
+/// Measured on lavapipe (128² Cornell box, 128×96 courtyard, 64² maps, gather, interpolated,
+/// shooting and multires): max scaled 5.8e-4 (Cornell), 2.6e-3 (courtyard gather), p99.9
+/// ≤ 3.2e-6 (Cornell) and ≤ 6.7e-5 (courtyard; llvmpipe GL 7.6e-5); no patch decision moved the multires image
+/// further. The mutation (lights 2 % brighter) moves p99.9 by ≥ 4.0e-3. Bounds: max scaled
+/// 1e-2 (4× the worst), p99.9 5e-4 (7× above the worst, 8× below the mutation).
+pub const RSM_PIPELINE: Tolerance = Tolerance {
+    name: "rsm_pipeline",
+    coverage_fraction: 1e-4,
+    channel_max_scaled: &[("R", 1e-2), ("G", 1e-2), ("B", 1e-2)],
+    channel_p999: &[("R", 5e-4), ("G", 5e-4), ("B", 5e-4)],
+    id_fraction: 0.0,
+    ids_agree: None,
+    why: "G-buffer and map rounding; a texel's depth tie moves nearby receivers",
+};
