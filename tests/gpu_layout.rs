@@ -4,7 +4,7 @@
 use ssgi::gpu::shaders;
 use ssgi::reference::params::{
     BlurParams, CameraParams, GpuParams, GtaoParams, HashParams, HbaoParams, RsmGatherParams,
-    RsmMultiresParams, RsmViewParams, SsaoParams, SsdoParams,
+    RsmMultiresParams, RsmViewParams, RsmVplParams, SsaoParams, SsdoParams,
 };
 
 /// Compare a Rust block with the WGSL struct of the same name in `source`.
@@ -45,6 +45,7 @@ fn parameter_blocks_match_their_wgsl_twins() {
     layout_matches::<RsmGatherParams>(&shaders::rsm_gather()).unwrap();
     layout_matches::<RsmGatherParams>(&shaders::rsm_shoot()).unwrap();
     layout_matches::<RsmMultiresParams>(&shaders::rsm_multires()).unwrap();
+    layout_matches::<RsmVplParams>(&shaders::rsm_vpls()).unwrap();
 }
 
 #[test]

@@ -618,3 +618,37 @@ fn rsm_pipeline_parity() {
         }
     }
 }
+
+/// The GPU's VPL selection is the reference's, bit for bit, on the CPU's maps: every view of a
+/// point, a directional and a spot light, a stride that divides the map and one that does not.
+#[test]
+fn gpu_vpl_selection_is_the_reference_selection() {
+    use ssgi::gpu::rsm::GpuTexels;
+    use ssgi::reference::rsm_shoot::{ShootSettings, select_vpls};
+    let scene = mixed_lights_scene("gpu_rsm_vpls");
+    let ctx = gpu();
+    let pass = RsmPass::new(&ctx).unwrap();
+    let s = RsmSettings {
+        resolution: 40,
+        ..Default::default()
+    };
+    let views = generate(&scene.mesh, &scene.lights, &s);
+    let maps = GpuTexels::from_views(&ctx, &views);
+    let bits = |v: &[ssgi::reference::rsm::RsmTexel]| -> Vec<u32> {
+        v.iter()
+            .flat_map(|t| [t.position, t.normal, t.flux])
+            .flat_map(|p| p.to_array().map(f32::to_bits))
+            .collect()
+    };
+    for stride in [4, 3] {
+        let sh = ShootSettings {
+            stride,
+            ..Default::default()
+        };
+        let cpu = select_vpls(&views, &sh);
+        let gpu_vpls = pass.select_vpls(&ctx, &maps, &s, &sh).unwrap();
+        assert!(cpu.len() > 50, "{} VPLs", cpu.len());
+        assert_eq!(gpu_vpls.len(), cpu.len(), "stride {stride}");
+        assert_eq!(bits(&gpu_vpls), bits(&cpu), "stride {stride}");
+    }
+}

@@ -5,7 +5,7 @@
 
 use glam::Vec3;
 use ssgi_reference::camera::CameraMatrices;
-use ssgi_reference::params::RsmGatherParams;
+use ssgi_reference::params::{RsmGatherParams, RsmVplParams};
 use ssgi_reference::rsm::{RsmSettings, RsmTexel, RsmView, gather_pattern, view_params};
 use ssgi_reference::rsm_lowres::LowResSettings;
 use ssgi_reference::rsm_shoot::{ShootSettings, TILE, select_vpls, splat_rects, tile_lists};
@@ -18,7 +18,7 @@ use crate::context::GpuContext;
 use crate::error::Result;
 use crate::gbuffer::GpuMesh;
 use crate::raster_pipeline::{DEPTH_FORMAT, encode_draw, triangle_pipeline};
-use crate::readback::read_texture_u32;
+use crate::readback::{read_buffer, read_texture_u32};
 use crate::ssdo::{color_buffer, read_color};
 use crate::{shaders, upload};
 
@@ -91,6 +91,7 @@ pub struct RsmPass {
     pipeline: wgpu::RenderPipeline,
     gather: ComputePass,
     shoot: ComputePass,
+    vpls: ComputePass,
 }
 
 impl RsmPass {
@@ -109,6 +110,7 @@ impl RsmPass {
             pipeline,
             gather: ComputePass::new(ctx, "rsm_gather", shaders::rsm_gather())?,
             shoot: ComputePass::new(ctx, "rsm_shoot", shaders::rsm_shoot())?,
+            vpls: ComputePass::new(ctx, "rsm_vpls", shaders::rsm_vpls())?,
         })
     }
 
@@ -241,7 +243,7 @@ impl RsmPass {
         how: &RsmIndirect,
     ) -> Result<(ColorImage, f64)> {
         match how {
-            RsmIndirect::Shoot(sh) => self.shoot(ctx, gb, cam, views, s, sh),
+            RsmIndirect::Shoot(sh) => self.shoot(ctx, gb, cam, &select_vpls(views, sh), s, sh),
             _ => self.gather_from(ctx, gb, cam, &GpuTexels::from_views(ctx, views), s, how),
         }
     }
@@ -344,21 +346,78 @@ impl RsmPass {
         Ok((read_color(ctx, gb, &out)?, ms))
     }
 
-    /// VPL shooting: the CPU's VPLs and splat rectangles, binned into tiles.
-    fn shoot(
+    /// The VPLs of maps on the GPU (twin of `rsm_shoot::select_vpls`): selected by a compute
+    /// pass, read back (a few kilobytes, not the maps) and those that reflect nothing
+    /// dropped, as the reference does. The CPU then computes their splat rectangles, so both
+    /// backends splat the same VPLs into the same rectangles.
+    pub fn select_vpls(
+        &self,
+        ctx: &GpuContext,
+        maps: &GpuTexels,
+        s: &RsmSettings,
+        sh: &ShootSettings,
+    ) -> Result<Vec<RsmTexel>> {
+        let blocks = s.resolution.div_ceil(sh.stride);
+        let slots = (maps.view_count * blocks * blocks) as usize;
+        let params = upload::uniform(
+            ctx,
+            "rsm_vpl_params",
+            &RsmVplParams {
+                size: s.resolution,
+                stride: sh.stride,
+                blocks,
+                view_count: maps.view_count,
+            },
+        );
+        let out: Vec<wgpu::Buffer> = ["rsm_vpl_position", "rsm_vpl_normal", "rsm_vpl_flux"]
+            .iter()
+            .map(|l| color_buffer(ctx, l, slots))
+            .collect();
+        self.vpls.run(
+            ctx,
+            &[
+                Binding::Buffer(&params),
+                Binding::Buffer(&maps.position),
+                Binding::Buffer(&maps.normal),
+                Binding::Buffer(&maps.flux),
+                Binding::Buffer(&out[0]),
+                Binding::Buffer(&out[1]),
+                Binding::Buffer(&out[2]),
+            ],
+            blocks,
+            blocks,
+            None,
+        )?;
+        let read = |b: &wgpu::Buffer| -> Result<Vec<Vec3>> {
+            let v: Vec<[f32; 4]> = read_buffer(ctx, b, slots)?;
+            Ok(v.iter().map(|x| Vec3::new(x[0], x[1], x[2])).collect())
+        };
+        let (position, normal, flux) = (read(&out[0])?, read(&out[1])?, read(&out[2])?);
+        Ok((0..slots)
+            .filter(|&k| flux[k] != Vec3::ZERO)
+            .map(|k| RsmTexel {
+                position: position[k],
+                normal: normal[k],
+                flux: flux[k],
+            })
+            .collect())
+    }
+
+    /// VPL shooting of `vpls` (the reference's or [`RsmPass::select_vpls`]'s): their splat
+    /// rectangles computed on the CPU, binned into tiles, splatted by the shooting pass.
+    pub fn shoot(
         &self,
         ctx: &GpuContext,
         gb: &GpuGBuffer,
         cam: &CameraMatrices,
-        views: &[RsmView],
+        vpls: &[RsmTexel],
         s: &RsmSettings,
         sh: &ShootSettings,
     ) -> Result<(ColorImage, f64)> {
-        let vpls = select_vpls(views, sh);
-        let rects = splat_rects(&vpls, cam, sh);
+        let rects = splat_rects(vpls, cam, sh);
         let (ranges, entries) = tile_lists(&rects, gb.width, gb.height);
         let rects: Vec<[f32; 4]> = rects.iter().map(|r| r.map(|v| v as f32)).collect();
-        let texels = GpuTexels::upload(ctx, &vpls, &[]);
+        let texels = GpuTexels::upload(ctx, vpls, &[]);
         let block = Self::block(cam, gb, 0, s, &RsmIndirect::Shoot(*sh), 0);
         let params = upload::uniform(ctx, "rsm_shoot_params", &block);
         let rects = upload::storage(ctx, "rsm_splat_rects", &rects);

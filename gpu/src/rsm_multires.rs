@@ -2,12 +2,13 @@
 //! Wyman 2009). Five compute modes of `shaders/rsm_multires.wgsl`: the pyramid's level 0 from
 //! the G-buffer, levels 1..=L each from the one below, the patch list (an atomic append per
 //! level), the shading of every listed patch by every VPL, and the merge into the image. The
-//! VPLs are the reference's selection (`rsm_shoot::select_vpls`), uploaded once.
+//! VPLs are the reference's selection (`rsm_shoot::select_vpls`) or the GPU's twin of it
+//! (`RsmPass::select_vpls`), uploaded once.
 
 use glam::Vec3;
 use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::params::RsmMultiresParams;
-use ssgi_reference::rsm::RsmView;
+use ssgi_reference::rsm::{RsmTexel, RsmView};
 use ssgi_reference::rsm_multires::MultiresSettings;
 use ssgi_reference::rsm_shoot::{ShootSettings, select_vpls};
 use ssgi_reference::ssdo::ColorImage;
@@ -65,6 +66,18 @@ impl MultiresPass {
         sh: &ShootSettings,
         s: &MultiresSettings,
     ) -> Result<MultiresRun> {
+        self.run_vpls(ctx, gb, cam, &select_vpls(views, sh), s)
+    }
+
+    /// The same for given VPLs (the reference's selection or `RsmPass::select_vpls`'s).
+    pub fn run_vpls(
+        &self,
+        ctx: &GpuContext,
+        gb: &GpuGBuffer,
+        cam: &CameraMatrices,
+        vpls: &[RsmTexel],
+        s: &MultiresSettings,
+    ) -> Result<MultiresRun> {
         // Level ℓ: ⌈W/2^ℓ⌉ × ⌈H/2^ℓ⌉ nodes, stored one level after another.
         let mut levels = [[0u32; 4]; 11];
         let mut nodes = 0u32;
@@ -73,7 +86,6 @@ impl MultiresPass {
             *level = [w, h, nodes, 0];
             nodes += w * h;
         }
-        let vpls = select_vpls(views, sh);
         let inv = cam.inv_view.to_cols_array_2d();
         let block = |mode: u32, level: u32, patch_count: u32| RsmMultiresParams {
             inv_view_x: inv[0],
@@ -92,7 +104,7 @@ impl MultiresPass {
             levels,
         };
         let vec4 = |v: Vec3| v.extend(0.0).to_array();
-        let texels = |f: &dyn Fn(&ssgi_reference::rsm::RsmTexel) -> Vec3| -> Vec<[f32; 4]> {
+        let texels = |f: &dyn Fn(&RsmTexel) -> Vec3| -> Vec<[f32; 4]> {
             vpls.iter().map(|t| vec4(f(t))).collect()
         };
         let position = upload::storage(ctx, "multires_vpl_position", &texels(&|t| t.position));

@@ -115,6 +115,11 @@ pub fn rsm_gather() -> String {
     .concat()
 }
 
+/// VPL selection from the maps (`shaders/rsm_vpls.wgsl`).
+pub fn rsm_vpls() -> String {
+    [HASH, include_str!("../shaders/rsm_vpls.wgsl")].concat()
+}
+
 /// VPL shooting, binned into tiles (`shaders/rsm_shoot.wgsl`).
 pub fn rsm_shoot() -> String {
     [
@@ -151,6 +156,7 @@ pub fn all() -> Vec<(&'static str, String)> {
         ("direct_lights", direct_lights()),
         ("rsm", rsm()),
         ("rsm_gather", rsm_gather()),
+        ("rsm_vpls", rsm_vpls()),
         ("rsm_shoot", rsm_shoot()),
         ("rsm_multires", rsm_multires()),
     ]

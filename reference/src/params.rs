@@ -263,3 +263,15 @@ gpu_params! {
         pub levels: [[u32; 4]; 11],
     }
 }
+
+gpu_params! {
+    /// VPL selection (`ssgi_reference::rsm_shoot::select_vpls`, `rsm_vpls.wgsl`).
+    pub struct RsmVplParams {
+        /// Side of every map, texels.
+        pub size: u32,
+        pub stride: u32,
+        /// Blocks per map side: ⌈size / stride⌉.
+        pub blocks: u32,
+        pub view_count: u32,
+    }
+}

@@ -1,0 +1,42 @@
+// VPL selection: twin of ssgi_reference::rsm_shoot::select_vpls. One thread per map block
+// (stride × stride texels), looping over the views: the block's texel is picked by
+// pcg4d(bx, by, view, 0x5407) and its flux multiplied by stride², so that the VPLs' sum
+// estimates the sum over every texel. Every block writes its own slot, view by view and row
+// by row; the caller drops the VPLs that reflect nothing, as the reference does.
+
+struct RsmVplParams {
+    /// Side of every map, texels.
+    size: u32,
+    stride: u32,
+    /// Blocks per map side: ⌈size / stride⌉.
+    blocks: u32,
+    view_count: u32,
+}
+
+@group(0) @binding(0) var<uniform> params: RsmVplParams;
+@group(0) @binding(1) var<storage, read> texel_position: array<vec4<f32>>;
+@group(0) @binding(2) var<storage, read> texel_normal: array<vec4<f32>>;
+@group(0) @binding(3) var<storage, read> texel_flux: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read_write> vpl_position: array<vec4<f32>>;
+@group(0) @binding(5) var<storage, read_write> vpl_normal: array<vec4<f32>>;
+@group(0) @binding(6) var<storage, read_write> vpl_flux: array<vec4<f32>>;
+
+@compute @workgroup_size(8, 8)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let n = params.size;
+    let b = params.blocks;
+    if id.x >= b || id.y >= b {
+        return;
+    }
+    let s = params.stride;
+    for (var v = 0u; v < params.view_count; v++) {
+        let h = pcg4d(vec4<u32>(id.x, id.y, v, 0x5407u));
+        let x = min(id.x * s + h.x % s, n - 1u);
+        let y = min(id.y * s + h.y % s, n - 1u);
+        let t = v * n * n + y * n + x;
+        let slot = v * b * b + id.y * b + id.x;
+        vpl_position[slot] = texel_position[t];
+        vpl_normal[slot] = texel_normal[t];
+        vpl_flux[slot] = vec4<f32>(texel_flux[t].xyz * f32(s * s), 0.0);
+    }
+}
