@@ -529,10 +529,9 @@ fn resident_maps_are_the_read_back_maps() {
     }
 }
 
-/// Level 2: the whole GPU pipeline (GPU G-buffer, GPU maps — kept resident for the gathers,
-/// read back for the CPU's VPL selection in shooting and splatting — and the GPU pass) against
-/// the whole CPU pipeline, for every RSM technique; mutation: the lights 2 % brighter on the
-/// GPU side.
+/// Level 2: the whole GPU pipeline (GPU G-buffer, GPU maps kept resident, GPU VPL selection,
+/// GPU pass) against the whole CPU pipeline, for every RSM technique; mutation: the lights 2 %
+/// brighter on the GPU side.
 #[test]
 fn rsm_pipeline_parity() {
     use parity::tolerances::RSM_PIPELINE;
@@ -581,14 +580,20 @@ fn rsm_pipeline_parity() {
                     .unwrap()
                     .0
             };
+            let vpls = pass.select_vpls(&ctx, &resident, &s, &sh).unwrap();
+            // The GPU's selection from its resident maps is the CPU's from the read-back maps.
+            assert_eq!(
+                vpls,
+                ssgi::reference::rsm_shoot::select_vpls(&read_back, &sh)
+            );
             [
                 gathered(RsmIndirect::Gather).to_image(),
                 gathered(RsmIndirect::Interpolated(l)).to_image(),
-                pass.indirect(&ctx, &gb, &cam, &read_back, &s, &RsmIndirect::Shoot(sh))
+                pass.shoot(&ctx, &gb, &cam, &vpls, &s, &sh)
                     .unwrap()
                     .0
                     .to_image(),
-                mr.run(&ctx, &gb, &cam, &read_back, &sh, &m)
+                mr.run_vpls(&ctx, &gb, &cam, &vpls, &m)
                     .unwrap()
                     .image
                     .to_image(),

@@ -505,19 +505,22 @@ impl GpuTechniques {
         })
     }
 
-    /// The scene's RSMs rendered on the GPU and read back, and the wall time, ms.
-    fn read_back_maps(
+    /// The scene's RSMs rendered on the GPU, kept there, and their VPLs selected there; the
+    /// wall time of both, ms.
+    fn resident_vpls(
         &self,
         ctx: &GpuContext,
         scene: &Scene,
         s: &RsmSettings,
-    ) -> Result<(Vec<ssgi_reference::rsm::RsmView>, f64)> {
+        sh: &ShootSettings,
+    ) -> Result<(Vec<ssgi_reference::rsm::RsmTexel>, f64)> {
         let start = std::time::Instant::now();
         let gpu_mesh = GpuMesh::upload(ctx, &scene.mesh);
-        let views = self
+        let maps = self
             .rsm
-            .generate(ctx, &scene.mesh, &gpu_mesh, &scene.lights, s)?;
-        Ok((views, start.elapsed().as_secs_f64() * 1e3))
+            .generate_resident(ctx, &scene.mesh, &gpu_mesh, &scene.lights, s)?;
+        let vpls = self.rsm.select_vpls(ctx, &maps, s, sh)?;
+        Ok((vpls, start.elapsed().as_secs_f64() * 1e3))
     }
 
     pub fn run(
@@ -611,17 +614,16 @@ impl GpuTechniques {
                 let (image, ms) = self.rsm.gather_from(ctx, gb, cam, &maps, s, &how)?;
                 (Output::Color(image), generate_ms + ms)
             }
-            // The VPLs are selected from the maps on the CPU (the same selection on both
-            // backends), so the maps are read back: the time includes that readback.
+            // The maps stay on the GPU; the VPLs are selected there and read back (kilobytes)
+            // for their splat rectangles, computed on the CPU for both backends.
             Technique::RsmShoot(s, sh) => {
-                let (views, generate_ms) = self.read_back_maps(ctx, scene, s)?;
-                let how = RsmIndirect::Shoot(*sh);
-                let (image, ms) = self.rsm.indirect(ctx, gb, cam, &views, s, &how)?;
+                let (vpls, generate_ms) = self.resident_vpls(ctx, scene, s, sh)?;
+                let (image, ms) = self.rsm.shoot(ctx, gb, cam, &vpls, s, sh)?;
                 (Output::Color(image), generate_ms + ms)
             }
             Technique::RsmMultires(s, sh, m) => {
-                let (views, generate_ms) = self.read_back_maps(ctx, scene, s)?;
-                let run = self.multires.run(ctx, gb, cam, &views, sh, m)?;
+                let (vpls, generate_ms) = self.resident_vpls(ctx, scene, s, sh)?;
+                let run = self.multires.run_vpls(ctx, gb, cam, &vpls, m)?;
                 (Output::Color(run.image), generate_ms + run.ms)
             }
         })
