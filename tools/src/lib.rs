@@ -11,6 +11,7 @@ mod output;
 mod progress;
 mod scenes;
 mod techniques;
+mod timing;
 mod views;
 
 use std::process::ExitCode;

@@ -29,6 +29,7 @@ use crate::machine::{Machine, describe};
 use crate::output::check_parent;
 use crate::scenes;
 use crate::techniques::{ALL, GpuTechniques, Technique, TechniqueName};
+use crate::timing::median;
 
 const SCENES: [&str; 2] = ["cornell-box", "courtyard"];
 
@@ -107,11 +108,6 @@ fn by_name<'a>(rows: &'a [TechniqueBench], name: &str) -> &'a TechniqueBench {
     rows.iter()
         .find(|t| t.technique == name)
         .expect("every technique of techniques::ALL is benchmarked")
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
 }
 
 fn time<T>(reps: usize, mut f: impl FnMut() -> T) -> f64 {

@@ -24,6 +24,7 @@ use ssgi_reference::truth::direct::{DirectSources, direct_truth};
 
 use crate::commands::truth::truth_ao;
 use crate::techniques::{ALL, GpuTechniques, Technique, TechniqueName, TruthKind};
+use crate::timing::median_of;
 
 /// Error figures against one truth.
 #[derive(Clone, Debug, Serialize)]
@@ -73,12 +74,6 @@ pub struct TechniqueRow {
 pub struct RowImages {
     pub ao: Rgb8,
     pub heatmap: Rgb8,
-}
-
-pub(crate) fn median_ms(mut f: impl FnMut() -> Result<f64>, reps: usize) -> Result<f64> {
-    let mut v = (0..reps).map(|_| f()).collect::<Result<Vec<f64>>>()?;
-    v.sort_by(f64::total_cmp);
-    Ok(v[v.len() / 2])
 }
 
 /// Truth images by kind, computed on demand.
@@ -208,28 +203,22 @@ pub fn technique_rows(
         };
         let t = Technique::configure(name, scene, &sets)?;
         let mut output = None;
-        let cpu_ms = median_ms(
-            || {
-                let start = Instant::now();
-                output = Some(t.run_cpu(g, cam, scene)?);
-                Ok(start.elapsed().as_secs_f64() * 1e3)
-            },
-            3,
-        )?;
-        let output = output.expect("median_ms ran the technique");
+        let cpu_ms = median_of(3, None, || {
+            let start = Instant::now();
+            output = Some(t.run_cpu(g, cam, scene)?);
+            Ok(start.elapsed().as_secs_f64() * 1e3)
+        })?;
+        let output = output.expect("median_of ran the technique");
         let test = output.to_image();
         let (mut gpu_ms, mut gpu_timing, mut gpu_diff) = (None, None, None);
         if let Some((ctx, passes, gb)) = &gpu {
             let timer = GpuTimer::new(ctx, "report_timestamps");
             let mut gpu_image = None;
-            gpu_ms = Some(median_ms(
-                || {
-                    let (image, ms) = passes.run(ctx, &t, gb, cam, scene, timer.as_ref())?;
-                    gpu_image = Some(image.to_image());
-                    Ok(ms)
-                },
-                3,
-            )?);
+            gpu_ms = Some(median_of(3, None, || {
+                let (image, ms) = passes.run(ctx, &t, gb, cam, scene, timer.as_ref())?;
+                gpu_image = Some(image.to_image());
+                Ok(ms)
+            })?);
             gpu_timing = Some(if timer.is_some() {
                 TimingMethod::GpuTimestamps
             } else {

@@ -36,6 +36,7 @@ use ssgi_reference::ssdo::ColorImage;
 
 use crate::commands::report_rows::Truths;
 use crate::techniques::TruthKind;
+use crate::timing::median_of;
 
 /// Map side of the study.
 const MAPS: u32 = 64;
@@ -43,23 +44,12 @@ const MAPS: u32 = 64;
 /// defaults take from a 256² view.
 const STRIDE: u32 = 2;
 /// Repetitions of each timing, unless the first run takes over `LONG_MS`: the study's long
-/// passes (the exhaustive sum, full splats of thousands of VPLs) are timed once, since their
-/// run-to-run spread is small beside them and three runs would triple the report's time.
+/// passes (the exhaustive sum, full splats of thousands of VPLs) are timed once.
 const REPS: usize = 3;
 const LONG_MS: f64 = 1000.0;
 
-/// The median of up to `REPS` runs of `f` (one when the first is long).
-fn median_ms(mut f: impl FnMut() -> Result<f64>) -> Result<f64> {
-    let first = f()?;
-    if first > LONG_MS {
-        return Ok(first);
-    }
-    let mut v = vec![first];
-    for _ in 1..REPS {
-        v.push(f()?);
-    }
-    v.sort_by(f64::total_cmp);
-    Ok(v[v.len() / 2])
+fn median_ms(f: impl FnMut() -> Result<f64>) -> Result<f64> {
+    median_of(REPS, Some(LONG_MS), f)
 }
 
 /// RMSE and bias of one comparison.

@@ -1,0 +1,28 @@
+//! Medians of repeated runs: the one way `report` and `bench` time anything.
+
+use anyhow::Result;
+
+/// The median of `v` (the upper one of an even count); `v` must not be empty.
+pub fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// The median of `reps` measurements `f` returns (ms, or any unit), stopping after the first
+/// when it exceeds `once_over`: a long pass's run-to-run spread is small beside it, and
+/// repeating it would multiply a report's time.
+pub fn median_of(
+    reps: usize,
+    once_over: Option<f64>,
+    mut f: impl FnMut() -> Result<f64>,
+) -> Result<f64> {
+    let first = f()?;
+    if once_over.is_some_and(|limit| first > limit) {
+        return Ok(first);
+    }
+    let mut v = vec![first];
+    for _ in 1..reps.max(1) {
+        v.push(f()?);
+    }
+    Ok(median(v))
+}
