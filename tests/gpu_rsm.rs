@@ -521,7 +521,7 @@ fn resident_maps_are_the_read_back_maps() {
         ] {
             let (read_back, _) = pass.indirect(&ctx, &gb, &cam, &views, &s, &how).unwrap();
             let (kept, _) = pass
-                .gather_from(&ctx, &gb, &cam, &resident, &s, &how)
+                .indirect_from(&ctx, &gb, &cam, &resident, &s, &how)
                 .unwrap();
             assert!(read_back.value.iter().any(|v| v.x > 0.0));
             assert_eq!(bits(&kept), bits(&read_back), "{how:?} at {resolution}²");
@@ -576,7 +576,7 @@ fn rsm_pipeline_parity() {
                 .unwrap();
             let read_back = pass.generate(&ctx, &scene.mesh, &mesh, lights, &s).unwrap();
             let gathered = |how| {
-                pass.gather_from(&ctx, &gb, &cam, &resident, &s, &how)
+                pass.indirect_from(&ctx, &gb, &cam, &resident, &s, &how)
                     .unwrap()
                     .0
             };

@@ -4,8 +4,8 @@
 // rectangle meets its tile, in index order, and adds E_p where the rectangle covers it. The
 // work is the splats' area, as for rasterized splats with additive blending, but the sum's
 // order is fixed, so the image is the reference's up to rounding.
-// params.grid_width is the number of tile columns.
 
+// Same as ssgi_reference::rsm_shoot::TILE.
 const TILE: u32 = 16u;
 
 @group(0) @binding(0) var<uniform> params: RsmGatherParams;
@@ -37,7 +37,8 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let n = world_normal(load_f32x4(gbuffer_normal, vec2<i32>(id.xy)).xyz);
     let albedo = load_f32x4(gbuffer_albedo, vec2<i32>(id.xy)).xyz;
     let px = vec2<f32>(id.xy);
-    let range = tile_ranges[(id.y / TILE) * params.grid_width + id.x / TILE];
+    let tile_columns = (size.x + TILE - 1u) / TILE;
+    let range = tile_ranges[(id.y / TILE) * tile_columns + id.x / TILE];
     var e = vec3<f32>(0.0);
     for (var i = 0u; i < range.y; i++) {
         let v = tile_vpls[range.x + i];

@@ -8,7 +8,7 @@ use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::params::{RsmGatherParams, RsmVplParams};
 use ssgi_reference::rsm::{RsmSettings, RsmTexel, RsmView, gather_pattern, view_params};
 use ssgi_reference::rsm_lowres::LowResSettings;
-use ssgi_reference::rsm_shoot::{ShootSettings, TILE, select_vpls, splat_rects, tile_lists};
+use ssgi_reference::rsm_shoot::{ShootSettings, splat_rects, tile_lists};
 use ssgi_reference::scene::{Light, Mesh};
 use ssgi_reference::shadow::light_views;
 use ssgi_reference::ssdo::ColorImage;
@@ -230,9 +230,10 @@ impl RsmPass {
         Ok(maps)
     }
 
-    /// Indirect radiance at the camera's pixels from `views` (twins of `rsm::exhaustive`,
-    /// `rsm::gather` and `rsm_lowres::gather_interpolated`). Returns the image and the
-    /// passes' time, ms (wall time).
+    /// Indirect radiance at the camera's pixels from `views` computed elsewhere (twins of
+    /// `rsm::exhaustive`, `rsm::gather`, `rsm_lowres::gather_interpolated` and
+    /// `rsm_shoot::shoot`): the views uploaded, then [`RsmPass::indirect_from`]. Returns the
+    /// image and the passes' time, ms (wall time).
     pub fn indirect(
         &self,
         ctx: &GpuContext,
@@ -242,10 +243,7 @@ impl RsmPass {
         s: &RsmSettings,
         how: &RsmIndirect,
     ) -> Result<(ColorImage, f64)> {
-        match how {
-            RsmIndirect::Shoot(sh) => self.shoot(ctx, gb, cam, &select_vpls(views, sh), s, sh),
-            _ => self.gather_from(ctx, gb, cam, &GpuTexels::from_views(ctx, views), s, how),
-        }
+        self.indirect_from(ctx, gb, cam, &GpuTexels::from_views(ctx, views), s, how)
     }
 
     /// The parameter block for this image and these maps.
@@ -264,7 +262,6 @@ impl RsmPass {
                 l.grid(gb.width, gb.height),
                 [l.position_threshold, l.normal_threshold, 0.0, 0.0],
             ),
-            RsmIndirect::Shoot(_) => (1, (gb.width.div_ceil(TILE), 1), [0.0; 4]),
             _ => (1, (1, 1), [0.0; 4]),
         };
         RsmGatherParams {
@@ -285,10 +282,10 @@ impl RsmPass {
         }
     }
 
-    /// Exhaustive, gathered or interpolated indirect radiance from maps already on the GPU
-    /// (uploaded, or rendered by [`RsmPass::generate_resident`]). Shooting needs the CPU's VPL
-    /// selection: it goes through [`RsmPass::indirect`].
-    pub fn gather_from(
+    /// Indirect radiance from maps already on the GPU (uploaded, or rendered by
+    /// [`RsmPass::generate_resident`]); shooting selects its VPLs from them on the GPU
+    /// ([`RsmPass::select_vpls`]).
+    pub fn indirect_from(
         &self,
         ctx: &GpuContext,
         gb: &GpuGBuffer,
@@ -334,13 +331,12 @@ impl RsmPass {
                 dispatch(MODE_GRID, &grid, &unused, w, h)?
                     + dispatch(MODE_INTERPOLATE, &out, &grid, gb.width, gb.height)?
             }
-            RsmIndirect::Shoot(_) => {
-                return Err(crate::error::GpuError::Unsupported {
-                    adapter: ctx.description.to_string(),
-                    what: "shooting from resident maps (its VPLs are selected on the CPU: \
-                           use RsmPass::indirect)"
-                        .into(),
-                });
+            RsmIndirect::Shoot(sh) => {
+                let start = std::time::Instant::now();
+                let vpls = self.select_vpls(ctx, maps, s, sh)?;
+                let select_ms = start.elapsed().as_secs_f64() * 1e3;
+                let (image, ms) = self.shoot(ctx, gb, cam, &vpls, s, sh)?;
+                return Ok((image, select_ms + ms));
             }
         };
         Ok((read_color(ctx, gb, &out)?, ms))

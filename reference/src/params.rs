@@ -204,8 +204,7 @@ gpu_params! {
         /// 0: exhaustive (every texel); 1: gather with the pattern; 2: gather the
         /// low-resolution grid's irradiance; 3: interpolate it (`rsm_lowres`).
         pub mode: u32,
-        /// Low-resolution block side and grid size (modes 2 and 3); for shooting, the number
-        /// of tile columns in `grid_width`.
+        /// Low-resolution block side and grid size (modes 2 and 3).
         pub factor: u32,
         pub grid_width: u32,
         pub grid_height: u32,

@@ -596,10 +596,12 @@ impl GpuTechniques {
             }
             Technique::RsmGather(s)
             | Technique::RsmInterpolated(s, _)
+            | Technique::RsmShoot(s, _)
             | Technique::RsmExhaustive(s) => {
-                // The maps stay on the GPU: rendered, copied into storage buffers and
-                // gathered from there. The time is the generation's wall time plus the
-                // gather passes'.
+                // The maps stay on the GPU: rendered, copied into storage buffers and read
+                // from there (shooting selects its VPLs there and reads back only those, for
+                // the splat rectangles the CPU computes for both backends). The time is the
+                // generation's wall time plus the passes'.
                 let start = std::time::Instant::now();
                 let gpu_mesh = GpuMesh::upload(ctx, &scene.mesh);
                 let maps =
@@ -609,16 +611,10 @@ impl GpuTechniques {
                 let how = match t {
                     Technique::RsmExhaustive(_) => RsmIndirect::Exhaustive,
                     Technique::RsmInterpolated(_, l) => RsmIndirect::Interpolated(*l),
+                    Technique::RsmShoot(_, sh) => RsmIndirect::Shoot(*sh),
                     _ => RsmIndirect::Gather,
                 };
-                let (image, ms) = self.rsm.gather_from(ctx, gb, cam, &maps, s, &how)?;
-                (Output::Color(image), generate_ms + ms)
-            }
-            // The maps stay on the GPU; the VPLs are selected there and read back (kilobytes)
-            // for their splat rectangles, computed on the CPU for both backends.
-            Technique::RsmShoot(s, sh) => {
-                let (vpls, generate_ms) = self.resident_vpls(ctx, scene, s, sh)?;
-                let (image, ms) = self.rsm.shoot(ctx, gb, cam, &vpls, s, sh)?;
+                let (image, ms) = self.rsm.indirect_from(ctx, gb, cam, &maps, s, &how)?;
                 (Output::Color(image), generate_ms + ms)
             }
             Technique::RsmMultires(s, sh, m) => {
