@@ -124,7 +124,7 @@ fn the_per_texel_rule_is_the_coarsest_first_refinement() {
             if x >= *lw || y >= *lh {
                 continue;
             }
-            if pyramid.node(level, x, y).uniform(level, &s) {
+            if pyramid.node(level, x, y).is_uniform(level, &s) {
                 expected.push((level, x, y));
             } else if level > 0 {
                 for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {

@@ -119,6 +119,16 @@ fn is_patch(level: u32, x: u32, y: u32) -> bool {
     return is_uniform(level, x, y) && (level == params.top || !is_uniform(level + 1u, x / 2u, y / 2u));
 }
 
+// Twin of Pyramid::patch_level for a covered pixel: the highest level whose texel above it
+// is uniform.
+fn patch_level(pixel: vec2<u32>) -> u32 {
+    var level = 0u;
+    while level < params.top && is_uniform(level + 1u, pixel.x >> (level + 1u), pixel.y >> (level + 1u)) {
+        level += 1u;
+    }
+    return level;
+}
+
 // Twin of rsm_multires::merge_bilinear: bilinear between the four level texels around the
 // pixel centre that are patches at that level, weights renormalised.
 fn merge_bilinear(level: u32, pixel: vec2<u32>) -> vec3<f32> {
@@ -202,13 +212,12 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
             radiance[k] = vec4<f32>(0.0);
             return;
         }
-        var level = 0u;
-        while level < params.top && is_uniform(level + 1u, id.x >> (level + 1u), id.y >> (level + 1u)) {
-            level += 1u;
-        }
-        var e = irradiance[node_index(level, id.x >> level, id.y >> level)].xyz;
+        let level = patch_level(id.xy);
+        var e: vec3<f32>;
         if params.bilinear == 1u {
             e = merge_bilinear(level, id.xy);
+        } else {
+            e = irradiance[node_index(level, id.x >> level, id.y >> level)].xyz;
         }
         let albedo = load_f32x4(gbuffer_albedo, vec2<i32>(id.xy)).xyz;
         radiance[k] = vec4<f32>(albedo * (1.0 / PI) * e, 0.0);

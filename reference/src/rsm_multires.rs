@@ -165,7 +165,7 @@ impl Node {
     }
 
     /// Whether the texel may be shaded as one patch at `level`.
-    pub fn uniform(&self, level: u32, s: &MultiresSettings) -> bool {
+    pub fn is_uniform(&self, level: u32, s: &MultiresSettings) -> bool {
         if !self.all_covered || self.count == 0 {
             return false;
         }
@@ -234,21 +234,21 @@ impl Pyramid {
 
     /// Whether texel (level, x, y) is a patch (see the module docs).
     pub fn is_patch(&self, level: u32, x: u32, y: u32, s: &MultiresSettings) -> bool {
-        self.node(level, x, y).uniform(level, s)
-            && (level == self.top() || !self.node(level + 1, x / 2, y / 2).uniform(level + 1, s))
+        self.node(level, x, y).is_uniform(level, s)
+            && (level == self.top() || !self.node(level + 1, x / 2, y / 2).is_uniform(level + 1, s))
     }
 
     /// The level of the patch over pixel (i, j), `None` where the pixel is not covered:
     /// the highest level whose texel above it is uniform.
     pub fn patch_level(&self, i: u32, j: u32, s: &MultiresSettings) -> Option<u32> {
-        if !self.node(0, i, j).uniform(0, s) {
+        if !self.node(0, i, j).is_uniform(0, s) {
             return None;
         }
         let mut level = 0;
         while level < self.top()
             && self
                 .node(level + 1, i >> (level + 1), j >> (level + 1))
-                .uniform(level + 1, s)
+                .is_uniform(level + 1, s)
         {
             level += 1;
         }
