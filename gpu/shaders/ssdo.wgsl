@@ -43,17 +43,13 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let n = load_f32x4(gbuffer_normal, vec2<i32>(id.xy)).xyz;
     let albedo = load_f32x4(gbuffer_albedo, vec2<i32>(id.xy)).xyz;
     let bias = params.bias + depth_slope(params.projection, p, n);
-    let tb = basis_t(n);
-    let bb = basis_b(n);
-    let angle = TAU * pattern[tile_index(id.xy)].x;
-    let sa = sin(angle);
-    let ca = cos(angle);
+    // The kernel turned about n by the tile pattern's angle.
+    let frame = turned_basis(n, TAU * pattern[tile_index(id.xy)].x);
     let to_world = mat3x3<f32>(params.view_to_world_x.xyz, params.view_to_world_y.xyz, params.view_to_world_z.xyz);
     var sum = vec3<f32>(0.0);
     for (var s = 0u; s < params.samples; s++) {
         let kv = kernel[s];
-        let l = vec2<f32>(kv.x * ca - kv.y * sa, kv.x * sa + kv.y * ca);
-        let w = tb * l.x + bb * l.y + n * kv.z;
+        let w = turned_apply(frame, kv);
         // The sample point at lambda R alone (march_steps = 0), or march_steps points along the
         // whole direction out to R.
         var steps = params.march_steps;

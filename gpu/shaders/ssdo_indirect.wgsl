@@ -30,18 +30,14 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let n = load_f32x4(gbuffer_normal, vec2<i32>(id.xy)).xyz;
     let albedo = load_f32x4(gbuffer_albedo, vec2<i32>(id.xy)).xyz;
     let bias = params.bias + depth_slope(params.projection, p, n);
-    let tb = basis_t(n);
-    let bb = basis_b(n);
-    let angle = TAU * pattern[tile_index(id.xy)].x;
-    let sa = sin(angle);
-    let ca = cos(angle);
+    // The kernel turned about n by the tile pattern's angle.
+    let frame = turned_basis(n, TAU * pattern[tile_index(id.xy)].x);
     let area = PI * params.radius * params.radius / f32(params.samples);
     let d2_min = (MIN_DISTANCE * params.radius) * (MIN_DISTANCE * params.radius);
     var sum = vec3<f32>(0.0);
     for (var s = 0u; s < params.samples; s++) {
         let kv = kernel[s];
-        let l = vec2<f32>(kv.x * ca - kv.y * sa, kv.x * sa + kv.y * ca);
-        let w = tb * l.x + bb * l.y + n * kv.z;
+        let w = turned_apply(frame, kv);
         let q = p + w * (kv.w * params.radius);
         if q.z >= 0.0 {
             continue;

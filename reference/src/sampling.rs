@@ -37,6 +37,39 @@ pub fn orthonormal_basis(n: Vec3) -> (Vec3, Vec3) {
     )
 }
 
+/// The basis about a unit n turned by an angle φ about n: a kernel vector k (tangent-space
+/// x, y, z) maps to
+///
+///   w = t (k.x cos φ − k.y sin φ) + b (k.x sin φ + k.y cos φ) + n k.z,
+///
+/// with (t, b) from [`orthonormal_basis`]. SSDO turns its kernel per pixel this way.
+#[derive(Clone, Copy, Debug)]
+pub struct TurnedBasis {
+    t: Vec3,
+    b: Vec3,
+    n: Vec3,
+    sin: f32,
+    cos: f32,
+}
+
+impl TurnedBasis {
+    pub fn new(n: Vec3, angle: f32) -> TurnedBasis {
+        let (t, b) = orthonormal_basis(n);
+        let (sin, cos) = angle.sin_cos();
+        TurnedBasis { t, b, n, sin, cos }
+    }
+
+    /// w for the kernel vector (k[0], k[1], k[2]).
+    #[inline(always)]
+    pub fn apply(&self, k: [f32; 4]) -> Vec3 {
+        let (x, y) = (
+            k[0] * self.cos - k[1] * self.sin,
+            k[0] * self.sin + k[1] * self.cos,
+        );
+        self.t * x + self.b * y + self.n * k[2]
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -54,6 +87,22 @@ mod tests {
             assert!(t.dot(b).abs() < 1e-6 && t.dot(n).abs() < 1e-6 && b.dot(n).abs() < 1e-6);
             assert!((t.cross(b) - n).length() < 1e-5, "{n}");
         }
+    }
+
+    #[test]
+    fn turned_basis_is_a_rotation_about_n() {
+        let n = Vec3::new(0.3, -0.5, 0.81).normalize();
+        let (t, b) = orthonormal_basis(n);
+        // A quarter turn takes the tangent x axis to b and the y axis to −t; z stays n.
+        let f = TurnedBasis::new(n, std::f32::consts::FRAC_PI_2);
+        assert!((f.apply([1.0, 0.0, 0.0, 0.0]) - b).length() < 1e-6);
+        assert!((f.apply([0.0, 1.0, 0.0, 0.0]) + t).length() < 1e-6);
+        assert!((f.apply([0.0, 0.0, 1.0, 0.0]) - n).length() < 1e-6);
+        // Any turn keeps lengths and the height above the surface.
+        let k = [0.6, -0.3, 0.5, 0.0];
+        let w = TurnedBasis::new(n, 1.234).apply(k);
+        let len = (k[0] * k[0] + k[1] * k[1] + k[2] * k[2]).sqrt();
+        assert!((w.length() - len).abs() < 1e-6 && (w.dot(n) - k[2]).abs() < 1e-6);
     }
 
     #[test]

@@ -16,7 +16,7 @@
 //! --environment-only --radius R`). The 4×4 geometry-aware blur of the AO techniques then
 //! removes the pattern's noise.
 
-use glam::{Mat3, Vec2, Vec3};
+use glam::{Mat3, Vec3};
 
 use crate::ao::blur::{BlurSettings, for_each_similar};
 use crate::ao::{Projection, count, parse, positive, rotation_pattern, tile_index, unknown};
@@ -25,7 +25,7 @@ use crate::gbuffer::GBuffer;
 use crate::hash::{pcg4d, unit_float};
 use crate::image::{Channel, Image};
 use crate::params::SsdoParams;
-use crate::sampling::{cosine_hemisphere, orthonormal_basis};
+use crate::sampling::{TurnedBasis, cosine_hemisphere};
 use crate::scene::Environment;
 
 /// A linear RGB image with coverage (`R`, `G`, `B`, `A` in EXR).
@@ -215,13 +215,11 @@ pub fn ssdo_raw_layers(
     ColorImage::from_fn(g, |i, j, k| {
         let (p, n) = (g.position[k], g.normal[k]);
         let bias = s.bias + proj.depth_slope(p, n);
-        let (tb, bb) = orthonormal_basis(n);
-        // Rotate the kernel about n by the tile pattern's angle.
-        let (sa, ca) = (std::f32::consts::TAU * pattern[tile_index(i, j)][0]).sin_cos();
+        // The kernel turned about n by the tile pattern's angle.
+        let frame = TurnedBasis::new(n, std::f32::consts::TAU * pattern[tile_index(i, j)][0]);
         let mut sum = Vec3::ZERO;
         for kv in &kernel {
-            let l = Vec2::new(kv[0] * ca - kv[1] * sa, kv[0] * sa + kv[1] * ca);
-            let w = tb * l.x + bb * l.y + n * kv[2];
+            let w = frame.apply(*kv);
             // The paper's test: the sample point at λR alone. Ray-marched (march_steps = M ≥ 1):
             // M points along the whole direction out to R, the visibility V_R(ω) itself.
             let (steps, length) = if s.march_steps == 0 {
@@ -324,12 +322,10 @@ pub fn ssdo_indirect_raw(
     ColorImage::from_fn(g, |i, j, k| {
         let (p, n) = (g.position[k], g.normal[k]);
         let bias = s.bias + proj.depth_slope(p, n);
-        let (tb, bb) = orthonormal_basis(n);
-        let (sa, ca) = (std::f32::consts::TAU * pattern[tile_index(i, j)][0]).sin_cos();
+        let frame = TurnedBasis::new(n, std::f32::consts::TAU * pattern[tile_index(i, j)][0]);
         let mut sum = Vec3::ZERO;
         for kv in &kernel {
-            let l = Vec2::new(kv[0] * ca - kv[1] * sa, kv[0] * sa + kv[1] * ca);
-            let w = tb * l.x + bb * l.y + n * kv[2];
+            let w = frame.apply(*kv);
             let q = p + w * (kv[3] * s.radius);
             if q.z >= 0.0 {
                 continue;

@@ -13,3 +13,22 @@ fn basis_b(n: vec3<f32>) -> vec3<f32> {
     let b = n.x * n.y * a;
     return vec3<f32>(b, sign + n.y * n.y * a, -n.y);
 }
+
+// The basis about n turned by an angle about n (twin of sampling::TurnedBasis): a kernel
+// vector k maps to t (k.x cos − k.y sin) + b (k.x sin + k.y cos) + n k.z.
+struct TurnedBasis {
+    t: vec3<f32>,
+    b: vec3<f32>,
+    n: vec3<f32>,
+    sin_a: f32,
+    cos_a: f32,
+}
+
+fn turned_basis(n: vec3<f32>, angle: f32) -> TurnedBasis {
+    return TurnedBasis(basis_t(n), basis_b(n), n, sin(angle), cos(angle));
+}
+
+fn turned_apply(f: TurnedBasis, k: vec4<f32>) -> vec3<f32> {
+    let l = vec2<f32>(k.x * f.cos_a - k.y * f.sin_a, k.x * f.sin_a + k.y * f.cos_a);
+    return f.t * l.x + f.b * l.y + f.n * k.z;
+}
