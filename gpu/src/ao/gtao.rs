@@ -4,24 +4,17 @@ use ssgi_reference::ao::gtao::GtaoSettings;
 use ssgi_reference::ao::rotation_pattern;
 use ssgi_reference::camera::CameraMatrices;
 
-use crate::ao::blur::BlurPass;
-use crate::ao::{AoRun, ComputePass, GpuGBuffer, run_technique};
+use crate::ao::{AoPass, AoRun, GpuGBuffer};
 use crate::context::GpuContext;
 use crate::error::Result;
 use crate::timing::GpuTimer;
 use crate::{shaders, upload};
 
-pub struct GtaoPass {
-    raw: ComputePass,
-    blur: BlurPass,
-}
+pub struct GtaoPass(AoPass);
 
 impl GtaoPass {
     pub fn new(ctx: &GpuContext) -> Result<GtaoPass> {
-        Ok(GtaoPass {
-            raw: ComputePass::new(ctx, "gtao", shaders::gtao())?,
-            blur: BlurPass::new(ctx)?,
-        })
+        Ok(GtaoPass(AoPass::new(ctx, "gtao", shaders::gtao())?))
     }
 
     /// GTAO with the settings' blur; `raw_only` skips the blur and returns the unclamped raw
@@ -37,17 +30,9 @@ impl GtaoPass {
     ) -> Result<AoRun> {
         let params = upload::uniform(ctx, "gtao_params", &s.params(cam));
         let pattern = upload::storage(ctx, "gtao_pattern", &rotation_pattern());
-        let blur = (s.blur && !raw_only).then_some((&self.blur, &s.blur_settings));
+        let blur = (s.blur && !raw_only).then_some(&s.blur_settings);
         // Without the blur the reference clamps the final value, except for the raw image.
-        run_technique(
-            ctx,
-            gb,
-            &self.raw,
-            &params,
-            &[&pattern],
-            blur,
-            !raw_only,
-            timer,
-        )
+        self.0
+            .run(ctx, gb, &params, &[&pattern], blur, !raw_only, timer)
     }
 }

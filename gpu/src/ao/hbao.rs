@@ -4,24 +4,17 @@ use ssgi_reference::ao::hbao::HbaoSettings;
 use ssgi_reference::ao::rotation_pattern;
 use ssgi_reference::camera::CameraMatrices;
 
-use crate::ao::blur::BlurPass;
-use crate::ao::{AoRun, ComputePass, GpuGBuffer, run_technique};
+use crate::ao::{AoPass, AoRun, GpuGBuffer};
 use crate::context::GpuContext;
 use crate::error::Result;
 use crate::timing::GpuTimer;
 use crate::{shaders, upload};
 
-pub struct HbaoPass {
-    raw: ComputePass,
-    blur: BlurPass,
-}
+pub struct HbaoPass(AoPass);
 
 impl HbaoPass {
     pub fn new(ctx: &GpuContext) -> Result<HbaoPass> {
-        Ok(HbaoPass {
-            raw: ComputePass::new(ctx, "hbao", shaders::hbao())?,
-            blur: BlurPass::new(ctx)?,
-        })
+        Ok(HbaoPass(AoPass::new(ctx, "hbao", shaders::hbao())?))
     }
 
     /// HBAO with the settings' blur; `raw_only` skips the blur whatever the settings say.
@@ -36,7 +29,8 @@ impl HbaoPass {
     ) -> Result<AoRun> {
         let params = upload::uniform(ctx, "hbao_params", &s.params(cam));
         let pattern = upload::storage(ctx, "hbao_pattern", &rotation_pattern());
-        let blur = (s.blur && !raw_only).then_some((&self.blur, &s.blur_settings));
-        run_technique(ctx, gb, &self.raw, &params, &[&pattern], blur, false, timer)
+        let blur = (s.blur && !raw_only).then_some(&s.blur_settings);
+        self.0
+            .run(ctx, gb, &params, &[&pattern], blur, false, timer)
     }
 }

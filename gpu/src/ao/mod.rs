@@ -239,47 +239,63 @@ impl AoRun {
     }
 }
 
-/// Run a technique's raw pass (`bindings` after the G-buffer textures, output last), then the
-/// blur if asked; without the blur, `clamp` clamps the raw values to [0, 1] on readback (as the
-/// reference does for GTAO).
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn run_technique(
-    ctx: &GpuContext,
-    gb: &GpuGBuffer,
-    raw: &ComputePass,
-    params: &wgpu::Buffer,
-    patterns: &[&wgpu::Buffer],
-    blur: Option<(&blur::BlurPass, &ssgi_reference::ao::blur::BlurSettings)>,
-    clamp: bool,
-    timer: Option<&GpuTimer>,
-) -> Result<AoRun> {
-    let out = ao_buffer(ctx, "ao_raw_out", gb.pixel_count());
-    let mut bindings = vec![
-        Binding::Buffer(params),
-        Binding::Texture(&gb.position),
-        Binding::Texture(&gb.normal),
-    ];
-    bindings.extend(patterns.iter().map(|b| Binding::Buffer(b)));
-    bindings.push(Binding::Buffer(&out));
-    let raw_ms = raw.run(ctx, &bindings, gb.width, gb.height, timer)?;
-    let (image, blur_ms) = match blur {
-        Some((pass, settings)) => {
-            let (blurred, ms) = pass.run(ctx, gb, &out, settings, timer)?;
-            (read_ao(ctx, gb, &blurred)?, Some(ms))
-        }
-        None => {
-            let mut img = read_ao(ctx, gb, &out)?;
-            if clamp {
-                for v in &mut img.value {
-                    *v = v.clamp(0.0, 1.0);
-                }
+/// What SSAO, HBAO and GTAO each are on the GPU: a raw compute pass over the G-buffer and the
+/// geometry-aware blur.
+pub(crate) struct AoPass {
+    raw: ComputePass,
+    blur: blur::BlurPass,
+}
+
+impl AoPass {
+    pub(crate) fn new(ctx: &GpuContext, label: &'static str, source: String) -> Result<AoPass> {
+        Ok(AoPass {
+            raw: ComputePass::new(ctx, label, source)?,
+            blur: blur::BlurPass::new(ctx)?,
+        })
+    }
+
+    /// Run the raw pass (`patterns` bound after the G-buffer textures, output last), then the
+    /// blur when `blur` is given; without it, `clamp` clamps the raw values to [0, 1] on
+    /// readback (as the reference does for GTAO).
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn run(
+        &self,
+        ctx: &GpuContext,
+        gb: &GpuGBuffer,
+        params: &wgpu::Buffer,
+        patterns: &[&wgpu::Buffer],
+        blur: Option<&ssgi_reference::ao::blur::BlurSettings>,
+        clamp: bool,
+        timer: Option<&GpuTimer>,
+    ) -> Result<AoRun> {
+        let out = ao_buffer(ctx, "ao_raw_out", gb.pixel_count());
+        let mut bindings = vec![
+            Binding::Buffer(params),
+            Binding::Texture(&gb.position),
+            Binding::Texture(&gb.normal),
+        ];
+        bindings.extend(patterns.iter().map(|b| Binding::Buffer(b)));
+        bindings.push(Binding::Buffer(&out));
+        let raw_ms = self.raw.run(ctx, &bindings, gb.width, gb.height, timer)?;
+        let (image, blur_ms) = match blur {
+            Some(settings) => {
+                let (blurred, ms) = self.blur.run(ctx, gb, &out, settings, timer)?;
+                (read_ao(ctx, gb, &blurred)?, Some(ms))
             }
-            (img, None)
-        }
-    };
-    Ok(AoRun {
-        image,
-        raw_ms,
-        blur_ms,
-    })
+            None => {
+                let mut img = read_ao(ctx, gb, &out)?;
+                if clamp {
+                    for v in &mut img.value {
+                        *v = v.clamp(0.0, 1.0);
+                    }
+                }
+                (img, None)
+            }
+        };
+        Ok(AoRun {
+            image,
+            raw_ms,
+            blur_ms,
+        })
+    }
 }
