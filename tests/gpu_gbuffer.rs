@@ -168,29 +168,21 @@ fn second_layer_by_depth_peeling() {
     }
 }
 
-/// A wgpu error outside any error scope (here a buffer over the adapter's size limit, as a
-/// huge image would make) comes back as an error from the next wait, not as wgpu's panic.
+/// A wgpu error outside any error scope (a buffer over the adapter's size limit, as a huge
+/// image makes, or here one every adapter refuses: mapped at creation with a size that is not
+/// a multiple of 4) comes back as an error from the next wait, not as wgpu's panic.
 #[test]
 fn an_uncaptured_wgpu_error_is_an_error_not_a_panic() {
+    use ssgi::gpu::wgpu;
     let ctx = gpu();
-    let limit = ctx.device.limits().max_buffer_size;
-    if limit >= u64::MAX / 2 {
-        eprintln!("{}: no finite buffer size limit to exceed", ctx.description);
-        return;
-    }
-    let _buffer = ctx
-        .device
-        .create_buffer(&ssgi::gpu::wgpu::BufferDescriptor {
-            label: Some("too_big"),
-            size: limit.next_multiple_of(4) + 4,
-            usage: ssgi::gpu::wgpu::BufferUsages::STORAGE,
-            mapped_at_creation: false,
-        });
+    let _buffer = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("misaligned"),
+        size: 6,
+        usage: wgpu::BufferUsages::COPY_SRC,
+        mapped_at_creation: true,
+    });
     let e = ctx.wait().unwrap_err().to_string();
-    assert!(
-        e.contains("too_big") && e.contains("maximum buffer size"),
-        "{e}"
-    );
+    assert!(e.contains("misaligned"), "{e}");
     // Reported once: later work goes on.
     ctx.scoped("later", || ()).unwrap();
     ctx.wait().unwrap();

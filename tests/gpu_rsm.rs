@@ -77,6 +77,24 @@ fn rsm_generation_parity() {
 /// The indirect image of the CPU's RSM views, on both sides from the CPU's G-buffer and the
 /// CPU's views: exhaustive (every texel a light) and gathered (the pattern around each
 /// receiver's projection).
+/// The views with every texel's flux 2 % higher: the mutation of the indirect-light tests.
+fn brighter(views: &[RsmView]) -> Vec<RsmView> {
+    views
+        .iter()
+        .map(|v| RsmView {
+            view: v.view,
+            texels: v
+                .texels
+                .iter()
+                .map(|t| ssgi::reference::rsm::RsmTexel {
+                    flux: t.flux * 1.02,
+                    ..*t
+                })
+                .collect(),
+        })
+        .collect()
+}
+
 /// One scene of the indirect-light parity tests: the CPU's G-buffer (also uploaded) and the
 /// CPU's RSM views, so that both backends gather from the same inputs.
 struct Case {
@@ -152,20 +170,7 @@ fn rsm_indirect_parity() {
         );
         // Mutations: every texel's flux 2 % higher; the gather with one sample fewer and
         // with a 5 % wider disk.
-        let brighter: Vec<RsmView> = views
-            .iter()
-            .map(|v| RsmView {
-                view: v.view,
-                texels: v
-                    .texels
-                    .iter()
-                    .map(|t| ssgi::reference::rsm::RsmTexel {
-                        flux: t.flux * 1.02,
-                        ..*t
-                    })
-                    .collect(),
-            })
-            .collect();
+        let brighter = brighter(&views);
         let (wrong, _) = pass
             .indirect(&ctx, &gb, &cam, &brighter, &s, &RsmIndirect::Exhaustive)
             .unwrap();
@@ -415,51 +420,72 @@ fn rsm_parity_with_every_light_kind() {
     let gpu_views = pass
         .generate(&ctx, &scene.mesh, &gpu_mesh, &scene.lights, &s)
         .unwrap();
-    for (k, (c, g)) in views.iter().zip(&gpu_views).enumerate() {
-        assert_parity(
-            &format!("rsm_mixed_view_{k}"),
-            &ctx.description,
+    let lights_brighter: Vec<Light> = scene.lights.iter().map(|l| l.scaled(1.02)).collect();
+    let wrong_views = pass
+        .generate(&ctx, &scene.mesh, &gpu_mesh, &lights_brighter, &s)
+        .unwrap();
+    for (k, ((c, g), w)) in views.iter().zip(&gpu_views).zip(&wrong_views).enumerate() {
+        let test = format!("rsm_mixed_view_{k}");
+        assert_parity(&test, &ctx.description, &image(c), &image(g), &RSM);
+        assert_mutation_caught(
+            &format!("{test}: lights × 1.02"),
             &image(c),
-            &image(g),
+            &image(w),
             &RSM,
         );
     }
     let cam = scene.matrices().unwrap();
     let g = GBuffer::rasterize(&scene.mesh, &cam);
     let gb = GpuGBuffer::upload(&ctx, &g);
-    let run = |how: RsmIndirect| pass.indirect(&ctx, &gb, &cam, &views, &s, &how).unwrap().0;
-    assert_parity(
-        "rsm_mixed_exhaustive",
-        &ctx.description,
-        &exhaustive(&g, &cam, &views).to_image(),
-        &run(RsmIndirect::Exhaustive).to_image(),
-        &RSM_INDIRECT,
-    );
     let sh = ShootSettings {
         stride: 2,
         cutoff: 0.3,
     };
-    assert_parity(
-        "rsm_mixed_shoot",
-        &ctx.description,
-        &shoot(&g, &cam, &views, &sh).to_image(),
-        &run(RsmIndirect::Shoot(sh)).to_image(),
-        &RSM_INDIRECT,
-    );
     let m = MultiresSettings::default();
-    let (cpu, patches) = multires(&g, &cam, &views, &sh, &m);
-    let gpu_run = MultiresPass::new(&ctx)
-        .unwrap()
-        .run(&ctx, &gb, &cam, &views, &sh, &m)
-        .unwrap();
-    assert_eq!(gpu_run.patches, patches);
-    assert_parity(
-        "rsm_mixed_multires",
-        &ctx.description,
-        &cpu.to_image(),
-        &gpu_run.image.to_image(),
-        &RSM_INDIRECT,
-    );
+    let mr = MultiresPass::new(&ctx).unwrap();
+    // Each pass on the CPU's views, and on the views 2 % brighter (the mutation).
+    let gpu_images = |views: &[RsmView]| {
+        let run = |how: RsmIndirect| {
+            pass.indirect(&ctx, &gb, &cam, views, &s, &how)
+                .unwrap()
+                .0
+                .to_image()
+        };
+        let multires_run = mr.run(&ctx, &gb, &cam, views, &sh, &m).unwrap();
+        (
+            [
+                run(RsmIndirect::Exhaustive),
+                run(RsmIndirect::Shoot(sh)),
+                multires_run.image.to_image(),
+            ],
+            multires_run.patches,
+        )
+    };
+    let (cpu_multires, patches) = multires(&g, &cam, &views, &sh, &m);
+    let cpu = [
+        exhaustive(&g, &cam, &views).to_image(),
+        shoot(&g, &cam, &views, &sh).to_image(),
+        cpu_multires.to_image(),
+    ];
+    let (gpu_right, gpu_patches) = gpu_images(&views);
+    let (gpu_wrong, _) = gpu_images(&brighter(&views));
+    assert_eq!(gpu_patches, patches);
+    for (k, name) in ["exhaustive", "shoot", "multires"].iter().enumerate() {
+        let test = format!("rsm_mixed_{name}");
+        assert_parity(
+            &test,
+            &ctx.description,
+            &cpu[k],
+            &gpu_right[k],
+            &RSM_INDIRECT,
+        );
+        assert_mutation_caught(
+            &format!("{test}: flux × 1.02"),
+            &cpu[k],
+            &gpu_wrong[k],
+            &RSM_INDIRECT,
+        );
+    }
 }
 
 /// A scene file of its own (not a shipped one): the Cornell box's mesh under a point, a
