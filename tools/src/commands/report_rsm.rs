@@ -13,14 +13,15 @@
 //!    is no guide to time: VPL error is heavy-tailed — a VPL next to a receiver spikes by
 //!    1/d⁴ — so on one VPL set full splatting's RMSE need not fall with the VPL count.)
 //!
-//! Times are of the indirect pass alone (maps given; on the GPU, upload and readback of the
-//! pass's own buffers included, wall clock), medians of three (one run for passes over 1 s).
+//! Times are of the indirect pass alone (maps given — on the GPU, uploaded once and kept
+//! there; VPL selection included for shooting and splatting, and each pass's own uploads and
+//! readback; wall clock), medians of three (one run for passes over 1 s).
 
 use anyhow::Result;
 use serde::Serialize;
 use ssgi_gpu::GpuContext;
 use ssgi_gpu::ao::GpuGBuffer;
-use ssgi_gpu::rsm::{RsmIndirect, RsmPass};
+use ssgi_gpu::rsm::{GpuTexels, RsmIndirect, RsmPass};
 use ssgi_gpu::rsm_multires::MultiresPass;
 use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::gbuffer::GBuffer;
@@ -136,6 +137,15 @@ pub struct RsmStudy {
     pub previews: Vec<Rgb8>,
 }
 
+/// The GPU side of the study: its passes and the scene's G-buffer and maps on the GPU.
+struct GpuStudy<'a> {
+    ctx: &'a GpuContext,
+    rsm: RsmPass,
+    multires: MultiresPass,
+    gb: GpuGBuffer,
+    maps: GpuTexels,
+}
+
 /// The study, or `None` for a scene without lights (an RSM has nothing to carry).
 pub fn study(
     scene: &Scene,
@@ -152,13 +162,16 @@ pub fn study(
         ..Default::default()
     };
     let views = generate(&scene.mesh, &scene.lights, &s);
+    let m = MultiresSettings::default();
+    // On the GPU: the same G-buffer and maps, uploaded once and kept there.
     let passes = match gpu {
-        Some(ctx) => Some((
+        Some(ctx) => Some(GpuStudy {
             ctx,
-            RsmPass::new(ctx)?,
-            MultiresPass::new(ctx)?,
-            GpuGBuffer::upload(ctx, g),
-        )),
+            rsm: RsmPass::new(ctx)?,
+            multires: MultiresPass::new(ctx)?,
+            gb: GpuGBuffer::upload(ctx, g),
+            maps: GpuTexels::from_views(ctx, &views),
+        }),
         None => None,
     };
     let novis = truths.get(TruthKind::OneBounceNoVisLights)?.clone();
@@ -174,23 +187,31 @@ pub fn study(
         })?;
         Ok((image.expect("median_ms ran the pass"), ms))
     }
-    let gpu_ms = |how: &dyn Fn(
-        &GpuContext,
-        &RsmPass,
-        &MultiresPass,
-        &GpuGBuffer,
-    ) -> Result<f64>|
-     -> Result<Option<f64>> {
+    let gpu_ms = |how: &dyn Fn(&GpuStudy) -> Result<f64>| -> Result<Option<f64>> {
         match &passes {
-            Some((ctx, rsm, mr, gb)) => Ok(Some(median_ms(|| how(ctx, rsm, mr, gb))?)),
+            Some(study) => Ok(Some(median_ms(|| how(study))?)),
             None => Ok(None),
         }
+    };
+    // Shooting selects its VPLs on the GPU (timed), and so does multi-resolution splatting.
+    let shoot_gpu = |st: &GpuStudy, sh: ShootSettings| -> Result<f64> {
+        let how = RsmIndirect::Shoot(sh);
+        Ok(st
+            .rsm
+            .indirect_from(st.ctx, &st.gb, cam, &st.maps, &s, &how)?
+            .1)
+    };
+    let multires_gpu = |st: &GpuStudy, sh: ShootSettings| -> Result<f64> {
+        let start = std::time::Instant::now();
+        let vpls = st.rsm.select_vpls(st.ctx, &st.maps, &s, &sh)?;
+        let select_ms = start.elapsed().as_secs_f64() * 1e3;
+        let run = st.multires.run_vpls(st.ctx, &st.gb, cam, &vpls, &m)?;
+        Ok(select_ms + run.ms)
     };
 
     let (all_colour, exhaustive_cpu_ms) = timed(|| exhaustive(g, cam, &views))?;
     let all = all_colour.to_image();
     let shoot_settings = |stride: u32, cutoff: f32| ShootSettings { stride, cutoff };
-    let m = MultiresSettings::default();
 
     // 1. The split.
     let techniques: [(&str, String, ColorImage); 4] = [
@@ -244,11 +265,7 @@ pub fn study(
         let sh = shoot_settings(STRIDE, c);
         let (image, cpu_ms) = timed(|| shoot(g, cam, &views, &sh))?;
         let image = image.to_image();
-        let gpu_ms = gpu_ms(&|ctx, rsm, _, gb| {
-            Ok(rsm
-                .indirect(ctx, gb, cam, &views, &s, &RsmIndirect::Shoot(sh))?
-                .1)
-        })?;
+        let gpu_ms = gpu_ms(&|st| shoot_gpu(st, sh))?;
         cutoff_sweep.push(CutoffRow {
             cutoff: c,
             radius_m: sh.radius().is_finite().then_some(sh.radius()),
@@ -272,13 +289,8 @@ pub fn study(
             image
         })?;
         let pyramid = pyramid.to_image();
-        let full_gpu_ms = gpu_ms(&|ctx, rsm, _, gb| {
-            Ok(rsm
-                .indirect(ctx, gb, cam, &views, &s, &RsmIndirect::Shoot(sh))?
-                .1)
-        })?;
-        let multires_gpu_ms =
-            gpu_ms(&|ctx, _, mr, gb| Ok(mr.run(ctx, gb, cam, &views, &sh, &m)?.ms))?;
+        let full_gpu_ms = gpu_ms(&|st| shoot_gpu(st, sh))?;
+        let multires_gpu_ms = gpu_ms(&|st| multires_gpu(st, sh))?;
         let (full, multires) = (error(&all, &full)?, error(&all, &pyramid)?);
         splatting.push(SplatRow {
             stride,
