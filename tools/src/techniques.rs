@@ -178,6 +178,28 @@ pub enum Technique {
 }
 
 impl TechniqueName {
+    /// Whether the technique has a screen-space occlusion radius R (the `radius` of its
+    /// table), which the report sets to the truths' R. The RSM gather's `radius` is a
+    /// sampling disk, not an occlusion radius. No wildcard: a new technique must say.
+    pub fn has_occlusion_radius(self) -> bool {
+        match self {
+            TechniqueName::Ssao
+            | TechniqueName::SsaoHemisphere
+            | TechniqueName::Hbao
+            | TechniqueName::Gtao
+            | TechniqueName::Ssdo
+            | TechniqueName::SsdoMarched
+            | TechniqueName::SsdoTwoLayer
+            | TechniqueName::SsdoIndirect => true,
+            TechniqueName::DirectLights
+            | TechniqueName::RsmGather
+            | TechniqueName::RsmInterpolated
+            | TechniqueName::RsmShoot
+            | TechniqueName::RsmMultires
+            | TechniqueName::RsmExhaustive => false,
+        }
+    }
+
     pub fn as_str(&self) -> &'static str {
         match self {
             TechniqueName::Ssao => "ssao",

@@ -23,7 +23,7 @@ use ssgi_reference::truth::bounce::{Visibility, bounce_truth};
 use ssgi_reference::truth::direct::{DirectSources, direct_truth};
 
 use crate::commands::truth::truth_ao;
-use crate::techniques::{ALL, GpuTechniques, Technique, TechniqueName, TruthKind};
+use crate::techniques::{ALL, GpuTechniques, Technique, TruthKind};
 use crate::timing::median_of;
 
 /// Error figures against one truth.
@@ -189,17 +189,11 @@ pub fn technique_rows(
     };
     let mut rows = Vec::new();
     for name in ALL {
-        // Every technique with a radius uses the report's (the truths' R).
-        let sets = match name {
-            TechniqueName::DirectLights
-            | TechniqueName::RsmGather
-            | TechniqueName::RsmInterpolated
-            | TechniqueName::RsmShoot
-            | TechniqueName::RsmMultires
-            | TechniqueName::RsmExhaustive => {
-                vec![]
-            }
-            _ => vec![format!("radius={}", truths.base.radius)],
+        // Every technique with an occlusion radius uses the report's (the truths' R).
+        let sets = if name.has_occlusion_radius() {
+            vec![format!("radius={}", truths.base.radius)]
+        } else {
+            vec![]
         };
         let t = Technique::configure(name, scene, &sets)?;
         let mut output = None;
