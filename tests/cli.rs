@@ -42,6 +42,21 @@ fn fails(args: &[&str], needle: &str, out: Option<&Path>) {
     }
 }
 
+/// `ssgi gbuffer --scene scene --out out` fails naming `needle` and writes nothing.
+fn gbuffer_fails(scene: &Path, out: &Path, needle: &str) {
+    fails(
+        &[
+            "gbuffer",
+            "--scene",
+            scene.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        needle,
+        Some(out),
+    );
+}
+
 fn ok(args: &[&str]) -> String {
     let o = ssgi(args);
     assert!(
@@ -229,17 +244,7 @@ fn missing_scene_file() {
         scene_toml([0.0, 1.0, 2.0], [0.0; 3], 50.0).replace("MESH", "gone.obj"),
     )
     .unwrap();
-    fails(
-        &[
-            "gbuffer",
-            "--scene",
-            scene.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ],
-        "s.toml:1: field `mesh`",
-        Some(&out),
-    );
+    gbuffer_fails(&scene, &out, "s.toml:1: field `mesh`");
 }
 
 #[test]
@@ -248,17 +253,7 @@ fn malformed_toml_names_the_line() {
     let scene = dir.join("bad.toml");
     std::fs::write(&scene, "mesh = \"x.obj\"\n[camera]\neye = [0.0, 1.0\n").unwrap();
     let out = dir.join("g.exr");
-    fails(
-        &[
-            "gbuffer",
-            "--scene",
-            scene.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ],
-        "line 3",
-        Some(&out),
-    );
+    gbuffer_fails(&scene, &out, "line 3");
     // A misspelt field is an error too, not silently ignored.
     let floor = quads_obj(&[[
         [-1.0, 0.0, 1.0],
@@ -268,17 +263,7 @@ fn malformed_toml_names_the_line() {
     ]]);
     let text = scene_toml([0.0, 1.0, 2.0], [0.0; 3], 50.0).replace("fov_y_degrees", "fov_degrees");
     let path = write_scene(&dir, "typo", &text, &floor);
-    fails(
-        &[
-            "gbuffer",
-            "--scene",
-            path.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ],
-        "fov_degrees",
-        Some(&out),
-    );
+    gbuffer_fails(&path, &out, "fov_degrees");
 }
 
 #[test]
@@ -292,17 +277,7 @@ fn obj_with_a_bad_index_names_the_line() {
         obj,
     );
     let out = dir.join("g.exr");
-    fails(
-        &[
-            "gbuffer",
-            "--scene",
-            path.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ],
-        "bad.obj:5",
-        Some(&out),
-    );
+    gbuffer_fails(&path, &out, "bad.obj:5");
     let nan = "v 0 0 0\nv nan 0 0\nv 0 0 1\nf 1 2 3\n";
     let path = write_scene(
         &dir,
@@ -310,17 +285,7 @@ fn obj_with_a_bad_index_names_the_line() {
         &scene_toml([0.0, 1.0, 2.0], [0.0; 3], 50.0),
         nan,
     );
-    fails(
-        &[
-            "gbuffer",
-            "--scene",
-            path.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ],
-        "nan.obj:2: vertex position is not finite",
-        Some(&out),
-    );
+    gbuffer_fails(&path, &out, "nan.obj:2: vertex position is not finite");
     let degenerate = "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n";
     let path = write_scene(
         &dir,
@@ -328,17 +293,7 @@ fn obj_with_a_bad_index_names_the_line() {
         &scene_toml([0.0, 1.0, 2.0], [0.0; 3], 50.0),
         degenerate,
     );
-    fails(
-        &[
-            "gbuffer",
-            "--scene",
-            path.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ],
-        "no usable triangles (1 degenerate skipped)",
-        Some(&out),
-    );
+    gbuffer_fails(&path, &out, "no usable triangles (1 degenerate skipped)");
 }
 
 #[test]
@@ -500,51 +455,21 @@ fn degenerate_camera() {
         &scene_toml([0.0, 1.0, 0.0], [0.0, 1.0, 0.0], 50.0),
         &floor,
     );
-    fails(
-        &[
-            "gbuffer",
-            "--scene",
-            same.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ],
-        "camera.target",
-        Some(&out),
-    );
+    gbuffer_fails(&same, &out, "camera.target");
     let up = write_scene(
         &dir,
         "up",
         &scene_toml([0.0, 2.0, 0.0], [0.0, 0.0, 0.0], 50.0),
         &floor,
     );
-    fails(
-        &[
-            "gbuffer",
-            "--scene",
-            up.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ],
-        "camera.up",
-        Some(&out),
-    );
+    gbuffer_fails(&up, &out, "camera.up");
     let fov = write_scene(
         &dir,
         "fov",
         &scene_toml([0.0, 1.0, 2.0], [0.0; 3], 0.0),
         &floor,
     );
-    fails(
-        &[
-            "gbuffer",
-            "--scene",
-            fov.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ],
-        "fov_y_degrees",
-        Some(&out),
-    );
+    gbuffer_fails(&fov, &out, "fov_y_degrees");
 }
 
 #[test]
