@@ -41,8 +41,8 @@ use crate::timing::median_of;
 
 /// Map side of the study.
 const MAPS: u32 = 64;
-/// VPL stride of the study's shooting and splatting: 1024 VPLs per 64² view, as many as the
-/// defaults take from a 256² view.
+/// VPL stride of the study's shooting and splatting: up to 1024 VPLs per 64² view, as many
+/// as the defaults take from a 256² view.
 const STRIDE: u32 = 2;
 /// Repetitions of each timing, unless the first run takes over `LONG_MS`: the study's long
 /// passes (the exhaustive sum, full splats of thousands of VPLs) are timed once.
