@@ -1021,6 +1021,32 @@ fn rsm_settings_are_shared_by_the_rsm_techniques() {
         "rsm.cutoff: must be a fraction in [0, 1], got 2",
         Some(&out),
     );
+    // Multi-resolution splatting's keys.
+    for (set, needle) in [
+        ("levels=11", "rsm.levels: must be in 0..=10, got 11"),
+        (
+            "bilinear=maybe",
+            "rsm.bilinear: cannot parse `maybe` as bool (true or false)",
+        ),
+        (
+            "normal_threshold=2",
+            "rsm.normal_threshold: must be a cosine in [-1, 1], got 2",
+        ),
+        (
+            "depth_threshold=-1",
+            "rsm.depth_threshold: must be positive",
+        ),
+    ] {
+        fails(
+            &[
+                &base[..],
+                &["--technique", "rsm-multires", "--set", set, "--out", o],
+            ]
+            .concat(),
+            needle,
+            Some(&out),
+        );
+    }
 }
 
 /// The report's RSM study on a small lit scene: the split for every RSM technique (table and
