@@ -148,13 +148,14 @@ fn corner_bias_of_each_technique() {
     //   ssao             0.9740  +0.23 vs uniform+quadratic: the range check and slope bias
     //                             discard most wall samples at this viewing angle, and the
     //                             sphere's ×2 normalization saturates;
-    //   ssao-hemisphere  0.8984  +0.15 vs uniform+quadratic;
+    //   ssao-hemisphere  0.8932  +0.15 vs uniform+quadratic (0.8984 while its kernel's ±
+    //                             pairs folded onto N/2 points);
     //   hbao             0.8474  +0.10 vs uniform+quadratic: the 0.2 rad angle bias cuts the
     //                             low part of the wall's horizon;
     //   gtao             0.6597  −0.02 vs cosine: nearly exact, the wall is in the depth buffer.
     let expected = [
         ("ssao", 0.9740),
-        ("ssao-hemisphere", 0.8984),
+        ("ssao-hemisphere", 0.8932),
         ("hbao", 0.8474),
         ("gtao", 0.6597),
     ];

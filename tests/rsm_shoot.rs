@@ -6,8 +6,8 @@ mod common;
 
 use ssgi::reference::gbuffer::GBuffer;
 use ssgi::reference::metrics::compare;
-use ssgi::reference::rsm::{RsmSettings, exhaustive, generate};
-use ssgi::reference::rsm_shoot::{ShootSettings, shoot};
+use ssgi::reference::rsm::{RsmSettings, RsmView, exhaustive, generate};
+use ssgi::reference::rsm_shoot::{ShootSettings, select_vpls, shoot};
 
 fn mean(img: &ssgi::reference::image::Image) -> f64 {
     let r = img.f32_channel("R").unwrap();
@@ -45,24 +45,36 @@ fn the_cutoff_removes_light_and_strided_vpls_are_unbiased() {
     };
     let views = generate(&scene.mesh, &scene.lights, &s);
     let full = exhaustive(&g, &cam, &views).to_image();
-    let none = shoot(
-        &g,
-        &cam,
-        &views,
-        &ShootSettings {
-            cutoff: 0.0,
-            ..Default::default()
-        },
-    );
-    // 256 VPLs (stride 8 on a 128² map) estimate the 16 384-texel sum.
-    let c = compare(&full, &none.to_image()).unwrap();
+    let no_cutoff = ShootSettings {
+        cutoff: 0.0,
+        ..Default::default()
+    };
+    let none = shoot(&g, &cam, &views, &no_cutoff);
+    // 256 VPLs (stride 8 on a 128² map) estimate the 16 384-texel sum. One draw is dominated
+    // by the few VPLs next to receivers (E_p's 1/d²), so unbiasedness is checked on the mean
+    // of K = 32 independent draws: K copies of the maps with Φ/K (the view index enters the
+    // selection's hash, so each copy draws anew).
+    const K: usize = 32;
+    let copies: Vec<RsmView> = (0..K)
+        .flat_map(|_| views.iter().cloned())
+        .map(|mut v| {
+            v.texels.iter_mut().for_each(|t| t.flux /= K as f32);
+            v
+        })
+        .collect();
+    let averaged = shoot(&g, &cam, &copies, &no_cutoff);
+    let one = compare(&full, &none.to_image()).unwrap();
+    let c = compare(&full, &averaged.to_image()).unwrap();
     eprintln!(
-        "stride 8, no cut-off vs exhaustive: RMSE {:.4}, bias {:+.5}, mean {:.4}",
+        "stride 8, no cut-off vs exhaustive (mean {:.4}): one draw RMSE {:.4}, bias {:+.5}; \
+         mean of {K} draws RMSE {:.4}, bias {:+.5}",
+        mean(&full),
+        one.rmse,
+        one.bias,
         c.rmse,
-        c.bias,
-        mean(&full)
+        c.bias
     );
-    assert!(c.bias.abs() < 0.05 * mean(&full), "{c:?}");
+    assert!(c.bias.abs() < 0.02 * mean(&full), "{c:?}");
     let mut previous = mean(&none.to_image());
     for cutoff in [0.01, 0.05, 0.07, 0.5] {
         let cut = shoot(
@@ -121,4 +133,57 @@ fn tile_lists_hold_the_rectangles_that_meet_each_tile() {
     }
     // The 2×2 rectangle at (15, 15) straddles four tiles.
     assert_eq!(entries.iter().filter(|&&v| v == 2).count(), 4);
+}
+
+/// `copies` copies of a map of side n (the Cornell box's spot view, its positions and
+/// normals) with the flux Φ(x, y) = `flux(x, y)`: the view index enters the selection's hash,
+/// so each copy is an independent draw of the stratified selection.
+fn synthetic_maps(n: u32, copies: usize, flux: impl Fn(u32, u32) -> f32) -> Vec<RsmView> {
+    let scene = common::shipped("cornell-box-dark", 8, 8);
+    let s = RsmSettings {
+        resolution: n,
+        ..Default::default()
+    };
+    let mut view = generate(&scene.mesh, &scene.lights, &s).remove(0);
+    for (k, t) in view.texels.iter_mut().enumerate() {
+        t.flux = glam::Vec3::splat(flux(k as u32 % n, k as u32 / n));
+    }
+    vec![view; copies]
+}
+
+fn vpl_flux_sum(views: &[RsmView], stride: u32) -> f64 {
+    let s = ShootSettings {
+        stride,
+        cutoff: 0.0,
+    };
+    select_vpls(views, &s).iter().map(|t| t.flux.x as f64).sum()
+}
+
+/// Side 250 and stride 8 leave a last row and column of blocks 2 texels wide: each VPL there
+/// stands for 2·8 or 2·2 texels, not 64. With Φ = 1 the sum is exact; with a ramp in x and y
+/// the mean over 256 independent draws is the exhaustive sum within 4 standard errors (the old
+/// selection, weight stride² and a clamped pick, was 7 % high).
+#[test]
+fn vpls_estimate_the_exhaustive_sum_when_the_side_is_not_a_multiple_of_the_stride() {
+    let n = 250;
+    let ones = synthetic_maps(n, 3, |_, _| 1.0);
+    assert_eq!(vpl_flux_sum(&ones, 8), 3.0 * (n * n) as f64);
+    assert_eq!(vpl_flux_sum(&ones, 7), 3.0 * (n * n) as f64);
+
+    let ramp = |x: u32, y: u32| (x + y + 1) as f32;
+    let exact: f64 = (0..n * n).map(|k| ramp(k % n, k / n) as f64).sum();
+    // Draw c is view c's sum: the selection of views 0..c is the same in both prefixes.
+    let views = synthetic_maps(n, 256, ramp);
+    let prefix: Vec<f64> = (0..=views.len())
+        .map(|c| vpl_flux_sum(&views[..c], 8))
+        .collect();
+    let draws: Vec<f64> = prefix.windows(2).map(|w| w[1] - w[0]).collect();
+    let m = draws.iter().sum::<f64>() / draws.len() as f64;
+    let var = draws.iter().map(|d| (d - m).powi(2)).sum::<f64>() / (draws.len() - 1) as f64;
+    let se = (var / draws.len() as f64).sqrt();
+    eprintln!("side 250, stride 8: mean VPL sum {m:.0}, exhaustive {exact:.0}, s.e. {se:.0}");
+    assert!(
+        (m - exact).abs() < 4.0 * se.max(1e-6 * exact),
+        "{m} vs {exact} ± {se}"
+    );
 }

@@ -59,25 +59,31 @@ fn gather_at(x: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
     return e;
 }
 
-// The pixel the grid sample (i, j) stands for (rsm_lowres::sample_pixel).
-fn sample_pixel(i: u32, j: u32, size: vec2<u32>) -> vec2<i32> {
+// The pixel column (or row) of grid sample i along a side (rsm_lowres::sample_coord).
+fn sample_coord(i: u32, side: u32) -> u32 {
     let f = params.factor;
-    return vec2<i32>(vec2<u32>(min(i * f + f / 2u, size.x - 1u), min(j * f + f / 2u, size.y - 1u)));
+    return min(i * f + f / 2u, side - 1u);
 }
 
-// (first sample, second sample, weight of the second) around pixel column or row x
-// (rsm_lowres::bracket).
-fn bracket(x: u32, count: u32) -> vec3<f32> {
+// The pixel the grid sample (i, j) stands for (rsm_lowres::sample_pixel).
+fn sample_pixel(i: u32, j: u32, size: vec2<u32>) -> vec2<i32> {
+    return vec2<i32>(vec2<u32>(sample_coord(i, size.x), sample_coord(j, size.y)));
+}
+
+// (first sample, second sample, weight of the second) around pixel column or row x, the
+// weight measured between the samples' clamped pixels (rsm_lowres::bracket).
+fn bracket(x: u32, count: u32, side: u32) -> vec3<f32> {
     let f = params.factor;
     if x < f / 2u {
         return vec3<f32>(0.0, 0.0, 0.0);
     }
-    let num = x - f / 2u;
-    let i0 = num / f;
+    let i0 = (x - f / 2u) / f;
     if i0 + 1u >= count {
         return vec3<f32>(f32(count - 1u), f32(count - 1u), 0.0);
     }
-    return vec3<f32>(f32(i0), f32(i0 + 1u), f32(num % f) / f32(f));
+    let c0 = sample_coord(i0, side);
+    let c1 = sample_coord(i0 + 1u, side);
+    return vec3<f32>(f32(i0), f32(i0 + 1u), f32(x - c0) / f32(c1 - c0));
 }
 
 @compute @workgroup_size(8, 8)
@@ -114,8 +120,8 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     } else if params.mode == MODE_GATHER {
         e = gather_at(world_point(pd.xyz), world_normal(n_view));
     } else if params.mode == MODE_INTERPOLATE {
-        let bx = bracket(id.x, params.grid_width);
-        let by = bracket(id.y, params.grid_height);
+        let bx = bracket(id.x, params.grid_width, size.x);
+        let by = bracket(id.y, params.grid_height, size.y);
         let reach = params.thresholds.x * pd.w;
         var all = true;
         for (var c = 0u; c < 4u; c++) {

@@ -129,9 +129,18 @@ fn patch_level(pixel: vec2<u32>) -> u32 {
     return level;
 }
 
+// Twin of Node::agrees: the node's mean depth and normal within the refinement's thresholds
+// of the pixel's depth z and normal n, written without divisions.
+fn agrees(node: Node, z: f32, n: vec3<f32>) -> bool {
+    let c = node.z.z;
+    return abs(-node.position_sum.z - c * z) <= params.thresholds.x * z * c
+        && dot(node.normal_sum, n) >= params.thresholds.y * length(node.normal_sum);
+}
+
 // Twin of rsm_multires::merge_bilinear: bilinear between the four level texels around the
-// pixel centre that are patches at that level, weights renormalised.
-fn merge_bilinear(level: u32, pixel: vec2<u32>) -> vec3<f32> {
+// pixel centre that are patches at that level and agree with the pixel's depth z and normal
+// n (the pixel's own texel always counts), weights renormalised.
+fn merge_bilinear(level: u32, pixel: vec2<u32>, z: f32, n: vec3<f32>) -> vec3<f32> {
     let size = params.levels[level].xy;
     let side = f32(1u << level);
     let u = (f32(pixel.x) + 0.5) / side - 0.5;
@@ -151,6 +160,10 @@ fn merge_bilinear(level: u32, pixel: vec2<u32>) -> vec3<f32> {
             continue;
         }
         if !is_patch(level, u32(x), u32(y)) {
+            continue;
+        }
+        let own = all(vec2<u32>(u32(x), u32(y)) == (pixel >> vec2<u32>(level)));
+        if !own && !agrees(load_node(node_index(level, u32(x), u32(y))), z, n) {
             continue;
         }
         let wt = select(fx, 1.0 - fx, dx == 0u) * select(fy, 1.0 - fy, dy == 0u);
@@ -215,7 +228,9 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         let level = patch_level(id.xy);
         var e: vec3<f32>;
         if params.bilinear == 1u {
-            e = merge_bilinear(level, id.xy);
+            let pd = load_f32x4(gbuffer_position, vec2<i32>(id.xy));
+            let normal = load_f32x4(gbuffer_normal, vec2<i32>(id.xy)).xyz;
+            e = merge_bilinear(level, id.xy, pd.w, normal);
         } else {
             e = irradiance[node_index(level, id.x >> level, id.y >> level)].xyz;
         }

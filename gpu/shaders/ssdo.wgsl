@@ -50,30 +50,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     for (var s = 0u; s < params.samples; s++) {
         let kv = kernel[s];
         let w = turned_apply(frame, kv);
-        // The sample point at lambda R alone (march_steps = 0), or march_steps points along the
-        // whole direction out to R.
-        var steps = params.march_steps;
-        var length = params.radius;
-        if steps == 0u {
-            steps = 1u;
-            length = kv.w * params.radius;
-        }
-        var blocked = false;
-        for (var m = 1u; m <= steps && !blocked; m++) {
-            let q = p + w * (length * f32(m) / f32(steps));
-            if q.z < 0.0 {
-                let pix = pixel_of(params.projection, to_pixel(params.projection, q));
-                if pix.x >= 0 {
-                    let zs = load_f32x4(gbuffer_position, pix).w;
-                    blocked = zs > 0.0 && zs < -q.z - bias;
-                    if blocked && params.layers == 2u {
-                        // Behind the object's back surface the sample is in the open again.
-                        let zb = load_f32x4(gbuffer_back_position, pix).w;
-                        blocked = zb <= 0.0 || -q.z < zb + bias;
-                    }
-                }
-            }
-        }
+        let blocked = blocker(p, w, kv.w, bias, gbuffer_back_position).x >= 0;
         if !blocked {
             sum += environment_radiance(to_world * w);
         }

@@ -1,5 +1,6 @@
 // SSDO's one indirect bounce: twin of ssgi_reference::ssdo::ssdo_indirect_raw (see it for the
-// equation). Blocked samples' pixels are small diffuse senders lit by the direct buffer.
+// equation). Blocked samples' pixels (the direct pass's test, common/ssdo_blocker.wgsl) are
+// small diffuse senders lit by the direct buffer.
 
 const PI: f32 = 3.141592653589793;
 const TAU: f32 = 6.283185307179586;
@@ -13,6 +14,20 @@ const MIN_DISTANCE: f32 = 0.1;
 @group(0) @binding(5) var<storage, read> pattern: array<vec4<f32>, 16>;
 @group(0) @binding(6) var<storage, read> direct: array<vec4<f32>>;
 @group(0) @binding(7) var<storage, read_write> radiance: array<vec4<f32>>;
+
+// Twin of ssdo::sender_factor: cos_s cos_r / max(d^2, d_min^2) with unit-vector cosines
+// (the true distance d); 0 for d = 0.
+fn sender_factor(x: vec3<f32>, n: vec3<f32>, ps: vec3<f32>, ns: vec3<f32>, d2_min: f32) -> f32 {
+    let dv = x - ps;
+    let d2 = dot(dv, dv);
+    if d2 == 0.0 {
+        return 0.0;
+    }
+    let d = sqrt(d2);
+    let cos_s = max(dot(ns, dv) / d, 0.0);
+    let cos_r = max(dot(n, -dv) / d, 0.0);
+    return cos_s * cos_r / max(d2, d2_min);
+}
 
 @compute @workgroup_size(8, 8)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
@@ -38,26 +53,14 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     for (var s = 0u; s < params.samples; s++) {
         let kv = kernel[s];
         let w = turned_apply(frame, kv);
-        let q = p + w * (kv.w * params.radius);
-        if q.z >= 0.0 {
-            continue;
-        }
-        let pix = pixel_of(params.projection, to_pixel(params.projection, q));
+        // The direct pass's blocking test (common/ssdo_blocker.wgsl): the blocker is the sender.
+        let pix = blocker(p, w, kv.w, bias, gbuffer_position);
         if pix.x < 0 {
             continue;
         }
-        let sd = load_f32x4(gbuffer_position, pix);
-        if sd.w <= 0.0 || sd.w >= -q.z - bias {
-            continue;
-        }
-        let dv = p - sd.xyz;
-        let d2 = max(dot(dv, dv), d2_min);
-        let d = sqrt(d2);
-        let ns = load_f32x4(gbuffer_normal, pix).xyz;
-        let cos_s = max(dot(ns, dv) / d, 0.0);
-        let cos_r = max(dot(n, -dv) / d, 0.0);
+        let f = sender_factor(p, n, load_f32x4(gbuffer_position, pix).xyz, load_f32x4(gbuffer_normal, pix).xyz, d2_min);
         let idx = u32(pix.y) * size.x + u32(pix.x);
-        sum += direct[idx].xyz * (area * cos_s * cos_r / d2);
+        sum += direct[idx].xyz * (area * f);
     }
     radiance[k] = vec4<f32>(albedo * (1.0 / PI) * sum, 0.0);
 }

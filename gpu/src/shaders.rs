@@ -49,12 +49,17 @@ pub const BASIS: &str = include_str!("../shaders/common/basis.wgsl");
 /// Twin of `ssgi_reference::params::SsdoParams`.
 pub const SSDO_PARAMS: &str = include_str!("../shaders/common/ssdo_params.wgsl");
 
+/// SSDO's blocking test, shared by its direct and indirect passes (twin of
+/// `ssgi_reference::ssdo::blocker`).
+pub const SSDO_BLOCKER: &str = include_str!("../shaders/common/ssdo_blocker.wgsl");
+
 /// SSDO's direct light (`shaders/ssdo.wgsl`).
 pub fn ssdo() -> String {
     [
         SCREEN,
         BASIS,
         SSDO_PARAMS,
+        SSDO_BLOCKER,
         include_str!("../shaders/ssdo.wgsl"),
     ]
     .concat()
@@ -66,6 +71,7 @@ pub fn ssdo_indirect() -> String {
         SCREEN,
         BASIS,
         SSDO_PARAMS,
+        SSDO_BLOCKER,
         include_str!("../shaders/ssdo_indirect.wgsl"),
     ]
     .concat()

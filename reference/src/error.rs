@@ -40,6 +40,10 @@ pub enum Error {
     /// A setting given to an algorithm (not read from a file) is out of range.
     #[error("{name}: {message}")]
     Setting { name: String, message: String },
+
+    /// A setting name no technique of its table knows; `known` lists the names it has.
+    #[error("{name}: unknown setting (known: {})", known.join(", "))]
+    UnknownSetting { name: String, known: Vec<String> },
 }
 
 pub type Result<T> = std::result::Result<T, Error>;

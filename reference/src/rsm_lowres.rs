@@ -4,9 +4,9 @@
 //! Indirect irradiance varies slowly over smooth surfaces, so it is gathered
 //! ([`crate::rsm::gather_at`]) only at a coarse grid of samples, one per `factor × factor`
 //! block (the block's centre pixel, (i f + ⌊f/2⌋, j f + ⌊f/2⌋), clamped to the image). A
-//! full-resolution pixel at x takes its four surrounding samples (low-res coordinate
-//! u = (x − ⌊f/2⌋) / f, split in integers into the index ⌊u⌋ and the weight frac(u), clamped
-//! at the borders) and checks each for suitability:
+//! full-resolution pixel at x takes its four surrounding samples (index ⌊(x − ⌊f/2⌋) / f⌋,
+//! clamped at the borders) with the weight of its distance from them, measured between the
+//! samples' actual pixels ([`bracket`]), and checks each for suitability:
 //!
 //!   suitable(s) ⇔ s covered, |n · (p_s − p)| ≤ τ_p · z, n_s · n ≥ τ_n
 //!
@@ -78,27 +78,35 @@ impl LowResSettings {
     }
 }
 
+/// The pixel column (or row) of grid sample i along a side of `side` pixels: the block's
+/// centre i f + ⌊f/2⌋, clamped to the image (the last, partial block's sample lies at the
+/// image's edge).
+pub fn sample_coord(l: &LowResSettings, i: u32, side: u32) -> u32 {
+    (i * l.factor + l.factor / 2).min(side - 1)
+}
+
 /// The pixel sample (i, j) of the grid stands for.
 pub fn sample_pixel(l: &LowResSettings, g: &GBuffer, i: u32, j: u32) -> usize {
-    let x = (i * l.factor + l.factor / 2).min(g.width - 1);
-    let y = (j * l.factor + l.factor / 2).min(g.height - 1);
+    let x = sample_coord(l, i, g.width);
+    let y = sample_coord(l, j, g.height);
     (y * g.width + x) as usize
 }
 
-/// The two samples bracketing pixel column (or row) `x` and the weight of the second.
-pub fn bracket(l: &LowResSettings, x: u32, samples: u32) -> (u32, u32, f32) {
-    let num = x as i64 - (l.factor / 2) as i64;
-    if num < 0 {
+/// The two samples bracketing pixel column (or row) `x` of a side of `side` pixels, and the
+/// weight of the second: t = (x − c₀)/(c₁ − c₀) between the samples' actual (clamped) pixels
+/// c₀ and c₁ ([`sample_coord`]), so that in the last, partial block the weight follows the
+/// clamped sample, not where it would lie unclamped. Inside the image's interior c₁ − c₀ = f.
+pub fn bracket(l: &LowResSettings, x: u32, samples: u32, side: u32) -> (u32, u32, f32) {
+    let half = l.factor / 2;
+    if x < half {
         return (0, 0, 0.0);
     }
-    let (i0, rem) = (
-        (num / l.factor as i64) as u32,
-        (num % l.factor as i64) as u32,
-    );
+    let i0 = (x - half) / l.factor;
     if i0 + 1 >= samples {
         return (samples - 1, samples - 1, 0.0);
     }
-    (i0, i0 + 1, rem as f32 / l.factor as f32)
+    let (c0, c1) = (sample_coord(l, i0, side), sample_coord(l, i0 + 1, side));
+    (i0, i0 + 1, (x - c0) as f32 / (c1 - c0) as f32)
 }
 
 /// The sample grid's gathered irradiance (zero where the sample pixel is uncovered).
@@ -140,8 +148,8 @@ pub fn gather_interpolated(
     let (lw, lh) = l.grid(g.width, g.height);
     let refined = std::sync::atomic::AtomicUsize::new(0);
     let image = ColorImage::from_fn(g, |x, y, k| {
-        let (i0, i1, tx) = bracket(l, x, lw);
-        let (j0, j1, ty) = bracket(l, y, lh);
+        let (i0, i1, tx) = bracket(l, x, lw, g.width);
+        let (j0, j1, ty) = bracket(l, y, lh, g.height);
         let (p, n) = (g.position[k], g.normal[k]);
         let reach = l.position_threshold * g.depth[k];
         let mut e = Vec3::ZERO;
@@ -169,4 +177,35 @@ pub fn gather_interpolated(
         g.albedo[k] * std::f32::consts::FRAC_1_PI * e
     });
     (image, refined.into_inner())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Interpolating f(x) = x from the samples' pixels gives x back at every pixel between the
+    /// first and the last sample, also in the last, partial block of a side that is not a
+    /// multiple of the factor (there the old weight, frac of the unclamped position, was off).
+    #[test]
+    fn bracket_weights_reproduce_a_linear_function() {
+        for (side, factor) in [(30u32, 4u32), (250, 8), (33, 5), (64, 4), (7, 3)] {
+            let l = LowResSettings {
+                factor,
+                ..Default::default()
+            };
+            let samples = side.div_ceil(factor);
+            let first = sample_coord(&l, 0, side);
+            let last = sample_coord(&l, samples - 1, side);
+            for x in first..=last {
+                let (i0, i1, t) = bracket(&l, x, samples, side);
+                let (c0, c1) = (sample_coord(&l, i0, side), sample_coord(&l, i1, side));
+                let f = c0 as f32 * (1.0 - t) + c1 as f32 * t;
+                assert!(
+                    (f - x as f32).abs() < 1e-4,
+                    "side {side} f {factor} x {x}: {f}"
+                );
+                assert!((0.0..=1.0).contains(&t));
+            }
+        }
+    }
 }

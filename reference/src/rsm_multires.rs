@@ -28,8 +28,9 @@
 //! shaded once per VPL at its mean position and normal, E_patch = Σ_v E_v(x̄, n̄) — no
 //! clamping, every VPL reaches the whole screen. The levels are then merged: each pixel
 //! interpolates bilinearly between the patches of its own patch's level around it (only
-//! those that are patches, so light does not bleed across a refined edge; see
-//! [`merge_bilinear`]), or with `bilinear = false` takes its own patch's irradiance (the
+//! those that are patches and whose mean depth and normal agree with the pixel's, so light
+//! bleeds neither across a refined edge nor across a discontinuity between sibling patches;
+//! see [`merge_bilinear`]), or with `bilinear = false` takes its own patch's irradiance (the
 //! nearest-neighbour merge the course notes show), and L = ρ(pixel)/π · E.
 //!
 //! With L = 0 every patch is a pixel and the result is the full-resolution splat of the same
@@ -175,6 +176,14 @@ impl Node {
         let d = self.n_max - self.n_min;
         self.z_max - self.z_min <= s.depth_threshold * self.z_min
             && d.x * d.x + d.y * d.y + d.z * d.z <= 2.0 * (1.0 - s.normal_threshold)
+    }
+
+    /// Whether the texel's mean depth and normal agree with a pixel's depth z and normal n
+    /// by the refinement's thresholds (see [`merge_bilinear`]).
+    pub fn agrees(&self, z: f32, n: Vec3, s: &MultiresSettings) -> bool {
+        let c = self.count as f32;
+        (-self.position_sum.z - c * z).abs() <= s.depth_threshold * z * c
+            && self.normal_sum.dot(n) >= s.normal_threshold * self.normal_sum.length()
     }
 
     /// Mean view-space position and normal of the covered pixels.
@@ -341,7 +350,7 @@ pub fn multires(
         let w = pyramid.levels[level as usize].0;
         let at = |x: u32, y: u32| shaded[level as usize][(y * w + x) as usize];
         let e = if s.bilinear {
-            merge_bilinear(&pyramid, level, i, j, s, at)
+            merge_bilinear(&pyramid, level, i, j, g.depth[k], g.normal[k], s, at)
         } else {
             at(i >> level, j >> level)
         };
@@ -350,19 +359,31 @@ pub fn multires(
     (image, list.len())
 }
 
-/// The merge's upsampling at pixel (i, j) whose patch is at `level`: bilinear between the
-/// four level texels around the pixel centre, over those that are patches at that level,
-/// weights renormalised — so light is never interpolated across a refined edge,
+/// The merge's upsampling at pixel (i, j) whose patch is at `level`, depth z and normal n:
+/// bilinear between the four level texels around the pixel centre, over those that are
+/// patches at that level and agree with the pixel's geometry, weights renormalised — so light
+/// is interpolated neither across a refined edge nor across a depth or normal discontinuity
+/// between two sibling patches (a bilateral upsampling),
 ///
-///   E = Σ_t w_t E_t / Σ_t w_t,  w_t = (1 − |u − u_t|)(1 − |v − v_t|),
+///   E = Σ_t w_t a_t E_t / Σ_t w_t a_t,  w_t = (1 − |u − u_t|)(1 − |v − v_t|),
 ///
-/// with (u, v) = ((i + ½)/2^ℓ − ½, (j + ½)/2^ℓ − ½) the pixel centre in texel units. The
-/// pixel's own texel always weighs at least ¼; at level 0 it is the only one (nearest).
+/// with (u, v) = ((i + ½)/2^ℓ − ½, (j + ½)/2^ℓ − ½) the pixel centre in texel units and a_t
+/// whether patch t could have been one patch with the pixel, by the refinement's own tests
+/// on its mean depth z̄_t and mean normal n̄_t:
+///
+///   a_t ⇔ |z̄_t − z| ≤ τ_z · z  and  n̄_t · n ≥ τ_n,
+///
+/// written without divisions, |Σ_t z − c_t z| ≤ τ_z z c_t and (Σ_t n)·n ≥ τ_n |Σ_t n| (c_t the
+/// texel's pixel count), so that the GPU twin decides alike. The pixel's own texel always
+/// counts (its weight is at least ¼); at level 0 it is the only one (nearest).
+#[allow(clippy::too_many_arguments)]
 pub fn merge_bilinear(
     pyramid: &Pyramid,
     level: u32,
     i: u32,
     j: u32,
+    depth: f32,
+    normal: Vec3,
     s: &MultiresSettings,
     at: impl Fn(u32, u32) -> Vec3,
 ) -> Vec3 {
@@ -372,6 +393,7 @@ pub fn merge_bilinear(
     let v = (j as f32 + 0.5) / side - 0.5;
     let (x0, y0) = (u.floor(), v.floor());
     let (fx, fy) = (u - x0, v - y0);
+    let own = (i >> level, j >> level);
     let (mut sum, mut weight) = (Vec3::ZERO, 0.0f32);
     for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
         let (x, y) = (x0 + dx as f32, y0 + dy as f32);
@@ -380,6 +402,9 @@ pub fn merge_bilinear(
         }
         let (x, y) = (x as u32, y as u32);
         if !pyramid.is_patch(level, x, y, s) {
+            continue;
+        }
+        if (x, y) != own && !pyramid.node(level, x, y).agrees(depth, normal, s) {
             continue;
         }
         let wt = (if dx == 0 { 1.0 - fx } else { fx }) * (if dy == 0 { 1.0 - fy } else { fy });

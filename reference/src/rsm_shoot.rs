@@ -4,9 +4,16 @@
 //! light).
 //!
 //! Selection: the map is cut into `stride × stride` blocks and each block gives one VPL, its
-//! texel picked by `pcg4d(block, view, 0x5407)` (stratified jitter) and its flux multiplied by
-//! stride² so that the VPLs' sum estimates the exhaustive sum without bias. Texels that reflect
-//! nothing give no VPL.
+//! texel picked by `pcg4d(block, view, 0x5407)` (stratified jitter) among the block's own
+//! texels and its flux multiplied by their count, so that the VPLs' sum estimates the
+//! exhaustive sum without bias. Where the map's side n is not a multiple of the stride s, the
+//! last row and column of blocks are narrower, b = n − s·⌊n/s⌋ texels, and hold b·s or b²
+//! texels, not s²: for block (bx, by) of extent (w, h),
+//!
+//!   x = bx·s + pick(hash₀, w),  y = by·s + pick(hash₁, h),  Φ_vpl = w·h · Φ(x, y),
+//!
+//! with [`pick`] a uniform index from the hash's top bits, so E[Φ_vpl] = Σ_block Φ (up to the
+//! reduction's non-uniformity of w/2¹⁶). Texels that reflect nothing give no VPL.
 //!
 //! Cut-off: a VPL of flux Φ has intensity at most I₀ = |Φ|/π (along its normal), so the
 //! irradiance it can give at distance d is at most I₀/d². It is splatted only where that
@@ -83,6 +90,22 @@ impl ShootSettings {
     }
 }
 
+/// Texels of block `b` along a side of `n` texels cut into blocks of `stride`: min(stride,
+/// n − b·stride).
+#[inline(always)]
+pub fn block_extent(n: u32, b: u32, stride: u32) -> u32 {
+    stride.min(n - b * stride)
+}
+
+/// An index in 0..n from a hash output h, by the hash's top 16 bits: ⌊(h >> 16) · n / 2¹⁶⌋.
+/// Not h mod n: pcg4d's low bits are not uniform (its lowest is odd 55 % of the time over
+/// the blocks of 256 maps), which made every block favour odd offsets. The top bits are; the
+/// reduction is uniform up to n/2¹⁶ (1.2e-4 for n = 8). Integer-only, as in the WGSL twin.
+#[inline(always)]
+pub fn pick(h: u32, n: u32) -> u32 {
+    ((h >> 16) * n) >> 16
+}
+
 /// One VPL per block of every view (see the module docs).
 pub fn select_vpls(views: &[RsmView], s: &ShootSettings) -> Vec<RsmTexel> {
     let mut out = Vec::new();
@@ -92,14 +115,16 @@ pub fn select_vpls(views: &[RsmView], s: &ShootSettings) -> Vec<RsmTexel> {
         for by in 0..blocks {
             for bx in 0..blocks {
                 let h = pcg4d([bx, by, v as u32, 0x5407]);
-                let x = (bx * s.stride + h[0] % s.stride).min(n - 1);
-                let y = (by * s.stride + h[1] % s.stride).min(n - 1);
+                // The block's own extent: s, or what is left of the side in the last one.
+                let (w, hgt) = (block_extent(n, bx, s.stride), block_extent(n, by, s.stride));
+                let x = bx * s.stride + pick(h[0], w);
+                let y = by * s.stride + pick(h[1], hgt);
                 let t = view.texels[(y * n + x) as usize];
                 if t.flux == Vec3::ZERO {
                     continue;
                 }
                 out.push(RsmTexel {
-                    flux: t.flux * (s.stride * s.stride) as f32,
+                    flux: t.flux * (w * hgt) as f32,
                     ..t
                 });
             }

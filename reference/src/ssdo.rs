@@ -220,30 +220,48 @@ pub fn ssdo_raw_layers(
         let mut sum = Vec3::ZERO;
         for kv in &kernel {
             let w = frame.apply(*kv);
-            // The paper's test: the sample point at λR alone. Ray-marched (march_steps = M ≥ 1):
-            // M points along the whole direction out to R, the visibility V_R(ω) itself.
-            let (steps, length) = if s.march_steps == 0 {
-                (1, kv[3] * s.radius)
-            } else {
-                (s.march_steps, s.radius)
-            };
-            let blocked = (1..=steps).any(|m| {
-                let q = p + w * (length * m as f32 / steps as f32);
-                q.z < 0.0
-                    && match proj.pixel_index(proj.to_pixel(q)) {
-                        Some(idx) if g.covered(idx) => {
-                            g.depth[idx] < -q.z - bias
-                                && back
-                                    .is_none_or(|b| !b.covered(idx) || -q.z < b.depth[idx] + bias)
-                        }
-                        _ => false,
-                    }
-            });
-            if !blocked {
+            if blocker(g, back, &proj, s, p, w, kv[3], bias).is_none() {
                 sum += env.radiance(to_world * w);
             }
         }
         g.albedo[k] * sum / s.samples as f32
+    })
+}
+
+/// The pixel whose stored surface blocks the kernel direction w (distance fraction λ) at the
+/// view-space point p, or `None` when the direction is open. The paper's test (march_steps =
+/// 0) tests the sample point q = p + λR w alone; ray-marched (march_steps = M ≥ 1), the M
+/// points q_m = p + (m/M) R w, m = 1..M, along the whole direction out to R, and the first
+/// that is blocked names the pixel — an estimate of V_R(ω) itself. A point is blocked when
+/// the stored surface is in front of it, z_s < z_q − b, and, with a back layer, when it is not
+/// behind that surface's back, z_q < z_back + b. The direct pass and the indirect bounce share
+/// this test, so a sample that darkens the direct light is the one that sends the bounce.
+#[allow(clippy::too_many_arguments)]
+pub fn blocker(
+    g: &GBuffer,
+    back: Option<&GBuffer>,
+    proj: &Projection,
+    s: &SsdoSettings,
+    p: Vec3,
+    w: Vec3,
+    lambda: f32,
+    bias: f32,
+) -> Option<usize> {
+    let (steps, length) = if s.march_steps == 0 {
+        (1, lambda * s.radius)
+    } else {
+        (s.march_steps, s.radius)
+    };
+    (1..=steps).find_map(|m| {
+        let q = p + w * (length * m as f32 / steps as f32);
+        if q.z >= 0.0 {
+            return None;
+        }
+        let idx = proj.pixel_index(proj.to_pixel(q))?;
+        let blocked = g.covered(idx)
+            && g.depth[idx] < -q.z - bias
+            && back.is_none_or(|b| !b.covered(idx) || -q.z < b.depth[idx] + bias);
+        blocked.then_some(idx)
     })
 }
 
@@ -298,16 +316,19 @@ pub const MIN_DISTANCE: f32 = 0.1;
 
 /// SSDO's one indirect bounce before the blur (Ritschel et al. 2009, section 3.2).
 ///
-/// Every sample of the direct pass that is blocked marks the surface patch seen at its
-/// projected pixel as a small diffuse sender: position p_s and normal n_s from the G-buffer,
-/// outgoing radiance L_s from the direct-lit buffer `direct`, area A_s = π R² / N. Its
+/// Every sample of the direct pass that is blocked ([`blocker`], the same test, ray-marched
+/// when the direct pass is) marks the surface patch seen at the blocking pixel as a small
+/// diffuse sender: position p_s and normal n_s from the G-buffer, outgoing radiance L_s from
+/// the direct-lit buffer `direct` (whatever lit it: the environment through SSDO's direct
+/// pass, and the shadow-mapped lights where the caller adds them), area A_s = π R² / N. Its
 /// contribution to the receiver x (normal n) is that of a small patch,
 ///
-///   L_ind(x) = ρ/π Σ_{blocked k} L_s · A_s · max(0, n_s·(x − p_s)/d) · max(0, n·(p_s − x)/d) / d²,
+///   L_ind(x) = ρ/π Σ_{blocked k} L_s · A_s · max(0, n_s·(x − p_s)/d) · max(0, n·(p_s − x)/d) / max(d², d_min²),
 ///
-/// with d = |p_s − x| and d² clamped below at (0.1 R)² ([`MIN_DISTANCE`]). The matched truth is
-/// the ray-traced one-bounce light (`ssgi truth --quantity onebounce`), whose bounce surfaces
-/// are lit by the same sources (here: the environment through SSDO's direct pass).
+/// with d = |p_s − x| the true distance (the cosines are those of unit vectors) and only the
+/// inverse square clamped, at d_min = 0.1 R ([`MIN_DISTANCE`]): a sender closer than d_min
+/// gives cos·cos·A_s/d_min². A sender at d = 0 has no direction and gives nothing. The
+/// matched truth is the ray-traced one-bounce light (`ssgi truth --quantity onebounce`).
 pub fn ssdo_indirect_raw(
     g: &GBuffer,
     cam: &CameraMatrices,
@@ -326,26 +347,33 @@ pub fn ssdo_indirect_raw(
         let mut sum = Vec3::ZERO;
         for kv in &kernel {
             let w = frame.apply(*kv);
-            let q = p + w * (kv[3] * s.radius);
-            if q.z >= 0.0 {
-                continue;
-            }
-            let Some(idx) = proj.pixel_index(proj.to_pixel(q)) else {
-                continue;
-            };
-            if !g.covered(idx) || g.depth[idx] >= -q.z - bias {
+            let Some(idx) = blocker(g, None, &proj, s, p, w, kv[3], bias) else {
                 continue; // not blocked: no sender
-            }
-            let ps = g.position[idx];
-            let dv = p - ps;
-            let d2 = dv.length_squared().max(d2_min);
-            let d = d2.sqrt();
-            let cos_s = (g.normal[idx].dot(dv) / d).max(0.0);
-            let cos_r = (n.dot(-dv) / d).max(0.0);
-            sum += direct.value[idx] * (area * cos_s * cos_r / d2);
+            };
+            let f = sender_factor(p, n, g.position[idx], g.normal[idx], d2_min);
+            sum += direct.value[idx] * (area * f);
         }
         g.albedo[k] * std::f32::consts::FRAC_1_PI * sum
     })
+}
+
+/// The geometric factor of a sender at p_s (normal n_s) for the receiver at x (normal n),
+///
+///   F = max(0, n_s·(x − p_s)/d) · max(0, n·(p_s − x)/d) / max(d², d_min²),  d = |x − p_s|,
+///
+/// 0 for d = 0 (see [`ssdo_indirect_raw`]); `d2_min` is d_min².
+#[inline(always)]
+pub fn sender_factor(x: Vec3, n: Vec3, ps: Vec3, ns: Vec3, d2_min: f32) -> f32 {
+    let dv = x - ps;
+    let d2 = dv.length_squared();
+    if d2 == 0.0 {
+        return 0.0;
+    }
+    // Unit-vector cosines with the true distance; only the inverse square is clamped.
+    let d = d2.sqrt();
+    let cos_s = (ns.dot(dv) / d).max(0.0);
+    let cos_r = (n.dot(-dv) / d).max(0.0);
+    cos_s * cos_r / d2.max(d2_min)
 }
 
 /// SSDO's indirect bounce, blurred when the settings ask for it; `direct` is the direct-lit
@@ -363,4 +391,38 @@ pub fn ssdo_indirect(
     } else {
         raw
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A sender inside the clamp (d < d_min = 0.1 R) gives cos·cos / d_min², not the
+    /// cos·cos·d²/d_min⁴ that dividing the cosines by the clamped distance gave.
+    #[test]
+    fn a_sender_inside_the_clamp_gives_cos_cos_over_d_min_squared() {
+        let r = 0.5f32;
+        let d2_min = (MIN_DISTANCE * r).powi(2);
+        let (x, n) = (Vec3::ZERO, Vec3::Y);
+        let a = 0.6f32; // angle of the sender direction from the receiver's normal
+        for d in [0.01f32, 0.03, 0.049] {
+            let ps = Vec3::new(a.sin(), a.cos(), 0.0) * d;
+            // The sender faces the receiver: cos_s = 1, cos_r = cos a.
+            let ns = -ps.normalize();
+            let f = sender_factor(x, n, ps, ns, d2_min);
+            let expected = a.cos() / d2_min;
+            assert!(
+                (f - expected).abs() < 1e-4 * expected,
+                "d {d}: {f} vs {expected}"
+            );
+        }
+        // Outside the clamp it is the plain cos·cos/d².
+        let d = 0.2f32;
+        let ps = Vec3::new(a.sin(), a.cos(), 0.0) * d;
+        let f = sender_factor(x, n, ps, -ps.normalize(), d2_min);
+        assert!((f - a.cos() / (d * d)).abs() < 1e-4 * f);
+        // Coincident points have no direction, and senders facing away give nothing.
+        assert_eq!(sender_factor(x, n, x, Vec3::Y, d2_min), 0.0);
+        assert_eq!(sender_factor(x, n, ps, ps.normalize(), d2_min), 0.0);
+    }
 }

@@ -428,8 +428,8 @@ impl Technique {
             Technique::Ssdo(_) | Technique::SsdoTwoLayer(_) => {
                 TruthKind::DirectEnvironment { finite: true }
             }
-            // Its senders are lit by SSDO's direct pass (the environment), the truth's by the
-            // lights too: in scenes with lights the bounce of their light is missing.
+            // Its senders are lit by SSDO's direct pass (the environment) plus the
+            // shadow-mapped lights, the truth's by both with exact visibility.
             Technique::SsdoIndirect(..) => TruthKind::OneBounce,
             Technique::DirectLights(_) => TruthKind::DirectLights,
             // RSMs carry no visibility for the bounce and their senders are lit by the lights

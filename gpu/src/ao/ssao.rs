@@ -27,7 +27,7 @@ impl SsaoPass {
         timer: Option<&GpuTimer>,
     ) -> Result<AoRun> {
         let params = upload::uniform(ctx, "ssao_params", &s.params(cam));
-        let kernel = upload::storage(ctx, "ssao_kernel", &kernel(s.samples));
+        let kernel = upload::storage(ctx, "ssao_kernel", &kernel(s));
         let rotations = upload::storage(ctx, "ssao_rotations", &rotations());
         let blur = (s.blur && !raw_only).then_some(&s.blur_settings);
         self.0

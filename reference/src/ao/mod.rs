@@ -206,9 +206,9 @@ pub(crate) fn parse<T: std::str::FromStr>(name: &str, value: &str) -> crate::Res
 
 /// An unknown setting name: the error lists the known ones.
 pub(crate) fn unknown(technique: &str, key: &str, known: &[&str]) -> crate::Error {
-    crate::Error::Setting {
+    crate::Error::UnknownSetting {
         name: format!("{technique}.{key}"),
-        message: format!("unknown setting (known: {})", known.join(", ")),
+        known: known.iter().map(|k| k.to_string()).collect(),
     }
 }
 

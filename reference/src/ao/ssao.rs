@@ -18,6 +18,9 @@
 //! The sphere variant's kernel is symmetric (s and −s), so on an open plane exactly half its
 //! samples lie below the surface; accessibility is A = min(1, 2 · unoccluded / N), 1 on a plane.
 //! The hemisphere variant flips samples into the hemisphere of the normal: A = unoccluded / N.
+//! Its kernel has no ± pairs: reflection is linear, so a pair {s, −s} reflects to {v, −v},
+//! and flipping −v into the hemisphere lands it on v — N/2 distinct points, each tested twice.
+//! The hemisphere kernel is N independent points instead ([`kernel`], [`sample_offset`]).
 //!
 //! What it approximates: the fraction of a ball around p that is empty, a volumetric
 //! obscurance; its kernel density makes near occluders weigh more. The report compares it with
@@ -41,7 +44,7 @@ pub const MAX_SAMPLES: u32 = 256;
 pub struct SsaoSettings {
     /// Radius R of the sampling sphere, metres (default 0.5).
     pub radius: f32,
-    /// Samples per pixel, even (default 16).
+    /// Samples per pixel (default 16); even for the sphere variant, whose kernel is symmetric.
     pub samples: u32,
     /// Ignore occluders more than R in front of the point (default true).
     pub range_check: bool,
@@ -73,11 +76,11 @@ impl SsaoSettings {
     pub fn validate(&self) -> crate::Result<()> {
         positive("ssao.radius", self.radius)?;
         count("ssao.samples", self.samples, MAX_SAMPLES)?;
-        if !self.samples.is_multiple_of(2) {
+        if !self.hemisphere && !self.samples.is_multiple_of(2) {
             return Err(crate::Error::Setting {
                 name: "ssao.samples".into(),
                 message: format!(
-                    "must be even (the kernel is symmetric), got {}",
+                    "must be even (the sphere kernel is symmetric), got {}",
                     self.samples
                 ),
             });
@@ -103,25 +106,42 @@ impl SsaoSettings {
     }
 }
 
-/// The kernel: N/2 points in the unit ball with length 0.1 + 0.9 (k / (N/2))² (denser near
-/// the centre), and their negations.
-pub fn kernel(samples: u32) -> Vec<[f32; 4]> {
-    let half = samples / 2;
-    let mut k: Vec<[f32; 4]> = (0..half)
+/// The kernel of the settings' variant. Sphere: M = N/2 points in the unit ball, then their
+/// negations (so that an open plane has exactly half its samples below it). Hemisphere: M = N
+/// points and no negations, since a ± pair would fold onto one point (see the module docs).
+/// Point k has a uniform direction and length 0.1 + 0.9 (k / M)² (denser near the centre).
+pub fn kernel(s: &SsaoSettings) -> Vec<[f32; 4]> {
+    let m = if s.hemisphere {
+        s.samples
+    } else {
+        s.samples / 2
+    };
+    let mut k: Vec<[f32; 4]> = (0..m)
         .map(|i| {
             let h = pcg4d([i, 0, 0, 0x55a0]);
             // A uniform direction: z = 2u − 1, φ = 2π v.
             let z = 2.0 * unit_float(h[0]) - 1.0;
             let phi = std::f32::consts::TAU * unit_float(h[1]);
             let r = (1.0 - z * z).max(0.0).sqrt();
-            let t = i as f32 / half as f32;
+            let t = i as f32 / m as f32;
             let len = 0.1 + 0.9 * t * t;
             [r * phi.cos() * len, r * phi.sin() * len, z * len, 0.0]
         })
         .collect();
-    let negated: Vec<[f32; 4]> = k.iter().map(|s| [-s[0], -s[1], -s[2], 0.0]).collect();
-    k.extend(negated);
+    if !s.hemisphere {
+        let negated: Vec<[f32; 4]> = k.iter().map(|s| [-s[0], -s[1], -s[2], 0.0]).collect();
+        k.extend(negated);
+    }
     k
+}
+
+/// The offset of kernel point s₀ (unit-ball units) at a pixel whose reflection plane has
+/// normal r and whose surface normal is n: v = s₀ − 2 (s₀·r) r, flipped to −v when the
+/// hemisphere variant finds it below the surface.
+#[inline(always)]
+pub fn sample_offset(s0: Vec3, r: Vec3, n: Vec3, hemisphere: bool) -> Vec3 {
+    let v = s0 - r * (2.0 * s0.dot(r));
+    if hemisphere && v.dot(n) < 0.0 { -v } else { v }
 }
 
 /// The 16 reflection planes' unit normals, one per tile pattern.
@@ -140,7 +160,7 @@ pub fn rotations() -> Vec<[f32; 4]> {
 /// SSAO before the blur.
 pub fn ssao_raw(g: &GBuffer, cam: &CameraMatrices, s: &SsaoSettings) -> AoImage {
     let proj = Projection::new(cam);
-    let kernel: Vec<Vec3> = kernel(s.samples)
+    let kernel: Vec<Vec3> = kernel(s)
         .iter()
         .map(|v| Vec3::new(v[0], v[1], v[2]))
         .collect();
@@ -154,12 +174,7 @@ pub fn ssao_raw(g: &GBuffer, cam: &CameraMatrices, s: &SsaoSettings) -> AoImage 
         let bias = s.bias + proj.depth_slope(p, n);
         let mut open = 0u32;
         for &s0 in &kernel {
-            // Reflect about the plane with normal r: s − 2 (s·r) r.
-            let mut v = s0 - r * (2.0 * s0.dot(r));
-            if s.hemisphere && v.dot(n) < 0.0 {
-                v = -v;
-            }
-            let q = p + v * s.radius;
+            let q = p + sample_offset(s0, r, n, s.hemisphere) * s.radius;
             let occluded = q.z < 0.0
                 && match proj.pixel_index(proj.to_pixel(q)) {
                     Some(idx) if g.covered(idx) => {
@@ -190,4 +205,56 @@ pub fn ssao(g: &GBuffer, cam: &CameraMatrices, s: &SsaoSettings) -> crate::Resul
     } else {
         raw
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The sample points of one pixel, for every reflection plane and a few normals.
+    fn distinct_points(s: &SsaoSettings) -> Vec<usize> {
+        let kernel = kernel(s);
+        let mut counts = Vec::new();
+        for r in rotations() {
+            let r = Vec3::new(r[0], r[1], r[2]);
+            for n in [Vec3::Z, Vec3::new(0.3, -0.5, 0.81).normalize(), -Vec3::X] {
+                let mut pts: Vec<Vec3> = kernel
+                    .iter()
+                    .map(|k| sample_offset(Vec3::new(k[0], k[1], k[2]), r, n, s.hemisphere))
+                    .collect();
+                pts.sort_by(|a, b| a.to_array().partial_cmp(&b.to_array()).unwrap());
+                pts.dedup_by(|a, b| (*a - *b).length() < 1e-5);
+                counts.push(pts.len());
+            }
+        }
+        counts
+    }
+
+    #[test]
+    fn hemisphere_variant_tests_n_distinct_points() {
+        for samples in [8, 16, 17, 32] {
+            let s = SsaoSettings {
+                samples,
+                hemisphere: true,
+                ..SsaoSettings::default()
+            };
+            assert!(
+                distinct_points(&s).iter().all(|&c| c == samples as usize),
+                "{samples}: {:?}",
+                distinct_points(&s)
+            );
+        }
+    }
+
+    #[test]
+    fn sphere_variant_keeps_its_symmetric_kernel() {
+        let s = SsaoSettings::default();
+        let k = kernel(&s);
+        let half = k.len() / 2;
+        assert_eq!(k.len(), s.samples as usize);
+        for i in 0..half {
+            assert_eq!(k[i + half], [-k[i][0], -k[i][1], -k[i][2], 0.0]);
+        }
+        assert!(distinct_points(&s).iter().all(|&c| c == s.samples as usize));
+    }
 }

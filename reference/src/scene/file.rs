@@ -283,29 +283,76 @@ impl SceneFile {
         }
     }
 
-    /// The technique tables of the scene file: every top-level key that is not part of the
-    /// scene itself must be a table named after a technique; anything else is most likely a typo.
+    /// The technique tables of the scene file. Every top-level key that is not part of the
+    /// scene itself must be a table named after a technique ([`super::settings::TABLES`]),
+    /// and every key in it one that a technique of that table knows, with a value it can
+    /// parse: anything else is most likely a typo, and an error naming its line.
     pub fn settings(at: &Located) -> Result<toml::Table> {
-        let table: toml::Table =
-            at.text
-                .parse()
-                .map_err(|e: toml::de::Error| Error::SceneSyntax {
-                    path: at.path.to_path_buf(),
-                    message: e.to_string(),
-                })?;
+        let syntax = |e: toml::de::Error| Error::SceneSyntax {
+            path: at.path.to_path_buf(),
+            message: e.to_string().trim_end().to_string(),
+        };
+        let table: toml::Table = at.text.parse().map_err(syntax)?;
+        // The same text with spans, for the lines of the keys.
+        let spanned = toml::de::DeTable::parse(at.text).map_err(syntax)?;
+        let span_of = |path: &[&str]| -> std::ops::Range<usize> {
+            let mut t = spanned.get_ref();
+            let mut span = 0..0;
+            for (depth, name) in path.iter().enumerate() {
+                let Some((k, v)) = t.iter().find(|(k, _)| k.get_ref().as_ref() == *name) else {
+                    break;
+                };
+                span = k.span();
+                match v.get_ref() {
+                    toml::de::DeValue::Table(inner) if depth + 1 < path.len() => t = inner,
+                    _ => break,
+                }
+            }
+            span
+        };
+        let valid_tables = || {
+            let mut v: Vec<String> = ["mesh", "[camera]", "[image]", "[[lights]]", "[environment]"]
+                .iter()
+                .map(|s| s.to_string())
+                .collect();
+            v.extend(super::settings::TABLES.iter().map(|t| format!("[{t}]")));
+            v.join(", ")
+        };
         let mut settings = toml::Table::new();
         for (key, value) in table {
             if KNOWN_KEYS.contains(&key.as_str()) {
                 continue;
             }
-            if !value.is_table() {
-                return Err(Error::SceneField {
-                    path: at.path.to_path_buf(),
-                    field: key,
-                    message: "unknown top-level key (expected mesh, [camera], [image], \
-                              [[lights]], [environment] or a technique table)"
-                        .into(),
-                });
+            let toml::Value::Table(entries) = &value else {
+                return Err(at.field_at(
+                    span_of(&[&key]),
+                    &key,
+                    format!("unknown top-level key (valid: {})", valid_tables()),
+                ));
+            };
+            if !super::settings::TABLES.contains(&key.as_str()) {
+                return Err(at.field_at(
+                    span_of(&[&key]),
+                    &format!("[{key}]"),
+                    format!("unknown table (valid: {})", valid_tables()),
+                ));
+            }
+            for (k, v) in entries {
+                // Values reach the techniques as text, as `--set` gives them.
+                let text = match v {
+                    toml::Value::String(s) => s.clone(),
+                    other => other.to_string(),
+                };
+                super::settings::check(&key, k, &text).map_err(|e| {
+                    let message = match &e {
+                        Error::Setting { message, .. } => message.clone(),
+                        Error::UnknownSetting { known, .. } => {
+                            format!("unknown setting (valid in [{key}]: {})", known.join(", "))
+                        }
+                        other => other.to_string(),
+                    };
+                    at.field_at(span_of(&[&key, k]), &format!("{key}.{k}"), message)
+                })?;
             }
             settings.insert(key, value);
         }

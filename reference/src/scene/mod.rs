@@ -4,6 +4,7 @@
 pub mod environment;
 mod file;
 pub mod obj;
+pub mod settings;
 
 use std::path::{Path, PathBuf};
 
@@ -101,11 +102,12 @@ impl Scene {
     pub fn load(path: &Path) -> Result<Scene> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
         let at = Located { path, text: &text };
+        // The tables first: a misspelt `[camra]` is named as such, not as a missing [camera].
+        let settings = SceneFile::settings(&at)?;
         let parsed: SceneFile = toml::from_str(&text).map_err(|e| Error::SceneSyntax {
             path: path.to_path_buf(),
             message: e.to_string().trim_end().to_string(),
         })?;
-        let settings = SceneFile::settings(&at)?;
         let camera = parsed.camera(&at)?;
         let (width, height) = parsed.resolution(&at)?;
         let lights = parsed.lights(&at)?;
