@@ -187,6 +187,111 @@ fn point_and_spot_lights_are_exact_and_shadowed() {
     assert_eq!(m, glam::Vec3::ZERO);
 }
 
+/// A spot light aimed straight down with a 60° cone (half angle 30°) at height H: inside the
+/// cone L_d = ρ/π · I cos θ / d², the point light's answer; outside it, nothing (a hard edge).
+/// A directional light of irradiance E₀ travelling along w: L_d = ρ/π · E₀ · max(0, −n·w) at
+/// every floor point, whatever its position.
+#[test]
+fn spot_and_directional_lights_have_closed_forms() {
+    let (i_w, h) = (10.0f32, 2.0f32);
+    let spot = format!(
+        "[[lights]]\nkind = \"spot\"\nposition = [0.0, {h}, 0.0]\ndirection = [0.0, -1.0, 0.0]\ncone_degrees = 60.0\nintensity = [{i_w}, {i_w}, {i_w}]\n"
+    );
+    let scene = scene_with(
+        "light_spot_cone",
+        "plane",
+        &spot,
+        &[floor()],
+        [0.0, 3.0, 4.0],
+        [0.0, 0.0, 0.0],
+    );
+    let cam = scene.matrices().unwrap();
+    let g = GBuffer::rasterize(&scene.mesh, &cam);
+    let tracer = Tracer::build(&scene.mesh);
+    let half_angle = 30.0f32.to_radians();
+    let (mut inside, mut outside) = (0, 0);
+    for j in (0..64).step_by(3) {
+        for i in (0..64).step_by(3) {
+            let k = (j * 64 + i) as usize;
+            if !g.covered(k) {
+                continue;
+            }
+            let x = cam.to_world_point(g.position[k]);
+            let d = glam::Vec3::new(0.0, h, 0.0) - x;
+            let cos = d.y / d.length();
+            // Leave out the cone's edge, where f32 rounding of the two sides may differ.
+            if (cos.acos() - half_angle).abs() < 1e-3 {
+                continue;
+            }
+            let want = if cos.acos() <= half_angle {
+                inside += 1;
+                0.8 / std::f32::consts::PI * i_w * cos / d.length_squared()
+            } else {
+                outside += 1;
+                0.0
+            };
+            let (m, _) = direct_pixel(
+                &scene,
+                &tracer,
+                &g,
+                &cam,
+                &settings(1),
+                DirectSources::All,
+                i,
+                j,
+            )
+            .unwrap();
+            assert!(
+                (m.x - want).abs() <= 1e-5 * want.max(1e-6),
+                "spot ({i}, {j}) at {x}: {} vs {want}",
+                m.x
+            );
+        }
+    }
+    assert!(
+        inside > 20 && outside > 20,
+        "{inside} pixels inside the cone, {outside} outside"
+    );
+
+    let w = glam::Vec3::new(0.3, -1.0, 0.2).normalize();
+    let e0 = 2.5f32;
+    let sun = format!(
+        "[[lights]]\nkind = \"directional\"\ndirection = [{}, {}, {}]\nintensity = [{e0}, {e0}, {e0}]\n",
+        w.x, w.y, w.z
+    );
+    let scene = scene_with(
+        "light_directional",
+        "plane",
+        &sun,
+        &[floor()],
+        [0.0, 1.0, 3.0],
+        [0.0, 0.0, 0.0],
+    );
+    let cam = scene.matrices().unwrap();
+    let g = GBuffer::rasterize(&scene.mesh, &cam);
+    let tracer = Tracer::build(&scene.mesh);
+    // The file's direction is normalised on load as w is here.
+    let want = 0.8 / std::f32::consts::PI * e0 * (-w.y);
+    for (i, j) in [(32, 32), (10, 50), (50, 20), (3, 60)] {
+        let (m, _) = direct_pixel(
+            &scene,
+            &tracer,
+            &g,
+            &cam,
+            &settings(1),
+            DirectSources::All,
+            i,
+            j,
+        )
+        .unwrap();
+        assert!(
+            (m.x - want).abs() <= 1e-5 * want,
+            "directional ({i}, {j}): {} vs {want}",
+            m.x
+        );
+    }
+}
+
 #[test]
 fn floor_under_a_ceiling_lit_by_a_point_light() {
     // Ceiling at height H, a point light of intensity I at H − d, floor point x right below.

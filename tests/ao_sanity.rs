@@ -70,6 +70,11 @@ fn open_plane_is_unoccluded() {
             lo >= 1.0 - tol,
             "{name}: open plane has accessibility {lo} somewhere"
         );
+        // And never more than 1: accessibility is a fraction.
+        assert!(
+            hi <= 1.0 + tol,
+            "{name}: open plane has accessibility {hi} somewhere"
+        );
     }
 }
 
@@ -82,7 +87,15 @@ struct Corner {
 
 impl Corner {
     fn new() -> Corner {
-        let scene = common::shipped("corner", 128, 128);
+        Corner::seen_from(None)
+    }
+
+    /// The corner seen from another eye (the same target), or the scene's own.
+    fn seen_from(eye: Option<glam::Vec3>) -> Corner {
+        let mut scene = common::shipped("corner", 128, 128);
+        if let Some(eye) = eye {
+            scene.camera.eye = eye;
+        }
         let cam = scene.matrices().unwrap();
         let g = GBuffer::rasterize(&scene.mesh, &cam);
         let tracer = Tracer::build(&scene.mesh);
@@ -278,3 +291,49 @@ fn slab_floor_out_of_reach_is_unoccluded_and_in_reach_is_missed() {
         );
     }
 }
+
+/// HBAO measures elevations from the tangent plane along screen-space directions; that is the
+/// paper's integral only where the normal faces the camera (see `ao::hbao`). Measured here:
+/// its bias against its matched truth (uniform weight, quadratic falloff) on the corner's
+/// floor band, 0.1–0.2 m from the wall, with no angle bias and no blur, as the camera's
+/// elevation above the floor changes (eye (0, h, 2.5), target (0, 0, 0.5)). The truth is
+/// the same floor points' whatever the view; what moves is HBAO's frame.
+#[test]
+fn hbao_bias_on_a_tilted_floor_depends_on_the_view() {
+    let s = HbaoSettings {
+        angle_bias: 0.0,
+        blur: false,
+        directions: 16,
+        steps: 12,
+        ..Default::default()
+    };
+    let mut biases = Vec::new();
+    for h in [0.6f32, 1.2, 2.4] {
+        let c = Corner::seen_from(Some(glam::Vec3::new(0.0, h, 2.5)));
+        let band = c.band(0.1, 0.2);
+        assert!(band.len() > 30, "h {h}: {} pixels", band.len());
+        let truth = c.truth(&band, AoWeight::Uniform, AoFalloff::Quadratic);
+        let (mean, _, _) = mean_over(&hbao(&c.g, &c.cam, &s).unwrap(), band.iter().copied());
+        // The angle between the floor's normal and the direction to the eye at the band.
+        let to_eye = (glam::Vec3::new(0.0, h, 2.5) - glam::Vec3::new(0.0, 0.0, 0.15)).normalize();
+        let tilt = to_eye.dot(glam::Vec3::Y).acos().to_degrees();
+        eprintln!(
+            "eye height {h}: floor tilted {tilt:.0}° from the view; truth {truth:.4}, hbao {mean:.4}, bias {:+.4}",
+            mean - truth
+        );
+        biases.push(mean - truth);
+    }
+    // Pinned to the measured values (±0.003) so that a change of the estimator shows.
+    let measured = [
+        MEASURED_HBAO_TILT[0],
+        MEASURED_HBAO_TILT[1],
+        MEASURED_HBAO_TILT[2],
+    ];
+    for (b, m) in biases.iter().zip(measured) {
+        assert!((b - m).abs() < 0.003, "bias {b:+.4}, measured {m:+.4}");
+    }
+}
+
+/// HBAO's bias on the corner band for eye heights 0.6, 1.2 and 2.4 m (floor tilted 76°, 63°
+/// and 44° from the view; truths 0.7741, 0.7456, 0.7558 over each view's band pixels).
+const MEASURED_HBAO_TILT: [f64; 3] = [0.0163, 0.0417, 0.0460];

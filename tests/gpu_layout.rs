@@ -28,6 +28,17 @@ fn layout_matches<T: GpuParams>(source: &str) -> Result<(), String> {
             T::WGSL_NAME
         ));
     }
+    // Same offsets and sizes can still hide a u32 read as f32: compare the types too.
+    let (wgsl_types, rust_types) = (
+        shaders::struct_member_types(source, T::WGSL_NAME)?,
+        T::field_types(),
+    );
+    if wgsl_types != rust_types {
+        return Err(format!(
+            "{}: WGSL member types {wgsl_types:?}, Rust field types {rust_types:?}",
+            T::WGSL_NAME
+        ));
+    }
     Ok(())
 }
 
@@ -74,6 +85,11 @@ fn a_layout_drift_is_caught() {
     ]
     .concat();
     assert!(layout_matches::<CameraParams>(&source).is_err());
+    // A u32 that became an f32 keeps every offset and the size: the types catch it.
+    let retyped = shaders::hash().replace("    pad1: u32,", "    pad1: f32,");
+    assert_ne!(retyped, shaders::hash());
+    let err = layout_matches::<HashParams>(&retyped).unwrap_err();
+    assert!(err.contains("types"), "{err}");
 }
 
 #[test]

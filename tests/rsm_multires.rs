@@ -68,7 +68,12 @@ fn one_level_is_the_full_resolution_splat_and_the_pyramid_stays_close() {
             "{a} vs {b}"
         );
     }
-    let (pyramid, count) = multires(&g, &cam, &views, &sh, &MultiresSettings::default());
+    // The pyramid against the full splat of the same VPLs, averaged over 8 independent draws
+    // (common::independent_draws): one draw's error is dominated by the VPL that lands next
+    // to a receiver (a 1/d² spike the full splat keeps and a patch averages away).
+    let draws = common::independent_draws(&views, 8);
+    let full = shoot(&g, &cam, &draws, &sh);
+    let (pyramid, count) = multires(&g, &cam, &draws, &sh, &MultiresSettings::default());
     let c = compare(&full.to_image(), &pyramid.to_image()).unwrap();
     let mean = full.value.iter().map(|v| v.x as f64).sum::<f64>() / g.coverage_count() as f64;
     let fraction = count as f64 / g.coverage_count() as f64;
@@ -79,8 +84,9 @@ fn one_level_is_the_full_resolution_splat_and_the_pyramid_stays_close() {
         c.rmse,
         c.bias
     );
-    // Measured: 17.9 % of the pixels as patches, RMSE 0.0092 (18 % of the mean: the full
-    // splat's VPL spikes next to walls are averaged over patches), bias +0.0002.
+    // Measured: 17.9 % of the pixels as patches, RMSE 0.0099 over 8 draws (20 % of the mean:
+    // the full splat's VPL spikes next to walls are averaged over patches), bias +0.0001;
+    // without the depth/normal refinement 0.0467.
     assert!(fraction < 0.35, "{fraction}");
     assert!(c.rmse < 0.25 * mean, "{c:?}");
     assert!(c.bias.abs() < 0.03 * mean, "{c:?}");
@@ -91,7 +97,7 @@ fn one_level_is_the_full_resolution_splat_and_the_pyramid_stays_close() {
         normal_threshold: -1.0,
         ..Default::default()
     };
-    let (blocky, _) = multires(&g, &cam, &views, &sh, &coarse);
+    let (blocky, _) = multires(&g, &cam, &draws, &sh, &coarse);
     let cb = compare(&full.to_image(), &blocky.to_image()).unwrap();
     eprintln!("without depth/normal refinement: RMSE {:.4}", cb.rmse);
     assert!(cb.rmse > 1.5 * c.rmse, "{cb:?}");

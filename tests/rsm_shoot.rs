@@ -55,14 +55,7 @@ fn the_cutoff_removes_light_and_strided_vpls_are_unbiased() {
     // of K = 32 independent draws: K copies of the maps with Φ/K (the view index enters the
     // selection's hash, so each copy draws anew).
     const K: usize = 32;
-    let copies: Vec<RsmView> = (0..K)
-        .flat_map(|_| views.iter().cloned())
-        .map(|mut v| {
-            v.texels.iter_mut().for_each(|t| t.flux /= K as f32);
-            v
-        })
-        .collect();
-    let averaged = shoot(&g, &cam, &copies, &no_cutoff);
+    let averaged = shoot(&g, &cam, &common::independent_draws(&views, K), &no_cutoff);
     let one = compare(&full, &none.to_image()).unwrap();
     let c = compare(&full, &averaged.to_image()).unwrap();
     eprintln!(

@@ -198,3 +198,46 @@ pub fn struct_layout(source: &str, name: &str) -> Result<(u32, Vec<(String, u32)
     }
     Err(format!("no struct {name} in the module"))
 }
+
+/// The types of the WGSL struct `name`'s members as WGSL writes them (`f32`, `vec4<u32>`,
+/// `mat4x4<f32>`, `array<vec4<u32>, 11>`), from naga's IR.
+pub fn struct_member_types(source: &str, name: &str) -> Result<Vec<String>, String> {
+    let (module, _) = reflect(source)?;
+    fn scalar(s: naga::Scalar) -> String {
+        let kind = match s.kind {
+            naga::ScalarKind::Float => "f",
+            naga::ScalarKind::Uint => "u",
+            naga::ScalarKind::Sint => "i",
+            naga::ScalarKind::Bool => return "bool".into(),
+            _ => "?",
+        };
+        format!("{kind}{}", 8 * s.width)
+    }
+    fn name_of(module: &naga::Module, ty: naga::Handle<naga::Type>) -> String {
+        match &module.types[ty].inner {
+            naga::TypeInner::Scalar(s) => scalar(*s),
+            naga::TypeInner::Vector { size, scalar: s } => {
+                format!("vec{}<{}>", *size as u8, scalar(*s))
+            }
+            naga::TypeInner::Matrix {
+                columns,
+                rows,
+                scalar: s,
+            } => format!("mat{}x{}<{}>", *columns as u8, *rows as u8, scalar(*s)),
+            naga::TypeInner::Array {
+                base,
+                size: naga::ArraySize::Constant(n),
+                ..
+            } => format!("array<{}, {n}>", name_of(module, *base)),
+            other => format!("{other:?}"),
+        }
+    }
+    for (_, ty) in module.types.iter() {
+        if ty.name.as_deref() == Some(name)
+            && let naga::TypeInner::Struct { members, .. } = &ty.inner
+        {
+            return Ok(members.iter().map(|m| name_of(&module, m.ty)).collect());
+        }
+    }
+    Err(format!("no struct {name} in the module"))
+}

@@ -12,6 +12,31 @@ pub trait GpuParams: bytemuck::Pod {
     const WGSL_NAME: &'static str;
     /// (field name, byte offset) in declaration order.
     fn field_offsets() -> Vec<(&'static str, usize)>;
+    /// Each field's type as WGSL names it (`f32`, `vec4<u32>`, `mat4x4<f32>`,
+    /// `array<vec4<u32>, 11>`), in declaration order: see [`wgsl_type`].
+    fn field_types() -> Vec<String>;
+}
+
+/// The WGSL type a field of Rust type `rust` (as written: `u32`, `[f32; 4]`, `[[f32; 4]; 4]`,
+/// `[[u32; 4]; 11]`) is uploaded as: scalars as themselves, `[T; 4]` as `vec4<T>`, four
+/// columns of f32 as `mat4x4<f32>`, and other arrays of `[T; 4]` as `array<vec4<T>, N>`.
+pub fn wgsl_type(rust: &str) -> String {
+    let t: String = rust.chars().filter(|c| !c.is_whitespace()).collect();
+    match t.as_str() {
+        "f32" | "u32" | "i32" => t,
+        "[[f32;4];4]" => "mat4x4<f32>".into(),
+        _ => {
+            let inner = t
+                .strip_prefix('[')
+                .and_then(|r| r.strip_suffix(']'))
+                .and_then(|r| r.rsplit_once(';'));
+            match inner {
+                Some((elem, "4")) if !elem.starts_with('[') => format!("vec4<{elem}>"),
+                Some((elem, n)) => format!("array<{}, {n}>", wgsl_type(elem)),
+                None => format!("unsupported Rust type {rust}"),
+            }
+        }
+    }
 }
 
 /// Declare a parameter block: the struct, its derives and its [`GpuParams`] impl.
@@ -28,6 +53,9 @@ macro_rules! gpu_params {
             const WGSL_NAME: &'static str = stringify!($name);
             fn field_offsets() -> Vec<(&'static str, usize)> {
                 vec![$((stringify!($field), core::mem::offset_of!($name, $field)),)*]
+            }
+            fn field_types() -> Vec<String> {
+                vec![$(wgsl_type(stringify!($ty)),)*]
             }
         }
     };

@@ -54,3 +54,19 @@ pub fn quads_obj(quads: &[[[f32; 3]; 4]]) -> String {
     }
     s
 }
+
+/// K copies of RSM views with Φ/K each: the view index enters the VPL selection's hash, so
+/// shooting or splatting the copies averages K independent draws of the VPLs (the few VPLs
+/// next to a receiver, whose 1/d² dominates one draw, weigh 1/K each).
+pub fn independent_draws(
+    views: &[ssgi::reference::rsm::RsmView],
+    k: usize,
+) -> Vec<ssgi::reference::rsm::RsmView> {
+    (0..k)
+        .flat_map(|_| views.iter().cloned())
+        .map(|mut v| {
+            v.texels.iter_mut().for_each(|t| t.flux /= k as f32);
+            v
+        })
+        .collect()
+}

@@ -22,6 +22,14 @@ pub struct Tolerance {
 
 impl Tolerance {
     pub fn check(&self, d: &Diff) -> Result<(), String> {
+        // Two empty images agree on every pixel they compare: a test that compares nothing
+        // proves nothing.
+        if d.compared == 0 {
+            return Err(format!(
+                "no pixel was compared ({} pixels, none covered in both)",
+                d.pixels
+            ));
+        }
         let cov = d.coverage_mismatch as f64 / d.pixels.max(1) as f64;
         if cov > self.coverage_fraction {
             return Err(format!(

@@ -26,6 +26,7 @@ use ssgi_reference::rsm_lowres::{LowResSettings, gather_interpolated};
 use ssgi_reference::rsm_multires::{MultiresSettings, multires};
 use ssgi_reference::rsm_shoot::{ShootSettings, shoot};
 use ssgi_reference::scene::Scene;
+use ssgi_reference::scene::settings::{SetError, split_set};
 use ssgi_reference::shadow::{ShadowSettings, direct_lights, render_shadow_maps};
 use ssgi_reference::ssdo::{ColorImage, SsdoSettings, ssdo, ssdo_indirect, ssdo_layers};
 use ssgi_reference::truth::ao::{AoFalloff, AoWeight};
@@ -294,17 +295,15 @@ impl Technique {
             }
         }
         for set in sets {
-            let Some((key, value)) = set.split_once('=') else {
-                bail!("--set {set}: expected key=value, e.g. --set {table}.radius=0.3");
-            };
-            let key = key.trim();
-            let key = match key.split_once('.') {
-                Some((prefix, rest)) if prefix == table => rest,
-                Some((prefix, _)) => bail!(
+            let (key, value) = match split_set(table, set) {
+                Ok(kv) => kv,
+                Err(SetError::NoEquals) => {
+                    bail!("--set {set}: expected key=value, e.g. --set {table}.radius=0.3")
+                }
+                Err(SetError::OtherTable(prefix)) => bail!(
                     "--set {set}: `{prefix}` is not the {} technique's table `{table}`",
                     name.as_str()
                 ),
-                None => key,
             };
             t.set(key, value).with_context(|| format!("--set {set}"))?;
         }

@@ -14,11 +14,22 @@
 //! `--weight uniform --falloff quadratic`.
 //!
 //! The paper measures both the horizon h and the tangent t from the view plane and integrates
-//! from t to h (sin h − sin t); measuring from the tangent plane instead (as NVIDIA's later
-//! HBAO+ does) is the same integral in a rotated frame, and it stays exact where the paper's
-//! form is not: the samples are read at pixel centres, up to half a pixel off the marched line,
-//! so on a surface seen at a grazing angle their view-plane elevation differs from the
-//! tangent's along θ and an open plane would occlude itself. Here a plane gives n·D = 0: A = 1.
+//! from t to h (sin h − sin t); here elevations are measured from the tangent plane instead
+//! (as NVIDIA's later HBAO+ does), which keeps an open plane exact where the paper's form is
+//! not: the samples are read at pixel centres, up to half a pixel off the marched line, so on
+//! a surface seen at a grazing angle their view-plane elevation differs from the tangent's
+//! along θ and a plane would occlude itself. Here a plane gives n·D = 0: A = 1.
+//!
+//! It is not the hemisphere integral in a rotated frame, though. The directions θ are evenly
+//! spaced on the screen, and the slices they cut through the hemisphere are the planes
+//! through the view vector, not planes through n; the sum over θ is the integral over solid
+//! angle only where n faces the camera; on a tilted surface the estimate depends on the
+//! view. Measured
+//! (`tests/ao_sanity.rs`, `hbao_bias_on_a_tilted_floor_depends_on_the_view`; corner scene,
+//! floor 0.1–0.2 m from the wall, R = 0.5 m, 16 directions × 12 steps, no angle bias, no
+//! blur): against the matched truth the bias is +0.016, +0.042 and +0.046 with the floor
+//! tilted 76°, 63° and 44° from the view — a view-dependent error of up to 0.03 in
+//! accessibility, on top of what the angle bias and the missed horizons add.
 
 use std::f32::consts::{FRAC_PI_2, TAU};
 

@@ -65,6 +65,27 @@ pub fn check(table: &str, key: &str, value: &str) -> crate::Result<()> {
     }
 }
 
+/// What is wrong with a `--set` argument.
+#[derive(Debug, PartialEq, Eq)]
+pub enum SetError<'a> {
+    /// No `=` in it.
+    NoEquals,
+    /// `other.key=value` where `other` is not the technique's table.
+    OtherTable(&'a str),
+}
+
+/// Split `--set key=value` or `--set table.key=value` for a technique whose table is
+/// `table` into (key, value), the key trimmed; the value is checked by the technique.
+pub fn split_set<'a>(table: &str, set: &'a str) -> Result<(&'a str, &'a str), SetError<'a>> {
+    let (key, value) = set.split_once('=').ok_or(SetError::NoEquals)?;
+    let key = key.trim();
+    match key.split_once('.') {
+        Some((prefix, rest)) if prefix == table => Ok((rest, value)),
+        Some((prefix, _)) => Err(SetError::OtherTable(prefix)),
+        None => Ok((key, value)),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -92,5 +113,19 @@ mod tests {
         assert_eq!(e.matches("normal_threshold").count(), 1, "{e}");
         assert!(check("ssao", "radius", "0.3").is_ok());
         assert!(check("ssao", "blur_depth", "0.1").is_ok());
+    }
+
+    #[test]
+    fn set_arguments_split_into_key_and_value() {
+        assert_eq!(split_set("ssao", "radius=0.3"), Ok(("radius", "0.3")));
+        assert_eq!(
+            split_set("ssao", " ssao.radius =0.3"),
+            Ok(("radius", "0.3"))
+        );
+        assert_eq!(
+            split_set("ssao", "hbao.radius=1"),
+            Err(SetError::OtherTable("hbao"))
+        );
+        assert_eq!(split_set("ssao", "radius"), Err(SetError::NoEquals));
     }
 }
