@@ -652,10 +652,22 @@ fn bench_quick_json() {
     assert!(out.is_file());
 }
 
+/// The floor and wall of [`floor_scene`] under a grey sky and a spot light, so that the
+/// light techniques have light to compare (the plain floor has none).
+fn lit_floor_scene(dir: &Path) -> PathBuf {
+    let path = floor_scene(dir);
+    let mut text = std::fs::read_to_string(&path).unwrap();
+    text += "[environment]\nkind = \"constant\"\nradiance = [0.5, 0.5, 0.5]\n\
+             [[lights]]\nkind = \"spot\"\nposition = [1.0, 1.8, 0.5]\ndirection = [-0.3, -1.0, -0.4]\n\
+             cone_degrees = 80.0\nintensity = [3.0, 3.0, 3.0]\n";
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
 #[test]
 fn render_every_technique_on_cpu_and_gpu() {
     let dir = tmp_dir("cli_render");
-    let scene = floor_scene(&dir);
+    let scene = lit_floor_scene(&dir);
     let s = scene.to_str().unwrap();
     for t in [
         "ssao",
@@ -707,11 +719,32 @@ fn render_every_technique_on_cpu_and_gpu() {
             "--json",
         ]);
         let v: serde_json::Value = serde_json::from_str(&json).unwrap();
-        assert!(
-            v["max_abs"].as_f64().unwrap() < 0.3 && v["rmse"].as_f64().unwrap() < 0.01,
-            "{t}: {json}"
-        );
+        let mean = mean_of(&img, quantity);
+        eprintln!("{t}: mean {mean:.4}, GPU vs CPU {json}");
+        // Something to compare: light on the floor (AO ≈ 1 there; the bounce is faint).
+        assert!(mean > 1e-3, "{t}: mean {mean}");
+        // The GPU pipeline (its own G-buffer) against the CPU's, relative to the image's mean:
+        // measured on lavapipe, GTAO max 1.5e-4 and RMSE 2.3e-5 (mean 0.97), every other
+        // technique within 6e-7 (SSAO and SSDO bit-identical). Bounds: max 1e-3 and RMSE
+        // 1e-4 of the mean (GTAO's within 7× and 4×), far below a 2 % change of the light.
+        let (max_abs, rmse) = (v["max_abs"].as_f64().unwrap(), v["rmse"].as_f64().unwrap());
+        assert!(max_abs < 1e-3 * mean && rmse < 1e-4 * mean, "{t}: {json}");
     }
+}
+
+/// Mean of a channel over the covered pixels.
+fn mean_of(img: &ssgi::reference::image::Image, channel: &str) -> f64 {
+    let (v, a) = (
+        img.f32_channel(channel).unwrap(),
+        img.f32_channel("A").unwrap(),
+    );
+    let covered: Vec<f64> = v
+        .iter()
+        .zip(a)
+        .filter(|(_, a)| **a > 0.5)
+        .map(|(x, _)| *x as f64)
+        .collect();
+    covered.iter().sum::<f64>() / covered.len().max(1) as f64
 }
 
 #[test]

@@ -407,7 +407,7 @@ fn rsm_parity_with_every_light_kind() {
     use ssgi::reference::rsm::exhaustive;
     use ssgi::reference::rsm_multires::{MultiresSettings, multires};
     use ssgi::reference::rsm_shoot::{ShootSettings, shoot};
-    let scene = mixed_lights_scene("gpu_rsm_every_light");
+    let scene = common::mixed_lights_scene("gpu_rsm_every_light");
     let ctx = gpu();
     let pass = RsmPass::new(&ctx).unwrap();
     let s = RsmSettings {
@@ -488,34 +488,13 @@ fn rsm_parity_with_every_light_kind() {
     }
 }
 
-/// A scene file of its own (not a shipped one): the Cornell box's mesh under a point, a
-/// directional and a spot light, seen from off-centre.
-fn mixed_lights_scene(test: &str) -> ssgi::reference::scene::Scene {
-    let dir = common::tmp_dir(test);
-    let mesh = common::scenes_dir().join("cornell-box.obj");
-    let path = dir.join("mixed.toml");
-    std::fs::write(
-        &path,
-        format!(
-            "mesh = {mesh:?}\n[camera]\neye = [0.6, 1.3, 3.0]\ntarget = [-0.2, 0.8, 0.0]\n\
-             fov_y_degrees = 50.0\n[image]\nwidth = 120\nheight = 90\n\
-             [[lights]]\nkind = \"point\"\nposition = [0.5, 1.6, 0.4]\nintensity = [3.0, 2.5, 2.0]\n\
-             [[lights]]\nkind = \"directional\"\ndirection = [0.3, -1.0, -0.4]\nintensity = [1.0, 1.0, 1.0]\n\
-             [[lights]]\nkind = \"spot\"\nposition = [-0.5, 1.9, 0.2]\ndirection = [0.2, -1.0, 0.1]\n\
-             cone_degrees = 50.0\nintensity = [2.0, 4.0, 2.0]\n"
-        ),
-    )
-    .unwrap();
-    ssgi::reference::scene::Scene::load(&path).unwrap()
-}
-
 /// Maps rendered into storage buffers that stay on the GPU give the same bits as maps read
 /// back and uploaded: every view at its offset (8 views: a point light's cube, a directional
 /// and a spot light), and the read-back fallback for a resolution whose rows cannot be copied
 /// in place.
 #[test]
 fn resident_maps_are_the_read_back_maps() {
-    let scene = mixed_lights_scene("gpu_rsm_resident");
+    let scene = common::mixed_lights_scene("gpu_rsm_resident");
     let ctx = gpu();
     let pass = RsmPass::new(&ctx).unwrap();
     let gpu_mesh = GpuMesh::upload(&ctx, &scene.mesh);
@@ -656,7 +635,7 @@ fn rsm_pipeline_parity() {
 fn gpu_vpl_selection_is_the_reference_selection() {
     use ssgi::gpu::rsm::GpuTexels;
     use ssgi::reference::rsm_shoot::{ShootSettings, select_vpls};
-    let scene = mixed_lights_scene("gpu_rsm_vpls");
+    let scene = common::mixed_lights_scene("gpu_rsm_vpls");
     let ctx = gpu();
     let pass = RsmPass::new(&ctx).unwrap();
     let s = RsmSettings {

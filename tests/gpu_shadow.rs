@@ -27,6 +27,39 @@ fn depth_image(size: u32, depth: &[f32]) -> Image {
     img
 }
 
+/// A light moved 1 cm along each axis (so that every cube face sees it along its own axis),
+/// or a directional light turned by about 0.01 rad.
+fn moved(l: &Light) -> Light {
+    let dx = glam::Vec3::splat(0.01);
+    match *l {
+        Light::Spot {
+            position,
+            direction,
+            cone_degrees,
+            intensity,
+        } => Light::Spot {
+            position: position + dx,
+            direction,
+            cone_degrees,
+            intensity,
+        },
+        Light::Point {
+            position,
+            intensity,
+        } => Light::Point {
+            position: position + dx,
+            intensity,
+        },
+        Light::Directional {
+            direction,
+            irradiance,
+        } => Light::Directional {
+            direction: (direction + dx).normalize(),
+            irradiance,
+        },
+    }
+}
+
 #[test]
 fn shadow_maps_and_direct_light() {
     let ctx = gpu();
@@ -35,9 +68,11 @@ fn shadow_maps_and_direct_light() {
         resolution: 256,
         ..Default::default()
     };
+    // The mixed scene's point light renders its six cube faces (`point_face`).
     for scene in [
         common::shipped("cornell-box", 128, 128),
         common::shipped("courtyard", 128, 96),
+        common::mixed_lights_scene("gpu_shadow_mixed"),
     ] {
         let cam = scene.matrices().unwrap();
         let gpu_mesh = GpuMesh::upload(&ctx, &scene.mesh);
@@ -47,13 +82,29 @@ fn shadow_maps_and_direct_light() {
             .unwrap();
         let depths = gpu_maps.read(&ctx).unwrap();
         let texels = (s.resolution * s.resolution) as usize;
-        for (k, map) in cpu_maps.iter().flatten().enumerate() {
+        // Mutation: the maps of lights moved 1 cm along each axis (a directional light turned by
+        // about 0.01 rad), which the depths must show.
+        let moved: Vec<Light> = scene.lights.iter().map(moved).collect();
+        let moved_maps = render_shadow_maps(&scene.mesh, &moved, &s);
+        for (k, (map, wrong)) in cpu_maps
+            .iter()
+            .flatten()
+            .zip(moved_maps.iter().flatten())
+            .enumerate()
+        {
             let test = format!("shadow_depth_{}_{k}", scene.name);
             let gpu_depth = depth_image(s.resolution, &depths[k * texels..(k + 1) * texels]);
+            let cpu_depth = depth_image(s.resolution, &map.depth);
             assert_parity(
                 &test,
                 &ctx.description,
-                &depth_image(s.resolution, &map.depth),
+                &cpu_depth,
+                &gpu_depth,
+                &SHADOW_DEPTH,
+            );
+            assert_mutation_caught(
+                &format!("{test}: light moved"),
+                &depth_image(s.resolution, &wrong.depth),
                 &gpu_depth,
                 &SHADOW_DEPTH,
             );
@@ -98,7 +149,7 @@ fn shadow_maps_and_direct_light() {
             &wrong.to_image(),
             &DIRECT_LIGHTS,
         );
-        // Level 2: the GPU's own maps.
+        // Level 2: the GPU's own maps, and the same with lights 2 % brighter.
         let (end, _) = pass
             .direct(&ctx, &gb, &cam, &scene.lights, &gpu_maps, &s, None)
             .unwrap();
@@ -107,6 +158,15 @@ fn shadow_maps_and_direct_light() {
             &ctx.description,
             &cpu,
             &end.to_image(),
+            &DIRECT_LIGHTS,
+        );
+        let (wrong, _) = pass
+            .direct(&ctx, &gb, &cam, &brighter, &gpu_maps, &s, None)
+            .unwrap();
+        assert_mutation_caught(
+            &format!("{test}_gpu_maps: light × 1.02"),
+            &cpu,
+            &wrong.to_image(),
             &DIRECT_LIGHTS,
         );
     }

@@ -70,3 +70,24 @@ pub fn independent_draws(
         })
         .collect()
 }
+
+/// A scene file of its own (not a shipped one): the Cornell box's mesh under a point, a
+/// directional and a spot light, seen from off-centre.
+pub fn mixed_lights_scene(test: &str) -> ssgi::reference::scene::Scene {
+    let dir = tmp_dir(test);
+    let mesh = scenes_dir().join("cornell-box.obj");
+    let path = dir.join("mixed.toml");
+    std::fs::write(
+        &path,
+        format!(
+            "mesh = {mesh:?}\n[camera]\neye = [0.6, 1.3, 3.0]\ntarget = [-0.2, 0.8, 0.0]\n\
+             fov_y_degrees = 50.0\n[image]\nwidth = 120\nheight = 90\n\
+             [[lights]]\nkind = \"point\"\nposition = [0.5, 1.6, 0.4]\nintensity = [3.0, 2.5, 2.0]\n\
+             [[lights]]\nkind = \"directional\"\ndirection = [0.3, -1.0, -0.4]\nintensity = [1.0, 1.0, 1.0]\n\
+             [[lights]]\nkind = \"spot\"\nposition = [-0.5, 1.9, 0.2]\ndirection = [0.2, -1.0, 0.1]\n\
+             cone_degrees = 50.0\nintensity = [2.0, 4.0, 2.0]\n"
+        ),
+    )
+    .unwrap();
+    ssgi::reference::scene::Scene::load(&path).unwrap()
+}
