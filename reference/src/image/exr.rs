@@ -47,10 +47,34 @@ pub fn write_exr(path: &Path, image: &Image) -> Result<()> {
     })
 }
 
+/// Largest image side [`read_exr`] accepts, pixels (the scene format's limit).
+pub const MAX_SIDE: usize = crate::scene::MAX_IMAGE_SIDE as usize;
+/// Most samples (pixels × channels) [`read_exr`] accepts: 2²⁸, 1 GiB of f32.
+pub const MAX_SAMPLES: u64 = 1 << 28;
+
 /// Read the first layer of an EXR file, every channel as f32 or u32 (f16 is widened).
 pub fn read_exr(path: &Path) -> Result<Image> {
     if !path.is_file() {
         return Err(err(path, "no such file"));
+    }
+    // The header first: the pixels are allocated from its declared size before any data is
+    // read, so a file that declares a huge image must be refused here (found by fuzzing: a
+    // 565-byte file declaring 64 GiB of samples).
+    let meta = exr::meta::MetaData::read_from_file(path, false)
+        .map_err(|e| err(path, format!("not a readable EXR file: {e}")))?;
+    for h in meta.headers.iter() {
+        let (w, hgt) = (h.layer_size.width(), h.layer_size.height());
+        let samples = w as u64 * hgt as u64 * h.channels.list.len() as u64;
+        if w > MAX_SIDE || hgt > MAX_SIDE || samples > MAX_SAMPLES {
+            return Err(err(
+                path,
+                format!(
+                    "declares a {w}×{hgt} image with {} channels; ssgi reads at most \
+                     {MAX_SIDE} pixels a side and {MAX_SAMPLES} samples",
+                    h.channels.list.len()
+                ),
+            ));
+        }
     }
     let exr_image = x::read()
         .no_deep_data()
