@@ -34,6 +34,29 @@ fn floor() -> [[f32; 3]; 4] {
     [[-L, 0.0, L], [L, 0.0, L], [L, 0.0, -L], [-L, 0.0, -L]]
 }
 
+/// The ray-traced direct light (every source) at pixel (i, j), with its variance.
+fn direct_at(
+    scene: &Scene,
+    tracer: &Tracer,
+    g: &GBuffer,
+    cam: &ssgi::reference::camera::CameraMatrices,
+    spp: u32,
+    i: u32,
+    j: u32,
+) -> (glam::Vec3, glam::Vec3) {
+    direct_pixel(
+        scene,
+        tracer,
+        g,
+        cam,
+        &settings(spp),
+        DirectSources::All,
+        i,
+        j,
+    )
+    .unwrap()
+}
+
 fn settings(spp: u32) -> AoTruthSettings {
     AoTruthSettings {
         spp,
@@ -58,17 +81,7 @@ fn white_plane_under_constant_sky_reflects_albedo_times_radiance() {
     let g = GBuffer::rasterize(&scene.mesh, &cam);
     let tracer = Tracer::build(&scene.mesh);
     for (i, j) in [(32, 32), (5, 60), (60, 40)] {
-        let (m, v) = direct_pixel(
-            &scene,
-            &tracer,
-            &g,
-            &cam,
-            &settings(256),
-            DirectSources::All,
-            i,
-            j,
-        )
-        .unwrap();
+        let (m, v) = direct_at(&scene, &tracer, &g, &cam, 256, i, j);
         let want = glam::Vec3::new(0.8, 0.4, 0.2);
         assert!(
             (m - want).abs().max_element() < 1e-6,
@@ -104,17 +117,7 @@ fn point_and_spot_lights_are_exact_and_shadowed() {
         let x = cam.to_world_point(g.position[k]);
         let d = glam::Vec3::new(0.0, h, 0.0) - x;
         let want = 0.8 / std::f32::consts::PI * i_w * (d.y / d.length()) / d.length_squared();
-        let (m, _) = direct_pixel(
-            &scene,
-            &tracer,
-            &g,
-            &cam,
-            &settings(1),
-            DirectSources::All,
-            i,
-            j,
-        )
-        .unwrap();
+        let (m, _) = direct_at(&scene, &tracer, &g, &cam, 1, i, j);
         assert!(
             (m.x - want).abs() <= 1e-5 * want,
             "({i}, {j}): {} vs {want}",
@@ -145,17 +148,7 @@ fn point_and_spot_lights_are_exact_and_shadowed() {
         x.y.abs() < 1e-4 && x.x.abs() < 0.2 && x.z.abs() < 0.2,
         "centre pixel on the floor under the roof: {x}"
     );
-    let (m, _) = direct_pixel(
-        &shadowed,
-        &tracer,
-        &g,
-        &cam,
-        &settings(1),
-        DirectSources::All,
-        32,
-        32,
-    )
-    .unwrap();
+    let (m, _) = direct_at(&shadowed, &tracer, &g, &cam, 1, 32, 32);
     assert_eq!(
         m,
         glam::Vec3::ZERO,
@@ -173,17 +166,7 @@ fn point_and_spot_lights_are_exact_and_shadowed() {
     );
     let cam = scene.matrices().unwrap();
     let g = GBuffer::rasterize(&scene.mesh, &cam);
-    let (m, _) = direct_pixel(
-        &scene,
-        &Tracer::build(&scene.mesh),
-        &g,
-        &cam,
-        &settings(1),
-        DirectSources::All,
-        32,
-        32,
-    )
-    .unwrap();
+    let (m, _) = direct_at(&scene, &Tracer::build(&scene.mesh), &g, &cam, 1, 32, 32);
     assert_eq!(m, glam::Vec3::ZERO);
 }
 
@@ -230,17 +213,7 @@ fn spot_and_directional_lights_have_closed_forms() {
                 outside += 1;
                 0.0
             };
-            let (m, _) = direct_pixel(
-                &scene,
-                &tracer,
-                &g,
-                &cam,
-                &settings(1),
-                DirectSources::All,
-                i,
-                j,
-            )
-            .unwrap();
+            let (m, _) = direct_at(&scene, &tracer, &g, &cam, 1, i, j);
             assert!(
                 (m.x - want).abs() <= 1e-5 * want.max(1e-6),
                 "spot ({i}, {j}) at {x}: {} vs {want}",
@@ -273,17 +246,7 @@ fn spot_and_directional_lights_have_closed_forms() {
     // The file's direction is normalised on load as w is here.
     let want = 0.8 / std::f32::consts::PI * e0 * (-w.y);
     for (i, j) in [(32, 32), (10, 50), (50, 20), (3, 60)] {
-        let (m, _) = direct_pixel(
-            &scene,
-            &tracer,
-            &g,
-            &cam,
-            &settings(1),
-            DirectSources::All,
-            i,
-            j,
-        )
-        .unwrap();
+        let (m, _) = direct_at(&scene, &tracer, &g, &cam, 1, i, j);
         assert!(
             (m.x - want).abs() <= 1e-5 * want,
             "directional ({i}, {j}): {} vs {want}",

@@ -1,8 +1,9 @@
 // VPL selection: twin of ssgi_reference::rsm_shoot::select_vpls. One thread per map block
 // (stride × stride texels, fewer in the last row and column), looping over the views: the
 // block's texel is picked by pcg4d(bx, by, view, 0x5407) among the block's own w × h texels
-// and its flux multiplied by w·h, so that the VPLs' sum estimates the sum over every texel. Every block writes its own slot, view by view and row
-// by row; the caller drops the VPLs that reflect nothing, as the reference does.
+// and its flux multiplied by w·h, so that the VPLs' sum estimates the sum over every texel.
+// Every block writes its own slot, view by view and row by row; the caller drops the VPLs
+// that reflect nothing, as the reference does.
 
 struct RsmVplParams {
     /// Side of every map, texels.

@@ -50,7 +50,7 @@ pub const BASIS: &str = include_str!("../shaders/common/basis.wgsl");
 pub const SSDO_PARAMS: &str = include_str!("../shaders/common/ssdo_params.wgsl");
 
 /// SSDO's blocking test, shared by its direct and indirect passes (twin of
-/// `ssgi_reference::ssdo::blocker`).
+/// `ssgi_reference::ssdo::Blocking::blocker`).
 pub const SSDO_BLOCKER: &str = include_str!("../shaders/common/ssdo_blocker.wgsl");
 
 /// SSDO's direct light (`shaders/ssdo.wgsl`).

@@ -350,7 +350,7 @@ pub fn multires(
         let w = pyramid.levels[level as usize].0;
         let at = |x: u32, y: u32| shaded[level as usize][(y * w + x) as usize];
         let e = if s.bilinear {
-            merge_bilinear(&pyramid, level, i, j, g.depth[k], g.normal[k], s, at)
+            merge_bilinear(&pyramid, level, (i, j), (g.depth[k], g.normal[k]), s, at)
         } else {
             at(i >> level, j >> level)
         };
@@ -376,14 +376,11 @@ pub fn multires(
 /// written without divisions, |Σ_t z − c_t z| ≤ τ_z z c_t and (Σ_t n)·n ≥ τ_n |Σ_t n| (c_t the
 /// texel's pixel count), so that the GPU twin decides alike. The pixel's own texel always
 /// counts (its weight is at least ¼); at level 0 it is the only one (nearest).
-#[allow(clippy::too_many_arguments)]
 pub fn merge_bilinear(
     pyramid: &Pyramid,
     level: u32,
-    i: u32,
-    j: u32,
-    depth: f32,
-    normal: Vec3,
+    (i, j): (u32, u32),
+    (depth, normal): (f32, Vec3),
     s: &MultiresSettings,
     at: impl Fn(u32, u32) -> Vec3,
 ) -> Vec3 {

@@ -93,6 +93,22 @@ impl Default for SsdoSettings {
 }
 
 impl SsdoSettings {
+    /// The blocking test of these settings on the G-buffer `g` (and its back layer).
+    pub fn blocking<'a>(
+        &self,
+        g: &'a GBuffer,
+        back: Option<&'a GBuffer>,
+        cam: &CameraMatrices,
+    ) -> Blocking<'a> {
+        Blocking {
+            g,
+            back,
+            proj: Projection::new(cam),
+            march_steps: self.march_steps,
+            radius: self.radius,
+        }
+    }
+
     pub fn validate(&self) -> crate::Result<()> {
         positive("ssdo.radius", self.radius)?;
         count("ssdo.samples", self.samples, 256)?;
@@ -209,6 +225,7 @@ pub fn ssdo_raw_layers(
     s: &SsdoSettings,
 ) -> ColorImage {
     let proj = Projection::new(cam);
+    let blocking = s.blocking(g, back, cam);
     let kernel = kernel(s.samples);
     let pattern = rotation_pattern();
     let to_world = Mat3::from_mat4(cam.inv_view);
@@ -220,7 +237,7 @@ pub fn ssdo_raw_layers(
         let mut sum = Vec3::ZERO;
         for kv in &kernel {
             let w = frame.apply(*kv);
-            if blocker(g, back, &proj, s, p, w, kv[3], bias).is_none() {
+            if blocking.blocker(p, w, kv[3], bias).is_none() {
                 sum += env.radiance(to_world * w);
             }
         }
@@ -228,41 +245,47 @@ pub fn ssdo_raw_layers(
     })
 }
 
-/// The pixel whose stored surface blocks the kernel direction w (distance fraction λ) at the
-/// view-space point p, or `None` when the direction is open. The paper's test (march_steps =
+/// SSDO's blocking test: [`Blocking::blocker`] gives the pixel whose stored surface blocks
+/// the kernel direction w (distance fraction λ) at the view-space point p, or `None` when the
+/// direction is open. The paper's test (march_steps =
 /// 0) tests the sample point q = p + λR w alone; ray-marched (march_steps = M ≥ 1), the M
 /// points q_m = p + (m/M) R w, m = 1..M, along the whole direction out to R, and the first
 /// that is blocked names the pixel — an estimate of V_R(ω) itself. A point is blocked when
 /// the stored surface is in front of it, z_s < z_q − b, and, with a back layer, when it is not
 /// behind that surface's back, z_q < z_back + b. The direct pass and the indirect bounce share
 /// this test, so a sample that darkens the direct light is the one that sends the bounce.
-#[allow(clippy::too_many_arguments)]
-pub fn blocker(
-    g: &GBuffer,
-    back: Option<&GBuffer>,
-    proj: &Projection,
-    s: &SsdoSettings,
-    p: Vec3,
-    w: Vec3,
-    lambda: f32,
-    bias: f32,
-) -> Option<usize> {
-    let (steps, length) = if s.march_steps == 0 {
-        (1, lambda * s.radius)
-    } else {
-        (s.march_steps, s.radius)
-    };
-    (1..=steps).find_map(|m| {
-        let q = p + w * (length * m as f32 / steps as f32);
-        if q.z >= 0.0 {
-            return None;
-        }
-        let idx = proj.pixel_index(proj.to_pixel(q))?;
-        let blocked = g.covered(idx)
-            && g.depth[idx] < -q.z - bias
-            && back.is_none_or(|b| !b.covered(idx) || -q.z < b.depth[idx] + bias);
-        blocked.then_some(idx)
-    })
+pub struct Blocking<'a> {
+    pub g: &'a GBuffer,
+    /// The depth-peeled back layer, if any.
+    pub back: Option<&'a GBuffer>,
+    pub proj: Projection,
+    pub march_steps: u32,
+    pub radius: f32,
+}
+
+impl Blocking<'_> {
+    /// See [`Blocking`].
+    pub fn blocker(&self, p: Vec3, w: Vec3, lambda: f32, bias: f32) -> Option<usize> {
+        let (g, proj) = (self.g, &self.proj);
+        let (steps, length) = if self.march_steps == 0 {
+            (1, lambda * self.radius)
+        } else {
+            (self.march_steps, self.radius)
+        };
+        (1..=steps).find_map(|m| {
+            let q = p + w * (length * m as f32 / steps as f32);
+            if q.z >= 0.0 {
+                return None;
+            }
+            let idx = proj.pixel_index(proj.to_pixel(q))?;
+            let blocked = g.covered(idx)
+                && g.depth[idx] < -q.z - bias
+                && self
+                    .back
+                    .is_none_or(|b| !b.covered(idx) || -q.z < b.depth[idx] + bias);
+            blocked.then_some(idx)
+        })
+    }
 }
 
 /// The 4×4 geometry-aware blur of [`crate::ao::blur`], on colour.
@@ -316,7 +339,7 @@ pub const MIN_DISTANCE: f32 = 0.1;
 
 /// SSDO's one indirect bounce before the blur (Ritschel et al. 2009, section 3.2).
 ///
-/// Every sample of the direct pass that is blocked ([`blocker`], the same test, ray-marched
+/// Every sample of the direct pass that is blocked ([`Blocking`], the same test, ray-marched
 /// when the direct pass is) marks the surface patch seen at the blocking pixel as a small
 /// diffuse sender: position p_s and normal n_s from the G-buffer, outgoing radiance L_s from
 /// the direct-lit buffer `direct` (whatever lit it: the environment through SSDO's direct
@@ -336,6 +359,7 @@ pub fn ssdo_indirect_raw(
     s: &SsdoSettings,
 ) -> ColorImage {
     let proj = Projection::new(cam);
+    let blocking = s.blocking(g, None, cam);
     let kernel = kernel(s.samples);
     let pattern = rotation_pattern();
     let area = std::f32::consts::PI * s.radius * s.radius / s.samples as f32;
@@ -347,7 +371,7 @@ pub fn ssdo_indirect_raw(
         let mut sum = Vec3::ZERO;
         for kv in &kernel {
             let w = frame.apply(*kv);
-            let Some(idx) = blocker(g, None, &proj, s, p, w, kv[3], bias) else {
+            let Some(idx) = blocking.blocker(p, w, kv[3], bias) else {
                 continue; // not blocked: no sender
             };
             let f = sender_factor(p, n, g.position[idx], g.normal[idx], d2_min);

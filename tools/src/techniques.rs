@@ -26,7 +26,7 @@ use ssgi_reference::rsm_lowres::{LowResSettings, gather_interpolated};
 use ssgi_reference::rsm_multires::{MultiresSettings, multires};
 use ssgi_reference::rsm_shoot::{ShootSettings, shoot};
 use ssgi_reference::scene::Scene;
-use ssgi_reference::scene::settings::{SetError, split_set};
+use ssgi_reference::scene::settings::{SetError, check, split_set, value_text};
 use ssgi_reference::shadow::{ShadowSettings, direct_lights, render_shadow_maps};
 use ssgi_reference::ssdo::{ColorImage, SsdoSettings, ssdo, ssdo_indirect, ssdo_layers};
 use ssgi_reference::truth::ao::{AoFalloff, AoWeight};
@@ -286,10 +286,7 @@ impl Technique {
         let table = name.table();
         if let Some(toml::Value::Table(entries)) = scene.settings.get(table) {
             for (key, value) in entries {
-                let text = match value {
-                    toml::Value::String(s) => s.clone(),
-                    other => other.to_string(),
-                };
+                let text = value_text(value);
                 t.set(key, &text)
                     .with_context(|| format!("{}: table [{table}]", scene.path.display()))?;
             }
@@ -337,22 +334,8 @@ impl Technique {
         const LOW_RES: [&str; 3] = ["factor", "position_threshold", "normal_threshold"];
         const SHOOT: [&str; 2] = ["stride", "cutoff"];
         const MULTIRES: [&str; 4] = ["levels", "depth_threshold", "normal_threshold", "bilinear"];
-        const KNOWN: [&str; 11] = [
-            "resolution",
-            "samples",
-            "radius",
-            "factor",
-            "position_threshold",
-            "normal_threshold",
-            "stride",
-            "cutoff",
-            "levels",
-            "depth_threshold",
-            "bilinear",
-        ];
-        if !KNOWN.contains(&key) {
-            bail!("rsm.{key}: unknown setting (known: {})", KNOWN.join(", "));
-        }
+        // One list of the table's keys, the reference's (every RSM settings type's).
+        check("rsm", key, value)?;
         let maps = MAPS.contains(&key);
         match self {
             Technique::RsmGather(s) | Technique::RsmExhaustive(s) if maps => s.set(key, value)?,

@@ -1,5 +1,5 @@
 // SSDO's blocking test, shared by the direct pass and the indirect bounce: twin of
-// ssgi_reference::ssdo::blocker (see it for the test). The module that prepends this declares
+// ssgi_reference::ssdo::Blocking::blocker (see it for the test). The module that prepends this declares
 // `params: SsdoParams` and `gbuffer_position`; `back` is the depth-peeled back layer, read only
 // when params.layers == 2 (the bounce passes its front layer and layers = 1).
 

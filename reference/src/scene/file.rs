@@ -339,10 +339,7 @@ impl SceneFile {
             }
             for (k, v) in entries {
                 // Values reach the techniques as text, as `--set` gives them.
-                let text = match v {
-                    toml::Value::String(s) => s.clone(),
-                    other => other.to_string(),
-                };
+                let text = super::settings::value_text(v);
                 super::settings::check(&key, k, &text).map_err(|e| {
                     let message = match &e {
                         Error::Setting { message, .. } => message.clone(),

@@ -65,6 +65,15 @@ pub fn check(table: &str, key: &str, value: &str) -> crate::Result<()> {
     }
 }
 
+/// A table value as the techniques read it: a string's own text, anything else as TOML
+/// writes it (`0.3`, `true`), the form `--set key=value` gives.
+pub fn value_text(v: &toml::Value) -> String {
+    match v {
+        toml::Value::String(s) => s.clone(),
+        other => other.to_string(),
+    }
+}
+
 /// What is wrong with a `--set` argument.
 #[derive(Debug, PartialEq, Eq)]
 pub enum SetError<'a> {
