@@ -14,7 +14,7 @@ use ssgi::gpu::ao::hbao::HbaoPass;
 use ssgi::gpu::ao::ssao::SsaoPass;
 use ssgi::gpu::gbuffer::{GBufferPass, GpuMesh};
 use ssgi::reference::ao::AoImage;
-use ssgi::reference::ao::blur::blur;
+use ssgi::reference::ao::blur::BlurSettings;
 use ssgi::reference::ao::gtao::{GtaoSettings, gtao, gtao_raw};
 use ssgi::reference::ao::hbao::{HbaoSettings, hbao, hbao_raw};
 use ssgi::reference::ao::ssao::{SsaoSettings, ssao, ssao_raw};
@@ -38,7 +38,15 @@ trait Technique {
     ) -> AoImage;
     /// Deliberately wrong settings: (what, settings).
     fn mutations(&self, s: &Self::Settings) -> Vec<(&'static str, Self::Settings)>;
+    /// The same settings with other blur thresholds.
+    fn with_blur(&self, s: &Self::Settings, b: BlurSettings) -> Self::Settings;
 }
+
+/// A blur without edge stops: every neighbour averaged whatever its depth and normal.
+const NO_EDGE_STOPS: BlurSettings = BlurSettings {
+    depth_threshold: 10.0,
+    normal_threshold: -1.0,
+};
 
 struct Ssao(SsaoPass, bool);
 struct Hbao(HbaoPass);
@@ -64,6 +72,12 @@ impl Technique for Ssao {
         raw: bool,
     ) -> AoImage {
         self.0.run(ctx, gb, cam, s, raw, None).unwrap().image
+    }
+    fn with_blur(&self, s: &SsaoSettings, b: BlurSettings) -> SsaoSettings {
+        SsaoSettings {
+            blur_settings: b,
+            ..*s
+        }
     }
     fn mutations(&self, s: &SsaoSettings) -> Vec<(&'static str, SsaoSettings)> {
         vec![
@@ -113,6 +127,12 @@ impl Technique for Hbao {
     ) -> AoImage {
         self.0.run(ctx, gb, cam, s, raw, None).unwrap().image
     }
+    fn with_blur(&self, s: &HbaoSettings, b: BlurSettings) -> HbaoSettings {
+        HbaoSettings {
+            blur_settings: b,
+            ..*s
+        }
+    }
     fn mutations(&self, s: &HbaoSettings) -> Vec<(&'static str, HbaoSettings)> {
         vec![
             (
@@ -160,6 +180,12 @@ impl Technique for Gtao {
         raw: bool,
     ) -> AoImage {
         self.0.run(ctx, gb, cam, s, raw, None).unwrap().image
+    }
+    fn with_blur(&self, s: &GtaoSettings, b: BlurSettings) -> GtaoSettings {
+        GtaoSettings {
+            blur_settings: b,
+            ..*s
+        }
     }
     fn mutations(&self, s: &GtaoSettings) -> Vec<(&'static str, GtaoSettings)> {
         vec![
@@ -211,18 +237,10 @@ fn parity_on<T: Technique>(ctx: &GpuContext, t: &T, scene: &Scene, s: T::Setting
             &AO,
         );
     }
-    // The blur itself: a blur that ignores the depth test must fail.
-    let unblurred = t.cpu_raw(&g, &cam, &s);
-    let loose = blur(
-        &g,
-        &unblurred,
-        &ssgi::reference::ao::blur::BlurSettings {
-            depth_threshold: 10.0,
-            normal_threshold: -1.0,
-        },
-    );
+    // The GPU blur itself: one that ignores the depth and normal tests must fail.
+    let loose = t.gpu(ctx, &gb, &cam, &t.with_blur(&s, NO_EDGE_STOPS), false);
     assert_mutation_caught(
-        &format!("{test}: blur without edge stops"),
+        &format!("{test}: GPU blur without edge stops"),
         &cpu_final,
         &loose.to_image(),
         &AO,

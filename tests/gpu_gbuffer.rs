@@ -158,12 +158,13 @@ fn second_layer_by_depth_peeling() {
                 );
             }
         }
-        // Mutation: the front layer passed off as the back one must fail.
+        // Mutation: the front layer passed off as the back one must fail the back layer's
+        // own (looser) tolerance.
         assert_mutation_caught(
             "front layer as back layer",
             &cpu_back.to_image(),
             &gpu_front.to_image(),
-            &GBUFFER,
+            &parity::tolerances::GBUFFER_BACK,
         );
     }
 }

@@ -28,30 +28,40 @@ fn wgsl_pcg4d_matches_rust_bit_for_bit() {
     let inputs = inputs();
     let gpu = pcg4d_gpu(&ctx, &inputs).unwrap();
     assert_eq!(gpu.len(), inputs.len());
-    let mismatches: Vec<usize> = (0..inputs.len())
-        .filter(|&k| gpu[k] != pcg4d(inputs[k]))
-        .collect();
+    let differ = mismatches(&inputs, &gpu, pcg4d);
     assert!(
-        mismatches.is_empty(),
+        differ.is_empty(),
         "{} of {} hashes differ; first at input {:?}: GPU {:?}, CPU {:?}",
-        mismatches.len(),
+        differ.len(),
         inputs.len(),
-        inputs[mismatches[0]],
-        gpu[mismatches[0]],
-        pcg4d(inputs[mismatches[0]])
+        inputs[differ[0]],
+        gpu[differ[0]],
+        pcg4d(inputs[differ[0]])
     );
-    // Mutation check: a hash with one shift changed (16 → 15) differs almost everywhere, so
-    // the comparison above is sensitive to a one-operation drift.
+    // Mutation check through the same comparison: against a reference with one shift changed
+    // (16 → 15, one operation of drift), the GPU's hashes must differ almost everywhere.
     let wrong = |v: [u32; 4]| {
         let mut h = pcg4d(v);
         h[0] ^= h[0] >> 15;
         h
     };
-    let differ = (0..10_000).filter(|&k| gpu[k] != wrong(inputs[k])).count();
+    let caught = mismatches(&inputs, &gpu, wrong).len();
     assert!(
-        differ > 9_900,
-        "a drifted hash must not match: {differ} of 10000 differ"
+        caught > inputs.len() * 99 / 100,
+        "a drifted hash must not match: {caught} of {} differ",
+        inputs.len()
     );
+}
+
+/// The inputs whose GPU hash differs from `reference`'s.
+fn mismatches(
+    inputs: &[[u32; 4]],
+    gpu: &[[u32; 4]],
+    reference: impl Fn([u32; 4]) -> [u32; 4],
+) -> Vec<usize> {
+    (0..inputs.len())
+        .filter(|&k| gpu[k] != reference(inputs[k]))
+        .collect()
 }
 
 #[test]

@@ -9,8 +9,20 @@ use parity::{assert_mutation_caught, assert_parity, gpu};
 use ssgi::gpu::ao::GpuGBuffer;
 use ssgi::gpu::gbuffer::{GBufferPass, GpuMesh};
 use ssgi::gpu::ssdo::SsdoPass;
+use ssgi::reference::ao::blur::BlurSettings;
 use ssgi::reference::gbuffer::GBuffer;
 use ssgi::reference::ssdo::{SsdoSettings, ssdo, ssdo_raw};
+
+/// The settings with a blur that has no edge stops (every neighbour averaged).
+fn no_edge_stops(s: &SsdoSettings) -> SsdoSettings {
+    SsdoSettings {
+        blur_settings: BlurSettings {
+            depth_threshold: 10.0,
+            normal_threshold: -1.0,
+        },
+        ..*s
+    }
+}
 
 #[test]
 fn ssdo_parity() {
@@ -50,6 +62,17 @@ fn ssdo_parity() {
             &ctx.description,
             &cpu_final,
             &gpu_final,
+            &SSDO,
+        );
+        let loose = pass
+            .run(&ctx, &gb, &cam, env, &no_edge_stops(&s), false, None)
+            .unwrap()
+            .image
+            .to_image();
+        assert_mutation_caught(
+            &format!("{test}_blurred: GPU blur without edge stops"),
+            &cpu_final,
+            &loose,
             &SSDO,
         );
         for (what, wrong) in [
@@ -198,6 +221,17 @@ fn ssdo_indirect_parity() {
             &gpu_final,
             &SSDO,
         );
+        let loose = pass
+            .run_indirect_from(&ctx, &gb, &cam, &direct, &no_edge_stops(&s), false)
+            .unwrap()
+            .image
+            .to_image();
+        assert_mutation_caught(
+            &format!("{test}_blurred: GPU blur without edge stops"),
+            &cpu_final,
+            &loose,
+            &SSDO,
+        );
         for (what, wrong) in [
             (
                 "radius × 1.05",
@@ -250,6 +284,19 @@ fn ssdo_indirect_parity() {
             &ctx.description,
             &cpu_final,
             &end.image.to_image(),
+            &SSDO_PIPELINE,
+        );
+        let wrong = SsdoSettings {
+            radius: s.radius * 1.05,
+            ..s
+        };
+        let (_, end_wrong) = pass
+            .run_with_indirect(&ctx, &gpu_gb, &cam, env, &wrong, None)
+            .unwrap();
+        assert_mutation_caught(
+            &format!("{test} pipeline: radius × 1.05"),
+            &cpu_final,
+            &end_wrong.image.to_image(),
             &SSDO_PIPELINE,
         );
     }
@@ -318,6 +365,21 @@ fn two_layer_ssdo_parity() {
             &ctx.description,
             &cpu_final,
             &end,
+            &SSDO_PIPELINE,
+        );
+        let wrong = SsdoSettings {
+            radius: s.radius * 1.05,
+            ..s
+        };
+        let end_wrong = pass
+            .run_layers(&ctx, &pf, &pb, &cam, env, &wrong, false, None)
+            .unwrap()
+            .image
+            .to_image();
+        assert_mutation_caught(
+            &format!("{test} pipeline: radius × 1.05"),
+            &cpu_final,
+            &end_wrong,
             &SSDO_PIPELINE,
         );
     }
