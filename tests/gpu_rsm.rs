@@ -74,9 +74,6 @@ fn rsm_generation_parity() {
     }
 }
 
-/// The indirect image of the CPU's RSM views, on both sides from the CPU's G-buffer and the
-/// CPU's views: exhaustive (every texel a light) and gathered (the pattern around each
-/// receiver's projection).
 /// The views with every texel's flux 2 % higher: the mutation of the indirect-light tests.
 fn brighter(views: &[RsmView]) -> Vec<RsmView> {
     views
@@ -126,6 +123,9 @@ fn cases(ctx: &ssgi::gpu::GpuContext, sizes: [(u32, u32); 2], s: &RsmSettings) -
         .collect()
 }
 
+/// The indirect image of the CPU's RSM views, on both sides from the CPU's G-buffer and the
+/// CPU's views: exhaustive (every texel a light) and gathered (the pattern around each
+/// receiver's projection).
 #[test]
 fn rsm_indirect_parity() {
     use parity::tolerances::RSM_INDIRECT;

@@ -40,7 +40,19 @@ pub struct ChannelError {
     pub p999: f64,
     /// Largest |error| / (1 + |expected|): for bounds relative to the value's size.
     pub max_scaled: f64,
+    /// Every compared pixel's scaled error, ascending (for counts above a threshold).
+    pub scaled: Vec<f64>,
 }
+
+impl ChannelError {
+    /// Pixels whose scaled error exceeds `threshold`.
+    pub fn count_above(&self, threshold: f64) -> usize {
+        self.scaled.len() - self.scaled.partition_point(|&e| e <= threshold)
+    }
+}
+
+/// The scaled error above which the report counts a pixel as an outlier.
+pub const OUTLIER: f64 = 1e-3;
 
 /// The comparison of two images.
 #[derive(Clone, Debug)]
@@ -66,8 +78,13 @@ impl std::fmt::Display for Diff {
         for c in &self.channels {
             writeln!(
                 f,
-                "  {:<10} max {:.3e}  mean {:.3e}  p99.9 {:.3e}  max scaled {:.3e}",
-                c.name, c.max_abs, c.mean_abs, c.p999, c.max_scaled
+                "  {:<10} max {:.3e}  mean {:.3e}  p99.9 {:.3e}  max scaled {:.3e}  > {OUTLIER:.0e}: {}",
+                c.name,
+                c.max_abs,
+                c.mean_abs,
+                c.p999,
+                c.max_scaled,
+                c.count_above(OUTLIER)
             )?;
         }
         for (name, n) in &self.id_mismatch {
@@ -123,10 +140,12 @@ pub fn diff(expected: &Image, actual: &Image, ids_agree: Option<&str>) -> Diff {
                     .iter()
                     .map(|&i| (a[i] as f64 - e[i] as f64).abs())
                     .collect();
-                let max_scaled = attrs
+                let mut scaled: Vec<f64> = attrs
                     .iter()
                     .map(|&i| (a[i] as f64 - e[i] as f64).abs() / (1.0 + (e[i] as f64).abs()))
-                    .fold(0.0, f64::max);
+                    .collect();
+                scaled.sort_by(f64::total_cmp);
+                let max_scaled = scaled.last().copied().unwrap_or(0.0);
                 errs.sort_by(f64::total_cmp);
                 let m = errs.len().max(1);
                 d.channels.push(ChannelError {
@@ -141,6 +160,7 @@ pub fn diff(expected: &Image, actual: &Image, ids_agree: Option<&str>) -> Diff {
                         .copied()
                         .unwrap_or(0.0),
                     max_scaled,
+                    scaled,
                 });
             }
             (Samples::U32(e), Samples::U32(a)) => {

@@ -12,6 +12,9 @@ pub struct Tolerance {
     pub channel_max_scaled: &'static [(&'static str, f64)],
     /// Per channel-name prefix: bound on the 99.9th percentile of |error| (empty: none).
     pub channel_p999: &'static [(&'static str, f64)],
+    /// Per channel-name prefix: (scaled error e, largest fraction of compared pixels above
+    /// e), for the few pixels a rounding flip may move far (empty: none).
+    pub channel_outliers: &'static [(&'static str, f64, f64)],
     /// Per integer channel: largest fraction of compared pixels that may differ.
     pub id_fraction: f64,
     /// Compare float channels only where this integer channel agrees.
@@ -68,6 +71,21 @@ impl Tolerance {
                     c.name, c.p999
                 ));
             }
+            if let Some((_, e, fraction)) = self
+                .channel_outliers
+                .iter()
+                .find(|(prefix, _, _)| c.name.starts_with(prefix))
+            {
+                let n = c.count_above(*e);
+                if n as f64 > fraction * d.compared as f64 {
+                    return Err(format!(
+                        "channel {}: {n} of {} pixels have scaled error above {e:.0e} (bound {:.4} %)",
+                        c.name,
+                        d.compared,
+                        100.0 * fraction
+                    ));
+                }
+            }
         }
         for (name, n) in &d.id_mismatch {
             let frac = *n as f64 / d.compared.max(1) as f64;
@@ -107,6 +125,7 @@ pub const GBUFFER: Tolerance = Tolerance {
         ("albedo.", 0.0),
     ],
     channel_p999: &[],
+    channel_outliers: &[],
     // The same primitive wherever coverage agrees, except depth ties between coplanar
     // overlapping triangles, which f32 rounding of the interpolated depth decides (the test
     // checks that every differing pixel is such a tie).
@@ -125,38 +144,46 @@ pub const AO: Tolerance = Tolerance {
     // 2^-11 for acos near ±1 in the spec's accuracy table), and the arcs amplify that.
     channel_max_scaled: &[("Y", 1e-3)],
     channel_p999: &[("Y", 1e-3)],
+    channel_outliers: &[],
     id_fraction: 0.0,
     ids_agree: None,
     why: "same inputs; WGSL transcendental precision (GTAO)",
 };
 
-/// GPU G-buffer → GPU AO against CPU G-buffer → CPU AO. Measured: Cornell box within 2e-6
-/// everywhere; on the courtyard p99.9 ≤ 8e-5 but up to 0.2 at a handful of pixels.
+/// GPU G-buffer → GPU AO against CPU G-buffer → CPU AO. Measured on lavapipe and llvmpipe GL
+/// (Cornell box 192², courtyard 256×192): Cornell box within 2e-4 everywhere (GTAO); on the
+/// courtyard p99.9 ≤ 1.7e-4, and at most 9 of 40 580 pixels (0.022 %, GTAO on lavapipe)
+/// above 1e-3 scaled, the largest 4.1e-2 (GTAO), 3.2e-2 (HBAO), 7.8e-3 (SSAO hemisphere).
 pub const AO_PIPELINE: Tolerance = Tolerance {
     name: "ao_pipeline",
     coverage_fraction: 1e-4,
     // The two G-buffers differ by ~1e-6 m and at a few depth-tied pixels (see GBUFFER); where
     // a sample or horizon lands exactly on such a difference its comparison flips, which moves
-    // that pixel by one direction's worth (1/N_d = 0.125 for HBAO's 8) or two: bounded here,
-    // while the 99.9th percentile must stay at the level-1 precision.
-    channel_max_scaled: &[("Y", 0.25)],
+    // that pixel by about one direction's worth (1/N_d = 0.125 for HBAO's 8, 0.06 scaled).
+    // Bounds: max 0.1 (2.5× the worst), at most 0.1 % of pixels above 1e-3 (4.5× the worst),
+    // and the 99.9th percentile at the level-1 precision.
+    channel_max_scaled: &[("Y", 0.1)],
     channel_p999: &[("Y", 1e-3)],
+    channel_outliers: &[("Y", 1e-3, 1e-3)],
     id_fraction: 0.0,
     ids_agree: None,
     why: "sample comparisons flipped by G-buffer rounding at a few pixels",
 };
 
-/// SSDO's direct light fed the CPU's own G-buffer. Measured on lavapipe: bit-identical on the
-/// red-green scene (lat-long sky) and the Cornell box (constant sky).
+/// SSDO's passes (direct, marched, two-layer, indirect, raw and blurred) fed the CPU's own
+/// G-buffer. Measured: bit-identical on lavapipe on the red-green scene (lat-long sky), the
+/// Cornell box and the courtyard; on llvmpipe GL the indirect bounce within 1.8e-7 scaled
+/// (p99.9 6e-8), everything else bit-identical.
 pub const SSDO: Tolerance = Tolerance {
     name: "ssdo",
     coverage_fraction: 0.0,
-    // A sample direction on a texel boundary of the sky map may land in the neighbouring texel
-    // when the adapter's atan2/acos round differently: one sample of 16 changing colour moves
-    // a pixel by at most L/16 (0.1 for the 1.5 W/(m² sr) red-green sky). Everywhere else the
-    // operations match the reference's, so the 99.9th percentile must stay tiny.
-    channel_max_scaled: &[("R", 0.1), ("G", 0.1), ("B", 0.1)],
-    channel_p999: &[("R", 1e-4), ("G", 1e-4), ("B", 1e-4)],
+    // The same operations in the same order on both sides; the bounce's sqrt and divisions
+    // round within an ulp or two on GL. Bounds ~50× the worst: a sample direction landing in
+    // another sky texel (atan2/acos rounded differently on some other adapter) would move a
+    // pixel by up to L/16 and fail here, as it should be looked at.
+    channel_max_scaled: &[("R", 1e-5), ("G", 1e-5), ("B", 1e-5)],
+    channel_p999: &[("R", 1e-6), ("G", 1e-6), ("B", 1e-6)],
+    channel_outliers: &[],
     id_fraction: 0.0,
     ids_agree: None,
     why: "same inputs; sky-texel choice at region boundaries",
@@ -164,11 +191,15 @@ pub const SSDO: Tolerance = Tolerance {
 
 /// GPU G-buffer → GPU SSDO against the CPU pipeline: like [`AO_PIPELINE`], a sample whose
 /// depth comparison lands on the G-buffers' rounding difference flips at a few pixels.
+/// Measured on lavapipe and llvmpipe GL (direct, indirect, two-layer; red-green, Cornell box,
+/// courtyard): p99.9 ≤ 6.2e-6; one pixel of 15 843 above 1e-3 scaled (two-layer courtyard on
+/// GL, 1.65e-2), none elsewhere. Bounds: max 0.05 (3×), at most 0.05 % of pixels above 1e-3.
 pub const SSDO_PIPELINE: Tolerance = Tolerance {
     name: "ssdo_pipeline",
     coverage_fraction: 1e-4,
-    channel_max_scaled: &[("R", 0.25), ("G", 0.25), ("B", 0.25)],
+    channel_max_scaled: &[("R", 0.05), ("G", 0.05), ("B", 0.05)],
     channel_p999: &[("R", 1e-3), ("G", 1e-3), ("B", 1e-3)],
+    channel_outliers: &[("R", 1e-3, 5e-4), ("G", 1e-3, 5e-4), ("B", 1e-3, 5e-4)],
     id_fraction: 0.0,
     ids_agree: None,
     why: "sample comparisons flipped by G-buffer rounding at a few pixels",
@@ -182,6 +213,7 @@ pub const SHADOW_DEPTH: Tolerance = Tolerance {
     // NDC depth interpolated in f32 on both sides (measured below 1e-6).
     channel_max_scaled: &[("Z", 1e-5)],
     channel_p999: &[],
+    channel_outliers: &[],
     id_fraction: 0.0,
     ids_agree: None,
     why: "f32 depth interpolation; snapping ties at silhouettes",
@@ -189,13 +221,17 @@ pub const SHADOW_DEPTH: Tolerance = Tolerance {
 
 /// Shadow-mapped direct light on the GPU against the CPU, same maps and G-buffer (level 1)
 /// or the GPU's own maps (level 2).
+///
+/// Measured on lavapipe and llvmpipe GL (Cornell box, courtyard, the mixed point/directional/
+/// spot scene; CPU maps and the GPU's own): within 5.1e-7 scaled everywhere, no lit/shadowed
+/// flip. Bounds 20× that: a flip (a depth comparison within rounding of the bias) would fail
+/// here and be looked at.
 pub const DIRECT_LIGHTS: Tolerance = Tolerance {
     name: "direct_lights",
     coverage_fraction: 1e-4,
-    // A pixel whose shadow-map depth comparison sits within rounding of the bias flips
-    // between lit and shadowed: bounded at one light's full contribution, and rare.
-    channel_max_scaled: &[("R", 1.0), ("G", 1.0), ("B", 1.0)],
-    channel_p999: &[("R", 1e-4), ("G", 1e-4), ("B", 1e-4)],
+    channel_max_scaled: &[("R", 1e-5), ("G", 1e-5), ("B", 1e-5)],
+    channel_p999: &[("R", 1e-5), ("G", 1e-5), ("B", 1e-5)],
+    channel_outliers: &[],
     id_fraction: 0.0,
     ids_agree: None,
     why: "lit/shadowed flips where a depth comparison is within rounding",
@@ -217,11 +253,16 @@ pub const GBUFFER_BACK: Tolerance = Tolerance {
 /// 2.6e-4 m, but a handful of texels (depth ties of coplanar triangles, as in GBUFFER) see
 /// another surface. Texels carry no primitive id, so the bound is on the 99.9th percentile;
 /// the flux of a texel is tiny (watts per texel), so its bound is effectively absolute.
+/// Measured on lavapipe and llvmpipe GL: the tied texels are 2 of 7 887 on the courtyard
+/// (0.025 %; largest scaled error P 0.33, N 1.0, Φ 0.11), none elsewhere. A tied texel's
+/// error is that of another surface, so the maximum is only a cap (a unit normal differs by at
+/// most 2); what binds is their count: at most 0.1 % of texels above 1e-3.
 pub const RSM: Tolerance = Tolerance {
     name: "rsm",
     coverage_fraction: 1e-4,
     channel_max_scaled: &[("P.", 1.0), ("N.", 2.0), ("Phi.", 1.0)],
     channel_p999: &[("P.", 1e-3), ("N.", 1e-6), ("Phi.", 1e-8)],
+    channel_outliers: &[("P.", 1e-3, 1e-3), ("N.", 1e-3, 1e-3), ("Phi.", 1e-3, 1e-3)],
     id_fraction: 0.0,
     ids_agree: None,
     why: "f32 interpolation; WGSL pow rounding in the texel's solid angle",
@@ -240,6 +281,7 @@ pub const RSM_INDIRECT: Tolerance = Tolerance {
     coverage_fraction: 0.0,
     channel_max_scaled: &[("R", 3e-4), ("G", 3e-4), ("B", 3e-4)],
     channel_p999: &[("R", 2e-5), ("G", 2e-5), ("B", 2e-5)],
+    channel_outliers: &[],
     id_fraction: 0.0,
     ids_agree: None,
     why: "same inputs and operations; f32 rounding (contracted multiply-adds) in the sums",
@@ -259,7 +301,44 @@ pub const RSM_PIPELINE: Tolerance = Tolerance {
     coverage_fraction: 1e-4,
     channel_max_scaled: &[("R", 1e-2), ("G", 1e-2), ("B", 1e-2)],
     channel_p999: &[("R", 5e-4), ("G", 5e-4), ("B", 5e-4)],
+    channel_outliers: &[],
     id_fraction: 0.0,
     ids_agree: None,
     why: "G-buffer and map rounding; a texel's depth tie moves nearby receivers",
 };
+
+/// The harness's own bounds can fail: nothing compared, and too many outliers.
+#[test]
+fn harness_fails_on_no_pixels_and_on_too_many_outliers() {
+    use ssgi::reference::image::{Channel, Image};
+    let image = |cover: f32, y: Vec<f32>| {
+        let mut img = Image::new(y.len() as u32, 1);
+        img.push(Channel::f32("A", vec![cover; y.len()]));
+        img.push(Channel::f32("Y", y));
+        img
+    };
+    let tol = Tolerance {
+        name: "test",
+        coverage_fraction: 1.0,
+        channel_max_scaled: &[("Y", 1.0)],
+        channel_p999: &[],
+        channel_outliers: &[("Y", 1e-3, 0.01)],
+        id_fraction: 0.0,
+        ids_agree: None,
+        why: "harness test",
+    };
+    let zeros = vec![0.0; 1000];
+    // Nothing covered: nothing compared, a failure.
+    let d = super::diff(&image(0.0, zeros.clone()), &image(0.0, zeros.clone()), None);
+    assert!(tol.check(&d).unwrap_err().contains("no pixel was compared"));
+    // 10 of 1000 pixels off by 0.01: at the 1 % bound, passes; 11 fail.
+    let off = |n: usize| {
+        (0..1000)
+            .map(|k| if k < n { 0.01 } else { 0.0 })
+            .collect::<Vec<f32>>()
+    };
+    let d = super::diff(&image(1.0, zeros.clone()), &image(1.0, off(10)), None);
+    assert!(tol.check(&d).is_ok(), "{d}");
+    let d = super::diff(&image(1.0, zeros.clone()), &image(1.0, off(11)), None);
+    assert!(tol.check(&d).unwrap_err().contains("11 of 1000"), "{d}");
+}
