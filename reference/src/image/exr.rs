@@ -52,6 +52,20 @@ pub const MAX_SIDE: usize = crate::scene::MAX_IMAGE_SIDE as usize;
 /// Most samples (pixels × channels) [`read_exr`] accepts: 2²⁸, 1 GiB of f32.
 pub const MAX_SAMPLES: u64 = 1 << 28;
 
+/// The most any of EXR's lossless compressions expands its data (deflate's limit is 1032:1;
+/// RLE's 128:1), with some room: a file's declared pixels beyond this many times its length
+/// cannot be in it.
+pub const MAX_EXPANSION: u64 = 1100;
+
+/// Whether `bytes` of declared pixel data can come from a file of `file_len` bytes: at most
+/// [`MAX_EXPANSION`] × its length, plus 64 KiB for a small image's fixed overheads.
+pub fn declared_size_is_justified(bytes: u64, file_len: u64) -> bool {
+    bytes
+        <= file_len
+            .saturating_mul(MAX_EXPANSION)
+            .saturating_add(1 << 16)
+}
+
 /// Read the first layer of an EXR file, every channel as f32 or u32 (f16 is widened).
 pub fn read_exr(path: &Path) -> Result<Image> {
     if !path.is_file() {
@@ -62,16 +76,29 @@ pub fn read_exr(path: &Path) -> Result<Image> {
     // 565-byte file declaring 64 GiB of samples).
     let meta = exr::meta::MetaData::read_from_file(path, false)
         .map_err(|e| err(path, format!("not a readable EXR file: {e}")))?;
+    let file_len = std::fs::metadata(path)
+        .map_err(|e| Error::io(path, e))?
+        .len();
     for h in meta.headers.iter() {
         let (w, hgt) = (h.layer_size.width(), h.layer_size.height());
-        let samples = w as u64 * hgt as u64 * h.channels.list.len() as u64;
+        let channels = h.channels.list.len();
+        let samples = w as u64 * hgt as u64 * channels as u64;
         if w > MAX_SIDE || hgt > MAX_SIDE || samples > MAX_SAMPLES {
             return Err(err(
                 path,
                 format!(
-                    "declares a {w}×{hgt} image with {} channels; ssgi reads at most \
-                     {MAX_SIDE} pixels a side and {MAX_SAMPLES} samples",
-                    h.channels.list.len()
+                    "declares a {w}×{hgt} image with {channels} channels; ssgi reads at most \
+                     {MAX_SIDE} pixels a side and {MAX_SAMPLES} samples"
+                ),
+            ));
+        }
+        let bytes = w as u64 * hgt as u64 * h.channels.bytes_per_pixel as u64;
+        if !declared_size_is_justified(bytes, file_len) {
+            return Err(err(
+                path,
+                format!(
+                    "declares a {w}×{hgt} image with {channels} channels ({bytes} bytes of \
+                     pixels), more than a file of {file_len} bytes can hold"
                 ),
             ));
         }
@@ -98,4 +125,37 @@ pub fn read_exr(path: &Path) -> Result<Image> {
         });
     }
     Ok(image)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_declared_size_must_fit_the_file() {
+        // A 565-byte file can hold at most ~620 kB of pixels (plus the 64 KiB allowance).
+        assert!(declared_size_is_justified(600_000, 565));
+        assert!(!declared_size_is_justified(8192 * 8192 * 12, 565));
+        assert!(declared_size_is_justified(4096 * 4096 * 16, 1 << 20));
+        // No overflow at the extremes.
+        assert!(declared_size_is_justified(u64::MAX, u64::MAX / 2));
+    }
+
+    /// A real image written and read back passes the checks whatever its compression ratio:
+    /// a constant 512² image compresses far, but not beyond deflate's limit.
+    #[test]
+    fn a_real_constant_image_reads_back() {
+        let dir = std::env::temp_dir().join(format!("ssgi-exr-test-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("constant.exr");
+        let mut img = Image::new(512, 512);
+        img.push(Channel::f32("Y", vec![0.5; 512 * 512]));
+        write_exr(&path, &img).unwrap();
+        let back = read_exr(&path).unwrap();
+        assert_eq!(
+            back.f32_channel("Y").unwrap(),
+            img.f32_channel("Y").unwrap()
+        );
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }
