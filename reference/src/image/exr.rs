@@ -52,6 +52,10 @@ pub const MAX_SIDE: usize = crate::scene::MAX_IMAGE_SIDE as usize;
 /// Most samples (pixels × channels) [`read_exr`] accepts: 2²⁸, 1 GiB of f32.
 pub const MAX_SAMPLES: u64 = 1 << 28;
 
+/// Files from this size on are decoded in parallel (4 MiB: a 1024² four-channel f32 image
+/// compresses to about that).
+pub const PARALLEL_FROM: u64 = 4 << 20;
+
 /// The most any of EXR's lossless compressions expands its data (deflate's limit is 1032:1;
 /// RLE's 128:1), with some room: a file's declared pixels beyond this many times its length
 /// cannot be in it.
@@ -103,12 +107,20 @@ pub fn read_exr(path: &Path) -> Result<Image> {
             ));
         }
     }
-    let exr_image = x::read()
+    let reader = x::read()
         .no_deep_data()
         .largest_resolution_level()
         .all_channels()
         .first_valid_layer()
-        .all_attributes()
+        .all_attributes();
+    // exr's parallel decoder builds a thread pool for every file it reads, which costs more
+    // than decoding a small file on this thread.
+    let reader = if file_len < PARALLEL_FROM {
+        reader.non_parallel()
+    } else {
+        reader
+    };
+    let exr_image = reader
         .from_file(path)
         .map_err(|e| err(path, format!("not a readable EXR file: {e}")))?;
     let layer = exr_image.layer_data;
