@@ -56,9 +56,9 @@ fn gbuffer_and_truth_are_bit_identical_for_1_and_3_threads() {
 /// threads.
 #[test]
 fn rsm_techniques_are_bit_identical_for_1_and_3_threads() {
+    use ssgi::reference::rsm::multires::{MultiresSettings, multires};
+    use ssgi::reference::rsm::shoot::{ShootSettings, shoot};
     use ssgi::reference::rsm::{RsmSettings, gather, generate};
-    use ssgi::reference::rsm_multires::{MultiresSettings, multires};
-    use ssgi::reference::rsm_shoot::{ShootSettings, shoot};
     let scene = common::shipped("courtyard", 96, 72);
     let cam = scene.matrices().unwrap();
     let run = |threads: usize| {

@@ -209,12 +209,12 @@ fn rsm_indirect_parity() {
     }
 }
 
-/// The low-resolution gather with interpolation (`rsm_lowres`), CPU G-buffer and views on
+/// The low-resolution gather with interpolation (`rsm::lowres`), CPU G-buffer and views on
 /// both sides; the suitability tests compare the same f32 values on both sides.
 #[test]
 fn rsm_interpolated_parity() {
     use parity::tolerances::RSM_INDIRECT;
-    use ssgi::reference::rsm_lowres::{LowResSettings, gather_interpolated};
+    use ssgi::reference::rsm::lowres::{LowResSettings, gather_interpolated};
     let ctx = gpu();
     let pass = RsmPass::new(&ctx).unwrap();
     let s = RsmSettings {
@@ -258,12 +258,12 @@ fn rsm_interpolated_parity() {
     }
 }
 
-/// VPL shooting (`rsm_shoot`): the CPU's VPLs and rectangles on both sides, the per-pixel sum
+/// VPL shooting (`rsm::shoot`): the CPU's VPLs and rectangles on both sides, the per-pixel sum
 /// in VPL order on both.
 #[test]
 fn rsm_shoot_parity() {
     use parity::tolerances::RSM_INDIRECT;
-    use ssgi::reference::rsm_shoot::{ShootSettings, shoot};
+    use ssgi::reference::rsm::shoot::{ShootSettings, shoot};
     let ctx = gpu();
     let pass = RsmPass::new(&ctx).unwrap();
     let s = RsmSettings {
@@ -300,16 +300,16 @@ fn rsm_shoot_parity() {
     }
 }
 
-/// Multi-resolution splatting (`rsm_multires`): the CPU's G-buffer and views on both sides.
+/// Multi-resolution splatting (`rsm::multires`): the CPU's G-buffer and views on both sides.
 /// The pyramid is built by the same f32 operations in the same order on both sides, so the
 /// patches must agree exactly (their count is compared); the shaded image within the
 /// indirect-light tolerance.
 #[test]
 fn rsm_multires_parity() {
     use parity::tolerances::RSM_INDIRECT;
-    use ssgi::gpu::rsm_multires::MultiresPass;
-    use ssgi::reference::rsm_multires::{MultiresSettings, multires};
-    use ssgi::reference::rsm_shoot::ShootSettings;
+    use ssgi::gpu::rsm::multires::MultiresPass;
+    use ssgi::reference::rsm::multires::{MultiresSettings, multires};
+    use ssgi::reference::rsm::shoot::ShootSettings;
     let ctx = gpu();
     let pass = MultiresPass::new(&ctx).unwrap();
     let s = RsmSettings {
@@ -403,10 +403,10 @@ fn rsm_multires_parity() {
 #[test]
 fn rsm_parity_with_every_light_kind() {
     use parity::tolerances::RSM_INDIRECT;
-    use ssgi::gpu::rsm_multires::MultiresPass;
+    use ssgi::gpu::rsm::multires::MultiresPass;
     use ssgi::reference::rsm::exhaustive;
-    use ssgi::reference::rsm_multires::{MultiresSettings, multires};
-    use ssgi::reference::rsm_shoot::{ShootSettings, shoot};
+    use ssgi::reference::rsm::multires::{MultiresSettings, multires};
+    use ssgi::reference::rsm::shoot::{ShootSettings, shoot};
     let scene = common::mixed_lights_scene("gpu_rsm_every_light");
     let ctx = gpu();
     let pass = RsmPass::new(&ctx).unwrap();
@@ -541,11 +541,11 @@ fn resident_maps_are_the_read_back_maps() {
 fn rsm_pipeline_parity() {
     use parity::tolerances::RSM_PIPELINE;
     use ssgi::gpu::gbuffer::GBufferPass;
-    use ssgi::gpu::rsm_multires::MultiresPass;
+    use ssgi::gpu::rsm::multires::MultiresPass;
     use ssgi::reference::rsm::gather;
-    use ssgi::reference::rsm_lowres::{LowResSettings, gather_interpolated};
-    use ssgi::reference::rsm_multires::{MultiresSettings, multires};
-    use ssgi::reference::rsm_shoot::{ShootSettings, shoot};
+    use ssgi::reference::rsm::lowres::{LowResSettings, gather_interpolated};
+    use ssgi::reference::rsm::multires::{MultiresSettings, multires};
+    use ssgi::reference::rsm::shoot::{ShootSettings, shoot};
     let ctx = gpu();
     let pass = RsmPass::new(&ctx).unwrap();
     let mr = MultiresPass::new(&ctx).unwrap();
@@ -589,7 +589,7 @@ fn rsm_pipeline_parity() {
             // The GPU's selection from its resident maps is the CPU's from the read-back maps.
             assert_eq!(
                 vpls,
-                ssgi::reference::rsm_shoot::select_vpls(&read_back, &sh)
+                ssgi::reference::rsm::shoot::select_vpls(&read_back, &sh)
             );
             [
                 gathered(RsmIndirect::Gather).to_image(),
@@ -634,7 +634,7 @@ fn rsm_pipeline_parity() {
 #[test]
 fn gpu_vpl_selection_is_the_reference_selection() {
     use ssgi::gpu::rsm::GpuTexels;
-    use ssgi::reference::rsm_shoot::{ShootSettings, select_vpls};
+    use ssgi::reference::rsm::shoot::{ShootSettings, select_vpls};
     let scene = common::mixed_lights_scene("gpu_rsm_vpls");
     let ctx = gpu();
     let pass = RsmPass::new(&ctx).unwrap();

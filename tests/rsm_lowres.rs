@@ -1,4 +1,4 @@
-//! Low-resolution RSM gathering with interpolation (`reference::rsm_lowres`): its limits are
+//! Low-resolution RSM gathering with interpolation (`reference::rsm::lowres`): its limits are
 //! the full-resolution gather, and on a real scene it stays close to it while refining only
 //! the discontinuities.
 
@@ -6,8 +6,8 @@ mod common;
 
 use ssgi::reference::gbuffer::GBuffer;
 use ssgi::reference::metrics::compare;
+use ssgi::reference::rsm::lowres::{LowResSettings, gather_interpolated};
 use ssgi::reference::rsm::{RsmSettings, gather, generate};
-use ssgi::reference::rsm_lowres::{LowResSettings, gather_interpolated};
 
 fn settings() -> RsmSettings {
     RsmSettings {

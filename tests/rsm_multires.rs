@@ -1,4 +1,4 @@
-//! Multi-resolution splatting (`reference::rsm_multires`): its patches tile the covered
+//! Multi-resolution splatting (`reference::rsm::multires`): its patches tile the covered
 //! screen, one level is the full-resolution splat, and the default pyramid stays close to it
 //! with far fewer shading points.
 
@@ -6,9 +6,9 @@ mod common;
 
 use ssgi::reference::gbuffer::GBuffer;
 use ssgi::reference::metrics::compare;
+use ssgi::reference::rsm::multires::{MultiresSettings, multires, patches};
+use ssgi::reference::rsm::shoot::{ShootSettings, shoot};
 use ssgi::reference::rsm::{RsmSettings, generate};
-use ssgi::reference::rsm_multires::{MultiresSettings, multires, patches};
-use ssgi::reference::rsm_shoot::{ShootSettings, shoot};
 
 fn setup(
     name: &str,
@@ -107,7 +107,7 @@ fn one_level_is_the_full_resolution_splat_and_the_pyramid_stays_close() {
 /// refinement: split a splat into four sub-splats wherever it fails the tests.
 #[test]
 fn the_per_texel_rule_is_the_coarsest_first_refinement() {
-    use ssgi::reference::rsm_multires::Pyramid;
+    use ssgi::reference::rsm::multires::Pyramid;
     let (g, _, _) = setup("courtyard", 100, 75);
     for s in [
         MultiresSettings::default(),

@@ -1,4 +1,4 @@
-//! VPL shooting from RSMs (`reference::rsm_shoot`): without cut-off and with one VPL per
+//! VPL shooting from RSMs (`reference::rsm::shoot`): without cut-off and with one VPL per
 //! texel it is the exhaustive sum; the cut-off only removes light; stratified VPLs estimate
 //! the exhaustive sum without bias.
 
@@ -6,8 +6,8 @@ mod common;
 
 use ssgi::reference::gbuffer::GBuffer;
 use ssgi::reference::metrics::compare;
+use ssgi::reference::rsm::shoot::{ShootSettings, select_vpls, shoot};
 use ssgi::reference::rsm::{RsmSettings, RsmView, exhaustive, generate};
-use ssgi::reference::rsm_shoot::{ShootSettings, select_vpls, shoot};
 
 fn mean(img: &ssgi::reference::image::Image) -> f64 {
     let r = img.f32_channel("R").unwrap();
@@ -99,7 +99,7 @@ fn the_cutoff_removes_light_and_strided_vpls_are_unbiased() {
 /// tile, in index order.
 #[test]
 fn tile_lists_hold_the_rectangles_that_meet_each_tile() {
-    use ssgi::reference::rsm_shoot::{TILE, tile_lists};
+    use ssgi::reference::rsm::shoot::{TILE, tile_lists};
     let (w, h) = (70, 40);
     let rects = [
         [0, 0, 69, 39],

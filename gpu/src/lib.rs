@@ -4,7 +4,7 @@
 //! - [`readback`] and [`upload`]: the one way data goes to and comes back from the GPU;
 //! - [`gbuffer`]: the G-buffer render pass (twin of `ssgi_reference::gbuffer`);
 //! - [`ao`]: SSAO, HBAO, GTAO and their blur (twins of `ssgi_reference::ao`);
-//! - [`rsm`] and [`rsm_multires`]: reflective shadow maps and what is computed from them;
+//! - [`rsm`] (and [`rsm::multires`]): reflective shadow maps and what is computed from them;
 //! - [`hash`]: the WGSL `pcg4d` (twin of `ssgi_reference::hash`), evaluated by a compute pass;
 //! - [`shaders`]: the WGSL sources, assembled from `shaders/`.
 
@@ -16,7 +16,6 @@ pub mod hash;
 pub mod raster_pipeline;
 pub mod readback;
 pub mod rsm;
-pub mod rsm_multires;
 pub mod shaders;
 pub mod shadow;
 pub mod ssdo;

@@ -92,47 +92,47 @@ pub fn direct_lights() -> String {
     [SCREEN, include_str!("../shaders/direct_lights.wgsl")].concat()
 }
 
-/// Reflective shadow map generation (`shaders/rsm.wgsl`).
+/// Reflective shadow map generation (`shaders/rsm/rsm.wgsl`).
 pub fn rsm() -> String {
-    include_str!("../shaders/rsm.wgsl").to_string()
+    include_str!("../shaders/rsm/rsm.wgsl").to_string()
 }
 
 /// E_p of an RSM texel and the view → world transforms (twin of `ssgi_reference::rsm::pixel_light`).
 pub const RSM_LIGHT: &str = include_str!("../shaders/common/rsm_light.wgsl");
 
-/// Multi-resolution splatting (`shaders/rsm_multires.wgsl`).
+/// Multi-resolution splatting (`shaders/rsm/multires.wgsl`).
 pub fn rsm_multires() -> String {
     [
         SCREEN,
         RSM_LIGHT,
-        include_str!("../shaders/rsm_multires.wgsl"),
+        include_str!("../shaders/rsm/multires.wgsl"),
     ]
     .concat()
 }
 
-/// Indirect light from RSMs, exhaustive or gathered (`shaders/rsm_gather.wgsl`).
+/// Indirect light from RSMs, exhaustive or gathered (`shaders/rsm/gather.wgsl`).
 pub fn rsm_gather() -> String {
     [
         SCREEN,
         RSM_GATHER_PARAMS,
         RSM_LIGHT,
-        include_str!("../shaders/rsm_gather.wgsl"),
+        include_str!("../shaders/rsm/gather.wgsl"),
     ]
     .concat()
 }
 
-/// VPL selection from the maps (`shaders/rsm_vpls.wgsl`).
+/// VPL selection from the maps (`shaders/rsm/vpls.wgsl`).
 pub fn rsm_vpls() -> String {
-    [HASH, include_str!("../shaders/rsm_vpls.wgsl")].concat()
+    [HASH, include_str!("../shaders/rsm/vpls.wgsl")].concat()
 }
 
-/// VPL shooting, binned into tiles (`shaders/rsm_shoot.wgsl`).
+/// VPL shooting, binned into tiles (`shaders/rsm/shoot.wgsl`).
 pub fn rsm_shoot() -> String {
     [
         SCREEN,
         RSM_GATHER_PARAMS,
         RSM_LIGHT,
-        include_str!("../shaders/rsm_shoot.wgsl"),
+        include_str!("../shaders/rsm/shoot.wgsl"),
     ]
     .concat()
 }
@@ -140,9 +140,9 @@ pub fn rsm_shoot() -> String {
 /// Twin of `ssgi_reference::params::RsmGatherParams`.
 pub const RSM_GATHER_PARAMS: &str = include_str!("../shaders/common/rsm_gather_params.wgsl");
 
-/// The hash-evaluation compute pass (`shaders/hash.wgsl`).
+/// The hash-evaluation compute pass (`shaders/hash_check.wgsl`).
 pub fn hash() -> String {
-    [HASH, include_str!("../shaders/hash.wgsl")].concat()
+    [HASH, include_str!("../shaders/hash_check.wgsl")].concat()
 }
 
 /// Every module, by name, for validation and layout tests.

@@ -215,7 +215,7 @@ gpu_params! {
 
 gpu_params! {
     /// RSM gathering or exhaustive evaluation (`ssgi_reference::rsm::{gather, exhaustive}`),
-    /// and VPL shooting (`rsm_shoot.wgsl`).
+    /// and VPL shooting (`rsm/shoot.wgsl`).
     pub struct RsmGatherParams {
         /// Columns of the camera's view → world matrix.
         pub inv_view_x: [f32; 4],
@@ -230,7 +230,7 @@ gpu_params! {
         /// Gather samples per view; in the shooting mode, the VPL count.
         pub samples: u32,
         /// 0: exhaustive (every texel); 1: gather with the pattern; 2: gather the
-        /// low-resolution grid's irradiance; 3: interpolate it (`rsm_lowres`).
+        /// low-resolution grid's irradiance; 3: interpolate it (`rsm::lowres`).
         pub mode: u32,
         /// Low-resolution block side and grid size (modes 2 and 3).
         pub factor: u32,
@@ -264,7 +264,7 @@ impl CameraParams {
 }
 
 gpu_params! {
-    /// Multi-resolution splatting (`ssgi_reference::rsm_multires`).
+    /// Multi-resolution splatting (`ssgi_reference::rsm::multires`).
     pub struct RsmMultiresParams {
         /// Columns of the camera's view → world matrix.
         pub inv_view_x: [f32; 4],
@@ -275,7 +275,7 @@ gpu_params! {
         pub height: u32,
         /// Coarsest level L.
         pub top: u32,
-        /// Which pass (`MODE_*` in `rsm_multires.wgsl`).
+        /// Which pass (`MODE_*` in `rsm/multires.wgsl`).
         pub mode: u32,
         /// The level a pass works on.
         pub level: u32,
@@ -292,7 +292,7 @@ gpu_params! {
 }
 
 gpu_params! {
-    /// VPL selection (`ssgi_reference::rsm_shoot::select_vpls`, `rsm_vpls.wgsl`).
+    /// VPL selection (`ssgi_reference::rsm::shoot::select_vpls`, `rsm/vpls.wgsl`).
     pub struct RsmVplParams {
         /// Side of every map, texels.
         pub size: u32,

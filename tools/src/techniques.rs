@@ -9,8 +9,8 @@ use ssgi_gpu::ao::hbao::HbaoPass;
 use ssgi_gpu::ao::ssao::SsaoPass;
 use ssgi_gpu::ao::{AoRun, GpuGBuffer};
 use ssgi_gpu::gbuffer::{GBufferPass, GpuMesh};
+use ssgi_gpu::rsm::multires::MultiresPass;
 use ssgi_gpu::rsm::{RsmIndirect, RsmPass};
-use ssgi_gpu::rsm_multires::MultiresPass;
 use ssgi_gpu::shadow::ShadowPass;
 use ssgi_gpu::ssdo::SsdoPass;
 use ssgi_reference::ao::AoImage;
@@ -21,10 +21,10 @@ use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::gbuffer::GBuffer;
 use ssgi_reference::image::Image;
 use ssgi_reference::image::png::Rgb8;
+use ssgi_reference::rsm::lowres::{LowResSettings, gather_interpolated};
+use ssgi_reference::rsm::multires::{MultiresSettings, multires};
+use ssgi_reference::rsm::shoot::{ShootSettings, shoot};
 use ssgi_reference::rsm::{RsmSettings, exhaustive, gather, generate};
-use ssgi_reference::rsm_lowres::{LowResSettings, gather_interpolated};
-use ssgi_reference::rsm_multires::{MultiresSettings, multires};
-use ssgi_reference::rsm_shoot::{ShootSettings, shoot};
 use ssgi_reference::scene::Scene;
 use ssgi_reference::scene::settings::{SetError, check, split_set, value_text};
 use ssgi_reference::shadow::{ShadowSettings, direct_lights, render_shadow_maps};
@@ -431,7 +431,7 @@ impl Technique {
             _ => return None,
         };
         let views = generate(&scene.mesh, &scene.lights, s);
-        Some(ssgi_reference::rsm_shoot::select_vpls(&views, sh).len())
+        Some(ssgi_reference::rsm::shoot::select_vpls(&views, sh).len())
     }
 
     pub fn run_cpu(&self, g: &GBuffer, cam: &CameraMatrices, scene: &Scene) -> Result<Output> {

@@ -1,5 +1,5 @@
-// Twin of ssgi_reference::params::RsmGatherParams: the block of rsm_gather.wgsl and
-// rsm_shoot.wgsl.
+// Twin of ssgi_reference::params::RsmGatherParams: the block of rsm/gather.wgsl and
+// rsm/shoot.wgsl.
 
 struct RsmGatherParams {
     inv_view_x: vec4<f32>,

@@ -9,9 +9,9 @@ use crate::ao::gtao::GtaoSettings;
 use crate::ao::hbao::HbaoSettings;
 use crate::ao::ssao::SsaoSettings;
 use crate::rsm::RsmSettings;
-use crate::rsm_lowres::LowResSettings;
-use crate::rsm_multires::MultiresSettings;
-use crate::rsm_shoot::ShootSettings;
+use crate::rsm::lowres::LowResSettings;
+use crate::rsm::multires::MultiresSettings;
+use crate::rsm::shoot::ShootSettings;
 use crate::shadow::ShadowSettings;
 use crate::ssdo::SsdoSettings;
 

@@ -21,17 +21,17 @@ use anyhow::Result;
 use serde::Serialize;
 use ssgi_gpu::GpuContext;
 use ssgi_gpu::ao::GpuGBuffer;
+use ssgi_gpu::rsm::multires::MultiresPass;
 use ssgi_gpu::rsm::{GpuTexels, RsmIndirect, RsmPass};
-use ssgi_gpu::rsm_multires::MultiresPass;
 use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::gbuffer::GBuffer;
 use ssgi_reference::image::Image;
 use ssgi_reference::image::png::Rgb8;
 use ssgi_reference::metrics::compare;
+use ssgi_reference::rsm::lowres::{LowResSettings, gather_interpolated};
+use ssgi_reference::rsm::multires::{MultiresSettings, multires};
+use ssgi_reference::rsm::shoot::{ShootSettings, shoot};
 use ssgi_reference::rsm::{RsmSettings, exhaustive, gather, generate};
-use ssgi_reference::rsm_lowres::{LowResSettings, gather_interpolated};
-use ssgi_reference::rsm_multires::{MultiresSettings, multires};
-use ssgi_reference::rsm_shoot::{ShootSettings, shoot};
 use ssgi_reference::scene::Scene;
 use ssgi_reference::ssdo::ColorImage;
 
@@ -294,7 +294,7 @@ pub fn study(
         let (full, multires) = (error(&all, &full)?, error(&all, &pyramid)?);
         splatting.push(SplatRow {
             stride,
-            vpls: ssgi_reference::rsm_shoot::select_vpls(&views, &sh).len(),
+            vpls: ssgi_reference::rsm::shoot::select_vpls(&views, &sh).len(),
             full,
             full_cpu_ms,
             full_gpu_ms,

@@ -3,12 +3,14 @@
 //! flux (f32 bits in Rgba32Uint targets) over a Depth32Float buffer; read back into the
 //! reference's [`RsmView`] type.
 
+pub mod multires;
+
 use glam::Vec3;
 use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::params::{RsmGatherParams, RsmVplParams};
+use ssgi_reference::rsm::lowres::LowResSettings;
+use ssgi_reference::rsm::shoot::{ShootSettings, splat_rects, tile_lists};
 use ssgi_reference::rsm::{RsmSettings, RsmTexel, RsmView, gather_pattern, view_params};
-use ssgi_reference::rsm_lowres::LowResSettings;
-use ssgi_reference::rsm_shoot::{ShootSettings, splat_rects, tile_lists};
 use ssgi_reference::scene::{Light, Mesh};
 use ssgi_reference::shadow::light_views;
 use ssgi_reference::ssdo::ColorImage;
@@ -24,7 +26,7 @@ use crate::{shaders, upload};
 
 const TARGET: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;
 
-// The modes of `rsm_gather.wgsl` (same names there).
+// The modes of `rsm/gather.wgsl` (same names there).
 const MODE_EXHAUSTIVE: u32 = 0;
 const MODE_GATHER: u32 = 1;
 const MODE_GRID: u32 = 2;
@@ -37,9 +39,9 @@ pub enum RsmIndirect {
     Exhaustive,
     /// The gathering pattern at every pixel.
     Gather,
-    /// The gathering pattern on a low-resolution grid, interpolated (`rsm_lowres`).
+    /// The gathering pattern on a low-resolution grid, interpolated (`rsm::lowres`).
     Interpolated(LowResSettings),
-    /// VPLs splatted within their cut-off rectangles (`rsm_shoot`).
+    /// VPLs splatted within their cut-off rectangles (`rsm::shoot`).
     Shoot(ShootSettings),
 }
 
@@ -231,8 +233,8 @@ impl RsmPass {
     }
 
     /// Indirect radiance at the camera's pixels from `views` computed elsewhere (twins of
-    /// `rsm::exhaustive`, `rsm::gather`, `rsm_lowres::gather_interpolated` and
-    /// `rsm_shoot::shoot`): the views uploaded, then [`RsmPass::indirect_from`]. Returns the
+    /// `rsm::exhaustive`, `rsm::gather`, `rsm::lowres::gather_interpolated` and
+    /// `rsm::shoot::shoot`): the views uploaded, then [`RsmPass::indirect_from`]. Returns the
     /// image and the passes' time, ms (wall time).
     pub fn indirect(
         &self,
@@ -342,7 +344,7 @@ impl RsmPass {
         Ok((read_color(ctx, gb, &out)?, ms))
     }
 
-    /// The VPLs of maps on the GPU (twin of `rsm_shoot::select_vpls`): selected by a compute
+    /// The VPLs of maps on the GPU (twin of `rsm::shoot::select_vpls`): selected by a compute
     /// pass, read back (a few kilobytes, not the maps) and those that reflect nothing
     /// dropped, as the reference does. The CPU then computes their splat rectangles, so both
     /// backends splat the same VPLs into the same rectangles.

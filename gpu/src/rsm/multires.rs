@@ -1,16 +1,16 @@
-//! Multi-resolution splatting on the GPU: twin of `ssgi_reference::rsm_multires` (Nichols and
-//! Wyman 2009). Five compute modes of `shaders/rsm_multires.wgsl`: the pyramid's level 0 from
+//! Multi-resolution splatting on the GPU: twin of `ssgi_reference::rsm::multires` (Nichols and
+//! Wyman 2009). Five compute modes of `shaders/rsm/multires.wgsl`: the pyramid's level 0 from
 //! the G-buffer, levels 1..=L each from the one below, the patch list (an atomic append per
 //! level), the shading of every listed patch by every VPL, and the merge into the image. The
-//! VPLs are the reference's selection (`rsm_shoot::select_vpls`) or the GPU's twin of it
+//! VPLs are the reference's selection (`rsm::shoot::select_vpls`) or the GPU's twin of it
 //! (`RsmPass::select_vpls`), uploaded once.
 
 use glam::Vec3;
 use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::params::RsmMultiresParams;
+use ssgi_reference::rsm::multires::MultiresSettings;
+use ssgi_reference::rsm::shoot::{ShootSettings, select_vpls};
 use ssgi_reference::rsm::{RsmTexel, RsmView};
-use ssgi_reference::rsm_multires::MultiresSettings;
-use ssgi_reference::rsm_shoot::{ShootSettings, select_vpls};
 use ssgi_reference::ssdo::ColorImage;
 
 use crate::ao::{Binding, ComputePass, GpuGBuffer};
@@ -20,7 +20,7 @@ use crate::readback::read_buffer;
 use crate::ssdo::{color_buffer, read_color};
 use crate::{shaders, upload};
 
-// The modes of `rsm_multires.wgsl` (same names there).
+// The modes of `rsm/multires.wgsl` (same names there).
 const MODE_BASE: u32 = 0;
 const MODE_REDUCE: u32 = 1;
 const MODE_LIST: u32 = 2;
@@ -56,7 +56,7 @@ impl MultiresPass {
     }
 
     /// Indirect radiance of the VPLs `sh` selects from `views`, splatted into the patches of
-    /// the G-buffer's pyramid (twin of `rsm_multires::multires`).
+    /// the G-buffer's pyramid (twin of `rsm::multires::multires`).
     pub fn run(
         &self,
         ctx: &GpuContext,

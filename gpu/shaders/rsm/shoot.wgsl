@@ -1,11 +1,11 @@
-// VPL shooting: twin of ssgi_reference::rsm_shoot::shoot. Each VPL is splatted over its
+// VPL shooting: twin of ssgi_reference::rsm::shoot::shoot. Each VPL is splatted over its
 // screen rectangle (computed once on the CPU, `rects`, as exact f32 integers x0, y0, x1, y1),
-// binned into 16×16-pixel tiles (rsm_shoot::tile_lists): a pixel visits only the VPLs whose
+// binned into 16×16-pixel tiles (rsm::shoot::tile_lists): a pixel visits only the VPLs whose
 // rectangle meets its tile, in index order, and adds E_p where the rectangle covers it. The
 // work is the splats' area, as for rasterized splats with additive blending, but the sum's
 // order is fixed, so the image is the reference's up to rounding.
 
-// Same as ssgi_reference::rsm_shoot::TILE.
+// Same as ssgi_reference::rsm::shoot::TILE.
 const TILE: u32 = 16u;
 
 @group(0) @binding(0) var<uniform> params: RsmGatherParams;

@@ -1,4 +1,4 @@
-// VPL selection: twin of ssgi_reference::rsm_shoot::select_vpls. One thread per map block
+// VPL selection: twin of ssgi_reference::rsm::shoot::select_vpls. One thread per map block
 // (stride × stride texels, fewer in the last row and column), looping over the views: the
 // block's texel is picked by pcg4d(bx, by, view, 0x5407) among the block's own w × h texels
 // and its flux multiplied by w·h, so that the VPLs' sum estimates the sum over every texel.
@@ -22,7 +22,7 @@ struct RsmVplParams {
 @group(0) @binding(5) var<storage, read_write> vpl_normal: array<vec4<f32>>;
 @group(0) @binding(6) var<storage, read_write> vpl_flux: array<vec4<f32>>;
 
-// An index in 0..n from the hash's top 16 bits (rsm_shoot::pick; its low bits are not uniform).
+// An index in 0..n from the hash's top 16 bits (rsm::shoot::pick; its low bits are not uniform).
 fn pick(h: u32, n: u32) -> u32 {
     return ((h >> 16u) * n) >> 16u;
 }
@@ -35,7 +35,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         return;
     }
     let s = params.stride;
-    // The block's own extent (rsm_shoot::block_extent).
+    // The block's own extent (rsm::shoot::block_extent).
     let w = min(s, n - id.x * s);
     let hgt = min(s, n - id.y * s);
     for (var v = 0u; v < params.view_count; v++) {

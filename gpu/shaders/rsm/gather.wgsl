@@ -2,8 +2,8 @@
 // gather} (see it for E_p and the pattern). mode 0 sums every texel of every view, mode 1
 // gathers the pattern around the receiver's (clamped) projection into each view; mode 2
 // gathers the irradiance of the low-resolution sample grid and mode 3 interpolates it (or
-// gathers where the samples are unsuitable): twin of ssgi_reference::rsm_lowres. (Mode 4,
-// shooting, is rsm_shoot.wgsl.) The parameter block is in common/rsm_gather_params.wgsl,
+// gathers where the samples are unsuitable): twin of ssgi_reference::rsm::lowres. (Mode 4,
+// shooting, is rsm/shoot.wgsl.) The parameter block is in common/rsm_gather_params.wgsl,
 // E_p and the world transforms in common/rsm_light.wgsl.
 
 // The modes (same names in gpu/src/rsm.rs).
@@ -59,19 +59,19 @@ fn gather_at(x: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
     return e;
 }
 
-// The pixel column (or row) of grid sample i along a side (rsm_lowres::sample_coord).
+// The pixel column (or row) of grid sample i along a side (rsm::lowres::sample_coord).
 fn sample_coord(i: u32, side: u32) -> u32 {
     let f = params.factor;
     return min(i * f + f / 2u, side - 1u);
 }
 
-// The pixel the grid sample (i, j) stands for (rsm_lowres::sample_pixel).
+// The pixel the grid sample (i, j) stands for (rsm::lowres::sample_pixel).
 fn sample_pixel(i: u32, j: u32, size: vec2<u32>) -> vec2<i32> {
     return vec2<i32>(vec2<u32>(sample_coord(i, size.x), sample_coord(j, size.y)));
 }
 
 // (first sample, second sample, weight of the second) around pixel column or row x, the
-// weight measured between the samples' clamped pixels (rsm_lowres::bracket).
+// weight measured between the samples' clamped pixels (rsm::lowres::bracket).
 fn bracket(x: u32, count: u32, side: u32) -> vec3<f32> {
     let f = params.factor;
     if x < f / 2u {

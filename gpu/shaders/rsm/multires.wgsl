@@ -1,16 +1,16 @@
-// Multi-resolution splatting: twin of ssgi_reference::rsm_multires (see it for the pyramid,
+// Multi-resolution splatting: twin of ssgi_reference::rsm::multires (see it for the pyramid,
 // the uniformity tests and the per-texel patch rule). One module, five modes, dispatched in
-// this order by gpu/src/rsm_multires.rs:
+// this order by gpu/src/rsm/multires.rs:
 //   MODE_BASE    one thread per pixel: the level-0 node of the pyramid;
 //   MODE_REDUCE  one thread per level-ℓ texel (ℓ = 1..L): merge the four nodes below;
 //   MODE_LIST    one thread per level-ℓ texel (every ℓ): append the patches to a list;
 //   MODE_SHADE   one thread per listed patch: E_patch = Σ_v E_v(x̄, n̄), VPLs in index order;
 //   MODE_MERGE   one thread per pixel: L = ρ/π · E, E of the patch above it or interpolated
-//                between the patches of its level around it (rsm_multires::merge_bilinear).
+//                between the patches of its level around it (rsm::multires::merge_bilinear).
 // The list's order depends on the atomics, but every patch writes its own texel's slot, so
 // the image does not.
 
-// The modes (same names in gpu/src/rsm_multires.rs).
+// The modes (same names in gpu/src/rsm/multires.rs).
 const MODE_BASE: u32 = 0u;
 const MODE_REDUCE: u32 = 1u;
 const MODE_LIST: u32 = 2u;
@@ -137,7 +137,7 @@ fn agrees(node: Node, z: f32, n: vec3<f32>) -> bool {
         && dot(node.normal_sum, n) >= params.thresholds.y * length(node.normal_sum);
 }
 
-// Twin of rsm_multires::merge_bilinear: bilinear between the four level texels around the
+// Twin of rsm::multires::merge_bilinear: bilinear between the four level texels around the
 // pixel centre that are patches at that level and agree with the pixel's depth z and normal
 // n (the pixel's own texel always counts), weights renormalised.
 fn merge_bilinear(level: u32, pixel: vec2<u32>, z: f32, n: vec3<f32>) -> vec3<f32> {

@@ -34,15 +34,15 @@
 //! nearest-neighbour merge the course notes show), and L = ρ(pixel)/π · E.
 //!
 //! With L = 0 every patch is a pixel and the result is the full-resolution splat of the same
-//! VPLs, [`crate::rsm_shoot::shoot`] without cut-off.
+//! VPLs, [`crate::rsm::shoot::shoot`] without cut-off.
 
 use glam::Vec3;
 
 use crate::ao::{cosine, parse, positive, unknown};
 use crate::camera::CameraMatrices;
 use crate::gbuffer::GBuffer;
+use crate::rsm::shoot::{ShootSettings, select_vpls};
 use crate::rsm::{RsmTexel, RsmView, pixel_light};
-use crate::rsm_shoot::{ShootSettings, select_vpls};
 use crate::ssdo::ColorImage;
 
 /// Settings of multi-resolution splatting.

@@ -21,6 +21,10 @@
 //! this converges, as N grows, to the ray-traced one bounce without visibility
 //! ([`crate::truth::bounce::Visibility::None`]) of the scene's lights.
 
+pub mod lowres;
+pub mod multires;
+pub mod shoot;
+
 use glam::{Vec2, Vec3};
 
 use crate::ao::{count, parse, positive, unknown};
