@@ -6,8 +6,8 @@ mod parity;
 use glam::Vec3;
 use parity::tolerances::RSM;
 use parity::{assert_mutation_caught, assert_parity, gpu};
-use ssgi::gpu::ao::GpuGBuffer;
 use ssgi::gpu::gbuffer::GpuMesh;
+use ssgi::gpu::gpu_gbuffer::GpuGBuffer;
 use ssgi::gpu::rsm::{RsmIndirect, RsmPass};
 use ssgi::reference::gbuffer::GBuffer;
 use ssgi::reference::image::{Channel, Image};
@@ -337,7 +337,7 @@ fn rsm_multires_parity() {
         assert_eq!(gpu_run.patches, cpu_patches, "{test}: patch count");
         // The patch list's order depends on the atomics; the image must not.
         let again = run(m);
-        let bits = |c: &ssgi::reference::ssdo::ColorImage| -> Vec<u32> {
+        let bits = |c: &ssgi::reference::image::ColorImage| -> Vec<u32> {
             c.value
                 .iter()
                 .flat_map(|v| v.to_array().map(f32::to_bits))
@@ -501,7 +501,7 @@ fn resident_maps_are_the_read_back_maps() {
     let cam = scene.matrices().unwrap();
     let g = GBuffer::rasterize(&scene.mesh, &cam);
     let gb = GpuGBuffer::upload(&ctx, &g);
-    let bits = |c: &ssgi::reference::ssdo::ColorImage| -> Vec<u32> {
+    let bits = |c: &ssgi::reference::image::ColorImage| -> Vec<u32> {
         c.value
             .iter()
             .flat_map(|v| v.to_array().map(f32::to_bits))

@@ -6,8 +6,8 @@ mod parity;
 
 use parity::tolerances::{DIRECT_LIGHTS, SHADOW_DEPTH};
 use parity::{assert_mutation_caught, assert_parity, gpu};
-use ssgi::gpu::ao::GpuGBuffer;
 use ssgi::gpu::gbuffer::GpuMesh;
+use ssgi::gpu::gpu_gbuffer::GpuGBuffer;
 use ssgi::gpu::shadow::{GpuShadowMaps, ShadowPass};
 use ssgi::reference::gbuffer::GBuffer;
 use ssgi::reference::image::{Channel, Image};

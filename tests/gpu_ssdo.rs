@@ -6,8 +6,8 @@ mod parity;
 
 use parity::tolerances::{SSDO, SSDO_PIPELINE};
 use parity::{assert_mutation_caught, assert_parity, gpu};
-use ssgi::gpu::ao::GpuGBuffer;
 use ssgi::gpu::gbuffer::{GBufferPass, GpuMesh};
+use ssgi::gpu::gpu_gbuffer::GpuGBuffer;
 use ssgi::gpu::ssdo::SsdoPass;
 use ssgi::reference::ao::blur::BlurSettings;
 use ssgi::reference::gbuffer::GBuffer;

@@ -6,7 +6,8 @@ mod common;
 
 use glam::Vec3;
 use ssgi::reference::gbuffer::GBuffer;
-use ssgi::reference::ssdo::{ColorImage, SsdoSettings, ssdo_indirect_raw, ssdo_raw};
+use ssgi::reference::image::ColorImage;
+use ssgi::reference::ssdo::{SsdoSettings, ssdo_indirect_raw, ssdo_raw};
 
 /// On the corner (a floor meeting a wall, constant white sky) with every sender lit by 1,
 /// a covered pixel gets bounce light exactly when its direct pass found a blocked sample:

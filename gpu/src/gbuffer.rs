@@ -16,9 +16,9 @@ use ssgi_reference::params::CameraParams;
 use ssgi_reference::raster::NO_PRIMITIVE;
 use ssgi_reference::scene::Mesh;
 
-use crate::ao::GpuGBuffer;
 use crate::context::GpuContext;
 use crate::error::Result;
+use crate::gpu_gbuffer::GpuGBuffer;
 use crate::raster_pipeline::{DEPTH_FORMAT, encode_draw, triangle_pipeline};
 use crate::readback::read_texture_u32;
 use crate::timing::GpuTimer;

@@ -9,9 +9,11 @@
 //! - [`shaders`]: the WGSL sources, assembled from `shaders/`.
 
 pub mod ao;
+pub mod compute;
 pub mod context;
 pub mod error;
 pub mod gbuffer;
+pub mod gpu_gbuffer;
 pub mod hash;
 pub mod raster_pipeline;
 pub mod readback;

@@ -4,15 +4,16 @@
 
 use glam::Mat4;
 use ssgi_reference::camera::CameraMatrices;
+use ssgi_reference::image::ColorImage;
 use ssgi_reference::params::{ShadowParams, ShadowViewParams};
 use ssgi_reference::scene::{Light, Mesh};
 use ssgi_reference::shadow::{ShadowSettings, light_params, light_views};
-use ssgi_reference::ssdo::ColorImage;
 
-use crate::ao::{Binding, ComputePass, GpuGBuffer};
+use crate::compute::{Binding, ComputePass};
 use crate::context::GpuContext;
 use crate::error::Result;
 use crate::gbuffer::GpuMesh;
+use crate::gpu_gbuffer::GpuGBuffer;
 use crate::raster_pipeline::{DEPTH_FORMAT, triangle_pipeline};
 use crate::readback::read_buffer;
 use crate::timing::GpuTimer;
@@ -273,6 +274,6 @@ impl ShadowPass {
             gb.height,
             timer,
         )?;
-        Ok((crate::ssdo::read_color(ctx, gb, &out)?, ms))
+        Ok((crate::compute::read_color(ctx, gb, &out)?, ms))
     }
 }

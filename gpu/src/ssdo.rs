@@ -1,14 +1,15 @@
 //! SSDO's direct light on the GPU: twin of `ssgi_reference::ssdo`.
 
 use ssgi_reference::camera::CameraMatrices;
+use ssgi_reference::image::ColorImage;
 use ssgi_reference::params::BlurParams;
 use ssgi_reference::scene::Environment;
-use ssgi_reference::ssdo::{ColorImage, SsdoSettings, environment_texels, kernel};
+use ssgi_reference::ssdo::{SsdoSettings, environment_texels, kernel};
 
-use crate::ao::{Binding, ComputePass, GpuGBuffer};
+use crate::compute::{Binding, ComputePass, color_buffer, read_color};
 use crate::context::GpuContext;
 use crate::error::Result;
-use crate::readback::read_buffer;
+use crate::gpu_gbuffer::GpuGBuffer;
 use crate::timing::GpuTimer;
 use crate::{shaders, upload};
 
@@ -24,15 +25,6 @@ pub struct SsdoRun {
     pub image: ColorImage,
     pub raw_ms: f64,
     pub blur_ms: Option<f64>,
-}
-
-pub(crate) fn color_buffer(ctx: &GpuContext, label: &str, pixels: usize) -> wgpu::Buffer {
-    ctx.device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some(label),
-        size: (pixels.max(1) * 16) as u64,
-        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
-        mapped_at_creation: false,
-    })
 }
 
 impl SsdoPass {
@@ -257,22 +249,4 @@ impl SsdoPass {
         )?;
         Ok((blurred, Some(ms)))
     }
-}
-
-/// Read a colour buffer back as the reference's image type.
-pub(crate) fn read_color(
-    ctx: &GpuContext,
-    gb: &GpuGBuffer,
-    buffer: &wgpu::Buffer,
-) -> Result<ColorImage> {
-    let values: Vec<[f32; 4]> = read_buffer(ctx, buffer, gb.pixel_count())?;
-    Ok(ColorImage {
-        width: gb.width,
-        height: gb.height,
-        value: values
-            .iter()
-            .map(|v| glam::Vec3::new(v[0], v[1], v[2]))
-            .collect(),
-        coverage: gb.coverage.clone(),
-    })
 }

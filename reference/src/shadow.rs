@@ -18,10 +18,10 @@ use glam::{Mat4, Vec2, Vec3, Vec4};
 use crate::ao::{count, positive};
 use crate::camera::CameraMatrices;
 use crate::gbuffer::GBuffer;
+use crate::image::ColorImage;
 use crate::light::incident;
 use crate::raster::rasterize;
 use crate::scene::{Light, Mesh};
-use crate::ssdo::ColorImage;
 
 /// Settings of the shadow maps.
 #[derive(Clone, Copy, Debug, PartialEq)]

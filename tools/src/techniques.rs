@@ -4,11 +4,12 @@
 use anyhow::{Context, Result, bail};
 use clap::ValueEnum;
 use ssgi_gpu::GpuContext;
+use ssgi_gpu::ao::AoRun;
 use ssgi_gpu::ao::gtao::GtaoPass;
 use ssgi_gpu::ao::hbao::HbaoPass;
 use ssgi_gpu::ao::ssao::SsaoPass;
-use ssgi_gpu::ao::{AoRun, GpuGBuffer};
 use ssgi_gpu::gbuffer::{GBufferPass, GpuMesh};
+use ssgi_gpu::gpu_gbuffer::GpuGBuffer;
 use ssgi_gpu::rsm::multires::MultiresPass;
 use ssgi_gpu::rsm::{RsmIndirect, RsmPass};
 use ssgi_gpu::shadow::ShadowPass;
@@ -19,8 +20,8 @@ use ssgi_reference::ao::hbao::{HbaoSettings, hbao};
 use ssgi_reference::ao::ssao::{SsaoSettings, ssao};
 use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::gbuffer::GBuffer;
-use ssgi_reference::image::Image;
 use ssgi_reference::image::png::Rgb8;
+use ssgi_reference::image::{ColorImage, Image};
 use ssgi_reference::rsm::lowres::{LowResSettings, gather_interpolated};
 use ssgi_reference::rsm::multires::{MultiresSettings, multires};
 use ssgi_reference::rsm::shoot::{ShootSettings, shoot};
@@ -28,7 +29,7 @@ use ssgi_reference::rsm::{RsmSettings, exhaustive, gather, generate};
 use ssgi_reference::scene::Scene;
 use ssgi_reference::scene::settings::{SetError, check, split_set, value_text};
 use ssgi_reference::shadow::{ShadowSettings, direct_lights, render_shadow_maps};
-use ssgi_reference::ssdo::{ColorImage, SsdoSettings, ssdo, ssdo_indirect, ssdo_layers};
+use ssgi_reference::ssdo::{SsdoSettings, ssdo, ssdo_indirect, ssdo_layers};
 use ssgi_reference::truth::ao::{AoFalloff, AoWeight};
 
 /// A technique's name on the command line.

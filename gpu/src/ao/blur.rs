@@ -3,9 +3,11 @@
 use ssgi_reference::ao::blur::BlurSettings;
 use ssgi_reference::params::BlurParams;
 
-use crate::ao::{Binding, ComputePass, GpuGBuffer, ao_buffer};
+use crate::ao::ao_buffer;
+use crate::compute::{Binding, ComputePass};
 use crate::context::GpuContext;
 use crate::error::Result;
+use crate::gpu_gbuffer::GpuGBuffer;
 use crate::timing::GpuTimer;
 use crate::{shaders, upload};
 

@@ -4,9 +4,10 @@ use ssgi_reference::ao::hbao::HbaoSettings;
 use ssgi_reference::ao::rotation_pattern;
 use ssgi_reference::camera::CameraMatrices;
 
-use crate::ao::{AoPass, AoRun, GpuGBuffer};
+use crate::ao::{AoPass, AoRun};
 use crate::context::GpuContext;
 use crate::error::Result;
+use crate::gpu_gbuffer::GpuGBuffer;
 use crate::timing::GpuTimer;
 use crate::{shaders, upload};
 

@@ -3,9 +3,10 @@
 use ssgi_reference::ao::ssao::{SsaoSettings, kernel, rotations};
 use ssgi_reference::camera::CameraMatrices;
 
-use crate::ao::{AoPass, AoRun, GpuGBuffer};
+use crate::ao::{AoPass, AoRun};
 use crate::context::GpuContext;
 use crate::error::Result;
+use crate::gpu_gbuffer::GpuGBuffer;
 use crate::timing::GpuTimer;
 use crate::{shaders, upload};
 

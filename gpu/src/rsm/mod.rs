@@ -7,21 +7,21 @@ pub mod multires;
 
 use glam::Vec3;
 use ssgi_reference::camera::CameraMatrices;
+use ssgi_reference::image::ColorImage;
 use ssgi_reference::params::{RsmGatherParams, RsmVplParams};
 use ssgi_reference::rsm::lowres::LowResSettings;
 use ssgi_reference::rsm::shoot::{ShootSettings, splat_rects, tile_lists};
 use ssgi_reference::rsm::{RsmSettings, RsmTexel, RsmView, gather_pattern, view_params};
 use ssgi_reference::scene::{Light, Mesh};
 use ssgi_reference::shadow::light_views;
-use ssgi_reference::ssdo::ColorImage;
 
-use crate::ao::{Binding, ComputePass, GpuGBuffer};
+use crate::compute::{Binding, ComputePass, color_buffer, read_color};
 use crate::context::GpuContext;
 use crate::error::Result;
 use crate::gbuffer::GpuMesh;
+use crate::gpu_gbuffer::GpuGBuffer;
 use crate::raster_pipeline::{DEPTH_FORMAT, encode_draw, triangle_pipeline};
 use crate::readback::{read_buffer, read_texture_u32};
-use crate::ssdo::{color_buffer, read_color};
 use crate::{shaders, upload};
 
 const TARGET: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;

@@ -7,17 +7,17 @@
 
 use glam::Vec3;
 use ssgi_reference::camera::CameraMatrices;
+use ssgi_reference::image::ColorImage;
 use ssgi_reference::params::RsmMultiresParams;
 use ssgi_reference::rsm::multires::MultiresSettings;
 use ssgi_reference::rsm::shoot::{ShootSettings, select_vpls};
 use ssgi_reference::rsm::{RsmTexel, RsmView};
-use ssgi_reference::ssdo::ColorImage;
 
-use crate::ao::{Binding, ComputePass, GpuGBuffer};
+use crate::compute::{Binding, ComputePass, color_buffer, read_color};
 use crate::context::GpuContext;
 use crate::error::Result;
+use crate::gpu_gbuffer::GpuGBuffer;
 use crate::readback::read_buffer;
-use crate::ssdo::{color_buffer, read_color};
 use crate::{shaders, upload};
 
 // The modes of `rsm/multires.wgsl` (same names there).

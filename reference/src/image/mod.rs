@@ -4,8 +4,11 @@
 //! scalar quantities are `Y`, colours `R`, `G`, `B`; a truth image adds `Y.var` (the variance
 //! of the mean). Row 0 is the top row.
 
+mod color;
 pub mod exr;
 pub mod png;
+
+pub use color::ColorImage;
 
 use std::path::{Path, PathBuf};
 

@@ -22,8 +22,8 @@ use glam::Vec3;
 use crate::ao::{cosine, count, parse, positive, unknown};
 use crate::camera::CameraMatrices;
 use crate::gbuffer::GBuffer;
+use crate::image::ColorImage;
 use crate::rsm::{RsmSettings, RsmView, gather_at, gather_pattern};
-use crate::ssdo::ColorImage;
 
 /// Settings of the low-resolution gather.
 #[derive(Clone, Copy, Debug, PartialEq)]

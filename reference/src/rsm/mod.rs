@@ -31,10 +31,10 @@ use crate::ao::{count, parse, positive, unknown};
 use crate::camera::CameraMatrices;
 use crate::gbuffer::GBuffer;
 use crate::hash::{pcg4d, unit_float};
+use crate::image::ColorImage;
 use crate::raster::{NO_PRIMITIVE, rasterize};
 use crate::scene::{Light, Mesh};
 use crate::shadow::light_views;
-use crate::ssdo::ColorImage;
 
 /// One RSM texel; `flux` is zero where nothing was drawn.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

@@ -41,9 +41,9 @@ use glam::Vec3;
 use crate::ao::{cosine, parse, positive, unknown};
 use crate::camera::CameraMatrices;
 use crate::gbuffer::GBuffer;
+use crate::image::ColorImage;
 use crate::rsm::shoot::{ShootSettings, select_vpls};
 use crate::rsm::{RsmTexel, RsmView, pixel_light};
-use crate::ssdo::ColorImage;
 
 /// Settings of multi-resolution splatting.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -36,8 +36,8 @@ use crate::ao::{count, parse, unknown};
 use crate::camera::CameraMatrices;
 use crate::gbuffer::GBuffer;
 use crate::hash::pcg4d;
+use crate::image::ColorImage;
 use crate::rsm::{RsmTexel, RsmView, pixel_light};
-use crate::ssdo::ColorImage;
 
 /// Settings of VPL shooting.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -8,7 +8,7 @@ use std::time::Instant;
 use anyhow::Result;
 use serde::Serialize;
 use ssgi_gpu::GpuContext;
-use ssgi_gpu::ao::GpuGBuffer;
+use ssgi_gpu::gpu_gbuffer::GpuGBuffer;
 use ssgi_gpu::timing::{GpuTimer, TimingMethod};
 use ssgi_reference::bvh::Tracer;
 use ssgi_reference::camera::CameraMatrices;

@@ -20,20 +20,19 @@
 use anyhow::Result;
 use serde::Serialize;
 use ssgi_gpu::GpuContext;
-use ssgi_gpu::ao::GpuGBuffer;
+use ssgi_gpu::gpu_gbuffer::GpuGBuffer;
 use ssgi_gpu::rsm::multires::MultiresPass;
 use ssgi_gpu::rsm::{GpuTexels, RsmIndirect, RsmPass};
 use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::gbuffer::GBuffer;
-use ssgi_reference::image::Image;
 use ssgi_reference::image::png::Rgb8;
+use ssgi_reference::image::{ColorImage, Image};
 use ssgi_reference::metrics::compare;
 use ssgi_reference::rsm::lowres::{LowResSettings, gather_interpolated};
 use ssgi_reference::rsm::multires::{MultiresSettings, multires};
 use ssgi_reference::rsm::shoot::{ShootSettings, shoot};
 use ssgi_reference::rsm::{RsmSettings, exhaustive, gather, generate};
 use ssgi_reference::scene::Scene;
-use ssgi_reference::ssdo::ColorImage;
 
 use crate::commands::report_rows::Truths;
 use crate::techniques::TruthKind;
