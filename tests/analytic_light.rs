@@ -30,6 +30,25 @@ fn scene_with(
     Scene::load(&write_scene(&d, name, &toml, &quads_obj(quads))).unwrap()
 }
 
+/// The open floor lit by the scene-file text `extra`, seen from `eye` towards the origin: the
+/// scene, its camera, its G-buffer and its BVH.
+fn lit_floor(
+    dir: &str,
+    extra: &str,
+    eye: [f32; 3],
+) -> (
+    Scene,
+    ssgi::reference::camera::CameraMatrices,
+    GBuffer,
+    Tracer,
+) {
+    let scene = scene_with(dir, "plane", extra, &[floor()], eye, [0.0, 0.0, 0.0]);
+    let cam = scene.matrices().unwrap();
+    let g = GBuffer::rasterize(&scene.mesh, &cam);
+    let tracer = Tracer::build(&scene.mesh);
+    (scene, cam, g, tracer)
+}
+
 fn floor() -> [[f32; 3]; 4] {
     [[-L, 0.0, L], [L, 0.0, L], [L, 0.0, -L], [-L, 0.0, -L]]
 }
@@ -101,17 +120,7 @@ fn point_and_spot_lights_are_exact_and_shadowed() {
     let extra = format!(
         "[[lights]]\nkind = \"point\"\nposition = [0.0, {h}, 0.0]\nintensity = [{i_w}, {i_w}, {i_w}]\n"
     );
-    let scene = scene_with(
-        "light_point",
-        "plane",
-        &extra,
-        &[floor()],
-        [0.0, 1.0, 3.0],
-        [0.0, 0.0, 0.0],
-    );
-    let cam = scene.matrices().unwrap();
-    let g = GBuffer::rasterize(&scene.mesh, &cam);
-    let tracer = Tracer::build(&scene.mesh);
+    let (scene, cam, g, tracer) = lit_floor("light_point", &extra, [0.0, 1.0, 3.0]);
     for (i, j) in [(32, 32), (10, 50), (50, 20)] {
         let k = (j * 64 + i) as usize;
         let x = cam.to_world_point(g.position[k]);
@@ -180,17 +189,7 @@ fn spot_and_directional_lights_have_closed_forms() {
     let spot = format!(
         "[[lights]]\nkind = \"spot\"\nposition = [0.0, {h}, 0.0]\ndirection = [0.0, -1.0, 0.0]\ncone_degrees = 60.0\nintensity = [{i_w}, {i_w}, {i_w}]\n"
     );
-    let scene = scene_with(
-        "light_spot_cone",
-        "plane",
-        &spot,
-        &[floor()],
-        [0.0, 3.0, 4.0],
-        [0.0, 0.0, 0.0],
-    );
-    let cam = scene.matrices().unwrap();
-    let g = GBuffer::rasterize(&scene.mesh, &cam);
-    let tracer = Tracer::build(&scene.mesh);
+    let (scene, cam, g, tracer) = lit_floor("light_spot_cone", &spot, [0.0, 3.0, 4.0]);
     let half_angle = 30.0f32.to_radians();
     let (mut inside, mut outside) = (0, 0);
     for j in (0..64).step_by(3) {
@@ -232,17 +231,7 @@ fn spot_and_directional_lights_have_closed_forms() {
         "[[lights]]\nkind = \"directional\"\ndirection = [{}, {}, {}]\nintensity = [{e0}, {e0}, {e0}]\n",
         w.x, w.y, w.z
     );
-    let scene = scene_with(
-        "light_directional",
-        "plane",
-        &sun,
-        &[floor()],
-        [0.0, 1.0, 3.0],
-        [0.0, 0.0, 0.0],
-    );
-    let cam = scene.matrices().unwrap();
-    let g = GBuffer::rasterize(&scene.mesh, &cam);
-    let tracer = Tracer::build(&scene.mesh);
+    let (scene, cam, g, tracer) = lit_floor("light_directional", &sun, [0.0, 1.0, 3.0]);
     // The file's direction is normalised on load as w is here.
     let want = 0.8 / std::f32::consts::PI * e0 * (-w.y);
     for (i, j) in [(32, 32), (10, 50), (50, 20), (3, 60)] {
