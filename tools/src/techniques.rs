@@ -395,7 +395,11 @@ impl Technique {
             | Technique::RsmMultires(..)
             | Technique::RsmExhaustive(_) => TruthKind::OneBounce,
             Technique::DirectLights(_) => TruthKind::DirectLights,
-            _ => TruthKind::Ao(AoWeight::Cosine, AoFalloff::None),
+            // Every AO technique approximates the physical accessibility; a new technique
+            // must say here what it is compared with (no wildcard).
+            Technique::Ssao(_) | Technique::Hbao(_) | Technique::Gtao(_) => {
+                TruthKind::Ao(AoWeight::Cosine, AoFalloff::None)
+            }
         }
     }
 
@@ -429,7 +433,16 @@ impl Technique {
     pub fn vpl_count(&self, scene: &Scene) -> Option<usize> {
         let (s, sh) = match self {
             Technique::RsmShoot(s, sh) | Technique::RsmMultires(s, sh, _) => (s, sh),
-            _ => return None,
+            Technique::Ssao(_)
+            | Technique::Hbao(_)
+            | Technique::Gtao(_)
+            | Technique::Ssdo(_)
+            | Technique::SsdoTwoLayer(_)
+            | Technique::SsdoIndirect(..)
+            | Technique::DirectLights(_)
+            | Technique::RsmGather(_)
+            | Technique::RsmInterpolated(..)
+            | Technique::RsmExhaustive(_) => return None,
         };
         let views = generate(&scene.mesh, &scene.lights, s);
         Some(ssgi_reference::rsm::shoot::select_vpls(&views, sh).len())
@@ -617,7 +630,8 @@ impl GpuTechniques {
                     Technique::RsmExhaustive(_) => RsmIndirect::Exhaustive,
                     Technique::RsmInterpolated(_, l) => RsmIndirect::Interpolated(*l),
                     Technique::RsmShoot(_, sh) => RsmIndirect::Shoot(*sh),
-                    _ => RsmIndirect::Gather,
+                    Technique::RsmGather(_) => RsmIndirect::Gather,
+                    other => unreachable!("{other:?} is not an RSM indirect technique"),
                 };
                 let (image, ms) = self.rsm.indirect_from(ctx, gb, cam, &maps, s, &how)?;
                 (Output::Color(image), generate_ms + ms)
