@@ -5,6 +5,8 @@
 mod common;
 mod parity;
 
+use ssgi::gpu::compute::Stage;
+
 use parity::tolerances::{AO, AO_PIPELINE};
 use parity::{assert_mutation_caught, assert_parity, gpu};
 use ssgi::gpu::GpuContext;
@@ -22,7 +24,7 @@ use ssgi::reference::camera::CameraMatrices;
 use ssgi::reference::gbuffer::GBuffer;
 use ssgi::reference::scene::Scene;
 
-/// A technique under test: CPU raw, CPU final, GPU (raw_only) for given settings.
+/// A technique under test: CPU raw, CPU final, GPU (either `Stage`) for given settings.
 trait Technique {
     type Settings: Copy;
     fn name(&self) -> &'static str;
@@ -34,7 +36,7 @@ trait Technique {
         gb: &GpuGBuffer,
         cam: &CameraMatrices,
         s: &Self::Settings,
-        raw: bool,
+        stage: Stage,
     ) -> AoImage;
     /// Deliberately wrong settings: (what, settings).
     fn mutations(&self, s: &Self::Settings) -> Vec<(&'static str, Self::Settings)>;
@@ -69,9 +71,9 @@ impl Technique for Ssao {
         gb: &GpuGBuffer,
         cam: &CameraMatrices,
         s: &SsaoSettings,
-        raw: bool,
+        stage: Stage,
     ) -> AoImage {
-        self.0.run(ctx, gb, cam, s, raw, None).unwrap().image
+        self.0.run(ctx, gb, cam, s, stage, None).unwrap().image
     }
     fn with_blur(&self, s: &SsaoSettings, b: BlurSettings) -> SsaoSettings {
         SsaoSettings {
@@ -123,9 +125,9 @@ impl Technique for Hbao {
         gb: &GpuGBuffer,
         cam: &CameraMatrices,
         s: &HbaoSettings,
-        raw: bool,
+        stage: Stage,
     ) -> AoImage {
-        self.0.run(ctx, gb, cam, s, raw, None).unwrap().image
+        self.0.run(ctx, gb, cam, s, stage, None).unwrap().image
     }
     fn with_blur(&self, s: &HbaoSettings, b: BlurSettings) -> HbaoSettings {
         HbaoSettings {
@@ -177,9 +179,9 @@ impl Technique for Gtao {
         gb: &GpuGBuffer,
         cam: &CameraMatrices,
         s: &GtaoSettings,
-        raw: bool,
+        stage: Stage,
     ) -> AoImage {
-        self.0.run(ctx, gb, cam, s, raw, None).unwrap().image
+        self.0.run(ctx, gb, cam, s, stage, None).unwrap().image
     }
     fn with_blur(&self, s: &GtaoSettings, b: BlurSettings) -> GtaoSettings {
         GtaoSettings {
@@ -218,7 +220,7 @@ fn parity_on<T: Technique>(ctx: &GpuContext, t: &T, scene: &Scene, s: T::Setting
         &format!("{test}_raw"),
         &ctx.description,
         &cpu_raw,
-        &t.gpu(ctx, &gb, &cam, &s, true).to_image(),
+        &t.gpu(ctx, &gb, &cam, &s, Stage::Raw).to_image(),
         &AO,
     );
     let cpu_final = t.cpu(&g, &cam, &s).to_image();
@@ -226,19 +228,25 @@ fn parity_on<T: Technique>(ctx: &GpuContext, t: &T, scene: &Scene, s: T::Setting
         &format!("{test}_blurred"),
         &ctx.description,
         &cpu_final,
-        &t.gpu(ctx, &gb, &cam, &s, false).to_image(),
+        &t.gpu(ctx, &gb, &cam, &s, Stage::Final).to_image(),
         &AO,
     );
     for (what, wrong) in t.mutations(&s) {
         assert_mutation_caught(
             &format!("{test}: {what}"),
             &cpu_raw,
-            &t.gpu(ctx, &gb, &cam, &wrong, true).to_image(),
+            &t.gpu(ctx, &gb, &cam, &wrong, Stage::Raw).to_image(),
             &AO,
         );
     }
     // The GPU blur itself: one that ignores the depth and normal tests must fail.
-    let loose = t.gpu(ctx, &gb, &cam, &t.with_blur(&s, NO_EDGE_STOPS), false);
+    let loose = t.gpu(
+        ctx,
+        &gb,
+        &cam,
+        &t.with_blur(&s, NO_EDGE_STOPS),
+        Stage::Final,
+    );
     assert_mutation_caught(
         &format!("{test}: GPU blur without edge stops"),
         &cpu_final,
@@ -251,7 +259,7 @@ fn parity_on<T: Technique>(ctx: &GpuContext, t: &T, scene: &Scene, s: T::Setting
     let gpu_gb = pass
         .render_for_passes(ctx, &GpuMesh::upload(ctx, &scene.mesh), &cam)
         .unwrap();
-    let end_to_end = t.gpu(ctx, &gpu_gb, &cam, &s, false).to_image();
+    let end_to_end = t.gpu(ctx, &gpu_gb, &cam, &s, Stage::Final).to_image();
     assert_parity(
         &format!("{test}_pipeline"),
         &ctx.description,
@@ -260,7 +268,7 @@ fn parity_on<T: Technique>(ctx: &GpuContext, t: &T, scene: &Scene, s: T::Setting
         &AO_PIPELINE,
     );
     let (what, wrong) = &t.mutations(&s)[0];
-    let wrong_end_to_end = t.gpu(ctx, &gpu_gb, &cam, wrong, false).to_image();
+    let wrong_end_to_end = t.gpu(ctx, &gpu_gb, &cam, wrong, Stage::Final).to_image();
     assert_mutation_caught(
         &format!("{test} pipeline: {what}"),
         &cpu_final,

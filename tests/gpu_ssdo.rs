@@ -4,6 +4,8 @@
 mod common;
 mod parity;
 
+use ssgi::gpu::compute::Stage;
+
 use parity::tolerances::{SSDO, SSDO_PIPELINE};
 use parity::{assert_mutation_caught, assert_parity, gpu};
 use ssgi::gpu::gbuffer::{GBufferPass, GpuMesh};
@@ -40,7 +42,7 @@ fn ssdo_parity() {
         let test = format!("ssdo_{}", scene.name);
         let cpu_raw = ssdo_raw(&g, &cam, env, &s).to_image();
         let gpu_raw = pass
-            .run(&ctx, &gb, &cam, env, &s, true, None)
+            .run(&ctx, &gb, &cam, env, &s, Stage::Raw, None)
             .unwrap()
             .image
             .to_image();
@@ -53,7 +55,7 @@ fn ssdo_parity() {
         );
         let cpu_final = ssdo(&g, &cam, env, &s).unwrap().to_image();
         let gpu_final = pass
-            .run(&ctx, &gb, &cam, env, &s, false, None)
+            .run(&ctx, &gb, &cam, env, &s, Stage::Final, None)
             .unwrap()
             .image
             .to_image();
@@ -65,7 +67,7 @@ fn ssdo_parity() {
             &SSDO,
         );
         let loose = pass
-            .run(&ctx, &gb, &cam, env, &no_edge_stops(&s), false, None)
+            .run(&ctx, &gb, &cam, env, &no_edge_stops(&s), Stage::Final, None)
             .unwrap()
             .image
             .to_image();
@@ -99,7 +101,7 @@ fn ssdo_parity() {
             ),
         ] {
             let img = pass
-                .run(&ctx, &gb, &cam, env, &wrong, true, None)
+                .run(&ctx, &gb, &cam, env, &wrong, Stage::Raw, None)
                 .unwrap()
                 .image
                 .to_image();
@@ -112,7 +114,7 @@ fn ssdo_parity() {
         };
         let cpu_marched = ssdo_raw(&g, &cam, env, &marched).to_image();
         let gpu_marched = pass
-            .run(&ctx, &gb, &cam, env, &marched, true, None)
+            .run(&ctx, &gb, &cam, env, &marched, Stage::Raw, None)
             .unwrap()
             .image
             .to_image();
@@ -133,7 +135,7 @@ fn ssdo_parity() {
                     march_steps: 7,
                     ..s
                 },
-                true,
+                Stage::Raw,
                 None,
             )
             .unwrap();
@@ -149,7 +151,7 @@ fn ssdo_parity() {
             .render_for_passes(&ctx, &GpuMesh::upload(&ctx, &scene.mesh), &cam)
             .unwrap();
         let end = pass
-            .run(&ctx, &gpu_gb, &cam, env, &s, false, None)
+            .run(&ctx, &gpu_gb, &cam, env, &s, Stage::Final, None)
             .unwrap()
             .image
             .to_image();
@@ -165,7 +167,7 @@ fn ssdo_parity() {
             ..s
         };
         let end_wrong = pass
-            .run(&ctx, &gpu_gb, &cam, env, &wrong, false, None)
+            .run(&ctx, &gpu_gb, &cam, env, &wrong, Stage::Final, None)
             .unwrap()
             .image
             .to_image();
@@ -197,7 +199,7 @@ fn ssdo_indirect_parity() {
         let direct = ssdo(&g, &cam, env, &s).unwrap();
         let cpu_raw = ssdo_indirect_raw(&g, &cam, &direct, &s).to_image();
         let gpu_raw = pass
-            .run_indirect_from(&ctx, &gb, &cam, &direct, &s, true)
+            .run_indirect_from(&ctx, &gb, &cam, &direct, &s, Stage::Raw)
             .unwrap()
             .image
             .to_image();
@@ -210,7 +212,7 @@ fn ssdo_indirect_parity() {
         );
         let cpu_final = ssdo_indirect(&g, &cam, &direct, &s).unwrap().to_image();
         let gpu_final = pass
-            .run_indirect_from(&ctx, &gb, &cam, &direct, &s, false)
+            .run_indirect_from(&ctx, &gb, &cam, &direct, &s, Stage::Final)
             .unwrap()
             .image
             .to_image();
@@ -222,7 +224,7 @@ fn ssdo_indirect_parity() {
             &SSDO,
         );
         let loose = pass
-            .run_indirect_from(&ctx, &gb, &cam, &direct, &no_edge_stops(&s), false)
+            .run_indirect_from(&ctx, &gb, &cam, &direct, &no_edge_stops(&s), Stage::Final)
             .unwrap()
             .image
             .to_image();
@@ -249,7 +251,7 @@ fn ssdo_indirect_parity() {
             ),
         ] {
             let img = pass
-                .run_indirect_from(&ctx, &gb, &cam, &direct, &wrong, true)
+                .run_indirect_from(&ctx, &gb, &cam, &direct, &wrong, Stage::Raw)
                 .unwrap()
                 .image
                 .to_image();
@@ -261,7 +263,7 @@ fn ssdo_indirect_parity() {
             *v *= 0.98;
         }
         let img = pass
-            .run_indirect_from(&ctx, &gb, &cam, &dim, &s, true)
+            .run_indirect_from(&ctx, &gb, &cam, &dim, &s, Stage::Raw)
             .unwrap()
             .image
             .to_image();
@@ -323,7 +325,7 @@ fn two_layer_ssdo_parity() {
         let test = format!("ssdo_two_layer_{}", scene.name);
         let cpu_raw = ssdo_raw_layers(&front, Some(&back), &cam, env, &s).to_image();
         let gpu_raw = pass
-            .run_layers(&ctx, &gf, &gbk, &cam, env, &s, true, None)
+            .run_layers(&ctx, &gf, &gbk, &cam, env, &s, Stage::Raw, None)
             .unwrap()
             .image
             .to_image();
@@ -337,7 +339,7 @@ fn two_layer_ssdo_parity() {
         // Mutation: ignoring the back layer (plain SSDO) must fail where it matters.
         if scene.name == "courtyard" {
             let single = pass
-                .run(&ctx, &gf, &cam, env, &s, true, None)
+                .run(&ctx, &gf, &cam, env, &s, Stage::Raw, None)
                 .unwrap()
                 .image
                 .to_image();
@@ -353,7 +355,7 @@ fn two_layer_ssdo_parity() {
             .render_layers_for_passes(&ctx, &GpuMesh::upload(&ctx, &scene.mesh), &cam)
             .unwrap();
         let end = pass
-            .run_layers(&ctx, &pf, &pb, &cam, env, &s, false, None)
+            .run_layers(&ctx, &pf, &pb, &cam, env, &s, Stage::Final, None)
             .unwrap()
             .image
             .to_image();
@@ -372,7 +374,7 @@ fn two_layer_ssdo_parity() {
             ..s
         };
         let end_wrong = pass
-            .run_layers(&ctx, &pf, &pb, &cam, env, &wrong, false, None)
+            .run_layers(&ctx, &pf, &pb, &cam, env, &wrong, Stage::Final, None)
             .unwrap()
             .image
             .to_image();

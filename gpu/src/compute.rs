@@ -10,6 +10,14 @@ use crate::gpu_gbuffer::GpuGBuffer;
 use crate::readback::read_buffer;
 use crate::timing::GpuTimer;
 
+/// Which image a technique's GPU run returns: its raw pass alone (what the level-1 parity
+/// tests compare before the blur), or the final image, blurred when its settings ask for it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    Raw,
+    Final,
+}
+
 /// A compiled compute pass over the image in 8×8 workgroups, with its bindings in order.
 pub struct ComputePass {
     pipeline: wgpu::ComputePipeline,

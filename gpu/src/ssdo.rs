@@ -6,6 +6,7 @@ use ssgi_reference::params::BlurParams;
 use ssgi_reference::scene::Environment;
 use ssgi_reference::ssdo::{SsdoSettings, environment_texels, kernel};
 
+use crate::compute::Stage;
 use crate::compute::{Binding, ComputePass, color_buffer, read_color};
 use crate::context::GpuContext;
 use crate::error::Result;
@@ -36,7 +37,7 @@ impl SsdoPass {
         })
     }
 
-    /// SSDO with the settings' blur; `raw_only` skips the blur.
+    /// SSDO with the settings' blur; `Stage::Raw` skips the blur.
     #[allow(clippy::too_many_arguments)]
     pub fn run(
         &self,
@@ -45,11 +46,11 @@ impl SsdoPass {
         cam: &CameraMatrices,
         env: &Environment,
         s: &SsdoSettings,
-        raw_only: bool,
+        stage: Stage,
         timer: Option<&GpuTimer>,
     ) -> Result<SsdoRun> {
         let (buffer, raw_ms, blur_ms) =
-            self.direct_buffer(ctx, gb, None, cam, env, s, raw_only, timer)?;
+            self.direct_buffer(ctx, gb, None, cam, env, s, stage, timer)?;
         Ok(SsdoRun {
             image: read_color(ctx, gb, &buffer)?,
             raw_ms,
@@ -68,19 +69,11 @@ impl SsdoPass {
         cam: &CameraMatrices,
         env: &Environment,
         s: &SsdoSettings,
-        raw_only: bool,
+        stage: Stage,
         timer: Option<&GpuTimer>,
     ) -> Result<SsdoRun> {
-        let (buffer, raw_ms, blur_ms) = self.direct_buffer(
-            ctx,
-            front,
-            Some(&back.position),
-            cam,
-            env,
-            s,
-            raw_only,
-            timer,
-        )?;
+        let (buffer, raw_ms, blur_ms) =
+            self.direct_buffer(ctx, front, Some(&back.position), cam, env, s, stage, timer)?;
         Ok(SsdoRun {
             image: read_color(ctx, front, &buffer)?,
             raw_ms,
@@ -97,7 +90,7 @@ impl SsdoPass {
         cam: &CameraMatrices,
         direct: &ColorImage,
         s: &SsdoSettings,
-        raw_only: bool,
+        stage: Stage,
     ) -> Result<SsdoRun> {
         let texels: Vec<[f32; 4]> = direct
             .value
@@ -105,7 +98,7 @@ impl SsdoPass {
             .map(|v| v.extend(0.0).to_array())
             .collect();
         let buffer = upload::storage(ctx, "ssdo_direct_in", &texels);
-        self.indirect_from_buffer(ctx, gb, cam, &buffer, s, raw_only, None)
+        self.indirect_from_buffer(ctx, gb, cam, &buffer, s, stage, None)
     }
 
     /// Direct then indirect, the direct buffer staying on the GPU: (direct, indirect).
@@ -119,8 +112,8 @@ impl SsdoPass {
         timer: Option<&GpuTimer>,
     ) -> Result<(SsdoRun, SsdoRun)> {
         let (buffer, raw_ms, blur_ms) =
-            self.direct_buffer(ctx, gb, None, cam, env, s, false, timer)?;
-        let indirect = self.indirect_from_buffer(ctx, gb, cam, &buffer, s, false, timer)?;
+            self.direct_buffer(ctx, gb, None, cam, env, s, Stage::Final, timer)?;
+        let indirect = self.indirect_from_buffer(ctx, gb, cam, &buffer, s, Stage::Final, timer)?;
         let direct = SsdoRun {
             image: read_color(ctx, gb, &buffer)?,
             raw_ms,
@@ -137,7 +130,7 @@ impl SsdoPass {
         cam: &CameraMatrices,
         direct: &wgpu::Buffer,
         s: &SsdoSettings,
-        raw_only: bool,
+        stage: Stage,
         timer: Option<&GpuTimer>,
     ) -> Result<SsdoRun> {
         let params = upload::uniform(ctx, "ssdo_indirect_params", &s.params(cam, (1, 1)));
@@ -160,7 +153,7 @@ impl SsdoPass {
             gb.height,
             timer,
         )?;
-        let (result, blur_ms) = self.maybe_blur(ctx, gb, out, s, raw_only, timer)?;
+        let (result, blur_ms) = self.maybe_blur(ctx, gb, out, s, stage, timer)?;
         Ok(SsdoRun {
             image: read_color(ctx, gb, &result)?,
             raw_ms,
@@ -177,7 +170,7 @@ impl SsdoPass {
         cam: &CameraMatrices,
         env: &Environment,
         s: &SsdoSettings,
-        raw_only: bool,
+        stage: Stage,
         timer: Option<&GpuTimer>,
     ) -> Result<(wgpu::Buffer, f64, Option<f64>)> {
         let (size, texels) = environment_texels(env);
@@ -206,21 +199,21 @@ impl SsdoPass {
             gb.height,
             timer,
         )?;
-        let (result, blur_ms) = self.maybe_blur(ctx, gb, out, s, raw_only, timer)?;
+        let (result, blur_ms) = self.maybe_blur(ctx, gb, out, s, stage, timer)?;
         Ok((result, raw_ms, blur_ms))
     }
 
-    /// The colour blur of `input` when the settings ask for it and `raw_only` is false.
+    /// The colour blur of `input` when the settings ask for it and the stage is final.
     fn maybe_blur(
         &self,
         ctx: &GpuContext,
         gb: &GpuGBuffer,
         input: wgpu::Buffer,
         s: &SsdoSettings,
-        raw_only: bool,
+        stage: Stage,
         timer: Option<&GpuTimer>,
     ) -> Result<(wgpu::Buffer, Option<f64>)> {
-        if !s.blur || raw_only {
+        if !s.blur || stage == Stage::Raw {
             return Ok((input, None));
         }
         let blur_params = upload::uniform(

@@ -8,6 +8,7 @@ use ssgi_gpu::ao::AoRun;
 use ssgi_gpu::ao::gtao::GtaoPass;
 use ssgi_gpu::ao::hbao::HbaoPass;
 use ssgi_gpu::ao::ssao::SsaoPass;
+use ssgi_gpu::compute::Stage;
 use ssgi_gpu::gbuffer::{GBufferPass, GpuMesh};
 use ssgi_gpu::gpu_gbuffer::GpuGBuffer;
 use ssgi_gpu::rsm::multires::MultiresPass;
@@ -556,11 +557,11 @@ impl GpuTechniques {
             (Output::Ao(run.image), ms)
         };
         Ok(match t {
-            Technique::Ssao(s) => ao(self.ssao.run(ctx, gb, cam, s, false, timer)?),
-            Technique::Hbao(s) => ao(self.hbao.run(ctx, gb, cam, s, false, timer)?),
-            Technique::Gtao(s) => ao(self.gtao.run(ctx, gb, cam, s, false, timer)?),
+            Technique::Ssao(s) => ao(self.ssao.run(ctx, gb, cam, s, Stage::Final, timer)?),
+            Technique::Hbao(s) => ao(self.hbao.run(ctx, gb, cam, s, Stage::Final, timer)?),
+            Technique::Gtao(s) => ao(self.gtao.run(ctx, gb, cam, s, Stage::Final, timer)?),
             Technique::Ssdo(s) => {
-                let run = self.ssdo.run(ctx, gb, cam, env, s, false, timer)?;
+                let run = self.ssdo.run(ctx, gb, cam, env, s, Stage::Final, timer)?;
                 (
                     Output::Color(run.image),
                     run.raw_ms + run.blur_ms.unwrap_or(0.0),
@@ -570,9 +571,9 @@ impl GpuTechniques {
                 // Both layers peeled on the GPU (the given G-buffer is the front one).
                 let mesh = GpuMesh::upload(ctx, &scene.mesh);
                 let (front, back) = self.gbuffer.render_layers_for_passes(ctx, &mesh, cam)?;
-                let run = self
-                    .ssdo
-                    .run_layers(ctx, &front, &back, cam, env, s, false, timer)?;
+                let run =
+                    self.ssdo
+                        .run_layers(ctx, &front, &back, cam, env, s, Stage::Final, timer)?;
                 (
                     Output::Color(run.image),
                     run.raw_ms + run.blur_ms.unwrap_or(0.0),
@@ -588,13 +589,13 @@ impl GpuTechniques {
                 let (lights, lights_ms) =
                     self.shadow
                         .direct(ctx, gb, cam, &scene.lights, &maps, sh, timer)?;
-                let mut direct = self.ssdo.run(ctx, gb, cam, env, s, false, timer)?;
+                let mut direct = self.ssdo.run(ctx, gb, cam, env, s, Stage::Final, timer)?;
                 for (d, l) in direct.image.value.iter_mut().zip(&lights.value) {
                     *d += *l;
                 }
                 let indirect =
                     self.ssdo
-                        .run_indirect_from(ctx, gb, cam, &direct.image, s, false)?;
+                        .run_indirect_from(ctx, gb, cam, &direct.image, s, Stage::Final)?;
                 let ms = lights_ms
                     + direct.raw_ms
                     + direct.blur_ms.unwrap_or(0.0)

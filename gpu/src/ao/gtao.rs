@@ -5,6 +5,7 @@ use ssgi_reference::ao::rotation_pattern;
 use ssgi_reference::camera::CameraMatrices;
 
 use crate::ao::{AoPass, AoRun};
+use crate::compute::Stage;
 use crate::context::GpuContext;
 use crate::error::Result;
 use crate::gpu_gbuffer::GpuGBuffer;
@@ -18,7 +19,7 @@ impl GtaoPass {
         Ok(GtaoPass(AoPass::new(ctx, "gtao", shaders::gtao())?))
     }
 
-    /// GTAO with the settings' blur; `raw_only` skips the blur and returns the unclamped raw
+    /// GTAO with the settings' blur; `Stage::Raw` skips the blur and returns the unclamped raw
     /// value (what the reference's `gtao_raw` returns).
     pub fn run(
         &self,
@@ -26,9 +27,10 @@ impl GtaoPass {
         gb: &GpuGBuffer,
         cam: &CameraMatrices,
         s: &GtaoSettings,
-        raw_only: bool,
+        stage: Stage,
         timer: Option<&GpuTimer>,
     ) -> Result<AoRun> {
+        let raw_only = stage == Stage::Raw;
         let params = upload::uniform(ctx, "gtao_params", &s.params(cam));
         let pattern = upload::storage(ctx, "gtao_pattern", &rotation_pattern());
         let blur = (s.blur && !raw_only).then_some(&s.blur_settings);

@@ -5,6 +5,7 @@ use ssgi_reference::ao::rotation_pattern;
 use ssgi_reference::camera::CameraMatrices;
 
 use crate::ao::{AoPass, AoRun};
+use crate::compute::Stage;
 use crate::context::GpuContext;
 use crate::error::Result;
 use crate::gpu_gbuffer::GpuGBuffer;
@@ -18,16 +19,17 @@ impl HbaoPass {
         Ok(HbaoPass(AoPass::new(ctx, "hbao", shaders::hbao())?))
     }
 
-    /// HBAO with the settings' blur; `raw_only` skips the blur whatever the settings say.
+    /// HBAO with the settings' blur; `Stage::Raw` skips the blur whatever the settings say.
     pub fn run(
         &self,
         ctx: &GpuContext,
         gb: &GpuGBuffer,
         cam: &CameraMatrices,
         s: &HbaoSettings,
-        raw_only: bool,
+        stage: Stage,
         timer: Option<&GpuTimer>,
     ) -> Result<AoRun> {
+        let raw_only = stage == Stage::Raw;
         let params = upload::uniform(ctx, "hbao_params", &s.params(cam));
         let pattern = upload::storage(ctx, "hbao_pattern", &rotation_pattern());
         let blur = (s.blur && !raw_only).then_some(&s.blur_settings);

@@ -4,6 +4,7 @@ use ssgi_reference::ao::ssao::{SsaoSettings, kernel, rotations};
 use ssgi_reference::camera::CameraMatrices;
 
 use crate::ao::{AoPass, AoRun};
+use crate::compute::Stage;
 use crate::context::GpuContext;
 use crate::error::Result;
 use crate::gpu_gbuffer::GpuGBuffer;
@@ -17,16 +18,17 @@ impl SsaoPass {
         Ok(SsaoPass(AoPass::new(ctx, "ssao", shaders::ssao())?))
     }
 
-    /// SSAO with the settings' blur; `raw_only` skips the blur whatever the settings say.
+    /// SSAO with the settings' blur; `Stage::Raw` skips the blur whatever the settings say.
     pub fn run(
         &self,
         ctx: &GpuContext,
         gb: &GpuGBuffer,
         cam: &CameraMatrices,
         s: &SsaoSettings,
-        raw_only: bool,
+        stage: Stage,
         timer: Option<&GpuTimer>,
     ) -> Result<AoRun> {
+        let raw_only = stage == Stage::Raw;
         let params = upload::uniform(ctx, "ssao_params", &s.params(cam));
         let kernel = upload::storage(ctx, "ssao_kernel", &kernel(s));
         let rotations = upload::storage(ctx, "ssao_rotations", &rotations());
