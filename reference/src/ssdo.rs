@@ -192,14 +192,13 @@ pub fn ssdo_raw_layers(
     env: &Environment,
     s: &SsdoSettings,
 ) -> ColorImage {
-    let proj = Projection::new(cam);
     let blocking = s.blocking(g, back, cam);
     let kernel = kernel(s.samples);
     let pattern = rotation_pattern();
     let to_world = Mat3::from_mat4(cam.inv_view);
     ColorImage::from_fn(g, |i, j, k| {
         let (p, n) = (g.position[k], g.normal[k]);
-        let bias = s.bias + proj.depth_slope(p, n);
+        let bias = s.bias + blocking.proj.depth_slope(p, n);
         // The kernel turned about n by the tile pattern's angle.
         let frame = TurnedBasis::new(n, std::f32::consts::TAU * pattern[tile_index(i, j)][0]);
         let mut sum = Vec3::ZERO;
@@ -326,7 +325,6 @@ pub fn ssdo_indirect_raw(
     direct: &ColorImage,
     s: &SsdoSettings,
 ) -> ColorImage {
-    let proj = Projection::new(cam);
     let blocking = s.blocking(g, None, cam);
     let kernel = kernel(s.samples);
     let pattern = rotation_pattern();
@@ -334,7 +332,7 @@ pub fn ssdo_indirect_raw(
     let d2_min = (MIN_DISTANCE * s.radius).powi(2);
     ColorImage::from_fn(g, |i, j, k| {
         let (p, n) = (g.position[k], g.normal[k]);
-        let bias = s.bias + proj.depth_slope(p, n);
+        let bias = s.bias + blocking.proj.depth_slope(p, n);
         let frame = TurnedBasis::new(n, std::f32::consts::TAU * pattern[tile_index(i, j)][0]);
         let mut sum = Vec3::ZERO;
         for kv in &kernel {
