@@ -20,6 +20,7 @@ pub mod raster;
 pub mod rsm;
 pub mod sampling;
 pub mod scene;
+pub mod settings;
 pub mod shadow;
 pub mod ssdo;
 pub mod truth;

@@ -15,16 +15,18 @@
 
 use glam::{Mat4, Vec2, Vec3, Vec4};
 
-use crate::ao::{count, positive};
 use crate::camera::CameraMatrices;
 use crate::gbuffer::GBuffer;
 use crate::image::ColorImage;
 use crate::light::incident;
 use crate::raster::rasterize;
 use crate::scene::{Light, Mesh};
+use crate::settings::{Key, Range, Settings};
+use serde::{Deserialize, Serialize};
 
-/// Settings of the shadow maps.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Settings of the shadow maps (table `[shadow]`; the keys are [`ShadowSettings::KEYS`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct ShadowSettings {
     /// Side of each (square) map, texels (default 1024).
     pub resolution: u32,
@@ -44,12 +46,23 @@ impl Default for ShadowSettings {
     }
 }
 
-impl ShadowSettings {
-    pub fn validate(&self) -> crate::Result<()> {
-        count("shadow.resolution", self.resolution, 8192)?;
-        positive("shadow.normal_offset", self.normal_offset)?;
-        positive("shadow.depth_bias", self.depth_bias)
-    }
+impl Settings for ShadowSettings {
+    const TABLE: &'static str = "shadow";
+    const KEYS: &'static [&'static [Key]] = &[&[
+        Key::new(
+            "resolution",
+            "texels",
+            Range::Count { min: 1, max: 8192 },
+            "side of each square map",
+        ),
+        Key::new(
+            "normal_offset",
+            "m",
+            Range::Positive,
+            "normal offset o of the lookup point",
+        ),
+        Key::new("depth_bias", "", Range::Positive, "depth bias b, NDC units"),
+    ]];
 }
 
 /// One light's view: its matrices and its depth map (NDC z, 1 where nothing was drawn).
@@ -247,24 +260,4 @@ pub fn light_params(lights: &[Light]) -> Vec<crate::params::LightParams> {
             p
         })
         .collect()
-}
-
-impl ShadowSettings {
-    /// Set one setting by name (`resolution`, `normal_offset`, `depth_bias`) from its text.
-    pub fn set(&mut self, key: &str, value: &str) -> crate::Result<()> {
-        let name = format!("shadow.{key}");
-        match key {
-            "resolution" => self.resolution = crate::ao::parse(&name, value)?,
-            "normal_offset" => self.normal_offset = crate::ao::parse(&name, value)?,
-            "depth_bias" => self.depth_bias = crate::ao::parse(&name, value)?,
-            _ => {
-                return Err(crate::ao::unknown(
-                    "shadow",
-                    key,
-                    &["resolution", "normal_offset", "depth_bias"],
-                ));
-            }
-        }
-        Ok(())
-    }
 }

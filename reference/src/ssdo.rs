@@ -18,8 +18,8 @@
 
 use glam::{Mat3, Vec3};
 
-use crate::ao::blur::{BlurSettings, for_each_similar};
-use crate::ao::{Projection, count, parse, positive, rotation_pattern, tile_index, unknown};
+use crate::ao::blur::{BLUR_KEYS, BlurSettings, for_each_similar};
+use crate::ao::{Projection, rotation_pattern, tile_index};
 use crate::camera::CameraMatrices;
 use crate::gbuffer::GBuffer;
 use crate::hash::{pcg4d, unit_float};
@@ -27,9 +27,12 @@ use crate::image::ColorImage;
 use crate::params::SsdoParams;
 use crate::sampling::{TurnedBasis, cosine_hemisphere};
 use crate::scene::Environment;
+use crate::settings::{Key, Range, Settings};
+use serde::{Deserialize, Serialize};
 
-/// Settings of SSDO.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Settings of SSDO (table `[ssdo]`; the keys are [`SsdoSettings::KEYS`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct SsdoSettings {
     /// Radius R of the sampled hemisphere, metres (default 0.5).
     pub radius: f32,
@@ -44,7 +47,42 @@ pub struct SsdoSettings {
     pub march_steps: u32,
     /// Apply the geometry-aware 4×4 blur (default true).
     pub blur: bool,
+    #[serde(flatten)]
     pub blur_settings: BlurSettings,
+}
+
+impl Settings for SsdoSettings {
+    const TABLE: &'static str = "ssdo";
+    const KEYS: &'static [&'static [Key]] = &[
+        &[
+            Key::new(
+                "radius",
+                "m",
+                Range::Positive,
+                "radius R of the sampled hemisphere",
+            ),
+            Key::new(
+                "samples",
+                "",
+                Range::Count { min: 1, max: 256 },
+                "samples per pixel",
+            ),
+            Key::new(
+                "bias",
+                "m",
+                Range::NonNegative,
+                "depth bias, plus SSAO's slope-scaled bias",
+            ),
+            Key::new(
+                "march_steps",
+                "",
+                Range::Count { min: 0, max: 64 },
+                "points tested along each direction out to R (0: the sample point alone)",
+            ),
+            Key::new("blur", "", Range::Flag, "apply the geometry-aware 4×4 blur"),
+        ],
+        &BLUR_KEYS,
+    ];
 }
 
 impl Default for SsdoSettings {
@@ -75,54 +113,6 @@ impl SsdoSettings {
             march_steps: self.march_steps,
             radius: self.radius,
         }
-    }
-
-    pub fn validate(&self) -> crate::Result<()> {
-        positive("ssdo.radius", self.radius)?;
-        count("ssdo.samples", self.samples, 256)?;
-        if self.march_steps > 64 {
-            return Err(crate::Error::Setting {
-                name: "ssdo.march_steps".into(),
-                message: format!("must be in 0..=64, got {}", self.march_steps),
-            });
-        }
-        if !(self.bias >= 0.0 && self.bias.is_finite()) {
-            return Err(crate::Error::Setting {
-                name: "ssdo.bias".into(),
-                message: format!("must be non-negative, got {}", self.bias),
-            });
-        }
-        Ok(())
-    }
-
-    /// Set one setting by name (`radius`, `samples`, `bias`, `blur`, `blur_depth`,
-    /// `blur_normal`) from its text.
-    pub fn set(&mut self, key: &str, value: &str) -> crate::Result<()> {
-        let name = format!("ssdo.{key}");
-        match key {
-            "radius" => self.radius = parse(&name, value)?,
-            "samples" => self.samples = parse(&name, value)?,
-            "bias" => self.bias = parse(&name, value)?,
-            "march_steps" => self.march_steps = parse(&name, value)?,
-            "blur" => self.blur = parse(&name, value)?,
-            _ if self.blur_settings.set("ssdo", key, value)? => {}
-            _ => {
-                return Err(unknown(
-                    "ssdo",
-                    key,
-                    &[
-                        "radius",
-                        "samples",
-                        "bias",
-                        "march_steps",
-                        "blur",
-                        "blur_depth",
-                        "blur_normal",
-                    ],
-                ));
-            }
-        }
-        Ok(())
     }
 
     pub fn params(&self, cam: &CameraMatrices, env_size: (u32, u32)) -> SsdoParams {

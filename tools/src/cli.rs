@@ -29,9 +29,9 @@ pub enum Command {
     Render {
         #[command(flatten)]
         scene: SceneArgs,
-        /// The technique.
-        #[arg(long, value_enum)]
-        technique: crate::techniques::TechniqueName,
+        /// The technique (`ssgi techniques` lists them with their settings).
+        #[arg(long, value_parser = technique_names())]
+        technique: String,
         /// Which implementation computes it (G-buffer and technique).
         #[arg(long, value_enum, default_value_t = Backend::Cpu)]
         backend: Backend,
@@ -83,6 +83,13 @@ pub enum Command {
         #[arg(long, default_value = "0.5", allow_negative_numbers = true)]
         radius: f32,
     },
+    /// List every technique: its family, table, truths and settings (keys, units, ranges,
+    /// defaults), from the registry.
+    Techniques {
+        /// Print the list as JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Measure BVH build, G-buffer rasterization and ground-truth ray rates at 1024×768.
     Bench {
         /// Print the results as JSON instead of a table.
@@ -95,6 +102,15 @@ pub enum Command {
         #[arg(long)]
         quick: bool,
     },
+}
+
+/// The registry's technique names, each with its one-line doc for `--help`.
+fn technique_names() -> clap::builder::PossibleValuesParser {
+    let values: Vec<clap::builder::PossibleValue> = crate::techniques::REGISTRY
+        .iter()
+        .map(|t| clap::builder::PossibleValue::new(t.name()).help(t.doc()))
+        .collect();
+    clap::builder::PossibleValuesParser::new(values)
 }
 
 /// Settings of the ground-truth AO.

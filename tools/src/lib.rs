@@ -10,7 +10,7 @@ mod machine;
 mod output;
 mod progress;
 mod scenes;
-mod techniques;
+pub mod techniques;
 mod timing;
 mod views;
 

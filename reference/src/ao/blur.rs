@@ -13,15 +13,37 @@
 use crate::ao::AoImage;
 use crate::gbuffer::GBuffer;
 use crate::params::BlurParams;
+use crate::settings::{Key, Range};
+use serde::{Deserialize, Serialize};
 
-/// Settings of the geometry-aware blur.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Settings of the geometry-aware blur, flattened into each AO pass's table as
+/// `blur_depth` and `blur_normal` ([`BLUR_KEYS`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct BlurSettings {
     /// Largest relative depth difference |Δz| / z of a neighbour that is averaged (default 0.05).
+    #[serde(rename = "blur_depth")]
     pub depth_threshold: f32,
     /// Smallest cosine between normals of a neighbour that is averaged (default 0.8).
+    #[serde(rename = "blur_normal")]
     pub normal_threshold: f32,
 }
+
+/// The blur's keys, listed after each pass's own.
+pub const BLUR_KEYS: [Key; 2] = [
+    Key::new(
+        "blur_depth",
+        "",
+        Range::Positive,
+        "largest relative depth difference |Δz|/z the blur averages across",
+    ),
+    Key::new(
+        "blur_normal",
+        "",
+        Range::Cosine,
+        "smallest cosine between normals the blur averages across",
+    ),
+];
 
 impl Default for BlurSettings {
     fn default() -> Self {

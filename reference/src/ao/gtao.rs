@@ -32,14 +32,17 @@ use std::f32::consts::{FRAC_PI_2, PI};
 
 use glam::{Vec2, Vec3};
 
-use crate::ao::blur::{BlurSettings, blur};
-use crate::ao::{AoImage, Projection, count, positive, rotation_pattern, tile_index};
+use crate::ao::blur::{BLUR_KEYS, BlurSettings, blur};
+use crate::ao::{AoImage, Projection, rotation_pattern, tile_index};
 use crate::camera::CameraMatrices;
 use crate::gbuffer::GBuffer;
 use crate::params::GtaoParams;
+use crate::settings::{Key, Range, Settings};
+use serde::{Deserialize, Serialize};
 
-/// Settings of GTAO.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Settings of GTAO (table `[gtao]`; the keys are [`GtaoSettings::KEYS`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct GtaoSettings {
     /// Radius R, metres (default 0.5).
     pub radius: f32,
@@ -49,7 +52,31 @@ pub struct GtaoSettings {
     pub steps: u32,
     /// Apply the geometry-aware 4×4 blur (default true).
     pub blur: bool,
+    #[serde(flatten)]
     pub blur_settings: BlurSettings,
+}
+
+impl Settings for GtaoSettings {
+    const TABLE: &'static str = "gtao";
+    const KEYS: &'static [&'static [Key]] = &[
+        &[
+            Key::new("radius", "m", Range::Positive, "radius R"),
+            Key::new(
+                "slices",
+                "",
+                Range::Count { min: 1, max: 64 },
+                "slices per pixel",
+            ),
+            Key::new(
+                "steps",
+                "",
+                Range::Count { min: 1, max: 64 },
+                "steps per side of a slice",
+            ),
+            Key::new("blur", "", Range::Flag, "apply the geometry-aware 4×4 blur"),
+        ],
+        &BLUR_KEYS,
+    ];
 }
 
 impl Default for GtaoSettings {
@@ -65,12 +92,6 @@ impl Default for GtaoSettings {
 }
 
 impl GtaoSettings {
-    pub fn validate(&self) -> crate::Result<()> {
-        positive("gtao.radius", self.radius)?;
-        count("gtao.slices", self.slices, 64)?;
-        count("gtao.steps", self.steps, 64)
-    }
-
     pub fn params(&self, cam: &CameraMatrices) -> GtaoParams {
         GtaoParams {
             projection: Projection::new(cam).to_array(),

@@ -35,14 +35,17 @@ use std::f32::consts::{FRAC_PI_2, TAU};
 
 use glam::Vec2;
 
-use crate::ao::blur::{BlurSettings, blur};
-use crate::ao::{AoImage, Projection, count, positive, rotation_pattern, tile_index};
+use crate::ao::blur::{BLUR_KEYS, BlurSettings, blur};
+use crate::ao::{AoImage, Projection, rotation_pattern, tile_index};
 use crate::camera::CameraMatrices;
 use crate::gbuffer::GBuffer;
 use crate::params::HbaoParams;
+use crate::settings::{Key, Range, Settings};
+use serde::{Deserialize, Serialize};
 
-/// Settings of HBAO.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Settings of HBAO (table `[hbao]`; the keys are [`HbaoSettings::KEYS`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct HbaoSettings {
     /// Radius R, metres (default 0.5).
     pub radius: f32,
@@ -57,7 +60,46 @@ pub struct HbaoSettings {
     pub attenuation: bool,
     /// Apply the geometry-aware 4×4 blur (default true).
     pub blur: bool,
+    #[serde(flatten)]
     pub blur_settings: BlurSettings,
+}
+
+impl Settings for HbaoSettings {
+    const TABLE: &'static str = "hbao";
+    const KEYS: &'static [&'static [Key]] = &[
+        &[
+            Key::new("radius", "m", Range::Positive, "radius R"),
+            Key::new(
+                "directions",
+                "",
+                Range::Count { min: 1, max: 64 },
+                "directions N_d per pixel",
+            ),
+            Key::new(
+                "steps",
+                "",
+                Range::Count { min: 1, max: 64 },
+                "steps N_s per direction",
+            ),
+            Key::new(
+                "angle_bias",
+                "rad",
+                Range::Below {
+                    hi: FRAC_PI_2,
+                    text: "[0, π/2) radians",
+                },
+                "elevation above the tangent plane below which nothing occludes",
+            ),
+            Key::new(
+                "attenuation",
+                "",
+                Range::Flag,
+                "weight by W(r) = 1 − r²/R² (false: W = 1)",
+            ),
+            Key::new("blur", "", Range::Flag, "apply the geometry-aware 4×4 blur"),
+        ],
+        &BLUR_KEYS,
+    ];
 }
 
 impl Default for HbaoSettings {
@@ -75,19 +117,6 @@ impl Default for HbaoSettings {
 }
 
 impl HbaoSettings {
-    pub fn validate(&self) -> crate::Result<()> {
-        positive("hbao.radius", self.radius)?;
-        count("hbao.directions", self.directions, 64)?;
-        count("hbao.steps", self.steps, 64)?;
-        if !(0.0..FRAC_PI_2).contains(&self.angle_bias) {
-            return Err(crate::Error::Setting {
-                name: "hbao.angle_bias".into(),
-                message: format!("must be in [0, π/2) radians, got {}", self.angle_bias),
-            });
-        }
-        Ok(())
-    }
-
     pub fn params(&self, cam: &CameraMatrices) -> HbaoParams {
         HbaoParams {
             projection: Projection::new(cam).to_array(),

@@ -29,18 +29,21 @@
 
 use glam::Vec3;
 
-use crate::ao::blur::{BlurSettings, blur};
-use crate::ao::{AoImage, Projection, count, positive, tile_index};
+use crate::ao::blur::{BLUR_KEYS, BlurSettings, blur};
+use crate::ao::{AoImage, Projection, tile_index};
 use crate::camera::CameraMatrices;
 use crate::gbuffer::GBuffer;
 use crate::hash::{pcg4d, unit_float};
 use crate::params::SsaoParams;
+use crate::settings::{Key, Range, Settings};
+use serde::{Deserialize, Serialize};
 
 /// Largest accepted sample count.
 pub const MAX_SAMPLES: u32 = 256;
 
-/// Settings of SSAO.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Settings of SSAO (table `[ssao]`; the keys are [`SsaoSettings::KEYS`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct SsaoSettings {
     /// Radius R of the sampling sphere, metres (default 0.5).
     pub radius: f32,
@@ -55,7 +58,65 @@ pub struct SsaoSettings {
     pub hemisphere: bool,
     /// Apply the geometry-aware 4×4 blur (default true).
     pub blur: bool,
+    #[serde(flatten)]
     pub blur_settings: BlurSettings,
+}
+
+impl Settings for SsaoSettings {
+    const TABLE: &'static str = "ssao";
+    const KEYS: &'static [&'static [Key]] = &[
+        &[
+            Key::new(
+                "radius",
+                "m",
+                Range::Positive,
+                "radius R of the sampling sphere",
+            ),
+            Key::new(
+                "samples",
+                "",
+                Range::Count {
+                    min: 1,
+                    max: MAX_SAMPLES,
+                },
+                "samples per pixel (even for the sphere)",
+            ),
+            Key::new(
+                "range_check",
+                "",
+                Range::Flag,
+                "ignore occluders more than R in front of the point",
+            ),
+            Key::new(
+                "bias",
+                "m",
+                Range::NonNegative,
+                "how far in front of a sample the stored surface must be to occlude it",
+            ),
+            Key::new(
+                "hemisphere",
+                "",
+                Range::Flag,
+                "sample the normal-oriented hemisphere instead of the sphere",
+            ),
+            Key::new("blur", "", Range::Flag, "apply the geometry-aware 4×4 blur"),
+        ],
+        &BLUR_KEYS,
+    ];
+
+    /// The sphere kernel is symmetric: its N points are N/2 and their negations.
+    fn rules(&self) -> crate::Result<()> {
+        if !self.hemisphere && !self.samples.is_multiple_of(2) {
+            return Err(crate::Error::Setting {
+                name: "ssao.samples".into(),
+                message: format!(
+                    "must be even (the sphere kernel is symmetric), got {}",
+                    self.samples
+                ),
+            });
+        }
+        Ok(())
+    }
 }
 
 impl Default for SsaoSettings {
@@ -73,27 +134,6 @@ impl Default for SsaoSettings {
 }
 
 impl SsaoSettings {
-    pub fn validate(&self) -> crate::Result<()> {
-        positive("ssao.radius", self.radius)?;
-        count("ssao.samples", self.samples, MAX_SAMPLES)?;
-        if !self.hemisphere && !self.samples.is_multiple_of(2) {
-            return Err(crate::Error::Setting {
-                name: "ssao.samples".into(),
-                message: format!(
-                    "must be even (the sphere kernel is symmetric), got {}",
-                    self.samples
-                ),
-            });
-        }
-        if !(self.bias >= 0.0 && self.bias.is_finite()) {
-            return Err(crate::Error::Setting {
-                name: "ssao.bias".into(),
-                message: format!("must be non-negative, got {}", self.bias),
-            });
-        }
-        Ok(())
-    }
-
     /// The GPU parameter block.
     pub fn params(&self, cam: &CameraMatrices) -> SsaoParams {
         SsaoParams {

@@ -19,14 +19,17 @@
 
 use glam::Vec3;
 
-use crate::ao::{cosine, count, parse, positive, unknown};
 use crate::camera::CameraMatrices;
 use crate::gbuffer::GBuffer;
 use crate::image::ColorImage;
 use crate::rsm::{RsmSettings, RsmView, gather_at, gather_pattern};
+use crate::settings::{Key, Range, Settings};
+use serde::{Deserialize, Serialize};
 
-/// Settings of the low-resolution gather.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Settings of the low-resolution gather (table `[rsm]`; the keys are
+/// [`LowResSettings::KEYS`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct LowResSettings {
     /// Side of the block one sample stands for, pixels (default 4; 1 gathers every pixel).
     pub factor: u32,
@@ -47,31 +50,31 @@ impl Default for LowResSettings {
     }
 }
 
+impl Settings for LowResSettings {
+    const TABLE: &'static str = "rsm";
+    const KEYS: &'static [&'static [Key]] = &[&[
+        Key::new(
+            "factor",
+            "px",
+            Range::Count { min: 1, max: 64 },
+            "side of the block one low-resolution sample stands for",
+        ),
+        Key::new(
+            "position_threshold",
+            "",
+            Range::Positive,
+            "τ_p: largest distance from the pixel's tangent plane, as a fraction of its depth",
+        ),
+        Key::new(
+            "normal_threshold",
+            "",
+            Range::Cosine,
+            "τ_n: smallest cosine between the sample's and the pixel's normals",
+        ),
+    ]];
+}
+
 impl LowResSettings {
-    pub fn validate(&self) -> crate::Result<()> {
-        count("rsm.factor", self.factor, 64)?;
-        positive("rsm.position_threshold", self.position_threshold)?;
-        cosine("rsm.normal_threshold", self.normal_threshold)
-    }
-
-    /// Set one setting by name (`factor`, `position_threshold`, `normal_threshold`).
-    pub fn set(&mut self, key: &str, value: &str) -> crate::Result<()> {
-        let name = format!("rsm.{key}");
-        match key {
-            "factor" => self.factor = parse(&name, value)?,
-            "position_threshold" => self.position_threshold = parse(&name, value)?,
-            "normal_threshold" => self.normal_threshold = parse(&name, value)?,
-            _ => {
-                return Err(unknown(
-                    "rsm",
-                    key,
-                    &["factor", "position_threshold", "normal_threshold"],
-                ));
-            }
-        }
-        Ok(())
-    }
-
     /// Side of the sample grid for an image of `width × height`.
     pub fn grid(&self, width: u32, height: u32) -> (u32, u32) {
         (width.div_ceil(self.factor), height.div_ceil(self.factor))

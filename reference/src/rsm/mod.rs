@@ -27,14 +27,15 @@ pub mod shoot;
 
 use glam::{Vec2, Vec3};
 
-use crate::ao::{count, parse, positive, unknown};
 use crate::camera::CameraMatrices;
 use crate::gbuffer::GBuffer;
 use crate::hash::{pcg4d, unit_float};
 use crate::image::ColorImage;
 use crate::raster::{NO_PRIMITIVE, rasterize};
 use crate::scene::{Light, Mesh};
+use crate::settings::{Key, Range, Settings};
 use crate::shadow::light_views;
+use serde::{Deserialize, Serialize};
 
 /// One RSM texel; `flux` is zero where nothing was drawn.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -51,8 +52,10 @@ pub struct RsmView {
     pub texels: Vec<RsmTexel>,
 }
 
-/// Settings of RSM generation and gathering.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Settings of RSM generation and gathering (table `[rsm]`, shared by the RSM techniques;
+/// the keys are [`RsmSettings::KEYS`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct RsmSettings {
     /// Side of each map, texels (default 256).
     pub resolution: u32,
@@ -77,24 +80,28 @@ impl Default for RsmSettings {
     }
 }
 
-impl RsmSettings {
-    pub fn validate(&self) -> crate::Result<()> {
-        count("rsm.resolution", self.resolution, 4096)?;
-        count("rsm.samples", self.samples, 4096)?;
-        positive("rsm.radius", self.radius)
-    }
-
-    /// Set one setting by name (`resolution`, `samples`, `radius`) from its text.
-    pub fn set(&mut self, key: &str, value: &str) -> crate::Result<()> {
-        let name = format!("rsm.{key}");
-        match key {
-            "resolution" => self.resolution = parse(&name, value)?,
-            "samples" => self.samples = parse(&name, value)?,
-            "radius" => self.radius = parse(&name, value)?,
-            _ => return Err(unknown("rsm", key, &["resolution", "samples", "radius"])),
-        }
-        Ok(())
-    }
+impl Settings for RsmSettings {
+    const TABLE: &'static str = "rsm";
+    const KEYS: &'static [&'static [Key]] = &[&[
+        Key::new(
+            "resolution",
+            "texels",
+            Range::Count { min: 1, max: 4096 },
+            "side of each reflective shadow map",
+        ),
+        Key::new(
+            "samples",
+            "",
+            Range::Count { min: 1, max: 4096 },
+            "pixel lights gathered per receiver",
+        ),
+        Key::new(
+            "radius",
+            "",
+            Range::Positive,
+            "gathering radius, as a fraction of the map's side",
+        ),
+    ]];
 }
 
 /// The light arriving through texel (tx, ty) of `view` from `light`: power per unit

@@ -38,15 +38,18 @@
 
 use glam::Vec3;
 
-use crate::ao::{cosine, parse, positive, unknown};
 use crate::camera::CameraMatrices;
 use crate::gbuffer::GBuffer;
 use crate::image::ColorImage;
 use crate::rsm::shoot::{ShootSettings, select_vpls};
 use crate::rsm::{RsmTexel, RsmView, pixel_light};
+use crate::settings::{Key, Range, Settings};
+use serde::{Deserialize, Serialize};
 
-/// Settings of multi-resolution splatting.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Settings of multi-resolution splatting (table `[rsm]`; the keys are
+/// [`MultiresSettings::KEYS`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct MultiresSettings {
     /// Coarsest level L: patches of up to 2^L × 2^L pixels (default 4: 16 × 16).
     pub levels: u32,
@@ -71,36 +74,34 @@ impl Default for MultiresSettings {
     }
 }
 
-impl MultiresSettings {
-    pub fn validate(&self) -> crate::Result<()> {
-        if self.levels > 10 {
-            return Err(crate::Error::Setting {
-                name: "rsm.levels".into(),
-                message: format!("must be in 0..=10, got {}", self.levels),
-            });
-        }
-        positive("rsm.depth_threshold", self.depth_threshold)?;
-        cosine("rsm.normal_threshold", self.normal_threshold)
-    }
-
-    /// Set one setting by name (`levels`, `depth_threshold`, `normal_threshold`, `bilinear`).
-    pub fn set(&mut self, key: &str, value: &str) -> crate::Result<()> {
-        let name = format!("rsm.{key}");
-        match key {
-            "levels" => self.levels = parse(&name, value)?,
-            "depth_threshold" => self.depth_threshold = parse(&name, value)?,
-            "normal_threshold" => self.normal_threshold = parse(&name, value)?,
-            "bilinear" => self.bilinear = parse(&name, value)?,
-            _ => {
-                return Err(unknown(
-                    "rsm",
-                    key,
-                    &["levels", "depth_threshold", "normal_threshold", "bilinear"],
-                ));
-            }
-        }
-        Ok(())
-    }
+impl Settings for MultiresSettings {
+    const TABLE: &'static str = "rsm";
+    const KEYS: &'static [&'static [Key]] = &[&[
+        Key::new(
+            "levels",
+            "",
+            Range::Count { min: 0, max: 10 },
+            "coarsest level L: patches of up to 2^L × 2^L pixels",
+        ),
+        Key::new(
+            "depth_threshold",
+            "",
+            Range::Positive,
+            "τ_z: largest depth range of a patch, a fraction of its nearest depth",
+        ),
+        Key::new(
+            "normal_threshold",
+            "",
+            Range::Cosine,
+            "τ_n: smallest cosine between two normals of one patch",
+        ),
+        Key::new(
+            "bilinear",
+            "",
+            Range::Flag,
+            "merge bilinearly between the patches of a level (false: nearest)",
+        ),
+    ]];
 }
 
 /// One texel of the pyramid (see the module docs). Pixels outside the image are absent:

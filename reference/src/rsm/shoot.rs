@@ -32,15 +32,17 @@
 
 use glam::Vec3;
 
-use crate::ao::{count, parse, unknown};
 use crate::camera::CameraMatrices;
 use crate::gbuffer::GBuffer;
 use crate::hash::pcg4d;
 use crate::image::ColorImage;
 use crate::rsm::{RsmTexel, RsmView, pixel_light};
+use crate::settings::{Key, Range, Settings};
+use serde::{Deserialize, Serialize};
 
-/// Settings of VPL shooting.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Settings of VPL shooting (table `[rsm]`; the keys are [`ShootSettings::KEYS`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct ShootSettings {
     /// Side of the map block one VPL stands for, texels (default 8: 1024 VPLs per 256² map).
     pub stride: u32,
@@ -57,29 +59,25 @@ impl Default for ShootSettings {
     }
 }
 
+impl Settings for ShootSettings {
+    const TABLE: &'static str = "rsm";
+    const KEYS: &'static [&'static [Key]] = &[&[
+        Key::new(
+            "stride",
+            "texels",
+            Range::Count { min: 1, max: 4096 },
+            "side of the map block one VPL stands for",
+        ),
+        Key::new(
+            "cutoff",
+            "",
+            Range::Fraction,
+            "c: the cut-off, a fraction of the VPL's irradiance at 1 m (0: none)",
+        ),
+    ]];
+}
+
 impl ShootSettings {
-    pub fn validate(&self) -> crate::Result<()> {
-        count("rsm.stride", self.stride, 4096)?;
-        if !(self.cutoff >= 0.0 && self.cutoff <= 1.0) {
-            return Err(crate::Error::Setting {
-                name: "rsm.cutoff".into(),
-                message: format!("must be a fraction in [0, 1], got {}", self.cutoff),
-            });
-        }
-        Ok(())
-    }
-
-    /// Set one setting by name (`stride`, `cutoff`).
-    pub fn set(&mut self, key: &str, value: &str) -> crate::Result<()> {
-        let name = format!("rsm.{key}");
-        match key {
-            "stride" => self.stride = parse(&name, value)?,
-            "cutoff" => self.cutoff = parse(&name, value)?,
-            _ => return Err(unknown("rsm", key, &["stride", "cutoff"])),
-        }
-        Ok(())
-    }
-
     /// r = 1 m / √c, infinite without a cut-off.
     pub fn radius(&self) -> f32 {
         if self.cutoff > 0.0 {

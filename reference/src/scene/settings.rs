@@ -2,7 +2,7 @@
 //! the scene is loaded, that every key in them is one that a technique of that table knows
 //! with a value it can parse — so that a typo (`[ssoa]`, `radus = 0.3`) is an error naming its
 //! line instead of a setting that is silently not applied. Ranges are checked when a technique
-//! is configured (each technique's `validate`).
+//! is configured ([`crate::settings::Settings::validate`]).
 
 use crate::Error;
 use crate::ao::gtao::GtaoSettings;
@@ -12,56 +12,50 @@ use crate::rsm::RsmSettings;
 use crate::rsm::lowres::LowResSettings;
 use crate::rsm::multires::MultiresSettings;
 use crate::rsm::shoot::ShootSettings;
+use crate::settings::{Key, keys};
 use crate::shadow::ShadowSettings;
 use crate::ssdo::SsdoSettings;
 
 /// The technique tables, in the order the README lists them.
 pub const TABLES: [&str; 6] = ["ssao", "hbao", "gtao", "ssdo", "shadow", "rsm"];
 
-/// Check one `key = value` of the table `table` (one of [`TABLES`]) by applying it to the
-/// defaults of every settings type that reads that table. `[rsm]` is shared by the RSM
-/// techniques: a key is valid when one of them knows it, and its value must parse for it.
+/// Every key of the table `table` (one of [`TABLES`]): the keys of every settings type that
+/// reads it, each name once (`[rsm]` is shared by four: maps, low resolution, shooting and
+/// splatting; `normal_threshold` belongs to two, with one range). `None` for another name.
+pub fn table_keys(table: &str) -> Option<Vec<&'static Key>> {
+    let mut all = match table {
+        "ssao" => keys::<SsaoSettings>(),
+        "hbao" => keys::<HbaoSettings>(),
+        "gtao" => keys::<GtaoSettings>(),
+        "ssdo" => keys::<SsdoSettings>(),
+        "shadow" => keys::<ShadowSettings>(),
+        "rsm" => [
+            keys::<RsmSettings>(),
+            keys::<LowResSettings>(),
+            keys::<ShootSettings>(),
+            keys::<MultiresSettings>(),
+        ]
+        .concat(),
+        _ => return None,
+    };
+    let mut seen = std::collections::HashSet::new();
+    all.retain(|k| seen.insert(k.name));
+    Some(all)
+}
+
+/// Check one `key = value` of the table `table`: the key is one that a settings type of the
+/// table knows and its text parses as that key's type. Ranges are checked when a technique is
+/// configured (a rule between keys can only be checked once all are set).
 pub fn check(table: &str, key: &str, value: &str) -> crate::Result<()> {
-    match table {
-        "ssao" => SsaoSettings::default().set(key, value),
-        "hbao" => HbaoSettings::default().set(key, value),
-        "gtao" => GtaoSettings::default().set(key, value),
-        "ssdo" => SsdoSettings::default().set(key, value),
-        "shadow" => ShadowSettings::default().set(key, value),
-        "rsm" => {
-            let results = [
-                RsmSettings::default().set(key, value),
-                LowResSettings::default().set(key, value),
-                ShootSettings::default().set(key, value),
-                MultiresSettings::default().set(key, value),
-            ];
-            let mut known = Vec::new();
-            let mut first_error = None;
-            for r in results {
-                match r {
-                    Ok(()) => return Ok(()),
-                    Err(Error::UnknownSetting { known: k, .. }) => known.extend(k),
-                    Err(e) => {
-                        first_error.get_or_insert(e);
-                    }
-                }
-            }
-            match first_error {
-                Some(e) => Err(e),
-                None => {
-                    let mut seen = std::collections::HashSet::new();
-                    known.retain(|k| seen.insert(k.clone()));
-                    Err(Error::UnknownSetting {
-                        name: format!("rsm.{key}"),
-                        known,
-                    })
-                }
-            }
-        }
-        other => Err(Error::setting(
-            other,
+    let known = table_keys(table).ok_or_else(|| {
+        Error::setting(
+            table,
             format!("not a technique table (known: {})", TABLES.join(", ")),
-        )),
+        )
+    })?;
+    match known.iter().find(|k| k.name == key) {
+        Some(k) => k.range.parse(&format!("{table}.{key}"), value).map(|_| ()),
+        None => Err(crate::settings::unknown(table, key, known)),
     }
 }
 

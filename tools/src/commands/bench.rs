@@ -28,7 +28,7 @@ use crate::cli::SceneArgs;
 use crate::machine::{Machine, describe};
 use crate::output::check_parent;
 use crate::scenes;
-use crate::techniques::{ALL, GpuTechniques, Technique, TechniqueName};
+use crate::techniques::{Entry, Frame, GpuFrame, GpuPasses, RSM_SHOOT, reported};
 use crate::timing::median;
 
 const SCENES: [&str; 2] = ["cornell-box", "courtyard"];
@@ -107,7 +107,7 @@ fn cost_ratio(rows: &[TechniqueBench], name: &str, base: &str) -> (f64, Option<f
 fn by_name<'a>(rows: &'a [TechniqueBench], name: &str) -> &'a TechniqueBench {
     rows.iter()
         .find(|t| t.technique == name)
-        .expect("every technique of techniques::ALL is benchmarked")
+        .expect("every reported technique is benchmarked")
 }
 
 fn time<T>(reps: usize, mut f: impl FnMut() -> T) -> f64 {
@@ -158,29 +158,42 @@ pub fn run(json: bool, out: Option<&Path>, quick: bool) -> Result<()> {
         let g = GBuffer::rasterize(&scene.mesh, &cam);
         let mut techniques = Vec::new();
         let gpu_ao = match &gpu {
-            Ok((ctx, _)) => Some((ctx, GpuTechniques::new(ctx)?, GpuGBuffer::upload(ctx, &g))),
+            Ok((ctx, _)) => Some((ctx, GpuPasses::new(ctx)?, GpuGBuffer::upload(ctx, &g))),
             Err(_) => None,
         };
         // Every technique at its defaults, and full-resolution splatting (shooting without
         // cut-off): the baseline multi-resolution splatting is measured against.
-        let runs = ALL
-            .iter()
-            .map(|&n| (n, n.as_str().to_string(), vec![]))
+        let full_splat: &'static dyn Entry = &RSM_SHOOT;
+        let runs = reported()
+            .map(|t| (t, t.name().to_string(), vec![]))
             .chain([(
-                TechniqueName::RsmShoot,
+                full_splat,
                 "rsm-shoot cutoff=0".to_string(),
                 vec!["cutoff=0".to_string()],
             )]);
-        for (name, label, sets) in runs {
-            let t = Technique::configure(name, &scene, &sets)?;
-            let cpu_ms = time(reps, || t.run_cpu(&g, &cam, &scene)) * 1e3;
+        let frame = Frame {
+            g: &g,
+            cam: &cam,
+            scene: &scene,
+        };
+        for (entry, label, sets) in runs {
+            let t = entry.configure(&scene, &sets)?;
+            let cpu_ms = time(reps, || t.run_cpu(&frame)) * 1e3;
             let gpu_time = match &gpu_ao {
                 Some((ctx, passes, gb)) => {
                     let timer = GpuTimer::new(ctx, "bench_ao_timestamps");
-                    passes.run(ctx, &t, gb, &cam, &scene, timer.as_ref())?; // warm-up
+                    let frame = GpuFrame {
+                        ctx,
+                        passes,
+                        gb,
+                        cam: &cam,
+                        scene: &scene,
+                        timer: timer.as_ref(),
+                    };
+                    t.run_gpu(&frame)?; // warm-up
                     let mut ms = Vec::new();
                     for _ in 0..reps {
-                        ms.push(passes.run(ctx, &t, gb, &cam, &scene, timer.as_ref())?.1);
+                        ms.push(t.run_gpu(&frame)?.1);
                     }
                     Some(GpuTime {
                         ms: median(ms),
@@ -195,7 +208,7 @@ pub fn run(json: bool, out: Option<&Path>, quick: bool) -> Result<()> {
             };
             techniques.push(TechniqueBench {
                 technique: label,
-                settings: format!("{t:?}"),
+                settings: t.settings_text(),
                 vpls: t.vpl_count(&scene),
                 cpu_ms,
                 cpu_over_gpu: gpu_time.as_ref().map(|g| cpu_ms / g.ms),

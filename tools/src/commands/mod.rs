@@ -7,6 +7,7 @@ mod render;
 mod report;
 mod report_rows;
 mod report_rsm;
+mod techniques;
 mod truth;
 
 use anyhow::Result;
@@ -26,7 +27,7 @@ pub fn run(cli: Cli) -> Result<()> {
             backend,
             sets,
             out,
-        } => render::run(&scene, technique, backend, &sets, &out),
+        } => render::run(&scene, &technique, backend, &sets, &out),
         Command::Truth {
             scene,
             quantity,
@@ -45,6 +46,7 @@ pub fn run(cli: Cli) -> Result<()> {
             spp,
             radius,
         } => report::run(&scene, out, spp, radius),
+        Command::Techniques { json } => techniques::run(json),
         Command::Bench { json, out, quick } => bench::run(json, out.as_deref(), quick),
     }
 }

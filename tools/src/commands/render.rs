@@ -12,32 +12,46 @@ use ssgi_reference::gbuffer::GBuffer;
 use crate::cli::{Backend, SceneArgs};
 use crate::output::{check_exr_path, write_with_preview};
 use crate::scenes;
-use crate::techniques::{GpuTechniques, Technique, TechniqueName};
+use crate::techniques::{Frame, GpuFrame, GpuPasses, lookup};
 
 pub fn run(
     args: &SceneArgs,
-    name: TechniqueName,
+    name: &str,
     backend: Backend,
     sets: &[String],
     out: &Path,
 ) -> Result<()> {
     check_exr_path(out)?;
     let scene = scenes::load(args)?;
-    let technique = Technique::configure(name, &scene, sets)?;
+    let entry = lookup(name).ok_or_else(|| anyhow::anyhow!("unknown technique `{name}`"))?;
+    let technique = entry.configure(&scene, sets)?;
     let cam = scene.matrices()?;
     let start = Instant::now();
     let (image, device) = match backend {
         Backend::Cpu => {
             let g = GBuffer::rasterize(&scene.mesh, &cam);
-            (technique.run_cpu(&g, &cam, &scene)?, "cpu".to_string())
+            let frame = Frame {
+                g: &g,
+                cam: &cam,
+                scene: &scene,
+            };
+            (technique.run_cpu(&frame)?, "cpu".to_string())
         }
         Backend::Gpu => {
             let ctx = GpuContext::new()?;
             eprintln!("adapter: {}", ctx.description);
             let mesh = GpuMesh::upload(&ctx, &scene.mesh);
             let gb = GBufferPass::new(&ctx)?.render_for_passes(&ctx, &mesh, &cam)?;
-            let passes = GpuTechniques::new(&ctx)?;
-            let (image, _) = passes.run(&ctx, &technique, &gb, &cam, &scene, None)?;
+            let passes = GpuPasses::new(&ctx)?;
+            let frame = GpuFrame {
+                ctx: &ctx,
+                passes: &passes,
+                gb: &gb,
+                cam: &cam,
+                scene: &scene,
+                timer: None,
+            };
+            let (image, _) = technique.run_gpu(&frame)?;
             (image, ctx.description.name.clone())
         }
     };
@@ -45,7 +59,7 @@ pub fn run(
     write_with_preview(out, &image.to_image(), &image.preview())?;
     eprintln!(
         "render {}: {} {}×{} on {device}, {:.1} ms (G-buffer included), mean value {:.4} → {}",
-        name.as_str(),
+        name,
         scene.name,
         cam.width,
         cam.height,

@@ -23,7 +23,7 @@ use ssgi_reference::truth::bounce::{Visibility, bounce_truth};
 use ssgi_reference::truth::direct::{DirectSources, direct_truth};
 
 use crate::commands::truth::truth_ao;
-use crate::techniques::{ALL, GpuTechniques, Technique, TruthKind};
+use crate::techniques::{Frame, GpuFrame, GpuPasses, TruthKind, reported};
 use crate::timing::median_of;
 
 /// Error figures against one truth.
@@ -52,7 +52,8 @@ impl Figures {
 #[derive(Clone, Debug, Serialize)]
 pub struct TechniqueRow {
     pub technique: String,
-    pub settings: String,
+    /// The settings it ran with, `key = value` in the schema's order.
+    pub settings: Vec<String>,
     /// Median CPU time of the technique (blur included; G-buffer not), ms.
     pub cpu_ms: f64,
     /// Median GPU time of its passes (raw and blur; upload and readback not), ms, and how it
@@ -184,22 +185,24 @@ pub fn technique_rows(
     gpu: Option<&GpuContext>,
 ) -> Result<Vec<(TechniqueRow, RowImages)>> {
     let gpu = match gpu {
-        Some(ctx) => Some((ctx, GpuTechniques::new(ctx)?, GpuGBuffer::upload(ctx, g))),
+        Some(ctx) => Some((ctx, GpuPasses::new(ctx)?, GpuGBuffer::upload(ctx, g))),
         None => None,
     };
     let mut rows = Vec::new();
-    for name in ALL {
+    let frame = Frame { g, cam, scene };
+    for entry in reported() {
         // Every technique with an occlusion radius uses the report's (the truths' R).
-        let sets = if name.has_occlusion_radius() {
+        let sets = if entry.occlusion_radius() {
             vec![format!("radius={}", truths.base.radius)]
         } else {
             vec![]
         };
-        let t = Technique::configure(name, scene, &sets)?;
+        let t = entry.configure(scene, &sets)?;
+        let name = entry.name();
         let mut output = None;
         let cpu_ms = median_of(3, None, || {
             let start = Instant::now();
-            output = Some(t.run_cpu(g, cam, scene)?);
+            output = Some(t.run_cpu(&frame)?);
             Ok(start.elapsed().as_secs_f64() * 1e3)
         })?;
         let output = output.expect("median_of ran the technique");
@@ -207,9 +210,17 @@ pub fn technique_rows(
         let (mut gpu_ms, mut gpu_timing, mut gpu_diff) = (None, None, None);
         if let Some((ctx, passes, gb)) = &gpu {
             let timer = GpuTimer::new(ctx, "report_timestamps");
+            let frame = GpuFrame {
+                ctx,
+                passes,
+                gb,
+                cam,
+                scene,
+                timer: timer.as_ref(),
+            };
             let mut gpu_image = None;
             gpu_ms = Some(median_of(3, None, || {
-                let (image, ms) = passes.run(ctx, &t, gb, cam, scene, timer.as_ref())?;
+                let (image, ms) = t.run_gpu(&frame)?;
                 gpu_image = Some(image.to_image());
                 Ok(ms)
             })?);
@@ -230,16 +241,20 @@ pub fn technique_rows(
         let matched = compare(truths.get(matched_kind)?, &test)?;
         let (err, mask) = signed_error(&physical_truth, &test)?;
         let row = TechniqueRow {
-            technique: name.as_str().to_string(),
-            settings: format!("{t:?}"),
+            technique: name.to_string(),
+            settings: t
+                .settings()
+                .iter()
+                .map(|(k, v)| format!("{k} = {v}"))
+                .collect(),
             cpu_ms,
             gpu_ms,
             gpu_timing,
             gpu_vs_cpu_max_abs: gpu_diff,
             physical: Figures::new(&physical_kind.name(), &physical),
             matched: Figures::new(&matched_kind.name(), &matched),
-            image: format!("{}.png", name.as_str()),
-            heatmap: format!("{}-error.png", name.as_str()),
+            image: format!("{name}.png"),
+            heatmap: format!("{name}-error.png"),
             matched_truth_image: format!("truth-{}.png", matched_kind.name()),
         };
         let images = RowImages {

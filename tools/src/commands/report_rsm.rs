@@ -33,6 +33,7 @@ use ssgi_reference::rsm::multires::{MultiresSettings, multires};
 use ssgi_reference::rsm::shoot::{ShootSettings, shoot};
 use ssgi_reference::rsm::{RsmSettings, exhaustive, gather, generate};
 use ssgi_reference::scene::Scene;
+use ssgi_reference::settings::line;
 
 use crate::commands::report_rows::Truths;
 use crate::techniques::TruthKind;
@@ -214,24 +215,20 @@ pub fn study(
 
     // 1. The split.
     let techniques: [(&str, String, ColorImage); 4] = [
-        (
-            "rsm-gather",
-            format!("{} samples, radius {}", s.samples, s.radius),
-            gather(g, cam, &views, &s),
-        ),
+        ("rsm-gather", line(&s), gather(g, cam, &views, &s)),
         (
             "rsm-interpolated",
-            format!("{:?}", LowResSettings::default()),
+            line(&(s, LowResSettings::default())),
             gather_interpolated(g, cam, &views, &s, &LowResSettings::default()).0,
         ),
         (
             "rsm-shoot",
-            format!("stride {STRIDE}, cut-off 5 %"),
+            line(&(s, shoot_settings(STRIDE, 0.05))),
             shoot(g, cam, &views, &shoot_settings(STRIDE, 0.05)),
         ),
         (
             "rsm-multires",
-            format!("stride {STRIDE}, {m:?}"),
+            line(&(s, shoot_settings(STRIDE, 0.0), m)),
             multires(g, cam, &views, &shoot_settings(STRIDE, 0.0), &m).0,
         ),
     ];

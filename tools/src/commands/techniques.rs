@@ -1,0 +1,117 @@
+//! `ssgi techniques`: every technique of the registry with its family, table, truths and
+//! settings (key, type, unit, accepted values, default, doc), as text or JSON.
+
+use anyhow::Result;
+use serde::Serialize;
+
+use crate::techniques::{Family, REGISTRY};
+
+#[derive(Serialize)]
+struct TechniqueInfo {
+    name: &'static str,
+    doc: &'static str,
+    family: Family,
+    /// The scene-file table and `--set` prefix.
+    table: &'static str,
+    in_report: bool,
+    /// The truths at the technique's defaults (the matched one can depend on a setting).
+    physical_truth: String,
+    matched_truth: String,
+    settings: Vec<KeyRow>,
+}
+
+#[derive(Serialize)]
+struct KeyRow {
+    key: &'static str,
+    #[serde(rename = "type")]
+    kind: &'static str,
+    unit: &'static str,
+    /// The accepted values (`> 0`, `in 1..=256`, `in [-1, 1]`; empty for a bool).
+    range: String,
+    /// The closed numeric bounds, where the range has both.
+    bounds: Option<(f64, f64)>,
+    default: String,
+    /// Why the technique pins this key, if it does.
+    fixed: Option<&'static str>,
+    doc: &'static str,
+}
+
+fn list() -> Vec<TechniqueInfo> {
+    REGISTRY
+        .iter()
+        .map(|t| {
+            let d = t.defaults();
+            TechniqueInfo {
+                name: t.name(),
+                doc: t.doc(),
+                family: t.family(),
+                table: t.table(),
+                in_report: t.in_report(),
+                physical_truth: d.physical_truth().name(),
+                matched_truth: d.matched_truth().name(),
+                settings: t
+                    .keys()
+                    .into_iter()
+                    .map(|k| KeyRow {
+                        key: k.key.name,
+                        kind: k.key.range.type_name(),
+                        unit: k.key.unit,
+                        range: k.key.range.text(),
+                        bounds: k.key.range.bounds(),
+                        default: k.default,
+                        fixed: k.fixed,
+                        doc: k.key.doc,
+                    })
+                    .collect(),
+            }
+        })
+        .collect()
+}
+
+pub fn run(json: bool) -> Result<()> {
+    let list = list();
+    if json {
+        println!("{}", serde_json::to_string_pretty(&list)?);
+        return Ok(());
+    }
+    for t in &list {
+        println!("{} — {}", t.name, t.doc);
+        println!(
+            "  {} · table [{}] · compared with {} (physical) and {} (its definition){}",
+            t.family.title(),
+            t.table,
+            t.physical_truth,
+            t.matched_truth,
+            if t.in_report {
+                ""
+            } else {
+                " · not in the report"
+            }
+        );
+        let width = t.settings.iter().map(|k| k.key.len()).max().unwrap_or(0);
+        for k in &t.settings {
+            let unit = if k.unit.is_empty() {
+                String::new()
+            } else {
+                format!(" {}", k.unit)
+            };
+            let pinned = k
+                .fixed
+                .map(|w| format!(" (pinned: {w})"))
+                .unwrap_or_default();
+            let accepted = format!("{} {}", k.kind, k.range);
+            println!(
+                "    {:width$} = {}{unit}  [{}]  {}{pinned}",
+                k.key,
+                k.default,
+                accepted.trim_end(),
+                k.doc
+            );
+        }
+        println!();
+    }
+    println!(
+        "Set a key in the scene file's table (`[ssao] radius = 0.3`) or with `--set key=value`."
+    );
+    Ok(())
+}

@@ -1,0 +1,110 @@
+//! The ambient-occlusion techniques: SSAO (Mittring 2007; its hemisphere variant), HBAO
+//! (Bavoil and Sainz 2008) and GTAO (Jimenez et al. 2016). Each approximates the physical
+//! accessibility (cosine-weighted, no falloff); each matches the truth of its own definition
+//! (see `ssgi_reference::ao`).
+
+use ssgi_gpu::ao::AoRun;
+use ssgi_gpu::compute::Stage;
+use ssgi_reference::ao::gtao::{GtaoSettings, gtao};
+use ssgi_reference::ao::hbao::{HbaoSettings, hbao};
+use ssgi_reference::ao::ssao::{SsaoSettings, ssao};
+use ssgi_reference::truth::ao::{AoFalloff, AoWeight};
+
+use super::{Family, Output, Technique, TruthKind};
+
+/// An AO pass's image and its time (the raw pass plus the blur).
+fn ao(run: AoRun) -> (Output, f64) {
+    let ms = run.total_ms();
+    (Output::Ao(run.image), ms)
+}
+
+/// What every AO technique approximates.
+fn accessibility<S>(_: &S) -> TruthKind {
+    TruthKind::Ao(AoWeight::Cosine, AoFalloff::None)
+}
+
+pub const SSAO: Technique<SsaoSettings> = Technique {
+    name: "ssao",
+    doc: "Crytek SSAO, sphere kernel (Mittring 2007)",
+    family: Family::AmbientOcclusion,
+    in_report: true,
+    defaults: SsaoSettings::default,
+    fixed: &[],
+    occlusion_radius: true,
+    physical_truth: accessibility,
+    // Uniform over the sampled volume, weighted 1 − r²/R² by its range check's falloff.
+    matched_truth: |_| TruthKind::Ao(AoWeight::Uniform, AoFalloff::Quadratic),
+    vpls: None,
+    cpu: |s, f| Ok(Output::Ao(ssao(f.g, f.cam, s)?)),
+    gpu: |s, f| {
+        Ok(ao(f.passes.ssao.run(
+            f.ctx,
+            f.gb,
+            f.cam,
+            s,
+            Stage::Final,
+            f.timer,
+        )?))
+    },
+};
+
+pub const SSAO_HEMISPHERE: Technique<SsaoSettings> = Technique {
+    name: "ssao-hemisphere",
+    doc: "SSAO in the normal-oriented hemisphere",
+    defaults: || SsaoSettings {
+        hemisphere: true,
+        ..Default::default()
+    },
+    ..SSAO
+};
+
+pub const HBAO: Technique<HbaoSettings> = Technique {
+    name: "hbao",
+    doc: "Horizon-based AO (Bavoil and Sainz 2008)",
+    family: Family::AmbientOcclusion,
+    in_report: true,
+    defaults: HbaoSettings::default,
+    fixed: &[],
+    occlusion_radius: true,
+    physical_truth: accessibility,
+    matched_truth: |s| match s.attenuation {
+        true => TruthKind::Ao(AoWeight::Uniform, AoFalloff::Quadratic),
+        false => TruthKind::Ao(AoWeight::Uniform, AoFalloff::None),
+    },
+    vpls: None,
+    cpu: |s, f| Ok(Output::Ao(hbao(f.g, f.cam, s)?)),
+    gpu: |s, f| {
+        Ok(ao(f.passes.hbao.run(
+            f.ctx,
+            f.gb,
+            f.cam,
+            s,
+            Stage::Final,
+            f.timer,
+        )?))
+    },
+};
+
+pub const GTAO: Technique<GtaoSettings> = Technique {
+    name: "gtao",
+    doc: "Ground-truth AO (Jimenez et al. 2016)",
+    family: Family::AmbientOcclusion,
+    in_report: true,
+    defaults: GtaoSettings::default,
+    fixed: &[],
+    occlusion_radius: true,
+    physical_truth: accessibility,
+    matched_truth: |_| TruthKind::Ao(AoWeight::Cosine, AoFalloff::None),
+    vpls: None,
+    cpu: |s, f| Ok(Output::Ao(gtao(f.g, f.cam, s)?)),
+    gpu: |s, f| {
+        Ok(ao(f.passes.gtao.run(
+            f.ctx,
+            f.gb,
+            f.cam,
+            s,
+            Stage::Final,
+            f.timer,
+        )?))
+    },
+};

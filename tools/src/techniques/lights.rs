@@ -1,0 +1,38 @@
+//! Direct light from the scene's lights through shadow maps (Williams 1978, with a normal
+//! offset and a depth bias).
+
+use ssgi_gpu::gbuffer::GpuMesh;
+use ssgi_reference::shadow::{ShadowSettings, direct_lights, render_shadow_maps};
+
+use super::{Family, Output, Technique, TruthKind};
+
+pub const DIRECT_LIGHTS: Technique<ShadowSettings> = Technique {
+    name: "direct-lights",
+    doc: "Direct light from the scene's lights through shadow maps",
+    family: Family::DirectLight,
+    in_report: true,
+    defaults: ShadowSettings::default,
+    fixed: &[],
+    occlusion_radius: false,
+    physical_truth: |_| TruthKind::DirectLights,
+    matched_truth: |_| TruthKind::DirectLights,
+    vpls: None,
+    cpu: |sh, f| {
+        let scene = f.scene;
+        let maps = render_shadow_maps(&scene.mesh, &scene.lights, sh);
+        Ok(Output::Color(direct_lights(
+            f.g,
+            f.cam,
+            &scene.lights,
+            &maps,
+            sh,
+        )))
+    },
+    gpu: |sh, f| {
+        let (scene, shadow) = (f.scene, &f.passes.shadow);
+        let gpu_mesh = GpuMesh::upload(f.ctx, &scene.mesh);
+        let maps = shadow.render_maps(f.ctx, &scene.mesh, &gpu_mesh, &scene.lights, sh)?;
+        let (image, ms) = shadow.direct(f.ctx, f.gb, f.cam, &scene.lights, &maps, sh, f.timer)?;
+        Ok((Output::Color(image), ms))
+    },
+};

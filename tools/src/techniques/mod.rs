@@ -1,0 +1,205 @@
+//! The technique registry: one description per screen-space technique, which the CLI, the
+//! report, the bench and `ssgi techniques` iterate over.
+//!
+//! A description ([`Technique`]) says everything the rest of the program asks of a technique:
+//! its name and one-line doc, its family, the settings type it reads (and so its keys, units,
+//! ranges and defaults, from the reference's schema), the truth it is measured against and the
+//! one its own definition matches, and its CPU and GPU runs. [`REGISTRY`] lists them all; a
+//! new technique is its reference module, its GPU module and WGSL file, one `Technique`
+//! literal in the family's file here and one line in `REGISTRY` — every field of the literal
+//! must be given, so the compiler names whatever a new technique must say. Nothing matches on
+//! a list of techniques anywhere else (`docs/adding-a-technique.md`).
+//!
+//! ```
+//! use ssgi_tools::techniques::{REGISTRY, lookup};
+//!
+//! // Every technique, with its table and the truth it is compared with at its defaults.
+//! for t in REGISTRY {
+//!     let configured = t.defaults();
+//!     println!("{} [{}] → {}", t.name(), t.table(), configured.physical_truth().name());
+//! }
+//! let gtao = lookup("gtao").expect("gtao is registered");
+//! assert!(gtao.keys().iter().any(|k| k.key.name == "slices"));
+//! ```
+
+mod ao;
+mod configure;
+mod gpu;
+mod lights;
+mod output;
+mod registry;
+mod rsm;
+mod ssdo;
+mod truth_kind;
+
+use anyhow::Result;
+use ssgi_gpu::GpuContext;
+use ssgi_gpu::gpu_gbuffer::GpuGBuffer;
+use ssgi_gpu::timing::GpuTimer;
+use ssgi_reference::camera::CameraMatrices;
+use ssgi_reference::gbuffer::GBuffer;
+use ssgi_reference::scene::Scene;
+use ssgi_reference::settings::{Key, TableSettings};
+
+pub use gpu::GpuPasses;
+pub use output::Output;
+pub use registry::{REGISTRY, lookup, names, reported};
+/// Shooting, which the bench also runs without cut-off (full-resolution splatting).
+pub use rsm::RSM_SHOOT;
+pub use truth_kind::TruthKind;
+
+/// The families of techniques, as the course notes group them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Family {
+    /// Screen-space ambient occlusion: an accessibility in [0, 1].
+    AmbientOcclusion,
+    /// Screen-space directional occlusion: environment light and its bounce, RGB.
+    DirectionalOcclusion,
+    /// The scene's lights through shadow maps, RGB.
+    DirectLight,
+    /// Reflective shadow maps: one bounce of the lights' light, RGB.
+    ReflectiveShadowMaps,
+}
+
+impl Family {
+    pub fn title(self) -> &'static str {
+        match self {
+            Family::AmbientOcclusion => "ambient occlusion",
+            Family::DirectionalOcclusion => "directional occlusion",
+            Family::DirectLight => "direct light",
+            Family::ReflectiveShadowMaps => "reflective shadow maps",
+        }
+    }
+}
+
+/// What a CPU run sees: the G-buffer, the camera and the scene.
+pub struct Frame<'a> {
+    pub g: &'a GBuffer,
+    pub cam: &'a CameraMatrices,
+    pub scene: &'a Scene,
+}
+
+/// What a GPU run sees: the context, the compiled passes, the G-buffer on the GPU, the camera,
+/// the scene, and a timestamp timer where the adapter has one.
+pub struct GpuFrame<'a> {
+    pub ctx: &'a GpuContext,
+    pub passes: &'a GpuPasses,
+    pub gb: &'a GpuGBuffer,
+    pub cam: &'a CameraMatrices,
+    pub scene: &'a Scene,
+    pub timer: Option<&'a GpuTimer>,
+}
+
+/// A key this technique reads from its table but pins to one value, and why.
+pub struct Fixed {
+    pub key: &'static str,
+    pub why: &'static str,
+}
+
+/// The description of one technique, `S` its settings (one settings type, or a tuple of the
+/// types that share its table).
+pub struct Technique<S> {
+    /// Its name on the command line and in files (`ssao-hemisphere`).
+    pub name: &'static str,
+    /// One line: what it computes, and the paper it follows.
+    pub doc: &'static str,
+    pub family: Family,
+    /// Whether the report and the bench run it (the exhaustive RSM sum is too slow).
+    pub in_report: bool,
+    /// Its settings before the scene file's table and `--set` (the variants of one settings
+    /// type differ here: `ssao-hemisphere` is SSAO with `hemisphere = true`).
+    pub defaults: fn() -> S,
+    /// Keys of the table it pins (set in `defaults`, passed over when given).
+    pub fixed: &'static [Fixed],
+    /// Whether its `radius` is an occlusion radius R, which the report sets to the truths' R
+    /// (the RSM gather's `radius` is a sampling disk, not an occlusion radius).
+    pub occlusion_radius: bool,
+    /// The physical quantity it approximates.
+    pub physical_truth: fn(&S) -> TruthKind,
+    /// The truth of its own definition (see each reference module's docs).
+    pub matched_truth: fn(&S) -> TruthKind,
+    /// For a technique that shoots VPLs: how many it takes from the scene's maps.
+    pub vpls: Option<fn(&S, &Scene) -> usize>,
+    /// The CPU reference's run.
+    pub cpu: fn(&S, &Frame) -> Result<Output>,
+    /// The GPU run: the image and its time, ms (GPU timestamps where available).
+    pub gpu: fn(&S, &GpuFrame) -> Result<(Output, f64)>,
+}
+
+/// One key of a technique as `ssgi techniques` lists it.
+#[derive(Clone, Debug)]
+pub struct KeyInfo {
+    pub key: &'static Key,
+    /// The technique's default, as text.
+    pub default: String,
+    /// Why the technique pins it, if it does.
+    pub fixed: Option<&'static str>,
+}
+
+/// A registry entry with its settings type erased: what the CLI iterates over.
+pub trait Entry: Sync {
+    fn name(&self) -> &'static str;
+    fn doc(&self) -> &'static str;
+    fn family(&self) -> Family;
+    fn in_report(&self) -> bool;
+    fn occlusion_radius(&self) -> bool;
+    /// The scene-file table and `--set` prefix of its settings.
+    fn table(&self) -> &'static str;
+    /// Its keys with its defaults.
+    fn keys(&self) -> Vec<KeyInfo>;
+    /// The technique at its defaults.
+    fn defaults(&'static self) -> Box<dyn Configured>;
+    /// Defaults, then the scene's `[table]`, then each `--set key=value` (or
+    /// `table.key=value`), then every range checked.
+    fn configure(&'static self, scene: &Scene, sets: &[String]) -> Result<Box<dyn Configured>>;
+}
+
+/// A technique with its settings: what is run and compared.
+pub trait Configured: Send + Sync {
+    fn entry(&self) -> &'static dyn Entry;
+    /// Its settings as `(key, value)` text, in the schema's order.
+    fn settings(&self) -> Vec<(&'static str, String)>;
+    fn physical_truth(&self) -> TruthKind;
+    fn matched_truth(&self) -> TruthKind;
+    fn vpl_count(&self, scene: &Scene) -> Option<usize>;
+    fn run_cpu(&self, frame: &Frame) -> Result<Output>;
+    fn run_gpu(&self, frame: &GpuFrame) -> Result<(Output, f64)>;
+
+    /// The settings as one line: `radius = 0.5, samples = 16, …`.
+    fn settings_text(&self) -> String;
+}
+
+/// A description and the settings it was configured with.
+struct With<S: 'static> {
+    technique: &'static Technique<S>,
+    settings: S,
+}
+
+impl<S: TableSettings> Configured for With<S> {
+    fn entry(&self) -> &'static dyn Entry {
+        self.technique
+    }
+    fn settings(&self) -> Vec<(&'static str, String)> {
+        // Serializing plain numbers and flags cannot fail; an empty list would show it.
+        self.settings.rows().unwrap_or_default()
+    }
+    fn settings_text(&self) -> String {
+        ssgi_reference::settings::line(&self.settings)
+    }
+    fn physical_truth(&self) -> TruthKind {
+        (self.technique.physical_truth)(&self.settings)
+    }
+    fn matched_truth(&self) -> TruthKind {
+        (self.technique.matched_truth)(&self.settings)
+    }
+    fn vpl_count(&self, scene: &Scene) -> Option<usize> {
+        self.technique.vpls.map(|f| f(&self.settings, scene))
+    }
+    fn run_cpu(&self, frame: &Frame) -> Result<Output> {
+        (self.technique.cpu)(&self.settings, frame)
+    }
+    fn run_gpu(&self, frame: &GpuFrame) -> Result<(Output, f64)> {
+        (self.technique.gpu)(&self.settings, frame)
+    }
+}

@@ -1,0 +1,91 @@
+//! Every technique, in the order the report, the bench and `ssgi techniques` list them.
+
+use super::Entry;
+use super::ao::{GTAO, HBAO, SSAO, SSAO_HEMISPHERE};
+use super::lights::DIRECT_LIGHTS;
+use super::rsm::{RSM_EXHAUSTIVE, RSM_GATHER, RSM_INTERPOLATED, RSM_MULTIRES, RSM_SHOOT};
+use super::ssdo::{SSDO, SSDO_INDIRECT, SSDO_MARCHED, SSDO_TWO_LAYER};
+
+/// The registry: one entry per technique.
+pub static REGISTRY: [&dyn Entry; 14] = [
+    &SSAO,
+    &SSAO_HEMISPHERE,
+    &HBAO,
+    &GTAO,
+    &SSDO,
+    &SSDO_MARCHED,
+    &SSDO_TWO_LAYER,
+    &SSDO_INDIRECT,
+    &DIRECT_LIGHTS,
+    &RSM_GATHER,
+    &RSM_INTERPOLATED,
+    &RSM_SHOOT,
+    &RSM_MULTIRES,
+    &RSM_EXHAUSTIVE,
+];
+
+/// The technique named `name`.
+pub fn lookup(name: &str) -> Option<&'static dyn Entry> {
+    REGISTRY.iter().copied().find(|t| t.name() == name)
+}
+
+/// Every technique's name, in the registry's order.
+pub fn names() -> impl Iterator<Item = &'static str> {
+    REGISTRY.iter().map(|t| t.name())
+}
+
+/// The techniques the report and the bench run.
+pub fn reported() -> impl Iterator<Item = &'static dyn Entry> {
+    REGISTRY.iter().copied().filter(|t| t.in_report())
+}
+
+#[cfg(test)]
+mod tests {
+    use ssgi_reference::scene::settings::{TABLES, table_keys};
+
+    use super::*;
+
+    #[test]
+    fn names_are_unique_and_each_table_is_a_scene_table() {
+        let mut seen = std::collections::HashSet::new();
+        for t in REGISTRY {
+            assert!(seen.insert(t.name()), "{} twice", t.name());
+            assert!(TABLES.contains(&t.table()), "{}: [{}]", t.name(), t.table());
+            // An occlusion radius is the table's `radius`.
+            if t.occlusion_radius() {
+                assert!(
+                    t.keys().iter().any(|k| k.key.name == "radius"),
+                    "{}",
+                    t.name()
+                );
+            }
+            // A pinned key is one of the technique's own.
+            let keys = t.keys();
+            for k in keys.iter().filter(|k| k.fixed.is_some()) {
+                assert!(keys.iter().any(|o| o.key.name == k.key.name));
+            }
+            assert!(!t.doc().is_empty());
+        }
+    }
+
+    /// Every key the scene loader accepts in a table is read by some technique of it (so a
+    /// key cannot be valid in a scene file and yet reach nothing).
+    #[test]
+    fn every_table_key_is_read_by_a_technique() {
+        for table in TABLES {
+            for key in table_keys(table).unwrap() {
+                let readers = REGISTRY.iter().filter(|t| {
+                    t.table() == table
+                        && t.keys()
+                            .iter()
+                            .any(|k| k.key.name == key.name && k.fixed.is_none())
+                });
+                assert!(
+                    readers.count() > 0,
+                    "[{table}] {} is read by nothing",
+                    key.name
+                );
+            }
+        }
+    }
+}

@@ -1,0 +1,132 @@
+//! Screen-space directional occlusion (Ritschel, Grosch and Seidel 2009): its direct light
+//! from the environment, the two fixes of its limitations section (ray marching, a
+//! depth-peeled second layer), and its one indirect bounce.
+
+use ssgi_gpu::compute::Stage;
+use ssgi_gpu::gbuffer::GpuMesh;
+use ssgi_gpu::ssdo::SsdoRun;
+use ssgi_reference::gbuffer::GBuffer;
+use ssgi_reference::shadow::{ShadowSettings, direct_lights, render_shadow_maps};
+use ssgi_reference::ssdo::{SsdoSettings, ssdo, ssdo_indirect, ssdo_layers};
+
+use super::{Family, Output, Technique, TruthKind};
+
+/// A run's image and its time (the raw pass plus the blur).
+fn color(run: SsdoRun) -> (Output, f64) {
+    let ms = run.raw_ms + run.blur_ms.unwrap_or(0.0);
+    (Output::Color(run.image), ms)
+}
+
+pub const SSDO: Technique<SsdoSettings> = Technique {
+    name: "ssdo",
+    doc: "Screen-space directional occlusion, direct light (Ritschel et al. 2009)",
+    family: Family::DirectionalOcclusion,
+    in_report: true,
+    defaults: SsdoSettings::default,
+    fixed: &[],
+    occlusion_radius: true,
+    // The environment's light with every occluder (R = ∞); its own definition blocks only
+    // within R.
+    physical_truth: |_| TruthKind::DirectEnvironment { finite: false },
+    matched_truth: |_| TruthKind::DirectEnvironment { finite: true },
+    vpls: None,
+    cpu: |s, f| Ok(Output::Color(ssdo(f.g, f.cam, &f.scene.environment, s)?)),
+    gpu: |s, f| {
+        let env = &f.scene.environment;
+        Ok(color(f.passes.ssdo.run(
+            f.ctx,
+            f.gb,
+            f.cam,
+            env,
+            s,
+            Stage::Final,
+            f.timer,
+        )?))
+    },
+};
+
+pub const SSDO_MARCHED: Technique<SsdoSettings> = Technique {
+    name: "ssdo-marched",
+    doc: "SSDO with each direction ray-marched out to R (its limitations section's fix)",
+    defaults: || SsdoSettings {
+        march_steps: 8,
+        ..Default::default()
+    },
+    ..SSDO
+};
+
+pub const SSDO_TWO_LAYER: Technique<SsdoSettings> = Technique {
+    name: "ssdo-two-layer",
+    doc: "SSDO with a depth-peeled second G-buffer layer (its limitations section's other fix)",
+    cpu: |s, f| {
+        let (front, back) = GBuffer::rasterize_layers(&f.scene.mesh, f.cam);
+        let env = &f.scene.environment;
+        Ok(Output::Color(ssdo_layers(&front, &back, f.cam, env, s)?))
+    },
+    gpu: |s, f| {
+        // Both layers peeled on the GPU (the given G-buffer is the front one).
+        let mesh = GpuMesh::upload(f.ctx, &f.scene.mesh);
+        let (front, back) = f
+            .passes
+            .gbuffer
+            .render_layers_for_passes(f.ctx, &mesh, f.cam)?;
+        let env = &f.scene.environment;
+        let ssdo = &f.passes.ssdo;
+        Ok(color(ssdo.run_layers(
+            f.ctx,
+            &front,
+            &back,
+            f.cam,
+            env,
+            s,
+            Stage::Final,
+            f.timer,
+        )?))
+    },
+    ..SSDO
+};
+
+pub const SSDO_INDIRECT: Technique<SsdoSettings> = Technique {
+    name: "ssdo-indirect",
+    doc: "SSDO's one indirect bounce from nearby geometry (the output is the bounce alone)",
+    // Its senders are lit by SSDO's direct pass (the environment) plus the shadow-mapped
+    // lights (at `[shadow]`'s defaults), the truth's by both with exact visibility.
+    physical_truth: |_| TruthKind::OneBounce,
+    matched_truth: |_| TruthKind::OneBounce,
+    cpu: |s, f| {
+        // The direct-lit buffer: SSDO's environment light plus the shadow-mapped lights.
+        let (scene, sh) = (f.scene, ShadowSettings::default());
+        let mut direct = ssdo(f.g, f.cam, &scene.environment, s)?;
+        let maps = render_shadow_maps(&scene.mesh, &scene.lights, &sh);
+        let lights = direct_lights(f.g, f.cam, &scene.lights, &maps, &sh);
+        for (d, l) in direct.value.iter_mut().zip(&lights.value) {
+            *d += *l;
+        }
+        Ok(Output::Color(ssdo_indirect(f.g, f.cam, &direct, s)?))
+    },
+    gpu: |s, f| {
+        // Environment light (SSDO) plus shadow-mapped lights, summed into the direct-lit
+        // buffer the bounce reads (read back and re-uploaded).
+        let (scene, sh, p) = (f.scene, ShadowSettings::default(), f.passes);
+        let gpu_mesh = GpuMesh::upload(f.ctx, &scene.mesh);
+        let maps = p
+            .shadow
+            .render_maps(f.ctx, &scene.mesh, &gpu_mesh, &scene.lights, &sh)?;
+        let (lights, lights_ms) =
+            p.shadow
+                .direct(f.ctx, f.gb, f.cam, &scene.lights, &maps, &sh, f.timer)?;
+        let env = &scene.environment;
+        let mut direct = p
+            .ssdo
+            .run(f.ctx, f.gb, f.cam, env, s, Stage::Final, f.timer)?;
+        for (d, l) in direct.image.value.iter_mut().zip(&lights.value) {
+            *d += *l;
+        }
+        let indirect =
+            p.ssdo
+                .run_indirect_from(f.ctx, f.gb, f.cam, &direct.image, s, Stage::Final)?;
+        let (direct, indirect) = (color(direct), color(indirect));
+        Ok((indirect.0, lights_ms + direct.1 + indirect.1))
+    },
+    ..SSDO
+};
