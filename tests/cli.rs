@@ -8,6 +8,7 @@ use std::process::{Command, Output};
 
 use common::{quads_obj, scene_toml, tmp_dir, write_scene};
 use ssgi::reference::image::exr::read_exr;
+use ssgi::tools::techniques::Family;
 
 fn ssgi(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_ssgi"))
@@ -158,10 +159,21 @@ fn gbuffer_truth_compare_round_trip() {
     assert_eq!(v["rmse"].as_f64(), Some(0.0));
 }
 
+/// The floor scene under a name and in a folder that HTML must escape.
+fn awkward_floor_scene(dir: &Path) -> PathBuf {
+    let dir = dir.join("q\"dir");
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = floor_scene(&dir);
+    let awkward = dir.join("room<b>&'x.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    std::fs::write(&awkward, text).unwrap();
+    awkward
+}
+
 #[test]
 fn report_writes_its_files() {
     let dir = tmp_dir("cli_report");
-    let scene = floor_scene(&dir);
+    let scene = awkward_floor_scene(&dir);
     let out = dir.join("report");
     ok(&[
         "report",
@@ -189,6 +201,101 @@ fn report_writes_its_files() {
     assert_eq!(v["scene"]["triangles"].as_u64(), Some(4));
     assert!(v["truth"]["ao"]["mean"].as_f64().unwrap() > 0.5);
     assert!(v["techniques"].is_array());
+    // The scene as given, its path as given (no `tools/../`).
+    assert_eq!(v["scene"]["given"], scene.to_str().unwrap());
+    assert_eq!(v["scene"]["file"], scene.to_str().unwrap());
+    // Settings as `key = value`, the report's radius applied.
+    let ssao = &v["techniques"][0];
+    assert_eq!(ssao["technique"], "ssao");
+    let settings: Vec<&str> = ssao["settings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s.as_str().unwrap())
+        .collect();
+    assert_eq!(
+        &settings[..2],
+        ["radius = 0.5", "samples = 16"],
+        "{settings:?}"
+    );
+    // The page escapes the name and the path: no raw `<b>` or `"` from them.
+    let page = std::fs::read_to_string(out.join("index.html")).unwrap();
+    assert!(page.starts_with("<!DOCTYPE html>"), "{}", &page[..40]);
+    assert!(
+        page.contains("ssgi report: room&lt;b&gt;&amp;'x"),
+        "name not escaped"
+    );
+    assert!(page.contains("q&quot;dir"), "path not escaped");
+    assert!(!page.contains("<b>&") && !page.contains("q\"dir"));
+    assert!(page.contains("radius = 0.5, samples = 16"));
+    assert!(!page.contains("Settings {"), "Debug text in the page");
+}
+
+#[test]
+fn builtin_scene_paths_are_shown_as_a_user_finds_them() {
+    let dir = tmp_dir("cli_report_builtin");
+    let out = dir.join("r");
+    ok(&[
+        "report",
+        "--scene",
+        "plane",
+        "--width",
+        "32",
+        "--height",
+        "32",
+        "--spp",
+        "4",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    assert_eq!(v["scene"]["given"], "plane");
+    // Tests run in the repository root: the built-in file relative to it.
+    assert_eq!(v["scene"]["file"], "scenes/plane.toml");
+}
+
+#[test]
+fn techniques_lists_the_registry_with_settings() {
+    let text = ok(&["techniques"]);
+    let json: serde_json::Value = serde_json::from_str(&ok(&["techniques", "--json"])).unwrap();
+    let list = json.as_array().unwrap();
+    let names: Vec<&str> = list.iter().map(|t| t["name"].as_str().unwrap()).collect();
+    let registered: Vec<&str> = ssgi::tools::techniques::names().collect();
+    assert_eq!(names, registered);
+    for t in list {
+        let name = t["name"].as_str().unwrap();
+        assert!(text.contains(&format!("{name} — ")), "{name} not listed");
+        assert!(!t["settings"].as_array().unwrap().is_empty(), "{name}");
+        for k in t["settings"].as_array().unwrap() {
+            for field in ["key", "type", "range", "default", "doc"] {
+                assert!(k[field].is_string(), "{name}: {k}");
+            }
+        }
+    }
+    let key = |t: &str, k: &str| {
+        let t = list.iter().find(|x| x["name"] == t).unwrap();
+        t["settings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|x| x["key"] == k)
+            .unwrap()
+            .clone()
+    };
+    // Variants' own defaults, pinned keys, types and ranges from the schema.
+    assert_eq!(key("ssao", "hemisphere")["default"], "false");
+    assert_eq!(key("ssao-hemisphere", "hemisphere")["default"], "true");
+    assert_eq!(key("ssdo-marched", "march_steps")["default"], "8");
+    assert_eq!(key("rsm-exhaustive", "resolution")["default"], "64");
+    assert!(key("rsm-multires", "cutoff")["fixed"].is_string());
+    assert!(key("rsm-shoot", "cutoff")["fixed"].is_null());
+    assert_eq!(key("gtao", "slices")["type"], "integer");
+    assert_eq!(key("gtao", "slices")["range"], "in 1..=64");
+    assert_eq!(key("gtao", "radius")["unit"], "m");
+    let hbao = list.iter().find(|x| x["name"] == "hbao").unwrap();
+    assert_eq!(hbao["matched_truth"], "uniform-quadratic");
+    assert_eq!(hbao["physical_truth"], "cosine-none");
 }
 
 #[test]
@@ -669,17 +776,9 @@ fn render_every_technique_on_cpu_and_gpu() {
     let dir = tmp_dir("cli_render");
     let scene = lit_floor_scene(&dir);
     let s = scene.to_str().unwrap();
-    for t in [
-        "ssao",
-        "ssao-hemisphere",
-        "hbao",
-        "gtao",
-        "ssdo",
-        "ssdo-marched",
-        "ssdo-two-layer",
-        "ssdo-indirect",
-        "direct-lights",
-    ] {
+    // Every registered technique (a new one is rendered here without a line of this test).
+    for entry in ssgi::tools::techniques::REGISTRY {
+        let t = entry.name();
         let (c, g) = (
             dir.join(format!("{t}-cpu.exr")),
             dir.join(format!("{t}-gpu.exr")),
@@ -705,10 +804,11 @@ fn render_every_technique_on_cpu_and_gpu() {
             g.to_str().unwrap(),
         ]);
         let img = read_exr(&c).unwrap();
-        let quantity = if t.starts_with("ssdo") || t == "direct-lights" {
-            "R"
-        } else {
-            "Y"
+        let quantity = match entry.family() {
+            Family::AmbientOcclusion => "Y",
+            Family::DirectionalOcclusion | Family::DirectLight | Family::ReflectiveShadowMaps => {
+                "R"
+            }
         };
         assert!(img.f32_channel(quantity).is_some() && img.f32_channel("A").is_some());
         assert!(dir.join(format!("{t}-cpu.png")).is_file());
@@ -723,12 +823,23 @@ fn render_every_technique_on_cpu_and_gpu() {
         eprintln!("{t}: mean {mean:.4}, GPU vs CPU {json}");
         // Something to compare: light on the floor (AO ≈ 1 there; the bounce is faint).
         assert!(mean > 1e-3, "{t}: mean {mean}");
-        // The GPU pipeline (its own G-buffer) against the CPU's, relative to the image's mean:
-        // measured on lavapipe, GTAO max 1.5e-4 and RMSE 2.3e-5 (mean 0.97), every other
-        // technique within 6e-7 (SSAO and SSDO bit-identical). Bounds: max 1e-3 and RMSE
-        // 1e-4 of the mean (GTAO's within 7× and 4×), far below a 2 % change of the light.
+        // The GPU pipeline (its own G-buffer, and its own maps) against the CPU's, relative to
+        // the image's mean, measured on lavapipe and llvmpipe GL: GTAO max 1.6e-4 and RMSE
+        // 2.3e-5, SSDO's bounce max 3.3e-4 and RMSE 1.6e-5, every other AO, SSDO and light
+        // technique within 2e-6 (SSAO and SSDO bit-identical). Bounds: max 1e-3 and RMSE 1e-4
+        // of the mean. The RSM techniques read maps that the GPU rasterized: a texel on a
+        // triangle edge may differ, and a gathered texel is a pixel light, so single pixels
+        // move more: max 3.1e-3 (the gather; shooting 2.8e-4) and RMSE 6.0e-5 of the mean.
+        // Their bound: max 1e-2, RMSE 1e-4. Both far below a 2 % change of the light.
         let (max_abs, rmse) = (v["max_abs"].as_f64().unwrap(), v["rmse"].as_f64().unwrap());
-        assert!(max_abs < 1e-3 * mean && rmse < 1e-4 * mean, "{t}: {json}");
+        let max_bound = match entry.family() {
+            Family::ReflectiveShadowMaps => 1e-2,
+            Family::AmbientOcclusion | Family::DirectionalOcclusion | Family::DirectLight => 1e-3,
+        };
+        assert!(
+            max_abs < max_bound * mean && rmse < 1e-4 * mean,
+            "{t}: {json}"
+        );
     }
 }
 

@@ -47,6 +47,24 @@ fn builtin_names() -> Vec<String> {
     names
 }
 
+/// The scene's file as a user reads it: the path they gave, or for a built-in name the file
+/// relative to the working directory (`scenes/cornell-box.toml`), else its absolute path.
+pub fn shown_path(given: &str, resolved: &Path) -> String {
+    if Path::new(given).is_file() {
+        return given.to_string();
+    }
+    let absolute = resolved
+        .canonicalize()
+        .unwrap_or_else(|_| resolved.to_path_buf());
+    let relative = std::env::current_dir().ok().and_then(|cwd| {
+        absolute
+            .strip_prefix(cwd.canonicalize().ok()?)
+            .ok()
+            .map(Path::to_path_buf)
+    });
+    relative.unwrap_or(absolute).display().to_string()
+}
+
 /// Load the scene and apply the resolution overrides.
 pub fn load(args: &SceneArgs) -> Result<Scene> {
     let path = resolve_scene(&args.scene)?;

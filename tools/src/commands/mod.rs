@@ -5,8 +5,11 @@ mod compare;
 mod gbuffer;
 mod render;
 mod report;
+mod report_chart;
+mod report_page;
 mod report_rows;
 mod report_rsm;
+mod report_rsm_page;
 mod techniques;
 mod truth;
 

@@ -20,71 +20,76 @@ use crate::cli::SceneArgs;
 use crate::commands::report_rows::{TechniqueRow, Truths, technique_rows};
 use crate::commands::report_rsm::{self, RsmStudy};
 use crate::commands::truth::truth_ao;
+use crate::commands::{report_chart, report_page};
 use crate::machine::{Machine, describe};
 use crate::output::write_with_preview;
 use crate::{scenes, views};
 
 #[derive(Serialize)]
-struct Report {
-    ssgi_version: &'static str,
-    scene: SceneFacts,
-    machine: Machine,
-    gbuffer: GBufferFacts,
+pub(super) struct Report {
+    pub(super) ssgi_version: &'static str,
+    pub(super) scene: SceneFacts,
+    pub(super) machine: Machine,
+    pub(super) gbuffer: GBufferFacts,
     /// The GPU G-buffer against the CPU one.
-    gpu: Option<GpuFacts>,
+    pub(super) gpu: Option<GpuFacts>,
     /// Why there are no GPU figures, when there are none.
-    gpu_unavailable: Option<String>,
-    truth: TruthFacts,
+    pub(super) gpu_unavailable: Option<String>,
+    pub(super) truth: TruthFacts,
     /// One row per screen-space technique.
-    techniques: Vec<TechniqueRow>,
+    pub(super) techniques: Vec<TechniqueRow>,
     /// The reflective-shadow-map study (error split, cut-off sweep, multi-resolution
     /// splatting at equal error); `None` for a scene without lights.
-    rsm: Option<RsmStudy>,
+    pub(super) rsm: Option<RsmStudy>,
 }
 
 #[derive(Serialize)]
-struct SceneFacts {
-    name: String,
-    path: String,
-    width: u32,
-    height: u32,
-    triangles: usize,
-    degenerate_skipped: usize,
-    covered_pixels: usize,
+pub(super) struct SceneFacts {
+    pub(super) name: String,
+    /// The scene as the user gave it (`--scene cornell-box` or a path).
+    pub(super) given: String,
+    /// Its file: the path given, or a built-in scene's file relative to the working directory
+    /// where it lies under it.
+    pub(super) file: String,
+    pub(super) width: u32,
+    pub(super) height: u32,
+    pub(super) triangles: usize,
+    pub(super) degenerate_skipped: usize,
+    pub(super) covered_pixels: usize,
 }
 
 #[derive(Serialize)]
-struct GBufferFacts {
-    backend: &'static str,
-    cpu_ms: f64,
-    file: &'static str,
-    views: Vec<String>,
+pub(super) struct GBufferFacts {
+    pub(super) backend: &'static str,
+    pub(super) cpu_ms: f64,
+    pub(super) file: &'static str,
+    pub(super) views: Vec<String>,
 }
 
 #[derive(Serialize)]
-struct GpuFacts {
+pub(super) struct GpuFacts {
     /// Wall time of the pass including upload of the camera and readback.
-    gbuffer_ms: f64,
-    difference: GBufferDifference,
+    pub(super) gbuffer_ms: f64,
+    pub(super) difference: GBufferDifference,
 }
 
 #[derive(Serialize)]
-struct TruthFacts {
-    ao: AoFacts,
+pub(super) struct TruthFacts {
+    pub(super) ao: AoFacts,
 }
 
 #[derive(Serialize)]
-struct AoFacts {
-    file: &'static str,
-    definition: &'static str,
-    spp: u32,
-    seed: u32,
-    radius: Option<f32>,
-    mean: f64,
-    mean_std_error: f64,
-    bvh_build_ms: f64,
-    seconds: f64,
-    rays_per_second: f64,
+pub(super) struct AoFacts {
+    pub(super) file: &'static str,
+    pub(super) definition: &'static str,
+    pub(super) spp: u32,
+    pub(super) seed: u32,
+    pub(super) radius: Option<f32>,
+    pub(super) mean: f64,
+    pub(super) mean_std_error: f64,
+    pub(super) bvh_build_ms: f64,
+    pub(super) seconds: f64,
+    pub(super) rays_per_second: f64,
 }
 
 pub fn run(args: &SceneArgs, out: Option<PathBuf>, spp: u32, radius: f32) -> Result<()> {
@@ -125,6 +130,7 @@ pub fn run(args: &SceneArgs, out: Option<PathBuf>, spp: u32, radius: f32) -> Res
     let mut truths = Truths::new(&scene, settings, &ao.estimate);
     let rows = technique_rows(&scene, &g, &cam, &mut truths, ctx.as_ref().ok())?;
     let rsm = report_rsm::study(&scene, &g, &cam, &mut truths, ctx.as_ref().ok())?;
+    let rsm_chart = rsm.as_ref().map(report_chart::error_split).transpose()?;
     let gviews = views::gbuffer_views(&g);
     let e = &ao.estimate;
     let ao_view = Rgb8::scalar(e.width, e.height, &e.coverage, &e.mean);
@@ -171,12 +177,9 @@ pub fn run(args: &SceneArgs, out: Option<PathBuf>, spp: u32, radius: f32) -> Res
             .write_png(&dir.join("ssdo-vs-ao.png"))
             .context("writing ssdo-vs-ao.png")?;
     }
-    if let Some(study) = &rsm {
-        std::fs::write(
-            dir.join("rsm-error-split.svg"),
-            report_rsm::stacked_bars(study),
-        )
-        .context("writing rsm-error-split.svg")?;
+    if let (Some(study), Some(chart)) = (&rsm, &rsm_chart) {
+        std::fs::write(dir.join("rsm-error-split.svg"), chart)
+            .context("writing rsm-error-split.svg")?;
         for (file, picture) in study.images.iter().zip(&study.previews) {
             picture
                 .write_png(&dir.join(file))
@@ -192,7 +195,8 @@ pub fn run(args: &SceneArgs, out: Option<PathBuf>, spp: u32, radius: f32) -> Res
         ssgi_version: env!("CARGO_PKG_VERSION"),
         scene: SceneFacts {
             name: scene.name.clone(),
-            path: scene.path.display().to_string(),
+            given: args.scene.clone(),
+            file: scenes::shown_path(&args.scene, &scene.path),
             width: g.width,
             height: g.height,
             triangles: scene.mesh.triangle_count(),
@@ -227,7 +231,8 @@ pub fn run(args: &SceneArgs, out: Option<PathBuf>, spp: u32, radius: f32) -> Res
     };
     let json = serde_json::to_string_pretty(&report)?;
     std::fs::write(dir.join("report.json"), json).context("writing report.json")?;
-    std::fs::write(dir.join("index.html"), html(&report)).context("writing index.html")?;
+    let page = report_page::page(&report, rsm_chart.as_deref());
+    std::fs::write(dir.join("index.html"), page).context("writing index.html")?;
     eprintln!(
         "report: {} {}×{}: G-buffer {:.1} ms, AO truth {} spp in {:.2} s ({:.1} Mrays/s) → {}",
         scene.name,
@@ -302,113 +307,4 @@ fn gpu_gbuffer(
         start.elapsed().as_secs_f64() * 1e3,
         ctx.description.clone(),
     ))
-}
-
-pub(super) fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-}
-
-fn html(r: &Report) -> String {
-    let s = &r.scene;
-    let ao = &r.truth.ao;
-    let radius = ao.radius.map_or("∞".to_string(), |r| format!("{r} m"));
-    let figures: String = ["albedo", "normal", "geonormal", "depth", "primid"]
-        .iter()
-        .map(|v| format!("<figure><img src=\"{v}.png\"><figcaption>{v}</figcaption></figure>\n"))
-        .collect();
-    format!(
-        r#"<!doctype html>
-<html lang="en"><head><meta charset="utf-8"><title>ssgi report: {name}</title>
-<style>
-body {{ font-family: system-ui, sans-serif; margin: 2em; max-width: 75em; }}
-figure {{ display: inline-block; margin: 0 1em 1em 0; }}
-img {{ width: 256px; image-rendering: pixelated; }}
-table {{ border-collapse: collapse; }} td, th {{ padding: 0.2em 0.8em; border-bottom: 1px solid #ccc; text-align: left; }}
-</style></head><body>
-<h1>ssgi report: {name}</h1>
-<table>
-<tr><th>scene</th><td>{path}</td></tr>
-<tr><th>image</th><td>{w}×{h}, {cov} pixels covered</td></tr>
-<tr><th>triangles</th><td>{tris} ({degen} degenerate skipped)</td></tr>
-<tr><th>machine</th><td>{cpu}, {threads} threads</td></tr>
-<tr><th>G-buffer</th><td>CPU rasterizer, {gms:.1} ms</td></tr>
-<tr><th>GPU</th><td>{gpu}</td></tr>
-</table>
-<h2>G-buffer</h2>
-{figures}
-<h2>Ground truth: ambient occlusion</h2>
-<p>Accessibility A<sub>R</sub>(x) = (1/π) ∫ V<sub>R</sub>(x, ω) cos θ dω, ray traced with {spp} cosine-distributed rays per pixel, R = {radius}.
-Mean A = {mean:.4}, mean standard error {se:.2e}; {secs:.2} s, {mrays:.1} million rays/s (BVH build {bvh:.1} ms).</p>
-<figure><img src="ao-truth.png"><figcaption>ao-truth.exr</figcaption></figure>
-<h2>Directional occlusion</h2>
-<p><img src="ssdo-vs-ao.png" style="width: 75%"><br>Environment light with exact visibility (truth), SSDO, and ambient occlusion times the unoccluded environment light: where occlusion depends on direction, AO greys out what SSDO keeps coloured.</p>
-<h2>Techniques</h2>
-<p><img src="techniques.png" style="width: 100%"><br>Physical truth, then {names}.<br>
-<img src="techniques-error.png" style="width: 80%"><br>Signed error of each against the physical truth.</p>
-<p>Each technique on the CPU G-buffer with R = {radius}, against the physical truth (cosine-weighted, no falloff) and against the truth of its own definition.
-Times: CPU reference median of 3 (blur included); GPU passes on {adapter}, median of 3. The heatmap is the signed error against the physical truth (blue: darker than the truth, red: brighter; full scale ±0.5).</p>
-<table>
-<tr><th>technique</th><th>CPU ms</th><th>GPU ms</th><th>|GPU − CPU|</th><th>RMSE</th><th>bias</th><th>SSIM</th><th>FLIP</th><th>matched truth</th><th>RMSE</th><th>bias</th><th>SSIM</th><th>FLIP</th></tr>
-{rows}
-</table>
-{row_images}
-{rsm}
-</body></html>
-"#,
-        name = escape(&s.name),
-        path = escape(&s.path),
-        w = s.width,
-        h = s.height,
-        cov = s.covered_pixels,
-        tris = s.triangles,
-        degen = s.degenerate_skipped,
-        cpu = escape(&r.machine.cpu),
-        threads = r.machine.threads,
-        gms = r.gbuffer.cpu_ms,
-        gpu = escape(&match (&r.gpu, &r.machine.adapter, &r.gpu_unavailable) {
-            (Some(g), Some(a), _) => format!(
-                "{a}: G-buffer {:.1} ms with readback; against the CPU: {} coverage and {} primitive mismatches, \
-                 max position error {:.2e} m, max normal error {:.2e}",
-                g.gbuffer_ms,
-                g.difference.coverage_mismatch,
-                g.difference.primitive_mismatch,
-                g.difference.max_position_error,
-                g.difference.max_normal_error
-            ),
-            (_, _, Some(e)) => format!("not available: {e}"),
-            _ => String::new(),
-        }),
-        spp = ao.spp,
-        mean = ao.mean,
-        se = ao.mean_std_error,
-        secs = ao.seconds,
-        mrays = ao.rays_per_second / 1e6,
-        bvh = ao.bvh_build_ms,
-        names = r.techniques.iter().map(|t| t.technique.as_str()).collect::<Vec<_>>().join(", "),
-        adapter = escape(&r.machine.adapter.as_ref().map_or("no adapter".to_string(), |a| a.to_string())),
-        rows = r
-            .techniques
-            .iter()
-            .map(|t| {
-                let opt = |v: Option<f64>, p: usize| v.map_or("–".to_string(), |v| format!("{v:.p$}"));
-                format!(
-                    "<tr><td>{}</td><td>{:.1}</td><td>{}</td><td>{}</td><td>{:.4}</td><td>{:+.4}</td><td>{:.3}</td><td>{:.3}</td><td>{}</td><td>{:.4}</td><td>{:+.4}</td><td>{:.3}</td><td>{:.3}</td></tr>\n",
-                    t.technique, t.cpu_ms, opt(t.gpu_ms, 2), t.gpu_vs_cpu_max_abs.map_or("–".into(), |v| format!("{v:.1e}")),
-                    t.physical.rmse, t.physical.bias, t.physical.ssim, t.physical.flip,
-                    t.matched.truth, t.matched.rmse, t.matched.bias, t.matched.ssim, t.matched.flip
-                )
-            })
-            .collect::<String>(),
-        rsm = r.rsm.as_ref().map_or(String::new(), report_rsm::html),
-        row_images = r
-            .techniques
-            .iter()
-            .map(|t| format!(
-                "<h3>{name}</h3><figure><img src=\"{img}\"><figcaption>{name}</figcaption></figure><figure><img src=\"{truth}\"><figcaption>{mt} truth</figcaption></figure><figure><img src=\"{heat}\"><figcaption>error vs physical truth</figcaption></figure>\n",
-                name = t.technique, img = t.image, truth = t.matched_truth_image, mt = t.matched.truth, heat = t.heatmap
-            ))
-            .collect::<String>(),
-    )
 }

@@ -1,0 +1,136 @@
+//! The report page as a user sees it: `ssgi report` on a built-in scene, the page opened in a
+//! real browser (headless Chromium), the DOM the browser built read back, and a screenshot
+//! taken and checked for drawn content. Like the GPU tests, a missing browser is a failure
+//! with the command that installs one, never a pass by skipping.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use common::tmp_dir;
+
+/// The browser: `SSGI_CHROMIUM` if set, else the first of Debian's and Google's names on PATH.
+fn chromium() -> PathBuf {
+    if let Some(p) = std::env::var_os("SSGI_CHROMIUM") {
+        return PathBuf::from(p);
+    }
+    for name in ["chromium", "chromium-browser", "google-chrome"] {
+        if Command::new(name)
+            .arg("--version")
+            .output()
+            .is_ok_and(|o| o.status.success())
+        {
+            return PathBuf::from(name);
+        }
+    }
+    panic!(
+        "no Chromium found: the report page is tested in a real browser. Install one \
+         (`apt-get install -y chromium` on Debian) or point SSGI_CHROMIUM at it"
+    );
+}
+
+/// Run headless Chromium on `page` with `args`; its stdout.
+fn browse(page: &Path, args: &[&str]) -> String {
+    let url = format!("file://{}", page.canonicalize().unwrap().display());
+    let o = Command::new(chromium())
+        .args([
+            "--headless=new",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--hide-scrollbars",
+        ])
+        .args(args)
+        .arg(&url)
+        .output()
+        .expect("run chromium");
+    assert!(
+        o.status.success(),
+        "chromium failed: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+#[test]
+fn the_report_page_renders_in_a_browser() {
+    let dir = tmp_dir("report_browser");
+    let out = dir.join("r");
+    let o = Command::new(env!("CARGO_BIN_EXE_ssgi"))
+        .args([
+            "report",
+            "--scene",
+            "cornell-box",
+            "--width",
+            "64",
+            "--height",
+            "64",
+        ])
+        .args(["--spp", "4", "--out", out.to_str().unwrap()])
+        .output()
+        .expect("run ssgi");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    let techniques = json["techniques"].as_array().unwrap();
+    let page = out.join("index.html");
+
+    // The DOM as the browser parsed it.
+    let dom = browse(&page, &["--dump-dom"]);
+    assert!(
+        dom.contains("<title>ssgi report: cornell-box</title>"),
+        "{}",
+        &dom[..200]
+    );
+    // The techniques table: a header and one row per technique of report.json, in order.
+    let table = dom
+        .split("<th>matched truth</th>")
+        .nth(1)
+        .expect("techniques table");
+    let table = &table[..table.find("</table>").unwrap()];
+    assert_eq!(table.matches("<tr>").count(), techniques.len(), "{table}");
+    let mut at = 0;
+    for t in techniques {
+        let cell = format!("<td>{}</td>", t["technique"].as_str().unwrap());
+        at += table[at..]
+            .find(&cell)
+            .unwrap_or_else(|| panic!("{cell} in order"));
+    }
+    // Settings as `key = value`, never Rust's Debug text; the scene file as a user finds it.
+    assert!(dom.contains("radius = 0.5, samples = 16"));
+    assert!(!dom.contains("Settings {") && !dom.contains("tools/.."));
+    assert!(dom.contains("scenes/cornell-box.toml"));
+    // The RSM study's chart, drawn (bars and labels) inside the page.
+    let svg = dom.split("<svg").nth(1).expect("the error split's chart");
+    assert!(svg.matches("<rect").count() >= 12, "3 parts × 4 techniques");
+    assert!(svg.contains("rsm-multires") && svg.contains("missing visibility"));
+    // Every image the page shows is in the folder.
+    let mut images = 0;
+    for part in dom.split("<img src=\"").skip(1) {
+        let src = &part[..part.find('"').unwrap()];
+        assert!(
+            out.join(src).is_file(),
+            "the page shows {src}, which is missing"
+        );
+        images += 1;
+    }
+    assert!(images > 2 * techniques.len(), "{images} images");
+
+    // A screenshot: the browser drew the page (not blank, not an error page).
+    let shot = dir.join("page.png");
+    browse(
+        &page,
+        &[
+            &format!("--screenshot={}", shot.display()),
+            "--window-size=1300,2400",
+        ],
+    );
+    let img = image::open(&shot).expect("a PNG screenshot").to_rgb8();
+    let inked = img
+        .pixels()
+        .filter(|p| p.0.iter().any(|&c| c < 200))
+        .count();
+    let share = inked as f64 / (img.width() * img.height()) as f64;
+    // Measured: 24 % of the top 1300 × 2400 pixels carry text or images (an error page: < 1 %).
+    assert!(share > 0.05, "screenshot nearly blank: {share:.3} inked");
+}

@@ -1,0 +1,114 @@
+//! The report's chart of the RSM error split, drawn with plotters' SVG backend: one horizontal
+//! bar per technique — its sampling, the shared discretisation and missing-visibility RMSE
+//! stacked — and a black tick at its total RMSE. RMSE is a norm, so the stack bounds the total
+//! from above (the triangle inequality); the chart shows how close each is to that bound.
+
+use anyhow::{Result, anyhow};
+use plotters::coord::ranged1d::SegmentValue;
+use plotters::prelude::*;
+
+use crate::commands::report_rsm::RsmStudy;
+
+/// The three parts, in stacking order, with their colours.
+const PARTS: [(&str, RGBColor); 3] = [
+    ("sampling", RGBColor(0x48, 0x78, 0xd0)),
+    ("discretisation", RGBColor(0xee, 0x85, 0x4a)),
+    ("missing visibility", RGBColor(0x8c, 0x8c, 0x8c)),
+];
+
+/// The chart as an SVG document.
+pub fn error_split(r: &RsmStudy) -> Result<String> {
+    let names: Vec<&str> = r.split.iter().map(|t| t.technique.as_str()).collect();
+    let n = names.len() as u32;
+    // Each row's stack: [start, end) of every part, and the total.
+    let stacks: Vec<([f64; 4], f64)> = r
+        .split
+        .iter()
+        .map(|t| {
+            let s = t.sampling.rmse;
+            let d = s + r.discretisation.rmse;
+            let v = d + r.missing_visibility.rmse;
+            ([0.0, s, d, v], t.total.rmse)
+        })
+        .collect();
+    let longest = stacks
+        .iter()
+        .map(|(s, total)| s[3].max(*total))
+        .fold(1e-12, f64::max);
+    let mut svg = String::new();
+    let height = 90 + 34 * n;
+    {
+        let area = SVGBackend::with_string(&mut svg, (760, height)).into_drawing_area();
+        let draw = |e: String| anyhow!("drawing the RSM error split: {e}");
+        area.fill(&WHITE).map_err(|e| draw(e.to_string()))?;
+        let mut chart = ChartBuilder::on(&area)
+            .margin(10)
+            .x_label_area_size(36)
+            .y_label_area_size(130)
+            // Room on the right for the legend; `0..n − 1` segmented is n rows.
+            .build_cartesian_2d(0.0..longest * 1.45, (0..n.max(1) - 1).into_segmented())
+            .map_err(|e| draw(e.to_string()))?;
+        chart
+            .configure_mesh()
+            .disable_y_mesh()
+            .y_labels(n as usize)
+            // Row i is drawn at y = n − 1 − i: the first technique at the top.
+            .y_label_formatter(&|v| match v {
+                SegmentValue::CenterOf(y) => {
+                    names.get((n - 1 - y) as usize).unwrap_or(&"").to_string()
+                }
+                _ => String::new(),
+            })
+            .x_desc("RMSE against onebounce-lights")
+            .label_style(("sans-serif", 14))
+            .axis_desc_style(("sans-serif", 14))
+            .draw()
+            .map_err(|e| draw(e.to_string()))?;
+        for (k, (label, colour)) in PARTS.iter().enumerate() {
+            let bars = stacks.iter().enumerate().map(|(i, (s, _))| {
+                let i = n - 1 - i as u32;
+                let corners = [
+                    (s[k], SegmentValue::Exact(i)),
+                    (s[k + 1], SegmentValue::Exact(i + 1)),
+                ];
+                let mut bar = Rectangle::new(corners, colour.filled());
+                bar.set_margin(6, 6, 0, 0);
+                bar
+            });
+            chart
+                .draw_series(bars)
+                .map_err(|e| draw(e.to_string()))?
+                .label(*label)
+                .legend(move |(x, y)| {
+                    Rectangle::new([(x, y - 5), (x + 12, y + 5)], colour.filled())
+                });
+        }
+        let ticks = stacks.iter().enumerate().map(|(i, (_, total))| {
+            let i = n - 1 - i as u32;
+            PathElement::new(
+                vec![
+                    (*total, SegmentValue::Exact(i)),
+                    (*total, SegmentValue::Exact(i + 1)),
+                ],
+                BLACK.stroke_width(2),
+            )
+        });
+        chart
+            .draw_series(ticks)
+            .map_err(|e| draw(e.to_string()))?
+            .label("total")
+            .legend(|(x, y)| {
+                PathElement::new(vec![(x + 6, y - 6), (x + 6, y + 6)], BLACK.stroke_width(2))
+            });
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .label_font(("sans-serif", 14))
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK)
+            .draw()
+            .map_err(|e| draw(e.to_string()))?;
+        area.present().map_err(|e| draw(e.to_string()))?;
+    }
+    Ok(svg)
+}

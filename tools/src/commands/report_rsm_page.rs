@@ -1,0 +1,103 @@
+//! The report page's section on reflective shadow maps (maud): the error split's chart and
+//! table, the cut-off sweep and full- against multi-resolution splatting.
+
+use maud::{Markup, PreEscaped, html};
+
+use crate::commands::report_page::opt;
+use crate::commands::report_rsm::{RsmStudy, STRIDE};
+
+/// A header row.
+fn heads(names: &[&str]) -> Markup {
+    html! { tr { @for h in names { th { (h) } } } }
+}
+
+/// The section; `chart` is the error split as SVG (plotters escapes its own text).
+pub fn section(r: &RsmStudy, chart: &str) -> Markup {
+    html! {
+        h2 { "Reflective shadow maps: where the error comes from" }
+        p {
+            (r.map_resolution) "² maps per light view (" (r.views) " view(s)); the exhaustive sum (every texel \
+             a pixel light at every pixel) took " (format!("{:.0}", r.exhaustive_cpu_ms)) " ms on the CPU. Each \
+             error is measured against the next-better estimate: " b { "sampling" } " (the technique against \
+             the exhaustive sum over the same maps), " b { "discretisation" } " (the exhaustive sum against "
+            code { "onebounce-novis-lights" } ": texels as point lights) and " b { "missing visibility" } " ("
+            code { "onebounce-novis-lights" } " against " code { "onebounce-lights" } ": no occlusion between the \
+             bounce surface and the receiver). RMSE is a norm, so the three stacked bound the total (the black \
+             tick, the technique against " code { "onebounce-lights" } ") from above."
+        }
+        (PreEscaped(chart))
+        br;
+        @for f in &r.images {
+            figure { img src=(f) alt=(f); figcaption { (f) } }
+        }
+        table {
+            (heads(&["technique", "settings", "sampling RMSE", "bias", "discretisation RMSE",
+                     "visibility RMSE", "total RMSE", "bias"]))
+            @for t in &r.split {
+                tr {
+                    td { (t.technique) }
+                    td { code.settings { (t.settings) } }
+                    td { (format!("{:.4}", t.sampling.rmse)) }
+                    td { (format!("{:+.4}", t.sampling.bias)) }
+                    td { (format!("{:.4}", r.discretisation.rmse)) }
+                    td { (format!("{:.4}", r.missing_visibility.rmse)) }
+                    td { (format!("{:.4}", t.total.rmse)) }
+                    td { (format!("{:+.4}", t.total.bias)) }
+                }
+            }
+        }
+        p {
+            "Biases of the shared parts: discretisation " (format!("{:+.4}", r.discretisation.bias))
+            ", missing visibility " (format!("{:+.4}", r.missing_visibility.bias)) "."
+        }
+        h3 { "VPL shooting: the cut-off" }
+        p {
+            "Each VPL splatted within the screen rectangle of the sphere where its irradiance exceeds c times \
+             its value at 1 m (r = 1 m/√c); stride " (STRIDE) " (one VPL per " (STRIDE) "×" (STRIDE) " texels). \
+             “Lost” is the error against the same VPLs without cut-off: the long-range light the threshold drops."
+        }
+        table {
+            (heads(&["cut-off c", "radius", "lost RMSE", "lost bias", "RMSE vs onebounce-novis-lights",
+                     "CPU ms", "GPU ms"]))
+            @for c in &r.cutoff_sweep {
+                tr {
+                    td { (if c.cutoff == 0.0 { "0 (none)".to_string() } else { format!("{} %", c.cutoff * 100.0) }) }
+                    td { (c.radius_m.map_or("∞".to_string(), |r| format!("{r:.1} m"))) }
+                    td { (format!("{:.4}", c.lost.rmse)) }
+                    td { (format!("{:+.5}", c.lost.bias)) }
+                    td { (format!("{:.4}", c.vs_truth.rmse)) }
+                    td { (format!("{:.1}", c.cpu_ms)) }
+                    td { (opt(c.gpu_ms, 1)) }
+                }
+            }
+        }
+        h3 { "Multi-resolution splatting against full-resolution splatting" }
+        p {
+            "The same VPLs without cut-off, splatted at every pixel or into the patches of the G-buffer's \
+             min-max pyramid; RMSE against the exhaustive sum. As in the paper, both splat the same VPLs: the \
+             error ratio (multi-resolution RMSE over full RMSE; ≤ 1 is no less accurate) says whether the \
+             speed-up comes at equal error. Stride 1 makes every texel a VPL: its full splat is the exhaustive \
+             sum, so the multi-resolution RMSE there is the pyramid's own error."
+        }
+        table {
+            (heads(&["stride", "VPLs", "full RMSE", "full CPU ms", "full GPU ms", "patches", "multires RMSE",
+                     "multires CPU ms", "multires GPU ms", "error ratio", "speed-up CPU", "GPU"]))
+            @for s in &r.splatting {
+                tr {
+                    td { (s.stride) }
+                    td { (s.vpls) }
+                    td { (format!("{:.4}", s.full.rmse)) }
+                    td { (format!("{:.1}", s.full_cpu_ms)) }
+                    td { (opt(s.full_gpu_ms, 1)) }
+                    td { (s.patches) }
+                    td { (format!("{:.4}", s.multires.rmse)) }
+                    td { (format!("{:.1}", s.multires_cpu_ms)) }
+                    td { (opt(s.multires_gpu_ms, 1)) }
+                    td { (opt(s.error_ratio, 2)) }
+                    td { (format!("{:.1}", s.speedup_cpu)) }
+                    td { (opt(s.speedup_gpu, 1)) }
+                }
+            }
+        }
+    }
+}
