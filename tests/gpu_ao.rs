@@ -5,7 +5,7 @@
 mod common;
 mod parity;
 
-use ssgi::gpu::compute::Stage;
+use ssgi::gpu::compute::{Run, Stage};
 
 use parity::tolerances::{AO, AO_PIPELINE};
 use parity::{assert_mutation_caught, assert_parity, gpu};
@@ -73,7 +73,10 @@ impl Technique for Ssao {
         s: &SsaoSettings,
         stage: Stage,
     ) -> AoImage {
-        self.0.run(ctx, gb, cam, s, stage, None).unwrap().image
+        self.0
+            .run(ctx, gb, cam, s, Run { stage, timer: None })
+            .unwrap()
+            .image
     }
     fn with_blur(&self, s: &SsaoSettings, b: BlurSettings) -> SsaoSettings {
         SsaoSettings {
@@ -127,7 +130,10 @@ impl Technique for Hbao {
         s: &HbaoSettings,
         stage: Stage,
     ) -> AoImage {
-        self.0.run(ctx, gb, cam, s, stage, None).unwrap().image
+        self.0
+            .run(ctx, gb, cam, s, Run { stage, timer: None })
+            .unwrap()
+            .image
     }
     fn with_blur(&self, s: &HbaoSettings, b: BlurSettings) -> HbaoSettings {
         HbaoSettings {
@@ -181,7 +187,10 @@ impl Technique for Gtao {
         s: &GtaoSettings,
         stage: Stage,
     ) -> AoImage {
-        self.0.run(ctx, gb, cam, s, stage, None).unwrap().image
+        self.0
+            .run(ctx, gb, cam, s, Run { stage, timer: None })
+            .unwrap()
+            .image
     }
     fn with_blur(&self, s: &GtaoSettings, b: BlurSettings) -> GtaoSettings {
         GtaoSettings {

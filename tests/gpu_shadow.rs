@@ -8,7 +8,7 @@ use parity::tolerances::{DIRECT_LIGHTS, SHADOW_DEPTH};
 use parity::{assert_mutation_caught, assert_parity, gpu};
 use ssgi::gpu::gbuffer::GpuMesh;
 use ssgi::gpu::gpu_gbuffer::GpuGBuffer;
-use ssgi::gpu::shadow::{GpuShadowMaps, ShadowPass};
+use ssgi::gpu::shadow::{GpuShadowMaps, ShadowPass, Shadowed};
 use ssgi::reference::gbuffer::GBuffer;
 use ssgi::reference::image::{Channel, Image};
 use ssgi::reference::scene::Light;
@@ -115,7 +115,17 @@ fn shadow_maps_and_direct_light() {
         let cpu = direct_lights(&g, &cam, &scene.lights, &cpu_maps, &s).to_image();
         let uploaded = GpuShadowMaps::upload(&ctx, &cpu_maps);
         let (gpu_img, _) = pass
-            .direct(&ctx, &gb, &cam, &scene.lights, &uploaded, &s, None)
+            .direct(
+                &ctx,
+                &gb,
+                &cam,
+                Shadowed {
+                    lights: &scene.lights,
+                    maps: &uploaded,
+                },
+                &s,
+                None,
+            )
             .unwrap();
         let test = format!("direct_lights_{}", scene.name);
         assert_parity(
@@ -128,7 +138,17 @@ fn shadow_maps_and_direct_light() {
         // Mutations: a light 2 % brighter; a depth bias a hundred times larger.
         let brighter: Vec<Light> = scene.lights.iter().map(|l| l.scaled(1.02)).collect();
         let (wrong, _) = pass
-            .direct(&ctx, &gb, &cam, &brighter, &uploaded, &s, None)
+            .direct(
+                &ctx,
+                &gb,
+                &cam,
+                Shadowed {
+                    lights: &brighter,
+                    maps: &uploaded,
+                },
+                &s,
+                None,
+            )
             .unwrap();
         assert_mutation_caught(
             &format!("{test}: light × 1.02"),
@@ -141,7 +161,17 @@ fn shadow_maps_and_direct_light() {
             ..s
         };
         let (wrong, _) = pass
-            .direct(&ctx, &gb, &cam, &scene.lights, &uploaded, &loose, None)
+            .direct(
+                &ctx,
+                &gb,
+                &cam,
+                Shadowed {
+                    lights: &scene.lights,
+                    maps: &uploaded,
+                },
+                &loose,
+                None,
+            )
             .unwrap();
         assert_mutation_caught(
             &format!("{test}: depth bias × 100"),
@@ -151,7 +181,17 @@ fn shadow_maps_and_direct_light() {
         );
         // Level 2: the GPU's own maps, and the same with lights 2 % brighter.
         let (end, _) = pass
-            .direct(&ctx, &gb, &cam, &scene.lights, &gpu_maps, &s, None)
+            .direct(
+                &ctx,
+                &gb,
+                &cam,
+                Shadowed {
+                    lights: &scene.lights,
+                    maps: &gpu_maps,
+                },
+                &s,
+                None,
+            )
             .unwrap();
         assert_parity(
             &format!("{test}_gpu_maps"),
@@ -161,7 +201,17 @@ fn shadow_maps_and_direct_light() {
             &DIRECT_LIGHTS,
         );
         let (wrong, _) = pass
-            .direct(&ctx, &gb, &cam, &brighter, &gpu_maps, &s, None)
+            .direct(
+                &ctx,
+                &gb,
+                &cam,
+                Shadowed {
+                    lights: &brighter,
+                    maps: &gpu_maps,
+                },
+                &s,
+                None,
+            )
             .unwrap();
         assert_mutation_caught(
             &format!("{test}_gpu_maps: light × 1.02"),

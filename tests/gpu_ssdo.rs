@@ -4,13 +4,13 @@
 mod common;
 mod parity;
 
-use ssgi::gpu::compute::Stage;
+use ssgi::gpu::compute::{Run, Stage};
 
 use parity::tolerances::{SSDO, SSDO_PIPELINE};
 use parity::{assert_mutation_caught, assert_parity, gpu};
 use ssgi::gpu::gbuffer::{GBufferPass, GpuMesh};
 use ssgi::gpu::gpu_gbuffer::GpuGBuffer;
-use ssgi::gpu::ssdo::SsdoPass;
+use ssgi::gpu::ssdo::{Layers, SsdoPass};
 use ssgi::reference::ao::blur::BlurSettings;
 use ssgi::reference::gbuffer::GBuffer;
 use ssgi::reference::ssdo::{SsdoSettings, ssdo, ssdo_raw};
@@ -42,7 +42,7 @@ fn ssdo_parity() {
         let test = format!("ssdo_{}", scene.name);
         let cpu_raw = ssdo_raw(&g, &cam, env, &s).to_image();
         let gpu_raw = pass
-            .run(&ctx, &gb, &cam, env, &s, Stage::Raw, None)
+            .run(&ctx, &gb, &cam, env, &s, Run::RAW)
             .unwrap()
             .image
             .to_image();
@@ -55,7 +55,7 @@ fn ssdo_parity() {
         );
         let cpu_final = ssdo(&g, &cam, env, &s).unwrap().to_image();
         let gpu_final = pass
-            .run(&ctx, &gb, &cam, env, &s, Stage::Final, None)
+            .run(&ctx, &gb, &cam, env, &s, Run::FINAL)
             .unwrap()
             .image
             .to_image();
@@ -67,7 +67,7 @@ fn ssdo_parity() {
             &SSDO,
         );
         let loose = pass
-            .run(&ctx, &gb, &cam, env, &no_edge_stops(&s), Stage::Final, None)
+            .run(&ctx, &gb, &cam, env, &no_edge_stops(&s), Run::FINAL)
             .unwrap()
             .image
             .to_image();
@@ -101,7 +101,7 @@ fn ssdo_parity() {
             ),
         ] {
             let img = pass
-                .run(&ctx, &gb, &cam, env, &wrong, Stage::Raw, None)
+                .run(&ctx, &gb, &cam, env, &wrong, Run::RAW)
                 .unwrap()
                 .image
                 .to_image();
@@ -114,7 +114,7 @@ fn ssdo_parity() {
         };
         let cpu_marched = ssdo_raw(&g, &cam, env, &marched).to_image();
         let gpu_marched = pass
-            .run(&ctx, &gb, &cam, env, &marched, Stage::Raw, None)
+            .run(&ctx, &gb, &cam, env, &marched, Run::RAW)
             .unwrap()
             .image
             .to_image();
@@ -135,8 +135,7 @@ fn ssdo_parity() {
                     march_steps: 7,
                     ..s
                 },
-                Stage::Raw,
-                None,
+                Run::RAW,
             )
             .unwrap();
         assert_mutation_caught(
@@ -151,7 +150,7 @@ fn ssdo_parity() {
             .render_for_passes(&ctx, &GpuMesh::upload(&ctx, &scene.mesh), &cam)
             .unwrap();
         let end = pass
-            .run(&ctx, &gpu_gb, &cam, env, &s, Stage::Final, None)
+            .run(&ctx, &gpu_gb, &cam, env, &s, Run::FINAL)
             .unwrap()
             .image
             .to_image();
@@ -167,7 +166,7 @@ fn ssdo_parity() {
             ..s
         };
         let end_wrong = pass
-            .run(&ctx, &gpu_gb, &cam, env, &wrong, Stage::Final, None)
+            .run(&ctx, &gpu_gb, &cam, env, &wrong, Run::FINAL)
             .unwrap()
             .image
             .to_image();
@@ -325,7 +324,17 @@ fn two_layer_ssdo_parity() {
         let test = format!("ssdo_two_layer_{}", scene.name);
         let cpu_raw = ssdo_raw_layers(&front, Some(&back), &cam, env, &s).to_image();
         let gpu_raw = pass
-            .run_layers(&ctx, &gf, &gbk, &cam, env, &s, Stage::Raw, None)
+            .run_layers(
+                &ctx,
+                Layers {
+                    front: &gf,
+                    back: Some(&gbk),
+                },
+                &cam,
+                env,
+                &s,
+                Run::RAW,
+            )
             .unwrap()
             .image
             .to_image();
@@ -339,7 +348,7 @@ fn two_layer_ssdo_parity() {
         // Mutation: ignoring the back layer (plain SSDO) must fail where it matters.
         if scene.name == "courtyard" {
             let single = pass
-                .run(&ctx, &gf, &cam, env, &s, Stage::Raw, None)
+                .run(&ctx, &gf, &cam, env, &s, Run::RAW)
                 .unwrap()
                 .image
                 .to_image();
@@ -355,7 +364,17 @@ fn two_layer_ssdo_parity() {
             .render_layers_for_passes(&ctx, &GpuMesh::upload(&ctx, &scene.mesh), &cam)
             .unwrap();
         let end = pass
-            .run_layers(&ctx, &pf, &pb, &cam, env, &s, Stage::Final, None)
+            .run_layers(
+                &ctx,
+                Layers {
+                    front: &pf,
+                    back: Some(&pb),
+                },
+                &cam,
+                env,
+                &s,
+                Run::FINAL,
+            )
             .unwrap()
             .image
             .to_image();
@@ -374,7 +393,17 @@ fn two_layer_ssdo_parity() {
             ..s
         };
         let end_wrong = pass
-            .run_layers(&ctx, &pf, &pb, &cam, env, &wrong, Stage::Final, None)
+            .run_layers(
+                &ctx,
+                Layers {
+                    front: &pf,
+                    back: Some(&pb),
+                },
+                &cam,
+                env,
+                &wrong,
+                Run::FINAL,
+            )
             .unwrap()
             .image
             .to_image();

@@ -24,6 +24,10 @@ pub enum GpuError {
     #[error("{pass}: GPU error: {message}")]
     Validation { pass: String, message: String },
 
+    /// A pass's resources do not match the bindings its shader declares.
+    #[error("{pass}: {message}")]
+    Binding { pass: String, message: String },
+
     #[error("reading back {what}: {message}")]
     Readback { what: String, message: String },
 }

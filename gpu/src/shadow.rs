@@ -9,7 +9,7 @@ use ssgi_reference::params::{ShadowParams, ShadowViewParams};
 use ssgi_reference::scene::{Light, Mesh};
 use ssgi_reference::shadow::{ShadowSettings, light_params, light_views};
 
-use crate::compute::{Binding, ComputePass};
+use crate::compute::ComputePass;
 use crate::context::GpuContext;
 use crate::error::Result;
 use crate::gbuffer::GpuMesh;
@@ -18,6 +18,13 @@ use crate::raster_pipeline::{DEPTH_FORMAT, triangle_pipeline};
 use crate::readback::read_buffer;
 use crate::timing::GpuTimer;
 use crate::{shaders, upload};
+
+/// Lights and the shadow maps rendered for them: what direct lighting reads.
+#[derive(Clone, Copy)]
+pub struct Shadowed<'a> {
+    pub lights: &'a [Light],
+    pub maps: &'a GpuShadowMaps,
+}
 
 /// Every light's shadow maps, concatenated: map k occupies texels [k·s², (k+1)·s²).
 pub struct GpuShadowMaps {
@@ -218,17 +225,18 @@ impl ShadowPass {
         Ok(GpuShadowMaps { views, depth, size })
     }
 
-    /// Direct light through the maps, per G-buffer pixel; returns the image and its pass time.
+    /// Direct light of `lit.lights` through `lit.maps`, per G-buffer pixel; returns the image
+    /// and its pass time.
     pub fn direct(
         &self,
         ctx: &GpuContext,
         gb: &GpuGBuffer,
         cam: &CameraMatrices,
-        lights: &[Light],
-        maps: &GpuShadowMaps,
+        lit: Shadowed,
         s: &ShadowSettings,
         timer: Option<&GpuTimer>,
     ) -> Result<(ColorImage, f64)> {
+        let Shadowed { lights, maps } = lit;
         let inv: Mat4 = cam.inv_view;
         let params = upload::uniform(
             ctx,
@@ -252,28 +260,17 @@ impl ShadowPass {
             .map(|v| v.view_proj.to_cols_array_2d())
             .collect();
         let matrix_buffer = upload::storage(ctx, "direct_lights_matrices", &matrices);
-        let out = ctx.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("direct_lights_out"),
-            size: (gb.pixel_count().max(1) * 16) as u64,
-            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
-            mapped_at_creation: false,
-        });
-        let ms = self.direct.run(
-            ctx,
-            &[
-                Binding::Buffer(&params),
-                Binding::Texture(&gb.position),
-                Binding::Texture(&gb.normal),
-                Binding::Texture(&gb.albedo),
-                Binding::Buffer(&light_buffer),
-                Binding::Buffer(&matrix_buffer),
-                Binding::Buffer(&maps.depth),
-                Binding::Buffer(&out),
-            ],
-            gb.width,
-            gb.height,
-            timer,
-        )?;
+        let out = crate::compute::color_buffer(ctx, "direct_lights_out", gb.pixel_count());
+        let ms = self
+            .direct
+            .bind()
+            .buffer("params", &params)
+            .gbuffer(gb)
+            .buffer("lights", &light_buffer)
+            .buffer("map_view_proj", &matrix_buffer)
+            .buffer("map_depth", &maps.depth)
+            .buffer("radiance", &out)
+            .dispatch(ctx, gb.width, gb.height, timer)?;
         Ok((crate::compute::read_color(ctx, gb, &out)?, ms))
     }
 }

@@ -6,8 +6,8 @@ use ssgi_reference::params::BlurParams;
 use ssgi_reference::scene::Environment;
 use ssgi_reference::ssdo::{SsdoSettings, environment_texels, kernel};
 
-use crate::compute::Stage;
-use crate::compute::{Binding, ComputePass, color_buffer, read_color};
+use crate::compute::{ComputePass, color_buffer, read_color};
+use crate::compute::{Run, Stage};
 use crate::context::GpuContext;
 use crate::error::Result;
 use crate::gpu_gbuffer::GpuGBuffer;
@@ -22,6 +22,24 @@ pub struct SsdoPass {
 }
 
 /// An SSDO image and its pass times (ms; timestamps with a timer, else wall time).
+/// The G-buffer layers SSDO reads: the front one, and the depth-peeled back one of the
+/// two-layer variant.
+#[derive(Clone, Copy)]
+pub struct Layers<'a> {
+    pub front: &'a GpuGBuffer,
+    pub back: Option<&'a GpuGBuffer>,
+}
+
+impl<'a> Layers<'a> {
+    /// The front layer alone.
+    pub fn front(gb: &'a GpuGBuffer) -> Layers<'a> {
+        Layers {
+            front: gb,
+            back: None,
+        }
+    }
+}
+
 pub struct SsdoRun {
     pub image: ColorImage,
     pub raw_ms: f64,
@@ -37,8 +55,7 @@ impl SsdoPass {
         })
     }
 
-    /// SSDO with the settings' blur; `Stage::Raw` skips the blur.
-    #[allow(clippy::too_many_arguments)]
+    /// SSDO with the settings' blur; a raw run (`Run::RAW`) skips the blur.
     pub fn run(
         &self,
         ctx: &GpuContext,
@@ -46,11 +63,10 @@ impl SsdoPass {
         cam: &CameraMatrices,
         env: &Environment,
         s: &SsdoSettings,
-        stage: Stage,
-        timer: Option<&GpuTimer>,
+        run: Run,
     ) -> Result<SsdoRun> {
         let (buffer, raw_ms, blur_ms) =
-            self.direct_buffer(ctx, gb, None, cam, env, s, stage, timer)?;
+            self.direct_buffer(ctx, Layers::front(gb), cam, env, s, run)?;
         Ok(SsdoRun {
             image: read_color(ctx, gb, &buffer)?,
             raw_ms,
@@ -58,24 +74,20 @@ impl SsdoPass {
         })
     }
 
-    /// Two-layer SSDO (twin of `ssgi_reference::ssdo::ssdo_layers`): `back` is the
+    /// Two-layer SSDO (twin of `ssgi_reference::ssdo::ssdo_layers`): `layers.back` is the
     /// depth-peeled second layer.
-    #[allow(clippy::too_many_arguments)]
     pub fn run_layers(
         &self,
         ctx: &GpuContext,
-        front: &GpuGBuffer,
-        back: &GpuGBuffer,
+        layers: Layers,
         cam: &CameraMatrices,
         env: &Environment,
         s: &SsdoSettings,
-        stage: Stage,
-        timer: Option<&GpuTimer>,
+        run: Run,
     ) -> Result<SsdoRun> {
-        let (buffer, raw_ms, blur_ms) =
-            self.direct_buffer(ctx, front, Some(&back.position), cam, env, s, stage, timer)?;
+        let (buffer, raw_ms, blur_ms) = self.direct_buffer(ctx, layers, cam, env, s, run)?;
         Ok(SsdoRun {
-            image: read_color(ctx, front, &buffer)?,
+            image: read_color(ctx, layers.front, &buffer)?,
             raw_ms,
             blur_ms,
         })
@@ -98,7 +110,7 @@ impl SsdoPass {
             .map(|v| v.extend(0.0).to_array())
             .collect();
         let buffer = upload::storage(ctx, "ssdo_direct_in", &texels);
-        self.indirect_from_buffer(ctx, gb, cam, &buffer, s, stage, None)
+        self.indirect_from_buffer(ctx, gb, cam, &buffer, s, Run { stage, timer: None })
     }
 
     /// Direct then indirect, the direct buffer staying on the GPU: (direct, indirect).
@@ -112,8 +124,9 @@ impl SsdoPass {
         timer: Option<&GpuTimer>,
     ) -> Result<(SsdoRun, SsdoRun)> {
         let (buffer, raw_ms, blur_ms) =
-            self.direct_buffer(ctx, gb, None, cam, env, s, Stage::Final, timer)?;
-        let indirect = self.indirect_from_buffer(ctx, gb, cam, &buffer, s, Stage::Final, timer)?;
+            self.direct_buffer(ctx, Layers::front(gb), cam, env, s, Run::FINAL.timed(timer))?;
+        let indirect =
+            self.indirect_from_buffer(ctx, gb, cam, &buffer, s, Run::FINAL.timed(timer))?;
         let direct = SsdoRun {
             image: read_color(ctx, gb, &buffer)?,
             raw_ms,
@@ -122,7 +135,6 @@ impl SsdoPass {
         Ok((direct, indirect))
     }
 
-    #[allow(clippy::too_many_arguments)]
     fn indirect_from_buffer(
         &self,
         ctx: &GpuContext,
@@ -130,30 +142,23 @@ impl SsdoPass {
         cam: &CameraMatrices,
         direct: &wgpu::Buffer,
         s: &SsdoSettings,
-        stage: Stage,
-        timer: Option<&GpuTimer>,
+        run: Run,
     ) -> Result<SsdoRun> {
         let params = upload::uniform(ctx, "ssdo_indirect_params", &s.params(cam, (1, 1)));
         let kernel = upload::storage(ctx, "ssdo_kernel", &kernel(s.samples));
         let pattern = upload::storage(ctx, "ssdo_pattern", &ssgi_reference::ao::rotation_pattern());
         let out = color_buffer(ctx, "ssdo_indirect_out", gb.pixel_count());
-        let raw_ms = self.indirect.run(
-            ctx,
-            &[
-                Binding::Buffer(&params),
-                Binding::Texture(&gb.position),
-                Binding::Texture(&gb.normal),
-                Binding::Texture(&gb.albedo),
-                Binding::Buffer(&kernel),
-                Binding::Buffer(&pattern),
-                Binding::Buffer(direct),
-                Binding::Buffer(&out),
-            ],
-            gb.width,
-            gb.height,
-            timer,
-        )?;
-        let (result, blur_ms) = self.maybe_blur(ctx, gb, out, s, stage, timer)?;
+        let raw_ms = self
+            .indirect
+            .bind()
+            .buffer("params", &params)
+            .gbuffer(gb)
+            .buffer("kernel", &kernel)
+            .buffer("pattern", &pattern)
+            .buffer("direct", direct)
+            .buffer("radiance", &out)
+            .dispatch(ctx, gb.width, gb.height, run.timer)?;
+        let (result, blur_ms) = self.maybe_blur(ctx, gb, out, s, run)?;
         Ok(SsdoRun {
             image: read_color(ctx, gb, &result)?,
             raw_ms,
@@ -161,18 +166,16 @@ impl SsdoPass {
         })
     }
 
-    #[allow(clippy::too_many_arguments)]
     fn direct_buffer(
         &self,
         ctx: &GpuContext,
-        gb: &GpuGBuffer,
-        back: Option<&wgpu::Texture>,
+        layers: Layers,
         cam: &CameraMatrices,
         env: &Environment,
         s: &SsdoSettings,
-        stage: Stage,
-        timer: Option<&GpuTimer>,
+        run: Run,
     ) -> Result<(wgpu::Buffer, f64, Option<f64>)> {
+        let (gb, back) = (layers.front, layers.back.map(|b| &b.position));
         let (size, texels) = environment_texels(env);
         let mut block = s.params(cam, size);
         block.layers = if back.is_some() { 2 } else { 1 };
@@ -181,25 +184,19 @@ impl SsdoPass {
         let pattern = upload::storage(ctx, "ssdo_pattern", &ssgi_reference::ao::rotation_pattern());
         let env_buffer = upload::storage(ctx, "ssdo_environment", &texels);
         let out = color_buffer(ctx, "ssdo_out", gb.pixel_count());
-        let raw_ms = self.raw.run(
-            ctx,
-            &[
-                Binding::Buffer(&params),
-                Binding::Texture(&gb.position),
-                Binding::Texture(&gb.normal),
-                Binding::Texture(&gb.albedo),
-                Binding::Buffer(&kernel),
-                Binding::Buffer(&pattern),
-                Binding::Buffer(&env_buffer),
-                Binding::Buffer(&out),
-                // Unused (layers = 1) without a back layer: the front one stands in.
-                Binding::Texture(back.unwrap_or(&gb.position)),
-            ],
-            gb.width,
-            gb.height,
-            timer,
-        )?;
-        let (result, blur_ms) = self.maybe_blur(ctx, gb, out, s, stage, timer)?;
+        let raw_ms = self
+            .raw
+            .bind()
+            .buffer("params", &params)
+            .gbuffer(gb)
+            .buffer("kernel", &kernel)
+            .buffer("pattern", &pattern)
+            .buffer("environment", &env_buffer)
+            .buffer("radiance", &out)
+            // Unused (layers = 1) without a back layer: the front one stands in.
+            .texture("gbuffer_back_position", back.unwrap_or(&gb.position))
+            .dispatch(ctx, gb.width, gb.height, run.timer)?;
+        let (result, blur_ms) = self.maybe_blur(ctx, gb, out, s, run)?;
         Ok((result, raw_ms, blur_ms))
     }
 
@@ -210,10 +207,9 @@ impl SsdoPass {
         gb: &GpuGBuffer,
         input: wgpu::Buffer,
         s: &SsdoSettings,
-        stage: Stage,
-        timer: Option<&GpuTimer>,
+        run: Run,
     ) -> Result<(wgpu::Buffer, Option<f64>)> {
-        if !s.blur || stage == Stage::Raw {
+        if !s.blur || run.stage == Stage::Raw {
             return Ok((input, None));
         }
         let blur_params = upload::uniform(
@@ -227,19 +223,14 @@ impl SsdoPass {
             },
         );
         let blurred = color_buffer(ctx, "ssdo_blur_out", gb.pixel_count());
-        let ms = self.blur.run(
-            ctx,
-            &[
-                Binding::Buffer(&blur_params),
-                Binding::Texture(&gb.position),
-                Binding::Texture(&gb.normal),
-                Binding::Buffer(&input),
-                Binding::Buffer(&blurred),
-            ],
-            gb.width,
-            gb.height,
-            timer,
-        )?;
+        let ms = self
+            .blur
+            .bind()
+            .buffer("params", &blur_params)
+            .gbuffer(gb)
+            .buffer("color_in", &input)
+            .buffer("color_out", &blurred)
+            .dispatch(ctx, gb.width, gb.height, run.timer)?;
         Ok((blurred, Some(ms)))
     }
 }

@@ -229,14 +229,12 @@ gpu_params! {
         pub size: u32,
         /// Gather samples per view; in the shooting mode, the VPL count.
         pub samples: u32,
-        /// 0: exhaustive (every texel); 1: gather with the pattern; 2: gather the
-        /// low-resolution grid's irradiance; 3: interpolate it (`rsm::lowres`).
-        pub mode: u32,
-        /// Low-resolution block side and grid size (modes 2 and 3).
+        /// Low-resolution block side and grid size (`grid_samples` and `interpolate`).
         pub factor: u32,
         pub grid_width: u32,
         pub grid_height: u32,
-        pub pad: u32,
+        pub pad0: u32,
+        pub pad1: u32,
         /// (τ_p, τ_n, 0, 0).
         pub thresholds: [f32; 4],
     }
@@ -275,8 +273,7 @@ gpu_params! {
         pub height: u32,
         /// Coarsest level L.
         pub top: u32,
-        /// Which pass (`MODE_*` in `rsm/multires.wgsl`).
-        pub mode: u32,
+        pub pad: u32,
         /// The level a pass works on.
         pub level: u32,
         pub vpl_count: u32,

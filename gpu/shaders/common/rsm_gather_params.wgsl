@@ -10,11 +10,11 @@ struct RsmGatherParams {
     view_count: u32,
     size: u32,
     samples: u32,
-    mode: u32,
     factor: u32,
     grid_width: u32,
     grid_height: u32,
-    pad: u32,
+    pad0: u32,
+    pad1: u32,
     /// (τ_p, τ_n, 0, 0).
     thresholds: vec4<f32>,
 }

@@ -1,16 +1,11 @@
 // Indirect light from reflective shadow maps: twin of ssgi_reference::rsm::{exhaustive,
-// gather} (see it for E_p and the pattern). mode 0 sums every texel of every view, mode 1
-// gathers the pattern around the receiver's (clamped) projection into each view; mode 2
-// gathers the irradiance of the low-resolution sample grid and mode 3 interpolates it (or
-// gathers where the samples are unsuitable): twin of ssgi_reference::rsm::lowres. (Mode 4,
-// shooting, is rsm/shoot.wgsl.) The parameter block is in common/rsm_gather_params.wgsl,
+// gather} (see it for E_p and the pattern). Entry points: `exhaustive` sums every texel of
+// every view, `gather` gathers the pattern around the receiver's (clamped) projection into
+// each view; `grid_samples` gathers the irradiance of the low-resolution sample grid and
+// `interpolate` interpolates it (or gathers where the samples are unsuitable): twin of
+// ssgi_reference::rsm::lowres. (Shooting is rsm/shoot.wgsl.) The parameter block is in common/rsm_gather_params.wgsl,
 // E_p and the world transforms in common/rsm_light.wgsl.
 
-// The modes (same names in gpu/src/rsm.rs).
-const MODE_EXHAUSTIVE: u32 = 0u;
-const MODE_GATHER: u32 = 1u;
-const MODE_GRID: u32 = 2u;
-const MODE_INTERPOLATE: u32 = 3u;
 
 
 @group(0) @binding(0) var<uniform> params: RsmGatherParams;
@@ -86,61 +81,107 @@ fn bracket(x: u32, count: u32, side: u32) -> vec3<f32> {
     return vec3<f32>(f32(i0), f32(i0 + 1u), f32(x - c0) / f32(c1 - c0));
 }
 
+// One entry point per estimate (gpu/src/rsm/mod.rs compiles a pipeline for each).
+
+// The low-resolution grid, one thread per grid sample: its irradiance, before ρ/π.
 @compute @workgroup_size(8, 8)
-fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+fn grid_samples(@builtin(global_invocation_id) id: vec3<u32>) {
     let size = vec2<u32>(params.image.zw);
-    if params.mode == MODE_GRID {
-        // One thread per grid sample: its irradiance, before ρ/π.
-        if id.x >= params.grid_width || id.y >= params.grid_height {
-            return;
-        }
-        let q = sample_pixel(id.x, id.y, size);
-        let pd = load_f32x4(gbuffer_position, q);
-        var e = vec3<f32>(0.0);
-        if pd.w > 0.0 {
-            e = gather_at(world_point(pd.xyz), world_normal(load_f32x4(gbuffer_normal, q).xyz));
-        }
-        radiance[id.y * params.grid_width + id.x] = vec4<f32>(e, 0.0);
+    if id.x >= params.grid_width || id.y >= params.grid_height {
         return;
     }
-    if id.x >= size.x || id.y >= size.y {
-        return;
-    }
-    let k = id.y * size.x + id.x;
-    let pd = load_f32x4(gbuffer_position, vec2<i32>(id.xy));
-    if pd.w <= 0.0 {
-        radiance[k] = vec4<f32>(0.0);
-        return;
-    }
-    let n_view = load_f32x4(gbuffer_normal, vec2<i32>(id.xy)).xyz;
-    let albedo = load_f32x4(gbuffer_albedo, vec2<i32>(id.xy)).xyz;
+    let q = sample_pixel(id.x, id.y, size);
+    let pd = load_f32x4(gbuffer_position, q);
     var e = vec3<f32>(0.0);
-    if params.mode == MODE_EXHAUSTIVE {
-        e = sum_all(world_point(pd.xyz), world_normal(n_view));
-    } else if params.mode == MODE_GATHER {
-        e = gather_at(world_point(pd.xyz), world_normal(n_view));
-    } else if params.mode == MODE_INTERPOLATE {
-        let bx = bracket(id.x, params.grid_width, size.x);
-        let by = bracket(id.y, params.grid_height, size.y);
-        let reach = params.thresholds.x * pd.w;
-        var all = true;
-        for (var c = 0u; c < 4u; c++) {
-            let sx = select(bx.x, bx.y, (c & 1u) == 1u);
-            let sy = select(by.x, by.y, c >= 2u);
-            let wx = select(1.0 - bx.z, bx.z, (c & 1u) == 1u);
-            let wy = select(1.0 - by.z, by.z, c >= 2u);
-            let q = sample_pixel(u32(sx), u32(sy), size);
-            let qd = load_f32x4(gbuffer_position, q);
-            let off_plane = abs(dot(n_view, qd.xyz - pd.xyz));
-            if qd.w <= 0.0 || off_plane > reach || dot(load_f32x4(gbuffer_normal, q).xyz, n_view) < params.thresholds.y {
-                all = false;
-                break;
-            }
-            e += grid[u32(sy) * params.grid_width + u32(sx)].xyz * (wx * wy);
-        }
-        if !all {
-            e = gather_at(world_point(pd.xyz), world_normal(n_view));
-        }
+    if pd.w > 0.0 {
+        e = gather_at(world_point(pd.xyz), world_normal(load_f32x4(gbuffer_normal, q).xyz));
     }
-    radiance[k] = vec4<f32>(albedo * (1.0 / PI) * e, 0.0);
+    radiance[id.y * params.grid_width + id.x] = vec4<f32>(e, 0.0);
+}
+
+// The receiver at pixel id: its index, view position + depth, view normal, and whether it is
+// inside the image and covered.
+struct Receiver {
+    k: u32,
+    pd: vec4<f32>,
+    n_view: vec3<f32>,
+    shaded: bool,
+}
+
+fn receiver(id: vec3<u32>) -> Receiver {
+    let size = vec2<u32>(params.image.zw);
+    var r: Receiver;
+    if id.x >= size.x || id.y >= size.y {
+        r.shaded = false;
+        r.k = 0xffffffffu;
+        return r;
+    }
+    r.k = id.y * size.x + id.x;
+    r.pd = load_f32x4(gbuffer_position, vec2<i32>(id.xy));
+    r.n_view = load_f32x4(gbuffer_normal, vec2<i32>(id.xy)).xyz;
+    r.shaded = r.pd.w > 0.0;
+    if !r.shaded {
+        radiance[r.k] = vec4<f32>(0.0);
+    }
+    return r;
+}
+
+// L = ρ/π E at the receiver.
+fn write_radiance(id: vec3<u32>, r: Receiver, e: vec3<f32>) {
+    let albedo = load_f32x4(gbuffer_albedo, vec2<i32>(id.xy)).xyz;
+    radiance[r.k] = vec4<f32>(albedo * (1.0 / PI) * e, 0.0);
+}
+
+// Every texel of every view a pixel light.
+@compute @workgroup_size(8, 8)
+fn exhaustive(@builtin(global_invocation_id) id: vec3<u32>) {
+    let r = receiver(id);
+    if r.shaded {
+        write_radiance(id, r, sum_all(world_point(r.pd.xyz), world_normal(r.n_view)));
+    }
+}
+
+// The gathering pattern around the receiver's projection into each view.
+@compute @workgroup_size(8, 8)
+fn gather(@builtin(global_invocation_id) id: vec3<u32>) {
+    let r = receiver(id);
+    if r.shaded {
+        write_radiance(id, r, gather_at(world_point(r.pd.xyz), world_normal(r.n_view)));
+    }
+}
+
+// The grid's irradiance interpolated where all four bracketing samples lie on the receiver's
+// surface, else gathered at the pixel.
+@compute @workgroup_size(8, 8)
+fn interpolate(@builtin(global_invocation_id) id: vec3<u32>) {
+    let r = receiver(id);
+    if !r.shaded {
+        return;
+    }
+    let size = vec2<u32>(params.image.zw);
+    let pd = r.pd;
+    let n_view = r.n_view;
+    var e = vec3<f32>(0.0);
+    let bx = bracket(id.x, params.grid_width, size.x);
+    let by = bracket(id.y, params.grid_height, size.y);
+    let reach = params.thresholds.x * pd.w;
+    var all = true;
+    for (var c = 0u; c < 4u; c++) {
+        let sx = select(bx.x, bx.y, (c & 1u) == 1u);
+        let sy = select(by.x, by.y, c >= 2u);
+        let wx = select(1.0 - bx.z, bx.z, (c & 1u) == 1u);
+        let wy = select(1.0 - by.z, by.z, c >= 2u);
+        let q = sample_pixel(u32(sx), u32(sy), size);
+        let qd = load_f32x4(gbuffer_position, q);
+        let off_plane = abs(dot(n_view, qd.xyz - pd.xyz));
+        if qd.w <= 0.0 || off_plane > reach || dot(load_f32x4(gbuffer_normal, q).xyz, n_view) < params.thresholds.y {
+            all = false;
+            break;
+        }
+        e += grid[u32(sy) * params.grid_width + u32(sx)].xyz * (wx * wy);
+    }
+    if !all {
+        e = gather_at(world_point(pd.xyz), world_normal(n_view));
+    }
+    write_radiance(id, r, e);
 }

@@ -1,23 +1,16 @@
 // Multi-resolution splatting: twin of ssgi_reference::rsm::multires (see it for the pyramid,
-// the uniformity tests and the per-texel patch rule). One module, five modes, dispatched in
-// this order by gpu/src/rsm/multires.rs:
-//   MODE_BASE    one thread per pixel: the level-0 node of the pyramid;
-//   MODE_REDUCE  one thread per level-ℓ texel (ℓ = 1..L): merge the four nodes below;
-//   MODE_LIST    one thread per level-ℓ texel (every ℓ): append the patches to a list;
-//   MODE_SHADE   one thread per listed patch: E_patch = Σ_v E_v(x̄, n̄), VPLs in index order;
-//   MODE_MERGE   one thread per pixel: L = ρ/π · E, E of the patch above it or interpolated
+// the uniformity tests and the per-texel patch rule). One module, five entry points, dispatched
+// in this order by gpu/src/rsm/multires.rs:
+//   base           one thread per pixel: the level-0 node of the pyramid;
+//   reduce         one thread per level-ℓ texel (ℓ = 1..L): merge the four nodes below;
+//   list           one thread per level-ℓ texel (every ℓ): append the patches to a list;
+//   shade          one thread per listed patch: E_patch = Σ_v E_v(x̄, n̄), VPLs in index order;
+//   merge_patches  one thread per pixel: L = ρ/π · E, E of the patch above it or interpolated
 //                between the patches of its level around it (rsm::multires::merge_bilinear).
 // The list's order depends on the atomics, but every patch writes its own texel's slot, so
 // the image does not.
 
-// The modes (same names in gpu/src/rsm/multires.rs).
-const MODE_BASE: u32 = 0u;
-const MODE_REDUCE: u32 = 1u;
-const MODE_LIST: u32 = 2u;
-const MODE_SHADE: u32 = 3u;
-const MODE_MERGE: u32 = 4u;
-
-// Threads per row of the MODE_SHADE dispatch.
+// Threads per row of the `shade` dispatch.
 const SHADE_ROW: u32 = 1024u;
 
 const F32_MAX: f32 = 3.40282347e38;
@@ -30,7 +23,7 @@ struct RsmMultiresParams {
     width: u32,
     height: u32,
     top: u32,
-    mode: u32,
+    pad: u32,
     level: u32,
     vpl_count: u32,
     patch_count: u32,
@@ -173,68 +166,98 @@ fn merge_bilinear(level: u32, pixel: vec2<u32>, z: f32, n: vec3<f32>) -> vec3<f3
     return sum / weight;
 }
 
-@compute @workgroup_size(8, 8)
-fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    if params.mode == MODE_SHADE {
-        let t = id.y * SHADE_ROW + id.x;
-        if id.x >= SHADE_ROW || t >= params.patch_count {
-            return;
-        }
-        let i = patches[t].y;
-        let n = load_node(i);
-        let x = world_point(n.position_sum / n.z.z);
-        let normal = world_normal(normalize(n.normal_sum));
-        var e = vec3<f32>(0.0);
-        for (var v = 0u; v < params.vpl_count; v++) {
-            e += pixel_light(v, x, normal);
-        }
-        irradiance[i] = vec4<f32>(e, 0.0);
-        return;
-    }
+// One entry point per step, each its own pipeline (gpu/src/rsm/multires.rs).
+
+// The threads of a per-texel step of level `params.level` that lie inside it.
+fn inside_level(id: vec3<u32>) -> bool {
     let size = params.levels[params.level].xy;
-    if id.x >= size.x || id.y >= size.y {
+    return id.x < size.x && id.y < size.y;
+}
+
+// One thread per pixel: the level-0 node of the pyramid.
+@compute @workgroup_size(8, 8)
+fn base(@builtin(global_invocation_id) id: vec3<u32>) {
+    if !inside_level(id) {
         return;
     }
-    if params.mode == MODE_BASE {
-        let pd = load_f32x4(gbuffer_position, vec2<i32>(id.xy));
-        var n = empty_node();
-        n.z.w = 0.0;
-        if pd.w > 0.0 {
-            let normal = load_f32x4(gbuffer_normal, vec2<i32>(id.xy)).xyz;
-            n = Node(vec4<f32>(pd.w, pd.w, 1.0, 1.0), normal, normal, pd.xyz, normal);
-        }
-        store_node(node_index(0u, id.x, id.y), n);
-    } else if params.mode == MODE_REDUCE {
-        let below = params.levels[params.level - 1u].xy;
-        var n = empty_node();
-        for (var c = 0u; c < 4u; c++) {
-            let child = 2u * id.xy + vec2<u32>(c & 1u, c >> 1u);
-            if child.x < below.x && child.y < below.y {
-                n = merge(n, load_node(node_index(params.level - 1u, child.x, child.y)));
-            }
-        }
-        store_node(node_index(params.level, id.x, id.y), n);
-    } else if params.mode == MODE_LIST {
-        if is_patch(params.level, id.x, id.y) {
-            let slot = atomicAdd(&patch_counter[0], 1u);
-            patches[slot] = vec2<u32>(params.level, node_index(params.level, id.x, id.y));
-        }
-    } else if params.mode == MODE_MERGE {
-        let k = id.y * params.width + id.x;
-        if !is_uniform(0u, id.x, id.y) {
-            radiance[k] = vec4<f32>(0.0);
-            return;
-        }
-        let level = patch_level(id.xy);
-        var e: vec3<f32>;
-        if params.bilinear == 1u {
-            let pd = load_f32x4(gbuffer_position, vec2<i32>(id.xy));
-            let normal = load_f32x4(gbuffer_normal, vec2<i32>(id.xy)).xyz;
-            e = merge_bilinear(level, id.xy, pd.w, normal);
-        } else {
-            e = irradiance[node_index(level, id.x >> level, id.y >> level)].xyz;
-        }
-        let albedo = load_f32x4(gbuffer_albedo, vec2<i32>(id.xy)).xyz;
-        radiance[k] = vec4<f32>(albedo * (1.0 / PI) * e, 0.0);
+    let pd = load_f32x4(gbuffer_position, vec2<i32>(id.xy));
+    var n = empty_node();
+    n.z.w = 0.0;
+    if pd.w > 0.0 {
+        let normal = load_f32x4(gbuffer_normal, vec2<i32>(id.xy)).xyz;
+        n = Node(vec4<f32>(pd.w, pd.w, 1.0, 1.0), normal, normal, pd.xyz, normal);
     }
+    store_node(node_index(0u, id.x, id.y), n);
+}
+
+// One thread per level-ℓ texel (ℓ ≥ 1): merge the four nodes below.
+@compute @workgroup_size(8, 8)
+fn reduce(@builtin(global_invocation_id) id: vec3<u32>) {
+    if !inside_level(id) {
+        return;
+    }
+    let below = params.levels[params.level - 1u].xy;
+    var n = empty_node();
+    for (var c = 0u; c < 4u; c++) {
+        let child = 2u * id.xy + vec2<u32>(c & 1u, c >> 1u);
+        if child.x < below.x && child.y < below.y {
+            n = merge(n, load_node(node_index(params.level - 1u, child.x, child.y)));
+        }
+    }
+    store_node(node_index(params.level, id.x, id.y), n);
+}
+
+// One thread per level-ℓ texel: append it to the patch list if it is a patch.
+@compute @workgroup_size(8, 8)
+fn list(@builtin(global_invocation_id) id: vec3<u32>) {
+    if !inside_level(id) {
+        return;
+    }
+    if is_patch(params.level, id.x, id.y) {
+        let slot = atomicAdd(&patch_counter[0], 1u);
+        patches[slot] = vec2<u32>(params.level, node_index(params.level, id.x, id.y));
+    }
+}
+
+// One thread per listed patch: E_patch = Σ_v E_v(x̄, n̄), VPLs in index order.
+@compute @workgroup_size(8, 8)
+fn shade(@builtin(global_invocation_id) id: vec3<u32>) {
+    let t = id.y * SHADE_ROW + id.x;
+    if id.x >= SHADE_ROW || t >= params.patch_count {
+        return;
+    }
+    let i = patches[t].y;
+    let n = load_node(i);
+    let x = world_point(n.position_sum / n.z.z);
+    let normal = world_normal(normalize(n.normal_sum));
+    var e = vec3<f32>(0.0);
+    for (var v = 0u; v < params.vpl_count; v++) {
+        e += pixel_light(v, x, normal);
+    }
+    irradiance[i] = vec4<f32>(e, 0.0);
+}
+
+// One thread per pixel: L = ρ/π · E, E of the patch above it or interpolated between the
+// patches of its level around it.
+@compute @workgroup_size(8, 8)
+fn merge_patches(@builtin(global_invocation_id) id: vec3<u32>) {
+    if !inside_level(id) {
+        return;
+    }
+    let k = id.y * params.width + id.x;
+    if !is_uniform(0u, id.x, id.y) {
+        radiance[k] = vec4<f32>(0.0);
+        return;
+    }
+    let level = patch_level(id.xy);
+    var e: vec3<f32>;
+    if params.bilinear == 1u {
+        let pd = load_f32x4(gbuffer_position, vec2<i32>(id.xy));
+        let normal = load_f32x4(gbuffer_normal, vec2<i32>(id.xy)).xyz;
+        e = merge_bilinear(level, id.xy, pd.w, normal);
+    } else {
+        e = irradiance[node_index(level, id.x >> level, id.y >> level)].xyz;
+    }
+    let albedo = load_f32x4(gbuffer_albedo, vec2<i32>(id.xy)).xyz;
+    radiance[k] = vec4<f32>(albedo * (1.0 / PI) * e, 0.0);
 }

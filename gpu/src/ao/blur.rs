@@ -4,7 +4,7 @@ use ssgi_reference::ao::blur::BlurSettings;
 use ssgi_reference::params::BlurParams;
 
 use crate::ao::ao_buffer;
-use crate::compute::{Binding, ComputePass};
+use crate::compute::ComputePass;
 use crate::context::GpuContext;
 use crate::error::Result;
 use crate::gpu_gbuffer::GpuGBuffer;
@@ -42,19 +42,14 @@ impl BlurPass {
             },
         );
         let out = ao_buffer(ctx, "ao_blur_out", gb.pixel_count());
-        let ms = self.pass.run(
-            ctx,
-            &[
-                Binding::Buffer(&params),
-                Binding::Texture(&gb.position),
-                Binding::Texture(&gb.normal),
-                Binding::Buffer(input),
-                Binding::Buffer(&out),
-            ],
-            gb.width,
-            gb.height,
-            timer,
-        )?;
+        let ms = self
+            .pass
+            .bind()
+            .buffer("params", &params)
+            .gbuffer(gb)
+            .buffer("ao_in", input)
+            .buffer("ao_out", &out)
+            .dispatch(ctx, gb.width, gb.height, timer)?;
         Ok((out, ms))
     }
 }

@@ -4,12 +4,11 @@ use ssgi_reference::ao::gtao::GtaoSettings;
 use ssgi_reference::ao::rotation_pattern;
 use ssgi_reference::camera::CameraMatrices;
 
-use crate::ao::{AoPass, AoRun};
-use crate::compute::Stage;
+use crate::ao::{AoInputs, AoPass, AoRun, Finish};
+use crate::compute::{Run, Stage};
 use crate::context::GpuContext;
 use crate::error::Result;
 use crate::gpu_gbuffer::GpuGBuffer;
-use crate::timing::GpuTimer;
 use crate::{shaders, upload};
 
 pub struct GtaoPass(AoPass);
@@ -19,7 +18,7 @@ impl GtaoPass {
         Ok(GtaoPass(AoPass::new(ctx, "gtao", shaders::gtao())?))
     }
 
-    /// GTAO with the settings' blur; `Stage::Raw` skips the blur and returns the unclamped raw
+    /// GTAO with the settings' blur; a raw run (`Run::RAW`) skips the blur and returns the unclamped raw
     /// value (what the reference's `gtao_raw` returns).
     pub fn run(
         &self,
@@ -27,15 +26,20 @@ impl GtaoPass {
         gb: &GpuGBuffer,
         cam: &CameraMatrices,
         s: &GtaoSettings,
-        stage: Stage,
-        timer: Option<&GpuTimer>,
+        run: Run,
     ) -> Result<AoRun> {
-        let raw_only = stage == Stage::Raw;
         let params = upload::uniform(ctx, "gtao_params", &s.params(cam));
         let pattern = upload::storage(ctx, "gtao_pattern", &rotation_pattern());
-        let blur = (s.blur && !raw_only).then_some(&s.blur_settings);
         // Without the blur the reference clamps the final value, except for the raw image.
-        self.0
-            .run(ctx, gb, &params, &[&pattern], blur, !raw_only, timer)
+        let unblurred = match run.stage {
+            Stage::Raw => Finish::AsIs,
+            Stage::Final => Finish::Clamp,
+        };
+        let inputs = AoInputs {
+            params: &params,
+            patterns: &[("pattern", &pattern)],
+            finish: Finish::of(s.blur, &s.blur_settings, run.stage, unblurred),
+        };
+        self.0.run(ctx, gb, inputs, run.timer)
     }
 }

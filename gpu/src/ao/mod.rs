@@ -8,7 +8,7 @@ pub mod ssao;
 
 use ssgi_reference::ao::AoImage;
 
-use crate::compute::{Binding, ComputePass};
+use crate::compute::{ComputePass, Stage};
 use crate::context::GpuContext;
 use crate::error::Result;
 use crate::gpu_gbuffer::GpuGBuffer;
@@ -51,6 +51,39 @@ impl AoRun {
     }
 }
 
+/// What an AO pass reads besides the G-buffer, and what follows the raw pass.
+pub(crate) struct AoInputs<'a> {
+    pub params: &'a wgpu::Buffer,
+    /// The shader's pattern buffers by WGSL name (`kernel`, `rotations`, `pattern`).
+    pub patterns: &'a [(&'static str, &'a wgpu::Buffer)],
+    pub finish: Finish<'a>,
+}
+
+/// What follows an AO pass's raw pass.
+pub(crate) enum Finish<'a> {
+    /// The geometry-aware blur (which clamps to [0, 1]).
+    Blur(&'a ssgi_reference::ao::blur::BlurSettings),
+    /// No blur; the values clamped to [0, 1] on readback (the reference's unblurred GTAO).
+    Clamp,
+    /// The raw values as the pass wrote them.
+    AsIs,
+}
+
+impl<'a> Finish<'a> {
+    /// The blur when the settings ask for it and the stage is final, else `unblurred`.
+    pub(crate) fn of(
+        blur: bool,
+        settings: &'a ssgi_reference::ao::blur::BlurSettings,
+        stage: Stage,
+        unblurred: Finish<'a>,
+    ) -> Finish<'a> {
+        match (blur, stage) {
+            (true, Stage::Final) => Finish::Blur(settings),
+            _ => unblurred,
+        }
+    }
+}
+
 /// What SSAO, HBAO and GTAO each are on the GPU: a raw compute pass over the G-buffer and the
 /// geometry-aware blur.
 pub(crate) struct AoPass {
@@ -66,43 +99,36 @@ impl AoPass {
         })
     }
 
-    /// Run the raw pass (`patterns` bound after the G-buffer textures, output last), then the
-    /// blur when `blur` is given; without it, `clamp` clamps the raw values to [0, 1] on
-    /// readback (as the reference does for GTAO).
-    #[allow(clippy::too_many_arguments)]
+    /// Run the raw pass on the G-buffer with `inputs`' parameter block and patterns (writing
+    /// the shader's `ao`), then finish as `inputs.finish` says.
     pub(crate) fn run(
         &self,
         ctx: &GpuContext,
         gb: &GpuGBuffer,
-        params: &wgpu::Buffer,
-        patterns: &[&wgpu::Buffer],
-        blur: Option<&ssgi_reference::ao::blur::BlurSettings>,
-        clamp: bool,
+        inputs: AoInputs,
         timer: Option<&GpuTimer>,
     ) -> Result<AoRun> {
         let out = ao_buffer(ctx, "ao_raw_out", gb.pixel_count());
-        let mut bindings = vec![
-            Binding::Buffer(params),
-            Binding::Texture(&gb.position),
-            Binding::Texture(&gb.normal),
-        ];
-        bindings.extend(patterns.iter().map(|b| Binding::Buffer(b)));
-        bindings.push(Binding::Buffer(&out));
-        let raw_ms = self.raw.run(ctx, &bindings, gb.width, gb.height, timer)?;
-        let (image, blur_ms) = match blur {
-            Some(settings) => {
+        let mut bindings = self.raw.bind().buffer("params", inputs.params).gbuffer(gb);
+        for (name, buffer) in inputs.patterns {
+            bindings = bindings.buffer(name, buffer);
+        }
+        let raw_ms = bindings
+            .buffer("ao", &out)
+            .dispatch(ctx, gb.width, gb.height, timer)?;
+        let (image, blur_ms) = match inputs.finish {
+            Finish::Blur(settings) => {
                 let (blurred, ms) = self.blur.run(ctx, gb, &out, settings, timer)?;
                 (read_ao(ctx, gb, &blurred)?, Some(ms))
             }
-            None => {
+            Finish::Clamp => {
                 let mut img = read_ao(ctx, gb, &out)?;
-                if clamp {
-                    for v in &mut img.value {
-                        *v = v.clamp(0.0, 1.0);
-                    }
+                for v in &mut img.value {
+                    *v = v.clamp(0.0, 1.0);
                 }
                 (img, None)
             }
+            Finish::AsIs => (read_ao(ctx, gb, &out)?, None),
         };
         Ok(AoRun {
             image,

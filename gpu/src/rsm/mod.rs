@@ -15,7 +15,7 @@ use ssgi_reference::rsm::{RsmSettings, RsmTexel, RsmView, gather_pattern, view_p
 use ssgi_reference::scene::{Light, Mesh};
 use ssgi_reference::shadow::light_views;
 
-use crate::compute::{Binding, ComputePass, color_buffer, read_color};
+use crate::compute::{ComputePass, color_buffer, read_color};
 use crate::context::GpuContext;
 use crate::error::Result;
 use crate::gbuffer::GpuMesh;
@@ -25,12 +25,6 @@ use crate::readback::{read_buffer, read_texture_u32};
 use crate::{shaders, upload};
 
 const TARGET: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;
-
-// The modes of `rsm/gather.wgsl` (same names there).
-const MODE_EXHAUSTIVE: u32 = 0;
-const MODE_GATHER: u32 = 1;
-const MODE_GRID: u32 = 2;
-const MODE_INTERPOLATE: u32 = 3;
 
 /// How [`RsmPass::indirect`] evaluates the maps.
 #[derive(Clone, Copy, Debug)]
@@ -88,10 +82,18 @@ fn view_proj(ctx: &GpuContext, views: &[CameraMatrices]) -> wgpu::Buffer {
     upload::storage(ctx, "rsm_view_proj", &matrices)
 }
 
+/// The entry points of `rsm/gather.wgsl`, one pipeline each.
+struct GatherPasses {
+    exhaustive: ComputePass,
+    gather: ComputePass,
+    grid_samples: ComputePass,
+    interpolate: ComputePass,
+}
+
 /// The compiled RSM pipelines: generation, gathering and shooting.
 pub struct RsmPass {
     pipeline: wgpu::RenderPipeline,
-    gather: ComputePass,
+    gather: GatherPasses,
     shoot: ComputePass,
     vpls: ComputePass,
 }
@@ -110,7 +112,27 @@ impl RsmPass {
         )?;
         Ok(RsmPass {
             pipeline,
-            gather: ComputePass::new(ctx, "rsm_gather", shaders::rsm_gather())?,
+            gather: GatherPasses {
+                exhaustive: ComputePass::entry(
+                    ctx,
+                    "rsm_exhaustive",
+                    shaders::rsm_gather(),
+                    "exhaustive",
+                )?,
+                gather: ComputePass::entry(ctx, "rsm_gather", shaders::rsm_gather(), "gather")?,
+                grid_samples: ComputePass::entry(
+                    ctx,
+                    "rsm_grid_samples",
+                    shaders::rsm_gather(),
+                    "grid_samples",
+                )?,
+                interpolate: ComputePass::entry(
+                    ctx,
+                    "rsm_interpolate",
+                    shaders::rsm_gather(),
+                    "interpolate",
+                )?,
+            },
             shoot: ComputePass::new(ctx, "rsm_shoot", shaders::rsm_shoot())?,
             vpls: ComputePass::new(ctx, "rsm_vpls", shaders::rsm_vpls())?,
         })
@@ -255,7 +277,6 @@ impl RsmPass {
         view_count: u32,
         s: &RsmSettings,
         how: &RsmIndirect,
-        mode: u32,
     ) -> RsmGatherParams {
         let inv = cam.inv_view.to_cols_array_2d();
         let (factor, (grid_width, grid_height), thresholds) = match how {
@@ -275,11 +296,11 @@ impl RsmPass {
             view_count,
             size: s.resolution,
             samples: s.samples,
-            mode,
             factor,
             grid_width,
             grid_height,
-            pad: 0,
+            pad0: 0,
+            pad1: 0,
             thresholds,
         }
     }
@@ -298,40 +319,36 @@ impl RsmPass {
     ) -> Result<(ColorImage, f64)> {
         let pattern = upload::storage(ctx, "rsm_pattern", &gather_pattern(s));
         let out = color_buffer(ctx, "rsm_indirect", gb.pixel_count());
-        let dispatch = |mode: u32, target: &wgpu::Buffer, grid: &wgpu::Buffer, w, h| {
-            let block = Self::block(cam, gb, maps.view_count, s, how, mode);
-            let params = upload::uniform(ctx, "rsm_gather_params", &block);
-            self.gather.run(
-                ctx,
-                &[
-                    Binding::Buffer(&params),
-                    Binding::Texture(&gb.position),
-                    Binding::Texture(&gb.normal),
-                    Binding::Texture(&gb.albedo),
-                    Binding::Buffer(&maps.position),
-                    Binding::Buffer(&maps.normal),
-                    Binding::Buffer(&maps.flux),
-                    Binding::Buffer(&maps.view_proj),
-                    Binding::Buffer(&pattern),
-                    Binding::Buffer(target),
-                    Binding::Buffer(grid),
-                ],
-                w,
-                h,
-                None,
-            )
-        };
-        let unused = color_buffer(ctx, "rsm_grid_unused", 1);
-        let ms = match how {
-            RsmIndirect::Exhaustive => {
-                dispatch(MODE_EXHAUSTIVE, &out, &unused, gb.width, gb.height)?
+        let block = Self::block(cam, gb, maps.view_count, s, how);
+        let params = upload::uniform(ctx, "rsm_gather_params", &block);
+        // Every entry point reads the maps and binds what it uses; the grid is written by
+        // `grid_samples` (as its `radiance`) and read by `interpolate` (as its `grid`).
+        let run = |pass: &ComputePass, target, grid: Option<&wgpu::Buffer>, (w, h)| {
+            let mut bindings = pass
+                .bind()
+                .buffer("params", &params)
+                .gbuffer(gb)
+                .buffer("texel_position", &maps.position)
+                .buffer("texel_normal", &maps.normal)
+                .buffer("texel_flux", &maps.flux)
+                .buffer("view_proj", &maps.view_proj)
+                .buffer("pattern", &pattern)
+                .buffer("radiance", target);
+            if let Some(grid) = grid {
+                bindings = bindings.buffer("grid", grid);
             }
-            RsmIndirect::Gather => dispatch(MODE_GATHER, &out, &unused, gb.width, gb.height)?,
+            bindings.dispatch(ctx, w, h, None)
+        };
+        let image = (gb.width, gb.height);
+        let passes = &self.gather;
+        let ms = match how {
+            RsmIndirect::Exhaustive => run(&passes.exhaustive, &out, None, image)?,
+            RsmIndirect::Gather => run(&passes.gather, &out, None, image)?,
             RsmIndirect::Interpolated(l) => {
-                let (w, h) = l.grid(gb.width, gb.height);
-                let grid = color_buffer(ctx, "rsm_grid", (w * h) as usize);
-                dispatch(MODE_GRID, &grid, &unused, w, h)?
-                    + dispatch(MODE_INTERPOLATE, &out, &grid, gb.width, gb.height)?
+                let (gw, gh) = l.grid(gb.width, gb.height);
+                let grid = color_buffer(ctx, "rsm_grid", (gw * gh) as usize);
+                run(&passes.grid_samples, &grid, None, (gw, gh))?
+                    + run(&passes.interpolate, &out, Some(&grid), image)?
             }
             RsmIndirect::Shoot(sh) => {
                 let start = std::time::Instant::now();
@@ -371,21 +388,16 @@ impl RsmPass {
             .iter()
             .map(|l| color_buffer(ctx, l, slots))
             .collect();
-        self.vpls.run(
-            ctx,
-            &[
-                Binding::Buffer(&params),
-                Binding::Buffer(&maps.position),
-                Binding::Buffer(&maps.normal),
-                Binding::Buffer(&maps.flux),
-                Binding::Buffer(&out[0]),
-                Binding::Buffer(&out[1]),
-                Binding::Buffer(&out[2]),
-            ],
-            blocks,
-            blocks,
-            None,
-        )?;
+        self.vpls
+            .bind()
+            .buffer("params", &params)
+            .buffer("texel_position", &maps.position)
+            .buffer("texel_normal", &maps.normal)
+            .buffer("texel_flux", &maps.flux)
+            .buffer("vpl_position", &out[0])
+            .buffer("vpl_normal", &out[1])
+            .buffer("vpl_flux", &out[2])
+            .dispatch(ctx, blocks, blocks, None)?;
         let read = |b: &wgpu::Buffer| -> Result<Vec<Vec3>> {
             let v: Vec<[f32; 4]> = read_buffer(ctx, b, slots)?;
             Ok(v.iter().map(|x| Vec3::new(x[0], x[1], x[2])).collect())
@@ -416,31 +428,25 @@ impl RsmPass {
         let (ranges, entries) = tile_lists(&rects, gb.width, gb.height);
         let rects: Vec<[f32; 4]> = rects.iter().map(|r| r.map(|v| v as f32)).collect();
         let texels = GpuTexels::upload(ctx, vpls, &[]);
-        let block = Self::block(cam, gb, 0, s, &RsmIndirect::Shoot(*sh), 0);
+        let block = Self::block(cam, gb, 0, s, &RsmIndirect::Shoot(*sh));
         let params = upload::uniform(ctx, "rsm_shoot_params", &block);
         let rects = upload::storage(ctx, "rsm_splat_rects", &rects);
         let ranges = upload::storage(ctx, "rsm_tile_ranges", &ranges);
         let entries = upload::storage(ctx, "rsm_tile_vpls", &entries);
         let out = color_buffer(ctx, "rsm_indirect", gb.pixel_count());
-        let ms = self.shoot.run(
-            ctx,
-            &[
-                Binding::Buffer(&params),
-                Binding::Texture(&gb.position),
-                Binding::Texture(&gb.normal),
-                Binding::Texture(&gb.albedo),
-                Binding::Buffer(&texels.position),
-                Binding::Buffer(&texels.normal),
-                Binding::Buffer(&texels.flux),
-                Binding::Buffer(&rects),
-                Binding::Buffer(&ranges),
-                Binding::Buffer(&entries),
-                Binding::Buffer(&out),
-            ],
-            gb.width,
-            gb.height,
-            None,
-        )?;
+        let ms = self
+            .shoot
+            .bind()
+            .buffer("params", &params)
+            .gbuffer(gb)
+            .buffer("texel_position", &texels.position)
+            .buffer("texel_normal", &texels.normal)
+            .buffer("texel_flux", &texels.flux)
+            .buffer("rects", &rects)
+            .buffer("tile_ranges", &ranges)
+            .buffer("tile_vpls", &entries)
+            .buffer("radiance", &out)
+            .dispatch(ctx, gb.width, gb.height, None)?;
         Ok((read_color(ctx, gb, &out)?, ms))
     }
 

@@ -1,5 +1,5 @@
 //! Multi-resolution splatting on the GPU: twin of `ssgi_reference::rsm::multires` (Nichols and
-//! Wyman 2009). Five compute modes of `shaders/rsm/multires.wgsl`: the pyramid's level 0 from
+//! Wyman 2009). Five entry points of `shaders/rsm/multires.wgsl`: the pyramid's level 0 from
 //! the G-buffer, levels 1..=L each from the one below, the patch list (an atomic append per
 //! level), the shading of every listed patch by every VPL, and the merge into the image. The
 //! VPLs are the reference's selection (`rsm::shoot::select_vpls`) or the GPU's twin of it
@@ -13,19 +13,12 @@ use ssgi_reference::rsm::multires::MultiresSettings;
 use ssgi_reference::rsm::shoot::{ShootSettings, select_vpls};
 use ssgi_reference::rsm::{RsmTexel, RsmView};
 
-use crate::compute::{Binding, ComputePass, color_buffer, read_color};
+use crate::compute::{ComputePass, color_buffer, read_color};
 use crate::context::GpuContext;
 use crate::error::Result;
 use crate::gpu_gbuffer::GpuGBuffer;
 use crate::readback::read_buffer;
 use crate::{shaders, upload};
-
-// The modes of `rsm/multires.wgsl` (same names there).
-const MODE_BASE: u32 = 0;
-const MODE_REDUCE: u32 = 1;
-const MODE_LIST: u32 = 2;
-const MODE_SHADE: u32 = 3;
-const MODE_MERGE: u32 = 4;
 
 /// Threads per row of the shading dispatch (`SHADE_ROW` there).
 const SHADE_ROW: u32 = 1024;
@@ -43,15 +36,25 @@ pub struct MultiresRun {
     pub ms: f64,
 }
 
-/// The compiled multi-resolution splatting pass.
+/// The compiled multi-resolution splatting passes: the entry points of `rsm/multires.wgsl`,
+/// in the order they run.
 pub struct MultiresPass {
-    pass: ComputePass,
+    base: ComputePass,
+    reduce: ComputePass,
+    list: ComputePass,
+    shade: ComputePass,
+    merge: ComputePass,
 }
 
 impl MultiresPass {
     pub fn new(ctx: &GpuContext) -> Result<MultiresPass> {
+        let pass = |label, entry| ComputePass::entry(ctx, label, shaders::rsm_multires(), entry);
         Ok(MultiresPass {
-            pass: ComputePass::new(ctx, "rsm_multires", shaders::rsm_multires())?,
+            base: pass("rsm_multires_base", "base")?,
+            reduce: pass("rsm_multires_reduce", "reduce")?,
+            list: pass("rsm_multires_list", "list")?,
+            shade: pass("rsm_multires_shade", "shade")?,
+            merge: pass("rsm_multires_merge", "merge_patches")?,
         })
     }
 
@@ -87,7 +90,7 @@ impl MultiresPass {
             nodes += w * h;
         }
         let inv = cam.inv_view.to_cols_array_2d();
-        let block = |mode: u32, level: u32, patch_count: u32| RsmMultiresParams {
+        let block = |level: u32, patch_count: u32| RsmMultiresParams {
             inv_view_x: inv[0],
             inv_view_y: inv[1],
             inv_view_z: inv[2],
@@ -95,7 +98,7 @@ impl MultiresPass {
             width: gb.width,
             height: gb.height,
             top: s.levels,
-            mode,
+            pad: 0,
             level,
             vpl_count: vpls.len() as u32,
             patch_count,
@@ -116,51 +119,44 @@ impl MultiresPass {
         let list = color_buffer(ctx, "multires_patches", (nodes as usize).div_ceil(2));
         let counter = upload::storage(ctx, "multires_patch_counter", &[0u32]);
         let out = color_buffer(ctx, "multires_radiance", gb.pixel_count());
-        let dispatch = |mode: u32, level: u32, patch_count: u32, w: u32, h: u32| {
-            let params = upload::uniform(ctx, "multires_params", &block(mode, level, patch_count));
-            self.pass.run(
-                ctx,
-                &[
-                    Binding::Buffer(&params),
-                    Binding::Texture(&gb.position),
-                    Binding::Texture(&gb.normal),
-                    Binding::Texture(&gb.albedo),
-                    Binding::Buffer(&position),
-                    Binding::Buffer(&normal),
-                    Binding::Buffer(&flux),
-                    Binding::Buffer(&pyramid),
-                    Binding::Buffer(&irradiance),
-                    Binding::Buffer(&list),
-                    Binding::Buffer(&counter),
-                    Binding::Buffer(&out),
-                ],
-                w,
-                h,
-                None,
-            )
+        // Each step binds what it uses of the module's bindings.
+        let dispatch = |pass: &ComputePass, level: u32, patch_count: u32, w: u32, h: u32| {
+            let params = upload::uniform(ctx, "multires_params", &block(level, patch_count));
+            pass.bind()
+                .buffer("params", &params)
+                .gbuffer(gb)
+                .buffer("texel_position", &position)
+                .buffer("texel_normal", &normal)
+                .buffer("texel_flux", &flux)
+                .buffer("pyramid", &pyramid)
+                .buffer("irradiance", &irradiance)
+                .buffer("patches", &list)
+                .buffer("patch_counter", &counter)
+                .buffer("radiance", &out)
+                .dispatch(ctx, w, h, None)
         };
-        let mut ms = dispatch(MODE_BASE, 0, 0, gb.width, gb.height)?;
+        let mut ms = dispatch(&self.base, 0, 0, gb.width, gb.height)?;
         for l in 1..=s.levels {
             let [w, h, _, _] = levels[l as usize];
-            ms += dispatch(MODE_REDUCE, l, 0, w, h)?;
+            ms += dispatch(&self.reduce, l, 0, w, h)?;
         }
         for l in 0..=s.levels {
             let [w, h, _, _] = levels[l as usize];
-            ms += dispatch(MODE_LIST, l, 0, w, h)?;
+            ms += dispatch(&self.list, l, 0, w, h)?;
         }
         let start = std::time::Instant::now();
         let patches = read_buffer::<u32>(ctx, &counter, 1)?[0];
         ms += start.elapsed().as_secs_f64() * 1e3;
         if patches > 0 {
             ms += dispatch(
-                MODE_SHADE,
+                &self.shade,
                 0,
                 patches,
                 SHADE_ROW,
                 patches.div_ceil(SHADE_ROW),
             )?;
         }
-        ms += dispatch(MODE_MERGE, 0, 0, gb.width, gb.height)?;
+        ms += dispatch(&self.merge, 0, 0, gb.width, gb.height)?;
         Ok(MultiresRun {
             image: read_color(ctx, gb, &out)?,
             patches: patches as usize,

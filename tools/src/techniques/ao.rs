@@ -4,7 +4,7 @@
 //! (see `ssgi_reference::ao`).
 
 use ssgi_gpu::ao::AoRun;
-use ssgi_gpu::compute::Stage;
+use ssgi_gpu::compute::Run;
 use ssgi_reference::ao::gtao::{GtaoSettings, gtao};
 use ssgi_reference::ao::hbao::{HbaoSettings, hbao};
 use ssgi_reference::ao::ssao::{SsaoSettings, ssao};
@@ -42,8 +42,7 @@ pub const SSAO: Technique<SsaoSettings> = Technique {
             f.gb,
             f.cam,
             s,
-            Stage::Final,
-            f.timer,
+            Run::FINAL.timed(f.timer),
         )?))
     },
 };
@@ -79,8 +78,7 @@ pub const HBAO: Technique<HbaoSettings> = Technique {
             f.gb,
             f.cam,
             s,
-            Stage::Final,
-            f.timer,
+            Run::FINAL.timed(f.timer),
         )?))
     },
 };
@@ -103,8 +101,7 @@ pub const GTAO: Technique<GtaoSettings> = Technique {
             f.gb,
             f.cam,
             s,
-            Stage::Final,
-            f.timer,
+            Run::FINAL.timed(f.timer),
         )?))
     },
 };

@@ -2,6 +2,7 @@
 //! offset and a depth bias).
 
 use ssgi_gpu::gbuffer::GpuMesh;
+use ssgi_gpu::shadow::Shadowed;
 use ssgi_reference::shadow::{ShadowSettings, direct_lights, render_shadow_maps};
 
 use super::{Family, Output, Technique, TruthKind};
@@ -32,7 +33,17 @@ pub const DIRECT_LIGHTS: Technique<ShadowSettings> = Technique {
         let (scene, shadow) = (f.scene, &f.passes.shadow);
         let gpu_mesh = GpuMesh::upload(f.ctx, &scene.mesh);
         let maps = shadow.render_maps(f.ctx, &scene.mesh, &gpu_mesh, &scene.lights, sh)?;
-        let (image, ms) = shadow.direct(f.ctx, f.gb, f.cam, &scene.lights, &maps, sh, f.timer)?;
+        let (image, ms) = shadow.direct(
+            f.ctx,
+            f.gb,
+            f.cam,
+            Shadowed {
+                lights: &scene.lights,
+                maps: &maps,
+            },
+            sh,
+            f.timer,
+        )?;
         Ok((Output::Color(image), ms))
     },
 };

@@ -2,9 +2,10 @@
 //! from the environment, the two fixes of its limitations section (ray marching, a
 //! depth-peeled second layer), and its one indirect bounce.
 
-use ssgi_gpu::compute::Stage;
+use ssgi_gpu::compute::{Run, Stage};
 use ssgi_gpu::gbuffer::GpuMesh;
-use ssgi_gpu::ssdo::SsdoRun;
+use ssgi_gpu::shadow::Shadowed;
+use ssgi_gpu::ssdo::{Layers, SsdoRun};
 use ssgi_reference::gbuffer::GBuffer;
 use ssgi_reference::shadow::{ShadowSettings, direct_lights, render_shadow_maps};
 use ssgi_reference::ssdo::{SsdoSettings, ssdo, ssdo_indirect, ssdo_layers};
@@ -39,8 +40,7 @@ pub const SSDO: Technique<SsdoSettings> = Technique {
             f.cam,
             env,
             s,
-            Stage::Final,
-            f.timer,
+            Run::FINAL.timed(f.timer),
         )?))
     },
 };
@@ -74,13 +74,14 @@ pub const SSDO_TWO_LAYER: Technique<SsdoSettings> = Technique {
         let ssdo = &f.passes.ssdo;
         Ok(color(ssdo.run_layers(
             f.ctx,
-            &front,
-            &back,
+            Layers {
+                front: &front,
+                back: Some(&back),
+            },
             f.cam,
             env,
             s,
-            Stage::Final,
-            f.timer,
+            Run::FINAL.timed(f.timer),
         )?))
     },
     ..SSDO
@@ -112,13 +113,21 @@ pub const SSDO_INDIRECT: Technique<SsdoSettings> = Technique {
         let maps = p
             .shadow
             .render_maps(f.ctx, &scene.mesh, &gpu_mesh, &scene.lights, &sh)?;
-        let (lights, lights_ms) =
-            p.shadow
-                .direct(f.ctx, f.gb, f.cam, &scene.lights, &maps, &sh, f.timer)?;
+        let (lights, lights_ms) = p.shadow.direct(
+            f.ctx,
+            f.gb,
+            f.cam,
+            Shadowed {
+                lights: &scene.lights,
+                maps: &maps,
+            },
+            &sh,
+            f.timer,
+        )?;
         let env = &scene.environment;
         let mut direct = p
             .ssdo
-            .run(f.ctx, f.gb, f.cam, env, s, Stage::Final, f.timer)?;
+            .run(f.ctx, f.gb, f.cam, env, s, Run::FINAL.timed(f.timer))?;
         for (d, l) in direct.image.value.iter_mut().zip(&lights.value) {
             *d += *l;
         }
