@@ -1264,9 +1264,13 @@ fn report_rsm_study() {
         assert!(out.join(f).is_file() && html.contains(f), "{f}");
     }
     let svg = std::fs::read_to_string(out.join("rsm-error-split.svg")).unwrap();
-    assert_eq!(
-        svg.matches("<rect").count(),
-        4 * 3 + 3,
-        "3 segments per technique + legend"
-    );
+    // Each part's colour: one bar per technique and one legend swatch.
+    for colour in ["#4878D0", "#EE854A", "#8C8C8C"] {
+        assert_eq!(
+            svg.matches(&format!("fill=\"{colour}\"")).count(),
+            4 + 1,
+            "{colour}: 4 bars and a swatch"
+        );
+    }
+    assert!(svg.contains("rsm-multires") && svg.contains("missing visibility"));
 }

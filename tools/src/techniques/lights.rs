@@ -1,11 +1,26 @@
 //! Direct light from the scene's lights through shadow maps (Williams 1978, with a normal
 //! offset and a depth bias).
 
+use anyhow::Result;
 use ssgi_gpu::gbuffer::GpuMesh;
 use ssgi_gpu::shadow::Shadowed;
+use ssgi_reference::image::ColorImage;
 use ssgi_reference::shadow::{ShadowSettings, direct_lights, render_shadow_maps};
 
-use super::{Family, Output, Technique, TruthKind};
+use super::{Family, GpuFrame, Output, Technique, TruthKind};
+
+/// The scene's lights on the GPU: their shadow maps rendered there, then the direct light at
+/// every pixel; the image and the direct pass's time.
+pub(super) fn lights_on_gpu(f: &GpuFrame, sh: &ShadowSettings) -> Result<(ColorImage, f64)> {
+    let (scene, shadow) = (f.scene, &f.passes.shadow);
+    let gpu_mesh = GpuMesh::upload(f.ctx, &scene.mesh);
+    let maps = shadow.render_maps(f.ctx, &scene.mesh, &gpu_mesh, &scene.lights, sh)?;
+    let lit = Shadowed {
+        lights: &scene.lights,
+        maps: &maps,
+    };
+    Ok(shadow.direct(f.ctx, f.gb, f.cam, lit, sh, f.timer)?)
+}
 
 pub const DIRECT_LIGHTS: Technique<ShadowSettings> = Technique {
     name: "direct-lights",
@@ -30,20 +45,7 @@ pub const DIRECT_LIGHTS: Technique<ShadowSettings> = Technique {
         )))
     },
     gpu: |sh, f| {
-        let (scene, shadow) = (f.scene, &f.passes.shadow);
-        let gpu_mesh = GpuMesh::upload(f.ctx, &scene.mesh);
-        let maps = shadow.render_maps(f.ctx, &scene.mesh, &gpu_mesh, &scene.lights, sh)?;
-        let (image, ms) = shadow.direct(
-            f.ctx,
-            f.gb,
-            f.cam,
-            Shadowed {
-                lights: &scene.lights,
-                maps: &maps,
-            },
-            sh,
-            f.timer,
-        )?;
+        let (image, ms) = lights_on_gpu(f, sh)?;
         Ok((Output::Color(image), ms))
     },
 };

@@ -6,7 +6,7 @@
 
 use anyhow::Result;
 use ssgi_gpu::gbuffer::GpuMesh;
-use ssgi_gpu::rsm::RsmIndirect;
+use ssgi_gpu::rsm::{GpuTexels, RsmIndirect};
 use ssgi_reference::rsm::lowres::{LowResSettings, gather_interpolated};
 use ssgi_reference::rsm::multires::{MultiresSettings, multires};
 use ssgi_reference::rsm::shoot::{ShootSettings, select_vpls, shoot};
@@ -25,34 +25,37 @@ fn vpl_count(scene: &Scene, s: &RsmSettings, sh: &ShootSettings) -> usize {
     select_vpls(&maps(scene, s), sh).len()
 }
 
-/// The maps rendered on the GPU and kept there, then read by the RSM pass as `how` says.
-/// The time is the generation's wall time plus the pass's.
-fn indirect_on_gpu(f: &GpuFrame, s: &RsmSettings, how: RsmIndirect) -> Result<(Output, f64)> {
-    // The maps stay on the GPU: rendered, copied into storage buffers and read from there
-    // (shooting selects its VPLs there and reads back only those, for the splat rectangles
-    // the CPU computes for both backends).
+/// The scene's maps rendered on the GPU and kept there, and the generation's wall time, ms.
+fn resident_maps(f: &GpuFrame, s: &RsmSettings) -> Result<(GpuTexels, f64)> {
     let start = std::time::Instant::now();
     let (scene, rsm) = (f.scene, &f.passes.rsm);
     let gpu_mesh = GpuMesh::upload(f.ctx, &scene.mesh);
     let maps = rsm.generate_resident(f.ctx, &scene.mesh, &gpu_mesh, &scene.lights, s)?;
-    let generate_ms = start.elapsed().as_secs_f64() * 1e3;
-    let (image, ms) = rsm.indirect_from(f.ctx, f.gb, f.cam, &maps, s, &how)?;
+    Ok((maps, start.elapsed().as_secs_f64() * 1e3))
+}
+
+/// The maps on the GPU read by the RSM pass as `how` says (shooting selects its VPLs there
+/// and reads back only those, for the splat rectangles the CPU computes for both backends).
+/// The time is the generation's wall time plus the pass's.
+fn indirect_on_gpu(f: &GpuFrame, s: &RsmSettings, how: RsmIndirect) -> Result<(Output, f64)> {
+    let (maps, generate_ms) = resident_maps(f, s)?;
+    let (image, ms) = f
+        .passes
+        .rsm
+        .indirect_from(f.ctx, f.gb, f.cam, &maps, s, &how)?;
     Ok((Output::Color(image), generate_ms + ms))
 }
 
-/// The scene's RSMs rendered on the GPU, kept there, and their VPLs selected there; the wall
-/// time of both, ms.
+/// The VPLs selected on the GPU from maps rendered there; the wall time of both, ms.
 fn resident_vpls(
     f: &GpuFrame,
     s: &RsmSettings,
     sh: &ShootSettings,
 ) -> Result<(Vec<RsmTexel>, f64)> {
+    let (maps, generate_ms) = resident_maps(f, s)?;
     let start = std::time::Instant::now();
-    let (scene, rsm) = (f.scene, &f.passes.rsm);
-    let gpu_mesh = GpuMesh::upload(f.ctx, &scene.mesh);
-    let maps = rsm.generate_resident(f.ctx, &scene.mesh, &gpu_mesh, &scene.lights, s)?;
-    let vpls = rsm.select_vpls(f.ctx, &maps, s, sh)?;
-    Ok((vpls, start.elapsed().as_secs_f64() * 1e3))
+    let vpls = f.passes.rsm.select_vpls(f.ctx, &maps, s, sh)?;
+    Ok((vpls, generate_ms + start.elapsed().as_secs_f64() * 1e3))
 }
 
 fn one_bounce<S>(_: &S) -> TruthKind {

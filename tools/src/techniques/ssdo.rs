@@ -4,12 +4,12 @@
 
 use ssgi_gpu::compute::{Run, Stage};
 use ssgi_gpu::gbuffer::GpuMesh;
-use ssgi_gpu::shadow::Shadowed;
 use ssgi_gpu::ssdo::{Layers, SsdoRun};
 use ssgi_reference::gbuffer::GBuffer;
 use ssgi_reference::shadow::{ShadowSettings, direct_lights, render_shadow_maps};
 use ssgi_reference::ssdo::{SsdoSettings, ssdo, ssdo_indirect, ssdo_layers};
 
+use super::lights::lights_on_gpu;
 use super::{Family, Output, Technique, TruthKind};
 
 /// A run's image and its time (the raw pass plus the blur).
@@ -108,23 +108,9 @@ pub const SSDO_INDIRECT: Technique<SsdoSettings> = Technique {
     gpu: |s, f| {
         // Environment light (SSDO) plus shadow-mapped lights, summed into the direct-lit
         // buffer the bounce reads (read back and re-uploaded).
-        let (scene, sh, p) = (f.scene, ShadowSettings::default(), f.passes);
-        let gpu_mesh = GpuMesh::upload(f.ctx, &scene.mesh);
-        let maps = p
-            .shadow
-            .render_maps(f.ctx, &scene.mesh, &gpu_mesh, &scene.lights, &sh)?;
-        let (lights, lights_ms) = p.shadow.direct(
-            f.ctx,
-            f.gb,
-            f.cam,
-            Shadowed {
-                lights: &scene.lights,
-                maps: &maps,
-            },
-            &sh,
-            f.timer,
-        )?;
-        let env = &scene.environment;
+        let p = f.passes;
+        let (lights, lights_ms) = lights_on_gpu(f, &ShadowSettings::default())?;
+        let env = &f.scene.environment;
         let mut direct = p
             .ssdo
             .run(f.ctx, f.gb, f.cam, env, s, Run::FINAL.timed(f.timer))?;
