@@ -24,6 +24,15 @@ pub enum GpuError {
     #[error("{pass}: GPU error: {message}")]
     Validation { pass: String, message: String },
 
+    /// A user's shader does not compile or does not fit the pass interface; `at` is the
+    /// (line, column) in the user's own file, when the error has one.
+    #[error("{path}{}: {message}", at.map(|(l, c)| format!(":{l}:{c}")).unwrap_or_default())]
+    Shader {
+        path: String,
+        at: Option<(u32, u32)>,
+        message: String,
+    },
+
     /// A pass's resources do not match the bindings its shader declares.
     #[error("{pass}: {message}")]
     Binding { pass: String, message: String },

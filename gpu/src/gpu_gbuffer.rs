@@ -53,7 +53,7 @@ impl GpuGBuffer {
 }
 
 /// An `Rgba32Uint` texture holding `data` (4 u32 per texel).
-fn texture_with(
+pub(crate) fn texture_with(
     ctx: &GpuContext,
     label: &str,
     width: u32,

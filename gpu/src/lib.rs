@@ -15,6 +15,7 @@ pub mod error;
 pub mod gbuffer;
 pub mod gpu_gbuffer;
 pub mod hash;
+pub mod interface;
 pub mod raster_pipeline;
 pub mod readback;
 pub mod rsm;

@@ -74,6 +74,37 @@ gpu_params! {
 }
 
 gpu_params! {
+    /// The camera block of the pass interface, version 1 (`Camera` in
+    /// `gpu/shaders/interface/v1.wgsl`, `docs/pass-interface-v1.md`).
+    pub struct InterfaceCamera {
+        /// View → wgpu clip space, column-major, and its inverse.
+        pub proj: [[f32; 4]; 4],
+        pub inv_proj: [[f32; 4]; 4],
+        /// World → view, and view → world.
+        pub view: [[f32; 4]; 4],
+        pub inv_view: [[f32; 4]; 4],
+        /// (width, height, 1/width, 1/height).
+        pub resolution: [f32; 4],
+        /// (near, far, p00, p11).
+        pub clip: [f32; 4],
+    }
+}
+
+impl InterfaceCamera {
+    pub fn new(cam: &crate::camera::CameraMatrices) -> InterfaceCamera {
+        let (w, h) = (cam.width as f32, cam.height as f32);
+        InterfaceCamera {
+            proj: cam.proj.to_cols_array_2d(),
+            inv_proj: cam.proj.inverse().to_cols_array_2d(),
+            view: cam.view.to_cols_array_2d(),
+            inv_view: cam.inv_view.to_cols_array_2d(),
+            resolution: [w, h, 1.0 / w, 1.0 / h],
+            clip: [cam.near, cam.far, cam.proj.x_axis.x, cam.proj.y_axis.y],
+        }
+    }
+}
+
+gpu_params! {
     /// Inputs of the hash-evaluation pass (the GPU check of `pcg4d`).
     pub struct HashParams {
         /// Number of inputs.

@@ -83,6 +83,47 @@ pub enum Command {
         #[arg(long, default_value = "0.5", allow_negative_numbers = true)]
         radius: f32,
     },
+    /// Check your own WGSL pass (pass interface v1, docs/pass-interface-v1.md) against the
+    /// ray-traced truth on one or more scenes.
+    Check {
+        /// The shader: a WGSL file with `@compute @workgroup_size(8, 8) fn main`; its
+        /// parameter block is read from the TOML file of the same name beside it, if any.
+        #[arg(long, required_unless_present = "image", conflicts_with = "image")]
+        shader: Option<PathBuf>,
+        /// Instead of a shader, an image rendered elsewhere (EXR: `Y` for AO or `R`, `G`, `B`
+        /// for light, and optionally the coverage `A`) at the scene's view and resolution
+        /// (`ssgi gbuffer` writes the view as `<out>.camera.json`).
+        #[arg(long)]
+        image: Option<PathBuf>,
+        /// A scene file or built-in scene; repeat for several.
+        #[arg(long = "scene", required = true)]
+        scenes: Vec<String>,
+        /// Override the scenes' image width.
+        #[arg(long)]
+        width: Option<u32>,
+        /// Override the scenes' image height.
+        #[arg(long)]
+        height: Option<u32>,
+        /// What the shader computes, and so the truth it is measured against: `ao` writes one
+        /// f32 per pixel, the light quantities an RGB vec4.
+        #[arg(long, value_enum)]
+        quantity: Quantity,
+        #[command(flatten)]
+        truth: AoArgs,
+        /// Set a member of the shader's parameter block: name=value; repeatable.
+        #[arg(long = "set", value_name = "NAME=VALUE")]
+        sets: Vec<String>,
+        /// Fail (non-zero exit) when a scene's RMSE (the truth's noise removed) exceeds this,
+        /// or when the shader leaves covered pixels unwritten or writes NaN/inf.
+        #[arg(long)]
+        max_rmse: Option<f64>,
+        /// Print the figures as JSON.
+        #[arg(long)]
+        json: bool,
+        /// Write the shader's images, the truths, signed-error heatmaps and check.json here.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// List every technique: its family, table, truths and settings (keys, units, ranges,
     /// defaults), from the registry.
     Techniques {

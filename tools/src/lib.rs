@@ -4,6 +4,7 @@
 //! their chain of causes and a non-zero exit; nothing a user gives is unwrapped, and no output
 //! file is written unless the whole computation succeeded.
 
+pub mod check;
 mod cli;
 mod commands;
 mod machine;

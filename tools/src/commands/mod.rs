@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 mod bench;
+mod check;
 mod compare;
 mod gbuffer;
 mod render;
@@ -50,6 +51,34 @@ pub fn run(cli: Cli) -> Result<()> {
             radius,
         } => report::run(&scene, out, spp, radius),
         Command::Techniques { json } => techniques::run(json),
+        Command::Check {
+            shader,
+            image,
+            scenes,
+            width,
+            height,
+            quantity,
+            truth,
+            sets,
+            max_rmse,
+            json,
+            out,
+        } => check::run(&check::CheckArgs {
+            tested: match (&shader, &image) {
+                (Some(s), _) => check::Tested::Shader(s),
+                (None, Some(i)) => check::Tested::Image(i),
+                (None, None) => anyhow::bail!("give --shader or --image"),
+            },
+            scenes: &scenes,
+            width,
+            height,
+            quantity,
+            truth: &truth,
+            sets: &sets,
+            max_rmse,
+            json,
+            out: out.as_deref(),
+        }),
         Command::Bench { json, out, quick } => bench::run(json, out.as_deref(), quick),
     }
 }

@@ -1,0 +1,59 @@
+// ssgi pass interface, version 1 (docs/pass-interface-v1.md). ssgi prepends this file, the
+// screen and hash helpers and the `Params` struct generated from the shader's TOML to the
+// user's module; the user writes `@compute @workgroup_size(8, 8) fn main(...)` and no
+// bindings of their own.
+
+// The camera. View space: right-handed, +Y up, looking down -Z, metres.
+struct InterfaceCamera {
+    // View -> wgpu clip space (NDC z in [0, 1]), and its inverse.
+    proj: mat4x4<f32>,
+    inv_proj: mat4x4<f32>,
+    // World -> view, and view -> world.
+    view: mat4x4<f32>,
+    inv_view: mat4x4<f32>,
+    // (width, height, 1 / width, 1 / height), pixels.
+    resolution: vec4<f32>,
+    // (near, far, p00, p11): the clip planes, metres, and proj's diagonal (the x and y scales
+    // that `to_pixel(screen(), v)` uses).
+    clip: vec4<f32>,
+}
+
+@group(0) @binding(0) var<uniform> camera: InterfaceCamera;
+// View-space position (xyz) and linear depth (w, metres; 0 where no surface is seen).
+@group(0) @binding(1) var gbuffer_position: texture_2d<u32>;
+// View-space shading normal (xyz).
+@group(0) @binding(2) var gbuffer_normal: texture_2d<u32>;
+// View-space geometric (face) normal (xyz).
+@group(0) @binding(3) var gbuffer_geonormal: texture_2d<u32>;
+// Linear RGB albedo (xyz).
+@group(0) @binding(4) var gbuffer_albedo: texture_2d<u32>;
+// The shader's own parameter block (declared in its TOML).
+@group(0) @binding(5) var<uniform> params: Params;
+// The output, one element per pixel, row-major from the top row: `f32` for AO (quantity
+// `ao`), `vec4<f32>` with w = 0 for light (`direct`, `onebounce`).
+@group(0) @binding(6) var<storage, read_write> output: array<OUTPUT_TYPE>;
+
+// The projection as the screen helpers take it: (p00, p11, width, height).
+fn screen() -> vec4<f32> {
+    return vec4<f32>(camera.clip.z, camera.clip.w, camera.resolution.x, camera.resolution.y);
+}
+
+// The G-buffer texel of `pixel`, as four f32.
+fn gbuffer(t: texture_2d<u32>, pixel: vec2<i32>) -> vec4<f32> {
+    return load_f32x4(t, pixel);
+}
+
+// Whether a surface is seen at `pixel` (inside the image, linear depth > 0).
+fn covered(pixel: vec2<i32>) -> bool {
+    let size = vec2<i32>(camera.resolution.xy);
+    if any(pixel < vec2<i32>(0)) || any(pixel >= size) {
+        return false;
+    }
+    return load_f32x4(gbuffer_position, pixel).w > 0.0;
+}
+
+// The output index of `pixel`.
+fn output_index(pixel: vec2<u32>) -> u32 {
+    return pixel.y * u32(camera.resolution.x) + pixel.x;
+}
+

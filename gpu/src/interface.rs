@@ -1,0 +1,477 @@
+//! The pass interface, version 1: how a user's WGSL estimator is composed, checked, bound and
+//! run (`docs/pass-interface-v1.md`).
+//!
+//! The user writes one compute entry point `main` with `@workgroup_size(8, 8)` and no bindings.
+//! ssgi prepends the screen and hash helpers, the `Params` struct generated from the shader's
+//! TOML and `shaders/interface/v1.wgsl` (the camera block, the G-buffer textures, `params` and
+//! `output`), compiles the whole with naga, and reports an error in the user's own file, line
+//! and column. It binds the reference's G-buffer (so a check measures the estimator on exactly
+//! the truth's surface points), fills `output` with a sentinel first, and counts afterwards the
+//! covered pixels never written, the uncovered ones written and the non-finite values.
+
+use ssgi_reference::camera::CameraMatrices;
+use ssgi_reference::gbuffer::GBuffer;
+use ssgi_reference::params::InterfaceCamera;
+
+use crate::compute::ComputePass;
+use crate::context::GpuContext;
+use crate::error::{GpuError, Result};
+use crate::gpu_gbuffer::{GpuGBuffer, texture_with};
+use crate::readback::read_buffer;
+use crate::{shaders, upload};
+
+/// The interface's version, stated in its docs and in every check's output.
+pub const VERSION: u32 = 1;
+
+/// The interface's bindings, which a user's shader must not declare itself.
+pub const BINDINGS: [&str; 7] = [
+    "camera",
+    "gbuffer_position",
+    "gbuffer_normal",
+    "gbuffer_geonormal",
+    "gbuffer_albedo",
+    "params",
+    "output",
+];
+
+/// What the shader writes per pixel.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OutputKind {
+    /// One `f32`: an accessibility (AO).
+    Scalar,
+    /// One `vec4<f32>`, w = 0: linear RGB radiance.
+    Rgb,
+}
+
+impl OutputKind {
+    fn wgsl(self) -> &'static str {
+        match self {
+            OutputKind::Scalar => "f32",
+            OutputKind::Rgb => "vec4<f32>",
+        }
+    }
+    fn components(self) -> usize {
+        match self {
+            OutputKind::Scalar => 1,
+            OutputKind::Rgb => 4,
+        }
+    }
+}
+
+/// The type of one member of the user's parameter block.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ParamType {
+    F32,
+    U32,
+    I32,
+}
+
+/// One member of the parameter block, with its value.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Param {
+    pub name: String,
+    pub ty: ParamType,
+    pub value: f64,
+}
+
+/// The user's parameter block: scalars, in the order they are declared (alphabetical, as the
+/// TOML table holds them), each 4 bytes.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ParamBlock {
+    pub params: Vec<Param>,
+}
+
+impl ParamBlock {
+    /// Read `[params] name = { type = "f32" | "u32" | "i32", default = … }` from TOML text;
+    /// errors name the member.
+    pub fn from_toml(text: &str) -> std::result::Result<ParamBlock, String> {
+        let table: toml::Table = text.parse().map_err(|e: toml::de::Error| e.to_string())?;
+        let mut params = Vec::new();
+        for key in table.keys() {
+            if key != "params" {
+                return Err(format!(
+                    "unknown table `{key}` (the file holds `[params]` only)"
+                ));
+            }
+        }
+        let Some(entries) = table.get("params") else {
+            return Ok(ParamBlock::default());
+        };
+        let toml::Value::Table(entries) = entries else {
+            return Err("`params` must be a table".into());
+        };
+        for (name, decl) in entries {
+            let what = |m: &str| format!("params.{name}: {m}");
+            if !is_identifier(name) || BINDINGS.contains(&name.as_str()) {
+                return Err(what("not a usable WGSL member name"));
+            }
+            let toml::Value::Table(decl) = decl else {
+                return Err(what("expected { type = \"f32\", default = 0.5 }"));
+            };
+            let ty = match decl.get("type").and_then(|t| t.as_str()) {
+                Some("f32") => ParamType::F32,
+                Some("u32") => ParamType::U32,
+                Some("i32") => ParamType::I32,
+                other => {
+                    return Err(what(&format!(
+                        "type must be f32, u32 or i32, got {other:?}"
+                    )));
+                }
+            };
+            let value = match decl.get("default") {
+                Some(toml::Value::Float(v)) => *v,
+                Some(toml::Value::Integer(v)) => *v as f64,
+                _ => return Err(what("needs a numeric default")),
+            };
+            for k in decl.keys() {
+                if k != "type" && k != "default" {
+                    return Err(what(&format!("unknown key `{k}` (known: type, default)")));
+                }
+            }
+            let mut p = Param {
+                name: name.clone(),
+                ty,
+                value: 0.0,
+            };
+            p.set(value).map_err(|e| what(&e))?;
+            params.push(p);
+        }
+        Ok(ParamBlock { params })
+    }
+
+    /// Set `name = text` (from `--set`), checked against the member's type.
+    pub fn set(&mut self, name: &str, text: &str) -> std::result::Result<(), String> {
+        let known = self
+            .params
+            .iter()
+            .map(|p| p.name.as_str())
+            .collect::<Vec<_>>()
+            .join(", ");
+        let p = self
+            .params
+            .iter_mut()
+            .find(|p| p.name == name)
+            .ok_or_else(|| {
+                format!("params.{name}: not in the shader's parameter block (it has: {known})")
+            })?;
+        let v: f64 = text
+            .trim()
+            .parse()
+            .map_err(|_| format!("params.{name}: cannot parse `{text}` as a number"))?;
+        p.set(v).map_err(|e| format!("params.{name}: {e}"))
+    }
+
+    /// The WGSL struct `Params` (a placeholder member when the block is empty).
+    pub fn wgsl(&self) -> String {
+        let mut s = String::from("struct Params {\n");
+        for p in &self.params {
+            let ty = match p.ty {
+                ParamType::F32 => "f32",
+                ParamType::U32 => "u32",
+                ParamType::I32 => "i32",
+            };
+            s += &format!("    {}: {ty},\n", p.name);
+        }
+        if self.params.is_empty() {
+            s += "    unused: u32,\n";
+        }
+        s + "}\n"
+    }
+
+    /// The block's bytes, padded to 16.
+    pub fn bytes(&self) -> Vec<u8> {
+        let mut out: Vec<u8> = Vec::new();
+        for p in &self.params {
+            let word = match p.ty {
+                ParamType::F32 => (p.value as f32).to_bits(),
+                ParamType::U32 => p.value as u32,
+                ParamType::I32 => (p.value as i32) as u32,
+            };
+            out.extend(word.to_le_bytes());
+        }
+        out.resize(out.len().div_ceil(16).max(1) * 16, 0);
+        out
+    }
+}
+
+impl Param {
+    fn set(&mut self, v: f64) -> std::result::Result<(), String> {
+        let ok = match self.ty {
+            ParamType::F32 => v.is_finite(),
+            ParamType::U32 => v.fract() == 0.0 && (0.0..=u32::MAX as f64).contains(&v),
+            ParamType::I32 => v.fract() == 0.0 && (i32::MIN as f64..=i32::MAX as f64).contains(&v),
+        };
+        if !ok {
+            return Err(format!("{v} is not a valid {:?}", self.ty));
+        }
+        self.value = v;
+        Ok(())
+    }
+}
+
+fn is_identifier(s: &str) -> bool {
+    let mut c = s.chars();
+    c.next()
+        .is_some_and(|f| f.is_ascii_alphabetic() || f == '_')
+        && c.all(|ch| ch.is_ascii_alphanumeric() || ch == '_')
+}
+
+/// A user's shader: where it came from (for messages), its WGSL and its parameter block.
+#[derive(Clone, Debug)]
+pub struct UserShader {
+    pub path: String,
+    pub source: String,
+    pub params: ParamBlock,
+    pub output: OutputKind,
+}
+
+/// The prelude ssgi puts before the user's source.
+pub fn prelude(params: &ParamBlock, output: OutputKind) -> String {
+    let v1 = include_str!("../shaders/interface/v1.wgsl").replace("OUTPUT_TYPE", output.wgsl());
+    [
+        shaders::SCREEN,
+        shaders::HASH,
+        "\n",
+        &params.wgsl(),
+        &v1,
+        "\n// ---- the user's shader ----\n",
+    ]
+    .concat()
+}
+
+/// A (line, column) of the composed module as the user's: `None` inside the prelude.
+fn user_position(prelude_lines: u32, line: u32, column: u32) -> Option<(u32, u32)> {
+    (line > prelude_lines).then(|| (line - prelude_lines, column))
+}
+
+/// A compiled user pass.
+pub struct InterfacePass {
+    pass: ComputePass,
+    shader: UserShader,
+}
+
+/// What a run of a user's pass wrote, and what it did wrong.
+#[derive(Clone, Debug)]
+pub struct InterfaceRun {
+    /// Per pixel: the value (AO) or the RGB (light); 0 where never written or uncovered.
+    pub values: Vec<[f32; 3]>,
+    /// Covered pixels the shader never wrote.
+    pub unwritten: usize,
+    /// Uncovered pixels it wrote (their values are ignored).
+    pub written_uncovered: usize,
+    /// Covered pixels whose value is NaN or infinite.
+    pub non_finite: usize,
+    /// The pass's wall time, ms.
+    pub ms: f64,
+}
+
+/// The bit pattern `output` holds before the pass: a NaN no arithmetic produces (a signalling
+/// NaN with a payload), so that a pixel still holding it was never written.
+const SENTINEL: u32 = 0x7fa5_5a5a;
+
+impl InterfacePass {
+    /// Compose, check against the interface and compile `shader`. Every error names the
+    /// user's file, and a compile error its line and column.
+    pub fn new(ctx: &GpuContext, shader: UserShader) -> Result<InterfacePass> {
+        let fail_at = |at: Option<(u32, u32)>, message: String| GpuError::Shader {
+            path: shader.path.clone(),
+            at,
+            message,
+        };
+        let fail = |message: String| fail_at(None, message);
+        for (k, line) in shader.source.lines().enumerate() {
+            let code = line.split("//").next().unwrap_or("");
+            if code.contains("@binding") || code.contains("@group") {
+                let column = code.find('@').unwrap_or(0) as u32 + 1;
+                return Err(fail_at(
+                    Some((k as u32 + 1, column)),
+                    format!(
+                        "declares a binding; the interface binds everything itself ({}), so a \
+                         pass declares none (its own values go in `params`, see \
+                         docs/pass-interface-v1.md)",
+                        BINDINGS.join(", ")
+                    ),
+                ));
+            }
+        }
+        let prelude = prelude(&shader.params, shader.output);
+        let prelude_lines = prelude.matches('\n').count() as u32;
+        let source = format!("{prelude}{}", shader.source);
+        // An error at (line, column) of the composed module, placed in the user's file.
+        let located = |line: u32, column: u32, message: String| match user_position(
+            prelude_lines,
+            line,
+            column,
+        ) {
+            Some(at) => fail_at(Some(at), message),
+            None => fail(format!(
+                "(in the interface's prelude, line {line}) {message}"
+            )),
+        };
+        let module = match naga::front::wgsl::parse_str(&source) {
+            Ok(m) => m,
+            Err(e) => {
+                let detail = e
+                    .labels()
+                    .next()
+                    .map(|(_, l)| format!(" ({l})"))
+                    .unwrap_or_default();
+                let message = format!("{}{detail}", e.message());
+                return Err(match e.location(&source) {
+                    Some(loc) => located(loc.line_number, loc.line_position, message),
+                    None => fail(message),
+                });
+            }
+        };
+        let info = naga::valid::Validator::new(
+            naga::valid::ValidationFlags::all(),
+            naga::valid::Capabilities::empty(),
+        )
+        .validate(&module)
+        .map_err(|e| {
+            let cause = std::error::Error::source(e.as_inner())
+                .map(|c| format!(": {c}"))
+                .unwrap_or_default();
+            let message = format!("{}{cause}", e.as_inner());
+            match e.spans().next() {
+                Some((span, label)) => {
+                    let loc = span.location(&source);
+                    located(
+                        loc.line_number,
+                        loc.line_position,
+                        format!("{message} ({label})"),
+                    )
+                }
+                None => fail(message),
+            }
+        })?;
+        let Some(index) = module.entry_points.iter().position(|e| e.name == "main") else {
+            return Err(fail("no entry point `main` (the interface runs `@compute @workgroup_size(8, 8) fn main(@builtin(global_invocation_id) id: vec3<u32>)`)".into()));
+        };
+        let ep = &module.entry_points[index];
+        if ep.stage != naga::ShaderStage::Compute || ep.workgroup_size != [8, 8, 1] {
+            return Err(fail(format!(
+                "`main` must be `@compute @workgroup_size(8, 8)` (ssgi dispatches one thread per \
+                 pixel in 8×8 groups); found {:?} with workgroup size {:?}",
+                ep.stage, ep.workgroup_size
+            )));
+        }
+        let uses = info.get_entry_point(index);
+        let writes_output = module.global_variables.iter().any(|(h, v)| {
+            v.name.as_deref() == Some("output") && uses[h].contains(naga::valid::GlobalUse::WRITE)
+        });
+        if !writes_output {
+            return Err(fail(format!(
+                "`main` never writes `output` (the interface's result: one {} per pixel, \
+                 `output[output_index(id.xy)] = …`)",
+                shader.output.wgsl()
+            )));
+        }
+        let pass = ComputePass::new(ctx, "user_pass", source).map_err(|e| fail(e.to_string()))?;
+        Ok(InterfacePass { pass, shader })
+    }
+
+    pub fn shader(&self) -> &UserShader {
+        &self.shader
+    }
+
+    /// Run on the reference's G-buffer `g` seen through `cam`.
+    pub fn run(&self, ctx: &GpuContext, g: &GBuffer, cam: &CameraMatrices) -> Result<InterfaceRun> {
+        let gb = GpuGBuffer::upload(ctx, g);
+        let geo: Vec<u32> = g
+            .geo_normal
+            .iter()
+            .flat_map(|n| [n.x, n.y, n.z, 0.0].map(f32::to_bits))
+            .collect();
+        let geonormal = texture_with(ctx, "interface_geonormal", g.width, g.height, &geo);
+        let camera = upload::uniform(ctx, "interface_camera", &InterfaceCamera::new(cam));
+        let params = {
+            use wgpu::util::DeviceExt;
+            ctx.device
+                .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("interface_params"),
+                    contents: &self.shader.params.bytes(),
+                    usage: wgpu::BufferUsages::UNIFORM,
+                })
+        };
+        let n = g.len();
+        let comps = self.shader.output.components();
+        let output = upload::storage(ctx, "interface_output", &vec![SENTINEL; n * comps]);
+        let ms = self
+            .pass
+            .bind()
+            .buffer("camera", &camera)
+            .gbuffer(&gb)
+            .texture("gbuffer_geonormal", &geonormal)
+            .buffer("params", &params)
+            .buffer("output", &output)
+            .dispatch(ctx, g.width, g.height, None)?;
+        let words: Vec<u32> = read_buffer(ctx, &output, n * comps)?;
+        let mut run = InterfaceRun {
+            values: vec![[0.0; 3]; n],
+            unwritten: 0,
+            written_uncovered: 0,
+            non_finite: 0,
+            ms,
+        };
+        for k in 0..n {
+            let w = &words[k * comps..(k + 1) * comps];
+            let written = w.iter().any(|&b| b != SENTINEL);
+            if !g.covered(k) {
+                run.written_uncovered += usize::from(written);
+                continue;
+            }
+            if !written {
+                run.unwritten += 1;
+                continue;
+            }
+            let f = |i: usize| f32::from_bits(w[i.min(comps - 1)]);
+            let v = [f(0), f(1), f(2)];
+            if v.iter().any(|x| !x.is_finite()) {
+                run.non_finite += 1;
+                continue;
+            }
+            run.values[k] = v;
+        }
+        Ok(run)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_parameter_block_is_read_packed_and_set() {
+        let mut b = ParamBlock::from_toml(
+            "[params]\nradius = { type = \"f32\", default = 0.5 }\nsamples = { type = \"u32\", default = 16 }\n",
+        )
+        .unwrap();
+        assert_eq!(
+            b.wgsl(),
+            "struct Params {\n    radius: f32,\n    samples: u32,\n}\n"
+        );
+        assert_eq!(&b.bytes()[..8], &[0, 0, 0, 63, 16, 0, 0, 0]);
+        assert_eq!(b.bytes().len(), 16);
+        b.set("samples", "32").unwrap();
+        assert_eq!(b.params[1].value, 32.0);
+        assert!(
+            b.set("samples", "1.5")
+                .unwrap_err()
+                .contains("not a valid U32")
+        );
+        assert!(
+            b.set("radus", "1")
+                .unwrap_err()
+                .contains("it has: radius, samples")
+        );
+        let bad = ParamBlock::from_toml("[params]\nr = { type = \"f64\", default = 1 }\n");
+        assert!(
+            bad.unwrap_err()
+                .contains("params.r: type must be f32, u32 or i32")
+        );
+        let bad = ParamBlock::from_toml("[params]\noutput = { type = \"f32\", default = 1 }\n");
+        assert!(bad.unwrap_err().contains("not a usable WGSL member name"));
+        assert_eq!(ParamBlock::from_toml("").unwrap().bytes().len(), 16);
+    }
+}

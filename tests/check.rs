@@ -1,0 +1,306 @@
+//! `ssgi check` as a user runs it: the documented example shader, copied out of
+//! docs/pass-interface-v1.md, is within its tolerance of the truth; the example shaders of
+//! examples/shaders/ are judged right and wrong as they are; an image from elsewhere is
+//! measured; bad shaders get errors naming their file and line, and broken outputs are counted.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use common::tmp_dir;
+
+fn ssgi(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_ssgi"))
+        .args(args)
+        .output()
+        .expect("run ssgi")
+}
+
+/// `ssgi check --json` on `shader` over `scenes` (96², AO within 0.5 m, 128 rays per pixel);
+/// the per-scene figures, or the stderr of a failure.
+fn check(shader: &Path, scenes: &[&str], extra: &[&str]) -> Result<serde_json::Value, String> {
+    let mut args = vec![
+        "check",
+        "--shader",
+        shader.to_str().unwrap(),
+        "--quantity",
+        "ao",
+        "--radius",
+        "0.5",
+        "--spp",
+        "128",
+        "--width",
+        "96",
+        "--height",
+        "96",
+        "--json",
+    ];
+    for s in scenes {
+        args.extend(["--scene", s]);
+    }
+    args.extend(extra);
+    let o = ssgi(&args);
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert!(!err.contains("panicked"), "{err}");
+    if o.status.success() {
+        Ok(serde_json::from_slice(&o.stdout).expect("JSON on stdout"))
+    } else {
+        Err(err)
+    }
+}
+
+fn figure(v: &serde_json::Value, scene: usize, key: &str) -> f64 {
+    v["scenes"][scene][key].as_f64().unwrap()
+}
+
+fn examples() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/shaders")
+}
+
+/// The ```wgsl and ```toml blocks of the interface's docs, written as my_ao.wgsl and my_ao.toml.
+fn documented_example(dir: &Path) -> PathBuf {
+    let doc = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/pass-interface-v1.md"),
+    )
+    .unwrap();
+    let block = |lang: &str| {
+        let start = doc.find(&format!("```{lang}\n")).unwrap() + lang.len() + 4;
+        doc[start..start + doc[start..].find("```").unwrap()].to_string()
+    };
+    std::fs::write(dir.join("my_ao.wgsl"), block("wgsl")).unwrap();
+    std::fs::write(dir.join("my_ao.toml"), block("toml")).unwrap();
+    dir.join("my_ao.wgsl")
+}
+
+#[test]
+fn the_documented_example_is_within_its_tolerance() {
+    let dir = tmp_dir("check_doc_example");
+    let shader = documented_example(&dir);
+    let out = dir.join("out");
+    let v = check(
+        &shader,
+        &["plane", "corner"],
+        &["--max-rmse", "0.08", "--out", out.to_str().unwrap()],
+    )
+    .unwrap();
+    assert_eq!(v["interface_version"], 1);
+    // Measured (lavapipe and llvmpipe): plane exactly 1 everywhere (RMSE 0), corner RMSE 0.055
+    // with the truth's noise removed, bias +0.010 (screen space misses nothing here but
+    // samples the corner's walls coarsely with 16 directions).
+    assert!(figure(&v, 0, "rmse") < 1e-6, "{v}");
+    let corner = figure(&v, 1, "rmse_noise_removed");
+    assert!(corner > 0.01 && corner < 0.08, "{v}");
+    for f in [
+        "plane-tested.exr",
+        "plane-truth.png",
+        "corner-error.png",
+        "check.json",
+    ] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    // Its parameter block is the TOML's, and --set reaches it.
+    assert_eq!(v["params"][0][0], "directions");
+    let fewer = check(&shader, &["corner"], &["--set", "directions=4"]).unwrap();
+    assert_eq!(fewer["params"][0][1], 4.0);
+    assert!(
+        figure(&fewer, 0, "rmse") > figure(&v, 1, "rmse"),
+        "fewer directions, more noise"
+    );
+}
+
+#[test]
+fn example_shaders_are_judged_right_and_wrong() {
+    let good = examples().join("marched_ao.wgsl");
+    let v = check(&good, &["plane", "corner"], &["--max-rmse", "0.06"]).unwrap();
+    // Measured: plane 0, corner 0.042 (noise removed).
+    assert!(
+        figure(&v, 0, "rmse") < 1e-6 && figure(&v, 1, "rmse_noise_removed") < 0.06,
+        "{v}"
+    );
+    // The y-flipped projection reads the mirrored rows: measured RMSE 0.23 on the plane and
+    // 0.37 in the corner, bias −0.08 and −0.25. The gate at 0.1 names both scenes.
+    let flipped = examples().join("marched_ao_yflip.wgsl");
+    let e = check(&flipped, &["plane", "corner"], &["--max-rmse", "0.1"]).unwrap_err();
+    assert!(
+        e.contains("--max-rmse 0.1 exceeded: plane: RMSE 0.2") && e.contains("corner: RMSE 0.3"),
+        "{e}"
+    );
+}
+
+#[test]
+fn an_image_from_elsewhere_is_measured() {
+    let dir = tmp_dir("check_image");
+    let img = dir.join("gtao.exr");
+    let o = ssgi(&[
+        "render",
+        "--scene",
+        "corner",
+        "--width",
+        "64",
+        "--height",
+        "64",
+        "--technique",
+        "gtao",
+        "--out",
+        img.to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
+    let base = [
+        "check",
+        "--image",
+        img.to_str().unwrap(),
+        "--scene",
+        "corner",
+        "--quantity",
+    ];
+    let o = ssgi(
+        &[
+            &base[..],
+            &["ao", "--radius", "0.5", "--spp", "64", "--width", "64"],
+        ]
+        .concat(),
+    );
+    assert!(
+        !o.status.success(),
+        "a height left at the scene's 256 must be refused"
+    );
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("the image is 64×64, the scene renders 64×256"),
+        "{err}"
+    );
+    let o = ssgi(
+        &[
+            &base[..],
+            &[
+                "ao", "--radius", "0.5", "--spp", "64", "--width", "64", "--height", "64", "--json",
+            ],
+        ]
+        .concat(),
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    // GTAO against its own definition's truth (cosine, no falloff): measured 0.026.
+    assert!(figure(&v, 0, "rmse_noise_removed") < 0.05, "{v}");
+    assert!(v["scenes"][0]["gpu_ms"].is_null());
+    // A light quantity wants R, G, B.
+    let o = ssgi(&[&base[..], &["direct", "--width", "64", "--height", "64"]].concat());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("needs `R`, `G` and `B` channels"));
+    // The view an engine needs, beside the G-buffer.
+    let g = dir.join("view.exr");
+    let o = ssgi(&["gbuffer", "--scene", "corner", "--out", g.to_str().unwrap()]);
+    assert!(o.status.success());
+    let cam: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("view.camera.json")).unwrap())
+            .unwrap();
+    assert_eq!(cam["width"], 256);
+    assert_eq!(cam["view"].as_array().unwrap().len(), 16);
+    assert!(
+        cam["conventions"]
+            .as_str()
+            .unwrap()
+            .contains("NDC z in [0, 1]")
+    );
+}
+
+/// Write `name.wgsl` with `body` into `dir`.
+fn shader(dir: &Path, name: &str, body: &str) -> PathBuf {
+    let p = dir.join(format!("{name}.wgsl"));
+    std::fs::write(&p, body).unwrap();
+    p
+}
+
+const HEAD: &str =
+    "@compute @workgroup_size(8, 8)\nfn main(@builtin(global_invocation_id) id: vec3<u32>) {\n";
+
+#[test]
+fn bad_shaders_get_errors_naming_their_line() {
+    let dir = tmp_dir("check_bad");
+    let fails = |name: &str, body: &str, needle: &str| {
+        let p = shader(&dir, name, body);
+        let e = check(&p, &["plane"], &[]).unwrap_err();
+        let at = p.display().to_string();
+        assert!(
+            e.contains(&at) && e.contains(needle),
+            "{name}: expected `{needle}` in: {e}"
+        );
+    };
+    // A syntax error and a type error, at the user's own line and column (not the prelude's).
+    fails("syntax", &format!("{HEAD}    let x = ;\n}}\n"), "syntax.wgsl:3:13: ");
+    fails(
+        "types",
+        &format!("{HEAD}    let x: u32 = 1.5;\n    output[0] = 1.0;\n}}\n"),
+        "types.wgsl:3:9: the type of `x` is expected to be `u32`",
+    );
+    fails(
+        "binding",
+        &format!("@group(0) @binding(7) var<uniform> mine: vec4<f32>;\n{HEAD}}}\n"),
+        "binding.wgsl:1:1: declares a binding; the interface binds everything itself",
+    );
+    fails("no_main", "fn helper() {}\n", "no entry point `main`");
+    fails(
+        "workgroup",
+        "@compute @workgroup_size(16, 16)\nfn main(@builtin(global_invocation_id) id: vec3<u32>) {\n    output[0] = 1.0;\n}\n",
+        "must be `@compute @workgroup_size(8, 8)`",
+    );
+    fails(
+        "no_output",
+        &format!("{HEAD}    let x = 1.0;\n}}\n"),
+        "never writes `output`",
+    );
+    // A parameter the block does not have, and a missing file.
+    let ok = shader(
+        &dir,
+        "fine",
+        &format!("{HEAD}    output[output_index(id.xy)] = 1.0;\n}}\n"),
+    );
+    let e = check(&ok, &["plane"], &["--set", "radius=1"]).unwrap_err();
+    assert!(
+        e.contains("params.radius: not in the shader's parameter block"),
+        "{e}"
+    );
+    let e = check(&dir.join("absent.wgsl"), &["plane"], &[]).unwrap_err();
+    assert!(e.contains("absent.wgsl"), "{e}");
+}
+
+#[test]
+fn broken_outputs_are_counted_and_fail_the_gate() {
+    let dir = tmp_dir("check_broken");
+    // NaN everywhere: every covered pixel counted; the gate fails on it.
+    let nan = shader(
+        &dir,
+        "nan",
+        &format!(
+            "{HEAD}    let zero = f32(id.x) * 0.0;\n    output[output_index(id.xy)] = zero / zero;\n}}\n"
+        ),
+    );
+    let v = check(&nan, &["plane"], &[]).unwrap();
+    assert_eq!(figure(&v, 0, "non_finite"), 96.0 * 96.0, "{v}");
+    let e = check(&nan, &["plane"], &["--max-rmse", "1"]).unwrap_err();
+    assert!(
+        e.contains("9216 covered pixels unwritten or not finite"),
+        "{e}"
+    );
+    // The left half only: the right half's covered pixels are unwritten.
+    let half = shader(
+        &dir,
+        "half",
+        &format!(
+            "{HEAD}    if id.x < 48u && id.y < 96u {{\n        output[output_index(id.xy)] = 1.0;\n    }}\n}}\n"
+        ),
+    );
+    let v = check(&half, &["plane"], &[]).unwrap();
+    assert_eq!(figure(&v, 0, "unwritten"), 48.0 * 96.0, "{v}");
+    // Writing where no surface is seen is counted (and ignored): the slab shows some sky.
+    let all = shader(
+        &dir,
+        "all",
+        &format!(
+            "{HEAD}    if id.x < 96u && id.y < 96u {{\n        output[output_index(id.xy)] = 1.0;\n    }}\n}}\n"
+        ),
+    );
+    let v = check(&all, &["slab"], &[]).unwrap();
+    assert!(figure(&v, 0, "written_uncovered") > 0.0, "{v}");
+    assert_eq!(figure(&v, 0, "unwritten"), 0.0);
+}

@@ -1,0 +1,342 @@
+//! Checking a user's shader, or an image from their engine, against the ray-traced truth: the
+//! library behind `ssgi check`, for a user's own `cargo test` as much as for the command.
+//!
+//! ```no_run
+//! use ssgi_tools::check::{Checker, Definition, Quantity, load_shader};
+//! use ssgi_reference::scene::Scene;
+//!
+//! let definition = Definition::ao(0.5, 256); // cosine-weighted, no falloff, R = 0.5 m
+//! let shader = load_shader("my_ao.wgsl".as_ref(), definition.output(), &[])?;
+//! let checker = Checker::new(shader)?;
+//! let scene = Scene::load("scenes/corner.toml".as_ref())?.with_resolution(128, 128)?;
+//! let result = checker.scene(&scene, &definition)?;
+//! assert!(result.figures.rmse_noise_removed.unwrap() < 0.06, "{:?}", result.figures);
+//! # Ok::<(), anyhow::Error>(())
+//! ```
+
+use std::path::Path;
+
+use anyhow::{Context, Result, bail};
+use serde::Serialize;
+use ssgi_gpu::GpuContext;
+use ssgi_gpu::interface::{InterfacePass, InterfaceRun};
+pub use ssgi_gpu::interface::{OutputKind, ParamBlock, UserShader, VERSION};
+use ssgi_reference::ao::AoImage;
+use ssgi_reference::bvh::Tracer;
+use ssgi_reference::gbuffer::GBuffer;
+use ssgi_reference::image::png::Rgb8;
+use ssgi_reference::image::{ColorImage, Image};
+use ssgi_reference::metrics::{compare, signed_error};
+use ssgi_reference::scene::Scene;
+use ssgi_reference::truth::ao::{AoFalloff, AoTruthSettings, AoWeight, ao_truth};
+use ssgi_reference::truth::bounce::{Visibility, bounce_truth};
+use ssgi_reference::truth::direct::{DirectSources, direct_truth};
+
+pub use crate::cli::Quantity;
+
+/// What is checked: the quantity and the truth's settings (radius, weighting, falloff, rays).
+#[derive(Clone, Copy, Debug)]
+pub struct Definition {
+    pub quantity: Quantity,
+    pub truth: AoTruthSettings,
+}
+
+impl Definition {
+    /// Cosine-weighted accessibility without falloff within `radius` metres, `spp` rays.
+    pub fn ao(radius: f32, spp: u32) -> Definition {
+        Definition {
+            quantity: Quantity::Ao,
+            truth: AoTruthSettings {
+                spp,
+                seed: 0,
+                radius,
+                weight: AoWeight::Cosine,
+                falloff: AoFalloff::None,
+            },
+        }
+    }
+
+    /// What a shader of this quantity writes.
+    pub fn output(&self) -> OutputKind {
+        match self.quantity {
+            Quantity::Ao => OutputKind::Scalar,
+            Quantity::Direct | Quantity::Onebounce | Quantity::OnebounceNovis => OutputKind::Rgb,
+        }
+    }
+
+    /// The truth's definition, in words.
+    pub fn name(&self) -> String {
+        let s = &self.truth;
+        match self.quantity {
+            Quantity::Ao => format!(
+                "ao ({} weight, {} falloff, R = {} m)",
+                format!("{:?}", s.weight).to_lowercase(),
+                format!("{:?}", s.falloff).to_lowercase(),
+                s.radius
+            ),
+            Quantity::Direct => "direct (lights exact, environment with every occluder)".into(),
+            Quantity::Onebounce => "onebounce (one diffuse bounce, full visibility)".into(),
+            Quantity::OnebounceNovis => {
+                "onebounce-novis (no visibility between bounce and receiver)".into()
+            }
+        }
+    }
+
+    /// The truth at the G-buffer `g` of `scene`.
+    pub fn truth(&self, scene: &Scene, g: &GBuffer) -> Result<Image> {
+        self.truth.validate().context("ground-truth settings")?;
+        let cam = scene.matrices()?;
+        let tracer = Tracer::build(&scene.mesh);
+        let (s, none) = (&self.truth, &|_| {});
+        Ok(match self.quantity {
+            Quantity::Ao => ao_truth(&tracer, g, &cam, s, none)?.to_image(),
+            Quantity::Direct => {
+                direct_truth(scene, &tracer, g, &cam, s, DirectSources::All, none)?.to_image()
+            }
+            Quantity::Onebounce => {
+                bounce_truth(scene, &tracer, g, &cam, s, Visibility::Full, none)?.to_image()
+            }
+            Quantity::OnebounceNovis => {
+                bounce_truth(scene, &tracer, g, &cam, s, Visibility::None, none)?.to_image()
+            }
+        })
+    }
+}
+
+/// The figures of one scene.
+#[derive(Clone, Debug, Serialize)]
+pub struct Figures {
+    pub scene: String,
+    pub width: u32,
+    pub height: u32,
+    /// Covered pixels compared.
+    pub pixels: usize,
+    pub rmse: f64,
+    /// √max(0, MSE − the truth's mean variance): the shader's own error.
+    pub rmse_noise_removed: Option<f64>,
+    pub bias: f64,
+    pub ssim: f64,
+    pub flip: f64,
+    /// Covered pixels the shader never wrote (compared as 0).
+    pub unwritten: usize,
+    /// Covered pixels it wrote NaN or ±∞ to (compared as 0).
+    pub non_finite: usize,
+    /// Uncovered pixels it wrote (ignored).
+    pub written_uncovered: usize,
+    /// The pass's wall time, ms (`None` for an image).
+    pub gpu_ms: Option<f64>,
+}
+
+impl Figures {
+    /// The RMSE a gate compares: with the truth's noise removed where the truth has a variance.
+    pub fn gated_rmse(&self) -> f64 {
+        self.rmse_noise_removed.unwrap_or(self.rmse)
+    }
+}
+
+/// One scene's result: the figures and the images they come from.
+pub struct SceneResult {
+    pub figures: Figures,
+    pub tested: Image,
+    pub tested_preview: Rgb8,
+    pub truth: Image,
+    /// Signed error (tested − truth), ±0.5 full scale.
+    pub heatmap: Rgb8,
+}
+
+/// A user's shader from its file: the WGSL, and its parameter block from the TOML file of the
+/// same name beside it (if any), then `sets` (`name=value`).
+pub fn load_shader(path: &Path, output: OutputKind, sets: &[String]) -> Result<UserShader> {
+    let source =
+        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    let toml_path = path.with_extension("toml");
+    let mut params = if toml_path.is_file() {
+        let text = std::fs::read_to_string(&toml_path)
+            .with_context(|| format!("reading {}", toml_path.display()))?;
+        ParamBlock::from_toml(&text).map_err(|e| anyhow::anyhow!("{}: {e}", toml_path.display()))?
+    } else {
+        ParamBlock::default()
+    };
+    for set in sets {
+        let (k, v) = set
+            .split_once('=')
+            .ok_or_else(|| anyhow::anyhow!("--set {set}: expected name=value"))?;
+        let k = k.trim();
+        let k = k.strip_prefix("params.").unwrap_or(k);
+        params
+            .set(k, v)
+            .map_err(|e| anyhow::anyhow!("--set {set}: {e}"))?;
+    }
+    Ok(UserShader {
+        path: path.display().to_string(),
+        source,
+        params,
+        output,
+    })
+}
+
+/// A compiled user shader on the default adapter.
+pub struct Checker {
+    ctx: GpuContext,
+    pass: InterfacePass,
+}
+
+impl Checker {
+    pub fn new(shader: UserShader) -> Result<Checker> {
+        let ctx = GpuContext::new()?;
+        let pass = InterfacePass::new(&ctx, shader)?;
+        Ok(Checker { ctx, pass })
+    }
+
+    /// The adapter it runs on.
+    pub fn adapter(&self) -> String {
+        self.ctx.description.to_string()
+    }
+
+    /// Run the shader on `scene`'s G-buffer (the reference's, the truth's own surface points)
+    /// and measure it against the truth of `definition`.
+    pub fn scene(&self, scene: &Scene, definition: &Definition) -> Result<SceneResult> {
+        let output = self.pass.shader().output;
+        if output != definition.output() {
+            bail!(
+                "the shader was composed for {output:?} output, the definition wants {:?}",
+                definition.output()
+            );
+        }
+        let cam = scene.matrices()?;
+        let g = GBuffer::rasterize(&scene.mesh, &cam);
+        let run = self.pass.run(&self.ctx, &g, &cam)?;
+        let (tested, preview) = shader_image(&run, &g, output);
+        let mut result = measure(scene, &g, definition, tested, preview)?;
+        result.figures.unwritten = run.unwritten;
+        result.figures.non_finite = run.non_finite;
+        result.figures.written_uncovered = run.written_uncovered;
+        result.figures.gpu_ms = Some(run.ms);
+        Ok(result)
+    }
+}
+
+/// An image rendered elsewhere (an engine's), measured against the truth of `definition` on
+/// `scene`: `Y` (AO) or `R`, `G`, `B` (light), and the coverage `A` if it has one (else the
+/// scene's); its resolution must be the scene's.
+pub fn check_image(image: &Image, scene: &Scene, definition: &Definition) -> Result<SceneResult> {
+    let cam = scene.matrices()?;
+    if (image.width, image.height) != (cam.width, cam.height) {
+        bail!(
+            "the image is {}×{}, the scene renders {}×{} (use --width/--height, or render at the \
+             scene's resolution)",
+            image.width,
+            image.height,
+            cam.width,
+            cam.height
+        );
+    }
+    let g = GBuffer::rasterize(&scene.mesh, &cam);
+    let coverage: Vec<bool> = match image.f32_channel("A") {
+        Some(a) => a
+            .iter()
+            .zip(g.coverage())
+            .map(|(&a, c)| a > 0.5 && c)
+            .collect(),
+        None => g.coverage(),
+    };
+    let wanted = definition.output();
+    let tested = match wanted {
+        OutputKind::Scalar => {
+            let y = image
+                .f32_channel("Y")
+                .ok_or_else(|| anyhow::anyhow!("an AO image needs a `Y` channel"))?;
+            AoImage {
+                width: image.width,
+                height: image.height,
+                value: y.to_vec(),
+                coverage,
+            }
+            .to_image()
+        }
+        OutputKind::Rgb => {
+            let ch = |n: &str| {
+                image
+                    .f32_channel(n)
+                    .ok_or_else(|| anyhow::anyhow!("a light image needs `R`, `G` and `B` channels"))
+            };
+            let (r, gr, b) = (ch("R")?, ch("G")?, ch("B")?);
+            ColorImage {
+                width: image.width,
+                height: image.height,
+                value: (0..r.len())
+                    .map(|k| glam::Vec3::new(r[k], gr[k], b[k]))
+                    .collect(),
+                coverage,
+            }
+            .to_image()
+        }
+    };
+    let preview = Rgb8::preview(&tested).ok_or_else(|| anyhow::anyhow!("nothing to show"))?;
+    measure(scene, &g, definition, tested, preview)
+}
+
+/// The comparison of `tested` with the truth at `g`.
+fn measure(
+    scene: &Scene,
+    g: &GBuffer,
+    definition: &Definition,
+    tested: Image,
+    tested_preview: Rgb8,
+) -> Result<SceneResult> {
+    let truth = definition.truth(scene, g)?;
+    let c = compare(&truth, &tested)?;
+    let (err, mask) = signed_error(&truth, &tested)?;
+    Ok(SceneResult {
+        figures: Figures {
+            scene: scene.name.clone(),
+            width: g.width,
+            height: g.height,
+            pixels: c.pixels,
+            rmse: c.rmse,
+            rmse_noise_removed: c.rmse_noise_corrected,
+            bias: c.bias,
+            ssim: c.ssim,
+            flip: c.flip,
+            unwritten: 0,
+            non_finite: 0,
+            written_uncovered: 0,
+            gpu_ms: None,
+        },
+        heatmap: Rgb8::signed(g.width, g.height, &mask, &err, 0.5),
+        tested,
+        tested_preview,
+        truth,
+    })
+}
+
+/// The shader's output as an image of the quantity.
+fn shader_image(run: &InterfaceRun, g: &GBuffer, output: OutputKind) -> (Image, Rgb8) {
+    let coverage = g.coverage();
+    match output {
+        OutputKind::Scalar => {
+            let a = AoImage {
+                width: g.width,
+                height: g.height,
+                value: run.values.iter().map(|v| v[0]).collect(),
+                coverage,
+            };
+            let preview = Rgb8::scalar(a.width, a.height, &a.coverage, &a.value);
+            (a.to_image(), preview)
+        }
+        OutputKind::Rgb => {
+            let c = ColorImage {
+                width: g.width,
+                height: g.height,
+                value: run
+                    .values
+                    .iter()
+                    .map(|v| glam::Vec3::from_array(*v))
+                    .collect(),
+                coverage,
+            };
+            let preview = Rgb8::color(c.width, c.height, &c.coverage, &c.value);
+            (c.to_image(), preview)
+        }
+    }
+}
