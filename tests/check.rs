@@ -227,7 +227,11 @@ fn bad_shaders_get_errors_naming_their_line() {
         );
     };
     // A syntax error and a type error, at the user's own line and column (not the prelude's).
-    fails("syntax", &format!("{HEAD}    let x = ;\n}}\n"), "syntax.wgsl:3:13: ");
+    fails(
+        "syntax",
+        &format!("{HEAD}    let x = ;\n}}\n"),
+        "syntax.wgsl:3:13: ",
+    );
     fails(
         "types",
         &format!("{HEAD}    let x: u32 = 1.5;\n    output[0] = 1.0;\n}}\n"),
@@ -303,4 +307,92 @@ fn broken_outputs_are_counted_and_fail_the_gate() {
     let v = check(&all, &["slab"], &[]).unwrap();
     assert!(figure(&v, 0, "written_uncovered") > 0.0, "{v}");
     assert_eq!(figure(&v, 0, "unwritten"), 0.0);
+}
+
+#[test]
+fn the_builtin_gtao_runs_as_a_users_shader() {
+    use ssgi::gpu::GpuContext;
+    use ssgi::gpu::ao::gtao::{GtaoPass, params};
+    use ssgi::gpu::compute::Run;
+    use ssgi::gpu::gpu_gbuffer::GpuGBuffer;
+    use ssgi::gpu::interface::{InterfacePass, OutputKind, UserShader};
+    use ssgi::reference::ao::gtao::GtaoSettings;
+    use ssgi::reference::gbuffer::GBuffer;
+
+    // The file on disk, composed as a user's shader (its gtao.toml read as theirs), gives the
+    // same bits as the technique's own GPU pass on the same (the reference's) G-buffer.
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("gpu/shaders/ao/gtao.wgsl");
+    let scene = common::shipped("corner", 96, 96);
+    let cam = scene.matrices().unwrap();
+    let g = GBuffer::rasterize(&scene.mesh, &cam);
+    let ctx = GpuContext::new().unwrap_or_else(|e| panic!("needs an adapter: {e}"));
+    let s = GtaoSettings::default();
+    let user = InterfacePass::new(
+        &ctx,
+        UserShader {
+            path: path.display().to_string(),
+            source: std::fs::read_to_string(&path).unwrap(),
+            params: params(&s),
+            output: OutputKind::Scalar,
+        },
+    )
+    .unwrap();
+    let as_user = user.run(&ctx, &g, &cam).unwrap();
+    let own = GtaoPass::new(&ctx)
+        .unwrap()
+        .run(&ctx, &GpuGBuffer::upload(&ctx, &g), &cam, &s, Run::RAW)
+        .unwrap();
+    let differ = (0..g.len())
+        .filter(|&k| g.covered(k) && as_user.values[k][0].to_bits() != own.image.value[k].to_bits())
+        .count();
+    assert_eq!(
+        differ, 0,
+        "the same source on the same G-buffer gives the same bits"
+    );
+    assert_eq!(as_user.unwritten + as_user.non_finite, 0);
+
+    // Through the command, against GTAO's CPU reference at the same settings: measured max
+    // 2.6e-4, mean 2.2e-5 (the level-1 GTAO parity of tests/gpu_ao.rs: WGSL's acos/asin);
+    // bound 1e-3 as there. Three slices instead of the reference's two is caught.
+    let like = |extra: &[&str]| {
+        let v = check(&path, &["corner"], &[&["--like", "gtao"], extra].concat()).unwrap();
+        v["scenes"][0]["like"].clone()
+    };
+    let same = like(&[]);
+    assert_eq!(same["technique"], "gtao");
+    assert!(
+        same["settings"]
+            .as_str()
+            .unwrap()
+            .contains("slices = 2, steps = 8, blur = false")
+    );
+    assert!(same["max_abs"].as_f64().unwrap() < 1e-3, "{same}");
+    let e = ssgi(&[
+        "check",
+        "--shader",
+        path.to_str().unwrap(),
+        "--scene",
+        "corner",
+        "--quantity",
+        "ao",
+        "--like",
+        "gtoa",
+    ]);
+    assert!(String::from_utf8_lossy(&e.stderr).contains("invalid value 'gtoa'"));
+    // The reference follows the shader's parameters: a mismatch needs a shader that disagrees.
+    let dir = tmp_dir("check_gtao_mutation");
+    let mutated = dir.join("gtao.wgsl");
+    let source = std::fs::read_to_string(&path).unwrap();
+    std::fs::write(
+        &mutated,
+        source.replace("(f32(slice) + rp.x)", "(f32(slice) + rp.x + 0.25)"),
+    )
+    .unwrap();
+    std::fs::copy(path.with_extension("toml"), dir.join("gtao.toml")).unwrap();
+    let v = check(&mutated, &["corner"], &["--like", "gtao"]).unwrap();
+    let off = &v["scenes"][0]["like"];
+    assert!(
+        off["max_abs"].as_f64().unwrap() > 1e-2,
+        "a rotated slice must be caught: {off}"
+    );
 }

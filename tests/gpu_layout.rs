@@ -3,7 +3,7 @@
 
 use ssgi::gpu::shaders;
 use ssgi::reference::params::{
-    BlurParams, CameraParams, GpuParams, GtaoParams, HashParams, HbaoParams, RsmGatherParams,
+    BlurParams, CameraParams, GpuParams, HashParams, HbaoParams, InterfaceCamera, RsmGatherParams,
     RsmMultiresParams, RsmViewParams, RsmVplParams, SsaoParams, SsdoParams,
 };
 
@@ -47,8 +47,9 @@ fn parameter_blocks_match_their_wgsl_twins() {
     layout_matches::<CameraParams>(&shaders::gbuffer()).unwrap();
     layout_matches::<HashParams>(&shaders::hash()).unwrap();
     layout_matches::<SsaoParams>(&shaders::ssao()).unwrap();
+    // The pass interface's camera block, as GTAO (written against it) declares it.
+    layout_matches::<InterfaceCamera>(&shaders::gtao()).unwrap();
     layout_matches::<HbaoParams>(&shaders::hbao()).unwrap();
-    layout_matches::<GtaoParams>(&shaders::gtao()).unwrap();
     layout_matches::<BlurParams>(&shaders::ao_blur()).unwrap();
     layout_matches::<BlurParams>(&shaders::ssdo_blur()).unwrap();
     layout_matches::<SsdoParams>(&shaders::ssdo()).unwrap();

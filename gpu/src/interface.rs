@@ -385,15 +385,7 @@ impl InterfacePass {
             .collect();
         let geonormal = texture_with(ctx, "interface_geonormal", g.width, g.height, &geo);
         let camera = upload::uniform(ctx, "interface_camera", &InterfaceCamera::new(cam));
-        let params = {
-            use wgpu::util::DeviceExt;
-            ctx.device
-                .create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                    label: Some("interface_params"),
-                    contents: &self.shader.params.bytes(),
-                    usage: wgpu::BufferUsages::UNIFORM,
-                })
-        };
+        let params = upload::bytes(ctx, "interface_params", &self.shader.params.bytes());
         let n = g.len();
         let comps = self.shader.output.components();
         let output = upload::storage(ctx, "interface_output", &vec![SENTINEL; n * comps]);

@@ -34,9 +34,21 @@ pub fn hbao() -> String {
 }
 
 /// GTAO (`shaders/ao/gtao.wgsl`).
+///
+/// Written against the pass interface v1: the interface's prelude with gtao.toml's parameter
+/// block, then the shader, exactly as `ssgi check` composes a user's shader.
 pub fn gtao() -> String {
-    [SCREEN, include_str!("../shaders/ao/gtao.wgsl")].concat()
+    let params = crate::interface::ParamBlock::from_toml(GTAO_PARAMS)
+        .expect("gtao.toml is a valid parameter block (tested)");
+    [
+        crate::interface::prelude(&params, crate::interface::OutputKind::Scalar),
+        include_str!("../shaders/ao/gtao.wgsl").to_string(),
+    ]
+    .concat()
 }
+
+/// GTAO's parameter block (pass interface v1).
+pub const GTAO_PARAMS: &str = include_str!("../shaders/ao/gtao.toml");
 
 /// The geometry-aware AO blur (`shaders/ao/blur.wgsl`).
 pub fn ao_blur() -> String {

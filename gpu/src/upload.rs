@@ -15,6 +15,17 @@ pub fn uniform<T: bytemuck::Pod>(ctx: &GpuContext, label: &str, value: &T) -> wg
         })
 }
 
+/// A uniform buffer holding raw bytes (a parameter block packed at run time, as the pass
+/// interface's `Params`).
+pub fn bytes(ctx: &GpuContext, label: &str, contents: &[u8]) -> wgpu::Buffer {
+    ctx.device
+        .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some(label),
+            contents,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        })
+}
+
 /// A read-only storage buffer holding a slice (a sample pattern, per-triangle data, …).
 /// Empty slices get one zeroed element, since wgpu refuses zero-sized bindings.
 pub fn storage<T: bytemuck::Pod>(ctx: &GpuContext, label: &str, data: &[T]) -> wgpu::Buffer {

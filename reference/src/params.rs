@@ -145,17 +145,6 @@ gpu_params! {
 }
 
 gpu_params! {
-    /// GTAO (`ssgi_reference::ao::gtao`).
-    pub struct GtaoParams {
-        pub projection: [f32; 4],
-        pub radius: f32,
-        pub slices: u32,
-        pub steps: u32,
-        pub pad0: u32,
-    }
-}
-
-gpu_params! {
     /// SSDO (`ssgi_reference::ssdo`).
     pub struct SsdoParams {
         pub projection: [f32; 4],

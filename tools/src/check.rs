@@ -33,6 +33,7 @@ use ssgi_reference::truth::bounce::{Visibility, bounce_truth};
 use ssgi_reference::truth::direct::{DirectSources, direct_truth};
 
 pub use crate::cli::Quantity;
+use crate::techniques::{Entry, Frame};
 
 /// What is checked: the quantity and the truth's settings (radius, weighting, falloff, rays).
 #[derive(Clone, Copy, Debug)]
@@ -125,6 +126,20 @@ pub struct Figures {
     pub written_uncovered: usize,
     /// The pass's wall time, ms (`None` for an image).
     pub gpu_ms: Option<f64>,
+    /// With `--like`: the shader against that technique's CPU reference.
+    pub like: Option<Parity>,
+}
+
+/// A shader against a technique's CPU reference at the same settings, per pixel over the
+/// covered pixels and every channel: the largest, mean and 99.9th-percentile |difference|.
+#[derive(Clone, Debug, Serialize)]
+pub struct Parity {
+    pub technique: String,
+    /// The reference's settings, `key = value`.
+    pub settings: String,
+    pub max_abs: f64,
+    pub mean_abs: f64,
+    pub p999: f64,
 }
 
 impl Figures {
@@ -186,6 +201,71 @@ impl Checker {
         let ctx = GpuContext::new()?;
         let pass = InterfacePass::new(&ctx, shader)?;
         Ok(Checker { ctx, pass })
+    }
+
+    /// The settings of `technique` that match the shader's parameter block: every member that
+    /// is one of the technique's keys, and `blur = false` where it has a blur (a shader is a
+    /// raw pass).
+    pub fn like_settings(&self, technique: &dyn Entry) -> Vec<String> {
+        let keys = technique.keys();
+        let has = |name: &str| keys.iter().any(|k| k.key.name == name);
+        let mut sets: Vec<String> = self
+            .pass
+            .shader()
+            .params
+            .params
+            .iter()
+            .filter(|p| has(&p.name))
+            .map(|p| format!("{}={}", p.name, p.value))
+            .collect();
+        if has("blur") {
+            sets.push("blur=false".into());
+        }
+        sets
+    }
+
+    /// The shader's image of `result` against `technique`'s CPU reference on `scene`.
+    pub fn like(
+        &self,
+        result: &SceneResult,
+        scene: &Scene,
+        technique: &'static dyn Entry,
+    ) -> Result<Parity> {
+        let configured = technique.configure(scene, &self.like_settings(technique))?;
+        let cam = scene.matrices()?;
+        let g = GBuffer::rasterize(&scene.mesh, &cam);
+        let frame = Frame {
+            g: &g,
+            cam: &cam,
+            scene,
+        };
+        let reference = configured.run_cpu(&frame)?.to_image();
+        let channels: &[&str] = match self.pass.shader().output {
+            OutputKind::Scalar => &["Y"],
+            OutputKind::Rgb => &["R", "G", "B"],
+        };
+        let mut diffs = Vec::new();
+        for name in channels {
+            let (Some(a), Some(b)) = (result.tested.f32_channel(name), reference.f32_channel(name))
+            else {
+                bail!("{} writes no `{name}` to compare with", technique.name());
+            };
+            for k in (0..a.len()).filter(|&k| g.covered(k)) {
+                diffs.push((a[k] as f64 - b[k] as f64).abs());
+            }
+        }
+        diffs.sort_by(f64::total_cmp);
+        let n = diffs.len().max(1);
+        Ok(Parity {
+            technique: technique.name().to_string(),
+            settings: configured.settings_text(),
+            max_abs: diffs.last().copied().unwrap_or(0.0),
+            mean_abs: diffs.iter().sum::<f64>() / n as f64,
+            p999: diffs
+                .get((n as f64 * 0.999) as usize)
+                .copied()
+                .unwrap_or(0.0),
+        })
     }
 
     /// The adapter it runs on.
@@ -302,6 +382,7 @@ fn measure(
             non_finite: 0,
             written_uncovered: 0,
             gpu_ms: None,
+            like: None,
         },
         heatmap: Rgb8::signed(g.width, g.height, &mask, &err, 0.5),
         tested,

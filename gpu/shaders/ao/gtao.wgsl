@@ -1,39 +1,23 @@
 // Ground-truth AO: twin of ssgi_reference::ao::gtao (see it for the equations). The raw value
-// is not clamped; the blur clamps.
+// is not clamped; the blur clamps. Written against the pass interface v1
+// (docs/pass-interface-v1.md): its parameter block is gtao.toml beside it, and
+// `ssgi check --shader gpu/shaders/ao/gtao.wgsl --like gtao` runs it as a user's shader.
 
 const PI: f32 = 3.141592653589793;
 const HALF_PI: f32 = 1.5707963267948966;
 
-struct GtaoParams {
-    projection: vec4<f32>,
-    radius: f32,
-    slices: u32,
-    steps: u32,
-    pad0: u32,
-}
-
-@group(0) @binding(0) var<uniform> params: GtaoParams;
-@group(0) @binding(1) var gbuffer_position: texture_2d<u32>;
-@group(0) @binding(2) var gbuffer_normal: texture_2d<u32>;
-@group(0) @binding(3) var<storage, read> pattern: array<vec4<f32>, 16>;
-@group(0) @binding(4) var<storage, read_write> ao: array<f32>;
-
 @compute @workgroup_size(8, 8)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    let size = vec2<u32>(params.projection.zw);
-    if id.x >= size.x || id.y >= size.y {
+    let projection = screen();
+    if !covered(vec2<i32>(id.xy)) {
         return;
     }
-    let k = id.y * size.x + id.x;
+    let k = output_index(id.xy);
     let pd = load_f32x4(gbuffer_position, vec2<i32>(id.xy));
-    if pd.w <= 0.0 {
-        ao[k] = 0.0;
-        return;
-    }
     let p = pd.xyz;
     let n = load_f32x4(gbuffer_normal, vec2<i32>(id.xy)).xyz;
-    let rp = pattern[tile_index(id.xy)];
-    let r_px = params.radius * pixels_per_metre(params.projection, pd.w);
+    let rp = rotation(tile_index(id.xy));
+    let r_px = params.radius * pixels_per_metre(projection, pd.w);
     let v = normalize(-p);
     let centre = vec2<f32>(id.xy) + 0.5;
     let step = max(r_px - 1.0, 0.0) / f32(params.steps);
@@ -69,7 +53,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
                     if side == 1u {
                         q = centre - offset;
                     }
-                    let pix = pixel_of(params.projection, q);
+                    let pix = pixel_of(projection, q);
                     if pix.x < 0 {
                         continue;
                     }
@@ -97,8 +81,8 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         open += len * (cos_n + gamma * sin_g);
     }
     if open > 0.0 {
-        ao[k] = visibility / open;
+        output[k] = visibility / open;
     } else {
-        ao[k] = 1.0;
+        output[k] = 1.0;
     }
 }

@@ -52,6 +52,13 @@ fn covered(pixel: vec2<i32>) -> bool {
     return load_f32x4(gbuffer_position, pixel).w > 0.0;
 }
 
+// The per-pixel rotation and offset of the built-in passes' sample patterns (twin of
+// ssgi_reference::ao::rotation_pattern): for tile index r (see tile_index),
+// ((r + ½) / 16, ((7 r mod 16) + ½) / 16), both exact in f32.
+fn rotation(r: u32) -> vec2<f32> {
+    return vec2<f32>((f32(r) + 0.5) / 16.0, (f32((7u * r) % 16u) + 0.5) / 16.0);
+}
+
 // The output index of `pixel`.
 fn output_index(pixel: vec2<u32>) -> u32 {
     return pixel.y * u32(camera.resolution.x) + pixel.x;

@@ -1,25 +1,42 @@
-//! GTAO on the GPU: twin of `ssgi_reference::ao::gtao`.
+//! GTAO on the GPU: twin of `ssgi_reference::ao::gtao`. Its shader is written against the pass
+//! interface v1 (`gpu/shaders/ao/gtao.wgsl` + `gtao.toml`), so `ssgi check` runs the same
+//! source as a user's shader.
 
 use ssgi_reference::ao::gtao::GtaoSettings;
-use ssgi_reference::ao::rotation_pattern;
 use ssgi_reference::camera::CameraMatrices;
+use ssgi_reference::params::InterfaceCamera;
 
 use crate::ao::{AoInputs, AoPass, AoRun, Finish};
 use crate::compute::{Run, Stage};
 use crate::context::GpuContext;
 use crate::error::Result;
 use crate::gpu_gbuffer::GpuGBuffer;
+use crate::interface::ParamBlock;
 use crate::{shaders, upload};
 
 pub struct GtaoPass(AoPass);
+
+/// The interface parameter block of these settings (gtao.toml's members).
+pub fn params(s: &GtaoSettings) -> ParamBlock {
+    let mut block = ParamBlock::from_toml(shaders::GTAO_PARAMS).expect("gtao.toml parses");
+    for p in &mut block.params {
+        p.value = match p.name.as_str() {
+            "radius" => s.radius as f64,
+            "slices" => s.slices as f64,
+            "steps" => s.steps as f64,
+            other => unreachable!("gtao.toml has no member {other}"),
+        };
+    }
+    block
+}
 
 impl GtaoPass {
     pub fn new(ctx: &GpuContext) -> Result<GtaoPass> {
         Ok(GtaoPass(AoPass::new(ctx, "gtao", shaders::gtao())?))
     }
 
-    /// GTAO with the settings' blur; a raw run (`Run::RAW`) skips the blur and returns the unclamped raw
-    /// value (what the reference's `gtao_raw` returns).
+    /// GTAO with the settings' blur; a raw run (`Run::RAW`) skips the blur and returns the
+    /// unclamped raw value (what the reference's `gtao_raw` returns).
     pub fn run(
         &self,
         ctx: &GpuContext,
@@ -28,8 +45,8 @@ impl GtaoPass {
         s: &GtaoSettings,
         run: Run,
     ) -> Result<AoRun> {
-        let params = upload::uniform(ctx, "gtao_params", &s.params(cam));
-        let pattern = upload::storage(ctx, "gtao_pattern", &rotation_pattern());
+        let params = upload::bytes(ctx, "gtao_params", &params(s).bytes());
+        let camera = upload::uniform(ctx, "gtao_camera", &InterfaceCamera::new(cam));
         // Without the blur the reference clamps the final value, except for the raw image.
         let unblurred = match run.stage {
             Stage::Raw => Finish::AsIs,
@@ -37,7 +54,8 @@ impl GtaoPass {
         };
         let inputs = AoInputs {
             params: &params,
-            patterns: &[("pattern", &pattern)],
+            patterns: &[("camera", &camera)],
+            output: "output",
             finish: Finish::of(s.blur, &s.blur_settings, run.stage, unblurred),
         };
         self.0.run(ctx, gb, inputs, run.timer)

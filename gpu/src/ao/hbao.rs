@@ -32,6 +32,7 @@ impl HbaoPass {
         let inputs = AoInputs {
             params: &params,
             patterns: &[("pattern", &pattern)],
+            output: "ao",
             finish: Finish::of(s.blur, &s.blur_settings, run.stage, Finish::AsIs),
         };
         self.0.run(ctx, gb, inputs, run.timer)

@@ -54,8 +54,10 @@ impl AoRun {
 /// What an AO pass reads besides the G-buffer, and what follows the raw pass.
 pub(crate) struct AoInputs<'a> {
     pub params: &'a wgpu::Buffer,
-    /// The shader's pattern buffers by WGSL name (`kernel`, `rotations`, `pattern`).
+    /// The shader's other inputs by WGSL name (`kernel`, `rotations`, `pattern`, `camera`).
     pub patterns: &'a [(&'static str, &'a wgpu::Buffer)],
+    /// The name of its output (`ao`; `output` for a pass written against the interface).
+    pub output: &'static str,
     pub finish: Finish<'a>,
 }
 
@@ -114,7 +116,7 @@ impl AoPass {
             bindings = bindings.buffer(name, buffer);
         }
         let raw_ms = bindings
-            .buffer("ao", &out)
+            .buffer(inputs.output, &out)
             .dispatch(ctx, gb.width, gb.height, timer)?;
         let (image, blur_ms) = match inputs.finish {
             Finish::Blur(settings) => {

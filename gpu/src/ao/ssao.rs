@@ -32,6 +32,7 @@ impl SsaoPass {
         let inputs = AoInputs {
             params: &params,
             patterns: &[("kernel", &kernel), ("rotations", &rotations)],
+            output: "ao",
             finish: Finish::of(s.blur, &s.blur_settings, run.stage, Finish::AsIs),
         };
         self.0.run(ctx, gb, inputs, run.timer)

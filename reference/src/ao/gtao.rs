@@ -36,7 +36,6 @@ use crate::ao::blur::{BLUR_KEYS, BlurSettings, blur};
 use crate::ao::{AoImage, Projection, rotation_pattern, tile_index};
 use crate::camera::CameraMatrices;
 use crate::gbuffer::GBuffer;
-use crate::params::GtaoParams;
 use crate::settings::{Key, Range, Settings};
 use serde::{Deserialize, Serialize};
 
@@ -87,18 +86,6 @@ impl Default for GtaoSettings {
             steps: 8,
             blur: true,
             blur_settings: BlurSettings::default(),
-        }
-    }
-}
-
-impl GtaoSettings {
-    pub fn params(&self, cam: &CameraMatrices) -> GtaoParams {
-        GtaoParams {
-            projection: Projection::new(cam).to_array(),
-            radius: self.radius,
-            slices: self.slices,
-            steps: self.steps,
-            pad0: 0,
         }
     }
 }

@@ -15,6 +15,7 @@ use crate::check::{Checker, Definition, Figures, SceneResult, VERSION, check_ima
 use crate::cli::{AoArgs, Quantity, SceneArgs};
 use crate::output::write_with_preview;
 use crate::scenes;
+use crate::techniques::{lookup, names};
 
 /// What is checked: a shader (run on the GPU) or an image (rendered elsewhere).
 pub enum Tested<'a> {
@@ -32,6 +33,8 @@ pub struct CheckArgs<'a> {
     pub truth: &'a AoArgs,
     pub sets: &'a [String],
     pub max_rmse: Option<f64>,
+    /// Also compare with this technique's CPU reference at the same settings.
+    pub like: Option<&'a str>,
     pub json: bool,
     pub out: Option<&'a Path>,
 }
@@ -83,16 +86,30 @@ pub fn run(a: &CheckArgs) -> Result<()> {
                 .iter()
                 .map(|p| (p.name.clone(), p.value))
                 .collect();
+            let like = match a.like {
+                Some(name) => Some(lookup(name).ok_or_else(|| {
+                    anyhow::anyhow!(
+                        "--like {name}: not a technique (known: {})",
+                        names().collect::<Vec<_>>().join(", ")
+                    )
+                })?),
+                None => None,
+            };
             let checker = Checker::new(shader)?;
             let mut results = Vec::new();
             for name in a.scenes {
-                results.push(checker.scene(&load(name)?, &definition)?);
+                let scene = load(name)?;
+                let mut r = checker.scene(&scene, &definition)?;
+                if let Some(t) = like {
+                    r.figures.like = Some(checker.like(&r, &scene, t)?);
+                }
+                results.push(r);
             }
             (path, params, Some(checker.adapter()), results)
         }
         Tested::Image(path) => {
-            if !a.sets.is_empty() {
-                bail!("--set applies to a shader's parameters, not to --image");
+            if !a.sets.is_empty() || a.like.is_some() {
+                bail!("--set and --like apply to a shader, not to --image");
             }
             if a.scenes.len() != 1 {
                 bail!("--image is one view of one scene: give exactly one --scene");
@@ -213,5 +230,11 @@ fn print_table(c: &Check) {
             s.written_uncovered,
             opt(s.gpu_ms, 1)
         );
+        if let Some(p) = &s.like {
+            println!(
+                "{:<18} against {}'s CPU reference ({}): max {:.2e}, mean {:.2e}, p99.9 {:.2e}",
+                "", p.technique, p.settings, p.max_abs, p.mean_abs, p.p999
+            );
+        }
     }
 }

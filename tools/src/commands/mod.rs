@@ -61,6 +61,7 @@ pub fn run(cli: Cli) -> Result<()> {
             truth,
             sets,
             max_rmse,
+            like,
             json,
             out,
         } => check::run(&check::CheckArgs {
@@ -76,6 +77,7 @@ pub fn run(cli: Cli) -> Result<()> {
             truth: &truth,
             sets: &sets,
             max_rmse,
+            like: like.as_deref(),
             json,
             out: out.as_deref(),
         }),
