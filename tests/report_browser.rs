@@ -134,3 +134,48 @@ fn the_report_page_renders_in_a_browser() {
     // Measured: 24 % of the top 1300 × 2400 pixels carry text or images (an error page: < 1 %).
     assert!(share > 0.05, "screenshot nearly blank: {share:.3} inked");
 }
+
+#[test]
+fn the_check_page_renders_in_a_browser() {
+    let dir = tmp_dir("check_browser");
+    let out = dir.join("c");
+    let shader = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/shaders/marched_ao.wgsl");
+    let o = Command::new(env!("CARGO_BIN_EXE_ssgi"))
+        .args([
+            "check",
+            "--shader",
+            shader.to_str().unwrap(),
+            "--quantity",
+            "ao",
+        ])
+        .args([
+            "--scene", "plane", "--scene", "corner", "--width", "64", "--height", "64",
+        ])
+        .args([
+            "--radius",
+            "0.5",
+            "--spp",
+            "16",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .output()
+        .expect("run ssgi");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let dom = browse(&out.join("index.html"), &["--dump-dom"]);
+    assert!(dom.contains("marched_ao.wgsl</code>"), "{}", &dom[..300]);
+    // A header row and one row per scene; every image present.
+    let table = &dom[dom.find("<table>").unwrap()..dom.find("</table>").unwrap()];
+    assert_eq!(table.matches("<tr>").count(), 3, "{table}");
+    assert!(dom.contains("directions = 32"), "the parameters as run");
+    let mut images = 0;
+    for part in dom.split("<img src=\"").skip(1) {
+        let src = &part[..part.find('"').unwrap()];
+        assert!(
+            out.join(src).is_file(),
+            "the page shows {src}, which is missing"
+        );
+        images += 1;
+    }
+    assert_eq!(images, 6, "tested, truth and error for each of two scenes");
+}

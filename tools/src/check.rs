@@ -70,9 +70,12 @@ impl Definition {
         let s = &self.truth;
         match self.quantity {
             Quantity::Ao => format!(
-                "ao ({} weight, {} falloff, R = {} m)",
+                "ao ({}-weighted, {}, R = {} m)",
                 format!("{:?}", s.weight).to_lowercase(),
-                format!("{:?}", s.falloff).to_lowercase(),
+                match s.falloff {
+                    AoFalloff::None => "no falloff",
+                    AoFalloff::Quadratic => "quadratic falloff",
+                },
                 s.radius
             ),
             Quantity::Direct => "direct (lights exact, environment with every occluder)".into(),

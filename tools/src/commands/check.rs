@@ -13,6 +13,7 @@ use ssgi_reference::truth::ao::AoTruthSettings;
 
 use crate::check::{Checker, Definition, Figures, SceneResult, VERSION, check_image, load_shader};
 use crate::cli::{AoArgs, Quantity, SceneArgs};
+use crate::commands::check_page::{self, PageFacts};
 use crate::output::write_with_preview;
 use crate::scenes;
 use crate::techniques::{lookup, names};
@@ -132,7 +133,16 @@ pub fn run(a: &CheckArgs) -> Result<()> {
     };
     let text = serde_json::to_string_pretty(&check)?;
     if let Some(dir) = a.out {
-        write_files(dir, &results, &text)?;
+        let facts = PageFacts {
+            tested: &check.tested,
+            interface_version: check.interface_version,
+            truth: &check.truth,
+            spp: check.spp,
+            adapter: check.adapter.as_deref(),
+            params: &check.params,
+        };
+        let page = check_page::page(&facts, &check.scenes);
+        write_files(dir, &results, &text, &page)?;
     }
     if a.json {
         println!("{text}");
@@ -163,8 +173,8 @@ pub fn run(a: &CheckArgs) -> Result<()> {
 }
 
 /// Per scene `<scene>-tested.exr`, `<scene>-truth.exr` (each with a PNG), `<scene>-error.png`;
-/// and `check.json`.
-fn write_files(dir: &Path, results: &[SceneResult], json: &str) -> Result<()> {
+/// `check.json` and `index.html`.
+fn write_files(dir: &Path, results: &[SceneResult], json: &str, page: &str) -> Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     for r in results {
         let stem = &r.figures.scene;
@@ -185,7 +195,8 @@ fn write_files(dir: &Path, results: &[SceneResult], json: &str) -> Result<()> {
             .write_png(&heat)
             .with_context(|| format!("writing {}", heat.display()))?;
     }
-    std::fs::write(dir.join("check.json"), json).context("writing check.json")
+    std::fs::write(dir.join("check.json"), json).context("writing check.json")?;
+    std::fs::write(dir.join("index.html"), page).context("writing index.html")
 }
 
 fn print_table(c: &Check) {

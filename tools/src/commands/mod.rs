@@ -2,6 +2,7 @@
 
 mod bench;
 mod check;
+mod check_page;
 mod compare;
 mod gbuffer;
 mod render;

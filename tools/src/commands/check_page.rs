@@ -1,0 +1,89 @@
+//! The page `ssgi check --out DIR` writes (`index.html`, maud: every value escaped): the
+//! definition, the table of figures, and per scene the tested image, the truth and the signed
+//! error.
+
+use maud::{DOCTYPE, html};
+
+use crate::check::Figures;
+
+const STYLE: &str = "
+body { font-family: system-ui, sans-serif; margin: 2em; max-width: 75em; }
+figure { display: inline-block; margin: 0 1em 1em 0; }
+img { width: 256px; image-rendering: pixelated; }
+table { border-collapse: collapse; }
+td, th { padding: 0.2em 0.8em; border-bottom: 1px solid #ccc; text-align: left; }
+";
+
+/// What the page says above the table.
+pub struct PageFacts<'a> {
+    pub tested: &'a str,
+    pub interface_version: u32,
+    pub truth: &'a str,
+    pub spp: u32,
+    pub adapter: Option<&'a str>,
+    pub params: &'a [(String, f64)],
+}
+
+pub fn page(facts: &PageFacts, scenes: &[Figures]) -> String {
+    let opt = |v: Option<f64>, p: usize| v.map_or("–".to_string(), |v| format!("{v:.p$}"));
+    html! {
+        (DOCTYPE)
+        html lang="en" {
+            head {
+                meta charset="utf-8";
+                title { "ssgi check: " (facts.tested) }
+                style { (maud::PreEscaped(STYLE)) }
+            }
+            body {
+                h1 { "ssgi check: " code { (facts.tested) } }
+                p {
+                    "Against the ray-traced truth: " (facts.truth) ", " (facts.spp) " rays per pixel. Pass interface v"
+                    (facts.interface_version) (facts.adapter.map(|a| format!("; on {a}")).unwrap_or_default()) "."
+                }
+                @if !facts.params.is_empty() {
+                    p { "Parameters: " code { (facts.params.iter().map(|(k, v)| format!("{k} = {v}")).collect::<Vec<_>>().join(", ")) } }
+                }
+                table {
+                    tr {
+                        @for h in ["scene", "pixels", "RMSE", "RMSE, truth's noise removed", "bias", "SSIM", "FLIP",
+                                   "unwritten", "NaN/inf", "written outside", "GPU ms"] {
+                            th { (h) }
+                        }
+                    }
+                    @for s in scenes {
+                        tr {
+                            td { (s.scene) }
+                            td { (s.pixels) }
+                            td { (format!("{:.4}", s.rmse)) }
+                            td { (opt(s.rmse_noise_removed, 4)) }
+                            td { (format!("{:+.4}", s.bias)) }
+                            td { (format!("{:.3}", s.ssim)) }
+                            td { (format!("{:.3}", s.flip)) }
+                            td { (s.unwritten) }
+                            td { (s.non_finite) }
+                            td { (s.written_uncovered) }
+                            td { (opt(s.gpu_ms, 1)) }
+                        }
+                    }
+                }
+                @for s in scenes {
+                    h2 { (s.scene) }
+                    @if let Some(p) = &s.like {
+                        p {
+                            "Against " (p.technique) "'s CPU reference (" code { (p.settings) } "): max |Δ| "
+                            (format!("{:.2e}", p.max_abs)) ", mean " (format!("{:.2e}", p.mean_abs))
+                            ", 99.9th percentile " (format!("{:.2e}", p.p999)) "."
+                        }
+                    }
+                    @for (file, caption) in [("tested", "tested"), ("truth", "truth"), ("error", "tested − truth (blue darker, red brighter, ±0.5)")] {
+                        figure {
+                            img src=(format!("{}-{file}.png", s.scene)) alt=(caption);
+                            figcaption { (caption) }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    .into_string()
+}
