@@ -243,6 +243,12 @@ fn bad_shaders_get_errors_naming_their_line() {
         "binding.wgsl:1:1: declares a binding; the interface binds everything itself",
     );
     fails("no_main", "fn helper() {}\n", "no entry point `main`");
+    // An AO shader writing a colour: the wrong format for `output`, at the user's line.
+    fails(
+        "format",
+        &format!("{HEAD}    output[output_index(id.xy)] = vec4<f32>(1.0);\n}}\n"),
+        "note: `output` holds one `f32` per pixel for this quantity",
+    );
     fails(
         "workgroup",
         "@compute @workgroup_size(16, 16)\nfn main(@builtin(global_invocation_id) id: vec3<u32>) {\n    output[0] = 1.0;\n}\n",

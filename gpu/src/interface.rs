@@ -298,12 +298,24 @@ impl InterfacePass {
         let prelude_lines = prelude.matches('\n').count() as u32;
         let source = format!("{prelude}{}", shader.source);
         // An error at (line, column) of the composed module, placed in the user's file.
+        // Where the user's line writes `output`, say what the interface's output holds.
+        let output_note = |line: u32| {
+            let text = shader.source.lines().nth(line as usize - 1).unwrap_or("");
+            if text.contains("output[") {
+                format!(
+                    "; note: `output` holds one `{}` per pixel for this quantity",
+                    shader.output.wgsl()
+                )
+            } else {
+                String::new()
+            }
+        };
         let located = |line: u32, column: u32, message: String| match user_position(
             prelude_lines,
             line,
             column,
         ) {
-            Some(at) => fail_at(Some(at), message),
+            Some(at) => fail_at(Some(at), format!("{message}{}", output_note(at.0))),
             None => fail(format!(
                 "(in the interface's prelude, line {line}) {message}"
             )),

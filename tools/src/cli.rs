@@ -117,6 +117,10 @@ pub enum Command {
         /// or when the shader leaves covered pixels unwritten or writes NaN/inf.
         #[arg(long)]
         max_rmse: Option<f64>,
+        /// Give up after this many seconds, with an error and nothing written (a GPU cannot be
+        /// interrupted: a shader that never ends would hang the check otherwise).
+        #[arg(long, default_value_t = 600.0)]
+        timeout: f64,
         /// Also compare with this technique's CPU reference at the same settings (the
         /// shader's parameters that are the technique's keys, without its blur).
         #[arg(long, value_parser = technique_names())]

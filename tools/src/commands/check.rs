@@ -34,6 +34,8 @@ pub struct CheckArgs<'a> {
     pub truth: &'a AoArgs,
     pub sets: &'a [String],
     pub max_rmse: Option<f64>,
+    /// Seconds before giving up.
+    pub timeout: f64,
     /// Also compare with this technique's CPU reference at the same settings.
     pub like: Option<&'a str>,
     pub json: bool,
@@ -56,6 +58,13 @@ struct Check {
 }
 
 pub fn run(a: &CheckArgs) -> Result<()> {
+    if !(a.timeout > 0.0 && a.timeout.is_finite()) {
+        bail!(
+            "--timeout {}: must be a positive number of seconds",
+            a.timeout
+        );
+    }
+    watchdog(a.timeout);
     let definition = Definition {
         quantity: a.quantity,
         truth: AoTruthSettings {
@@ -170,6 +179,20 @@ pub fn run(a: &CheckArgs) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// End the process with an error after `seconds`: GPU work cannot be cancelled, so a shader
+/// that never finishes (a loop without end) would otherwise hang the check. Files are written
+/// only after every scene ran, so nothing partial is left.
+fn watchdog(seconds: f64) {
+    std::thread::spawn(move || {
+        std::thread::sleep(std::time::Duration::from_secs_f64(seconds));
+        eprintln!(
+            "error: ssgi check ran past --timeout {seconds} s (does the shader's loop end?); \
+             nothing was written"
+        );
+        std::process::exit(3);
+    });
 }
 
 /// Per scene `<scene>-tested.exr`, `<scene>-truth.exr` (each with a PNG), `<scene>-error.png`;
