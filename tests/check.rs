@@ -315,47 +315,122 @@ fn broken_outputs_are_counted_and_fail_the_gate() {
     assert_eq!(figure(&v, 0, "unwritten"), 0.0);
 }
 
-#[test]
-fn the_builtin_gtao_runs_as_a_users_shader() {
+/// A built-in pass written against the interface, composed from its file on disk as a user's
+/// shader, against the technique's own GPU pass on the same (the reference's) G-buffer: the
+/// covered pixels whose bits differ, and the unwritten or non-finite ones.
+fn builtin_as_user(
+    name: &str,
+    params: ssgi::gpu::interface::ParamBlock,
+    own: impl Fn(
+        &ssgi::gpu::GpuContext,
+        &ssgi::gpu::gpu_gbuffer::GpuGBuffer,
+        &ssgi::reference::camera::CameraMatrices,
+    ) -> Vec<f32>,
+) -> (usize, usize) {
     use ssgi::gpu::GpuContext;
-    use ssgi::gpu::ao::gtao::{GtaoPass, params};
-    use ssgi::gpu::compute::Run;
     use ssgi::gpu::gpu_gbuffer::GpuGBuffer;
     use ssgi::gpu::interface::{InterfacePass, OutputKind, UserShader};
-    use ssgi::reference::ao::gtao::GtaoSettings;
     use ssgi::reference::gbuffer::GBuffer;
 
-    // The file on disk, composed as a user's shader (its gtao.toml read as theirs), gives the
-    // same bits as the technique's own GPU pass on the same (the reference's) G-buffer.
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("gpu/shaders/ao/gtao.wgsl");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("gpu/shaders/ao/{name}.wgsl"));
     let scene = common::shipped("corner", 96, 96);
     let cam = scene.matrices().unwrap();
     let g = GBuffer::rasterize(&scene.mesh, &cam);
     let ctx = GpuContext::new().unwrap_or_else(|e| panic!("needs an adapter: {e}"));
-    let s = GtaoSettings::default();
     let user = InterfacePass::new(
         &ctx,
         UserShader {
             path: path.display().to_string(),
             source: std::fs::read_to_string(&path).unwrap(),
-            params: params(&s),
+            params,
             output: OutputKind::Scalar,
         },
     )
     .unwrap();
     let as_user = user.run(&ctx, &g, &cam).unwrap();
-    let own = GtaoPass::new(&ctx)
-        .unwrap()
-        .run(&ctx, &GpuGBuffer::upload(&ctx, &g), &cam, &s, Run::RAW)
-        .unwrap();
+    let own = own(&ctx, &GpuGBuffer::upload(&ctx, &g), &cam);
     let differ = (0..g.len())
-        .filter(|&k| g.covered(k) && as_user.values[k][0].to_bits() != own.image.value[k].to_bits())
+        .filter(|&k| g.covered(k) && as_user.values[k][0].to_bits() != own[k].to_bits())
         .count();
+    (differ, as_user.unwritten + as_user.non_finite)
+}
+
+#[test]
+fn the_builtin_hbao_runs_as_a_users_shader() {
+    use ssgi::gpu::ao::hbao::{HbaoPass, params};
+    use ssgi::gpu::compute::Run;
+    use ssgi::reference::ao::hbao::HbaoSettings;
+
+    let s = HbaoSettings::default();
+    let (differ, broken) = builtin_as_user("hbao", params(&s), |ctx, gb, cam| {
+        HbaoPass::new(ctx)
+            .unwrap()
+            .run(ctx, gb, cam, &s, Run::RAW)
+            .unwrap()
+            .image
+            .value
+    });
     assert_eq!(
-        differ, 0,
-        "the same source on the same G-buffer gives the same bits"
+        (differ, broken),
+        (0, 0),
+        "the same source on the same G-buffer, the same bits"
     );
-    assert_eq!(as_user.unwritten + as_user.non_finite, 0);
+    // Against HBAO's CPU reference at the shader's settings (attenuation 1 → true): measured
+    // max 6e-7 on lavapipe (level-1 HBAO parity); bound 1e-5.
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("gpu/shaders/ao/hbao.wgsl");
+    let v = check(&path, &["corner"], &["--like", "hbao"]).unwrap();
+    let like = &v["scenes"][0]["like"];
+    assert!(
+        like["settings"]
+            .as_str()
+            .unwrap()
+            .contains("attenuation = true"),
+        "{like}"
+    );
+    assert!(like["max_abs"].as_f64().unwrap() < 1e-5, "{like}");
+    let v = check(
+        &path,
+        &["corner"],
+        &["--like", "hbao", "--set", "attenuation=0"],
+    )
+    .unwrap();
+    let like = &v["scenes"][0]["like"];
+    assert!(
+        like["settings"]
+            .as_str()
+            .unwrap()
+            .contains("attenuation = false"),
+        "{like}"
+    );
+    assert!(
+        like["max_abs"].as_f64().unwrap() < 1e-5,
+        "the reference follows: {like}"
+    );
+}
+
+#[test]
+fn the_builtin_gtao_runs_as_a_users_shader() {
+    use ssgi::gpu::ao::gtao::{GtaoPass, params};
+    use ssgi::gpu::compute::Run;
+    use ssgi::reference::ao::gtao::GtaoSettings;
+
+    // The file on disk, composed as a user's shader (its gtao.toml read as theirs), gives the
+    // same bits as the technique's own GPU pass on the same (the reference's) G-buffer.
+    let s = GtaoSettings::default();
+    let (differ, broken) = builtin_as_user("gtao", params(&s), |ctx, gb, cam| {
+        GtaoPass::new(ctx)
+            .unwrap()
+            .run(ctx, gb, cam, &s, Run::RAW)
+            .unwrap()
+            .image
+            .value
+    });
+    assert_eq!(
+        (differ, broken),
+        (0, 0),
+        "the same source on the same G-buffer, the same bits"
+    );
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("gpu/shaders/ao/gtao.wgsl");
 
     // Through the command, against GTAO's CPU reference at the same settings: measured max
     // 2.6e-4, mean 2.2e-5 (the level-1 GTAO parity of tests/gpu_ao.rs: WGSL's acos/asin);

@@ -3,7 +3,7 @@
 
 use ssgi::gpu::shaders;
 use ssgi::reference::params::{
-    BlurParams, CameraParams, GpuParams, HashParams, HbaoParams, InterfaceCamera, RsmGatherParams,
+    BlurParams, CameraParams, GpuParams, HashParams, InterfaceCamera, RsmGatherParams,
     RsmMultiresParams, RsmViewParams, RsmVplParams, SsaoParams, SsdoParams,
 };
 
@@ -49,7 +49,6 @@ fn parameter_blocks_match_their_wgsl_twins() {
     layout_matches::<SsaoParams>(&shaders::ssao()).unwrap();
     // The pass interface's camera block, as GTAO (written against it) declares it.
     layout_matches::<InterfaceCamera>(&shaders::gtao()).unwrap();
-    layout_matches::<HbaoParams>(&shaders::hbao()).unwrap();
     layout_matches::<BlurParams>(&shaders::ao_blur()).unwrap();
     layout_matches::<BlurParams>(&shaders::ssdo_blur()).unwrap();
     layout_matches::<SsdoParams>(&shaders::ssdo()).unwrap();

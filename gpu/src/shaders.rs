@@ -29,8 +29,25 @@ pub fn ssao() -> String {
 }
 
 /// HBAO (`shaders/ao/hbao.wgsl`).
+///
+/// Written against the pass interface v1, as GTAO.
 pub fn hbao() -> String {
-    [SCREEN, include_str!("../shaders/ao/hbao.wgsl")].concat()
+    interface_pass(HBAO_PARAMS, include_str!("../shaders/ao/hbao.wgsl"))
+}
+
+/// HBAO's parameter block (pass interface v1).
+pub const HBAO_PARAMS: &str = include_str!("../shaders/ao/hbao.toml");
+
+/// A built-in AO pass written against the pass interface v1: the prelude with its parameter
+/// block, then its source, exactly as `ssgi check` composes a user's shader.
+fn interface_pass(params: &str, source: &str) -> String {
+    let params = crate::interface::ParamBlock::from_toml(params)
+        .expect("a built-in pass's TOML is a valid parameter block (tested)");
+    [
+        crate::interface::prelude(&params, crate::interface::OutputKind::Scalar),
+        source.to_string(),
+    ]
+    .concat()
 }
 
 /// GTAO (`shaders/ao/gtao.wgsl`).
@@ -38,13 +55,7 @@ pub fn hbao() -> String {
 /// Written against the pass interface v1: the interface's prelude with gtao.toml's parameter
 /// block, then the shader, exactly as `ssgi check` composes a user's shader.
 pub fn gtao() -> String {
-    let params = crate::interface::ParamBlock::from_toml(GTAO_PARAMS)
-        .expect("gtao.toml is a valid parameter block (tested)");
-    [
-        crate::interface::prelude(&params, crate::interface::OutputKind::Scalar),
-        include_str!("../shaders/ao/gtao.wgsl").to_string(),
-    ]
-    .concat()
+    interface_pass(GTAO_PARAMS, include_str!("../shaders/ao/gtao.wgsl"))
 }
 
 /// GTAO's parameter block (pass interface v1).

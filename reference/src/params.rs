@@ -132,19 +132,6 @@ gpu_params! {
 }
 
 gpu_params! {
-    /// HBAO (`ssgi_reference::ao::hbao`).
-    pub struct HbaoParams {
-        pub projection: [f32; 4],
-        pub radius: f32,
-        /// Radians.
-        pub angle_bias: f32,
-        pub directions: u32,
-        /// Low 16 bits: steps per direction; bit 16: attenuation on.
-        pub steps: u32,
-    }
-}
-
-gpu_params! {
     /// SSDO (`ssgi_reference::ssdo`).
     pub struct SsdoParams {
         pub projection: [f32; 4],

@@ -28,6 +28,7 @@ use ssgi_reference::image::png::Rgb8;
 use ssgi_reference::image::{ColorImage, Image};
 use ssgi_reference::metrics::{compare, signed_error};
 use ssgi_reference::scene::Scene;
+use ssgi_reference::settings::Range;
 use ssgi_reference::truth::ao::{AoFalloff, AoTruthSettings, AoWeight, ao_truth};
 use ssgi_reference::truth::bounce::{Visibility, bounce_truth};
 use ssgi_reference::truth::direct::{DirectSources, direct_truth};
@@ -211,7 +212,13 @@ impl Checker {
     /// raw pass).
     pub fn like_settings(&self, technique: &dyn Entry) -> Vec<String> {
         let keys = technique.keys();
-        let has = |name: &str| keys.iter().any(|k| k.key.name == name);
+        let key = |name: &str| keys.iter().find(|k| k.key.name == name);
+        let has = |name: &str| key(name).is_some();
+        // A flag of the technique is a u32 in a parameter block: nonzero is true.
+        let text = |name: &str, v: f64| match key(name).map(|k| k.key.range) {
+            Some(Range::Flag) => (v != 0.0).to_string(),
+            _ => v.to_string(),
+        };
         let mut sets: Vec<String> = self
             .pass
             .shader()
@@ -219,7 +226,7 @@ impl Checker {
             .params
             .iter()
             .filter(|p| has(&p.name))
-            .map(|p| format!("{}={}", p.name, p.value))
+            .map(|p| format!("{}={}", p.name, text(&p.name, p.value)))
             .collect();
         if has("blur") {
             sets.push("blur=false".into());

@@ -1,24 +1,44 @@
-//! HBAO on the GPU: twin of `ssgi_reference::ao::hbao`.
+//! HBAO on the GPU: twin of `ssgi_reference::ao::hbao`. Its shader is written against the pass
+//! interface v1 (`gpu/shaders/ao/hbao.wgsl` + `hbao.toml`), so `ssgi check` runs the same
+//! source as a user's shader.
 
 use ssgi_reference::ao::hbao::HbaoSettings;
-use ssgi_reference::ao::rotation_pattern;
 use ssgi_reference::camera::CameraMatrices;
+use ssgi_reference::params::InterfaceCamera;
 
 use crate::ao::{AoInputs, AoPass, AoRun, Finish};
 use crate::compute::Run;
 use crate::context::GpuContext;
 use crate::error::Result;
 use crate::gpu_gbuffer::GpuGBuffer;
+use crate::interface::ParamBlock;
 use crate::{shaders, upload};
 
 pub struct HbaoPass(AoPass);
+
+/// The interface parameter block of these settings (hbao.toml's members).
+pub fn params(s: &HbaoSettings) -> ParamBlock {
+    let mut block = ParamBlock::from_toml(shaders::HBAO_PARAMS).expect("hbao.toml parses");
+    for p in &mut block.params {
+        p.value = match p.name.as_str() {
+            "angle_bias" => s.angle_bias as f64,
+            "attenuation" => u32::from(s.attenuation) as f64,
+            "directions" => s.directions as f64,
+            "radius" => s.radius as f64,
+            "steps" => s.steps as f64,
+            other => unreachable!("hbao.toml has no member {other}"),
+        };
+    }
+    block
+}
 
 impl HbaoPass {
     pub fn new(ctx: &GpuContext) -> Result<HbaoPass> {
         Ok(HbaoPass(AoPass::new(ctx, "hbao", shaders::hbao())?))
     }
 
-    /// HBAO with the settings' blur; a raw run (`Run::RAW`) skips the blur whatever the settings say.
+    /// HBAO with the settings' blur; a raw run (`Run::RAW`) skips the blur whatever the
+    /// settings say.
     pub fn run(
         &self,
         ctx: &GpuContext,
@@ -27,12 +47,12 @@ impl HbaoPass {
         s: &HbaoSettings,
         run: Run,
     ) -> Result<AoRun> {
-        let params = upload::uniform(ctx, "hbao_params", &s.params(cam));
-        let pattern = upload::storage(ctx, "hbao_pattern", &rotation_pattern());
+        let params = upload::bytes(ctx, "hbao_params", &params(s).bytes());
+        let camera = upload::uniform(ctx, "hbao_camera", &InterfaceCamera::new(cam));
         let inputs = AoInputs {
             params: &params,
-            patterns: &[("pattern", &pattern)],
-            output: "ao",
+            patterns: &[("camera", &camera)],
+            output: "output",
             finish: Finish::of(s.blur, &s.blur_settings, run.stage, Finish::AsIs),
         };
         self.0.run(ctx, gb, inputs, run.timer)

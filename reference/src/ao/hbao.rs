@@ -39,7 +39,6 @@ use crate::ao::blur::{BLUR_KEYS, BlurSettings, blur};
 use crate::ao::{AoImage, Projection, rotation_pattern, tile_index};
 use crate::camera::CameraMatrices;
 use crate::gbuffer::GBuffer;
-use crate::params::HbaoParams;
 use crate::settings::{Key, Range, Settings};
 use serde::{Deserialize, Serialize};
 
@@ -112,18 +111,6 @@ impl Default for HbaoSettings {
             attenuation: true,
             blur: true,
             blur_settings: BlurSettings::default(),
-        }
-    }
-}
-
-impl HbaoSettings {
-    pub fn params(&self, cam: &CameraMatrices) -> HbaoParams {
-        HbaoParams {
-            projection: Projection::new(cam).to_array(),
-            radius: self.radius,
-            angle_bias: self.angle_bias,
-            directions: self.directions,
-            steps: self.steps | ((self.attenuation as u32) << 16),
         }
     }
 }
