@@ -434,7 +434,7 @@ fn the_builtin_gtao_runs_as_a_users_shader() {
 
     // Through the command, against GTAO's CPU reference at the same settings: measured max
     // 2.6e-4, mean 2.2e-5 (the level-1 GTAO parity of tests/gpu_ao.rs: WGSL's acos/asin);
-    // bound 1e-3 as there. Three slices instead of the reference's two is caught.
+    // bound 1e-3 as there. A shader whose slices are rotated by a quarter step is caught.
     let like = |extra: &[&str]| {
         let v = check(&path, &["corner"], &[&["--like", "gtao"], extra].concat()).unwrap();
         v["scenes"][0]["like"].clone()

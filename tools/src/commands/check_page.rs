@@ -5,14 +5,7 @@
 use maud::{DOCTYPE, html};
 
 use crate::check::Figures;
-
-const STYLE: &str = "
-body { font-family: system-ui, sans-serif; margin: 2em; max-width: 75em; }
-figure { display: inline-block; margin: 0 1em 1em 0; }
-img { width: 256px; image-rendering: pixelated; }
-table { border-collapse: collapse; }
-td, th { padding: 0.2em 0.8em; border-bottom: 1px solid #ccc; text-align: left; }
-";
+use crate::commands::report_page::STYLE;
 
 /// What the page says above the table.
 pub struct PageFacts<'a> {

@@ -7,7 +7,8 @@ use maud::{DOCTYPE, Markup, PreEscaped, html};
 use crate::commands::report::Report;
 use crate::commands::report_rsm_page;
 
-const STYLE: &str = "
+/// The pages' style sheet (the report's and `ssgi check`'s).
+pub const STYLE: &str = "
 body { font-family: system-ui, sans-serif; margin: 2em; max-width: 75em; }
 figure { display: inline-block; margin: 0 1em 1em 0; }
 img { width: 256px; image-rendering: pixelated; }
