@@ -356,6 +356,63 @@ fn builtin_as_user(
 }
 
 #[test]
+fn the_builtin_ssao_runs_as_a_users_shader() {
+    use ssgi::gpu::ao::ssao::{SsaoPass, params};
+    use ssgi::gpu::compute::Run;
+    use ssgi::reference::ao::ssao::SsaoSettings;
+
+    // Both variants: the sphere kernel and the hemisphere, the patterns asked for by name in
+    // ssao.toml and computed by the reference for the user's shader as for the pass.
+    for hemisphere in [false, true] {
+        let s = SsaoSettings {
+            hemisphere,
+            ..Default::default()
+        };
+        let (differ, broken) = builtin_as_user("ssao", params(&s), |ctx, gb, cam| {
+            SsaoPass::new(ctx)
+                .unwrap()
+                .run(ctx, gb, cam, &s, Run::RAW)
+                .unwrap()
+                .image
+                .value
+        });
+        assert_eq!(
+            (differ, broken),
+            (0, 0),
+            "hemisphere {hemisphere}: the same bits"
+        );
+    }
+    // Against SSAO's CPU reference: measured bit-identical (max 0), the level-1 SSAO parity.
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("gpu/shaders/ao/ssao.wgsl");
+    for (set, technique) in [
+        ("hemisphere=0", "ssao"),
+        ("hemisphere=1", "ssao-hemisphere"),
+    ] {
+        let v = check(&path, &["corner"], &["--like", technique, "--set", set]).unwrap();
+        let like = &v["scenes"][0]["like"];
+        assert_eq!(
+            like["max_abs"].as_f64().unwrap(),
+            0.0,
+            "{technique}: {like}"
+        );
+    }
+    // Checked against the other variant's reference, the difference shows.
+    let v = check(
+        &path,
+        &["corner"],
+        &["--like", "ssao-hemisphere", "--set", "hemisphere=0"],
+    );
+    let like = &v.unwrap()["scenes"][0]["like"];
+    assert!(
+        like["settings"]
+            .as_str()
+            .unwrap()
+            .contains("hemisphere = false"),
+        "the reference follows the shader's parameters: {like}"
+    );
+}
+
+#[test]
 fn the_builtin_hbao_runs_as_a_users_shader() {
     use ssgi::gpu::ao::hbao::{HbaoPass, params};
     use ssgi::gpu::compute::Run;

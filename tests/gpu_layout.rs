@@ -4,7 +4,7 @@
 use ssgi::gpu::shaders;
 use ssgi::reference::params::{
     BlurParams, CameraParams, GpuParams, HashParams, InterfaceCamera, RsmGatherParams,
-    RsmMultiresParams, RsmViewParams, RsmVplParams, SsaoParams, SsdoParams,
+    RsmMultiresParams, RsmViewParams, RsmVplParams, SsdoParams,
 };
 
 /// Compare a Rust block with the WGSL struct of the same name in `source`.
@@ -46,7 +46,6 @@ fn layout_matches<T: GpuParams>(source: &str) -> Result<(), String> {
 fn parameter_blocks_match_their_wgsl_twins() {
     layout_matches::<CameraParams>(&shaders::gbuffer()).unwrap();
     layout_matches::<HashParams>(&shaders::hash()).unwrap();
-    layout_matches::<SsaoParams>(&shaders::ssao()).unwrap();
     // The pass interface's camera block, as GTAO (written against it) declares it.
     layout_matches::<InterfaceCamera>(&shaders::gtao()).unwrap();
     layout_matches::<BlurParams>(&shaders::ao_blur()).unwrap();

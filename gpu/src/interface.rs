@@ -75,11 +75,32 @@ pub struct Param {
 }
 
 /// The user's parameter block: scalars, in the order they are declared (alphabetical, as the
-/// TOML table holds them), each 4 bytes.
+/// TOML table holds them), each 4 bytes; and the sample patterns the shader reads, each bound
+/// as `var<storage, read> <name>: array<vec4<f32>>` (the TOML's `[patterns]`).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ParamBlock {
     pub params: Vec<Param>,
+    /// (binding name, pattern): see [`PATTERNS`].
+    pub patterns: Vec<(String, String)>,
 }
+
+/// The sample patterns a shader may ask for by name, computed once in Rust by the reference
+/// (shaders never re-derive them), with what each reads of the parameter block.
+pub const PATTERNS: [(&str, &str); 3] = [
+    (
+        "ssao_kernel",
+        "SSAO's kernel for `params.samples` (u32) and `params.hemisphere` (u32, 0 = sphere): N \
+         points, xyz in the unit ball",
+    ),
+    (
+        "ssao_rotations",
+        "SSAO's 16 per-pixel reflection normals (xyz), indexed by tile_index",
+    ),
+    (
+        "rotation_pattern",
+        "the 16 (rotation, offset) pairs of HBAO and GTAO (xy), the same as `rotation(r)`",
+    ),
+];
 
 impl ParamBlock {
     /// Read `[params] name = { type = "f32" | "u32" | "i32", default = … }` from TOML text;
@@ -88,14 +109,40 @@ impl ParamBlock {
         let table: toml::Table = text.parse().map_err(|e: toml::de::Error| e.to_string())?;
         let mut params = Vec::new();
         for key in table.keys() {
-            if key != "params" {
+            if key != "params" && key != "patterns" {
                 return Err(format!(
-                    "unknown table `{key}` (the file holds `[params]` only)"
+                    "unknown table `{key}` (the file holds `[params]` and `[patterns]`)"
                 ));
             }
         }
+        let mut patterns = Vec::new();
+        if let Some(p) = table.get("patterns") {
+            let toml::Value::Table(p) = p else {
+                return Err("`patterns` must be a table: name = \"pattern\"".into());
+            };
+            for (name, pattern) in p {
+                let what = |m: &str| format!("patterns.{name}: {m}");
+                if !is_identifier(name) || BINDINGS.contains(&name.as_str()) {
+                    return Err(what("not a usable WGSL name"));
+                }
+                let Some(pattern) = pattern.as_str() else {
+                    return Err(what("expected the name of a pattern"));
+                };
+                if !PATTERNS.iter().any(|(n, _)| *n == pattern) {
+                    let known: Vec<&str> = PATTERNS.iter().map(|(n, _)| *n).collect();
+                    return Err(what(&format!(
+                        "unknown pattern `{pattern}` (known: {})",
+                        known.join(", ")
+                    )));
+                }
+                patterns.push((name.clone(), pattern.to_string()));
+            }
+        }
         let Some(entries) = table.get("params") else {
-            return Ok(ParamBlock::default());
+            return Ok(ParamBlock {
+                params: vec![],
+                patterns,
+            });
         };
         let toml::Value::Table(entries) = entries else {
             return Err("`params` must be a table".into());
@@ -136,7 +183,43 @@ impl ParamBlock {
             p.set(value).map_err(|e| what(&e))?;
             params.push(p);
         }
-        Ok(ParamBlock { params })
+        Ok(ParamBlock { params, patterns })
+    }
+
+    /// The value of member `name`, if the block has it.
+    pub fn value(&self, name: &str) -> Option<f64> {
+        self.params.iter().find(|p| p.name == name).map(|p| p.value)
+    }
+
+    /// The data of each pattern the block asks for, with its binding name.
+    pub fn pattern_data(&self) -> std::result::Result<Vec<(String, Vec<[f32; 4]>)>, String> {
+        self.patterns
+            .iter()
+            .map(|(name, pattern)| {
+                let data = match pattern.as_str() {
+                    "ssao_kernel" => {
+                        let (Some(samples), Some(hemisphere)) =
+                            (self.value("samples"), self.value("hemisphere"))
+                        else {
+                            return Err(format!(
+                                "patterns.{name}: ssao_kernel reads params.samples and \
+                                 params.hemisphere (u32), which the block lacks"
+                            ));
+                        };
+                        let s = ssgi_reference::ao::ssao::SsaoSettings {
+                            samples: samples as u32,
+                            hemisphere: hemisphere != 0.0,
+                            ..Default::default()
+                        };
+                        ssgi_reference::ao::ssao::kernel(&s)
+                    }
+                    "ssao_rotations" => ssgi_reference::ao::ssao::rotations(),
+                    "rotation_pattern" => ssgi_reference::ao::rotation_pattern(),
+                    other => return Err(format!("patterns.{name}: unknown pattern `{other}`")),
+                };
+                Ok((name.clone(), data))
+            })
+            .collect()
     }
 
     /// Set `name = text` (from `--set`), checked against the member's type.
@@ -175,7 +258,14 @@ impl ParamBlock {
         if self.params.is_empty() {
             s += "    unused: u32,\n";
         }
-        s + "}\n"
+        s += "}\n";
+        for (k, (name, pattern)) in self.patterns.iter().enumerate() {
+            s += &format!(
+                "// The `{pattern}` pattern.\n@group(0) @binding({}) var<storage, read> {name}: array<vec4<f32>>;\n",
+                BINDINGS.len() + k
+            );
+        }
+        s
     }
 
     /// The block's bytes, padded to 16.
@@ -401,15 +491,31 @@ impl InterfacePass {
         let n = g.len();
         let comps = self.shader.output.components();
         let output = upload::storage(ctx, "interface_output", &vec![SENTINEL; n * comps]);
-        let ms = self
+        let patterns = self
+            .shader
+            .params
+            .pattern_data()
+            .map_err(|message| GpuError::Shader {
+                path: self.shader.path.clone(),
+                at: None,
+                message,
+            })?;
+        let pattern_buffers: Vec<(&str, wgpu::Buffer)> = patterns
+            .iter()
+            .map(|(name, data)| (name.as_str(), upload::storage(ctx, name, data)))
+            .collect();
+        let mut bindings = self
             .pass
             .bind()
             .buffer("camera", &camera)
             .gbuffer(&gb)
             .texture("gbuffer_geonormal", &geonormal)
             .buffer("params", &params)
-            .buffer("output", &output)
-            .dispatch(ctx, g.width, g.height, None)?;
+            .buffer("output", &output);
+        for (name, buffer) in &pattern_buffers {
+            bindings = bindings.buffer(name, buffer);
+        }
+        let ms = bindings.dispatch(ctx, g.width, g.height, None)?;
         let words: Vec<u32> = read_buffer(ctx, &output, n * comps)?;
         let mut run = InterfaceRun {
             values: vec![[0.0; 3]; n],

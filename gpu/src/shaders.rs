@@ -24,9 +24,14 @@ pub fn gbuffer_peel() -> String {
 pub const SCREEN: &str = include_str!("../shaders/common/screen.wgsl");
 
 /// Crytek SSAO (`shaders/ao/ssao.wgsl`).
+///
+/// Written against the pass interface v1, as GTAO and HBAO.
 pub fn ssao() -> String {
-    [SCREEN, include_str!("../shaders/ao/ssao.wgsl")].concat()
+    interface_pass(SSAO_PARAMS, include_str!("../shaders/ao/ssao.wgsl"))
 }
+
+/// SSAO's parameter block and patterns (pass interface v1).
+pub const SSAO_PARAMS: &str = include_str!("../shaders/ao/ssao.toml");
 
 /// HBAO (`shaders/ao/hbao.wgsl`).
 ///

@@ -116,22 +116,6 @@ gpu_params! {
 }
 
 gpu_params! {
-    /// SSAO (`ssgi_reference::ao::ssao`).
-    pub struct SsaoParams {
-        /// (p00, p11, width, height) of [`crate::ao::Projection`].
-        pub projection: [f32; 4],
-        /// Sphere radius R, metres.
-        pub radius: f32,
-        /// Depth bias, metres.
-        pub bias: f32,
-        /// Kernel size N.
-        pub samples: u32,
-        /// Bit 0: hemisphere variant; bit 1: range check.
-        pub flags: u32,
-    }
-}
-
-gpu_params! {
     /// SSDO (`ssgi_reference::ssdo`).
     pub struct SsdoParams {
         pub projection: [f32; 4],

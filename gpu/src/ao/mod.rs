@@ -55,7 +55,7 @@ impl AoRun {
 pub(crate) struct AoInputs<'a> {
     pub params: &'a wgpu::Buffer,
     /// The shader's other inputs by WGSL name (`kernel`, `rotations`, `pattern`, `camera`).
-    pub patterns: &'a [(&'static str, &'a wgpu::Buffer)],
+    pub patterns: &'a [(&'a str, &'a wgpu::Buffer)],
     /// The name of its output (`ao`; `output` for a pass written against the interface).
     pub output: &'static str,
     pub finish: Finish<'a>,

@@ -34,7 +34,6 @@ use crate::ao::{AoImage, Projection, tile_index};
 use crate::camera::CameraMatrices;
 use crate::gbuffer::GBuffer;
 use crate::hash::{pcg4d, unit_float};
-use crate::params::SsaoParams;
 use crate::settings::{Key, Range, Settings};
 use serde::{Deserialize, Serialize};
 
@@ -129,19 +128,6 @@ impl Default for SsaoSettings {
             hemisphere: false,
             blur: true,
             blur_settings: BlurSettings::default(),
-        }
-    }
-}
-
-impl SsaoSettings {
-    /// The GPU parameter block.
-    pub fn params(&self, cam: &CameraMatrices) -> SsaoParams {
-        SsaoParams {
-            projection: Projection::new(cam).to_array(),
-            radius: self.radius,
-            bias: self.bias,
-            samples: self.samples,
-            flags: (self.hemisphere as u32) | ((self.range_check as u32) << 1),
         }
     }
 }
