@@ -15,7 +15,7 @@ fn ctx() -> GpuContext {
 #[test]
 fn bindings_are_named_and_checked() {
     let ctx = ctx();
-    let pass = ComputePass::new(&ctx, "ssao", shaders::ssao()).unwrap();
+    let pass = ComputePass::new(&ctx, "ao_blur", shaders::ao_blur()).unwrap();
     let names: Vec<&str> = pass.binding_names().collect();
     assert_eq!(
         names,
@@ -23,9 +23,8 @@ fn bindings_are_named_and_checked() {
             "params",
             "gbuffer_position",
             "gbuffer_normal",
-            "kernel",
-            "rotations",
-            "ao"
+            "ao_in",
+            "ao_out"
         ]
     );
     let b = color_buffer(&ctx, "any", 16);
@@ -49,27 +48,28 @@ fn bindings_are_named_and_checked() {
             .texture("gbuffer_position", &t)
             .texture("gbuffer_normal", &t)
             .buffer(misspelt, &b)
-            .buffer("rotations", &b)
     };
-    let e = all("kernal").buffer("ao", &b).dispatch(&ctx, 4, 4, None);
+    let e = all("ao_inn")
+        .buffer("ao_out", &b)
+        .dispatch(&ctx, 4, 4, None);
     let e = e.unwrap_err().to_string();
     assert_eq!(
         e,
-        "ssao: the shader has no binding `kernal` (it has: params, gbuffer_position, \
-         gbuffer_normal, kernel, rotations, ao)"
+        "ao_blur: the shader has no binding `ao_inn` (it has: params, gbuffer_position, \
+         gbuffer_normal, ao_in, ao_out)"
     );
-    let e = all("kernel")
+    let e = all("ao_in")
         .dispatch(&ctx, 4, 4, None)
         .unwrap_err()
         .to_string();
-    assert_eq!(e, "ssao: binding `ao` (@binding(5)) not given");
-    let e = all("kernel")
-        .buffer("ao", &b)
-        .buffer("kernel", &b)
+    assert_eq!(e, "ao_blur: binding `ao_out` (@binding(4)) not given");
+    let e = all("ao_in")
+        .buffer("ao_out", &b)
+        .buffer("ao_in", &b)
         .dispatch(&ctx, 4, 4, None)
         .unwrap_err()
         .to_string();
-    assert_eq!(e, "ssao: `kernel` given twice");
+    assert_eq!(e, "ao_blur: `ao_in` given twice");
 }
 
 #[test]
