@@ -534,3 +534,59 @@ fn the_builtin_gtao_runs_as_a_users_shader() {
         "a rotated slice must be caught: {off}"
     );
 }
+
+#[test]
+fn a_light_shader_writes_rgb_and_is_measured_against_the_direct_truth() {
+    // On the open plane under a constant white sky, the direct light a Lambertian surface
+    // sends is L = ρ/π · π L_env = ρ (unoccluded): a shader writing the albedo is right.
+    let dir = tmp_dir("check_light");
+    let right = shader(
+        &dir,
+        "sky",
+        &format!(
+            "{HEAD}    let pixel = vec2<i32>(id.xy);\n    if covered(pixel) {{\n        output[output_index(id.xy)] = vec4<f32>(gbuffer(gbuffer_albedo, pixel).xyz, 0.0);\n    }}\n}}\n"
+        ),
+    );
+    let args = |s: &Path, extra: &[&str]| {
+        let mut a = vec![
+            "check",
+            "--shader",
+            s.to_str().unwrap(),
+            "--scene",
+            "plane",
+            "--quantity",
+            "direct",
+            "--spp",
+            "64",
+            "--width",
+            "64",
+            "--height",
+            "64",
+            "--json",
+        ];
+        a.extend_from_slice(extra);
+        a.into_iter().map(String::from).collect::<Vec<_>>()
+    };
+    let run = |a: Vec<String>| {
+        let a: Vec<&str> = a.iter().map(String::as_str).collect();
+        let o = ssgi(&a);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()
+    };
+    let v = run(args(&right, &[]));
+    assert_eq!(v["quantity"], "direct");
+    // Measured: RMSE 0 with the truth's noise removed (the open sky is exact), bias 0.
+    assert!(figure(&v, 0, "rmse_noise_removed") < 1e-3, "{v}");
+    // Half the light is caught: the bias is −ρ/2 on the channel mean, −0.4 for the plane's
+    // albedo 0.8 (measured −0.4000).
+    let half = shader(
+        &dir,
+        "half_sky",
+        &format!(
+            "{HEAD}    let pixel = vec2<i32>(id.xy);\n    if covered(pixel) {{\n        output[output_index(id.xy)] = vec4<f32>(0.5 * gbuffer(gbuffer_albedo, pixel).xyz, 0.0);\n    }}\n}}\n"
+        ),
+    );
+    let v = run(args(&half, &[]));
+    let bias = figure(&v, 0, "bias");
+    assert!((bias + 0.4).abs() < 1e-3, "{v}");
+}
