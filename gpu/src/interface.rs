@@ -84,6 +84,9 @@ pub struct ParamBlock {
     pub patterns: Vec<(String, String)>,
 }
 
+/// One pattern's binding name and data.
+pub type PatternData = (String, Vec<[f32; 4]>);
+
 /// The sample patterns a shader may ask for by name, computed once in Rust by the reference
 /// (shaders never re-derive them), with what each reads of the parameter block.
 pub const PATTERNS: [(&str, &str); 3] = [
@@ -192,7 +195,7 @@ impl ParamBlock {
     }
 
     /// The data of each pattern the block asks for, with its binding name.
-    pub fn pattern_data(&self) -> std::result::Result<Vec<(String, Vec<[f32; 4]>)>, String> {
+    pub fn pattern_data(&self) -> std::result::Result<Vec<PatternData>, String> {
         self.patterns
             .iter()
             .map(|(name, pattern)| {
