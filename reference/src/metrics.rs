@@ -48,8 +48,12 @@ pub struct Comparison {
     pub flip: f64,
 }
 
+/// The quantity of an image: the channel name (`Y` or `RGB`), the per-pixel value, and its
+/// variance where the image has one.
+pub type Quantity = (&'static str, Vec<f32>, Option<Vec<f32>>);
+
 /// Per-pixel value of the quantity compared: `Y`, or the mean of `R`, `G`, `B`.
-pub fn quantity(img: &Image) -> Option<(&'static str, Vec<f32>, Option<Vec<f32>>)> {
+pub fn quantity(img: &Image) -> Option<Quantity> {
     if let Some(y) = img.f32_channel("Y") {
         return Some((
             "Y",

@@ -5,6 +5,7 @@
 //! counted. tobj reports a bad index without a line number, so on such an error the file is
 //! scanned once more to name the offending line.
 
+use std::cmp::Ordering;
 use std::path::Path;
 
 use glam::Vec3;
@@ -54,8 +55,10 @@ impl Mesh {
     pub fn push(&mut self, p: [Vec3; 3], normals: Option<[Vec3; 3]>, albedo: Vec3) {
         let cross = (p[1] - p[0]).cross(p[2] - p[0]);
         let scale = (p[1] - p[0]).length() * (p[2] - p[0]).length();
-        // Zero area, relative to the edge lengths (a needle is degenerate too).
-        if !(cross.length() > 1e-7 * scale) {
+        // Zero area, relative to the edge lengths (a needle is degenerate too); NaN counts as
+        // degenerate (it compares as nothing).
+        let area_ok = cross.length().partial_cmp(&(1e-7 * scale)) == Some(Ordering::Greater);
+        if !area_ok {
             self.degenerate_skipped += 1;
             return;
         }

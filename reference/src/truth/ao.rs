@@ -92,7 +92,8 @@ impl AoTruthSettings {
                 format!("must be in 1..={MAX_SPP}, got {}", self.spp),
             ));
         }
-        if !(self.radius > 0.0) {
+        // NaN compares as nothing: refused with the non-positive radii.
+        if self.radius.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
             return Err(Error::setting(
                 "radius",
                 format!("must be positive (or inf), got {}", self.radius),
