@@ -270,6 +270,15 @@ fn bad_shaders_get_errors_naming_their_line() {
         e.contains("params.radius: not in the shader's parameter block"),
         "{e}"
     );
+    for bad in ["-1", "nan"] {
+        let e = check(&ok, &["plane"], &["--max-rmse", bad]).unwrap_err();
+        assert!(e.contains("must be a non-negative number"), "{e}");
+    }
+    let e = check(&ok, &["plane"], &["--timeout", "0"]).unwrap_err();
+    assert!(
+        e.contains("--timeout 0: must be a positive number of seconds"),
+        "{e}"
+    );
     let e = check(&dir.join("absent.wgsl"), &["plane"], &[]).unwrap_err();
     assert!(e.contains("absent.wgsl"), "{e}");
 }
@@ -462,6 +471,19 @@ fn the_builtin_hbao_runs_as_a_users_shader() {
     assert!(
         like["max_abs"].as_f64().unwrap() < 1e-5,
         "the reference follows: {like}"
+    );
+    // A shader whose angle bias is half again as large is caught.
+    let dir = tmp_dir("check_hbao_mutation");
+    let source = std::fs::read_to_string(&path).unwrap();
+    let mutated = source.replace("sin(params.angle_bias)", "sin(params.angle_bias * 1.5)");
+    assert_ne!(mutated, source);
+    std::fs::write(dir.join("hbao.wgsl"), mutated).unwrap();
+    std::fs::copy(path.with_extension("toml"), dir.join("hbao.toml")).unwrap();
+    let v = check(&dir.join("hbao.wgsl"), &["corner"], &["--like", "hbao"]).unwrap();
+    let off = &v["scenes"][0]["like"];
+    assert!(
+        off["max_abs"].as_f64().unwrap() > 1e-2,
+        "a larger angle bias must be caught: {off}"
     );
 }
 

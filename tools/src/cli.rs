@@ -115,7 +115,7 @@ pub enum Command {
         sets: Vec<String>,
         /// Fail (non-zero exit) when a scene's RMSE (the truth's noise removed) exceeds this,
         /// or when the shader leaves covered pixels unwritten or writes NaN/inf.
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         max_rmse: Option<f64>,
         /// Give up after this many seconds, with an error and nothing written (a GPU cannot be
         /// interrupted: a shader that never ends would hang the check otherwise).

@@ -3,10 +3,8 @@
 // every view, `gather` gathers the pattern around the receiver's (clamped) projection into
 // each view; `grid_samples` gathers the irradiance of the low-resolution sample grid and
 // `interpolate` interpolates it (or gathers where the samples are unsuitable): twin of
-// ssgi_reference::rsm::lowres. (Shooting is rsm/shoot.wgsl.) The parameter block is in common/rsm_gather_params.wgsl,
-// E_p and the world transforms in common/rsm_light.wgsl.
-
-
+// ssgi_reference::rsm::lowres. (Shooting is rsm/shoot.wgsl.) The parameter block is in
+// common/rsm_gather_params.wgsl, E_p and the world transforms in common/rsm_light.wgsl.
 
 @group(0) @binding(0) var<uniform> params: RsmGatherParams;
 @group(0) @binding(1) var gbuffer_position: texture_2d<u32>;

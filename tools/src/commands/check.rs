@@ -64,6 +64,11 @@ pub fn run(a: &CheckArgs) -> Result<()> {
             a.timeout
         );
     }
+    if let Some(limit) = a.max_rmse
+        && !(limit.is_finite() && limit >= 0.0)
+    {
+        bail!("--max-rmse {limit}: must be a non-negative number");
+    }
     watchdog(a.timeout);
     let definition = Definition {
         quantity: a.quantity,
