@@ -442,7 +442,8 @@ fn the_builtin_hbao_runs_as_a_users_shader() {
         "the same source on the same G-buffer, the same bits"
     );
     // Against HBAO's CPU reference at the shader's settings (attenuation 1 → true): measured
-    // max 6e-7 on lavapipe (level-1 HBAO parity); bound 1e-5.
+    // max 0 on lavapipe (corner, 96²; the level-1 HBAO parity allows 6e-7); bound 1e-5. The
+    // angle-bias mutation below measures 4.7e-2.
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("gpu/shaders/ao/hbao.wgsl");
     let v = check(&path, &["corner"], &["--like", "hbao"]).unwrap();
     let like = &v["scenes"][0]["like"];
