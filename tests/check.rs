@@ -5,6 +5,8 @@
 
 mod common;
 
+use ssgi::gpu::interface::OutputKind;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -20,12 +22,22 @@ fn ssgi(args: &[&str]) -> Output {
 /// `ssgi check --json` on `shader` over `scenes` (96², AO within 0.5 m, 128 rays per pixel);
 /// the per-scene figures, or the stderr of a failure.
 fn check(shader: &Path, scenes: &[&str], extra: &[&str]) -> Result<serde_json::Value, String> {
+    check_quantity(shader, scenes, "ao", extra)
+}
+
+/// The same for another quantity (`direct`, `onebounce`; `--radius 0.5` stays, AO's alone).
+fn check_quantity(
+    shader: &Path,
+    scenes: &[&str],
+    quantity: &str,
+    extra: &[&str],
+) -> Result<serde_json::Value, String> {
     let mut args = vec![
         "check",
         "--shader",
         shader.to_str().unwrap(),
         "--quantity",
-        "ao",
+        quantity,
         "--radius",
         "0.5",
         "--spp",
@@ -336,15 +348,42 @@ fn builtin_as_user(
         &ssgi::reference::camera::CameraMatrices,
     ) -> Vec<f32>,
 ) -> (usize, usize) {
+    let own_values = |ctx: &_, front: &_, _: Option<&_>, cam: &_, _: &_| {
+        own(ctx, front, cam).into_iter().map(|v| [v; 3]).collect()
+    };
+    let file = format!("gpu/shaders/ao/{name}.wgsl");
+    builtin_pass_as_user(&file, "corner", params, false, OutputKind::Scalar, own_values)
+}
+
+/// The same for any built-in interface pass (`file` relative to the repository) on `scene` at
+/// 96²: with `layers`, the CPU's depth-peeled back layer is the pass's as the shader's, and
+/// the scene's environment is given to both. Values compared as RGB (AO: three times its value).
+fn builtin_pass_as_user(
+    file: &str,
+    scene: &str,
+    params: ssgi::gpu::interface::ParamBlock,
+    layers: bool,
+    output: OutputKind,
+    own: impl Fn(
+        &ssgi::gpu::GpuContext,
+        &ssgi::gpu::gpu_gbuffer::GpuGBuffer,
+        Option<&ssgi::gpu::gpu_gbuffer::GpuGBuffer>,
+        &ssgi::reference::camera::CameraMatrices,
+        &ssgi::reference::scene::Environment,
+    ) -> Vec<[f32; 3]>,
+) -> (usize, usize) {
     use ssgi::gpu::GpuContext;
     use ssgi::gpu::gpu_gbuffer::GpuGBuffer;
-    use ssgi::gpu::interface::{InterfacePass, OutputKind, UserShader};
+    use ssgi::gpu::interface::{Inputs, InterfacePass, UserShader};
     use ssgi::reference::gbuffer::GBuffer;
 
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("gpu/shaders/ao/{name}.wgsl"));
-    let scene = common::shipped("corner", 96, 96);
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(file);
+    let scene = common::shipped(scene, 96, 96);
     let cam = scene.matrices().unwrap();
-    let g = GBuffer::rasterize(&scene.mesh, &cam);
+    // The shader is given the back layer whether or not it reads it (SSDO's binding is static,
+    // its use dynamic: params.layers), the pass only with `layers`.
+    let (g, back) = GBuffer::rasterize_layers(&scene.mesh, &cam);
+    let back = Some(back);
     let ctx = GpuContext::new().unwrap_or_else(|e| panic!("needs an adapter: {e}"));
     let user = InterfacePass::new(
         &ctx,
@@ -352,14 +391,30 @@ fn builtin_as_user(
             path: path.display().to_string(),
             source: std::fs::read_to_string(&path).unwrap(),
             params,
-            output: OutputKind::Scalar,
+            output,
         },
     )
     .unwrap();
-    let as_user = user.run(&ctx, &g, &cam).unwrap();
-    let own = own(&ctx, &GpuGBuffer::upload(&ctx, &g), &cam);
+    let inputs = Inputs {
+        environment: Some(&scene.environment),
+        back: back.as_ref(),
+        ..Inputs::new(&g, &cam)
+    };
+    let as_user = user.run(&ctx, &inputs).unwrap();
+    let back_gb = back
+        .as_ref()
+        .filter(|_| layers)
+        .map(|b| GpuGBuffer::upload(&ctx, b));
+    let own = own(
+        &ctx,
+        &GpuGBuffer::upload(&ctx, &g),
+        back_gb.as_ref(),
+        &cam,
+        &scene.environment,
+    );
+    let bits = |v: [f32; 3]| v.map(f32::to_bits);
     let differ = (0..g.len())
-        .filter(|&k| g.covered(k) && as_user.values[k][0].to_bits() != own[k].to_bits())
+        .filter(|&k| g.covered(k) && bits(as_user.values[k]) != bits(own[k]))
         .count();
     (differ, as_user.unwritten + as_user.non_finite)
 }
@@ -612,4 +667,72 @@ fn a_light_shader_writes_rgb_and_is_measured_against_the_direct_truth() {
     let v = run(args(&half, &[]));
     let bias = figure(&v, 0, "bias");
     assert!((bias + 0.4).abs() < 1e-3, "{v}");
+}
+
+#[test]
+fn the_builtin_ssdo_runs_as_a_users_shader() {
+    use ssgi::gpu::compute::Run;
+    use ssgi::gpu::ssdo::{Layers, SsdoPass, params};
+    use ssgi::reference::ssdo::SsdoSettings;
+
+    // The paper's SSDO, the ray-marched fix and the two-layer fix, each from the one file on
+    // disk with the interface's optional inputs (the lat-long sky of red-green, the CPU's
+    // depth-peeled back layer): the same bits as SsdoPass on the same G-buffers.
+    for (march_steps, layers) in [(0, false), (8, false), (0, true)] {
+        let s = SsdoSettings {
+            march_steps,
+            ..Default::default()
+        };
+        let block = params(&s, if layers { 2 } else { 1 });
+        let own = |ctx: &_, front: &_, back: Option<&_>, cam: &_, env: &_| {
+            let layers = Layers { front, back };
+            let pass = SsdoPass::new(ctx).unwrap();
+            let run = pass.run_layers(ctx, layers, cam, env, &s, Run::RAW).unwrap();
+            run.image.value.iter().map(|v| v.to_array()).collect()
+        };
+        let file = "gpu/shaders/ssdo/ssdo.wgsl";
+        let (differ, broken) =
+            builtin_pass_as_user(file, "red-green", block, layers, OutputKind::Rgb, own);
+        assert_eq!(
+            (differ, broken),
+            (0, 0),
+            "march_steps {march_steps}, two layers {layers}: the same bits"
+        );
+    }
+}
+
+#[test]
+fn the_builtin_ssdo_is_checked_like_its_reference() {
+    // Through the command against each SSDO variant's CPU reference at the shader's settings:
+    // measured max 0 (lavapipe and llvmpipe; the level-1 SSDO parity) on red-green's lat-long
+    // sky and the courtyard's thin walls; bound 1e-5.
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("gpu/shaders/ssdo/ssdo.wgsl");
+    let like = |file: &Path, scene: &str, extra: &[&str]| {
+        let v = check_quantity(file, &[scene], "direct", extra).unwrap();
+        v["scenes"][0]["like"].clone()
+    };
+    for (scene, extra) in [
+        ("red-green", &["--like", "ssdo"][..]),
+        ("red-green", &["--like", "ssdo-marched", "--set", "march_steps=8"]),
+        ("courtyard", &["--like", "ssdo-two-layer", "--set", "layers=2"]),
+    ] {
+        let same = like(&path, scene, extra);
+        assert!(same["max_abs"].as_f64().unwrap() < 1e-5, "{extra:?}: {same}");
+    }
+    // One layer against the two-layer reference: the light behind the courtyard's thin walls
+    // is missing (measured max 0.36, mean 0.016).
+    let one = like(&path, "courtyard", &["--like", "ssdo-two-layer"]);
+    assert!(one["max_abs"].as_f64().unwrap() > 0.1, "{one}");
+    // A shader that looks the sky up in view space instead of world space is caught.
+    let dir = tmp_dir("check_ssdo_mutation");
+    let source = std::fs::read_to_string(&path).unwrap();
+    let mutated = source.replace("environment_radiance(to_world(w))", "environment_radiance(w)");
+    assert_ne!(mutated, source);
+    std::fs::write(dir.join("ssdo.wgsl"), mutated).unwrap();
+    std::fs::copy(path.with_extension("toml"), dir.join("ssdo.toml")).unwrap();
+    let off = like(&dir.join("ssdo.wgsl"), "red-green", &["--like", "ssdo"]);
+    assert!(
+        off["max_abs"].as_f64().unwrap() > 1e-2,
+        "the sky in view space must be caught: {off}"
+    );
 }

@@ -4,7 +4,7 @@
 use ssgi::gpu::shaders;
 use ssgi::reference::params::{
     BlurParams, CameraParams, GpuParams, HashParams, InterfaceCamera, RsmGatherParams,
-    RsmMultiresParams, RsmViewParams, RsmVplParams, SsdoParams,
+    RsmMultiresParams, RsmViewParams, RsmVplParams,
 };
 
 /// Compare a Rust block with the WGSL struct of the same name in `source`.
@@ -50,7 +50,10 @@ fn parameter_blocks_match_their_wgsl_twins() {
     layout_matches::<InterfaceCamera>(&shaders::gtao()).unwrap();
     layout_matches::<BlurParams>(&shaders::ao_blur()).unwrap();
     layout_matches::<BlurParams>(&shaders::ssdo_blur()).unwrap();
-    layout_matches::<SsdoParams>(&shaders::ssdo()).unwrap();
+    // The interface's environment input as `interface::environment_buffer` packs it: a
+    // (width, height, 0, 0) header, then the texels.
+    let (_, members) = shaders::struct_layout(&shaders::ssdo(), "InterfaceEnvironment").unwrap();
+    assert_eq!(members, [("size".to_string(), 0), ("texels".to_string(), 16)]);
     layout_matches::<RsmViewParams>(&shaders::rsm()).unwrap();
     layout_matches::<RsmGatherParams>(&shaders::rsm_gather()).unwrap();
     layout_matches::<RsmGatherParams>(&shaders::rsm_shoot()).unwrap();

@@ -12,6 +12,7 @@
 use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::gbuffer::GBuffer;
 use ssgi_reference::params::InterfaceCamera;
+use ssgi_reference::scene::Environment;
 
 use crate::compute::ComputePass;
 use crate::context::GpuContext;
@@ -23,8 +24,9 @@ use crate::{shaders, upload};
 /// The interface's version, stated in its docs and in every check's output.
 pub const VERSION: u32 = 1;
 
-/// The interface's bindings, which a user's shader must not declare itself.
-pub const BINDINGS: [&str; 7] = [
+/// The interface's bindings, which a user's shader must not declare itself: the first seven
+/// always bound, the last two ([`OPTIONAL`]) only where `main` reads them.
+pub const BINDINGS: [&str; 9] = [
     "camera",
     "gbuffer_position",
     "gbuffer_normal",
@@ -32,7 +34,12 @@ pub const BINDINGS: [&str; 7] = [
     "gbuffer_albedo",
     "params",
     "output",
+    "environment",
+    "gbuffer_back_position",
 ];
+
+/// The optional inputs: the scene's environment map and the depth-peeled back layer.
+pub const OPTIONAL: [&str; 2] = ["environment", "gbuffer_back_position"];
 
 /// What the shader writes per pixel.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -89,7 +96,7 @@ pub type PatternData = (String, Vec<[f32; 4]>);
 
 /// The sample patterns a shader may ask for by name, computed once in Rust by the reference
 /// (shaders never re-derive them), with what each reads of the parameter block.
-pub const PATTERNS: [(&str, &str); 3] = [
+pub const PATTERNS: [(&str, &str); 4] = [
     (
         "ssao_kernel",
         "SSAO's kernel for `params.samples` (u32) and `params.hemisphere` (u32, 0 = sphere): N \
@@ -98,6 +105,11 @@ pub const PATTERNS: [(&str, &str); 3] = [
     (
         "ssao_rotations",
         "SSAO's 16 per-pixel reflection normals (xyz), indexed by tile_index",
+    ),
+    (
+        "ssdo_kernel",
+        "SSDO's kernel for `params.samples` (u32): N cosine-distributed directions about +z \
+         (xyz), the distance fraction λ_k = 0.1 + 0.9 (k + ½)/N in w",
     ),
     (
         "rotation_pattern",
@@ -217,6 +229,15 @@ impl ParamBlock {
                         ssgi_reference::ao::ssao::kernel(&s)
                     }
                     "ssao_rotations" => ssgi_reference::ao::ssao::rotations(),
+                    "ssdo_kernel" => {
+                        let Some(samples) = self.value("samples") else {
+                            return Err(format!(
+                                "patterns.{name}: ssdo_kernel reads params.samples (u32), which \
+                                 the block lacks"
+                            ));
+                        };
+                        ssgi_reference::ssdo::kernel(samples as u32)
+                    }
                     "rotation_pattern" => ssgi_reference::ao::rotation_pattern(),
                     other => return Err(format!("patterns.{name}: unknown pattern `{other}`")),
                 };
@@ -324,6 +345,7 @@ pub fn prelude(params: &ParamBlock, output: OutputKind) -> String {
     [
         shaders::SCREEN,
         shaders::HASH,
+        shaders::BASIS,
         "\n",
         &params.wgsl(),
         &v1,
@@ -335,6 +357,39 @@ pub fn prelude(params: &ParamBlock, output: OutputKind) -> String {
 /// A (line, column) of the composed module as the user's: `None` inside the prelude.
 fn user_position(prelude_lines: u32, line: u32, column: u32) -> Option<(u32, u32)> {
     (line > prelude_lines).then(|| (line - prelude_lines, column))
+}
+
+/// The `environment` input: a header (width, height, 0, 0) and the map's texels, as v1.wgsl's
+/// `InterfaceEnvironment` lays them out.
+pub fn environment_buffer(ctx: &GpuContext, env: &Environment) -> wgpu::Buffer {
+    let ((width, height), texels) = ssgi_reference::ssdo::environment_texels(env);
+    let mut words: Vec<[u32; 4]> = vec![[width, height, 0, 0]];
+    words.extend(texels.iter().map(|t| t.map(f32::to_bits)));
+    upload::storage(ctx, "interface_environment", &words)
+}
+
+/// What a run reads: the reference's G-buffer seen through a camera, and the optional inputs
+/// the shader may read.
+#[derive(Clone, Copy)]
+pub struct Inputs<'a> {
+    pub g: &'a GBuffer,
+    pub cam: &'a CameraMatrices,
+    /// The scene's environment, bound as `environment` where `main` reads it.
+    pub environment: Option<&'a Environment>,
+    /// The depth-peeled back layer, bound as `gbuffer_back_position` where `main` reads it.
+    pub back: Option<&'a GBuffer>,
+}
+
+impl<'a> Inputs<'a> {
+    /// The G-buffer and camera alone.
+    pub fn new(g: &'a GBuffer, cam: &'a CameraMatrices) -> Inputs<'a> {
+        Inputs {
+            g,
+            cam,
+            environment: None,
+            back: None,
+        }
+    }
 }
 
 /// A compiled user pass.
@@ -480,8 +535,30 @@ impl InterfacePass {
         &self.shader
     }
 
-    /// Run on the reference's G-buffer `g` seen through `cam`.
-    pub fn run(&self, ctx: &GpuContext, g: &GBuffer, cam: &CameraMatrices) -> Result<InterfaceRun> {
+    /// Whether `main` reads the interface input `name` (an optional one is bound only then).
+    pub fn reads(&self, name: &str) -> bool {
+        self.pass.binding_names().any(|n| n == name)
+    }
+
+    /// Run on the reference's G-buffer seen through its camera, with the optional inputs the
+    /// shader reads (an error names one it reads and `inputs` lacks).
+    pub fn run(&self, ctx: &GpuContext, inputs: &Inputs) -> Result<InterfaceRun> {
+        let (g, cam) = (inputs.g, inputs.cam);
+        let lacks = |name: &str, what: &str| GpuError::Shader {
+            path: self.shader.path.clone(),
+            at: None,
+            message: format!("the shader reads `{name}`, but this run has no {what}"),
+        };
+        let environment = match (self.reads("environment"), inputs.environment) {
+            (false, _) => None,
+            (true, Some(env)) => Some(environment_buffer(ctx, env)),
+            (true, None) => return Err(lacks("environment", "environment")),
+        };
+        let back = match (self.reads("gbuffer_back_position"), inputs.back) {
+            (false, _) => None,
+            (true, Some(back)) => Some(GpuGBuffer::upload(ctx, back)),
+            (true, None) => return Err(lacks("gbuffer_back_position", "back layer")),
+        };
         let gb = GpuGBuffer::upload(ctx, g);
         let geo: Vec<u32> = g
             .geo_normal
@@ -517,6 +594,12 @@ impl InterfacePass {
             .buffer("output", &output);
         for (name, buffer) in &pattern_buffers {
             bindings = bindings.buffer(name, buffer);
+        }
+        if let Some(env) = &environment {
+            bindings = bindings.buffer("environment", env);
+        }
+        if let Some(back) = &back {
+            bindings = bindings.texture("gbuffer_back_position", &back.position);
         }
         let ms = bindings.dispatch(ctx, g.width, g.height, None)?;
         let words: Vec<u32> = read_buffer(ctx, &output, n * comps)?;

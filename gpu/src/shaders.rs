@@ -46,13 +46,18 @@ pub const HBAO_PARAMS: &str = include_str!("../shaders/ao/hbao.toml");
 /// A built-in AO pass written against the pass interface v1: the prelude with its parameter
 /// block, then its source, exactly as `ssgi check` composes a user's shader.
 fn interface_pass(params: &str, source: &str) -> String {
+    composed(params, source, crate::interface::OutputKind::Scalar)
+}
+
+/// A built-in light pass (RGB output) written against the pass interface v1.
+fn rgb_interface_pass(params: &str, source: &str) -> String {
+    composed(params, source, crate::interface::OutputKind::Rgb)
+}
+
+fn composed(params: &str, source: &str, output: crate::interface::OutputKind) -> String {
     let params = crate::interface::ParamBlock::from_toml(params)
         .expect("a built-in pass's TOML is a valid parameter block (tested)");
-    [
-        crate::interface::prelude(&params, crate::interface::OutputKind::Scalar),
-        source.to_string(),
-    ]
-    .concat()
+    [crate::interface::prelude(&params, output), source.to_string()].concat()
 }
 
 /// GTAO (`shaders/ao/gtao.wgsl`).
@@ -74,40 +79,30 @@ pub fn ao_blur() -> String {
 /// Duff et al.'s orthonormal basis (twin of `ssgi_reference::sampling::orthonormal_basis`).
 pub const BASIS: &str = include_str!("../shaders/common/basis.wgsl");
 
-/// Twin of `ssgi_reference::params::SsdoParams`.
-pub const SSDO_PARAMS: &str = include_str!("../shaders/common/ssdo_params.wgsl");
-
-/// SSDO's blocking test, shared by its direct and indirect passes (twin of
-/// `ssgi_reference::ssdo::Blocking::blocker`).
-pub const SSDO_BLOCKER: &str = include_str!("../shaders/common/ssdo_blocker.wgsl");
-
-/// SSDO's direct light (`shaders/ssdo.wgsl`).
+/// SSDO's direct light (`shaders/ssdo/ssdo.wgsl`), written against the pass interface v1
+/// (RGB output) with its optional inputs `environment` and `gbuffer_back_position`.
 pub fn ssdo() -> String {
-    [
-        SCREEN,
-        BASIS,
-        SSDO_PARAMS,
-        SSDO_BLOCKER,
-        include_str!("../shaders/ssdo.wgsl"),
-    ]
-    .concat()
+    rgb_interface_pass(SSDO_PARAMS, SSDO)
 }
 
-/// SSDO's indirect bounce (`shaders/ssdo_indirect.wgsl`).
+/// SSDO's parameter block and patterns (pass interface v1).
+pub const SSDO_PARAMS: &str = include_str!("../shaders/ssdo/ssdo.toml");
+
+const SSDO: &str = include_str!("../shaders/ssdo/ssdo.wgsl");
+
+/// SSDO's indirect bounce (`shaders/ssdo/indirect.wgsl`, entry point `indirect`), composed
+/// after the direct pass's module, whose blocking test it shares.
 pub fn ssdo_indirect() -> String {
     [
-        SCREEN,
-        BASIS,
-        SSDO_PARAMS,
-        SSDO_BLOCKER,
-        include_str!("../shaders/ssdo_indirect.wgsl"),
+        rgb_interface_pass(SSDO_PARAMS, SSDO),
+        include_str!("../shaders/ssdo/indirect.wgsl").to_string(),
     ]
     .concat()
 }
 
-/// The geometry-aware blur on colour (`shaders/ssdo_blur.wgsl`).
+/// The geometry-aware blur on colour (`shaders/ssdo/blur.wgsl`).
 pub fn ssdo_blur() -> String {
-    [SCREEN, include_str!("../shaders/ssdo_blur.wgsl")].concat()
+    [SCREEN, include_str!("../shaders/ssdo/blur.wgsl")].concat()
 }
 
 /// Shadow-map depth from a light (`shaders/shadow_depth.wgsl`).

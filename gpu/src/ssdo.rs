@@ -1,18 +1,70 @@
-//! SSDO's direct light on the GPU: twin of `ssgi_reference::ssdo`.
+//! SSDO on the GPU (direct light, two layers, the indirect bounce): twin of
+//! `ssgi_reference::ssdo`. Its direct pass is written against the pass interface v1
+//! (`gpu/shaders/ssdo/ssdo.wgsl` + `ssdo.toml`, with the interface's optional `environment`
+//! and `gbuffer_back_position`), so `ssgi check` runs the same source as a user's shader; the
+//! bounce (`indirect.wgsl`) is composed after it and shares its blocking test.
 
 use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::image::ColorImage;
-use ssgi_reference::params::BlurParams;
+use ssgi_reference::params::{BlurParams, InterfaceCamera};
 use ssgi_reference::scene::Environment;
-use ssgi_reference::ssdo::{SsdoSettings, environment_texels, kernel};
+use ssgi_reference::ssdo::SsdoSettings;
 
 use crate::compute::{ComputePass, color_buffer, read_color};
 use crate::compute::{Run, Stage};
 use crate::context::GpuContext;
-use crate::error::Result;
+use crate::error::{GpuError, Result};
 use crate::gpu_gbuffer::GpuGBuffer;
+use crate::interface::{ParamBlock, environment_buffer};
 use crate::timing::GpuTimer;
 use crate::{shaders, upload};
+
+/// The interface parameter block of these settings (ssdo.toml's members and patterns) with
+/// `layers` G-buffer layers (1, or 2 with the back layer bound).
+pub fn params(s: &SsdoSettings, layers: u32) -> ParamBlock {
+    let mut block = ParamBlock::from_toml(shaders::SSDO_PARAMS).expect("ssdo.toml parses");
+    for p in &mut block.params {
+        p.value = match p.name.as_str() {
+            "bias" => s.bias as f64,
+            "layers" => layers as f64,
+            "march_steps" => s.march_steps as f64,
+            "radius" => s.radius as f64,
+            "samples" => s.samples as f64,
+            other => unreachable!("ssdo.toml has no member {other}"),
+        };
+    }
+    block
+}
+
+/// The uploaded inputs both SSDO passes read besides the G-buffer: the camera, the parameter
+/// block and its patterns.
+struct Uploaded {
+    camera: wgpu::Buffer,
+    params: wgpu::Buffer,
+    patterns: Vec<(String, wgpu::Buffer)>,
+}
+
+impl Uploaded {
+    fn new(ctx: &GpuContext, cam: &CameraMatrices, block: &ParamBlock) -> Result<Uploaded> {
+        let patterns = block
+            .pattern_data()
+            .map_err(|message| GpuError::Validation {
+                pass: "ssdo".into(),
+                message,
+            })?;
+        Ok(Uploaded {
+            camera: upload::uniform(ctx, "ssdo_camera", &InterfaceCamera::new(cam)),
+            params: upload::bytes(ctx, "ssdo_params", &block.bytes()),
+            patterns: patterns
+                .into_iter()
+                .map(|(name, data)| {
+                    let buffer = upload::storage(ctx, &name, &data);
+                    (name, buffer)
+                })
+                .collect(),
+        })
+    }
+}
 
 /// The compiled SSDO (direct and indirect) and colour-blur passes.
 pub struct SsdoPass {
@@ -50,7 +102,7 @@ impl SsdoPass {
     pub fn new(ctx: &GpuContext) -> Result<SsdoPass> {
         Ok(SsdoPass {
             raw: ComputePass::new(ctx, "ssdo", shaders::ssdo())?,
-            indirect: ComputePass::new(ctx, "ssdo_indirect", shaders::ssdo_indirect())?,
+            indirect: ComputePass::entry(ctx, "ssdo_indirect", shaders::ssdo_indirect(), "indirect")?,
             blur: ComputePass::new(ctx, "ssdo_blur", shaders::ssdo_blur())?,
         })
     }
@@ -144,20 +196,22 @@ impl SsdoPass {
         s: &SsdoSettings,
         run: Run,
     ) -> Result<SsdoRun> {
-        let params = upload::uniform(ctx, "ssdo_indirect_params", &s.params(cam, (1, 1)));
-        let kernel = upload::storage(ctx, "ssdo_kernel", &kernel(s.samples));
-        let pattern = upload::storage(ctx, "ssdo_pattern", &ssgi_reference::ao::rotation_pattern());
+        let up = Uploaded::new(ctx, cam, &params(s, 1))?;
         let out = color_buffer(ctx, "ssdo_indirect_out", gb.pixel_count());
-        let raw_ms = self
+        let mut bindings = self
             .indirect
             .bind()
-            .buffer("params", &params)
+            .buffer("camera", &up.camera)
+            .buffer("params", &up.params)
             .gbuffer(gb)
-            .buffer("kernel", &kernel)
-            .buffer("pattern", &pattern)
             .buffer("direct", direct)
-            .buffer("radiance", &out)
-            .dispatch(ctx, gb.width, gb.height, run.timer)?;
+            .buffer("output", &out)
+            // One layer (params.layers = 1): the front one stands in for the back.
+            .texture("gbuffer_back_position", &gb.position);
+        for (name, buffer) in &up.patterns {
+            bindings = bindings.buffer(name, buffer);
+        }
+        let raw_ms = bindings.dispatch(ctx, gb.width, gb.height, run.timer)?;
         let (result, blur_ms) = self.maybe_blur(ctx, gb, out, s, run)?;
         Ok(SsdoRun {
             image: read_color(ctx, gb, &result)?,
@@ -176,26 +230,24 @@ impl SsdoPass {
         run: Run,
     ) -> Result<(wgpu::Buffer, f64, Option<f64>)> {
         let (gb, back) = (layers.front, layers.back.map(|b| &b.position));
-        let (size, texels) = environment_texels(env);
-        let mut block = s.params(cam, size);
-        block.layers = if back.is_some() { 2 } else { 1 };
-        let params = upload::uniform(ctx, "ssdo_params", &block);
-        let kernel = upload::storage(ctx, "ssdo_kernel", &kernel(s.samples));
-        let pattern = upload::storage(ctx, "ssdo_pattern", &ssgi_reference::ao::rotation_pattern());
-        let env_buffer = upload::storage(ctx, "ssdo_environment", &texels);
+        let layers = if back.is_some() { 2 } else { 1 };
+        let up = Uploaded::new(ctx, cam, &params(s, layers))?;
+        let env_buffer = environment_buffer(ctx, env);
         let out = color_buffer(ctx, "ssdo_out", gb.pixel_count());
-        let raw_ms = self
+        let mut bindings = self
             .raw
             .bind()
-            .buffer("params", &params)
+            .buffer("camera", &up.camera)
+            .buffer("params", &up.params)
             .gbuffer(gb)
-            .buffer("kernel", &kernel)
-            .buffer("pattern", &pattern)
             .buffer("environment", &env_buffer)
-            .buffer("radiance", &out)
+            .buffer("output", &out)
             // Unused (layers = 1) without a back layer: the front one stands in.
-            .texture("gbuffer_back_position", back.unwrap_or(&gb.position))
-            .dispatch(ctx, gb.width, gb.height, run.timer)?;
+            .texture("gbuffer_back_position", back.unwrap_or(&gb.position));
+        for (name, buffer) in &up.patterns {
+            bindings = bindings.buffer(name, buffer);
+        }
+        let raw_ms = bindings.dispatch(ctx, gb.width, gb.height, run.timer)?;
         let (result, blur_ms) = self.maybe_blur(ctx, gb, out, s, run)?;
         Ok((result, raw_ms, blur_ms))
     }

@@ -116,28 +116,6 @@ gpu_params! {
 }
 
 gpu_params! {
-    /// SSDO (`ssgi_reference::ssdo`).
-    pub struct SsdoParams {
-        pub projection: [f32; 4],
-        /// Columns of the view → world rotation (xyz; w unused).
-        pub view_to_world_x: [f32; 4],
-        pub view_to_world_y: [f32; 4],
-        pub view_to_world_z: [f32; 4],
-        pub radius: f32,
-        pub bias: f32,
-        pub samples: u32,
-        /// Size of the lat-long environment (1×1 for a constant).
-        pub env_width: u32,
-        pub env_height: u32,
-        /// Ray-march steps along each sample direction (0: the sample point alone).
-        pub march_steps: u32,
-        /// 2: a back layer is bound and used (two-layer SSDO); 1: the front layer alone.
-        pub layers: u32,
-        pub pad2: u32,
-    }
-}
-
-gpu_params! {
     /// One light of the shadow-mapped direct pass (`ssgi_reference::shadow`), an element of a
     /// storage array.
     pub struct LightParams {

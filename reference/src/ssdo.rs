@@ -24,7 +24,6 @@ use crate::camera::CameraMatrices;
 use crate::gbuffer::GBuffer;
 use crate::hash::{pcg4d, unit_float};
 use crate::image::ColorImage;
-use crate::params::SsdoParams;
 use crate::sampling::{TurnedBasis, cosine_hemisphere};
 use crate::scene::Environment;
 use crate::settings::{Key, Range, Settings};
@@ -112,24 +111,6 @@ impl SsdoSettings {
             proj: Projection::new(cam),
             march_steps: self.march_steps,
             radius: self.radius,
-        }
-    }
-
-    pub fn params(&self, cam: &CameraMatrices, env_size: (u32, u32)) -> SsdoParams {
-        let r = Mat3::from_mat4(cam.inv_view);
-        SsdoParams {
-            projection: Projection::new(cam).to_array(),
-            view_to_world_x: r.x_axis.extend(0.0).to_array(),
-            view_to_world_y: r.y_axis.extend(0.0).to_array(),
-            view_to_world_z: r.z_axis.extend(0.0).to_array(),
-            radius: self.radius,
-            bias: self.bias,
-            samples: self.samples,
-            env_width: env_size.0,
-            env_height: env_size.1,
-            march_steps: self.march_steps,
-            layers: 1,
-            pad2: 0,
         }
     }
 }

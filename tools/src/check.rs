@@ -19,7 +19,7 @@ use std::path::Path;
 use anyhow::{Context, Result, bail};
 use serde::Serialize;
 use ssgi_gpu::GpuContext;
-use ssgi_gpu::interface::{InterfacePass, InterfaceRun};
+use ssgi_gpu::interface::{Inputs, InterfacePass, InterfaceRun};
 pub use ssgi_gpu::interface::{OutputKind, ParamBlock, UserShader, VERSION};
 use ssgi_reference::ao::AoImage;
 use ssgi_reference::bvh::Tracer;
@@ -294,8 +294,20 @@ impl Checker {
             );
         }
         let cam = scene.matrices()?;
-        let g = GBuffer::rasterize(&scene.mesh, &cam);
-        let run = self.pass.run(&self.ctx, &g, &cam)?;
+        // The depth-peeled back layer where the shader reads it (the CPU's, as the two-layer
+        // reference's), and the scene's environment.
+        let (g, back) = if self.pass.reads("gbuffer_back_position") {
+            let (front, back) = GBuffer::rasterize_layers(&scene.mesh, &cam);
+            (front, Some(back))
+        } else {
+            (GBuffer::rasterize(&scene.mesh, &cam), None)
+        };
+        let inputs = Inputs {
+            environment: Some(&scene.environment),
+            back: back.as_ref(),
+            ..Inputs::new(&g, &cam)
+        };
+        let run = self.pass.run(&self.ctx, &inputs)?;
         let (tested, preview) = shader_image(&run, &g, output);
         let mut result = measure(scene, &g, definition, tested, preview)?;
         result.figures.unwritten = run.unwritten;

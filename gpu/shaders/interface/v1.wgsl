@@ -33,6 +33,20 @@ struct InterfaceCamera {
 // `ao`), `vec4<f32>` with w = 0 for light (`direct`, `onebounce`).
 @group(0) @binding(6) var<storage, read_write> output: array<OUTPUT_TYPE>;
 
+// Optional inputs: bound only where `main` reads them.
+
+// The environment: a lat-long map of linear RGB radiance (xyz), `size` = (width, height, 0,
+// 0) texels, row 0 at the zenith (1×1 for a constant sky); read it with
+// `environment_radiance`.
+struct InterfaceEnvironment {
+    size: vec4<u32>,
+    texels: array<vec4<f32>>,
+}
+@group(0) @binding(7) var<storage, read> environment: InterfaceEnvironment;
+// The depth-peeled back layer's view-space position and linear depth (w; 0 where there is no
+// second surface): the nearest surface behind the front one at each pixel.
+@group(0) @binding(8) var gbuffer_back_position: texture_2d<u32>;
+
 // The projection as the screen helpers take it: (p00, p11, width, height).
 fn screen() -> vec4<f32> {
     return vec4<f32>(camera.clip.z, camera.clip.w, camera.resolution.x, camera.resolution.y);
@@ -64,3 +78,26 @@ fn output_index(pixel: vec2<u32>) -> u32 {
     return pixel.y * u32(camera.resolution.x) + pixel.x;
 }
 
+
+// The environment's radiance towards the world-space unit direction d (twin of
+// ssgi_reference::scene::Environment::radiance): φ = atan2(d.x, −d.z), θ = acos(d.y),
+// u = φ/2π + ½, v = θ/π, read at the nearest texel (u wraps, v clamps).
+fn environment_radiance(d: vec3<f32>) -> vec3<f32> {
+    let PI = 3.141592653589793;
+    let width = environment.size.x;
+    let height = environment.size.y;
+    let phi = atan2(d.x, -d.z);
+    let theta = acos(clamp(d.y, -1.0, 1.0));
+    let u = phi * (0.5 / PI) + 0.5;
+    let v = theta * (1.0 / PI);
+    let w = i32(width);
+    let x = ((i32(floor(u * f32(width))) % w) + w) % w;
+    let y = min(u32(floor(v * f32(height))), height - 1u);
+    return environment.texels[y * width + u32(x)].xyz;
+}
+
+// The view-space direction w in world space (camera.inv_view's rotation).
+fn to_world(w: vec3<f32>) -> vec3<f32> {
+    let m = mat3x3<f32>(camera.inv_view[0].xyz, camera.inv_view[1].xyz, camera.inv_view[2].xyz);
+    return m * w;
+}
