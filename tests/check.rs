@@ -736,3 +736,71 @@ fn the_builtin_ssdo_is_checked_like_its_reference() {
         "the sky in view space must be caught: {off}"
     );
 }
+
+#[test]
+fn gtao_through_check_is_gtao_through_render() {
+    use ssgi::reference::image::exr::read_exr;
+
+    // The statement, from the command line: the built-in GTAO shader run by `ssgi
+    // check` and `ssgi render --technique gtao --backend gpu` on the same (the reference's)
+    // G-buffer write the same bits, except where the render clamps its unblurred raw value to
+    // [0, 1] (the reference's gtao without blur clamps; a shader's output is its raw value).
+    let dir = tmp_dir("check_gtao_render");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("gpu/shaders/ao/gtao.wgsl");
+    let out = dir.join("check");
+    check(&path, &["corner"], &["--out", out.to_str().unwrap()]).unwrap();
+    let rendered = dir.join("gtao.exr");
+    let o = ssgi(&[
+        "render",
+        "--scene",
+        "corner",
+        "--width",
+        "96",
+        "--height",
+        "96",
+        "--technique",
+        "gtao",
+        "--backend",
+        "gpu",
+        "--gbuffer",
+        "reference",
+        "--set",
+        "blur=false",
+        "--out",
+        rendered.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let checked = read_exr(&out.join("corner-tested.exr")).unwrap();
+    let rendered = read_exr(&rendered).unwrap();
+    let (a, b) = (
+        checked.f32_channel("Y").unwrap(),
+        rendered.f32_channel("Y").unwrap(),
+    );
+    let covered = rendered.f32_channel("A").unwrap();
+    let mut compared = 0;
+    for k in (0..a.len()).filter(|&k| covered[k] > 0.5) {
+        assert_eq!(
+            a[k].clamp(0.0, 1.0).to_bits(),
+            b[k].to_bits(),
+            "pixel {k}: check {} render {}",
+            a[k],
+            b[k]
+        );
+        compared += 1;
+    }
+    assert!(compared > 96 * 96 / 2, "{compared} pixels compared");
+    // The CPU backend always reads the reference's G-buffer: the flag is refused there.
+    let e = ssgi(&[
+        "render",
+        "--scene",
+        "corner",
+        "--technique",
+        "gtao",
+        "--gbuffer",
+        "reference",
+        "--out",
+        dir.join("cpu.exr").to_str().unwrap(),
+    ]);
+    assert!(!e.status.success());
+    assert!(String::from_utf8_lossy(&e.stderr).contains("--gbuffer reference is for --backend gpu"));
+}

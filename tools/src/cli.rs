@@ -35,6 +35,11 @@ pub enum Command {
         /// Which implementation computes it (G-buffer and technique).
         #[arg(long, value_enum, default_value_t = Backend::Cpu)]
         backend: Backend,
+        /// With `--backend gpu`: the G-buffer the technique reads — the GPU's own
+        /// rasterization, or the reference's (CPU-rasterized, as `ssgi check` and the truth
+        /// use it) uploaded.
+        #[arg(long, value_enum, default_value_t = GBufferSource::Gpu)]
+        gbuffer: GBufferSource,
         /// Override a setting: key=value or table.key=value (e.g. ssao.radius=0.3); repeatable.
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
@@ -241,6 +246,15 @@ pub enum Backend {
     Cpu,
     /// wgpu on the adapter chosen by WGPU_BACKEND / WGPU_ADAPTER_NAME.
     Gpu,
+}
+
+/// Where a GPU render's G-buffer comes from.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum GBufferSource {
+    /// Rasterized on the GPU.
+    Gpu,
+    /// The reference's, rasterized on the CPU and uploaded.
+    Reference,
 }
 
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]

@@ -30,9 +30,10 @@ pub fn run(cli: Cli) -> Result<()> {
             scene,
             technique,
             backend,
+            gbuffer,
             sets,
             out,
-        } => render::run(&scene, &technique, backend, &sets, &out),
+        } => render::run(&scene, &technique, (backend, gbuffer), &sets, &out),
         Command::Truth {
             scene,
             quantity,

@@ -7,9 +7,10 @@ use std::time::Instant;
 use anyhow::Result;
 use ssgi_gpu::GpuContext;
 use ssgi_gpu::gbuffer::{GBufferPass, GpuMesh};
+use ssgi_gpu::gpu_gbuffer::GpuGBuffer;
 use ssgi_reference::gbuffer::GBuffer;
 
-use crate::cli::{Backend, SceneArgs};
+use crate::cli::{Backend, GBufferSource, SceneArgs};
 use crate::output::{check_exr_path, write_with_preview};
 use crate::scenes;
 use crate::techniques::{Frame, GpuFrame, GpuPasses, lookup};
@@ -17,11 +18,14 @@ use crate::techniques::{Frame, GpuFrame, GpuPasses, lookup};
 pub fn run(
     args: &SceneArgs,
     name: &str,
-    backend: Backend,
+    (backend, source): (Backend, GBufferSource),
     sets: &[String],
     out: &Path,
 ) -> Result<()> {
     check_exr_path(out)?;
+    if backend == Backend::Cpu && source == GBufferSource::Reference {
+        anyhow::bail!("--gbuffer reference is for --backend gpu (the CPU always uses it)");
+    }
     let scene = scenes::load(args)?;
     let entry = lookup(name).ok_or_else(|| anyhow::anyhow!("unknown technique `{name}`"))?;
     let technique = entry.configure(&scene, sets)?;
@@ -41,7 +45,14 @@ pub fn run(
             let ctx = GpuContext::new()?;
             eprintln!("adapter: {}", ctx.description);
             let mesh = GpuMesh::upload(&ctx, &scene.mesh);
-            let gb = GBufferPass::new(&ctx)?.render_for_passes(&ctx, &mesh, &cam)?;
+            // The same source given to the same pass gives the same bits whichever way it
+            // came: `--gbuffer reference` is the G-buffer `ssgi check` runs a shader on.
+            let gb = match source {
+                GBufferSource::Gpu => GBufferPass::new(&ctx)?.render_for_passes(&ctx, &mesh, &cam)?,
+                GBufferSource::Reference => {
+                    GpuGBuffer::upload(&ctx, &GBuffer::rasterize(&scene.mesh, &cam))
+                }
+            };
             let passes = GpuPasses::new(&ctx)?;
             let frame = GpuFrame {
                 ctx: &ctx,
