@@ -117,6 +117,16 @@ pub const PATTERNS: [(&str, &str); 4] = [
     ),
 ];
 
+/// The members of the parameter block that pattern `pattern`'s data depend on (see
+/// [`PATTERNS`]): a page that changes one of them needs the pattern again.
+pub fn pattern_reads(pattern: &str) -> &'static [&'static str] {
+    match pattern {
+        "ssao_kernel" => &["samples", "hemisphere"],
+        "ssdo_kernel" => &["samples"],
+        _ => &[],
+    }
+}
+
 impl ParamBlock {
     /// Read `[params] name = { type = "f32" | "u32" | "i32", default = … }` from TOML text;
     /// errors name the member.
@@ -362,10 +372,15 @@ fn user_position(prelude_lines: u32, line: u32, column: u32) -> Option<(u32, u32
 /// The `environment` input: a header (width, height, 0, 0) and the map's texels, as v1.wgsl's
 /// `InterfaceEnvironment` lays them out.
 pub fn environment_buffer(ctx: &GpuContext, env: &Environment) -> wgpu::Buffer {
+    upload::storage(ctx, "interface_environment", &environment_words(env))
+}
+
+/// The `environment` input's words: (width, height, 0, 0), then each texel's RGBA f32 bits.
+pub fn environment_words(env: &Environment) -> Vec<[u32; 4]> {
     let ((width, height), texels) = ssgi_reference::ssdo::environment_texels(env);
     let mut words: Vec<[u32; 4]> = vec![[width, height, 0, 0]];
     words.extend(texels.iter().map(|t| t.map(f32::to_bits)));
-    upload::storage(ctx, "interface_environment", &words)
+    words
 }
 
 /// What a run reads: the reference's G-buffer seen through a camera, and the optional inputs

@@ -27,8 +27,11 @@ pub const SCREEN: &str = include_str!("../shaders/common/screen.wgsl");
 ///
 /// Written against the pass interface v1, as GTAO and HBAO.
 pub fn ssao() -> String {
-    interface_pass(SSAO_PARAMS, include_str!("../shaders/ao/ssao.wgsl"))
+    interface_pass(SSAO_PARAMS, SSAO_SOURCE)
 }
+
+/// `shaders/ao/ssao.wgsl` as written (an interface-v1 shader, before the prelude).
+pub const SSAO_SOURCE: &str = include_str!("../shaders/ao/ssao.wgsl");
 
 /// SSAO's parameter block and patterns (pass interface v1).
 pub const SSAO_PARAMS: &str = include_str!("../shaders/ao/ssao.toml");
@@ -37,8 +40,11 @@ pub const SSAO_PARAMS: &str = include_str!("../shaders/ao/ssao.toml");
 ///
 /// Written against the pass interface v1, as GTAO.
 pub fn hbao() -> String {
-    interface_pass(HBAO_PARAMS, include_str!("../shaders/ao/hbao.wgsl"))
+    interface_pass(HBAO_PARAMS, HBAO_SOURCE)
 }
+
+/// `shaders/ao/hbao.wgsl` as written.
+pub const HBAO_SOURCE: &str = include_str!("../shaders/ao/hbao.wgsl");
 
 /// HBAO's parameter block (pass interface v1).
 pub const HBAO_PARAMS: &str = include_str!("../shaders/ao/hbao.toml");
@@ -65,8 +71,11 @@ fn composed(params: &str, source: &str, output: crate::interface::OutputKind) ->
 /// Written against the pass interface v1: the interface's prelude with gtao.toml's parameter
 /// block, then the shader, exactly as `ssgi check` composes a user's shader.
 pub fn gtao() -> String {
-    interface_pass(GTAO_PARAMS, include_str!("../shaders/ao/gtao.wgsl"))
+    interface_pass(GTAO_PARAMS, GTAO_SOURCE)
 }
+
+/// `shaders/ao/gtao.wgsl` as written.
+pub const GTAO_SOURCE: &str = include_str!("../shaders/ao/gtao.wgsl");
 
 /// GTAO's parameter block (pass interface v1).
 pub const GTAO_PARAMS: &str = include_str!("../shaders/ao/gtao.toml");
@@ -82,19 +91,20 @@ pub const BASIS: &str = include_str!("../shaders/common/basis.wgsl");
 /// SSDO's direct light (`shaders/ssdo/ssdo.wgsl`), written against the pass interface v1
 /// (RGB output) with its optional inputs `environment` and `gbuffer_back_position`.
 pub fn ssdo() -> String {
-    rgb_interface_pass(SSDO_PARAMS, SSDO)
+    rgb_interface_pass(SSDO_PARAMS, SSDO_SOURCE)
 }
 
 /// SSDO's parameter block and patterns (pass interface v1).
 pub const SSDO_PARAMS: &str = include_str!("../shaders/ssdo/ssdo.toml");
 
-const SSDO: &str = include_str!("../shaders/ssdo/ssdo.wgsl");
+/// `shaders/ssdo/ssdo.wgsl` as written.
+pub const SSDO_SOURCE: &str = include_str!("../shaders/ssdo/ssdo.wgsl");
 
 /// SSDO's indirect bounce (`shaders/ssdo/indirect.wgsl`, entry point `indirect`), composed
 /// after the direct pass's module, whose blocking test it shares.
 pub fn ssdo_indirect() -> String {
     [
-        rgb_interface_pass(SSDO_PARAMS, SSDO),
+        rgb_interface_pass(SSDO_PARAMS, SSDO_SOURCE),
         include_str!("../shaders/ssdo/indirect.wgsl").to_string(),
     ]
     .concat()
@@ -263,4 +273,67 @@ pub fn struct_member_types(source: &str, name: &str) -> Result<Vec<String>, Stri
         }
     }
     Err(format!("no struct {name} in the module"))
+}
+
+/// How a `@group(0)` binding is bound: what a bind group layout entry declares for it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BindingKind {
+    Uniform,
+    StorageRead,
+    StorageReadWrite,
+    /// A `texture_2d<u32>` (the G-buffer's f32 bit patterns).
+    TextureUint,
+}
+
+/// One `@group(0)` binding of a module, read by naga: its name, index, kind, and whether the
+/// entry point asked about reaches it.
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct Binding {
+    pub name: String,
+    pub binding: u32,
+    pub kind: BindingKind,
+    pub used: bool,
+}
+
+/// Every `@group(0)` binding `source` declares, by index, with whether `entry` uses it (so a
+/// page, a test or a tool can build the bind group layout from naga's reading rather than
+/// from a second list).
+pub fn bindings(source: &str, entry: &str) -> Result<Vec<Binding>, String> {
+    let (module, info) = reflect(source)?;
+    let index = module
+        .entry_points
+        .iter()
+        .position(|e| e.name == entry)
+        .ok_or_else(|| format!("no entry point `{entry}`"))?;
+    let uses = info.get_entry_point(index);
+    let mut out = Vec::new();
+    for (handle, var) in module.global_variables.iter() {
+        let Some(b) = var.binding.as_ref().filter(|b| b.group == 0) else {
+            continue;
+        };
+        let kind = match var.space {
+            naga::AddressSpace::Uniform => BindingKind::Uniform,
+            naga::AddressSpace::Storage { access } => {
+                if access.contains(naga::StorageAccess::STORE) {
+                    BindingKind::StorageReadWrite
+                } else {
+                    BindingKind::StorageRead
+                }
+            }
+            naga::AddressSpace::Handle => match module.types[var.ty].inner {
+                naga::TypeInner::Image { .. } => BindingKind::TextureUint,
+                ref other => return Err(format!("binding {:?}: unsupported {other:?}", var.name)),
+            },
+            other => return Err(format!("binding {:?}: unsupported space {other:?}", var.name)),
+        };
+        out.push(Binding {
+            name: var.name.clone().unwrap_or_default(),
+            binding: b.binding,
+            kind,
+            used: !uses[handle].is_empty(),
+        });
+    }
+    out.sort_by_key(|b| b.binding);
+    Ok(out)
 }

@@ -88,6 +88,28 @@ pub enum Command {
         #[arg(long, default_value = "0.5", allow_negative_numbers = true)]
         radius: f32,
     },
+    /// The browser lab: a static site running the techniques' own WGSL in WebGPU beside the
+    /// ray-traced truth, with live settings, error figures and a shader editor.
+    Lab {
+        /// The scene; `--width`/`--height` default to 128 (not the scene's size).
+        #[command(flatten)]
+        scene: SceneArgs,
+        /// The site's folder (replaced if it holds an earlier site).
+        #[arg(long, default_value = "lab")]
+        out: PathBuf,
+        /// Rays per pixel of the truths.
+        #[arg(long, default_value_t = 256)]
+        spp: u32,
+        /// The radii (m) the truths are traced at, the radius control's choices; repeatable.
+        #[arg(long = "radius", default_values_t = [0.25, 0.5, 1.0])]
+        radii: Vec<f32>,
+        /// Serve the site from 127.0.0.1 after writing it, printing its URL.
+        #[arg(long)]
+        serve: bool,
+        /// The port to serve on (0: any free one).
+        #[arg(long, default_value_t = 8137)]
+        port: u16,
+    },
     /// Check your own WGSL pass (pass interface v1, docs/pass-interface-v1.md) against the
     /// ray-traced truth on one or more scenes.
     Check {

@@ -5,6 +5,10 @@ mod check;
 mod check_page;
 mod compare;
 mod gbuffer;
+mod lab;
+mod lab_assets;
+mod lab_serve;
+mod lab_site;
 mod render;
 mod report;
 mod report_chart;
@@ -53,6 +57,21 @@ pub fn run(cli: Cli) -> Result<()> {
             radius,
         } => report::run(&scene, out, spp, radius),
         Command::Techniques { json } => techniques::run(json),
+        Command::Lab {
+            scene,
+            out,
+            spp,
+            radii,
+            serve,
+            port,
+        } => lab::run(&lab::LabArgs {
+            scene: &scene,
+            out: &out,
+            spp,
+            radii: &radii,
+            serve,
+            port,
+        }),
         Command::Check {
             shader,
             image,

@@ -98,6 +98,15 @@ impl<'a> Truths<'a> {
         }
     }
 
+    /// None computed yet.
+    pub fn empty(scene: &'a Scene, base: AoTruthSettings) -> Truths<'a> {
+        Truths {
+            scene,
+            base,
+            images: BTreeMap::new(),
+        }
+    }
+
     pub(crate) fn get(&mut self, kind: TruthKind) -> Result<&Image> {
         let key = kind.name();
         if !self.images.contains_key(&key) {

@@ -10,7 +10,10 @@ use ssgi_reference::ao::hbao::{HbaoSettings, hbao};
 use ssgi_reference::ao::ssao::{SsaoSettings, ssao};
 use ssgi_reference::truth::ao::{AoFalloff, AoWeight};
 
-use super::{Family, Output, Technique, TruthKind};
+use ssgi_gpu::interface::OutputKind;
+use ssgi_gpu::shaders;
+
+use super::{Family, Output, Shader, Technique, TruthKind};
 
 /// An AO pass's image and its time (the raw pass plus the blur).
 fn ao(run: AoRun) -> (Output, f64) {
@@ -45,6 +48,12 @@ pub const SSAO: Technique<SsaoSettings> = Technique {
             Run::FINAL.timed(f.timer),
         )?))
     },
+    shader: Some(Shader {
+        path: "gpu/shaders/ao/ssao.wgsl",
+        source: shaders::SSAO_SOURCE,
+        output: OutputKind::Scalar,
+        block: ssgi_gpu::ao::ssao::params,
+    }),
 };
 
 pub const SSAO_HEMISPHERE: Technique<SsaoSettings> = Technique {
@@ -81,6 +90,12 @@ pub const HBAO: Technique<HbaoSettings> = Technique {
             Run::FINAL.timed(f.timer),
         )?))
     },
+    shader: Some(Shader {
+        path: "gpu/shaders/ao/hbao.wgsl",
+        source: shaders::HBAO_SOURCE,
+        output: OutputKind::Scalar,
+        block: ssgi_gpu::ao::hbao::params,
+    }),
 };
 
 pub const GTAO: Technique<GtaoSettings> = Technique {
@@ -104,4 +119,10 @@ pub const GTAO: Technique<GtaoSettings> = Technique {
             Run::FINAL.timed(f.timer),
         )?))
     },
+    shader: Some(Shader {
+        path: "gpu/shaders/ao/gtao.wgsl",
+        source: shaders::GTAO_SOURCE,
+        output: OutputKind::Scalar,
+        block: ssgi_gpu::ao::gtao::params,
+    }),
 };

@@ -56,6 +56,13 @@ impl<S: TableSettings> Entry for Technique<S> {
     fn family(&self) -> Family {
         self.family
     }
+    fn shader(&self) -> Option<super::ShaderInfo> {
+        self.shader.as_ref().map(|s| super::ShaderInfo {
+            path: s.path,
+            source: s.source,
+            output: s.output,
+        })
+    }
     fn in_report(&self) -> bool {
         self.in_report
     }

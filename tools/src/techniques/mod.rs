@@ -34,6 +34,7 @@ mod truth_kind;
 
 use anyhow::Result;
 use ssgi_gpu::GpuContext;
+use ssgi_gpu::interface::{OutputKind, ParamBlock};
 use ssgi_gpu::gpu_gbuffer::GpuGBuffer;
 use ssgi_gpu::timing::GpuTimer;
 use ssgi_reference::camera::CameraMatrices;
@@ -125,6 +126,28 @@ pub struct Technique<S> {
     pub cpu: fn(&S, &Frame) -> Result<Output>,
     /// The GPU run: the image and its time, ms (GPU timestamps where available).
     pub gpu: fn(&S, &GpuFrame) -> Result<(Output, f64)>,
+    /// Its raw pass as a pass-interface shader (`docs/pass-interface-v1.md`), where it is one:
+    /// what `ssgi check` and the browser lab run.
+    pub shader: Option<Shader<S>>,
+}
+
+/// A technique's raw pass written against the pass interface v1.
+pub struct Shader<S> {
+    /// The file in the repository (`gpu/shaders/ao/gtao.wgsl`).
+    pub path: &'static str,
+    /// Its source as written (before the interface's prelude).
+    pub source: &'static str,
+    pub output: OutputKind,
+    /// The parameter block (members and patterns) at these settings.
+    pub block: fn(&S) -> ParamBlock,
+}
+
+/// A technique's interface shader, type-erased.
+#[derive(Clone, Copy, Debug)]
+pub struct ShaderInfo {
+    pub path: &'static str,
+    pub source: &'static str,
+    pub output: OutputKind,
 }
 
 /// One key of a technique as `ssgi techniques` lists it.
@@ -150,6 +173,8 @@ pub trait Entry: Sync {
     fn keys(&self) -> Vec<KeyInfo>;
     /// The technique at its defaults.
     fn defaults(&'static self) -> Box<dyn Configured>;
+    /// Its raw pass as a pass-interface shader, where it is one.
+    fn shader(&self) -> Option<ShaderInfo>;
     /// Defaults, then the scene's `[table]`, then each `--set key=value` (or
     /// `table.key=value`), then every range checked.
     fn configure(&'static self, scene: &Scene, sets: &[String]) -> Result<Box<dyn Configured>>;
@@ -165,6 +190,8 @@ pub trait Configured: Send + Sync {
     fn vpl_count(&self, scene: &Scene) -> Option<usize>;
     fn run_cpu(&self, frame: &Frame) -> Result<Output>;
     fn run_gpu(&self, frame: &GpuFrame) -> Result<(Output, f64)>;
+    /// Its interface shader's parameter block at these settings, where it has one.
+    fn block(&self) -> Option<ParamBlock>;
 
     /// The settings as one line: `radius = 0.5, samples = 16, …`.
     fn settings_text(&self) -> String;
@@ -201,5 +228,8 @@ impl<S: TableSettings> Configured for With<S> {
     }
     fn run_gpu(&self, frame: &GpuFrame) -> Result<(Output, f64)> {
         (self.technique.gpu)(&self.settings, frame)
+    }
+    fn block(&self) -> Option<ParamBlock> {
+        self.technique.shader.as_ref().map(|s| (s.block)(&self.settings))
     }
 }

@@ -79,6 +79,7 @@ pub const RSM_GATHER: Technique<RsmSettings> = Technique {
     vpls: None,
     cpu: |s, f| Ok(Output::Color(gather(f.g, f.cam, &maps(f.scene, s), s))),
     gpu: |s, f| indirect_on_gpu(f, s, RsmIndirect::Gather),
+    shader: None,
 };
 
 pub const RSM_EXHAUSTIVE: Technique<RsmSettings> = Technique {
@@ -112,6 +113,7 @@ pub const RSM_INTERPOLATED: Technique<(RsmSettings, LowResSettings)> = Technique
         ))
     },
     gpu: |(s, l), f| indirect_on_gpu(f, s, RsmIndirect::Interpolated(*l)),
+    shader: None,
 };
 
 pub const RSM_SHOOT: Technique<(RsmSettings, ShootSettings)> = Technique {
@@ -127,6 +129,7 @@ pub const RSM_SHOOT: Technique<(RsmSettings, ShootSettings)> = Technique {
     vpls: Some(|(s, sh), scene| vpl_count(scene, s, sh)),
     cpu: |(s, sh), f| Ok(Output::Color(shoot(f.g, f.cam, &maps(f.scene, s), sh))),
     gpu: |(s, sh), f| indirect_on_gpu(f, s, RsmIndirect::Shoot(*sh)),
+    shader: None,
 };
 
 pub const RSM_MULTIRES: Technique<(RsmSettings, ShootSettings, MultiresSettings)> = Technique {
@@ -163,4 +166,5 @@ pub const RSM_MULTIRES: Technique<(RsmSettings, ShootSettings, MultiresSettings)
         let run = f.passes.multires.run_vpls(f.ctx, f.gb, f.cam, &vpls, m)?;
         Ok((Output::Color(run.image), generate_ms + run.ms))
     },
+    shader: None,
 };

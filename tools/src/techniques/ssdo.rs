@@ -10,13 +10,24 @@ use ssgi_reference::shadow::{ShadowSettings, direct_lights, render_shadow_maps};
 use ssgi_reference::ssdo::{SsdoSettings, ssdo, ssdo_indirect, ssdo_layers};
 
 use super::lights::lights_on_gpu;
-use super::{Family, Output, Technique, TruthKind};
+use ssgi_gpu::interface::OutputKind;
+use ssgi_gpu::shaders;
+
+use super::{Family, Output, Shader, Technique, TruthKind};
 
 /// A run's image and its time (the raw pass plus the blur).
 fn color(run: SsdoRun) -> (Output, f64) {
     let ms = run.raw_ms + run.blur_ms.unwrap_or(0.0);
     (Output::Color(run.image), ms)
 }
+
+/// SSDO's direct pass as an interface shader, one layer.
+const SSDO_SHADER: Shader<SsdoSettings> = Shader {
+    path: "gpu/shaders/ssdo/ssdo.wgsl",
+    source: shaders::SSDO_SOURCE,
+    output: OutputKind::Rgb,
+    block: |s| ssgi_gpu::ssdo::params(s, 1),
+};
 
 pub const SSDO: Technique<SsdoSettings> = Technique {
     name: "ssdo",
@@ -43,6 +54,7 @@ pub const SSDO: Technique<SsdoSettings> = Technique {
             Run::FINAL.timed(f.timer),
         )?))
     },
+    shader: Some(SSDO_SHADER),
 };
 
 pub const SSDO_MARCHED: Technique<SsdoSettings> = Technique {
@@ -84,6 +96,10 @@ pub const SSDO_TWO_LAYER: Technique<SsdoSettings> = Technique {
             Run::FINAL.timed(f.timer),
         )?))
     },
+    shader: Some(Shader {
+        block: |s| ssgi_gpu::ssdo::params(s, 2),
+        ..SSDO_SHADER
+    }),
     ..SSDO
 };
 
@@ -123,5 +139,7 @@ pub const SSDO_INDIRECT: Technique<SsdoSettings> = Technique {
         let (direct, indirect) = (color(direct), color(indirect));
         Ok((indirect.0, lights_ms + direct.1 + indirect.1))
     },
+    // The bounce is not an interface shader (it reads the direct-lit buffer).
+    shader: None,
     ..SSDO
 };

@@ -1,0 +1,492 @@
+//! The browser lab's static site (`ssgi lab`): everything the page needs to run the
+//! techniques' own interface shaders in WebGPU beside the ray-traced truth, computed here once.
+//!
+//! The site is `index.html`, `lab.js`, `metrics.js` (a worker), `lab.css` and `lab.json`, the
+//! manifest the page reads, with binary files (little-endian `f32`/`u32`, row-major from the
+//! top row) under `views/`, `patterns/` and `shaders/`. Nothing in the page restates what Rust
+//! knows: the shaders are the files `gpu/` composes (each technique's prelude, as
+//! `gpu::interface::prelude` writes it, and its source), the bind group layout and the
+//! parameter block's member offsets are naga's reading of the composed module, the sample
+//! patterns are `ParamBlock::pattern_data`'s, and the settings' ranges and defaults are the
+//! registry's schema.
+
+use std::collections::BTreeMap;
+use std::fs;
+use std::path::Path;
+
+use anyhow::{Context, Result, bail};
+use glam::{Mat3, Vec3};
+use serde::Serialize;
+use ssgi_gpu::interface::{self, OutputKind, ParamBlock, ParamType};
+use ssgi_gpu::shaders::{self, Binding};
+use ssgi_reference::gbuffer::GBuffer;
+use ssgi_reference::image::Image;
+use ssgi_reference::params::InterfaceCamera;
+use ssgi_reference::scene::Scene;
+use ssgi_reference::settings::Range;
+use ssgi_reference::truth::ao::AoTruthSettings;
+
+use super::report_rows::Truths;
+use crate::techniques::{Configured, Entry, KeyInfo, REGISTRY};
+
+/// What the site is built with.
+pub struct LabOptions {
+    pub width: u32,
+    pub height: u32,
+    /// Rays per pixel of every truth.
+    pub spp: u32,
+    /// The occlusion radii the truths are traced at: the radius control's choices.
+    pub radii: Vec<f32>,
+    /// The sample counts the patterns are computed for: the `samples` control's choices.
+    pub samples: Vec<u32>,
+}
+
+/// The extra views besides the scene's camera: the eye orbited about the target around world
+/// +Y by these angles (degrees).
+pub const ORBITS: [f32; 1] = [30.0];
+
+#[derive(Serialize)]
+struct Manifest {
+    scene: String,
+    interface_version: u32,
+    width: u32,
+    height: u32,
+    spp: u32,
+    radii: Vec<f32>,
+    /// `environment.bin`: (width, height, 0, 0) u32, then the texels (RGBA f32).
+    environment: String,
+    views: Vec<View>,
+    techniques: Vec<LabTechnique>,
+}
+
+#[derive(Serialize)]
+struct View {
+    name: String,
+    /// How the view was made.
+    doc: String,
+    /// `InterfaceCamera`'s 72 floats (`camera.bin`).
+    camera: String,
+    /// The G-buffer textures by interface name (RGBA f32 bits as u32 per pixel).
+    gbuffer: BTreeMap<String, String>,
+    /// Truths by kind name, then radius (as text): mean and variance files.
+    truths: BTreeMap<String, BTreeMap<String, TruthFiles>>,
+    covered: usize,
+}
+
+#[derive(Serialize)]
+struct TruthFiles {
+    /// Per pixel 1 f32 (Y) or 3 (R, G, B).
+    mean: String,
+    /// The variance of the mean, same layout.
+    var: String,
+    channels: usize,
+}
+
+#[derive(Serialize)]
+struct LabTechnique {
+    name: &'static str,
+    doc: &'static str,
+    family: &'static str,
+    /// `ao` (one f32 per pixel) or `rgb` (vec4 per pixel).
+    output: &'static str,
+    /// The file in the repository.
+    path: &'static str,
+    /// The prelude `gpu/` puts before the source, and the source.
+    prelude: String,
+    prelude_lines: usize,
+    source: String,
+    /// naga's reading of the composed module's `@group(0)` bindings.
+    bindings: Vec<Binding>,
+    params_size: u32,
+    params: Vec<LabParam>,
+    patterns: Vec<LabPattern>,
+    /// The matched truth's kind for each combination of the flags that change it.
+    truths: Vec<TruthChoice>,
+    /// The settings as the technique's defaults give them (`key = value` rows).
+    settings: Vec<(&'static str, String)>,
+}
+
+#[derive(Serialize)]
+struct LabParam {
+    name: String,
+    #[serde(rename = "type")]
+    ty: &'static str,
+    offset: u32,
+    value: f64,
+    /// Where the member is one of the technique's settings: the control that sets it.
+    control: Option<Control>,
+}
+
+#[derive(Serialize)]
+struct Control {
+    doc: &'static str,
+    unit: &'static str,
+    /// `choice` (values), `range` (min, max, step) or `flag`.
+    kind: &'static str,
+    values: Vec<f64>,
+    min: f64,
+    max: f64,
+    step: f64,
+}
+
+#[derive(Serialize)]
+struct LabPattern {
+    binding: String,
+    pattern: String,
+    /// The members it depends on; `files` is keyed by `name=value,…` of them.
+    reads: Vec<&'static str>,
+    files: BTreeMap<String, String>,
+}
+
+#[derive(Serialize)]
+struct TruthChoice {
+    /// Flag members and their values (0 or 1).
+    flags: BTreeMap<String, u32>,
+    kind: String,
+}
+
+/// Write the site for `scene` into `dir` (created; must not exist or be empty). Returns the
+/// total size in bytes.
+pub fn write_site(scene: &Scene, dir: &Path, o: &LabOptions) -> Result<u64> {
+    let techniques: Vec<&'static dyn Entry> = REGISTRY
+        .iter()
+        .copied()
+        .filter(|t| t.shader().is_some())
+        .collect();
+    fs::create_dir_all(dir.join("views"))?;
+    fs::create_dir_all(dir.join("shaders"))?;
+    fs::create_dir_all(dir.join("patterns"))?;
+    for (name, text) in super::lab_assets::ASSETS {
+        fs::write(dir.join(name), text).with_context(|| format!("writing {name}"))?;
+    }
+    let env = interface::environment_words(&scene.environment);
+    fs::write(dir.join("environment.bin"), bytemuck::cast_slice(&env))?;
+
+    let mut lab = Vec::new();
+    for t in &techniques {
+        lab.push(technique(*t, scene, dir, o)?);
+    }
+    // The truth kinds the techniques need, at every radius.
+    let mut kinds = Vec::new();
+    for t in &techniques {
+        for flags in flag_combinations(*t, scene)? {
+            let configured = t.configure(scene, &flags)?;
+            let kind = configured.matched_truth();
+            if !kinds.contains(&kind) {
+                kinds.push(kind);
+            }
+        }
+    }
+    let mut views = Vec::new();
+    for (k, view_scene) in views_of(scene, o)?.iter().enumerate() {
+        views.push(view(k, view_scene, &kinds, dir, o)?);
+    }
+    let manifest = Manifest {
+        scene: scene.name.clone(),
+        interface_version: interface::VERSION,
+        width: o.width,
+        height: o.height,
+        spp: o.spp,
+        radii: o.radii.clone(),
+        environment: "environment.bin".into(),
+        views,
+        techniques: lab,
+    };
+    fs::write(
+        dir.join("lab.json"),
+        serde_json::to_string_pretty(&manifest)?,
+    )?;
+    dir_size(dir)
+}
+
+/// The scene's camera, then each orbit of [`ORBITS`], at the lab's resolution.
+fn views_of(scene: &Scene, o: &LabOptions) -> Result<Vec<Scene>> {
+    let mut out = vec![Scene {
+        width: o.width,
+        height: o.height,
+        ..scene.clone()
+    }];
+    for degrees in ORBITS {
+        let mut s = out[0].clone();
+        let c = &mut s.camera;
+        // eye' = target + R_y(θ) (eye − target).
+        let turn = Mat3::from_rotation_y(degrees.to_radians());
+        c.eye = c.target + turn * (c.eye - c.target);
+        c.up = turn * c.up;
+        out.push(s);
+    }
+    Ok(out)
+}
+
+fn view(k: usize, scene: &Scene, kinds: &[crate::techniques::TruthKind], dir: &Path, o: &LabOptions) -> Result<View> {
+    let name = format!("view-{k}");
+    let doc = if k == 0 {
+        "the scene's camera".to_string()
+    } else {
+        format!("the camera orbited {}° about its target around +Y", ORBITS[k - 1])
+    };
+    let vdir = dir.join("views").join(&name);
+    fs::create_dir_all(&vdir)?;
+    let folder = name.clone();
+    let rel = move |f: &str| format!("views/{folder}/{f}");
+    let cam = scene.matrices()?;
+    let (g, back) = GBuffer::rasterize_layers(&scene.mesh, &cam);
+    let camera = InterfaceCamera::new(&cam);
+    fs::write(vdir.join("camera.bin"), bytemuck::bytes_of(&camera))?;
+    let mut gbuffer = BTreeMap::new();
+    let texel = |v: Vec3, w: f32| [v.x, v.y, v.z, w];
+    let layers: [(&str, Vec<[f32; 4]>); 5] = [
+        ("gbuffer_position", (0..g.len()).map(|i| texel(g.position[i], g.depth[i])).collect()),
+        ("gbuffer_normal", g.normal.iter().map(|&n| texel(n, 0.0)).collect()),
+        ("gbuffer_geonormal", g.geo_normal.iter().map(|&n| texel(n, 0.0)).collect()),
+        ("gbuffer_albedo", g.albedo.iter().map(|&a| texel(a, 1.0)).collect()),
+        (
+            "gbuffer_back_position",
+            (0..back.len()).map(|i| texel(back.position[i], back.depth[i])).collect(),
+        ),
+    ];
+    for (binding, data) in layers {
+        let file = format!("{binding}.bin");
+        fs::write(vdir.join(&file), bytemuck::cast_slice(&data))?;
+        gbuffer.insert(binding.to_string(), rel(&file));
+    }
+    let mut truths: BTreeMap<String, BTreeMap<String, TruthFiles>> = BTreeMap::new();
+    for &radius in &o.radii {
+        let base = AoTruthSettings {
+            spp: o.spp,
+            radius,
+            ..Default::default()
+        };
+        let mut t = Truths::empty(scene, base);
+        for &kind in kinds {
+            let image = t.get(kind)?;
+            let file = format!("truth-{}-r{radius}", kind.name());
+            let files = truth_files(image, &vdir, &file, &rel)?;
+            truths
+                .entry(kind.name())
+                .or_default()
+                .insert(radius.to_string(), files);
+        }
+    }
+    Ok(View {
+        name,
+        doc,
+        camera: rel("camera.bin"),
+        gbuffer,
+        truths,
+        covered: (0..g.len()).filter(|&i| g.covered(i)).count(),
+    })
+}
+
+fn truth_files(image: &Image, vdir: &Path, stem: &str, rel: &dyn Fn(&str) -> String) -> Result<TruthFiles> {
+    let names: &[&str] = if image.f32_channel("Y").is_some() {
+        &["Y"]
+    } else {
+        &["R", "G", "B"]
+    };
+    let n = image.pixel_count();
+    let (mut mean, mut var) = (vec![0f32; n * names.len()], vec![0f32; n * names.len()]);
+    for (c, name) in names.iter().enumerate() {
+        let m = image.f32_channel(name).context("truth channel")?;
+        let v = image
+            .f32_channel(&format!("{name}.var"))
+            .context("truth variance channel")?;
+        for i in 0..n {
+            mean[i * names.len() + c] = m[i];
+            var[i * names.len() + c] = v[i];
+        }
+    }
+    fs::write(vdir.join(format!("{stem}.bin")), bytemuck::cast_slice(&mean))?;
+    fs::write(vdir.join(format!("{stem}.var.bin")), bytemuck::cast_slice(&var))?;
+    Ok(TruthFiles {
+        mean: rel(&format!("{stem}.bin")),
+        var: rel(&format!("{stem}.var.bin")),
+        channels: names.len(),
+    })
+}
+
+/// One `--set` list per combination of the technique's flag keys that are members of its
+/// parameter block (their values change the matched truth, as HBAO's attenuation does).
+fn flag_combinations(t: &'static dyn Entry, scene: &Scene) -> Result<Vec<Vec<String>>> {
+    let block = t.defaults().block().context("an interface technique has a block")?;
+    let flags: Vec<&'static str> = t
+        .keys()
+        .iter()
+        .filter(|k| matches!(k.key.range, Range::Flag) && block.value(k.key.name).is_some())
+        .map(|k| k.key.name)
+        .collect();
+    let _ = scene;
+    let mut out = vec![vec![]];
+    for f in flags {
+        out = out
+            .into_iter()
+            .flat_map(|sets: Vec<String>| {
+                [false, true].map(|v| {
+                    let mut s = sets.clone();
+                    s.push(format!("{f}={v}"));
+                    s
+                })
+            })
+            .collect();
+    }
+    Ok(out)
+}
+
+fn technique(t: &'static dyn Entry, scene: &Scene, dir: &Path, o: &LabOptions) -> Result<LabTechnique> {
+    let info = t.shader().context("an interface technique")?;
+    let defaults = t.defaults();
+    let block = defaults.block().context("an interface technique has a block")?;
+    let prelude = interface::prelude(&block, info.output);
+    let composed = format!("{prelude}{}", info.source);
+    let bindings = shaders::bindings(&composed, "main").map_err(anyhow::Error::msg)?;
+    let (size, offsets) = shaders::struct_layout(&composed, "Params").map_err(anyhow::Error::msg)?;
+    let keys = t.keys();
+    let mut params = Vec::new();
+    for p in &block.params {
+        let Some((_, offset)) = offsets.iter().find(|(n, _)| *n == p.name) else {
+            bail!("{}: no member {} in the composed Params", t.name(), p.name);
+        };
+        params.push(LabParam {
+            name: p.name.clone(),
+            ty: match p.ty {
+                ParamType::F32 => "f32",
+                ParamType::U32 => "u32",
+                ParamType::I32 => "i32",
+            },
+            offset: *offset,
+            value: p.value,
+            control: keys
+                .iter()
+                .find(|k| k.key.name == p.name)
+                .map(|k| control(k, p.value, &block, o)),
+        });
+    }
+    let mut patterns = Vec::new();
+    for (binding, pattern) in &block.patterns {
+        let reads = interface::pattern_reads(pattern);
+        let mut files = BTreeMap::new();
+        for values in pattern_inputs(reads, &block, o) {
+            let mut b = block.clone();
+            let mut key = Vec::new();
+            for (name, v) in reads.iter().zip(&values) {
+                b.set(name, &v.to_string()).map_err(anyhow::Error::msg)?;
+                key.push(format!("{name}={v}"));
+            }
+            let data = b.pattern_data().map_err(anyhow::Error::msg)?;
+            let (_, data) = data.iter().find(|(n, _)| n == binding).context("pattern data")?;
+            let file = format!("patterns/{}-{binding}-{}.bin", t.name(), key.join("-").replace('=', ""));
+            fs::write(dir.join(&file), bytemuck::cast_slice(data))?;
+            files.insert(key.join(","), file);
+        }
+        patterns.push(LabPattern {
+            binding: binding.clone(),
+            pattern: pattern.clone(),
+            reads: reads.to_vec(),
+            files,
+        });
+    }
+    let mut truths = Vec::new();
+    for sets in flag_combinations(t, scene)? {
+        let configured: Box<dyn Configured> = t.configure(scene, &sets)?;
+        let flags = sets
+            .iter()
+            .filter_map(|s| s.split_once('='))
+            .map(|(k, v)| (k.to_string(), u32::from(v == "true")))
+            .collect();
+        truths.push(TruthChoice {
+            flags,
+            kind: configured.matched_truth().name(),
+        });
+    }
+    let prelude_file = format!("shaders/{}.prelude.wgsl", t.name());
+    let source_file = format!("shaders/{}.wgsl", t.name());
+    fs::write(dir.join(&prelude_file), &prelude)?;
+    fs::write(dir.join(&source_file), info.source)?;
+    Ok(LabTechnique {
+        name: t.name(),
+        doc: t.doc(),
+        family: t.family().title(),
+        output: match info.output {
+            OutputKind::Scalar => "ao",
+            OutputKind::Rgb => "rgb",
+        },
+        path: info.path,
+        prelude_lines: prelude.matches('\n').count(),
+        prelude: prelude_file,
+        source: source_file,
+        bindings,
+        params_size: size.div_ceil(16).max(1) * 16,
+        params,
+        patterns,
+        truths,
+        settings: defaults.settings(),
+    })
+}
+
+/// Every combination of the values a pattern's inputs take in the lab: `samples` over the
+/// lab's choices, a flag over 0 and 1, anything else at its default.
+fn pattern_inputs(reads: &[&str], block: &ParamBlock, o: &LabOptions) -> Vec<Vec<f64>> {
+    let mut out = vec![vec![]];
+    for name in reads {
+        let choices: Vec<f64> = match *name {
+            "samples" => o.samples.iter().map(|&s| s as f64).collect(),
+            "hemisphere" => vec![0.0, 1.0],
+            other => vec![block.value(other).unwrap_or(0.0)],
+        };
+        out = out
+            .into_iter()
+            .flat_map(|v: Vec<f64>| {
+                choices.iter().map(move |c| {
+                    let mut w = v.clone();
+                    w.push(*c);
+                    w
+                })
+            })
+            .collect();
+    }
+    out
+}
+
+/// The control of a setting that is a block member: the radius over the truths' radii,
+/// the sample count over the patterns' counts, a flag as a checkbox, a count as an integer
+/// slider, a number as a slider over its range (a positive one from 0 to 4× its default).
+fn control(k: &KeyInfo, value: f64, block: &ParamBlock, o: &LabOptions) -> Control {
+    let c = |kind, values: Vec<f64>, min: f64, max: f64, step: f64| Control {
+        doc: k.key.doc,
+        unit: k.key.unit,
+        kind,
+        values,
+        min,
+        max,
+        step,
+    };
+    let patterned = block
+        .patterns
+        .iter()
+        .any(|(_, p)| interface::pattern_reads(p).contains(&k.key.name));
+    match (k.key.name, k.key.range) {
+        ("radius", _) => c("choice", o.radii.iter().map(|&r| r as f64).collect(), 0.0, 0.0, 0.0),
+        ("samples", _) if patterned => {
+            c("choice", o.samples.iter().map(|&s| s as f64).collect(), 0.0, 0.0, 0.0)
+        }
+        (_, Range::Flag) => c("flag", vec![], 0.0, 1.0, 1.0),
+        (_, Range::Count { min, max }) => c("range", vec![], min as f64, (max as f64).min(64.0), 1.0),
+        (_, Range::Cosine) => c("range", vec![], -1.0, 1.0, 0.01),
+        (_, Range::Fraction) => c("range", vec![], 0.0, 1.0, 0.01),
+        (_, Range::Below { hi, .. }) => c("range", vec![], 0.0, hi as f64 * 0.95, hi as f64 / 200.0),
+        (_, Range::Positive | Range::NonNegative) => {
+            let max = if value > 0.0 { 4.0 * value } else { 0.1 };
+            c("range", vec![], 0.0, max, max / 200.0)
+        }
+    }
+}
+
+fn dir_size(dir: &Path) -> Result<u64> {
+    let mut total = 0;
+    for entry in fs::read_dir(dir)? {
+        let entry = entry?;
+        let meta = entry.metadata()?;
+        total += if meta.is_dir() { dir_size(&entry.path())? } else { meta.len() };
+    }
+    Ok(total)
+}
