@@ -1,0 +1,434 @@
+// The ssgi lab page: runs a technique's own interface-v1 WGSL (the prelude and source that
+// `gpu/` composes, from lab.json) on the site's G-buffer through WebGPU, and has a worker
+// (metrics.js) measure it against the ray-traced truth. Everything about a technique — its
+// bindings, its parameter block's offsets, its patterns, its settings' ranges, its truth —
+// comes from lab.json, which `ssgi lab` wrote from the registry and naga's reading of the
+// shader; this file restates none of it.
+//
+// The page's state is mirrored as JSON in <pre id="lab-state"> for tests and scripts; URL
+// parameters set the start: ?view=1&technique=gtao&set=radius=1&set=steps=4&probe=40,60.
+
+const SENTINEL = 0x7fa55a5a;
+// A pass that has not finished after this long is reported as hung.
+const PASS_TIMEOUT_MS = 20000;
+
+const $ = (id) => document.getElementById(id);
+const state = {
+  done: false, ready: false, adapter: null, view: 0, technique: null, settings: {},
+  truth: null, metrics: null, gpu_ms: null, runs: 0, errors: [], probe: null, message: null,
+  edited: false,
+};
+let lab = null, device = null, worker = null;
+const cache = new Map();
+let current = null; // { technique, source }
+let lastRun = null;  // { tested: Float32Array (RGB per pixel), truth, view }
+let running = false, again = false, runId = 0;
+
+function publish() { $('lab-state').textContent = JSON.stringify(state); }
+
+function fail(message) {
+  state.message = message;
+  state.done = true;
+  const m = $('message');
+  m.textContent = message;
+  m.hidden = false;
+  publish();
+}
+
+async function fetchOk(url) {
+  let response;
+  try {
+    response = await fetch(url);
+  } catch (e) {
+    throw new Error(`cannot load ${url} (${e.message}).`);
+  }
+  if (!response.ok) {
+    throw new Error(`${url} is missing (${response.status}): this folder is not a complete lab site. Write it again with \`ssgi lab --scene S --out DIR\`.`);
+  }
+  return response;
+}
+const bytes = async (url) => {
+  if (!cache.has(url)) cache.set(url, fetchOk(url).then((r) => r.arrayBuffer()));
+  return cache.get(url);
+};
+const text = async (url) => (await fetchOk(url)).text();
+
+function technique() { return lab.techniques.find((t) => t.name === state.technique); }
+function view() { return lab.views[state.view]; }
+
+// The matched truth of the current settings: the kind whose flags agree, at the radius.
+function truthOf(t) {
+  const choice = t.truths.find((c) => Object.entries(c.flags).every(([k, v]) => (state.settings[k] ? 1 : 0) === v));
+  const radius = String(state.settings.radius);
+  const files = view().truths[choice.kind]?.[radius];
+  return { kind: choice.kind, radius: state.settings.radius, files };
+}
+
+// The parameter block packed at naga's offsets, little-endian.
+function packParams(t) {
+  const data = new DataView(new ArrayBuffer(t.params_size));
+  for (const p of t.params) {
+    const v = state.settings[p.name] ?? p.value;
+    const x = typeof v === 'boolean' ? (v ? 1 : 0) : Number(v);
+    if (p.type === 'f32') data.setFloat32(p.offset, x, true);
+    else if (p.type === 'u32') data.setUint32(p.offset, x >>> 0, true);
+    else data.setInt32(p.offset, x | 0, true);
+  }
+  return data.buffer;
+}
+
+function buffer(data, usage) {
+  const b = device.createBuffer({ size: Math.max(16, Math.ceil(data.byteLength / 4) * 4), usage: usage | GPUBufferUsage.COPY_DST });
+  device.queue.writeBuffer(b, 0, data);
+  return b;
+}
+
+async function texture(url) {
+  const { width, height } = lab;
+  const t = device.createTexture({ size: [width, height], format: 'rgba32uint', usage: GPUTextureUsage.TEXTURE_BINDING | GPUTextureUsage.COPY_DST });
+  device.queue.writeTexture({ texture: t }, await bytes(url), { bytesPerRow: width * 16 }, [width, height]);
+  return t;
+}
+
+// Compile prelude + source; compile errors placed on the user's lines.
+async function compile(t, source) {
+  const code = current.prelude + source;
+  device.pushErrorScope('validation');
+  const module = device.createShaderModule({ code });
+  const info = await module.getCompilationInfo();
+  await device.popErrorScope();
+  const errors = info.messages.filter((m) => m.type === 'error').map((m) => {
+    const line = m.lineNum - t.prelude_lines;
+    return line > 0
+      ? { line, column: m.linePos, message: m.message }
+      : { line: null, column: null, message: `(in the interface's prelude, line ${m.lineNum}) ${m.message}` };
+  });
+  return { module, errors };
+}
+
+async function run() {
+  if (running) { again = true; return; }
+  running = true;
+  try {
+    do {
+      again = false;
+      await runOnce();
+    } while (again);
+  } catch (e) {
+    fail(`The pass failed: ${e.message}`);
+  } finally {
+    running = false;
+  }
+}
+
+async function runOnce() {
+  const t = technique();
+  const id = ++runId;
+  const source = $('source').value;
+  const { module, errors } = await compile(t, source);
+  state.errors = errors;
+  showErrors(errors);
+  if (errors.length) { state.done = true; publish(); return; }
+  // The layout is the interface's, read by naga from the composed module: a shader may use
+  // any subset of it.
+  const entries = t.bindings.map((b) => {
+    const e = { binding: b.binding, visibility: GPUShaderStage.COMPUTE };
+    if (b.kind === 'uniform') e.buffer = { type: 'uniform' };
+    else if (b.kind === 'storage-read') e.buffer = { type: 'read-only-storage' };
+    else if (b.kind === 'storage-read-write') e.buffer = { type: 'storage' };
+    else e.texture = { sampleType: 'uint', viewDimension: '2d' };
+    return e;
+  });
+  device.pushErrorScope('validation');
+  const layout = device.createBindGroupLayout({ entries });
+  let pipeline;
+  try {
+    pipeline = await device.createComputePipelineAsync({
+      layout: device.createPipelineLayout({ bindGroupLayouts: [layout] }),
+      compute: { module, entryPoint: 'main' },
+    });
+  } catch (e) {
+    await device.popErrorScope();
+    state.errors = [{ line: null, column: null, message: e.message }];
+    showErrors(state.errors); state.done = true; publish(); return;
+  }
+  const layoutError = await device.popErrorScope();
+  if (layoutError) {
+    state.errors = [{ line: null, column: null, message: layoutError.message }];
+    showErrors(state.errors); state.done = true; publish(); return;
+  }
+  const v = view();
+  const n = lab.width * lab.height;
+  const comps = t.output === 'ao' ? 1 : 4;
+  const out = device.createBuffer({ size: n * comps * 4, usage: GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC | GPUBufferUsage.COPY_DST });
+  device.queue.writeBuffer(out, 0, new Uint32Array(n * comps).fill(SENTINEL));
+  const resources = {
+    camera: buffer(await bytes(v.camera), GPUBufferUsage.UNIFORM),
+    params: buffer(packParams(t), GPUBufferUsage.UNIFORM),
+    output: out,
+    environment: buffer(await bytes(lab.environment), GPUBufferUsage.STORAGE),
+  };
+  for (const [name, url] of Object.entries(v.gbuffer)) resources[name] = await texture(url);
+  for (const p of t.patterns) {
+    const key = p.reads.map((r) => `${r}=${Number(state.settings[r] ?? t.params.find((q) => q.name === r).value)}`).join(',');
+    const url = p.files[key];
+    if (!url) throw new Error(`no ${p.pattern} pattern for ${key} in this site`);
+    resources[p.binding] = buffer(await bytes(url), GPUBufferUsage.STORAGE);
+  }
+  const group = device.createBindGroup({
+    layout,
+    entries: t.bindings.map((b) => {
+      const r = resources[b.name];
+      if (!r) throw new Error(`the site has nothing for binding ${b.name}`);
+      return { binding: b.binding, resource: b.kind === 'texture-uint' ? r.createView() : { buffer: r } };
+    }),
+  });
+  const read = device.createBuffer({ size: n * comps * 4, usage: GPUBufferUsage.MAP_READ | GPUBufferUsage.COPY_DST });
+  const encoder = device.createCommandEncoder();
+  const pass = encoder.beginComputePass();
+  pass.setPipeline(pipeline);
+  pass.setBindGroup(0, group);
+  pass.dispatchWorkgroups(Math.ceil(lab.width / 8), Math.ceil(lab.height / 8));
+  pass.end();
+  encoder.copyBufferToBuffer(out, 0, read, 0, n * comps * 4);
+  const start = performance.now();
+  device.queue.submit([encoder.finish()]);
+  let timer;
+  const hung = new Promise((_, reject) => {
+    timer = setTimeout(() => reject(new Error(`the pass did not finish within ${PASS_TIMEOUT_MS / 1000} s (a loop that never ends?). Reload the page to start again.`)), PASS_TIMEOUT_MS);
+  });
+  await Promise.race([read.mapAsync(GPUMapMode.READ), hung]);
+  clearTimeout(timer);
+  state.gpu_ms = performance.now() - start;
+  const bits = new Uint32Array(read.getMappedRange().slice(0));
+  read.unmap();
+  const truth = truthOf(t);
+  if (!truth.files) throw new Error(`this site has no ${truth.kind} truth at radius ${truth.radius}`);
+  const position = new Float32Array(await bytes(v.gbuffer.gbuffer_position));
+  const covered = new Uint8Array(n);
+  for (let k = 0; k < n; k++) covered[k] = position[k * 4 + 3] > 0 ? 1 : 0;
+  const truthMean = new Float32Array(await bytes(truth.files.mean));
+  const truthVar = new Float32Array(await bytes(truth.files.var));
+  const result = await measure({ id, bits, comps, truthMean, truthVar, channels: truth.files.channels, covered, width: lab.width, height: lab.height });
+  if (id !== runId) return;
+  lastRun = { tested: result.tested, truthMean, truthVar, channels: truth.files.channels, covered, position };
+  draw('tested', result.testedPx);
+  draw('truth', result.truthPx);
+  draw('error', result.errorPx);
+  $('truth-caption').textContent = `truth: ${truth.kind}, R = ${truth.radius} m, ${lab.spp} rays per pixel`;
+  state.truth = { kind: truth.kind, radius: truth.radius, spp: lab.spp };
+  state.metrics = result.metrics;
+  state.runs += 1;
+  showMetrics(result.metrics);
+  if (state.probe) probe(state.probe.pixel[0], state.probe.pixel[1]);
+  state.done = true;
+  publish();
+}
+
+function measure(message) {
+  return new Promise((resolve) => {
+    const listener = (event) => {
+      if (event.data.id !== message.id) return;
+      worker.removeEventListener('message', listener);
+      resolve(event.data);
+    };
+    worker.addEventListener('message', listener);
+    worker.postMessage(message, [message.bits.buffer]);
+  });
+}
+
+function draw(id, px) {
+  const c = $(id);
+  c.width = lab.width; c.height = lab.height;
+  c.getContext('2d').putImageData(new ImageData(px, lab.width, lab.height), 0, 0);
+}
+
+const fmt = (x) => (Math.abs(x) < 1e-3 && x !== 0 ? x.toExponential(2) : x.toFixed(4));
+
+function showMetrics(m) {
+  const rows = [
+    ['RMSE', fmt(m.rmse)], ['RMSE − σ (truth noise removed)', fmt(m.rmse_noise_corrected)],
+    ['bias', (m.bias >= 0 ? '+' : '') + fmt(m.bias)], ['SSIM', m.ssim.toFixed(3)],
+    ['max |error|', fmt(m.max_abs)], ['pixels', m.pixels],
+    ['unwritten', m.unwritten], ['NaN/inf', m.non_finite], ['written outside', m.written_uncovered],
+    ['GPU ms (wall, with readback)', state.gpu_ms.toFixed(1)],
+  ];
+  $('metrics').tBodies[0].innerHTML = rows.map(([k, v]) => `<tr><td>${k}</td><td>${v}</td></tr>`).join('');
+}
+
+function showErrors(errors) {
+  $('errors').innerHTML = '';
+  for (const e of errors) {
+    const li = document.createElement('li');
+    li.textContent = e.line ? `line ${e.line}, column ${e.column}: ${e.message}` : e.message;
+    $('errors').appendChild(li);
+  }
+}
+
+// What the technique wrote at one pixel, beside the truth and its 95% interval there.
+function probe(x, y) {
+  if (!lastRun || x < 0 || y < 0 || x >= lab.width || y >= lab.height) return;
+  const k = y * lab.width + x;
+  const { tested, truthMean, truthVar, channels, covered, position } = lastRun;
+  const q = (arr, s) => (s === 1 ? arr[k] : (arr[k * s] + arr[k * s + 1] + arr[k * s + 2]) / 3);
+  const value = channels === 1 ? tested[k * 3] : (tested[k * 3] + tested[k * 3 + 1] + tested[k * 3 + 2]) / 3;
+  const truth = q(truthMean, channels);
+  const variance = channels === 1 ? truthVar[k] : (truthVar[k * 3] + truthVar[k * 3 + 1] + truthVar[k * 3 + 2]) / 9;
+  const half = 1.96 * Math.sqrt(variance);
+  state.probe = {
+    pixel: [x, y], covered: !!covered[k], value, truth, ci95: [truth - half, truth + half],
+    error: value - truth, depth: position[k * 4 + 3],
+    rgb: channels === 1 ? null : [tested[k * 3], tested[k * 3 + 1], tested[k * 3 + 2]],
+  };
+  const p = state.probe;
+  $('probe').innerHTML = p.covered
+    ? `<table><tr><td>pixel</td><td>(${x}, ${y})</td></tr>
+       <tr><td>technique</td><td>${fmt(value)}</td></tr>
+       <tr><td>truth</td><td>${fmt(truth)} (95%: ${fmt(p.ci95[0])} … ${fmt(p.ci95[1])})</td></tr>
+       <tr><td>error</td><td>${fmt(p.error)}</td></tr>
+       <tr><td>depth</td><td>${p.depth.toFixed(3)} m</td></tr></table>`
+    : `<p>pixel (${x}, ${y}): no surface seen.</p>`;
+  publish();
+}
+
+function settingControls(t) {
+  const box = $('settings');
+  box.innerHTML = '';
+  for (const p of t.params.filter((q) => q.control)) {
+    const c = p.control;
+    const div = document.createElement('div');
+    div.className = 'setting';
+    const label = document.createElement('label');
+    label.innerHTML = `<span class="name">${p.name}</span> <span class="value"></span>`;
+    const shown = label.querySelector('.value');
+    let input;
+    const set = (v) => {
+      state.settings[p.name] = v;
+      shown.textContent = typeof v === 'boolean' ? String(v) : `${v}${c.unit ? ' ' + c.unit : ''}`;
+    };
+    if (c.kind === 'flag') {
+      input = document.createElement('input');
+      input.type = 'checkbox';
+      input.checked = !!state.settings[p.name];
+      input.onchange = () => { set(input.checked); run(); };
+    } else {
+      input = document.createElement('input');
+      input.type = 'range';
+      if (c.kind === 'choice') {
+        input.min = 0; input.max = c.values.length - 1; input.step = 1;
+        input.value = Math.max(0, c.values.indexOf(Number(state.settings[p.name])));
+        input.oninput = () => { set(c.values[Number(input.value)]); run(); };
+      } else {
+        input.min = c.min; input.max = c.max; input.step = c.step;
+        input.value = state.settings[p.name];
+        input.oninput = () => { set(Number(input.value)); run(); };
+      }
+    }
+    input.id = `setting-${p.name}`;
+    input.title = c.doc;
+    set(state.settings[p.name]);
+    div.append(label, input);
+    const doc = document.createElement('div');
+    doc.className = 'doc';
+    doc.textContent = c.doc;
+    div.append(doc);
+    box.append(div);
+  }
+}
+
+async function selectTechnique(name, sets = []) {
+  state.technique = name;
+  const t = technique();
+  state.settings = {};
+  for (const p of t.params.filter((q) => q.control)) {
+    state.settings[p.name] = p.control.kind === 'flag' ? p.value !== 0 : p.value;
+  }
+  for (const s of sets) {
+    const [k, v] = s.split('=');
+    const p = t.params.find((q) => q.name === k && q.control);
+    if (!p) { fail(`?set=${s}: ${name} has no setting ${k} in the lab (it has: ${t.params.filter((q) => q.control).map((q) => q.name).join(', ')})`); return; }
+    state.settings[k] = p.control.kind === 'flag' ? (v === 'true' || v === '1') : Number(v);
+  }
+  $('technique-doc').textContent = `${t.doc} — ${t.family}`;
+  $('shader-path').textContent = t.path;
+  current = { prelude: await text(t.prelude), source: await text(t.source) };
+  $('source').value = current.source;
+  state.edited = false;
+  settingControls(t);
+  await run();
+}
+
+const BLANK = `// A shader of your own on the pass interface v1: one value per pixel.
+@compute @workgroup_size(8, 8)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    if !covered(vec2<i32>(id.xy)) {
+        return;
+    }
+    // Write your estimate here (AO: a float; light: vec4<f32>(rgb, 0.0)).
+    output[output_index(id.xy)] = OUTPUT;
+}
+`;
+
+async function main() {
+  if (location.protocol === 'file:') {
+    fail('This page was opened from a folder (file://): browsers refuse to load the lab\'s data and worker from file pages. Serve it with `ssgi lab --scene S --out DIR --serve` and open the address it prints.');
+    return;
+  }
+  if (!navigator.gpu) {
+    fail('This browser has no WebGPU (navigator.gpu is missing), so the lab cannot run the shaders. Use a browser with WebGPU (Chrome or Edge 113+, or Chromium with --enable-unsafe-webgpu).');
+    return;
+  }
+  const adapter = await navigator.gpu.requestAdapter();
+  if (!adapter) {
+    fail('WebGPU is present but offered no adapter: the GPU or its driver is not available to the browser.');
+    return;
+  }
+  const info = adapter.info ?? {};
+  state.adapter = { vendor: info.vendor ?? '', architecture: info.architecture ?? '', description: info.description ?? '' };
+  $('adapter').textContent = `WebGPU adapter: ${[info.vendor, info.architecture, info.description].filter(Boolean).join(' ')}`;
+  device = await adapter.requestDevice();
+  device.lost.then((l) => { if (l.reason !== 'destroyed') fail(`The GPU device was lost: ${l.message}`); });
+  try {
+    lab = await (await fetchOk('lab.json')).json();
+  } catch (e) {
+    fail(e.message);
+    return;
+  }
+  worker = new Worker('metrics.js');
+  $('scene-name').textContent = `— ${lab.scene}, ${lab.width}×${lab.height}`;
+  lab.views.forEach((v, k) => $('view').add(new Option(`${v.name}: ${v.doc}`, k)));
+  lab.techniques.forEach((t) => $('technique').add(new Option(`${t.name} (${t.family})`, t.name)));
+  const params = new URLSearchParams(location.search);
+  state.view = Number(params.get('view') ?? 0);
+  if (!(state.view >= 0 && state.view < lab.views.length)) { fail(`?view=${params.get('view')}: the site has views 0..${lab.views.length - 1}`); return; }
+  $('view').value = state.view;
+  $('view-doc').textContent = view().doc;
+  const name = params.get('technique') ?? lab.techniques[0].name;
+  if (!lab.techniques.some((t) => t.name === name)) { fail(`?technique=${name}: not in the lab (it has: ${lab.techniques.map((t) => t.name).join(', ')})`); return; }
+  $('technique').value = name;
+  $('view').onchange = () => { state.view = Number($('view').value); $('view-doc').textContent = view().doc; run(); };
+  $('technique').onchange = () => selectTechnique($('technique').value);
+  let typing;
+  $('source').oninput = () => { state.edited = true; clearTimeout(typing); typing = setTimeout(run, 300); };
+  $('reset').onclick = () => { $('source').value = current.source; state.edited = false; run(); };
+  $('blank').onclick = () => {
+    $('source').value = BLANK.replace('OUTPUT', technique().output === 'ao' ? '1.0' : 'vec4<f32>(0.0)');
+    state.edited = true; run();
+  };
+  for (const id of ['tested', 'truth', 'error']) {
+    $(id).onclick = (e) => {
+      const c = e.currentTarget;
+      probe(Math.floor(e.offsetX * lab.width / c.clientWidth), Math.floor(e.offsetY * lab.height / c.clientHeight));
+    };
+  }
+  $('lab').hidden = false;
+  state.ready = true;
+  await selectTechnique(name, params.getAll('set'));
+  const at = params.get('probe');
+  if (at && state.metrics) { const [x, y] = at.split(',').map(Number); probe(x, y); }
+}
+
+main().catch((e) => fail(`The lab stopped: ${e.message}`));
+
+// For tests and scripts: the last run's tested values (RGB per pixel, row-major).
+window.labOutput = () => (lastRun ? Array.from(lastRun.tested) : null);
