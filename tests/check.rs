@@ -352,7 +352,14 @@ fn builtin_as_user(
         own(ctx, front, cam).into_iter().map(|v| [v; 3]).collect()
     };
     let file = format!("gpu/shaders/ao/{name}.wgsl");
-    builtin_pass_as_user(&file, "corner", params, false, OutputKind::Scalar, own_values)
+    builtin_pass_as_user(
+        &file,
+        "corner",
+        params,
+        false,
+        OutputKind::Scalar,
+        own_values,
+    )
 }
 
 /// The same for any built-in interface pass (`file` relative to the repository) on `scene` at
@@ -687,7 +694,9 @@ fn the_builtin_ssdo_runs_as_a_users_shader() {
         let own = |ctx: &_, front: &_, back: Option<&_>, cam: &_, env: &_| {
             let layers = Layers { front, back };
             let pass = SsdoPass::new(ctx).unwrap();
-            let run = pass.run_layers(ctx, layers, cam, env, &s, Run::RAW).unwrap();
+            let run = pass
+                .run_layers(ctx, layers, cam, env, &s, Run::RAW)
+                .unwrap();
             run.image.value.iter().map(|v| v.to_array()).collect()
         };
         let file = "gpu/shaders/ssdo/ssdo.wgsl";
@@ -713,11 +722,20 @@ fn the_builtin_ssdo_is_checked_like_its_reference() {
     };
     for (scene, extra) in [
         ("red-green", &["--like", "ssdo"][..]),
-        ("red-green", &["--like", "ssdo-marched", "--set", "march_steps=8"]),
-        ("courtyard", &["--like", "ssdo-two-layer", "--set", "layers=2"]),
+        (
+            "red-green",
+            &["--like", "ssdo-marched", "--set", "march_steps=8"],
+        ),
+        (
+            "courtyard",
+            &["--like", "ssdo-two-layer", "--set", "layers=2"],
+        ),
     ] {
         let same = like(&path, scene, extra);
-        assert!(same["max_abs"].as_f64().unwrap() < 1e-5, "{extra:?}: {same}");
+        assert!(
+            same["max_abs"].as_f64().unwrap() < 1e-5,
+            "{extra:?}: {same}"
+        );
     }
     // One layer against the two-layer reference: the light behind the courtyard's thin walls
     // is missing (measured max 0.36, mean 0.016).
@@ -726,7 +744,10 @@ fn the_builtin_ssdo_is_checked_like_its_reference() {
     // A shader that looks the sky up in view space instead of world space is caught.
     let dir = tmp_dir("check_ssdo_mutation");
     let source = std::fs::read_to_string(&path).unwrap();
-    let mutated = source.replace("environment_radiance(to_world(w))", "environment_radiance(w)");
+    let mutated = source.replace(
+        "environment_radiance(to_world(w))",
+        "environment_radiance(w)",
+    );
     assert_ne!(mutated, source);
     std::fs::write(dir.join("ssdo.wgsl"), mutated).unwrap();
     std::fs::copy(path.with_extension("toml"), dir.join("ssdo.toml")).unwrap();
@@ -802,5 +823,7 @@ fn gtao_through_check_is_gtao_through_render() {
         dir.join("cpu.exr").to_str().unwrap(),
     ]);
     assert!(!e.status.success());
-    assert!(String::from_utf8_lossy(&e.stderr).contains("--gbuffer reference is for --backend gpu"));
+    assert!(
+        String::from_utf8_lossy(&e.stderr).contains("--gbuffer reference is for --backend gpu")
+    );
 }

@@ -53,7 +53,10 @@ fn parameter_blocks_match_their_wgsl_twins() {
     // The interface's environment input as `interface::environment_buffer` packs it: a
     // (width, height, 0, 0) header, then the texels.
     let (_, members) = shaders::struct_layout(&shaders::ssdo(), "InterfaceEnvironment").unwrap();
-    assert_eq!(members, [("size".to_string(), 0), ("texels".to_string(), 16)]);
+    assert_eq!(
+        members,
+        [("size".to_string(), 0), ("texels".to_string(), 16)]
+    );
     layout_matches::<RsmViewParams>(&shaders::rsm()).unwrap();
     layout_matches::<RsmGatherParams>(&shaders::rsm_gather()).unwrap();
     layout_matches::<RsmGatherParams>(&shaders::rsm_shoot()).unwrap();

@@ -63,7 +63,11 @@ fn rgb_interface_pass(params: &str, source: &str) -> String {
 fn composed(params: &str, source: &str, output: crate::interface::OutputKind) -> String {
     let params = crate::interface::ParamBlock::from_toml(params)
         .expect("a built-in pass's TOML is a valid parameter block (tested)");
-    [crate::interface::prelude(&params, output), source.to_string()].concat()
+    [
+        crate::interface::prelude(&params, output),
+        source.to_string(),
+    ]
+    .concat()
 }
 
 /// GTAO (`shaders/ao/gtao.wgsl`).
@@ -325,7 +329,12 @@ pub fn bindings(source: &str, entry: &str) -> Result<Vec<Binding>, String> {
                 naga::TypeInner::Image { .. } => BindingKind::TextureUint,
                 ref other => return Err(format!("binding {:?}: unsupported {other:?}", var.name)),
             },
-            other => return Err(format!("binding {:?}: unsupported space {other:?}", var.name)),
+            other => {
+                return Err(format!(
+                    "binding {:?}: unsupported space {other:?}",
+                    var.name
+                ));
+            }
         };
         out.push(Binding {
             name: var.name.clone().unwrap_or_default(),

@@ -102,7 +102,12 @@ impl SsdoPass {
     pub fn new(ctx: &GpuContext) -> Result<SsdoPass> {
         Ok(SsdoPass {
             raw: ComputePass::new(ctx, "ssdo", shaders::ssdo())?,
-            indirect: ComputePass::entry(ctx, "ssdo_indirect", shaders::ssdo_indirect(), "indirect")?,
+            indirect: ComputePass::entry(
+                ctx,
+                "ssdo_indirect",
+                shaders::ssdo_indirect(),
+                "indirect",
+            )?,
             blur: ComputePass::new(ctx, "ssdo_blur", shaders::ssdo_blur())?,
         })
     }

@@ -342,3 +342,39 @@ fn harness_fails_on_no_pixels_and_on_too_many_outliers() {
     let d = super::diff(&image(1.0, zeros.clone()), &image(1.0, off(11)), None);
     assert!(tol.check(&d).unwrap_err().contains("11 of 1000"), "{d}");
 }
+
+/// The lab's AO passes in Chromium's WebGPU (Dawn, on SwiftShader without a GPU) fed the
+/// reference's G-buffer, against the CPU reference (`tests/lab_browser.rs`, Cornell box 64²).
+/// Measured: SSAO and its hemisphere variant bit-identical, GTAO within 9.3e-5 at 0.5 m (at
+/// 1 m, 9 pixels above 1e-3, the largest 2.3e-2, 1.2e-2 scaled); HBAO at 17 of
+/// 4 096 pixels (0.41 %) above 1e-3, the largest 1.07e-2 (5.7e-3 scaled), p99.9 8.2e-3 — one
+/// horizon step's comparison flipped at a pixel where it is marginal: Dawn's SwiftShader
+/// rounds the same arithmetic differently (contracted multiply-adds and its `sin`, within
+/// WGSL's accuracy rules), which lavapipe and GL do not. Bounds: max 0.05 scaled (9× the
+/// worst HBAO, 4× the worst GTAO: a few directions' worth), at most 1 % of pixels above 1e-3
+/// (2.4×).
+pub const AO_DAWN: Tolerance = Tolerance {
+    name: "ao_dawn",
+    coverage_fraction: 0.0,
+    channel_max_scaled: &[("Y", 0.05)],
+    channel_p999: &[],
+    channel_outliers: &[("Y", 1e-3, 1e-2)],
+    id_fraction: 0.0,
+    ids_agree: None,
+    why: "Dawn/SwiftShader rounding flips a marginal horizon comparison at a few pixels",
+};
+
+/// SSDO (direct, marched, two-layer) in Dawn against the CPU reference, as [`AO_DAWN`].
+/// Measured: 1–2 of 4 096 pixels above 1e-3, the largest 9.1e-3 (one of 16 samples' sky light
+/// through the Cornell box's albedo: a blocking test flipped), p99.9 0. Bounds: max 0.05
+/// scaled (6×), at most 0.2 % of pixels above 1e-3 (4×), p99.9 1e-6.
+pub const SSDO_DAWN: Tolerance = Tolerance {
+    name: "ssdo_dawn",
+    coverage_fraction: 0.0,
+    channel_max_scaled: &[("R", 0.05), ("G", 0.05), ("B", 0.05)],
+    channel_p999: &[("R", 1e-6), ("G", 1e-6), ("B", 1e-6)],
+    channel_outliers: &[("R", 1e-3, 2e-3), ("G", 1e-3, 2e-3), ("B", 1e-3, 2e-3)],
+    id_fraction: 0.0,
+    ids_agree: None,
+    why: "Dawn/SwiftShader rounding flips a marginal blocking test at a pixel or two",
+};

@@ -370,10 +370,6 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
 `;
 
 async function main() {
-  if (location.protocol === 'file:') {
-    fail('This page was opened from a folder (file://): browsers refuse to load the lab\'s data and worker from file pages. Serve it with `ssgi lab --scene S --out DIR --serve` and open the address it prints.');
-    return;
-  }
   if (!navigator.gpu) {
     fail('This browser has no WebGPU (navigator.gpu is missing), so the lab cannot run the shaders. Use a browser with WebGPU (Chrome or Edge 113+, or Chromium with --enable-unsafe-webgpu).');
     return;

@@ -43,28 +43,55 @@ fn answer(mut stream: TcpStream, root: &Path) -> std::io::Result<()> {
     let mut parts = request.split_whitespace();
     let (method, target) = (parts.next().unwrap_or(""), parts.next().unwrap_or("/"));
     if method != "GET" && method != "HEAD" {
-        return respond(&mut stream, "405 Method Not Allowed", "text/plain", b"GET only\n", true);
+        return respond(
+            &mut stream,
+            "405 Method Not Allowed",
+            "text/plain",
+            b"GET only\n",
+            true,
+        );
     }
     let path = target.split(['?', '#']).next().unwrap_or("/");
     let Some(file) = resolve(root, path) else {
-        return respond(&mut stream, "404 Not Found", "text/plain", b"not found\n", true);
+        return respond(
+            &mut stream,
+            "404 Not Found",
+            "text/plain",
+            b"not found\n",
+            true,
+        );
     };
     match std::fs::read(&file) {
-        Ok(body) => respond(&mut stream, "200 OK", content_type(&file), &body, method == "GET"),
-        Err(_) => respond(&mut stream, "404 Not Found", "text/plain", b"not found\n", true),
+        Ok(body) => respond(
+            &mut stream,
+            "200 OK",
+            content_type(&file),
+            &body,
+            method == "GET",
+        ),
+        Err(_) => respond(
+            &mut stream,
+            "404 Not Found",
+            "text/plain",
+            b"not found\n",
+            true,
+        ),
     }
 }
 
-/// The file under `root` that a URL path names (`/` is `index.html`), or `None` for a path
-/// that leaves the folder.
+/// The file under `root` that a URL path names (a folder, `/` included, is its `index.html`),
+/// or `None` for a path that leaves the folder.
 fn resolve(root: &Path, path: &str) -> Option<PathBuf> {
-    let rel = path.trim_start_matches('/');
-    let rel = if rel.is_empty() { "index.html" } else { rel };
-    let rel = Path::new(rel);
+    let rel = Path::new(path.trim_start_matches('/'));
     if rel.components().any(|c| !matches!(c, Component::Normal(_))) {
         return None;
     }
-    Some(root.join(rel))
+    let file = root.join(rel);
+    Some(if path.ends_with('/') || file.is_dir() {
+        file.join("index.html")
+    } else {
+        file
+    })
 }
 
 fn content_type(file: &Path) -> &'static str {
@@ -105,7 +132,14 @@ mod tests {
     fn paths_stay_inside_the_site() {
         let root = Path::new("/site");
         assert_eq!(resolve(root, "/"), Some(PathBuf::from("/site/index.html")));
-        assert_eq!(resolve(root, "/views/view-0/camera.bin"), Some(PathBuf::from("/site/views/view-0/camera.bin")));
+        assert_eq!(
+            resolve(root, "/views/view-0/camera.bin"),
+            Some(PathBuf::from("/site/views/view-0/camera.bin"))
+        );
+        assert_eq!(
+            resolve(root, "/broken/"),
+            Some(PathBuf::from("/site/broken/index.html"))
+        );
         assert_eq!(resolve(root, "/../etc/passwd"), None);
         assert_eq!(resolve(root, "/views/../../x"), None);
     }

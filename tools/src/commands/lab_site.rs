@@ -218,12 +218,21 @@ fn views_of(scene: &Scene, o: &LabOptions) -> Result<Vec<Scene>> {
     Ok(out)
 }
 
-fn view(k: usize, scene: &Scene, kinds: &[crate::techniques::TruthKind], dir: &Path, o: &LabOptions) -> Result<View> {
+fn view(
+    k: usize,
+    scene: &Scene,
+    kinds: &[crate::techniques::TruthKind],
+    dir: &Path,
+    o: &LabOptions,
+) -> Result<View> {
     let name = format!("view-{k}");
     let doc = if k == 0 {
         "the scene's camera".to_string()
     } else {
-        format!("the camera orbited {}° about its target around +Y", ORBITS[k - 1])
+        format!(
+            "the camera orbited {}° about its target around +Y",
+            ORBITS[k - 1]
+        )
     };
     let vdir = dir.join("views").join(&name);
     fs::create_dir_all(&vdir)?;
@@ -236,13 +245,29 @@ fn view(k: usize, scene: &Scene, kinds: &[crate::techniques::TruthKind], dir: &P
     let mut gbuffer = BTreeMap::new();
     let texel = |v: Vec3, w: f32| [v.x, v.y, v.z, w];
     let layers: [(&str, Vec<[f32; 4]>); 5] = [
-        ("gbuffer_position", (0..g.len()).map(|i| texel(g.position[i], g.depth[i])).collect()),
-        ("gbuffer_normal", g.normal.iter().map(|&n| texel(n, 0.0)).collect()),
-        ("gbuffer_geonormal", g.geo_normal.iter().map(|&n| texel(n, 0.0)).collect()),
-        ("gbuffer_albedo", g.albedo.iter().map(|&a| texel(a, 1.0)).collect()),
+        (
+            "gbuffer_position",
+            (0..g.len())
+                .map(|i| texel(g.position[i], g.depth[i]))
+                .collect(),
+        ),
+        (
+            "gbuffer_normal",
+            g.normal.iter().map(|&n| texel(n, 0.0)).collect(),
+        ),
+        (
+            "gbuffer_geonormal",
+            g.geo_normal.iter().map(|&n| texel(n, 0.0)).collect(),
+        ),
+        (
+            "gbuffer_albedo",
+            g.albedo.iter().map(|&a| texel(a, 1.0)).collect(),
+        ),
         (
             "gbuffer_back_position",
-            (0..back.len()).map(|i| texel(back.position[i], back.depth[i])).collect(),
+            (0..back.len())
+                .map(|i| texel(back.position[i], back.depth[i]))
+                .collect(),
         ),
     ];
     for (binding, data) in layers {
@@ -278,7 +303,12 @@ fn view(k: usize, scene: &Scene, kinds: &[crate::techniques::TruthKind], dir: &P
     })
 }
 
-fn truth_files(image: &Image, vdir: &Path, stem: &str, rel: &dyn Fn(&str) -> String) -> Result<TruthFiles> {
+fn truth_files(
+    image: &Image,
+    vdir: &Path,
+    stem: &str,
+    rel: &dyn Fn(&str) -> String,
+) -> Result<TruthFiles> {
     let names: &[&str] = if image.f32_channel("Y").is_some() {
         &["Y"]
     } else {
@@ -296,8 +326,14 @@ fn truth_files(image: &Image, vdir: &Path, stem: &str, rel: &dyn Fn(&str) -> Str
             var[i * names.len() + c] = v[i];
         }
     }
-    fs::write(vdir.join(format!("{stem}.bin")), bytemuck::cast_slice(&mean))?;
-    fs::write(vdir.join(format!("{stem}.var.bin")), bytemuck::cast_slice(&var))?;
+    fs::write(
+        vdir.join(format!("{stem}.bin")),
+        bytemuck::cast_slice(&mean),
+    )?;
+    fs::write(
+        vdir.join(format!("{stem}.var.bin")),
+        bytemuck::cast_slice(&var),
+    )?;
     Ok(TruthFiles {
         mean: rel(&format!("{stem}.bin")),
         var: rel(&format!("{stem}.var.bin")),
@@ -308,7 +344,10 @@ fn truth_files(image: &Image, vdir: &Path, stem: &str, rel: &dyn Fn(&str) -> Str
 /// One `--set` list per combination of the technique's flag keys that are members of its
 /// parameter block (their values change the matched truth, as HBAO's attenuation does).
 fn flag_combinations(t: &'static dyn Entry, scene: &Scene) -> Result<Vec<Vec<String>>> {
-    let block = t.defaults().block().context("an interface technique has a block")?;
+    let block = t
+        .defaults()
+        .block()
+        .context("an interface technique has a block")?;
     let flags: Vec<&'static str> = t
         .keys()
         .iter()
@@ -332,14 +371,22 @@ fn flag_combinations(t: &'static dyn Entry, scene: &Scene) -> Result<Vec<Vec<Str
     Ok(out)
 }
 
-fn technique(t: &'static dyn Entry, scene: &Scene, dir: &Path, o: &LabOptions) -> Result<LabTechnique> {
+fn technique(
+    t: &'static dyn Entry,
+    scene: &Scene,
+    dir: &Path,
+    o: &LabOptions,
+) -> Result<LabTechnique> {
     let info = t.shader().context("an interface technique")?;
     let defaults = t.defaults();
-    let block = defaults.block().context("an interface technique has a block")?;
+    let block = defaults
+        .block()
+        .context("an interface technique has a block")?;
     let prelude = interface::prelude(&block, info.output);
     let composed = format!("{prelude}{}", info.source);
     let bindings = shaders::bindings(&composed, "main").map_err(anyhow::Error::msg)?;
-    let (size, offsets) = shaders::struct_layout(&composed, "Params").map_err(anyhow::Error::msg)?;
+    let (size, offsets) =
+        shaders::struct_layout(&composed, "Params").map_err(anyhow::Error::msg)?;
     let keys = t.keys();
     let mut params = Vec::new();
     for p in &block.params {
@@ -373,8 +420,15 @@ fn technique(t: &'static dyn Entry, scene: &Scene, dir: &Path, o: &LabOptions) -
                 key.push(format!("{name}={v}"));
             }
             let data = b.pattern_data().map_err(anyhow::Error::msg)?;
-            let (_, data) = data.iter().find(|(n, _)| n == binding).context("pattern data")?;
-            let file = format!("patterns/{}-{binding}-{}.bin", t.name(), key.join("-").replace('=', ""));
+            let (_, data) = data
+                .iter()
+                .find(|(n, _)| n == binding)
+                .context("pattern data")?;
+            let file = format!(
+                "patterns/{}-{binding}-{}.bin",
+                t.name(),
+                key.join("-").replace('=', "")
+            );
             fs::write(dir.join(&file), bytemuck::cast_slice(data))?;
             files.insert(key.join(","), file);
         }
@@ -465,15 +519,29 @@ fn control(k: &KeyInfo, value: f64, block: &ParamBlock, o: &LabOptions) -> Contr
         .iter()
         .any(|(_, p)| interface::pattern_reads(p).contains(&k.key.name));
     match (k.key.name, k.key.range) {
-        ("radius", _) => c("choice", o.radii.iter().map(|&r| r as f64).collect(), 0.0, 0.0, 0.0),
-        ("samples", _) if patterned => {
-            c("choice", o.samples.iter().map(|&s| s as f64).collect(), 0.0, 0.0, 0.0)
-        }
+        ("radius", _) => c(
+            "choice",
+            o.radii.iter().map(|&r| r as f64).collect(),
+            0.0,
+            0.0,
+            0.0,
+        ),
+        ("samples", _) if patterned => c(
+            "choice",
+            o.samples.iter().map(|&s| s as f64).collect(),
+            0.0,
+            0.0,
+            0.0,
+        ),
         (_, Range::Flag) => c("flag", vec![], 0.0, 1.0, 1.0),
-        (_, Range::Count { min, max }) => c("range", vec![], min as f64, (max as f64).min(64.0), 1.0),
+        (_, Range::Count { min, max }) => {
+            c("range", vec![], min as f64, (max as f64).min(64.0), 1.0)
+        }
         (_, Range::Cosine) => c("range", vec![], -1.0, 1.0, 0.01),
         (_, Range::Fraction) => c("range", vec![], 0.0, 1.0, 0.01),
-        (_, Range::Below { hi, .. }) => c("range", vec![], 0.0, hi as f64 * 0.95, hi as f64 / 200.0),
+        (_, Range::Below { hi, .. }) => {
+            c("range", vec![], 0.0, hi as f64 * 0.95, hi as f64 / 200.0)
+        }
         (_, Range::Positive | Range::NonNegative) => {
             let max = if value > 0.0 { 4.0 * value } else { 0.1 };
             c("range", vec![], 0.0, max, max / 200.0)
@@ -486,7 +554,11 @@ fn dir_size(dir: &Path) -> Result<u64> {
     for entry in fs::read_dir(dir)? {
         let entry = entry?;
         let meta = entry.metadata()?;
-        total += if meta.is_dir() { dir_size(&entry.path())? } else { meta.len() };
+        total += if meta.is_dir() {
+            dir_size(&entry.path())?
+        } else {
+            meta.len()
+        };
     }
     Ok(total)
 }

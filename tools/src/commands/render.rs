@@ -48,7 +48,9 @@ pub fn run(
             // The same source given to the same pass gives the same bits whichever way it
             // came: `--gbuffer reference` is the G-buffer `ssgi check` runs a shader on.
             let gb = match source {
-                GBufferSource::Gpu => GBufferPass::new(&ctx)?.render_for_passes(&ctx, &mesh, &cam)?,
+                GBufferSource::Gpu => {
+                    GBufferPass::new(&ctx)?.render_for_passes(&ctx, &mesh, &cam)?
+                }
                 GBufferSource::Reference => {
                     GpuGBuffer::upload(&ctx, &GBuffer::rasterize(&scene.mesh, &cam))
                 }

@@ -34,8 +34,8 @@ mod truth_kind;
 
 use anyhow::Result;
 use ssgi_gpu::GpuContext;
-use ssgi_gpu::interface::{OutputKind, ParamBlock};
 use ssgi_gpu::gpu_gbuffer::GpuGBuffer;
+use ssgi_gpu::interface::{OutputKind, ParamBlock};
 use ssgi_gpu::timing::GpuTimer;
 use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::gbuffer::GBuffer;
@@ -230,6 +230,9 @@ impl<S: TableSettings> Configured for With<S> {
         (self.technique.gpu)(&self.settings, frame)
     }
     fn block(&self) -> Option<ParamBlock> {
-        self.technique.shader.as_ref().map(|s| (s.block)(&self.settings))
+        self.technique
+            .shader
+            .as_ref()
+            .map(|s| (s.block)(&self.settings))
     }
 }

@@ -1,0 +1,361 @@
+//! The browser lab as a user meets it: `ssgi lab --serve` on a built-in scene, the page
+//! opened in headless Chromium (WebGPU on its SwiftShader adapter where there is no GPU), and
+//! driven over the DevTools protocol: every technique run in the browser and held to its CPU
+//! reference under the parity harness's level-1 tolerances (so Chrome's WebGPU, Dawn, is a
+//! third checked implementation beside lavapipe and GL), the page's figures held to
+//! `ssgi_reference::metrics::compare` on the same images, a pixel clicked, a slider moved, a
+//! broken shader typed, and the pages a broken setup shows. A missing browser fails.
+
+mod browser;
+mod common;
+mod parity;
+
+use std::io::{BufRead, BufReader};
+use std::path::Path;
+use std::process::{Child, Command, Stdio};
+use std::time::Duration;
+
+use browser::Browser;
+use common::tmp_dir;
+use serde_json::Value;
+use ssgi::reference::gbuffer::GBuffer;
+use ssgi::reference::image::{Channel, Image};
+use ssgi::reference::metrics::compare;
+use ssgi::tools::techniques::{Frame, lookup};
+
+const SIZE: u32 = 64;
+
+/// `ssgi lab --serve` on `scene` into `dir`, on a free port: the server and its URL.
+fn serve(scene: &str, dir: &Path) -> (Child, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_ssgi"))
+        .args([
+            "lab",
+            "--scene",
+            scene,
+            "--width",
+            &SIZE.to_string(),
+            "--height",
+            &SIZE.to_string(),
+            "--spp",
+            "64",
+            "--out",
+            dir.to_str().unwrap(),
+            "--serve",
+            "--port",
+            "0",
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::inherit())
+        .spawn()
+        .expect("run ssgi lab");
+    let mut line = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut line)
+        .unwrap();
+    assert!(
+        line.starts_with("http://127.0.0.1:"),
+        "ssgi lab printed {line:?}"
+    );
+    (child, line.trim().to_string())
+}
+
+struct Server(Child);
+impl Drop for Server {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+fn state(b: &mut Browser) -> Value {
+    let text = b.eval("document.getElementById('lab-state').textContent");
+    serde_json::from_str(text.as_str().unwrap()).unwrap()
+}
+
+/// Open the lab at `query` and wait for its first run.
+fn open(b: &mut Browser, url: &str, query: &str) -> Value {
+    b.open(&format!("{url}{query}"));
+    b.wait_for(
+        "JSON.parse(document.getElementById('lab-state').textContent).done",
+        Duration::from_secs(90),
+    );
+    state(b)
+}
+
+/// The browser's last output as an image: `Y` for AO (the lab's RGB holds it thrice), else
+/// `R`, `G`, `B`, with the G-buffer's coverage.
+fn browser_image(b: &mut Browser, ao: bool, g: &GBuffer) -> Image {
+    let values: Vec<f32> = b
+        .eval("window.labOutput()")
+        .as_array()
+        .expect("an output")
+        .iter()
+        .map(|v| v.as_f64().unwrap() as f32)
+        .collect();
+    let mut img = Image::new(g.width, g.height);
+    img.push(Channel::coverage(&g.coverage()));
+    let names: &[&str] = if ao { &["Y"] } else { &["R", "G", "B"] };
+    for (c, name) in names.iter().enumerate() {
+        img.push(Channel::f32(
+            name,
+            values.iter().skip(c).step_by(3).copied().collect(),
+        ));
+    }
+    img
+}
+
+#[test]
+fn the_lab_runs_every_technique_in_a_browser() {
+    let dir = tmp_dir("lab_browser");
+    let site = dir.join("site");
+    let (child, url) = serve("cornell-box", &site);
+    let _server = Server(child);
+    let manifest: Value =
+        serde_json::from_str(&std::fs::read_to_string(site.join("lab.json")).unwrap()).unwrap();
+    let scene = common::shipped("cornell-box", SIZE, SIZE);
+    let cam = scene.matrices().unwrap();
+    let g = GBuffer::rasterize(&scene.mesh, &cam);
+    let adapter = ssgi::gpu::AdapterDescription {
+        name: "Chromium WebGPU".into(),
+        backend: "Dawn".into(),
+        driver: String::new(),
+        driver_info: String::new(),
+        device_type: String::new(),
+    };
+    let mut b = Browser::start(1500, 1000);
+    let names: Vec<String> = manifest["techniques"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| t["name"].as_str().unwrap().to_string())
+        .collect();
+    assert!(names.len() >= 7, "{names:?}");
+    for name in &names {
+        let s = open(&mut b, &url, &format!("?technique={name}"));
+        assert_eq!(s["message"], Value::Null, "{name}: {s}");
+        assert_eq!(s["errors"], serde_json::json!([]), "{name}: {s}");
+        assert!(!s["adapter"]["vendor"].as_str().unwrap().is_empty(), "{s}");
+        let m = &s["metrics"];
+        assert_eq!(m["unwritten"], 0, "{name}: {m}");
+        assert_eq!(m["non_finite"], 0, "{name}: {m}");
+        assert!(m["pixels"].as_u64().unwrap() > (SIZE * SIZE / 2) as u64);
+        // Dawn against the CPU reference at the same settings (the raw pass).
+        let entry = lookup(name).unwrap();
+        let configured = entry.configure(&scene, &["blur=false".into()]).unwrap();
+        let frame = Frame {
+            g: &g,
+            cam: &cam,
+            scene: &scene,
+        };
+        let reference = configured.run_cpu(&frame).unwrap().to_image();
+        let ao = s["metrics"]["channel"] == "Y";
+        let tested = browser_image(&mut b, ao, &g);
+        let tolerance = if ao {
+            &parity::tolerances::AO_DAWN
+        } else {
+            &parity::tolerances::SSDO_DAWN
+        };
+        parity::assert_parity(
+            &format!("lab_{name}"),
+            &adapter,
+            &reference,
+            &tested,
+            tolerance,
+        );
+        // The page's figures are ssgi compare's on the same two images (the site's truth).
+        let truth = site_truth(&site, &manifest, &s);
+        let rust = compare(&truth, &tested).unwrap();
+        for (key, value) in [
+            ("rmse", rust.rmse),
+            ("bias", rust.bias),
+            ("ssim", rust.ssim),
+            ("rmse_noise_corrected", rust.rmse_noise_corrected.unwrap()),
+        ] {
+            let page = m[key].as_f64().unwrap();
+            assert!(
+                (page - value).abs() < 1e-6,
+                "{name} {key}: page {page}, compare {value}"
+            );
+        }
+    }
+
+    // A probe: a real click on the technique's image, at pixel (6, 60) (near a corner).
+    let s = open(&mut b, &url, "?technique=gtao");
+    let rect = b.eval(
+        "(() => { const r = document.getElementById('tested').getBoundingClientRect(); return [r.left, r.top, r.width, r.height]; })()",
+    );
+    let r: Vec<f64> = rect
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let (px, py) = (6.0, 60.0);
+    b.click(
+        r[0] + (px + 0.5) * r[2] / SIZE as f64,
+        r[1] + (py + 0.5) * r[3] / SIZE as f64,
+    );
+    b.wait_for(
+        "JSON.parse(document.getElementById('lab-state').textContent).probe",
+        Duration::from_secs(10),
+    );
+    let probe = state(&mut b)["probe"].clone();
+    assert_eq!(probe["pixel"], serde_json::json!([6, 60]), "{probe}");
+    let tested = browser_image(&mut b, true, &g);
+    let k = (60 * SIZE + 6) as usize;
+    let value = tested.f32_channel("Y").unwrap()[k] as f64;
+    assert!(
+        (probe["value"].as_f64().unwrap() - value).abs() < 1e-6,
+        "{probe}"
+    );
+    let truth = site_truth(&site, &manifest, &s);
+    let t = truth.f32_channel("Y").unwrap()[k] as f64;
+    assert!(
+        (probe["truth"].as_f64().unwrap() - t).abs() < 1e-6,
+        "{probe}"
+    );
+    let (lo, hi) = (
+        probe["ci95"][0].as_f64().unwrap(),
+        probe["ci95"][1].as_f64().unwrap(),
+    );
+    let var = truth.f32_channel("Y.var").unwrap()[k] as f64;
+    assert!(lo <= t && t <= hi, "{probe}");
+    assert!(
+        ((hi - lo) - 2.0 * 1.96 * var.sqrt()).abs() < 1e-6,
+        "{probe}"
+    );
+
+    // A slider moved: GTAO's radius to its third choice (1 m); the image, the truth and the
+    // figures follow.
+    let before = state(&mut b);
+    b.eval(
+        "(() => { const s = document.getElementById('setting-radius'); s.value = 2; s.dispatchEvent(new Event('input')); })()",
+    );
+    b.wait_for(
+        &format!(
+            "JSON.parse(document.getElementById('lab-state').textContent).runs > {}",
+            before["runs"]
+        ),
+        Duration::from_secs(30),
+    );
+    let after = state(&mut b);
+    assert_eq!(after["settings"]["radius"], 1.0, "{after}");
+    assert_eq!(after["truth"]["radius"], 1.0, "{after}");
+    assert_ne!(after["metrics"]["rmse"], before["metrics"]["rmse"]);
+    let moved = browser_image(&mut b, true, &g);
+    let configured = lookup("gtao")
+        .unwrap()
+        .configure(&scene, &["blur=false".into(), "radius=1".into()])
+        .unwrap();
+    let frame = Frame {
+        g: &g,
+        cam: &cam,
+        scene: &scene,
+    };
+    let reference = configured.run_cpu(&frame).unwrap().to_image();
+    parity::assert_parity(
+        "lab_gtao_radius_1",
+        &adapter,
+        &reference,
+        &moved,
+        &parity::tolerances::AO_DAWN,
+    );
+    // The mutation check: the browser's image at R = 1 m against the reference at 0.5 m fails
+    // the same tolerance.
+    let configured = lookup("gtao")
+        .unwrap()
+        .configure(&scene, &["blur=false".into()])
+        .unwrap();
+    let stale = configured.run_cpu(&frame).unwrap().to_image();
+    let d = parity::diff(&stale, &moved, None);
+    assert!(
+        parity::tolerances::AO_DAWN.check(&d).is_err(),
+        "a radius the reference does not share must fail parity:\n{d}"
+    );
+
+    // A broken shader typed into the editor: the message names its line (3 of the user's
+    // file, not the prelude's).
+    let runs = state(&mut b)["runs"].as_u64().unwrap();
+    b.eval("(() => { const t = document.getElementById('source'); t.focus(); t.select(); })()");
+    b.type_text("@compute @workgroup_size(8, 8)\nfn main(@builtin(global_invocation_id) id: vec3<u32>) {\n    let x: u32 = 1.5;\n    output[output_index(id.xy)] = 1.0;\n}\n");
+    b.wait_for(
+        "JSON.parse(document.getElementById('lab-state').textContent).errors.length > 0",
+        Duration::from_secs(30),
+    );
+    let s = state(&mut b);
+    assert_eq!(s["errors"][0]["line"], 3, "{s}");
+    assert_eq!(
+        s["runs"].as_u64().unwrap(),
+        runs,
+        "a shader that does not compile is not run"
+    );
+    let shown = b.eval("document.getElementById('errors').textContent");
+    assert!(shown.as_str().unwrap().contains("line 3"), "{shown}");
+    // Reset brings the built-in shader back, and it runs again.
+    b.eval("document.getElementById('reset').click()");
+    b.wait_for(
+        &format!("JSON.parse(document.getElementById('lab-state').textContent).runs > {runs}"),
+        Duration::from_secs(30),
+    );
+    assert_eq!(state(&mut b)["errors"], serde_json::json!([]));
+
+    let png = b.screenshot();
+    std::fs::write(dir.join("lab.png"), &png).unwrap();
+    let shot = image::load_from_memory(&png).unwrap().to_rgb8();
+    let distinct: std::collections::HashSet<[u8; 3]> = shot.pixels().map(|p| p.0).collect();
+    assert!(
+        distinct.len() > 100,
+        "the screenshot shows images ({} colours)",
+        distinct.len()
+    );
+
+    // A folder that lacks the site's data: the page says what is missing.
+    let broken = site.join("broken");
+    std::fs::create_dir_all(&broken).unwrap();
+    for f in ["index.html", "lab.js", "metrics.js", "lab.css"] {
+        std::fs::copy(site.join(f), broken.join(f)).unwrap();
+    }
+    let s = open(&mut b, &format!("{url}broken/"), "");
+    let message = s["message"].as_str().unwrap();
+    assert!(message.contains("lab.json is missing"), "{message}");
+    assert!(b.eval("document.getElementById('message').hidden") == Value::Bool(false));
+    // Opened from the folder instead of the server: the page says how to open it.
+    let file = format!("file://{}", site.join("index.html").display());
+    let s = open(&mut b, &file, "");
+    assert!(s["message"].as_str().unwrap().contains("--serve"), "{s}");
+}
+
+/// The site's truth file for the state's truth kind and radius, as an image.
+fn site_truth(site: &Path, manifest: &Value, s: &Value) -> Image {
+    let view = &manifest["views"][s["view"].as_u64().unwrap() as usize];
+    let radius = s["truth"]["radius"].as_f64().unwrap() as f32;
+    let files = &view["truths"][s["truth"]["kind"].as_str().unwrap()][radius.to_string()];
+    let read = |key: &str| -> Vec<f32> {
+        let bytes = std::fs::read(site.join(files[key].as_str().unwrap())).unwrap();
+        bytes
+            .chunks(4)
+            .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+            .collect()
+    };
+    let (mean, var) = (read("mean"), read("var"));
+    let channels = files["channels"].as_u64().unwrap() as usize;
+    let position =
+        std::fs::read(site.join(view["gbuffer"]["gbuffer_position"].as_str().unwrap())).unwrap();
+    let covered: Vec<bool> = position
+        .chunks(16)
+        .map(|c| f32::from_le_bytes([c[12], c[13], c[14], c[15]]) > 0.0)
+        .collect();
+    let mut img = Image::new(SIZE, SIZE);
+    img.push(Channel::coverage(&covered));
+    let names: &[&str] = if channels == 1 {
+        &["Y"]
+    } else {
+        &["R", "G", "B"]
+    };
+    for (c, name) in names.iter().enumerate() {
+        let pick = |v: &[f32]| v.iter().skip(c).step_by(channels).copied().collect();
+        img.push(Channel::f32(name, pick(&mean)));
+        img.push(Channel::f32(&format!("{name}.var"), pick(&var)));
+    }
+    img
+}
