@@ -827,3 +827,76 @@ fn gtao_through_check_is_gtao_through_render() {
         String::from_utf8_lossy(&e.stderr).contains("--gbuffer reference is for --backend gpu")
     );
 }
+
+#[test]
+fn check_probes_a_pixel_with_the_shaders_own_records() {
+    // SSAO's kernel samples at a covered pixel of the Cornell box: as many as `samples`, and
+    // their open fraction is the value the shader wrote (tests/probe.rs for every pass).
+    let ssao = Path::new(env!("CARGO_MANIFEST_DIR")).join("gpu/shaders/ao/ssao.wgsl");
+    // (45, 80): on the floor in front of the short box, where a sample is occluded.
+    let out = check(
+        &ssao,
+        &["cornell-box"],
+        &["--set", "hemisphere=1", "--probe", "45,80"],
+    )
+    .unwrap();
+    let p = &out["scenes"][0]["probe"];
+    assert_eq!(p["pixel"], serde_json::json!([45, 80]), "{p}");
+    assert_eq!(p["covered"], true, "{p}");
+    let records = p["records"].as_array().unwrap();
+    assert_eq!(records.len(), 16, "{p}");
+    assert!(records.iter().all(|r| r["kind"] == "sample"), "{p}");
+    let open = records.iter().filter(|r| r["a"][2] == 1.0).count();
+    let value = p["value"][0].as_f64().unwrap();
+    assert!(open < 16, "{p}");
+    assert_eq!(value, open as f64 / 16.0, "{p}");
+    // The truth beside it, with a confidence interval from its variance.
+    assert!(p["truth"][0].as_f64().unwrap() > 0.0 && p["ci95"][0].as_f64().unwrap() > 0.0);
+    // The table names the records too.
+    let o = ssgi(&[
+        "check",
+        "--shader",
+        ssao.to_str().unwrap(),
+        "--scene",
+        "cornell-box",
+        "--width",
+        "64",
+        "--height",
+        "64",
+        "--quantity",
+        "ao",
+        "--spp",
+        "4",
+        "--probe",
+        "40,50",
+    ]);
+    assert!(o.status.success());
+    let table = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        table.contains("probe (40, 50): shader") && table.contains(" sample "),
+        "{table}"
+    );
+    // Bad pixels: malformed, outside the image; and an image has no probe.
+    for (arg, says) in [("40", "expected X,Y"), ("64,3", "outside the 64×64 image")] {
+        let o = ssgi(&[
+            "check",
+            "--shader",
+            ssao.to_str().unwrap(),
+            "--scene",
+            "cornell-box",
+            "--width",
+            "64",
+            "--height",
+            "64",
+            "--quantity",
+            "ao",
+            "--spp",
+            "4",
+            "--probe",
+            arg,
+        ]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success() && err.contains(says), "{arg}: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+    }
+}

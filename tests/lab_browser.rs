@@ -104,6 +104,58 @@ fn browser_image(b: &mut Browser, ao: bool, g: &GBuffer) -> Image {
     img
 }
 
+const PROBE_X: u32 = 40;
+const PROBE_Y: u32 = 50;
+
+/// The page's probe at (PROBE_X, PROBE_Y): the probe-mode run wrote the shown bits there, and
+/// its records are the estimator's (tests/probe.rs proves the same natively): as many as the
+/// technique's settings say, of its kind, and for SSAO and SSDO giving the value back.
+fn check_probe(name: &str, s: &Value, tested: &Image) {
+    let p = &s["probe"];
+    assert_eq!(
+        p["pixel"],
+        serde_json::json!([PROBE_X, PROBE_Y]),
+        "{name}: {p}"
+    );
+    assert_eq!(p["covered"], true, "{name}: {p}");
+    assert_eq!(p["agrees"], true, "{name}: {p}");
+    assert_eq!(p["probe_error"], Value::Null, "{name}: {p}");
+    let records = p["records"].as_array().unwrap();
+    let setting = |key: &str| {
+        let t = &s["settings"][key];
+        t.as_f64()
+            .unwrap_or_else(|| panic!("{name}: no setting {key} in {s}")) as usize
+    };
+    let kinds = |kind: &str| records.iter().filter(|r| r["kind"] == kind).count();
+    let open = records.iter().filter(|r| r["a"][2] == 1.0).count();
+    let k = (PROBE_Y * SIZE + PROBE_X) as usize;
+    match name {
+        "ssao" | "ssao-hemisphere" => {
+            let n = setting("samples");
+            assert_eq!(kinds("sample"), n, "{name}: {p}");
+            let f = open as f32 / n as f32;
+            let v = if name == "ssao" {
+                (2.0 * f).min(1.0)
+            } else {
+                f
+            };
+            assert_eq!(v, tested.f32_channel("Y").unwrap()[k], "{name}: {p}");
+        }
+        "hbao" => assert_eq!(kinds("horizon"), setting("directions"), "{name}: {p}"),
+        "gtao" => assert_eq!(kinds("horizon"), 2 * setting("slices"), "{name}: {p}"),
+        _ => {
+            assert!(name.starts_with("ssdo"), "{name}");
+            assert_eq!(kinds("light"), setting("samples"), "{name}: {p}");
+            assert!(open > 0, "{name}: {p}");
+        }
+    }
+    assert_eq!(
+        p["made"].as_u64().unwrap() as usize,
+        records.len(),
+        "{name}: {p}"
+    );
+}
+
 #[test]
 fn the_lab_runs_every_technique_in_a_browser() {
     let dir = tmp_dir("lab_browser");
@@ -131,7 +183,12 @@ fn the_lab_runs_every_technique_in_a_browser() {
         .collect();
     assert!(names.len() >= 7, "{names:?}");
     for name in &names {
-        let s = open(&mut b, &url, &format!("?technique={name}"));
+        // The probe at a pixel on the floor by the tall box, made by the page's first run.
+        let s = open(
+            &mut b,
+            &url,
+            &format!("?technique={name}&probe={PROBE_X},{PROBE_Y}"),
+        );
         assert_eq!(s["message"], Value::Null, "{name}: {s}");
         assert_eq!(s["errors"], serde_json::json!([]), "{name}: {s}");
         assert!(!s["adapter"]["vendor"].as_str().unwrap().is_empty(), "{s}");
@@ -162,6 +219,9 @@ fn the_lab_runs_every_technique_in_a_browser() {
             &tested,
             tolerance,
         );
+        check_probe(name, &s, &tested);
+        // Each technique's page with its probe, for a person to look at.
+        std::fs::write(dir.join(format!("lab-{name}.png")), b.screenshot()).unwrap();
         // The page's figures are ssgi compare's on the same two images (the site's truth).
         let truth = site_truth(&site, &manifest, &s);
         let rust = compare(&truth, &tested).unwrap();
@@ -196,11 +256,16 @@ fn the_lab_runs_every_technique_in_a_browser() {
         r[1] + (py + 0.5) * r[3] / SIZE as f64,
     );
     b.wait_for(
-        "JSON.parse(document.getElementById('lab-state').textContent).probe",
+        "(JSON.parse(document.getElementById('lab-state').textContent).probe || {}).agrees",
         Duration::from_secs(10),
     );
     let probe = state(&mut b)["probe"].clone();
     assert_eq!(probe["pixel"], serde_json::json!([6, 60]), "{probe}");
+    // GTAO's horizons are drawn as a polar plot.
+    assert_eq!(
+        b.eval("document.getElementById('probe-plot').hidden"),
+        Value::Bool(false)
+    );
     let tested = browser_image(&mut b, true, &g);
     let k = (60 * SIZE + 6) as usize;
     let value = tested.f32_channel("Y").unwrap()[k] as f64;

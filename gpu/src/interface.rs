@@ -25,8 +25,9 @@ use crate::{shaders, upload};
 pub const VERSION: u32 = 1;
 
 /// The interface's bindings, which a user's shader must not declare itself: the first seven
-/// always bound, the last two ([`OPTIONAL`]) only where `main` reads them.
-pub const BINDINGS: [&str; 9] = [
+/// always bound, the next two ([`OPTIONAL`]) only where `main` reads them, and `probe_log`
+/// only in probe mode ([`InterfacePass::probing`]).
+pub const BINDINGS: [&str; 10] = [
     "camera",
     "gbuffer_position",
     "gbuffer_normal",
@@ -36,6 +37,7 @@ pub const BINDINGS: [&str; 9] = [
     "output",
     "environment",
     "gbuffer_back_position",
+    "probe_log",
 ];
 
 /// The optional inputs: the scene's environment map and the depth-peeled back layer.
@@ -349,9 +351,28 @@ pub struct UserShader {
     pub output: OutputKind,
 }
 
-/// The prelude ssgi puts before the user's source.
+/// The prelude ssgi puts before the user's source: `probe` does nothing.
 pub fn prelude(params: &ParamBlock, output: OutputKind) -> String {
-    let v1 = include_str!("../shaders/interface/v1.wgsl").replace("OUTPUT_TYPE", output.wgsl());
+    compose_prelude(params, output, NO_PROBE)
+}
+
+/// The prelude of probe mode: `probe` records at the pixel `probe_log.at` names
+/// (`shaders/interface/probe.wgsl`). Everything else is as [`prelude`].
+pub fn probe_prelude(params: &ParamBlock, output: OutputKind) -> String {
+    compose_prelude(
+        params,
+        output,
+        include_str!("../shaders/interface/probe.wgsl"),
+    )
+}
+
+/// `probe` in an ordinary run.
+const NO_PROBE: &str = "fn probe(pixel: vec2<u32>, tag: u32, a: vec4<f32>, b: vec4<f32>) {}\n";
+
+fn compose_prelude(params: &ParamBlock, output: OutputKind, probe: &str) -> String {
+    let v1 = include_str!("../shaders/interface/v1.wgsl")
+        .replace("OUTPUT_TYPE", output.wgsl())
+        .replace("PROBE_BODY", probe);
     [
         shaders::SCREEN,
         shaders::HASH,
@@ -411,6 +432,65 @@ impl<'a> Inputs<'a> {
 pub struct InterfacePass {
     pass: ComputePass,
     shader: UserShader,
+    /// Composed with [`probe_prelude`]: [`InterfacePass::probe`] runs it.
+    probing: bool,
+}
+
+/// What a probe-mode run recorded at one pixel, in the order the shader made the records.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Probe {
+    pub pixel: [u32; 2],
+    pub records: Vec<ProbeRecord>,
+    /// The records the shader made: more than `records` holds when it made more than
+    /// [`PROBE_CAPACITY`].
+    pub made: u32,
+}
+
+/// One `probe(pixel, tag, a, b)` call (v1.wgsl names the tags `PROBE_SAMPLE`, `PROBE_HORIZON`
+/// and `PROBE_LIGHT`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ProbeRecord {
+    pub tag: u32,
+    pub a: [f32; 4],
+    pub b: [f32; 4],
+}
+
+/// The tags of v1.wgsl.
+pub const PROBE_SAMPLE: u32 = 1;
+pub const PROBE_HORIZON: u32 = 2;
+pub const PROBE_LIGHT: u32 = 3;
+
+/// The records a probe run keeps.
+pub const PROBE_CAPACITY: usize = 1024;
+
+/// `probe_log`'s words: the header (x, y, 0, 0), then room for [`PROBE_CAPACITY`] records of
+/// 12 words (probe.wgsl's `InterfaceProbeRecord`: tag vec4<u32>, a, b).
+pub fn probe_log_words(pixel: [u32; 2]) -> Vec<u32> {
+    let mut words = vec![0u32; 4 + 12 * PROBE_CAPACITY];
+    words[..2].copy_from_slice(&pixel);
+    words
+}
+
+/// The records in a read-back `probe_log`.
+pub fn probe_from_words(words: &[u32]) -> Probe {
+    let made = words[2];
+    let kept = (made as usize).min((words.len() - 4) / 12);
+    let f = |w: &[u32]| [0, 1, 2, 3].map(|i| f32::from_bits(w[i]));
+    let records = (0..kept)
+        .map(|i| {
+            let r = &words[4 + 12 * i..4 + 12 * (i + 1)];
+            ProbeRecord {
+                tag: r[0],
+                a: f(&r[4..8]),
+                b: f(&r[8..12]),
+            }
+        })
+        .collect();
+    Probe {
+        pixel: [words[0], words[1]],
+        records,
+        made,
+    }
 }
 
 /// What a run of a user's pass wrote, and what it did wrong.
@@ -436,6 +516,15 @@ impl InterfacePass {
     /// Compose, check against the interface and compile `shader`. Every error names the
     /// user's file, and a compile error its line and column.
     pub fn new(ctx: &GpuContext, shader: UserShader) -> Result<InterfacePass> {
+        InterfacePass::compose(ctx, shader, false)
+    }
+
+    /// The same composed in probe mode ([`probe_prelude`]), for [`InterfacePass::probe`].
+    pub fn probing(ctx: &GpuContext, shader: UserShader) -> Result<InterfacePass> {
+        InterfacePass::compose(ctx, shader, true)
+    }
+
+    fn compose(ctx: &GpuContext, shader: UserShader, probing: bool) -> Result<InterfacePass> {
         let fail_at = |at: Option<(u32, u32)>, message: String| GpuError::Shader {
             path: shader.path.clone(),
             at,
@@ -457,7 +546,11 @@ impl InterfacePass {
                 ));
             }
         }
-        let prelude = prelude(&shader.params, shader.output);
+        let prelude = if probing {
+            probe_prelude(&shader.params, shader.output)
+        } else {
+            prelude(&shader.params, shader.output)
+        };
         let prelude_lines = prelude.matches('\n').count() as u32;
         let source = format!("{prelude}{}", shader.source);
         // An error at (line, column) of the composed module, placed in the user's file.
@@ -543,7 +636,11 @@ impl InterfacePass {
             )));
         }
         let pass = ComputePass::new(ctx, "user_pass", source).map_err(|e| fail(e.to_string()))?;
-        Ok(InterfacePass { pass, shader })
+        Ok(InterfacePass {
+            pass,
+            shader,
+            probing,
+        })
     }
 
     pub fn shader(&self) -> &UserShader {
@@ -558,6 +655,48 @@ impl InterfacePass {
     /// Run on the reference's G-buffer seen through its camera, with the optional inputs the
     /// shader reads (an error names one it reads and `inputs` lacks).
     pub fn run(&self, ctx: &GpuContext, inputs: &Inputs) -> Result<InterfaceRun> {
+        Ok(self.run_at(ctx, inputs, None)?.0)
+    }
+
+    /// Run in probe mode (a pass made by [`InterfacePass::probing`]) and read what the shader
+    /// recorded at `pixel` besides its image.
+    pub fn probe(
+        &self,
+        ctx: &GpuContext,
+        inputs: &Inputs,
+        pixel: [u32; 2],
+    ) -> Result<(InterfaceRun, Probe)> {
+        let fail = |message: String| GpuError::Shader {
+            path: self.shader.path.clone(),
+            at: None,
+            message,
+        };
+        if !self.probing {
+            return Err(fail(
+                "probe needs a pass made by InterfacePass::probing".into(),
+            ));
+        }
+        if pixel[0] >= inputs.g.width || pixel[1] >= inputs.g.height {
+            return Err(fail(format!(
+                "probe pixel ({}, {}) is outside the {}×{} image",
+                pixel[0], pixel[1], inputs.g.width, inputs.g.height
+            )));
+        }
+        let (run, probe) = self.run_at(ctx, inputs, Some(pixel))?;
+        let probe = probe.unwrap_or(Probe {
+            pixel,
+            records: Vec::new(),
+            made: 0,
+        });
+        Ok((run, probe))
+    }
+
+    fn run_at(
+        &self,
+        ctx: &GpuContext,
+        inputs: &Inputs,
+        probe_at: Option<[u32; 2]>,
+    ) -> Result<(InterfaceRun, Option<Probe>)> {
         let (g, cam) = (inputs.g, inputs.cam);
         let lacks = |name: &str, what: &str| GpuError::Shader {
             path: self.shader.path.clone(),
@@ -616,7 +755,26 @@ impl InterfacePass {
         if let Some(back) = &back {
             bindings = bindings.texture("gbuffer_back_position", &back.position);
         }
+        // A shader that makes no probe call does not reach `probe_log`: nothing to bind.
+        let probe_log = match probe_at {
+            Some(pixel) if self.reads("probe_log") => Some(upload::storage(
+                ctx,
+                "interface_probe_log",
+                &probe_log_words(pixel),
+            )),
+            _ => None,
+        };
+        if let Some(log) = &probe_log {
+            bindings = bindings.buffer("probe_log", log);
+        }
         let ms = bindings.dispatch(ctx, g.width, g.height, None)?;
+        let probe = match &probe_log {
+            Some(log) => {
+                let words: Vec<u32> = read_buffer(ctx, log, 4 + 12 * PROBE_CAPACITY)?;
+                Some(probe_from_words(&words))
+            }
+            None => None,
+        };
         let words: Vec<u32> = read_buffer(ctx, &output, n * comps)?;
         let mut run = InterfaceRun {
             values: vec![[0.0; 3]; n],
@@ -644,7 +802,7 @@ impl InterfacePass {
             }
             run.values[k] = v;
         }
-        Ok(run)
+        Ok((run, probe))
     }
 }
 

@@ -91,14 +91,14 @@ async function texture(url) {
 }
 
 // Compile prelude + source; compile errors placed on the user's lines.
-async function compile(t, source) {
-  const code = current.prelude + source;
+async function compile(prelude, preludeLines, source) {
+  const code = prelude + source;
   device.pushErrorScope('validation');
   const module = device.createShaderModule({ code });
   const info = await module.getCompilationInfo();
   await device.popErrorScope();
   const errors = info.messages.filter((m) => m.type === 'error').map((m) => {
-    const line = m.lineNum - t.prelude_lines;
+    const line = m.lineNum - preludeLines;
     return line > 0
       ? { line, column: m.linePos, message: m.message }
       : { line: null, column: null, message: `(in the interface's prelude, line ${m.lineNum}) ${m.message}` };
@@ -121,17 +121,12 @@ async function run() {
   }
 }
 
-async function runOnce() {
-  const t = technique();
-  const id = ++runId;
-  const source = $('source').value;
-  const { module, errors } = await compile(t, source);
-  state.errors = errors;
-  showErrors(errors);
-  if (errors.length) { state.done = true; publish(); return; }
-  // The layout is the interface's, read by naga from the composed module: a shader may use
-  // any subset of it.
-  const entries = t.bindings.map((b) => {
+// A compute pipeline of prelude + source with the layout naga read from that composition
+// (a shader may use any subset of the interface): { pipeline, layout, bindings } or { errors }.
+async function pipelineOf(prelude, preludeLines, bindings, source) {
+  const { module, errors } = await compile(prelude, preludeLines, source);
+  if (errors.length) return { errors };
+  const entries = bindings.map((b) => {
     const e = { binding: b.binding, visibility: GPUShaderStage.COMPUTE };
     if (b.kind === 'uniform') e.buffer = { type: 'uniform' };
     else if (b.kind === 'storage-read') e.buffer = { type: 'read-only-storage' };
@@ -149,14 +144,16 @@ async function runOnce() {
     });
   } catch (e) {
     await device.popErrorScope();
-    state.errors = [{ line: null, column: null, message: e.message }];
-    showErrors(state.errors); state.done = true; publish(); return;
+    return { errors: [{ line: null, column: null, message: e.message }] };
   }
   const layoutError = await device.popErrorScope();
-  if (layoutError) {
-    state.errors = [{ line: null, column: null, message: layoutError.message }];
-    showErrors(state.errors); state.done = true; publish(); return;
-  }
+  if (layoutError) return { errors: [{ line: null, column: null, message: layoutError.message }] };
+  return { pipeline, layout, bindings, errors: [] };
+}
+
+// Run a pipeline on the current view and settings; `extra` adds buffers by binding name (the
+// probe log). Returns the output's bits, the extra buffers' bytes by name, and the wall time.
+async function dispatch(t, built, extra = {}) {
   const v = view();
   const n = lab.width * lab.height;
   const comps = t.output === 'ao' ? 1 : 4;
@@ -175,33 +172,61 @@ async function runOnce() {
     if (!url) throw new Error(`no ${p.pattern} pattern for ${key} in this site`);
     resources[p.binding] = buffer(await bytes(url), GPUBufferUsage.STORAGE);
   }
+  const reads = [['output', out, n * comps * 4]];
+  for (const [name, data] of Object.entries(extra)) {
+    const b = buffer(data, GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC);
+    resources[name] = b;
+    reads.push([name, b, data.byteLength]);
+  }
+  const used = reads.filter(([name]) => built.bindings.some((b) => b.name === name));
   const group = device.createBindGroup({
-    layout,
-    entries: t.bindings.map((b) => {
+    layout: built.layout,
+    entries: built.bindings.map((b) => {
       const r = resources[b.name];
       if (!r) throw new Error(`the site has nothing for binding ${b.name}`);
       return { binding: b.binding, resource: b.kind === 'texture-uint' ? r.createView() : { buffer: r } };
     }),
   });
-  const read = device.createBuffer({ size: n * comps * 4, usage: GPUBufferUsage.MAP_READ | GPUBufferUsage.COPY_DST });
   const encoder = device.createCommandEncoder();
   const pass = encoder.beginComputePass();
-  pass.setPipeline(pipeline);
+  pass.setPipeline(built.pipeline);
   pass.setBindGroup(0, group);
   pass.dispatchWorkgroups(Math.ceil(lab.width / 8), Math.ceil(lab.height / 8));
   pass.end();
-  encoder.copyBufferToBuffer(out, 0, read, 0, n * comps * 4);
+  const staging = used.map(([name, b, size]) => {
+    const s = device.createBuffer({ size, usage: GPUBufferUsage.MAP_READ | GPUBufferUsage.COPY_DST });
+    encoder.copyBufferToBuffer(b, 0, s, 0, size);
+    return [name, s];
+  });
   const start = performance.now();
   device.queue.submit([encoder.finish()]);
   let timer;
   const hung = new Promise((_, reject) => {
     timer = setTimeout(() => reject(new Error(`the pass did not finish within ${PASS_TIMEOUT_MS / 1000} s (a loop that never ends?). Reload the page to start again.`)), PASS_TIMEOUT_MS);
   });
-  await Promise.race([read.mapAsync(GPUMapMode.READ), hung]);
+  await Promise.race([Promise.all(staging.map(([, s]) => s.mapAsync(GPUMapMode.READ))), hung]);
   clearTimeout(timer);
-  state.gpu_ms = performance.now() - start;
-  const bits = new Uint32Array(read.getMappedRange().slice(0));
-  read.unmap();
+  const ms = performance.now() - start;
+  const data = {};
+  for (const [name, s] of staging) {
+    data[name] = s.getMappedRange().slice(0);
+    s.unmap();
+  }
+  return { bits: new Uint32Array(data.output), comps, data, ms };
+}
+
+async function runOnce() {
+  const t = technique();
+  const id = ++runId;
+  const source = $('source').value;
+  const built = await pipelineOf(current.prelude, t.prelude_lines, t.bindings, source);
+  state.errors = built.errors;
+  showErrors(built.errors);
+  if (built.errors.length) { state.done = true; publish(); return; }
+  const v = view();
+  const n = lab.width * lab.height;
+  const { bits, comps, ms } = await dispatch(t, built);
+  state.gpu_ms = ms;
   const truth = truthOf(t);
   if (!truth.files) throw new Error(`this site has no ${truth.kind} truth at radius ${truth.radius}`);
   const position = new Float32Array(await bytes(v.gbuffer.gbuffer_position));
@@ -209,9 +234,10 @@ async function runOnce() {
   for (let k = 0; k < n; k++) covered[k] = position[k * 4 + 3] > 0 ? 1 : 0;
   const truthMean = new Float32Array(await bytes(truth.files.mean));
   const truthVar = new Float32Array(await bytes(truth.files.var));
+  const plainBits = bits.slice(0);
   const result = await measure({ id, bits, comps, truthMean, truthVar, channels: truth.files.channels, covered, width: lab.width, height: lab.height });
   if (id !== runId) return;
-  lastRun = { tested: result.tested, truthMean, truthVar, channels: truth.files.channels, covered, position };
+  lastRun = { tested: result.tested, bits: plainBits, comps, truthMean, truthVar, channels: truth.files.channels, covered, position, source };
   draw('tested', result.testedPx);
   draw('truth', result.truthPx);
   draw('error', result.errorPx);
@@ -220,7 +246,7 @@ async function runOnce() {
   state.metrics = result.metrics;
   state.runs += 1;
   showMetrics(result.metrics);
-  if (state.probe) probe(state.probe.pixel[0], state.probe.pixel[1]);
+  if (state.probe) await probe(state.probe.pixel[0], state.probe.pixel[1]);
   state.done = true;
   publish();
 }
@@ -265,9 +291,13 @@ function showErrors(errors) {
   }
 }
 
-// What the technique wrote at one pixel, beside the truth and its 95% interval there.
-function probe(x, y) {
+// What the technique wrote at one pixel, beside the truth and its 95% interval there, and what
+// its estimator did there: the pass run again in probe mode (the same source after the probe
+// prelude, docs/lab.md), its records drawn and listed.
+let probeId = 0;
+async function probe(x, y) {
   if (!lastRun || x < 0 || y < 0 || x >= lab.width || y >= lab.height) return;
+  const id = ++probeId;
   const k = y * lab.width + x;
   const { tested, truthMean, truthVar, channels, covered, position } = lastRun;
   const q = (arr, s) => (s === 1 ? arr[k] : (arr[k * s] + arr[k * s + 1] + arr[k * s + 2]) / 3);
@@ -279,6 +309,7 @@ function probe(x, y) {
     pixel: [x, y], covered: !!covered[k], value, truth, ci95: [truth - half, truth + half],
     error: value - truth, depth: position[k * 4 + 3],
     rgb: channels === 1 ? null : [tested[k * 3], tested[k * 3 + 1], tested[k * 3 + 2]],
+    records: [], made: 0, agrees: null, probe_error: null,
   };
   const p = state.probe;
   $('probe').innerHTML = p.covered
@@ -288,7 +319,123 @@ function probe(x, y) {
        <tr><td>error</td><td>${fmt(p.error)}</td></tr>
        <tr><td>depth</td><td>${p.depth.toFixed(3)} m</td></tr></table>`
     : `<p>pixel (${x}, ${y}): no surface seen.</p>`;
+  if (p.covered) await probeRecords(p, id);
+  drawProbe(p);
   publish();
+}
+
+// Run the probe-mode pass and read probe_log at naga's offsets.
+async function probeRecords(p, id) {
+  const t = technique();
+  const m = t.probe;
+  const built = await pipelineOf(current.probePrelude, m.prelude_lines, m.bindings, lastRun.source);
+  if (built.errors.length) {
+    p.probe_error = built.errors.map((e) => e.message).join('; ');
+    return;
+  }
+  const log = new ArrayBuffer(m.header + m.capacity * m.record_size);
+  new Uint32Array(log, 0, 2).set(p.pixel);
+  const { bits, comps, data } = await dispatch(t, built, { probe_log: log });
+  if (id !== probeId) return;
+  // The probe run writes the same image: its bits at this pixel are the shown run's.
+  const k = p.pixel[1] * lab.width + p.pixel[0];
+  p.agrees = Array.from({ length: comps }, (_, c) => bits[k * comps + c] === lastRun.bits[k * comps + c]).every(Boolean);
+  const words = new DataView(data.probe_log);
+  p.made = words.getUint32(8, true);
+  const names = Object.fromEntries(Object.entries(m.tags).map(([n, v]) => [v, n]));
+  for (let i = 0; i < Math.min(p.made, m.capacity); i++) {
+    const at = m.header + i * m.record_size;
+    const f4 = (o) => [0, 1, 2, 3].map((j) => words.getFloat32(at + o + 4 * j, true));
+    const tag = words.getUint32(at + m.record.tag, true);
+    p.records.push({ tag, kind: names[tag] ?? String(tag), a: f4(m.record.a), b: f4(m.record.b) });
+  }
+}
+
+const OPEN = '#1a9a1a', SHUT = '#d02020';
+function drawProbe(p) {
+  const o = $('overlay');
+  const c = o.getContext('2d');
+  c.clearRect(0, 0, o.width, o.height);
+  const plot = $('probe-plot');
+  const pc = plot.getContext('2d');
+  pc.clearRect(0, 0, plot.width, plot.height);
+  plot.hidden = true;
+  const s = o.width / lab.width;
+  const [px, py] = [(p.pixel[0] + 0.5) * s, (p.pixel[1] + 0.5) * s];
+  const points = p.records.filter((r) => (r.kind === 'sample' || r.kind === 'light') && r.a[0] >= 0);
+  c.lineWidth = 1;
+  for (const r of points) {
+    c.strokeStyle = 'rgba(255,255,0,0.35)';
+    c.beginPath(); c.moveTo(px, py); c.lineTo(r.a[0] * s, r.a[1] * s); c.stroke();
+  }
+  for (const r of points) {
+    c.beginPath(); c.arc(r.a[0] * s, r.a[1] * s, 4, 0, 2 * Math.PI);
+    c.fillStyle = r.kind === 'light' ? rgbCss(r.b) : (r.a[2] === 1 ? OPEN : SHUT);
+    c.fill();
+    c.lineWidth = 2; c.strokeStyle = r.a[2] === 1 ? OPEN : SHUT; c.stroke();
+  }
+  c.strokeStyle = '#ff0'; c.lineWidth = 2;
+  c.strokeRect(px - s / 2 - 2, py - s / 2 - 2, s + 4, s + 4);
+  const horizons = p.records.filter((r) => r.kind === 'horizon');
+  if (horizons.length) {
+    plot.hidden = false;
+    polar(pc, plot.width, horizons);
+  }
+  $('probe-records').innerHTML = recordsTable(p);
+}
+
+// The horizons as a polar plot: direction φ around (y up), the elevation h outwards (centre
+// 0°, rim 90°), the region below the horizon shaded.
+function polar(c, size, horizons) {
+  const [cx, cy, R] = [size / 2, size / 2, size / 2 - 14];
+  c.strokeStyle = '#bbb'; c.lineWidth = 1;
+  for (const f of [1 / 3, 2 / 3, 1]) { c.beginPath(); c.arc(cx, cy, R * f, 0, 2 * Math.PI); c.stroke(); }
+  c.fillStyle = '#777'; c.font = '10px sans-serif';
+  c.fillText('30°', cx + 2, cy - R / 3 + 10); c.fillText('60°', cx + 2, cy - 2 * R / 3 + 10); c.fillText('90°', cx + 2, cy - R + 10);
+  const pts = horizons
+    .map((r) => ({ phi: ((r.a[0] % (2 * Math.PI)) + 2 * Math.PI) % (2 * Math.PI), r: Math.min(1, Math.max(0, r.a[1] / (Math.PI / 2))) }))
+    .sort((u, v) => u.phi - v.phi);
+  const xy = (q) => [cx + R * q.r * Math.cos(q.phi), cy - R * q.r * Math.sin(q.phi)];
+  c.fillStyle = 'rgba(208,32,32,0.25)'; c.strokeStyle = SHUT; c.lineWidth = 2;
+  c.beginPath();
+  pts.forEach((q, i) => { const [x, y] = xy(q); if (i) c.lineTo(x, y); else c.moveTo(x, y); });
+  c.closePath(); c.fill(); c.stroke();
+  for (const q of pts) {
+    const [x, y] = xy(q);
+    c.strokeStyle = '#444'; c.lineWidth = 1;
+    c.beginPath(); c.moveTo(cx, cy); c.lineTo(cx + R * Math.cos(q.phi), cy - R * Math.sin(q.phi)); c.stroke();
+    c.fillStyle = SHUT; c.beginPath(); c.arc(x, y, 3, 0, 2 * Math.PI); c.fill();
+  }
+}
+
+function rgbCss(b) {
+  const g = (v) => Math.round(255 * Math.min(1, Math.max(0, v)) ** (1 / 2.2));
+  return `rgb(${g(b[0])},${g(b[1])},${g(b[2])})`;
+}
+
+function recordsTable(p) {
+  if (p.probe_error) return `<p class="errors">probe mode did not compile: ${p.probe_error}</p>`;
+  if (!p.covered) return '';
+  if (!p.made) return '<p class="doc">This shader makes no probe() calls, so there is nothing more to show at this pixel.</p>';
+  const count = (kind) => p.records.filter((r) => r.kind === kind);
+  const lines = [];
+  const samples = count('sample');
+  if (samples.length) {
+    const open = samples.filter((r) => r.a[2] === 1).length;
+    lines.push(`${samples.length} kernel samples: ${open} open, ${samples.length - open} occluded (drawn on the technique's image: green open, red occluded).`);
+  }
+  const lights = count('light');
+  if (lights.length) {
+    const open = lights.filter((r) => r.a[2] === 1).length;
+    lines.push(`${lights.length} directions: ${open} open, letting their sky colour through (the dots' fill; ring green open, red blocked).`);
+  }
+  const horizons = count('horizon');
+  if (horizons.length) lines.push(`${horizons.length} horizons (the polar plot: direction around, elevation out, centre 0°, rim 90°).`);
+  const agree = p.agrees === null ? '' : p.agrees ? ' The probe run wrote the same bits here as the shown run.' : ' <strong>The probe run wrote different bits here from the shown run.</strong>';
+  const f = (v) => v.map((x) => x.toFixed(3)).join(', ');
+  const rows = p.records.slice(0, 64).map((r, i) => `<tr><td>${i}</td><td>${r.kind}</td><td>${f(r.a)}</td><td>${f(r.b)}</td></tr>`).join('');
+  const more = p.made > 64 ? `<p class="doc">… ${p.made - 64} more records.</p>` : '';
+  return `<p>${lines.join('<br>')}${agree}</p><table class="records"><thead><tr><td>#</td><td>tag</td><td>a</td><td>b</td></tr></thead><tbody>${rows}</tbody></table>${more}`;
 }
 
 function settingControls(t) {
@@ -304,7 +451,8 @@ function settingControls(t) {
     let input;
     const set = (v) => {
       state.settings[p.name] = v;
-      shown.textContent = typeof v === 'boolean' ? String(v) : `${v}${c.unit ? ' ' + c.unit : ''}`;
+      // f32 defaults arrive widened to f64 (0.019999999552965164): show 6 significant digits.
+      shown.textContent = typeof v === 'boolean' ? String(v) : `${Number(Number(v).toPrecision(6))}${c.unit ? ' ' + c.unit : ''}`;
     };
     if (c.kind === 'flag') {
       input = document.createElement('input');
@@ -351,7 +499,7 @@ async function selectTechnique(name, sets = []) {
   }
   $('technique-doc').textContent = `${t.doc} — ${t.family}`;
   $('shader-path').textContent = t.path;
-  current = { prelude: await text(t.prelude), source: await text(t.source) };
+  current = { prelude: await text(t.prelude), probePrelude: await text(t.probe.prelude), source: await text(t.source) };
   $('source').value = current.source;
   state.edited = false;
   settingControls(t);
@@ -419,9 +567,10 @@ async function main() {
   }
   $('lab').hidden = false;
   state.ready = true;
-  await selectTechnique(name, params.getAll('set'));
+  // A probe asked for in the URL is made by the first run, before it says it is done.
   const at = params.get('probe');
-  if (at && state.metrics) { const [x, y] = at.split(',').map(Number); probe(x, y); }
+  if (at) state.probe = { pixel: at.split(',').map(Number) };
+  await selectTechnique(name, params.getAll('set'));
 }
 
 main().catch((e) => fail(`The lab stopped: ${e.message}`));

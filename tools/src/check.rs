@@ -19,10 +19,11 @@ use std::path::Path;
 use anyhow::{Context, Result, bail};
 use serde::Serialize;
 use ssgi_gpu::GpuContext;
-use ssgi_gpu::interface::{Inputs, InterfacePass, InterfaceRun};
+use ssgi_gpu::interface::{self, Inputs, InterfacePass, InterfaceRun};
 pub use ssgi_gpu::interface::{OutputKind, ParamBlock, UserShader, VERSION};
 use ssgi_reference::ao::AoImage;
 use ssgi_reference::bvh::Tracer;
+use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::gbuffer::GBuffer;
 use ssgi_reference::image::png::Rgb8;
 use ssgi_reference::image::{ColorImage, Image};
@@ -132,6 +133,52 @@ pub struct Figures {
     pub gpu_ms: Option<f64>,
     /// With `--like`: the shader against that technique's CPU reference.
     pub like: Option<Parity>,
+    /// With `--probe X,Y`: what the shader did at that pixel.
+    pub probe: Option<PixelProbe>,
+}
+
+/// What a shader did at one pixel (its probe-mode run, docs/pass-interface-v1.md "Probes"),
+/// beside its value and the truth's there.
+#[derive(Clone, Debug, Serialize)]
+pub struct PixelProbe {
+    pub pixel: [u32; 2],
+    /// Whether a surface is seen there (a shader writes nothing, and records nothing, where
+    /// none is).
+    pub covered: bool,
+    /// The shader's value there: `Y` for AO, `R`, `G`, `B` for light.
+    pub value: Vec<f32>,
+    /// The truth's mean there, same channels, and the half-width of its 95% confidence
+    /// interval (1.96 σ of the mean).
+    pub truth: Vec<f32>,
+    pub ci95: Vec<f32>,
+    /// The records the shader made (all kept up to `interface::PROBE_CAPACITY`).
+    pub made: u32,
+    pub records: Vec<ProbeRow>,
+}
+
+/// One probe record, with its tag's name where it is one of the interface's.
+#[derive(Clone, Debug, Serialize)]
+pub struct ProbeRow {
+    pub tag: u32,
+    pub kind: &'static str,
+    pub a: [f32; 4],
+    pub b: [f32; 4],
+}
+
+impl ProbeRow {
+    fn of(r: &interface::ProbeRecord) -> ProbeRow {
+        ProbeRow {
+            tag: r.tag,
+            kind: match r.tag {
+                interface::PROBE_SAMPLE => "sample",
+                interface::PROBE_HORIZON => "horizon",
+                interface::PROBE_LIGHT => "light",
+                _ => "own",
+            },
+            a: r.a,
+            b: r.b,
+        }
+    }
 }
 
 /// A shader against a technique's CPU reference at the same settings, per pixel over the
@@ -278,6 +325,55 @@ impl Checker {
         })
     }
 
+    /// The camera, the reference's G-buffer and, where the shader reads it, the depth-peeled
+    /// back layer (the CPU's, as the two-layer reference's).
+    fn view(&self, scene: &Scene) -> Result<(CameraMatrices, GBuffer, Option<GBuffer>)> {
+        let cam = scene.matrices()?;
+        Ok(if self.pass.reads("gbuffer_back_position") {
+            let (front, back) = GBuffer::rasterize_layers(&scene.mesh, &cam);
+            (cam, front, Some(back))
+        } else {
+            let g = GBuffer::rasterize(&scene.mesh, &cam);
+            (cam, g, None)
+        })
+    }
+
+    /// What the shader did at `pixel` of `scene` (whose [`Checker::scene`] gave `result`): the
+    /// shader composed in probe mode and run again, its records read back.
+    pub fn probe(
+        &self,
+        scene: &Scene,
+        result: &SceneResult,
+        pixel: [u32; 2],
+    ) -> Result<PixelProbe> {
+        let probing = InterfacePass::probing(&self.ctx, self.pass.shader().clone())?;
+        let (cam, g, back) = self.view(scene)?;
+        let inputs = Inputs {
+            environment: Some(&scene.environment),
+            back: back.as_ref(),
+            ..Inputs::new(&g, &cam)
+        };
+        let (_, probe) = probing.probe(&self.ctx, &inputs, pixel)?;
+        let k = (pixel[1] * g.width + pixel[0]) as usize;
+        let names: &[&str] = match self.pass.shader().output {
+            OutputKind::Scalar => &["Y"],
+            OutputKind::Rgb => &["R", "G", "B"],
+        };
+        let at = |image: &Image, name: &str| image.f32_channel(name).map_or(f32::NAN, |c| c[k]);
+        Ok(PixelProbe {
+            pixel,
+            covered: g.covered(k),
+            value: names.iter().map(|n| at(&result.tested, n)).collect(),
+            truth: names.iter().map(|n| at(&result.truth, n)).collect(),
+            ci95: names
+                .iter()
+                .map(|n| 1.96 * at(&result.truth, &format!("{n}.var")).max(0.0).sqrt())
+                .collect(),
+            made: probe.made,
+            records: probe.records.iter().map(ProbeRow::of).collect(),
+        })
+    }
+
     /// The adapter it runs on.
     pub fn adapter(&self) -> String {
         self.ctx.description.to_string()
@@ -293,15 +389,7 @@ impl Checker {
                 definition.output()
             );
         }
-        let cam = scene.matrices()?;
-        // The depth-peeled back layer where the shader reads it (the CPU's, as the two-layer
-        // reference's), and the scene's environment.
-        let (g, back) = if self.pass.reads("gbuffer_back_position") {
-            let (front, back) = GBuffer::rasterize_layers(&scene.mesh, &cam);
-            (front, Some(back))
-        } else {
-            (GBuffer::rasterize(&scene.mesh, &cam), None)
-        };
+        let (cam, g, back) = self.view(scene)?;
         let inputs = Inputs {
             environment: Some(&scene.environment),
             back: back.as_ref(),
@@ -405,6 +493,7 @@ fn measure(
             written_uncovered: 0,
             gpu_ms: None,
             like: None,
+            probe: None,
         },
         heatmap: Rgb8::signed(g.width, g.height, &mask, &err, 0.5),
         tested,

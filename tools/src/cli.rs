@@ -152,6 +152,11 @@ pub enum Command {
         /// shader's parameters that are the technique's keys, without its blur).
         #[arg(long, value_parser = technique_names())]
         like: Option<String>,
+        /// Also show what the shader did at pixel X,Y of each scene: its probe() records
+        /// (samples, horizons, light samples; docs/pass-interface-v1.md "Probes") beside its
+        /// value and the truth's there.
+        #[arg(long, value_name = "X,Y", value_parser = parse_pixel)]
+        probe: Option<[u32; 2]>,
         /// Print the figures as JSON.
         #[arg(long)]
         json: bool,
@@ -289,4 +294,19 @@ pub enum Quantity {
     Onebounce,
     /// One bounce without visibility between the bounce surface and the receiver.
     OnebounceNovis,
+}
+
+/// `X,Y`: a pixel, column then row from the top-left.
+fn parse_pixel(text: &str) -> Result<[u32; 2], String> {
+    let parse = |v: &str| {
+        v.trim()
+            .parse::<u32>()
+            .map_err(|_| format!("{text:?}: expected X,Y, two pixel indices such as 40,50"))
+    };
+    match text.split_once(',') {
+        Some((x, y)) => Ok([parse(x)?, parse(y)?]),
+        None => Err(format!(
+            "{text:?}: expected X,Y, two pixel indices such as 40,50"
+        )),
+    }
 }

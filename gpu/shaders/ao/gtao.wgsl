@@ -1,7 +1,8 @@
 // Ground-truth AO: twin of ssgi_reference::ao::gtao (see it for the equations). The raw value
 // is not clamped; the blur clamps. Written against the pass interface v1
 // (docs/pass-interface-v1.md): its parameter block is gtao.toml beside it, and
-// `ssgi check --shader gpu/shaders/ao/gtao.wgsl --like gtao` runs it as a user's shader.
+// `ssgi check --shader gpu/shaders/ao/gtao.wgsl --like gtao` runs it as a user's shader. In
+// probe mode both horizons of each slice are recorded (PROBE_HORIZON).
 
 const PI: f32 = 3.141592653589793;
 const HALF_PI: f32 = 1.5707963267948966;
@@ -77,6 +78,11 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         let sin_g = sin(gamma);
         let arc0 = (cos_n + 2.0 * h0 * sin_g - cos(2.0 * h0 - gamma)) * 0.25;
         let arc1 = (cos_n + 2.0 * h1 * sin_g - cos(2.0 * h1 - gamma)) * 0.25;
+        // Each side's horizon: its elevation above the slice's tangent line, weight = the
+        // slice's projected-normal length; b = (the horizon angle from the view vector, γ, the
+        // side's arc integral, cos γ).
+        probe(id.xy, PROBE_HORIZON, vec4<f32>(phi, asin(elevation[0]), len, 0.0), vec4<f32>(h1, gamma, arc1, cos_n));
+        probe(id.xy, PROBE_HORIZON, vec4<f32>(phi + PI, asin(elevation[1]), len, 0.0), vec4<f32>(h0, gamma, arc0, cos_n));
         visibility += len * (arc0 + arc1);
         open += len * (cos_n + gamma * sin_g);
     }

@@ -1,7 +1,8 @@
 // Horizon-based AO: twin of ssgi_reference::ao::hbao (see it for the equations). Written
 // against the pass interface v1 (docs/pass-interface-v1.md): its parameter block is hbao.toml
 // beside it, and `ssgi check --shader gpu/shaders/ao/hbao.wgsl --like hbao` runs it as a
-// user's shader.
+// user's shader. In probe mode each direction's horizon is recorded (PROBE_HORIZON, weight =
+// that direction's occlusion a before the 1/directions).
 
 const TAU: f32 = 6.283185307179586;
 const HALF_PI: f32 = 1.5707963267948966;
@@ -61,6 +62,8 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
             }
         }
         occlusion += a;
+        // The direction's horizon: its elevation above the tangent plane, and a, its share.
+        probe(id.xy, PROBE_HORIZON, vec4<f32>(theta, asin(sin_horizon), a, 0.0), vec4<f32>(0.0));
     }
     output[k] = max(1.0 - occlusion / f32(params.directions), 0.0);
 }

@@ -1,7 +1,8 @@
 // Crytek SSAO and its hemisphere variant: twin of ssgi_reference::ao::ssao (same operations
 // in the same order; see that module for the equations). Written against the pass interface
 // v1 (docs/pass-interface-v1.md): its parameter block and its two sample patterns (`kernel`,
-// `rotations`, computed by the reference) are ssao.toml beside it.
+// `rotations`, computed by the reference) are ssao.toml beside it. In probe mode each kernel
+// sample is recorded (PROBE_SAMPLE: where it landed, open or occluded).
 
 @compute @workgroup_size(8, 8)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
@@ -28,8 +29,10 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         }
         let q = p + v * params.radius;
         var occluded = false;
+        var at = vec2<f32>(-1.0);
         if q.z < 0.0 {
-            let pix = pixel_of(projection, to_pixel(projection, q));
+            at = to_pixel(projection, q);
+            let pix = pixel_of(projection, at);
             if pix.x >= 0 {
                 let zs = load_f32x4(gbuffer_position, pix).w;
                 if zs > 0.0 {
@@ -40,6 +43,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         if !occluded {
             open += 1u;
         }
+        probe(id.xy, PROBE_SAMPLE, vec4<f32>(at, select(0.0, 1.0, !occluded), -q.z), vec4<f32>(0.0));
     }
     let fraction = f32(open) / f32(params.samples);
     if hemisphere {

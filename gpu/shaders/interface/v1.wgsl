@@ -101,3 +101,19 @@ fn to_world(w: vec3<f32>) -> vec3<f32> {
     let m = mat3x3<f32>(camera.inv_view[0].xyz, camera.inv_view[1].xyz, camera.inv_view[2].xyz);
     return m * w;
 }
+
+// Probes: what the estimator did at one pixel, for the lab's probe view and
+// `ssgi check --probe X,Y`. `probe(pixel, tag, a, b)` records (a, b) under `tag` when `pixel`
+// is the probed one; in an ordinary run it does nothing (its body is empty, and the compiler
+// drops the call). The lab draws the three tags below; any other number is listed as it is.
+// PROBE_SAMPLE: a = (x, y, open, depth): a sample point at pixel coordinates (x, y) (−1, −1
+// when it is behind the camera), open = 1 when it did not occlude, its linear depth.
+const PROBE_SAMPLE: u32 = 1u;
+// PROBE_HORIZON: a = (φ, h, w, 0): the horizon in screen direction φ (radians, counter-
+// clockwise from +x with y up), its elevation h above the tangent plane (radians), the
+// direction's weight w.
+const PROBE_HORIZON: u32 = 2u;
+// PROBE_LIGHT: a = (x, y, open, λ) as PROBE_SAMPLE, b = (r, g, b, 0): the radiance the
+// sample's direction would let through.
+const PROBE_LIGHT: u32 = 3u;
+PROBE_BODY

@@ -4,7 +4,8 @@
 // `gbuffer_back_position`: its parameter block is ssdo.toml beside it, and
 // `ssgi check --shader gpu/shaders/ssdo/ssdo.wgsl --quantity direct --like ssdo` runs it as a
 // user's shader. The indirect bounce (indirect.wgsl) is composed after this file and shares
-// its blocking test.
+// its blocking test. In probe mode each kernel direction is recorded (PROBE_LIGHT: its kernel
+// point, open or blocked, and the sky radiance along it).
 
 const PI: f32 = 3.141592653589793;
 const TAU: f32 = 6.283185307179586;
@@ -60,9 +61,18 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     for (var s = 0u; s < params.samples; s++) {
         let kv = kernel[s];
         let w = turned_apply(frame, kv);
-        if blocker(p, w, kv.w, bias).x < 0 {
-            sum += environment_radiance(to_world(w));
+        let sky = environment_radiance(to_world(w));
+        let open = blocker(p, w, kv.w, bias).x < 0;
+        if open {
+            sum += sky;
         }
+        // The sample: where its kernel point q = p + λR w lands, and the sky it lets through.
+        let q = p + w * (kv.w * params.radius);
+        var at = vec2<f32>(-1.0);
+        if q.z < 0.0 {
+            at = to_pixel(screen(), q);
+        }
+        probe(id.xy, PROBE_LIGHT, vec4<f32>(at, select(0.0, 1.0, open), kv.w), vec4<f32>(sky, 0.0));
     }
     output[k] = vec4<f32>(albedo * sum / f32(params.samples), 0.0);
 }

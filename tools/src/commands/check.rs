@@ -38,6 +38,8 @@ pub struct CheckArgs<'a> {
     pub timeout: f64,
     /// Also compare with this technique's CPU reference at the same settings.
     pub like: Option<&'a str>,
+    /// Also probe this pixel of each scene.
+    pub probe: Option<[u32; 2]>,
     pub json: bool,
     pub out: Option<&'a Path>,
 }
@@ -118,13 +120,20 @@ pub fn run(a: &CheckArgs) -> Result<()> {
                 if let Some(t) = like {
                     r.figures.like = Some(checker.like(&r, &scene, t)?);
                 }
+                if let Some(pixel) = a.probe {
+                    r.figures.probe = Some(
+                        checker
+                            .probe(&scene, &r, pixel)
+                            .with_context(|| format!("--probe on {}", scene.name))?,
+                    );
+                }
                 results.push(r);
             }
             (path, params, Some(checker.adapter()), results)
         }
         Tested::Image(path) => {
-            if !a.sets.is_empty() || a.like.is_some() {
-                bail!("--set and --like apply to a shader, not to --image");
+            if !a.sets.is_empty() || a.like.is_some() || a.probe.is_some() {
+                bail!("--set, --like and --probe apply to a shader, not to --image");
             }
             if a.scenes.len() != 1 {
                 bail!("--image is one view of one scene: give exactly one --scene");
@@ -275,5 +284,33 @@ fn print_table(c: &Check) {
                 "", p.technique, p.settings, p.max_abs, p.mean_abs, p.p999
             );
         }
+        if let Some(p) = &s.probe {
+            print_probe(p);
+        }
+    }
+}
+
+fn print_probe(p: &crate::check::PixelProbe) {
+    let [x, y] = p.pixel;
+    if !p.covered {
+        println!("  probe ({x}, {y}): no surface seen there");
+        return;
+    }
+    let list = |v: &[f32]| {
+        v.iter()
+            .map(|x| format!("{x:.4}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    println!(
+        "  probe ({x}, {y}): shader {}, truth {} ± {} (95%), {} records",
+        list(&p.value),
+        list(&p.truth),
+        list(&p.ci95),
+        p.made
+    );
+    for (i, r) in p.records.iter().enumerate() {
+        let f = |v: [f32; 4]| v.map(|x| format!("{x:9.4}")).join(" ");
+        println!("  {i:>4} {:<8} a {}   b {}", r.kind, f(r.a), f(r.b));
     }
 }

@@ -102,8 +102,28 @@ struct LabTechnique {
     patterns: Vec<LabPattern>,
     /// The matched truth's kind for each combination of the flags that change it.
     truths: Vec<TruthChoice>,
+    /// Probe mode: the same source after `gpu::interface::probe_prelude`.
+    probe: LabProbe,
     /// The settings as the technique's defaults give them (`key = value` rows).
     settings: Vec<(&'static str, String)>,
+}
+
+/// How the page runs a technique in probe mode and reads its records (docs/lab.md).
+#[derive(Serialize)]
+struct LabProbe {
+    prelude: String,
+    prelude_lines: usize,
+    /// naga's bindings of the probe-mode module (`probe_log` among them).
+    bindings: Vec<Binding>,
+    /// `probe_log`'s header bytes (the records start there), one record's bytes, and the
+    /// byte offsets of its members `tag`, `a`, `b`, all from naga.
+    header: u32,
+    record_size: u32,
+    record: BTreeMap<String, u32>,
+    /// The records the page's buffer holds.
+    capacity: usize,
+    /// The tags' numbers, as v1.wgsl names them.
+    tags: BTreeMap<&'static str, u32>,
 }
 
 #[derive(Serialize)]
@@ -455,6 +475,7 @@ fn technique(
     let prelude_file = format!("shaders/{}.prelude.wgsl", t.name());
     let source_file = format!("shaders/{}.wgsl", t.name());
     fs::write(dir.join(&prelude_file), &prelude)?;
+    let probe = probe_mode(t, &block, info.output, dir)?;
     fs::write(dir.join(&source_file), info.source)?;
     Ok(LabTechnique {
         name: t.name(),
@@ -473,7 +494,48 @@ fn technique(
         params,
         patterns,
         truths,
+        probe,
         settings: defaults.settings(),
+    })
+}
+
+/// The technique's probe-mode prelude, written beside the ordinary one, and how its records
+/// are laid out.
+fn probe_mode(
+    t: &'static dyn Entry,
+    block: &ParamBlock,
+    output: OutputKind,
+    dir: &Path,
+) -> Result<LabProbe> {
+    let info = t.shader().context("an interface technique")?;
+    let prelude = interface::probe_prelude(block, output);
+    let composed = format!("{prelude}{}", info.source);
+    let bindings = shaders::bindings(&composed, "main").map_err(anyhow::Error::msg)?;
+    let (_, header) =
+        shaders::struct_layout(&composed, "InterfaceProbe").map_err(anyhow::Error::msg)?;
+    let (record_size, record) =
+        shaders::struct_layout(&composed, "InterfaceProbeRecord").map_err(anyhow::Error::msg)?;
+    let file = format!("shaders/{}.probe-prelude.wgsl", t.name());
+    fs::write(dir.join(&file), &prelude)?;
+    Ok(LabProbe {
+        prelude: file,
+        prelude_lines: prelude.matches('\n').count(),
+        bindings,
+        header: header
+            .iter()
+            .find(|(n, _)| n == "records")
+            .map(|(_, o)| *o)
+            .context("InterfaceProbe.records")?,
+        record_size,
+        record: record.into_iter().collect(),
+        capacity: interface::PROBE_CAPACITY,
+        tags: [
+            ("sample", interface::PROBE_SAMPLE),
+            ("horizon", interface::PROBE_HORIZON),
+            ("light", interface::PROBE_LIGHT),
+        ]
+        .into_iter()
+        .collect(),
     })
 }
 

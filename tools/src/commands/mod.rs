@@ -84,6 +84,7 @@ pub fn run(cli: Cli) -> Result<()> {
             max_rmse,
             timeout,
             like,
+            probe,
             json,
             out,
         } => check::run(&check::CheckArgs {
@@ -101,6 +102,7 @@ pub fn run(cli: Cli) -> Result<()> {
             max_rmse,
             timeout,
             like: like.as_deref(),
+            probe,
             json,
             out: out.as_deref(),
         }),
