@@ -21,6 +21,7 @@ use serde_json::Value;
 use ssgi::reference::gbuffer::GBuffer;
 use ssgi::reference::image::{Channel, Image};
 use ssgi::reference::metrics::compare;
+use ssgi::tools::lab_views::lab_views;
 use ssgi::tools::techniques::{Frame, lookup};
 
 const SIZE: u32 = 64;
@@ -164,9 +165,7 @@ fn the_lab_runs_every_technique_in_a_browser() {
     let _server = Server(child);
     let manifest: Value =
         serde_json::from_str(&std::fs::read_to_string(site.join("lab.json")).unwrap()).unwrap();
-    let scene = common::shipped("cornell-box", SIZE, SIZE);
-    let cam = scene.matrices().unwrap();
-    let g = GBuffer::rasterize(&scene.mesh, &cam);
+    let scene0 = common::shipped("cornell-box", SIZE, SIZE);
     let adapter = ssgi::gpu::AdapterDescription {
         name: "Chromium WebGPU".into(),
         backend: "Dawn".into(),
@@ -182,13 +181,27 @@ fn the_lab_runs_every_technique_in_a_browser() {
         .map(|t| t["name"].as_str().unwrap().to_string())
         .collect();
     assert!(names.len() >= 7, "{names:?}");
-    for name in &names {
-        // The probe at a pixel on the floor by the tall box, made by the page's first run.
-        let s = open(
-            &mut b,
-            &url,
-            &format!("?technique={name}&probe={PROBE_X},{PROBE_Y}"),
-        );
+    // Every technique on the scene's camera, and two on the orbited views (the site's views
+    // are `lab_views`', rebuilt here for the CPU reference).
+    let views = lab_views(&scene0, SIZE, SIZE);
+    assert_eq!(manifest["views"].as_array().unwrap().len(), views.len());
+    let runs = names
+        .iter()
+        .map(|n| (n.as_str(), 0))
+        .chain([("gtao", 2), ("ssdo", 1)]);
+    for (name, v) in runs {
+        let scene = &views[v].0;
+        let cam = scene.matrices().unwrap();
+        let g = GBuffer::rasterize(&scene.mesh, &cam);
+        // On the first view, the probe at a pixel on the floor by the tall box, made by the
+        // page's first run.
+        let query = if v == 0 {
+            format!("?technique={name}&probe={PROBE_X},{PROBE_Y}")
+        } else {
+            format!("?technique={name}&view={v}")
+        };
+        let s = open(&mut b, &url, &query);
+        assert_eq!(s["view"], v, "{name}: {s}");
         assert_eq!(s["message"], Value::Null, "{name}: {s}");
         assert_eq!(s["errors"], serde_json::json!([]), "{name}: {s}");
         assert!(!s["adapter"]["vendor"].as_str().unwrap().is_empty(), "{s}");
@@ -196,13 +209,15 @@ fn the_lab_runs_every_technique_in_a_browser() {
         assert_eq!(m["unwritten"], 0, "{name}: {m}");
         assert_eq!(m["non_finite"], 0, "{name}: {m}");
         assert!(m["pixels"].as_u64().unwrap() > (SIZE * SIZE / 2) as u64);
+        // Each page (before anything is asserted on it), for a person to look at.
+        std::fs::write(dir.join(format!("lab-{name}-view{v}.png")), b.screenshot()).unwrap();
         // Dawn against the CPU reference at the same settings (the raw pass).
         let entry = lookup(name).unwrap();
-        let configured = entry.configure(&scene, &["blur=false".into()]).unwrap();
+        let configured = entry.configure(scene, &["blur=false".into()]).unwrap();
         let frame = Frame {
             g: &g,
             cam: &cam,
-            scene: &scene,
+            scene,
         };
         let reference = configured.run_cpu(&frame).unwrap().to_image();
         let ao = s["metrics"]["channel"] == "Y";
@@ -213,15 +228,15 @@ fn the_lab_runs_every_technique_in_a_browser() {
             &parity::tolerances::SSDO_DAWN
         };
         parity::assert_parity(
-            &format!("lab_{name}"),
+            &format!("lab_{name}_view{v}"),
             &adapter,
             &reference,
             &tested,
             tolerance,
         );
-        check_probe(name, &s, &tested);
-        // Each technique's page with its probe, for a person to look at.
-        std::fs::write(dir.join(format!("lab-{name}.png")), b.screenshot()).unwrap();
+        if v == 0 {
+            check_probe(name, &s, &tested);
+        }
         // The page's figures are ssgi compare's on the same two images (the site's truth).
         let truth = site_truth(&site, &manifest, &s);
         let rust = compare(&truth, &tested).unwrap();
@@ -239,6 +254,9 @@ fn the_lab_runs_every_technique_in_a_browser() {
         }
     }
 
+    let scene = &scene0;
+    let cam = scene.matrices().unwrap();
+    let g = GBuffer::rasterize(&scene.mesh, &cam);
     // A probe: a real click on the technique's image, at pixel (6, 60) (near a corner).
     let s = open(&mut b, &url, "?technique=gtao");
     let rect = b.eval(

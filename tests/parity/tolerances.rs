@@ -365,15 +365,16 @@ pub const AO_DAWN: Tolerance = Tolerance {
 };
 
 /// SSDO (direct, marched, two-layer) in Dawn against the CPU reference, as [`AO_DAWN`].
-/// Measured: 1–2 of 4 096 pixels above 1e-3, the largest 9.1e-3 (one of 16 samples' sky light
-/// through the Cornell box's albedo: a blocking test flipped), p99.9 0. Bounds: max 0.05
-/// scaled (6×), at most 0.2 % of pixels above 1e-3 (4×), p99.9 1e-6.
+/// Measured (Cornell box 64²): on the scene's camera 1–2 of 4 096 pixels above 1e-3, on the
+/// 15° orbit 7 of 3 904 (0.18 %), each by 9.1e-3: exactly one of 16 samples' sky light through
+/// the albedo (ρ L / N), a blocking test flipped. Bounds: max 0.05 scaled (5 samples' worth),
+/// at most 0.5 % of pixels above 1e-3 (2.8×), and p99.9 within one sample's share (1e-2).
 pub const SSDO_DAWN: Tolerance = Tolerance {
     name: "ssdo_dawn",
     coverage_fraction: 0.0,
     channel_max_scaled: &[("R", 0.05), ("G", 0.05), ("B", 0.05)],
-    channel_p999: &[("R", 1e-6), ("G", 1e-6), ("B", 1e-6)],
-    channel_outliers: &[("R", 1e-3, 2e-3), ("G", 1e-3, 2e-3), ("B", 1e-3, 2e-3)],
+    channel_p999: &[("R", 1e-2), ("G", 1e-2), ("B", 1e-2)],
+    channel_outliers: &[("R", 1e-3, 5e-3), ("G", 1e-3, 5e-3), ("B", 1e-3, 5e-3)],
     id_fraction: 0.0,
     ids_agree: None,
     why: "Dawn/SwiftShader rounding flips a marginal blocking test at a pixel or two",

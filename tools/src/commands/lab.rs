@@ -7,8 +7,9 @@ use std::time::Instant;
 use anyhow::{Context, Result, bail};
 
 use super::lab_serve;
-use super::lab_site::{LabOptions, ORBITS, write_site};
+use super::lab_site::{LabOptions, write_site};
 use crate::cli::SceneArgs;
+use crate::lab_views::ORBITS;
 use crate::scenes;
 
 pub struct LabArgs<'a> {
@@ -53,10 +54,9 @@ pub fn run(a: &LabArgs) -> Result<()> {
     }
     let start = Instant::now();
     eprintln!(
-        "lab {}: {} views ({}, plus {} orbit{}), {}×{}, truths at {} spp, radii {:?} m",
+        "lab {}: {} views (the scene's camera, plus {} orbit{}), {}×{}, truths at {} spp, radii {:?} m",
         scene.name,
         1 + ORBITS.len(),
-        "the scene's camera",
         ORBITS.len(),
         if ORBITS.len() == 1 { "" } else { "s" },
         options.width,

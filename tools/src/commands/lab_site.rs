@@ -15,7 +15,7 @@ use std::fs;
 use std::path::Path;
 
 use anyhow::{Context, Result, bail};
-use glam::{Mat3, Vec3};
+use glam::Vec3;
 use serde::Serialize;
 use ssgi_gpu::interface::{self, OutputKind, ParamBlock, ParamType};
 use ssgi_gpu::shaders::{self, Binding};
@@ -27,6 +27,7 @@ use ssgi_reference::settings::Range;
 use ssgi_reference::truth::ao::AoTruthSettings;
 
 use super::report_rows::Truths;
+use crate::lab_views::lab_views;
 use crate::techniques::{Configured, Entry, KeyInfo, REGISTRY};
 
 /// What the site is built with.
@@ -40,10 +41,6 @@ pub struct LabOptions {
     /// The sample counts the patterns are computed for: the `samples` control's choices.
     pub samples: Vec<u32>,
 }
-
-/// The extra views besides the scene's camera: the eye orbited about the target around world
-/// +Y by these angles (degrees).
-pub const ORBITS: [f32; 1] = [30.0];
 
 #[derive(Serialize)]
 struct Manifest {
@@ -198,8 +195,8 @@ pub fn write_site(scene: &Scene, dir: &Path, o: &LabOptions) -> Result<u64> {
         }
     }
     let mut views = Vec::new();
-    for (k, view_scene) in views_of(scene, o)?.iter().enumerate() {
-        views.push(view(k, view_scene, &kinds, dir, o)?);
+    for (k, (view_scene, doc)) in lab_views(scene, o.width, o.height).iter().enumerate() {
+        views.push(view(k, view_scene, doc, &kinds, dir, o)?);
     }
     let manifest = Manifest {
         scene: scene.name.clone(),
@@ -219,41 +216,15 @@ pub fn write_site(scene: &Scene, dir: &Path, o: &LabOptions) -> Result<u64> {
     dir_size(dir)
 }
 
-/// The scene's camera, then each orbit of [`ORBITS`], at the lab's resolution.
-fn views_of(scene: &Scene, o: &LabOptions) -> Result<Vec<Scene>> {
-    let mut out = vec![Scene {
-        width: o.width,
-        height: o.height,
-        ..scene.clone()
-    }];
-    for degrees in ORBITS {
-        let mut s = out[0].clone();
-        let c = &mut s.camera;
-        // eye' = target + R_y(θ) (eye − target).
-        let turn = Mat3::from_rotation_y(degrees.to_radians());
-        c.eye = c.target + turn * (c.eye - c.target);
-        c.up = turn * c.up;
-        out.push(s);
-    }
-    Ok(out)
-}
-
 fn view(
     k: usize,
     scene: &Scene,
+    doc: &str,
     kinds: &[crate::techniques::TruthKind],
     dir: &Path,
     o: &LabOptions,
 ) -> Result<View> {
     let name = format!("view-{k}");
-    let doc = if k == 0 {
-        "the scene's camera".to_string()
-    } else {
-        format!(
-            "the camera orbited {}° about its target around +Y",
-            ORBITS[k - 1]
-        )
-    };
     let vdir = dir.join("views").join(&name);
     fs::create_dir_all(&vdir)?;
     let folder = name.clone();
@@ -315,7 +286,7 @@ fn view(
     }
     Ok(View {
         name,
-        doc,
+        doc: doc.to_string(),
         camera: rel("camera.bin"),
         gbuffer,
         truths,
