@@ -328,12 +328,12 @@ fn the_lab_runs_every_technique_in_a_browser() {
     let moved = browser_image(&mut b, true, &g);
     let configured = lookup("gtao")
         .unwrap()
-        .configure(&scene, &["blur=false".into(), "radius=1".into()])
+        .configure(scene, &["blur=false".into(), "radius=1".into()])
         .unwrap();
     let frame = Frame {
         g: &g,
         cam: &cam,
-        scene: &scene,
+        scene,
     };
     let reference = configured.run_cpu(&frame).unwrap().to_image();
     parity::assert_parity(
@@ -347,7 +347,7 @@ fn the_lab_runs_every_technique_in_a_browser() {
     // the same tolerance.
     let configured = lookup("gtao")
         .unwrap()
-        .configure(&scene, &["blur=false".into()])
+        .configure(scene, &["blur=false".into()])
         .unwrap();
     let stale = configured.run_cpu(&frame).unwrap().to_image();
     let d = parity::diff(&stale, &moved, None);

@@ -228,8 +228,8 @@ fn ssdos_samples_give_its_light_back() {
             // L = ρ/N Σ_open L_env(ω_k), summed in the shader's order.
             let mut sum = [0.0f32; 3];
             for s in r.iter().filter(|s| s.a[2] == 1.0) {
-                for c in 0..3 {
-                    sum[c] += s.b[c];
+                for (total, v) in sum.iter_mut().zip(s.b) {
+                    *total += v;
                 }
             }
             let k = (probe.pixel[1] * SIZE + probe.pixel[0]) as usize;
