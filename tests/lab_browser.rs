@@ -382,6 +382,32 @@ fn the_lab_runs_every_technique_in_a_browser() {
     );
     assert_eq!(state(&mut b)["errors"], serde_json::json!([]));
 
+    // A shader of the user's own with a probe call of its own: run, and its record listed at
+    // the probed pixel (still (6, 60)) under its own tag.
+    let runs = state(&mut b)["runs"].as_u64().unwrap();
+    b.eval("(() => { const t = document.getElementById('source'); t.focus(); t.select(); })()");
+    b.type_text("@compute @workgroup_size(8, 8)\nfn main(@builtin(global_invocation_id) id: vec3<u32>) {\n    if !covered(vec2<i32>(id.xy)) {\n        return;\n    }\n    probe(id.xy, 7u, vec4<f32>(f32(id.x), f32(id.y), 0.25, 1.0), vec4<f32>(0.0));\n    output[output_index(id.xy)] = 0.25;\n}\n");
+    b.wait_for(
+        &format!("(s => s.runs > {runs} && s.probe && s.probe.agrees)(JSON.parse(document.getElementById('lab-state').textContent))"),
+        Duration::from_secs(30),
+    );
+    let s = state(&mut b);
+    assert_eq!(s["errors"], serde_json::json!([]), "{s}");
+    assert_eq!(s["probe"]["value"], 0.25, "{s}");
+    assert_eq!(
+        s["probe"]["records"],
+        serde_json::json!([{"tag": 7, "kind": "7", "a": [6, 60, 0.25, 1], "b": [0, 0, 0, 0]}]),
+        "{s}"
+    );
+    b.eval("document.getElementById('reset').click()");
+    b.wait_for(
+        &format!(
+            "JSON.parse(document.getElementById('lab-state').textContent).runs > {}",
+            runs + 1
+        ),
+        Duration::from_secs(30),
+    );
+
     let png = b.screenshot();
     std::fs::write(dir.join("lab.png"), &png).unwrap();
     let shot = image::load_from_memory(&png).unwrap().to_rgb8();
