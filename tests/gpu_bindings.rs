@@ -79,7 +79,7 @@ fn each_entry_point_binds_what_it_uses() {
     let uses = |p: &ComputePass, name: &str| p.binding_names().any(|n| n == name);
     let (exhaustive, gather, grid, interpolate) = (
         entry("exhaustive"),
-        entry("gather"),
+        entry("main"),
         entry("grid_samples"),
         entry("interpolate"),
     );
@@ -88,11 +88,12 @@ fn each_entry_point_binds_what_it_uses() {
     assert!(uses(&interpolate, "grid") && !uses(&gather, "grid") && !uses(&exhaustive, "grid"));
     assert!(uses(&gather, "pattern") && !uses(&exhaustive, "pattern"));
     assert!(!uses(&grid, "gbuffer_albedo") && uses(&gather, "gbuffer_albedo"));
-    let e = ComputePass::entry(&ctx, "rsm", shaders::rsm_gather(), "main");
+    // The gather is the interface's `main` now (rsm/gather.wgsl).
+    let e = ComputePass::entry(&ctx, "rsm", shaders::rsm_gather(), "gather");
     assert!(
         e.err()
             .unwrap()
             .to_string()
-            .contains("no entry point `main`")
+            .contains("no entry point `gather`")
     );
 }

@@ -3,7 +3,7 @@
 
 use ssgi::gpu::shaders;
 use ssgi::reference::params::{
-    BlurParams, CameraParams, GpuParams, HashParams, InterfaceCamera, RsmGatherParams,
+    BlurParams, CameraParams, GpuParams, HashParams, InterfaceCamera, RsmGatherParams, RsmLowresParams,
     RsmMultiresParams, RsmViewParams, RsmVplParams,
 };
 
@@ -58,7 +58,7 @@ fn parameter_blocks_match_their_wgsl_twins() {
         [("size".to_string(), 0), ("texels".to_string(), 16)]
     );
     layout_matches::<RsmViewParams>(&shaders::rsm()).unwrap();
-    layout_matches::<RsmGatherParams>(&shaders::rsm_gather()).unwrap();
+    layout_matches::<RsmLowresParams>(&shaders::rsm_gather()).unwrap();
     layout_matches::<RsmGatherParams>(&shaders::rsm_shoot()).unwrap();
     layout_matches::<RsmMultiresParams>(&shaders::rsm_multires()).unwrap();
     layout_matches::<RsmVplParams>(&shaders::rsm_vpls()).unwrap();

@@ -12,6 +12,7 @@
 use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::gbuffer::GBuffer;
 use ssgi_reference::params::InterfaceCamera;
+use ssgi_reference::rsm::{RsmSettings, RsmView};
 use ssgi_reference::scene::Environment;
 
 use crate::compute::ComputePass;
@@ -25,9 +26,10 @@ use crate::{shaders, upload};
 pub const VERSION: u32 = 1;
 
 /// The interface's bindings, which a user's shader must not declare itself: the first seven
-/// always bound, the next two ([`OPTIONAL`]) only where `main` reads them, and `probe_log`
-/// only in probe mode ([`InterfacePass::probing`]).
-pub const BINDINGS: [&str; 10] = [
+/// always bound; the [`OPTIONAL`] inputs (the environment, the back layer, the reflective
+/// shadow maps) only where `main` reads them; `probe_log` only in probe mode
+/// ([`InterfacePass::probing`]). The shader's patterns follow, from binding 14.
+pub const BINDINGS: [&str; 14] = [
     "camera",
     "gbuffer_position",
     "gbuffer_normal",
@@ -38,10 +40,22 @@ pub const BINDINGS: [&str; 10] = [
     "environment",
     "gbuffer_back_position",
     "probe_log",
+    "rsm",
+    "rsm_position",
+    "rsm_normal",
+    "rsm_flux",
 ];
 
-/// The optional inputs: the scene's environment map and the depth-peeled back layer.
-pub const OPTIONAL: [&str; 2] = ["environment", "gbuffer_back_position"];
+/// The optional inputs: the scene's environment map, the depth-peeled back layer and the
+/// reflective shadow maps.
+pub const OPTIONAL: [&str; 6] = [
+    "environment",
+    "gbuffer_back_position",
+    "rsm",
+    "rsm_position",
+    "rsm_normal",
+    "rsm_flux",
+];
 
 /// What the shader writes per pixel.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -98,7 +112,7 @@ pub type PatternData = (String, Vec<[f32; 4]>);
 
 /// The sample patterns a shader may ask for by name, computed once in Rust by the reference
 /// (shaders never re-derive them), with what each reads of the parameter block.
-pub const PATTERNS: [(&str, &str); 4] = [
+pub const PATTERNS: [(&str, &str); 5] = [
     (
         "ssao_kernel",
         "SSAO's kernel for `params.samples` (u32) and `params.hemisphere` (u32, 0 = sphere): N \
@@ -117,6 +131,12 @@ pub const PATTERNS: [(&str, &str); 4] = [
         "rotation_pattern",
         "the 16 (rotation, offset) pairs of HBAO and GTAO (xy), the same as `rotation(r)`",
     ),
+    (
+        "rsm_pattern",
+        "the RSM gathering pattern for `params.samples` (u32), `params.radius` (f32, a \
+         fraction of the map's side) and `params.resolution` (u32, the map's side): N texel \
+         offsets (xy) and weights (z)",
+    ),
 ];
 
 /// The members of the parameter block that pattern `pattern`'s data depend on (see
@@ -125,6 +145,7 @@ pub fn pattern_reads(pattern: &str) -> &'static [&'static str] {
     match pattern {
         "ssao_kernel" => &["samples", "hemisphere"],
         "ssdo_kernel" => &["samples"],
+        "rsm_pattern" => &["samples", "radius", "resolution"],
         _ => &[],
     }
 }
@@ -213,6 +234,26 @@ impl ParamBlock {
         Ok(ParamBlock { params, patterns })
     }
 
+    /// RSM settings from a block's members (where it has them, as a gathering shader does).
+    fn rsm_settings(&self, samples: f64, radius: f64, resolution: f64) -> RsmSettings {
+        RsmSettings {
+            resolution: resolution as u32,
+            samples: samples as u32,
+            radius: radius as f32,
+        }
+    }
+
+    /// The reflective shadow maps a shader reading the `rsm` inputs is given: those of
+    /// `params.resolution` (and the other RSM settings at the block's values or defaults).
+    pub fn rsm(&self) -> RsmSettings {
+        let d = RsmSettings::default();
+        self.rsm_settings(
+            self.value("samples").unwrap_or(d.samples as f64),
+            self.value("radius").unwrap_or(d.radius as f64),
+            self.value("resolution").unwrap_or(d.resolution as f64),
+        )
+    }
+
     /// The value of member `name`, if the block has it.
     pub fn value(&self, name: &str) -> Option<f64> {
         self.params.iter().find(|p| p.name == name).map(|p| p.value)
@@ -251,6 +292,22 @@ impl ParamBlock {
                         ssgi_reference::ssdo::kernel(samples as u32)
                     }
                     "rotation_pattern" => ssgi_reference::ao::rotation_pattern(),
+                    "rsm_pattern" => {
+                        let (Some(samples), Some(radius), Some(resolution)) = (
+                            self.value("samples"),
+                            self.value("radius"),
+                            self.value("resolution"),
+                        ) else {
+                            return Err(format!(
+                                "patterns.{name}: rsm_pattern reads params.samples (u32), \
+                                 params.radius (f32) and params.resolution (u32), which the \
+                                 block lacks"
+                            ));
+                        };
+                        ssgi_reference::rsm::gather_pattern(&self.rsm_settings(
+                            samples, radius, resolution,
+                        ))
+                    }
                     other => return Err(format!("patterns.{name}: unknown pattern `{other}`")),
                 };
                 Ok((name.clone(), data))
@@ -380,6 +437,7 @@ fn compose_prelude(params: &ParamBlock, output: OutputKind, probe: &str) -> Stri
         "\n",
         &params.wgsl(),
         &v1,
+        shaders::PIXEL_LIGHT,
         "\n// ---- the user's shader ----\n",
     ]
     .concat()
@@ -404,6 +462,33 @@ pub fn environment_words(env: &Environment) -> Vec<[u32; 4]> {
     words
 }
 
+/// The `rsm` input's words, as v1.wgsl's `InterfaceRsm` lays them out: (side, views, 0, 0),
+/// then each view's world → clip matrix, column by column.
+pub fn rsm_header_words(side: u32, views: &[CameraMatrices]) -> Vec<[u32; 4]> {
+    let mut words = vec![[side, views.len() as u32, 0, 0]];
+    for v in views {
+        let m = v.view_proj.to_cols_array();
+        words.extend((0..4).map(|c| [0, 1, 2, 3].map(|r| m[4 * c + r].to_bits())));
+    }
+    words
+}
+
+/// The `rsm_position`, `rsm_normal` and `rsm_flux` inputs' texels, the views one after
+/// another: xyz of each, w = 0.
+pub fn rsm_texel_words(views: &[RsmView]) -> [Vec<[f32; 4]>; 3] {
+    let each = |f: &dyn Fn(&ssgi_reference::rsm::RsmTexel) -> glam::Vec3| -> Vec<[f32; 4]> {
+        views
+            .iter()
+            .flat_map(|v| v.texels.iter().map(|t| f(t).extend(0.0).to_array()))
+            .collect()
+    };
+    [
+        each(&|t| t.position),
+        each(&|t| t.normal),
+        each(&|t| t.flux),
+    ]
+}
+
 /// What a run reads: the reference's G-buffer seen through a camera, and the optional inputs
 /// the shader may read.
 #[derive(Clone, Copy)]
@@ -414,6 +499,8 @@ pub struct Inputs<'a> {
     pub environment: Option<&'a Environment>,
     /// The depth-peeled back layer, bound as `gbuffer_back_position` where `main` reads it.
     pub back: Option<&'a GBuffer>,
+    /// The reflective shadow maps (all of one side), bound as `rsm` … where `main` reads them.
+    pub rsm: Option<&'a [RsmView]>,
 }
 
 impl<'a> Inputs<'a> {
@@ -424,6 +511,7 @@ impl<'a> Inputs<'a> {
             cam,
             environment: None,
             back: None,
+            rsm: None,
         }
     }
 }
@@ -459,6 +547,7 @@ pub struct ProbeRecord {
 pub const PROBE_SAMPLE: u32 = 1;
 pub const PROBE_HORIZON: u32 = 2;
 pub const PROBE_LIGHT: u32 = 3;
+pub const PROBE_VPL: u32 = 4;
 
 /// The records a probe run keeps.
 pub const PROBE_CAPACITY: usize = 1024;
@@ -713,6 +802,24 @@ impl InterfacePass {
             (true, Some(back)) => Some(GpuGBuffer::upload(ctx, back)),
             (true, None) => return Err(lacks("gbuffer_back_position", "back layer")),
         };
+        let reads_rsm = ["rsm", "rsm_position", "rsm_normal", "rsm_flux"]
+            .iter()
+            .any(|n| self.reads(n));
+        let rsm = match (reads_rsm, inputs.rsm) {
+            (false, _) => None,
+            (true, Some(views)) => {
+                let side = views.first().map_or(0, |v| v.view.width);
+                let [p, n, f] = rsm_texel_words(views);
+                let cams: Vec<CameraMatrices> = views.iter().map(|v| v.view).collect();
+                Some([
+                    upload::storage(ctx, "interface_rsm", &rsm_header_words(side, &cams)),
+                    upload::storage(ctx, "interface_rsm_position", &p),
+                    upload::storage(ctx, "interface_rsm_normal", &n),
+                    upload::storage(ctx, "interface_rsm_flux", &f),
+                ])
+            }
+            (true, None) => return Err(lacks("rsm", "reflective shadow maps")),
+        };
         let gb = GpuGBuffer::upload(ctx, g);
         let geo: Vec<u32> = g
             .geo_normal
@@ -754,6 +861,16 @@ impl InterfacePass {
         }
         if let Some(back) = &back {
             bindings = bindings.texture("gbuffer_back_position", &back.position);
+        }
+        if let Some(buffers) = &rsm {
+            for (name, buffer) in ["rsm", "rsm_position", "rsm_normal", "rsm_flux"]
+                .iter()
+                .zip(buffers)
+            {
+                if self.reads(name) {
+                    bindings = bindings.buffer(name, buffer);
+                }
+            }
         }
         // A shader that makes no probe call does not reach `probe_log`: nothing to bind.
         let probe_log = match probe_at {

@@ -134,29 +134,39 @@ pub fn rsm() -> String {
     include_str!("../shaders/rsm/rsm.wgsl").to_string()
 }
 
-/// E_p of an RSM texel and the view → world transforms (twin of `ssgi_reference::rsm::pixel_light`).
+/// E_p of an RSM texel or VPL (twin of `ssgi_reference::rsm::pixel_light`).
+pub const PIXEL_LIGHT: &str = include_str!("../shaders/common/pixel_light.wgsl");
+
+/// The view → world transforms of the RSM passes that bind their own blocks.
 pub const RSM_LIGHT: &str = include_str!("../shaders/common/rsm_light.wgsl");
 
 /// Multi-resolution splatting (`shaders/rsm/multires.wgsl`).
 pub fn rsm_multires() -> String {
     [
         SCREEN,
+        PIXEL_LIGHT,
         RSM_LIGHT,
         include_str!("../shaders/rsm/multires.wgsl"),
     ]
     .concat()
 }
 
-/// Indirect light from RSMs, exhaustive or gathered (`shaders/rsm/gather.wgsl`).
+/// Indirect light gathered from RSMs (`shaders/rsm/gather.wgsl`), written against the pass
+/// interface v1 (RGB output) with its optional `rsm` inputs; then the exhaustive sum and the
+/// low-resolution gather (`shaders/rsm/gather_passes.wgsl`), which share its `gather_at`.
 pub fn rsm_gather() -> String {
     [
-        SCREEN,
-        RSM_GATHER_PARAMS,
-        RSM_LIGHT,
-        include_str!("../shaders/rsm/gather.wgsl"),
+        rgb_interface_pass(RSM_GATHER_TOML, RSM_GATHER_SOURCE),
+        include_str!("../shaders/rsm/gather_passes.wgsl").to_string(),
     ]
     .concat()
 }
+
+/// `shaders/rsm/gather.wgsl` as written.
+pub const RSM_GATHER_SOURCE: &str = include_str!("../shaders/rsm/gather.wgsl");
+
+/// The RSM gather's parameter block (pass interface v1).
+pub const RSM_GATHER_TOML: &str = include_str!("../shaders/rsm/gather.toml");
 
 /// VPL selection from the maps (`shaders/rsm/vpls.wgsl`).
 pub fn rsm_vpls() -> String {
@@ -168,6 +178,7 @@ pub fn rsm_shoot() -> String {
     [
         SCREEN,
         RSM_GATHER_PARAMS,
+        PIXEL_LIGHT,
         RSM_LIGHT,
         include_str!("../shaders/rsm/shoot.wgsl"),
     ]

@@ -183,8 +183,21 @@ gpu_params! {
 }
 
 gpu_params! {
-    /// RSM gathering or exhaustive evaluation (`ssgi_reference::rsm::{gather, exhaustive}`),
-    /// and VPL shooting (`rsm/shoot.wgsl`).
+    /// The low-resolution RSM gather's own block (`rsm/gather_passes.wgsl`, twin of
+    /// `ssgi_reference::rsm::lowres`): the gather itself is an interface shader.
+    pub struct RsmLowresParams {
+        /// Block side, and the grid's size.
+        pub factor: u32,
+        pub grid_width: u32,
+        pub grid_height: u32,
+        pub pad0: u32,
+        /// (τ_p, τ_n, 0, 0).
+        pub thresholds: [f32; 4],
+    }
+}
+
+gpu_params! {
+    /// VPL shooting (`rsm/shoot.wgsl`).
     pub struct RsmGatherParams {
         /// Columns of the camera's view → world matrix.
         pub inv_view_x: [f32; 4],

@@ -1,4 +1,4 @@
-// Twin of ssgi_reference::params::RsmGatherParams: the block of rsm/gather.wgsl and
+// Twin of ssgi_reference::params::RsmGatherParams: the block of
 // rsm/shoot.wgsl.
 
 struct RsmGatherParams {

@@ -47,6 +47,21 @@ struct InterfaceEnvironment {
 // second surface): the nearest surface behind the front one at each pixel.
 @group(0) @binding(8) var gbuffer_back_position: texture_2d<u32>;
 
+// The scene's reflective shadow maps (Dachsbacher and Stamminger 2005), as
+// ssgi_reference::rsm::generate renders them for the parameter block's `resolution`:
+// `size` = (side, views, 0, 0), and each view's world → clip matrix (wgpu clip space, map row
+// 0 at the top). Texel (x, y) of view v is light t = v·side² + y·side + x of rsm_position,
+// rsm_normal and rsm_flux (world position, unit normal, reflected flux Φ_p; xyz); E_p of a
+// light is `pixel_light(t, x, n)`.
+struct InterfaceRsm {
+    size: vec4<u32>,
+    view_proj: array<mat4x4<f32>>,
+}
+@group(0) @binding(10) var<storage, read> rsm: InterfaceRsm;
+@group(0) @binding(11) var<storage, read> rsm_position: array<vec4<f32>>;
+@group(0) @binding(12) var<storage, read> rsm_normal: array<vec4<f32>>;
+@group(0) @binding(13) var<storage, read> rsm_flux: array<vec4<f32>>;
+
 // The projection as the screen helpers take it: (p00, p11, width, height).
 fn screen() -> vec4<f32> {
     return vec4<f32>(camera.clip.z, camera.clip.w, camera.resolution.x, camera.resolution.y);
@@ -96,6 +111,11 @@ fn environment_radiance(d: vec3<f32>) -> vec3<f32> {
     return environment.texels[y * width + u32(x)].xyz;
 }
 
+// The view-space point p in world space.
+fn to_world_point(p: vec3<f32>) -> vec3<f32> {
+    return (camera.inv_view * vec4<f32>(p, 1.0)).xyz;
+}
+
 // The view-space direction w in world space (camera.inv_view's rotation).
 fn to_world(w: vec3<f32>) -> vec3<f32> {
     let m = mat3x3<f32>(camera.inv_view[0].xyz, camera.inv_view[1].xyz, camera.inv_view[2].xyz);
@@ -116,4 +136,8 @@ const PROBE_HORIZON: u32 = 2u;
 // PROBE_LIGHT: a = (x, y, open, λ) as PROBE_SAMPLE, b = (r, g, b, 0): the radiance the
 // sample's direction would let through.
 const PROBE_LIGHT: u32 = 3u;
+// PROBE_VPL: a = (x, y, view, w): a pixel light at texel (x, y) of RSM view `view`, gathered
+// with weight w; b = (r, g, b, t): its contribution w·E_p (irradiance, before ρ/π) and its
+// index t.
+const PROBE_VPL: u32 = 4u;
 PROBE_BODY

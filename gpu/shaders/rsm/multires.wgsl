@@ -39,9 +39,9 @@ struct RsmMultiresParams {
 @group(0) @binding(1) var gbuffer_position: texture_2d<u32>;
 @group(0) @binding(2) var gbuffer_normal: texture_2d<u32>;
 @group(0) @binding(3) var gbuffer_albedo: texture_2d<u32>;
-@group(0) @binding(4) var<storage, read> texel_position: array<vec4<f32>>;
-@group(0) @binding(5) var<storage, read> texel_normal: array<vec4<f32>>;
-@group(0) @binding(6) var<storage, read> texel_flux: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read> rsm_position: array<vec4<f32>>;
+@group(0) @binding(5) var<storage, read> rsm_normal: array<vec4<f32>>;
+@group(0) @binding(6) var<storage, read> rsm_flux: array<vec4<f32>>;
 // Five vec4 per node: (z_min, z_max, count, all covered), n_min, n_max, Σ position, Σ normal.
 @group(0) @binding(7) var<storage, read_write> pyramid: array<vec4<f32>>;
 // E of each node that is a patch.

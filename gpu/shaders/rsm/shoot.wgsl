@@ -12,9 +12,9 @@ const TILE: u32 = 16u;
 @group(0) @binding(1) var gbuffer_position: texture_2d<u32>;
 @group(0) @binding(2) var gbuffer_normal: texture_2d<u32>;
 @group(0) @binding(3) var gbuffer_albedo: texture_2d<u32>;
-@group(0) @binding(4) var<storage, read> texel_position: array<vec4<f32>>;
-@group(0) @binding(5) var<storage, read> texel_normal: array<vec4<f32>>;
-@group(0) @binding(6) var<storage, read> texel_flux: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read> rsm_position: array<vec4<f32>>;
+@group(0) @binding(5) var<storage, read> rsm_normal: array<vec4<f32>>;
+@group(0) @binding(6) var<storage, read> rsm_flux: array<vec4<f32>>;
 @group(0) @binding(7) var<storage, read> rects: array<vec4<f32>>;
 // Per tile: (first entry in tile_vpls, count).
 @group(0) @binding(8) var<storage, read> tile_ranges: array<vec2<u32>>;

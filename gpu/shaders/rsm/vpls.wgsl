@@ -15,9 +15,9 @@ struct RsmVplParams {
 }
 
 @group(0) @binding(0) var<uniform> params: RsmVplParams;
-@group(0) @binding(1) var<storage, read> texel_position: array<vec4<f32>>;
-@group(0) @binding(2) var<storage, read> texel_normal: array<vec4<f32>>;
-@group(0) @binding(3) var<storage, read> texel_flux: array<vec4<f32>>;
+@group(0) @binding(1) var<storage, read> rsm_position: array<vec4<f32>>;
+@group(0) @binding(2) var<storage, read> rsm_normal: array<vec4<f32>>;
+@group(0) @binding(3) var<storage, read> rsm_flux: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read_write> vpl_position: array<vec4<f32>>;
 @group(0) @binding(5) var<storage, read_write> vpl_normal: array<vec4<f32>>;
 @group(0) @binding(6) var<storage, read_write> vpl_flux: array<vec4<f32>>;
@@ -44,8 +44,8 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         let y = id.y * s + pick(h.y, hgt);
         let t = v * n * n + y * n + x;
         let slot = v * b * b + id.y * b + id.x;
-        vpl_position[slot] = texel_position[t];
-        vpl_normal[slot] = texel_normal[t];
-        vpl_flux[slot] = vec4<f32>(texel_flux[t].xyz * f32(w * hgt), 0.0);
+        vpl_position[slot] = rsm_position[t];
+        vpl_normal[slot] = rsm_normal[t];
+        vpl_flux[slot] = vec4<f32>(rsm_flux[t].xyz * f32(w * hgt), 0.0);
     }
 }

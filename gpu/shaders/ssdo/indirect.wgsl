@@ -7,7 +7,7 @@
 const MIN_DISTANCE: f32 = 0.1;
 
 // The direct light leaving each pixel (xyz), row-major.
-@group(0) @binding(15) var<storage, read> direct: array<vec4<f32>>;
+@group(0) @binding(40) var<storage, read> direct: array<vec4<f32>>;
 
 // Twin of ssdo::sender_factor: cos_s cos_r / max(d^2, d_min^2) with unit-vector cosines
 // (the true distance d); 0 for d = 0.

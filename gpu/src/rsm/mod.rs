@@ -8,10 +8,10 @@ pub mod multires;
 use glam::Vec3;
 use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::image::ColorImage;
-use ssgi_reference::params::{RsmGatherParams, RsmVplParams};
+use ssgi_reference::params::{InterfaceCamera, RsmGatherParams, RsmLowresParams, RsmVplParams};
 use ssgi_reference::rsm::lowres::LowResSettings;
 use ssgi_reference::rsm::shoot::{ShootSettings, splat_rects, tile_lists};
-use ssgi_reference::rsm::{RsmSettings, RsmTexel, RsmView, gather_pattern, view_params};
+use ssgi_reference::rsm::{RsmSettings, RsmTexel, RsmView, view_params};
 use ssgi_reference::scene::{Light, Mesh};
 use ssgi_reference::shadow::light_views;
 
@@ -22,6 +22,7 @@ use crate::gbuffer::GpuMesh;
 use crate::gpu_gbuffer::GpuGBuffer;
 use crate::raster_pipeline::{DEPTH_FORMAT, encode_draw, triangle_pipeline};
 use crate::readback::{read_buffer, read_texture_u32};
+use crate::interface::{self, ParamBlock};
 use crate::{shaders, upload};
 
 const TARGET: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;
@@ -40,12 +41,13 @@ pub enum RsmIndirect {
 }
 
 /// RSM texels (or VPLs) in storage buffers — position, normal and flux, a vec4 each, the views
-/// one after another — and the views' light matrices: what the gathering pass reads.
+/// one after another — and the maps' side and light matrices (the pass interface's `rsm`
+/// header): what the gathering pass reads.
 pub struct GpuTexels {
     pub position: wgpu::Buffer,
     pub normal: wgpu::Buffer,
     pub flux: wgpu::Buffer,
-    view_proj: wgpu::Buffer,
+    header: wgpu::Buffer,
     pub view_count: u32,
 }
 
@@ -61,7 +63,7 @@ impl GpuTexels {
             position: upload::storage(ctx, "rsm_texel_position", &each(&|t| t.position)),
             normal: upload::storage(ctx, "rsm_texel_normal", &each(&|t| t.normal)),
             flux: upload::storage(ctx, "rsm_texel_flux", &each(&|t| t.flux)),
-            view_proj: view_proj(ctx, views),
+            header: header(ctx, views),
             view_count: views.len() as u32,
         }
     }
@@ -77,9 +79,24 @@ impl GpuTexels {
     }
 }
 
-fn view_proj(ctx: &GpuContext, views: &[CameraMatrices]) -> wgpu::Buffer {
-    let matrices: Vec<[f32; 16]> = views.iter().map(|v| v.view_proj.to_cols_array()).collect();
-    upload::storage(ctx, "rsm_view_proj", &matrices)
+/// The interface's `rsm` input for maps seen through `views` (all of one side).
+fn header(ctx: &GpuContext, views: &[CameraMatrices]) -> wgpu::Buffer {
+    let side = views.first().map_or(0, |v| v.width);
+    upload::storage(ctx, "rsm_header", &interface::rsm_header_words(side, views))
+}
+
+/// The gather's parameter block (rsm/gather.toml) at settings `s`.
+pub fn gather_params(s: &RsmSettings) -> ParamBlock {
+    let mut block = ParamBlock::from_toml(shaders::RSM_GATHER_TOML).expect("gather.toml parses");
+    for p in &mut block.params {
+        p.value = match p.name.as_str() {
+            "radius" => s.radius as f64,
+            "resolution" => s.resolution as f64,
+            "samples" => s.samples as f64,
+            other => unreachable!("gather.toml has no member {other}"),
+        };
+    }
+    block
 }
 
 /// The entry points of `rsm/gather.wgsl`, one pipeline each.
@@ -119,7 +136,7 @@ impl RsmPass {
                     shaders::rsm_gather(),
                     "exhaustive",
                 )?,
-                gather: ComputePass::entry(ctx, "rsm_gather", shaders::rsm_gather(), "gather")?,
+                gather: ComputePass::entry(ctx, "rsm_gather", shaders::rsm_gather(), "main")?,
                 grid_samples: ComputePass::entry(
                     ctx,
                     "rsm_grid_samples",
@@ -212,7 +229,7 @@ impl RsmPass {
             position: buffer("rsm_resident_position"),
             normal: buffer("rsm_resident_normal"),
             flux: buffer("rsm_resident_flux"),
-            view_proj: view_proj(ctx, &cams),
+            header: header(ctx, &cams),
             view_count: cams.len() as u32,
         };
         for (k, (light, cam)) in views.iter().enumerate() {
@@ -270,15 +287,8 @@ impl RsmPass {
         self.indirect_from(ctx, gb, cam, &GpuTexels::from_views(ctx, views), s, how)
     }
 
-    /// The parameter block for this image and these maps.
-    fn block(
-        cam: &CameraMatrices,
-        gb: &GpuGBuffer,
-        view_count: u32,
-        s: &RsmSettings,
-        how: &RsmIndirect,
-    ) -> RsmGatherParams {
-        let inv = cam.inv_view.to_cols_array_2d();
+    /// The low-resolution gather's block for this image.
+    fn lowres(gb: &GpuGBuffer, how: &RsmIndirect) -> RsmLowresParams {
         let (factor, (grid_width, grid_height), thresholds) = match how {
             RsmIndirect::Interpolated(l) => (
                 l.factor,
@@ -287,20 +297,11 @@ impl RsmPass {
             ),
             _ => (1, (1, 1), [0.0; 4]),
         };
-        RsmGatherParams {
-            inv_view_x: inv[0],
-            inv_view_y: inv[1],
-            inv_view_z: inv[2],
-            inv_view_w: inv[3],
-            image: [0.0, 0.0, gb.width as f32, gb.height as f32],
-            view_count,
-            size: s.resolution,
-            samples: s.samples,
+        RsmLowresParams {
             factor,
             grid_width,
             grid_height,
             pad0: 0,
-            pad1: 0,
             thresholds,
         }
     }
@@ -317,38 +318,47 @@ impl RsmPass {
         s: &RsmSettings,
         how: &RsmIndirect,
     ) -> Result<(ColorImage, f64)> {
-        let pattern = upload::storage(ctx, "rsm_pattern", &gather_pattern(s));
+        // The gather is an interface shader (rsm/gather.wgsl): the interface's camera, the
+        // G-buffer, its parameter block and pattern, the maps as its `rsm` inputs, `output`.
+        let block = gather_params(s);
+        let patterns = block.pattern_data().expect("gather.toml's pattern is known");
+        let pattern = upload::storage(ctx, "rsm_pattern", &patterns[0].1);
         let out = color_buffer(ctx, "rsm_indirect", gb.pixel_count());
-        let block = Self::block(cam, gb, maps.view_count, s, how);
-        let params = upload::uniform(ctx, "rsm_gather_params", &block);
-        // Every entry point reads the maps and binds what it uses; the grid is written by
-        // `grid_samples` (as its `radiance`) and read by `interpolate` (as its `grid`).
-        let run = |pass: &ComputePass, target, grid: Option<&wgpu::Buffer>, (w, h)| {
-            let mut bindings = pass
-                .bind()
+        let camera = upload::uniform(ctx, "rsm_camera", &InterfaceCamera::new(cam));
+        let params = upload::bytes(ctx, "rsm_gather_params", &block.bytes());
+        let lowres = upload::uniform(ctx, "rsm_lowres_params", &Self::lowres(gb, how));
+        let grid = match how {
+            RsmIndirect::Interpolated(l) => {
+                let (gw, gh) = l.grid(gb.width, gb.height);
+                color_buffer(ctx, "rsm_grid", (gw * gh) as usize)
+            }
+            _ => color_buffer(ctx, "rsm_grid", 1),
+        };
+        // Every entry point binds what it uses of these; the grid is written by
+        // `grid_samples` and read by `interpolate`.
+        let run = |pass: &ComputePass, (w, h)| {
+            pass.bind()
+                .buffer("camera", &camera)
                 .buffer("params", &params)
                 .gbuffer(gb)
-                .buffer("texel_position", &maps.position)
-                .buffer("texel_normal", &maps.normal)
-                .buffer("texel_flux", &maps.flux)
-                .buffer("view_proj", &maps.view_proj)
+                .buffer("rsm", &maps.header)
+                .buffer("rsm_position", &maps.position)
+                .buffer("rsm_normal", &maps.normal)
+                .buffer("rsm_flux", &maps.flux)
                 .buffer("pattern", &pattern)
-                .buffer("radiance", target);
-            if let Some(grid) = grid {
-                bindings = bindings.buffer("grid", grid);
-            }
-            bindings.dispatch(ctx, w, h, None)
+                .buffer("output", &out)
+                .buffer("lowres", &lowres)
+                .buffer("grid", &grid)
+                .dispatch(ctx, w, h, None)
         };
         let image = (gb.width, gb.height);
         let passes = &self.gather;
         let ms = match how {
-            RsmIndirect::Exhaustive => run(&passes.exhaustive, &out, None, image)?,
-            RsmIndirect::Gather => run(&passes.gather, &out, None, image)?,
+            RsmIndirect::Exhaustive => run(&passes.exhaustive, image)?,
+            RsmIndirect::Gather => run(&passes.gather, image)?,
             RsmIndirect::Interpolated(l) => {
                 let (gw, gh) = l.grid(gb.width, gb.height);
-                let grid = color_buffer(ctx, "rsm_grid", (gw * gh) as usize);
-                run(&passes.grid_samples, &grid, None, (gw, gh))?
-                    + run(&passes.interpolate, &out, Some(&grid), image)?
+                run(&passes.grid_samples, (gw, gh))? + run(&passes.interpolate, image)?
             }
             RsmIndirect::Shoot(sh) => {
                 let start = std::time::Instant::now();
@@ -391,9 +401,9 @@ impl RsmPass {
         self.vpls
             .bind()
             .buffer("params", &params)
-            .buffer("texel_position", &maps.position)
-            .buffer("texel_normal", &maps.normal)
-            .buffer("texel_flux", &maps.flux)
+            .buffer("rsm_position", &maps.position)
+            .buffer("rsm_normal", &maps.normal)
+            .buffer("rsm_flux", &maps.flux)
             .buffer("vpl_position", &out[0])
             .buffer("vpl_normal", &out[1])
             .buffer("vpl_flux", &out[2])
@@ -428,7 +438,23 @@ impl RsmPass {
         let (ranges, entries) = tile_lists(&rects, gb.width, gb.height);
         let rects: Vec<[f32; 4]> = rects.iter().map(|r| r.map(|v| v as f32)).collect();
         let texels = GpuTexels::upload(ctx, vpls, &[]);
-        let block = Self::block(cam, gb, 0, s, &RsmIndirect::Shoot(*sh));
+        let inv = cam.inv_view.to_cols_array_2d();
+        let block = RsmGatherParams {
+            inv_view_x: inv[0],
+            inv_view_y: inv[1],
+            inv_view_z: inv[2],
+            inv_view_w: inv[3],
+            image: [0.0, 0.0, gb.width as f32, gb.height as f32],
+            view_count: 0,
+            size: s.resolution,
+            samples: s.samples,
+            factor: 1,
+            grid_width: 1,
+            grid_height: 1,
+            pad0: 0,
+            pad1: 0,
+            thresholds: [0.0; 4],
+        };
         let params = upload::uniform(ctx, "rsm_shoot_params", &block);
         let rects = upload::storage(ctx, "rsm_splat_rects", &rects);
         let ranges = upload::storage(ctx, "rsm_tile_ranges", &ranges);
@@ -439,9 +465,9 @@ impl RsmPass {
             .bind()
             .buffer("params", &params)
             .gbuffer(gb)
-            .buffer("texel_position", &texels.position)
-            .buffer("texel_normal", &texels.normal)
-            .buffer("texel_flux", &texels.flux)
+            .buffer("rsm_position", &texels.position)
+            .buffer("rsm_normal", &texels.normal)
+            .buffer("rsm_flux", &texels.flux)
             .buffer("rects", &rects)
             .buffer("tile_ranges", &ranges)
             .buffer("tile_vpls", &entries)
