@@ -900,3 +900,56 @@ fn check_probes_a_pixel_with_the_shaders_own_records() {
         assert!(!err.contains("panicked"), "{err}");
     }
 }
+
+#[test]
+fn the_builtin_rsm_gather_is_checked_like_its_reference() {
+    // The RSM gather through the command (its `rsm` inputs the CPU's maps at the block's
+    // resolution) against rsm-gather's CPU reference, and the lights-only no-visibility truth
+    // it converges to. Measured max 0 on lavapipe, 4.5e-8 on llvmpipe GL at 96², 64² maps;
+    // bound 1e-5.
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("gpu/shaders/rsm/gather.wgsl");
+    let run = |file: &Path, extra: &[&str]| {
+        let mut args = vec![
+            "--like",
+            "rsm-gather",
+            "--lights-only",
+            "--set",
+            "resolution=64",
+        ];
+        args.extend(extra);
+        check_quantity(file, &["cornell-box"], "onebounce-novis", &args).unwrap()
+    };
+    let v = run(&path, &[]);
+    let same = &v["scenes"][0]["like"];
+    assert!(same["max_abs"].as_f64().unwrap() < 1e-5, "{same}");
+    assert!(
+        v["truth"].as_str().unwrap().contains("the lights alone"),
+        "{v}"
+    );
+    // Its own error against the truth it converges to: the gather's sampling error alone
+    // (measured RMSE with the truth's noise removed 0.021 at 96², 128 spp; the mutation
+    // below 0.064, max 0.23 against the reference).
+    let rmse = figure(&v, 0, "rmse_noise_removed");
+    assert!(rmse > 0.0 && rmse < 0.03, "{v}");
+    // A shader that gathers around the receiver's view-space point instead of its world
+    // point is caught by both.
+    let dir = tmp_dir("check_rsm_mutation");
+    let source = std::fs::read_to_string(&path).unwrap();
+    let mutated = source.replace("gather_at(id.xy, to_world_point(p),", "gather_at(id.xy, p,");
+    assert_ne!(mutated, source);
+    std::fs::write(dir.join("gather.wgsl"), mutated).unwrap();
+    std::fs::copy(path.with_extension("toml"), dir.join("gather.toml")).unwrap();
+    let off = run(&dir.join("gather.wgsl"), &[]);
+    let wrong = &off["scenes"][0]["like"];
+    assert!(wrong["max_abs"].as_f64().unwrap() > 1e-2, "{wrong}");
+    assert!(figure(&off, 0, "rmse_noise_removed") > 2.0 * rmse, "{off}");
+    // Without a light the maps are empty and the gather writes black, not garbage.
+    let dark = check_quantity(
+        &path,
+        &["corner"],
+        "onebounce-novis",
+        &["--lights-only", "--set", "resolution=16"],
+    )
+    .unwrap();
+    assert_eq!(dark["scenes"][0]["non_finite"], 0, "{dark}");
+}

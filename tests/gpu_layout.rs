@@ -3,8 +3,8 @@
 
 use ssgi::gpu::shaders;
 use ssgi::reference::params::{
-    BlurParams, CameraParams, GpuParams, HashParams, InterfaceCamera, RsmGatherParams, RsmLowresParams,
-    RsmMultiresParams, RsmViewParams, RsmVplParams,
+    BlurParams, CameraParams, GpuParams, HashParams, InterfaceCamera, RsmGatherParams,
+    RsmLowresParams, RsmMultiresParams, RsmViewParams, RsmVplParams,
 };
 
 /// Compare a Rust block with the WGSL struct of the same name in `source`.

@@ -304,9 +304,9 @@ impl ParamBlock {
                                  block lacks"
                             ));
                         };
-                        ssgi_reference::rsm::gather_pattern(&self.rsm_settings(
-                            samples, radius, resolution,
-                        ))
+                        ssgi_reference::rsm::gather_pattern(
+                            &self.rsm_settings(samples, radius, resolution),
+                        )
                     }
                     other => return Err(format!("patterns.{name}: unknown pattern `{other}`")),
                 };
@@ -463,12 +463,18 @@ pub fn environment_words(env: &Environment) -> Vec<[u32; 4]> {
 }
 
 /// The `rsm` input's words, as v1.wgsl's `InterfaceRsm` lays them out: (side, views, 0, 0),
-/// then each view's world → clip matrix, column by column.
+/// then each view's world → clip matrix, column by column (a zero matrix where there is no
+/// view).
 pub fn rsm_header_words(side: u32, views: &[CameraMatrices]) -> Vec<[u32; 4]> {
     let mut words = vec![[side, views.len() as u32, 0, 0]];
     for v in views {
         let m = v.view_proj.to_cols_array();
         words.extend((0..4).map(|c| [0, 1, 2, 3].map(|r| m[4 * c + r].to_bits())));
+    }
+    // A binding holds at least one element of the runtime array: a scene without lights
+    // (no views) gets a zero matrix it never reads.
+    if views.is_empty() {
+        words.extend([[0; 4]; 4]);
     }
     words
 }

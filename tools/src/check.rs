@@ -32,7 +32,8 @@ use ssgi_reference::scene::Scene;
 use ssgi_reference::settings::Range;
 use ssgi_reference::truth::ao::{AoFalloff, AoTruthSettings, AoWeight, ao_truth};
 use ssgi_reference::truth::bounce::{Visibility, bounce_truth};
-use ssgi_reference::truth::direct::{DirectSources, direct_truth};
+pub use ssgi_reference::truth::direct::DirectSources;
+use ssgi_reference::truth::direct::direct_truth;
 
 pub use crate::cli::Quantity;
 use crate::techniques::{Entry, Frame};
@@ -42,6 +43,9 @@ use crate::techniques::{Entry, Frame};
 pub struct Definition {
     pub quantity: Quantity,
     pub truth: AoTruthSettings,
+    /// The light the light quantities include: `LightsOnly` leaves the environment out (what
+    /// reflective shadow maps carry), `EnvironmentOnly` (direct only) the lights.
+    pub sources: DirectSources,
 }
 
 impl Definition {
@@ -56,6 +60,7 @@ impl Definition {
                 weight: AoWeight::Cosine,
                 falloff: AoFalloff::None,
             },
+            sources: DirectSources::All,
         }
     }
 
@@ -80,11 +85,30 @@ impl Definition {
                 },
                 s.radius
             ),
-            Quantity::Direct => "direct (lights exact, environment with every occluder)".into(),
-            Quantity::Onebounce => "onebounce (one diffuse bounce, full visibility)".into(),
-            Quantity::OnebounceNovis => {
-                "onebounce-novis (no visibility between bounce and receiver)".into()
+            Quantity::Direct => {
+                let what = match self.sources {
+                    DirectSources::All => "lights exact, environment with every occluder",
+                    DirectSources::LightsOnly => "the lights alone, exact",
+                    DirectSources::EnvironmentOnly => "the environment alone, every occluder",
+                };
+                format!("direct ({what})")
             }
+            Quantity::Onebounce => format!(
+                "onebounce (one diffuse bounce, full visibility{})",
+                self.lights_note()
+            ),
+            Quantity::OnebounceNovis => format!(
+                "onebounce-novis (no visibility between bounce and receiver{})",
+                self.lights_note()
+            ),
+        }
+    }
+
+    fn lights_note(&self) -> &'static str {
+        if self.sources == DirectSources::LightsOnly {
+            ", the lights alone"
+        } else {
+            ""
         }
     }
 
@@ -94,16 +118,25 @@ impl Definition {
         let cam = scene.matrices()?;
         let tracer = Tracer::build(&scene.mesh);
         let (s, none) = (&self.truth, &|_| {});
+        if self.sources == DirectSources::EnvironmentOnly && self.quantity != Quantity::Direct {
+            bail!("--environment-only applies to --quantity direct only");
+        }
+        // The bounce's senders are lit by the lights alone without the environment.
+        let lit = if self.sources == DirectSources::LightsOnly {
+            scene.lights_only()
+        } else {
+            scene.clone()
+        };
         Ok(match self.quantity {
             Quantity::Ao => ao_truth(&tracer, g, &cam, s, none)?.to_image(),
             Quantity::Direct => {
-                direct_truth(scene, &tracer, g, &cam, s, DirectSources::All, none)?.to_image()
+                direct_truth(scene, &tracer, g, &cam, s, self.sources, none)?.to_image()
             }
             Quantity::Onebounce => {
-                bounce_truth(scene, &tracer, g, &cam, s, Visibility::Full, none)?.to_image()
+                bounce_truth(&lit, &tracer, g, &cam, s, Visibility::Full, none)?.to_image()
             }
             Quantity::OnebounceNovis => {
-                bounce_truth(scene, &tracer, g, &cam, s, Visibility::None, none)?.to_image()
+                bounce_truth(&lit, &tracer, g, &cam, s, Visibility::None, none)?.to_image()
             }
         })
     }
@@ -173,6 +206,7 @@ impl ProbeRow {
                 interface::PROBE_SAMPLE => "sample",
                 interface::PROBE_HORIZON => "horizon",
                 interface::PROBE_LIGHT => "light",
+                interface::PROBE_VPL => "vpl",
                 _ => "own",
             },
             a: r.a,
@@ -239,6 +273,14 @@ pub fn load_shader(path: &Path, output: OutputKind, sets: &[String]) -> Result<U
         params,
         output,
     })
+}
+
+/// What a shader is run on: the camera, the G-buffer and the optional inputs it reads.
+struct View {
+    cam: CameraMatrices,
+    g: GBuffer,
+    back: Option<GBuffer>,
+    rsm: Option<Vec<ssgi_reference::rsm::RsmView>>,
 }
 
 /// A compiled user shader on the default adapter.
@@ -325,17 +367,33 @@ impl Checker {
         })
     }
 
-    /// The camera, the reference's G-buffer and, where the shader reads it, the depth-peeled
-    /// back layer (the CPU's, as the two-layer reference's).
-    fn view(&self, scene: &Scene) -> Result<(CameraMatrices, GBuffer, Option<GBuffer>)> {
+    /// The camera, the reference's G-buffer and, where the shader reads them, the
+    /// depth-peeled back layer (the CPU's, as the two-layer reference's) and the reflective
+    /// shadow maps of the scene's lights (the CPU's, at the block's `resolution`).
+    fn view(&self, scene: &Scene) -> Result<View> {
         let cam = scene.matrices()?;
-        Ok(if self.pass.reads("gbuffer_back_position") {
+        let (g, back) = if self.pass.reads("gbuffer_back_position") {
             let (front, back) = GBuffer::rasterize_layers(&scene.mesh, &cam);
-            (cam, front, Some(back))
+            (front, Some(back))
         } else {
-            let g = GBuffer::rasterize(&scene.mesh, &cam);
-            (cam, g, None)
-        })
+            (GBuffer::rasterize(&scene.mesh, &cam), None)
+        };
+        let reads_rsm = ["rsm", "rsm_position", "rsm_normal", "rsm_flux"]
+            .iter()
+            .any(|n| self.pass.reads(n));
+        let rsm = if reads_rsm {
+            let s = self.pass.shader().params.rsm();
+            ssgi_reference::settings::Settings::validate(&s)
+                .context("the shader's RSM settings (resolution, samples, radius)")?;
+            Some(ssgi_reference::rsm::generate(
+                &scene.mesh,
+                &scene.lights,
+                &s,
+            ))
+        } else {
+            None
+        };
+        Ok(View { cam, g, back, rsm })
     }
 
     /// What the shader did at `pixel` of `scene` (whose [`Checker::scene`] gave `result`): the
@@ -347,10 +405,11 @@ impl Checker {
         pixel: [u32; 2],
     ) -> Result<PixelProbe> {
         let probing = InterfacePass::probing(&self.ctx, self.pass.shader().clone())?;
-        let (cam, g, back) = self.view(scene)?;
+        let View { cam, g, back, rsm } = self.view(scene)?;
         let inputs = Inputs {
             environment: Some(&scene.environment),
             back: back.as_ref(),
+            rsm: rsm.as_deref(),
             ..Inputs::new(&g, &cam)
         };
         let (_, probe) = probing.probe(&self.ctx, &inputs, pixel)?;
@@ -389,10 +448,11 @@ impl Checker {
                 definition.output()
             );
         }
-        let (cam, g, back) = self.view(scene)?;
+        let View { cam, g, back, rsm } = self.view(scene)?;
         let inputs = Inputs {
             environment: Some(&scene.environment),
             back: back.as_ref(),
+            rsm: rsm.as_deref(),
             ..Inputs::new(&g, &cam)
         };
         let run = self.pass.run(&self.ctx, &inputs)?;

@@ -20,9 +20,9 @@ use crate::context::GpuContext;
 use crate::error::Result;
 use crate::gbuffer::GpuMesh;
 use crate::gpu_gbuffer::GpuGBuffer;
+use crate::interface::{self, ParamBlock};
 use crate::raster_pipeline::{DEPTH_FORMAT, encode_draw, triangle_pipeline};
 use crate::readback::{read_buffer, read_texture_u32};
-use crate::interface::{self, ParamBlock};
 use crate::{shaders, upload};
 
 const TARGET: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;
@@ -321,7 +321,9 @@ impl RsmPass {
         // The gather is an interface shader (rsm/gather.wgsl): the interface's camera, the
         // G-buffer, its parameter block and pattern, the maps as its `rsm` inputs, `output`.
         let block = gather_params(s);
-        let patterns = block.pattern_data().expect("gather.toml's pattern is known");
+        let patterns = block
+            .pattern_data()
+            .expect("gather.toml's pattern is known");
         let pattern = upload::storage(ctx, "rsm_pattern", &patterns[0].1);
         let out = color_buffer(ctx, "rsm_indirect", gb.pixel_count());
         let camera = upload::uniform(ctx, "rsm_camera", &InterfaceCamera::new(cam));
