@@ -10,8 +10,8 @@ use std::path::Path;
 
 use ssgi::gpu::GpuContext;
 use ssgi::gpu::interface::{
-    Inputs, InterfacePass, OutputKind, PROBE_HORIZON, PROBE_LIGHT, PROBE_SAMPLE, ParamBlock, Probe,
-    UserShader,
+    Inputs, InterfacePass, OutputKind, PROBE_HORIZON, PROBE_LIGHT, PROBE_SAMPLE, PROBE_VPL,
+    ParamBlock, Probe, UserShader,
 };
 use ssgi::reference::gbuffer::GBuffer;
 
@@ -35,7 +35,7 @@ fn probed(file: &str, source: Option<String>, scene: &str, sets: &[(&str, &str)]
     for (k, v) in sets {
         params.set(k, v).unwrap();
     }
-    let output = if file.contains("ssdo") {
+    let output = if file.contains("ssdo") || file.contains("rsm") {
         OutputKind::Rgb
     } else {
         OutputKind::Scalar
@@ -49,10 +49,12 @@ fn probed(file: &str, source: Option<String>, scene: &str, sets: &[(&str, &str)]
     let scene = common::shipped(scene, SIZE, SIZE);
     let cam = scene.matrices().unwrap();
     let (g, back) = GBuffer::rasterize_layers(&scene.mesh, &cam);
+    let maps = ssgi::reference::rsm::generate(&scene.mesh, &scene.lights, &params.rsm());
     let ctx = GpuContext::new().unwrap_or_else(|e| panic!("needs an adapter: {e}"));
     let inputs = Inputs {
         environment: Some(&scene.environment),
         back: Some(&back),
+        rsm: Some(&maps),
         ..Inputs::new(&g, &cam)
     };
     let plain = InterfacePass::new(&ctx, shader.clone())
@@ -251,6 +253,48 @@ fn ssdos_samples_give_its_light_back() {
             "{sets:?}: {open} open, {blocked} blocked"
         );
     }
+}
+
+#[test]
+fn the_rsm_gathers_pixel_lights_give_its_light_back() {
+    // 32² maps, so that the gather's 400 samples land on a few repeated texels too.
+    let p = probed(
+        "gpu/shaders/rsm/gather.wgsl",
+        None,
+        "cornell-box",
+        &[("resolution", "32")],
+    );
+    let samples = param(&p, "samples") as usize;
+    let mut lit = 0;
+    for probe in &p.probes {
+        let r = &probe.records;
+        // The spot light has one view; samples outside the map are skipped, not recorded.
+        assert!(!r.is_empty() && r.len() <= samples, "{}", r.len());
+        assert!(r.iter().all(|r| r.tag == PROBE_VPL));
+        let mut sum = [0.0f32; 3];
+        for v in r {
+            // The texel index is the record's texel (x, y) in view 0.
+            assert_eq!(v.b[3], v.a[1] * 32.0 + v.a[0], "{v:?}");
+            assert!((0.0..32.0).contains(&v.a[0]) && (0.0..32.0).contains(&v.a[1]));
+            for (total, c) in sum.iter_mut().zip(&v.b[..3]) {
+                *total += c;
+            }
+        }
+        // L = ρ/π Σ_i w_i E_{p_i}, summed in the shader's order.
+        let k = (probe.pixel[1] * SIZE + probe.pixel[0]) as usize;
+        let albedo = p.g.albedo[k].to_array();
+        let v = value(&p, probe);
+        for c in 0..3 {
+            let again = albedo[c] * (1.0 / std::f32::consts::PI) * sum[c];
+            assert!(
+                (again - v[c]).abs() <= 1e-6 * v[c].abs().max(1e-3),
+                "{again} vs {}: {probe:?}",
+                v[c]
+            );
+        }
+        lit += usize::from(v.iter().any(|&c| c > 0.0));
+    }
+    assert!(lit > 10, "{lit} probed pixels receive a bounce");
 }
 
 #[test]
