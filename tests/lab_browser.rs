@@ -111,7 +111,12 @@ const PROBE_Y: u32 = 50;
 /// The page's probe at (PROBE_X, PROBE_Y): the probe-mode run wrote the shown bits there, and
 /// its records are the estimator's (tests/probe.rs proves the same natively): as many as the
 /// technique's settings say, of its kind, and for SSAO and SSDO giving the value back.
-fn check_probe(name: &str, s: &Value, tested: &Image) {
+/// Whether the probe's map or polar plot is shown (a state the page publishes).
+fn v_drawn(s: &Value) -> bool {
+    s["probe"]["made"].as_u64().unwrap_or(0) > 0
+}
+
+fn check_probe(name: &str, s: &Value, tested: &Image, g: &GBuffer) {
     let p = &s["probe"];
     assert_eq!(
         p["pixel"],
@@ -144,6 +149,29 @@ fn check_probe(name: &str, s: &Value, tested: &Image) {
         }
         "hbao" => assert_eq!(kinds("horizon"), setting("directions"), "{name}: {p}"),
         "gtao" => assert_eq!(kinds("horizon"), 2 * setting("slices"), "{name}: {p}"),
+        "rsm-gather" => {
+            // The gathered pixel lights (those of the pattern on the map), and the light they
+            // give: L = ρ/π Σ contributions.
+            let n = kinds("vpl");
+            assert!(n > 0 && n <= setting("samples"), "{name}: {n} of {p}");
+            let mut sum = [0.0f64; 3];
+            for r in records {
+                for (c, total) in sum.iter_mut().enumerate() {
+                    *total += r["b"][c].as_f64().unwrap();
+                }
+            }
+            let albedo = g.albedo[k].to_array();
+            for (c, ch) in ["R", "G", "B"].iter().enumerate() {
+                let v = tested.f32_channel(ch).unwrap()[k] as f64;
+                let again = albedo[c] as f64 / std::f64::consts::PI * sum[c];
+                assert!(
+                    (again - v).abs() <= 1e-5 * v.max(1e-3),
+                    "{name} {ch}: {again} vs {v}"
+                );
+            }
+            // Drawn on the map.
+            assert!(v_drawn(s), "{name}: {p}");
+        }
         _ => {
             assert!(name.starts_with("ssdo"), "{name}");
             assert_eq!(kinds("light"), setting("samples"), "{name}: {p}");
@@ -213,7 +241,15 @@ fn the_lab_runs_every_technique_in_a_browser() {
         std::fs::write(dir.join(format!("lab-{name}-view{v}.png")), b.screenshot()).unwrap();
         // Dawn against the CPU reference at the same settings (the raw pass).
         let entry = lookup(name).unwrap();
-        let configured = entry.configure(scene, &["blur=false".into()]).unwrap();
+        // The raw pass (no blur), and the RSM gather on the site's maps.
+        let mut sets = Vec::new();
+        if entry.keys().iter().any(|k| k.key.name == "blur") {
+            sets.push("blur=false".to_string());
+        }
+        if name.starts_with("rsm") {
+            sets.push(format!("resolution={}", manifest["rsm"]["resolution"]));
+        }
+        let configured = entry.configure(scene, &sets).unwrap();
         let frame = Frame {
             g: &g,
             cam: &cam,
@@ -224,6 +260,8 @@ fn the_lab_runs_every_technique_in_a_browser() {
         let tested = browser_image(&mut b, ao, &g);
         let tolerance = if ao {
             &parity::tolerances::AO_DAWN
+        } else if name.starts_with("rsm") {
+            &parity::tolerances::RSM_DAWN
         } else {
             &parity::tolerances::SSDO_DAWN
         };
@@ -235,7 +273,7 @@ fn the_lab_runs_every_technique_in_a_browser() {
             tolerance,
         );
         if v == 0 {
-            check_probe(name, &s, &tested);
+            check_probe(name, &s, &tested, &g);
         }
         // The page's figures are ssgi compare's on the same two images (the site's truth).
         let truth = site_truth(&site, &manifest, &s);
@@ -437,8 +475,12 @@ fn the_lab_runs_every_technique_in_a_browser() {
 /// The site's truth file for the state's truth kind and radius, as an image.
 fn site_truth(site: &Path, manifest: &Value, s: &Value) -> Image {
     let view = &manifest["views"][s["view"].as_u64().unwrap() as usize];
-    let radius = s["truth"]["radius"].as_f64().unwrap() as f32;
-    let files = &view["truths"][s["truth"]["kind"].as_str().unwrap()][radius.to_string()];
+    let by_radius = &view["truths"][s["truth"]["kind"].as_str().unwrap()];
+    // A truth that does not depend on the occlusion radius is keyed `any`.
+    let files = match s["truth"]["radius"].as_f64() {
+        Some(r) => &by_radius[(r as f32).to_string()],
+        None => &by_radius["any"],
+    };
     let read = |key: &str| -> Vec<f32> {
         let bytes = std::fs::read(site.join(files[key].as_str().unwrap())).unwrap();
         bytes

@@ -379,3 +379,18 @@ pub const SSDO_DAWN: Tolerance = Tolerance {
     ids_agree: None,
     why: "Dawn/SwiftShader rounding flips a marginal blocking test at a pixel or two",
 };
+
+/// The RSM gather in Dawn against the CPU reference (`tests/lab_browser.rs`, Cornell box 64²,
+/// 128² maps). Measured: bit-identical (the gather has no comparison a rounding could flip,
+/// and E_p's arithmetic came out the same). Bounds at the level-1 SSDO's: max 1e-5 scaled,
+/// p99.9 1e-6.
+pub const RSM_DAWN: Tolerance = Tolerance {
+    name: "rsm_dawn",
+    coverage_fraction: 0.0,
+    channel_max_scaled: &[("R", 1e-5), ("G", 1e-5), ("B", 1e-5)],
+    channel_p999: &[("R", 1e-6), ("G", 1e-6), ("B", 1e-6)],
+    channel_outliers: &[],
+    id_fraction: 0.0,
+    ids_agree: None,
+    why: "same inputs and operations; a contraction of E_p's products would move it by ulps",
+};

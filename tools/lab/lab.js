@@ -9,6 +9,8 @@
 // parameters set the start: ?view=1&technique=gtao&set=radius=1&set=steps=4&probe=40,60.
 
 const SENTINEL = 0x7fa55a5a;
+// The most storage buffers a lab module binds (see main).
+const NEEDED_STORAGE_BUFFERS = 10;
 // A pass that has not finished after this long is reported as hung.
 const PASS_TIMEOUT_MS = 20000;
 
@@ -23,6 +25,7 @@ const cache = new Map();
 let current = null; // { technique, source }
 let lastRun = null;  // { tested: Float32Array (RGB per pixel), truth, view }
 let running = false, again = false, runId = 0;
+let lastRsmFlux = null; // the maps' flux, for the probe's map
 
 function publish() { $('lab-state').textContent = JSON.stringify(state); }
 
@@ -56,12 +59,14 @@ const text = async (url) => (await fetchOk(url)).text();
 function technique() { return lab.techniques.find((t) => t.name === state.technique); }
 function view() { return lab.views[state.view]; }
 
-// The matched truth of the current settings: the kind whose flags agree, at the radius.
+// The matched truth of the current settings: the kind whose flags agree, at the occlusion
+// radius where the kind depends on it (the site keys the others `any`).
 function truthOf(t) {
   const choice = t.truths.find((c) => Object.entries(c.flags).every(([k, v]) => (state.settings[k] ? 1 : 0) === v));
+  const byRadius = view().truths[choice.kind] ?? {};
+  if (byRadius.any) return { kind: choice.kind, radius: null, files: byRadius.any };
   const radius = String(state.settings.radius);
-  const files = view().truths[choice.kind]?.[radius];
-  return { kind: choice.kind, radius: state.settings.radius, files };
+  return { kind: choice.kind, radius: state.settings.radius, files: byRadius[radius] };
 }
 
 // The parameter block packed at naga's offsets, little-endian.
@@ -166,6 +171,8 @@ async function dispatch(t, built, extra = {}) {
     environment: buffer(await bytes(lab.environment), GPUBufferUsage.STORAGE),
   };
   for (const [name, url] of Object.entries(v.gbuffer)) resources[name] = await texture(url);
+  // The scene's reflective shadow maps (the lights' views, the same for every camera view).
+  for (const [name, url] of Object.entries(lab.rsm.files)) resources[name] = buffer(await bytes(url), GPUBufferUsage.STORAGE);
   for (const p of t.patterns) {
     const key = p.reads.map((r) => `${r}=${Number(state.settings[r] ?? t.params.find((q) => q.name === r).value)}`).join(',');
     const url = p.files[key];
@@ -237,11 +244,12 @@ async function runOnce() {
   const plainBits = bits.slice(0);
   const result = await measure({ id, bits, comps, truthMean, truthVar, channels: truth.files.channels, covered, width: lab.width, height: lab.height });
   if (id !== runId) return;
+  lastRsmFlux = new Float32Array(await bytes(lab.rsm.files.rsm_flux));
   lastRun = { tested: result.tested, bits: plainBits, comps, truthMean, truthVar, channels: truth.files.channels, covered, position, source };
   draw('tested', result.testedPx);
   draw('truth', result.truthPx);
   draw('error', result.errorPx);
-  $('truth-caption').textContent = `truth: ${truth.kind}, R = ${truth.radius} m, ${lab.spp} rays per pixel`;
+  $('truth-caption').textContent = `truth: ${truth.kind}${truth.radius === null ? '' : `, R = ${truth.radius} m`}, ${lab.spp} rays per pixel`;
   state.truth = { kind: truth.kind, radius: truth.radius, spp: lab.spp };
   state.metrics = result.metrics;
   state.runs += 1;
@@ -381,6 +389,11 @@ function drawProbe(p) {
     plot.hidden = false;
     polar(pc, plot.width, horizons);
   }
+  const vpls = p.records.filter((r) => r.kind === 'vpl');
+  if (vpls.length) {
+    plot.hidden = false;
+    rsmMap(pc, plot.width, vpls);
+  }
   $('probe-records').innerHTML = recordsTable(p);
 }
 
@@ -408,6 +421,44 @@ function polar(c, size, horizons) {
   }
 }
 
+// The gathered pixel lights on the reflective shadow map of the view they came from: the
+// map's flux as an image, each gathered texel a dot whose area follows its contribution, the
+// largest ringed.
+function rsmMap(c, size, vpls) {
+  const side = lab.rsm.resolution;
+  const flux = lastRsmFlux;
+  const view = vpls[0].a[2];
+  const img = c.createImageData(side, side);
+  let peak = 0;
+  for (let i = 0; i < side * side; i++) {
+    const t = (view * side * side + i) * 4;
+    peak = Math.max(peak, flux[t] + flux[t + 1] + flux[t + 2]);
+  }
+  for (let i = 0; i < side * side; i++) {
+    const t = (view * side * side + i) * 4;
+    for (let ch = 0; ch < 3; ch++) img.data[4 * i + ch] = Math.round(255 * Math.min(1, flux[t + ch] / (peak / 3 || 1)) ** (1 / 2.2));
+    img.data[4 * i + 3] = 255;
+  }
+  const off = new OffscreenCanvas(side, side);
+  off.getContext('2d').putImageData(img, 0, 0);
+  c.imageSmoothingEnabled = false;
+  c.drawImage(off, 0, 0, size, size);
+  const s = size / side;
+  const lum = (r) => r.b[0] + r.b[1] + r.b[2];
+  const top = Math.max(...vpls.map(lum)) || 1;
+  const largest = [...vpls].sort((u, v) => lum(v) - lum(u)).slice(0, 5);
+  for (const r of vpls.filter((r) => r.a[2] === view)) {
+    c.beginPath();
+    c.arc((r.a[0] + 0.5) * s, (r.a[1] + 0.5) * s, 1 + 5 * Math.sqrt(lum(r) / top), 0, 2 * Math.PI);
+    c.fillStyle = 'rgba(255,255,0,0.7)';
+    c.fill();
+  }
+  c.strokeStyle = '#f0f'; c.lineWidth = 2;
+  for (const r of largest) {
+    c.beginPath(); c.arc((r.a[0] + 0.5) * s, (r.a[1] + 0.5) * s, 8, 0, 2 * Math.PI); c.stroke();
+  }
+}
+
 function rgbCss(b) {
   const g = (v) => Math.round(255 * Math.min(1, Math.max(0, v)) ** (1 / 2.2));
   return `rgb(${g(b[0])},${g(b[1])},${g(b[2])})`;
@@ -431,6 +482,13 @@ function recordsTable(p) {
   }
   const horizons = count('horizon');
   if (horizons.length) lines.push(`${horizons.length} horizons (the polar plot: direction around, elevation out, centre 0°, rim 90°).`);
+  const vpls = count('vpl');
+  if (vpls.length) {
+    const lum = (r) => r.b[0] + r.b[1] + r.b[2];
+    const total = vpls.reduce((a, r) => a + lum(r), 0) || 1;
+    const largest = [...vpls].sort((u, v) => lum(v) - lum(u)).slice(0, 5);
+    lines.push(`${vpls.length} pixel lights gathered (the map: its flux, a dot per gathered texel sized by its contribution, the five largest ringed). Largest: ${largest.map((r) => `texel (${r.a[0]}, ${r.a[1]}) of view ${r.a[2]}: ${(100 * lum(r) / total).toFixed(1)} %`).join('; ')}.`);
+  }
   const agree = p.agrees === null ? '' : p.agrees ? ' The probe run wrote the same bits here as the shown run.' : ' <strong>The probe run wrote different bits here from the shown run.</strong>';
   const f = (v) => v.map((x) => x.toFixed(3)).join(', ');
   const rows = p.records.slice(0, 64).map((r, i) => `<tr><td>${i}</td><td>${r.kind}</td><td>${f(r.a)}</td><td>${f(r.b)}</td></tr>`).join('');
@@ -530,7 +588,17 @@ async function main() {
   const info = adapter.info ?? {};
   state.adapter = { vendor: info.vendor ?? '', architecture: info.architecture ?? '', description: info.description ?? '' };
   $('adapter').textContent = `WebGPU adapter: ${[info.vendor, info.architecture, info.description].filter(Boolean).join(' ')}`;
-  device = await adapter.requestDevice();
+  // Every interface module declares the optional inputs (environment, back layer, the RSM's
+  // four buffers) and, in probe mode, the probe log: with a pass's output and patterns that
+  // is up to 10 storage buffers, above WebGPU's default of 8 per stage. Ask for what the
+  // adapter has.
+  const storage = adapter.limits.maxStorageBuffersPerShaderStage;
+  state.storage_buffers = storage;
+  if (storage < NEEDED_STORAGE_BUFFERS) {
+    fail(`This WebGPU adapter allows ${storage} storage buffers per shader stage; the lab's passes bind up to ${NEEDED_STORAGE_BUFFERS}.`);
+    return;
+  }
+  device = await adapter.requestDevice({ requiredLimits: { maxStorageBuffersPerShaderStage: storage } });
   device.lost.then((l) => { if (l.reason !== 'destroyed') fail(`The GPU device was lost: ${l.message}`); });
   try {
     lab = await (await fetchOk('lab.json')).json();

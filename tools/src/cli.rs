@@ -103,6 +103,9 @@ pub enum Command {
         /// The radii (m) the truths are traced at, the radius control's choices; repeatable.
         #[arg(long = "radius", default_values_t = [0.25, 0.5, 1.0])]
         radii: Vec<f32>,
+        /// The side of the reflective shadow maps the RSM gather is given (fixed in the lab).
+        #[arg(long, default_value_t = 128)]
+        rsm_resolution: u32,
         /// Serve the site from 127.0.0.1 after writing it, printing its URL.
         #[arg(long)]
         serve: bool,

@@ -17,6 +17,7 @@ pub struct LabArgs<'a> {
     pub out: &'a Path,
     pub spp: u32,
     pub radii: &'a [f32],
+    pub rsm_resolution: u32,
     pub serve: bool,
     pub port: u16,
 }
@@ -27,6 +28,12 @@ pub const SIZE: u32 = 128;
 pub fn run(a: &LabArgs) -> Result<()> {
     if a.spp == 0 {
         bail!("--spp must be at least 1");
+    }
+    if !(1..=1024).contains(&a.rsm_resolution) {
+        bail!(
+            "--rsm-resolution {}: the maps' side is 1 to 1024 texels",
+            a.rsm_resolution
+        );
     }
     if let Some(r) = a.radii.iter().find(|r| !(r.is_finite() && **r > 0.0)) {
         bail!("--radius {r}: a radius is a positive number of metres");
@@ -44,6 +51,7 @@ pub fn run(a: &LabArgs) -> Result<()> {
         spp: a.spp,
         radii: a.radii.to_vec(),
         samples: vec![4, 8, 16, 32, 64],
+        rsm_resolution: a.rsm_resolution,
     };
     replaceable(a.out)?;
     // Built beside the target and moved into place whole: no partial site on failure.

@@ -22,6 +22,7 @@ use ssgi_gpu::shaders::{self, Binding};
 use ssgi_reference::gbuffer::GBuffer;
 use ssgi_reference::image::Image;
 use ssgi_reference::params::InterfaceCamera;
+use ssgi_reference::rsm::RsmSettings;
 use ssgi_reference::scene::Scene;
 use ssgi_reference::settings::Range;
 use ssgi_reference::truth::ao::AoTruthSettings;
@@ -40,6 +41,22 @@ pub struct LabOptions {
     pub radii: Vec<f32>,
     /// The sample counts the patterns are computed for: the `samples` control's choices.
     pub samples: Vec<u32>,
+    /// The side of the reflective shadow maps the RSM techniques are given (fixed in the lab).
+    pub rsm_resolution: u32,
+}
+
+/// The RSM gathering radii the lab's patterns are computed for, as fractions of the map's side
+/// (those whose error `RsmSettings::radius` documents).
+const RSM_RADII: [f64; 4] = [0.1, 0.3, 0.5, 0.7];
+
+/// The reflective shadow maps of the scene's lights, once for every view (they are the
+/// lights' views, not the camera's): the interface's `rsm` inputs as files.
+#[derive(Serialize)]
+struct LabRsm {
+    resolution: u32,
+    views: usize,
+    /// By binding name: `rsm` (side, views, matrices), `rsm_position`, `rsm_normal`, `rsm_flux`.
+    files: BTreeMap<&'static str, String>,
 }
 
 #[derive(Serialize)]
@@ -53,6 +70,7 @@ struct Manifest {
     /// `environment.bin`: (width, height, 0, 0) u32, then the texels (RGBA f32).
     environment: String,
     views: Vec<View>,
+    rsm: LabRsm,
     techniques: Vec<LabTechnique>,
 }
 
@@ -178,6 +196,7 @@ pub fn write_site(scene: &Scene, dir: &Path, o: &LabOptions) -> Result<u64> {
     }
     let env = interface::environment_words(&scene.environment);
     fs::write(dir.join("environment.bin"), bytemuck::cast_slice(&env))?;
+    let rsm = rsm_files(scene, dir, o)?;
 
     let mut lab = Vec::new();
     for t in &techniques {
@@ -207,6 +226,7 @@ pub fn write_site(scene: &Scene, dir: &Path, o: &LabOptions) -> Result<u64> {
         radii: o.radii.clone(),
         environment: "environment.bin".into(),
         views,
+        rsm,
         techniques: lab,
     };
     fs::write(
@@ -266,8 +286,10 @@ fn view(
         fs::write(vdir.join(&file), bytemuck::cast_slice(&data))?;
         gbuffer.insert(binding.to_string(), rel(&file));
     }
+    // A truth that depends on the occlusion radius at each of the radii; the others once,
+    // under `any`.
     let mut truths: BTreeMap<String, BTreeMap<String, TruthFiles>> = BTreeMap::new();
-    for &radius in &o.radii {
+    for (i, &radius) in o.radii.iter().enumerate() {
         let base = AoTruthSettings {
             spp: o.spp,
             radius,
@@ -275,13 +297,19 @@ fn view(
         };
         let mut t = Truths::empty(scene, base);
         for &kind in kinds {
+            let (key, file) = if kind.uses_radius() {
+                (
+                    radius.to_string(),
+                    format!("truth-{}-r{radius}", kind.name()),
+                )
+            } else if i == 0 {
+                ("any".to_string(), format!("truth-{}", kind.name()))
+            } else {
+                continue;
+            };
             let image = t.get(kind)?;
-            let file = format!("truth-{}-r{radius}", kind.name());
             let files = truth_files(image, &vdir, &file, &rel)?;
-            truths
-                .entry(kind.name())
-                .or_default()
-                .insert(radius.to_string(), files);
+            truths.entry(kind.name()).or_default().insert(key, files);
         }
     }
     Ok(View {
@@ -291,6 +319,32 @@ fn view(
         gbuffer,
         truths,
         covered: (0..g.len()).filter(|&i| g.covered(i)).count(),
+    })
+}
+
+/// The maps at the lab's resolution (the reference's, as `ssgi check` gives a shader), written
+/// whether or not a technique reads them: every interface module declares the inputs.
+fn rsm_files(scene: &Scene, dir: &Path, o: &LabOptions) -> Result<LabRsm> {
+    let s = RsmSettings {
+        resolution: o.rsm_resolution,
+        ..Default::default()
+    };
+    let views = ssgi_reference::rsm::generate(&scene.mesh, &scene.lights, &s);
+    let cams: Vec<_> = views.iter().map(|v| v.view).collect();
+    let header = interface::rsm_header_words(o.rsm_resolution, &cams);
+    let [p, n, f] = interface::rsm_texel_words(&views);
+    let mut files = BTreeMap::new();
+    fs::write(dir.join("rsm.bin"), bytemuck::cast_slice(&header))?;
+    files.insert("rsm", "rsm.bin".to_string());
+    for (name, data) in [("rsm_position", p), ("rsm_normal", n), ("rsm_flux", f)] {
+        let file = format!("{name}.bin");
+        fs::write(dir.join(&file), bytemuck::cast_slice(&data))?;
+        files.insert(name, file);
+    }
+    Ok(LabRsm {
+        resolution: o.rsm_resolution,
+        views: views.len(),
+        files,
     })
 }
 
@@ -370,12 +424,20 @@ fn technique(
 ) -> Result<LabTechnique> {
     let info = t.shader().context("an interface technique")?;
     let defaults = t.defaults();
-    let block = defaults
+    let mut block = defaults
         .block()
         .context("an interface technique has a block")?;
     let prelude = interface::prelude(&block, info.output);
     let composed = format!("{prelude}{}", info.source);
     let bindings = shaders::bindings(&composed, "main").map_err(anyhow::Error::msg)?;
+    // A shader given the maps is given them at the lab's resolution: its `resolution` is
+    // fixed there (the site holds one set of maps).
+    let reads_rsm = bindings.iter().any(|b| b.used && b.name.starts_with("rsm"));
+    if reads_rsm && block.value("resolution").is_some() {
+        block
+            .set("resolution", &o.rsm_resolution.to_string())
+            .map_err(anyhow::Error::msg)?;
+    }
     let (size, offsets) =
         shaders::struct_layout(&composed, "Params").map_err(anyhow::Error::msg)?;
     let keys = t.keys();
@@ -396,14 +458,14 @@ fn technique(
             control: keys
                 .iter()
                 .find(|k| k.key.name == p.name)
-                .map(|k| control(k, p.value, &block, o)),
+                .and_then(|k| control(t, k, p.value, &block, o)),
         });
     }
     let mut patterns = Vec::new();
     for (binding, pattern) in &block.patterns {
         let reads = interface::pattern_reads(pattern);
         let mut files = BTreeMap::new();
-        for values in pattern_inputs(reads, &block, o) {
+        for values in pattern_inputs(t, reads, &block, o) {
             let mut b = block.clone();
             let mut key = Vec::new();
             for (name, v) in reads.iter().zip(&values) {
@@ -504,6 +566,7 @@ fn probe_mode(
             ("sample", interface::PROBE_SAMPLE),
             ("horizon", interface::PROBE_HORIZON),
             ("light", interface::PROBE_LIGHT),
+            ("vpl", interface::PROBE_VPL),
         ]
         .into_iter()
         .collect(),
@@ -512,14 +575,16 @@ fn probe_mode(
 
 /// Every combination of the values a pattern's inputs take in the lab: `samples` over the
 /// lab's choices, a flag over 0 and 1, anything else at its default.
-fn pattern_inputs(reads: &[&str], block: &ParamBlock, o: &LabOptions) -> Vec<Vec<f64>> {
+fn pattern_inputs(
+    t: &'static dyn Entry,
+    reads: &[&str],
+    block: &ParamBlock,
+    o: &LabOptions,
+) -> Vec<Vec<f64>> {
     let mut out = vec![vec![]];
     for name in reads {
-        let choices: Vec<f64> = match *name {
-            "samples" => o.samples.iter().map(|&s| s as f64).collect(),
-            "hemisphere" => vec![0.0, 1.0],
-            other => vec![block.value(other).unwrap_or(0.0)],
-        };
+        let choices = lab_choices(t, name, block, o)
+            .unwrap_or_else(|| vec![block.value(name).unwrap_or(0.0)]);
         out = out
             .into_iter()
             .flat_map(|v: Vec<f64>| {
@@ -534,10 +599,51 @@ fn pattern_inputs(reads: &[&str], block: &ParamBlock, o: &LabOptions) -> Vec<Vec
     out
 }
 
-/// The control of a setting that is a block member: the radius over the truths' radii,
-/// the sample count over the patterns' counts, a flag as a checkbox, a count as an integer
-/// slider, a number as a slider over its range (a positive one from 0 to 4× its default).
-fn control(k: &KeyInfo, value: f64, block: &ParamBlock, o: &LabOptions) -> Control {
+/// The values a member takes in the lab where they are precomputed — the occlusion radius
+/// over the truths' radii, and a pattern's inputs (SSAO's and SSDO's sample counts, the
+/// hemisphere flag, the RSM gather's count and radius, with the default among them) — or
+/// `None` for a member set freely.
+fn lab_choices(
+    t: &'static dyn Entry,
+    name: &str,
+    block: &ParamBlock,
+    o: &LabOptions,
+) -> Option<Vec<f64>> {
+    let default = block.value(name)?;
+    let patterned = block
+        .patterns
+        .iter()
+        .any(|(_, p)| interface::pattern_reads(p).contains(&name));
+    if name == "radius" && t.occlusion_radius() {
+        return Some(o.radii.iter().map(|&r| r as f64).collect());
+    }
+    if !patterned {
+        return None;
+    }
+    let mut values: Vec<f64> = match name {
+        "samples" => o.samples.iter().map(|&s| s as f64).collect(),
+        "hemisphere" => vec![0.0, 1.0],
+        "radius" => RSM_RADII.to_vec(),
+        _ => vec![],
+    };
+    if !values.contains(&default) {
+        values.push(default);
+        values.sort_by(f64::total_cmp);
+    }
+    Some(values)
+}
+
+/// The control of a setting that is a block member: a precomputed member's choices
+/// ([`lab_choices`]), a flag as a checkbox, a count as an integer slider, a number as a slider
+/// over its range (a positive one from 0 to 4× its default); none for the RSM resolution,
+/// fixed at the maps'.
+fn control(
+    t: &'static dyn Entry,
+    k: &KeyInfo,
+    value: f64,
+    block: &ParamBlock,
+    o: &LabOptions,
+) -> Option<Control> {
     let c = |kind, values: Vec<f64>, min: f64, max: f64, step: f64| Control {
         doc: k.key.doc,
         unit: k.key.unit,
@@ -547,39 +653,26 @@ fn control(k: &KeyInfo, value: f64, block: &ParamBlock, o: &LabOptions) -> Contr
         max,
         step,
     };
-    let patterned = block
-        .patterns
-        .iter()
-        .any(|(_, p)| interface::pattern_reads(p).contains(&k.key.name));
-    match (k.key.name, k.key.range) {
-        ("radius", _) => c(
-            "choice",
-            o.radii.iter().map(|&r| r as f64).collect(),
-            0.0,
-            0.0,
-            0.0,
-        ),
-        ("samples", _) if patterned => c(
-            "choice",
-            o.samples.iter().map(|&s| s as f64).collect(),
-            0.0,
-            0.0,
-            0.0,
-        ),
-        (_, Range::Flag) => c("flag", vec![], 0.0, 1.0, 1.0),
-        (_, Range::Count { min, max }) => {
-            c("range", vec![], min as f64, (max as f64).min(64.0), 1.0)
-        }
-        (_, Range::Cosine) => c("range", vec![], -1.0, 1.0, 0.01),
-        (_, Range::Fraction) => c("range", vec![], 0.0, 1.0, 0.01),
-        (_, Range::Below { hi, .. }) => {
-            c("range", vec![], 0.0, hi as f64 * 0.95, hi as f64 / 200.0)
-        }
-        (_, Range::Positive | Range::NonNegative) => {
+    let name = k.key.name;
+    if name == "resolution" && block.patterns.iter().any(|(_, p)| p == "rsm_pattern") {
+        return None;
+    }
+    if name != "hemisphere"
+        && let Some(values) = lab_choices(t, name, block, o)
+    {
+        return Some(c("choice", values, 0.0, 0.0, 0.0));
+    }
+    Some(match k.key.range {
+        Range::Flag => c("flag", vec![], 0.0, 1.0, 1.0),
+        Range::Count { min, max } => c("range", vec![], min as f64, (max as f64).min(64.0), 1.0),
+        Range::Cosine => c("range", vec![], -1.0, 1.0, 0.01),
+        Range::Fraction => c("range", vec![], 0.0, 1.0, 0.01),
+        Range::Below { hi, .. } => c("range", vec![], 0.0, hi as f64 * 0.95, hi as f64 / 200.0),
+        Range::Positive | Range::NonNegative => {
             let max = if value > 0.0 { 4.0 * value } else { 0.1 };
             c("range", vec![], 0.0, max, max / 200.0)
         }
-    }
+    })
 }
 
 fn dir_size(dir: &Path) -> Result<u64> {

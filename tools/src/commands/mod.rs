@@ -62,6 +62,7 @@ pub fn run(cli: Cli) -> Result<()> {
             out,
             spp,
             radii,
+            rsm_resolution,
             serve,
             port,
         } => lab::run(&lab::LabArgs {
@@ -69,6 +70,7 @@ pub fn run(cli: Cli) -> Result<()> {
             out: &out,
             spp,
             radii: &radii,
+            rsm_resolution,
             serve,
             port,
         }),

@@ -13,7 +13,10 @@ use ssgi_reference::rsm::shoot::{ShootSettings, select_vpls, shoot};
 use ssgi_reference::rsm::{RsmSettings, RsmTexel, RsmView, exhaustive, gather, generate};
 use ssgi_reference::scene::Scene;
 
-use super::{Family, Fixed, GpuFrame, Output, Technique, TruthKind};
+use ssgi_gpu::interface::OutputKind;
+use ssgi_gpu::shaders;
+
+use super::{Family, Fixed, GpuFrame, Output, Shader, Technique, TruthKind};
 
 /// The maps of the scene's lights (CPU).
 fn maps(scene: &Scene, s: &RsmSettings) -> Vec<RsmView> {
@@ -79,7 +82,12 @@ pub const RSM_GATHER: Technique<RsmSettings> = Technique {
     vpls: None,
     cpu: |s, f| Ok(Output::Color(gather(f.g, f.cam, &maps(f.scene, s), s))),
     gpu: |s, f| indirect_on_gpu(f, s, RsmIndirect::Gather),
-    shader: None,
+    shader: Some(Shader {
+        path: "gpu/shaders/rsm/gather.wgsl",
+        source: shaders::RSM_GATHER_SOURCE,
+        output: OutputKind::Rgb,
+        block: ssgi_gpu::rsm::gather_params,
+    }),
 };
 
 pub const RSM_EXHAUSTIVE: Technique<RsmSettings> = Technique {
@@ -92,6 +100,9 @@ pub const RSM_EXHAUSTIVE: Technique<RsmSettings> = Technique {
     },
     cpu: |s, f| Ok(Output::Color(exhaustive(f.g, f.cam, &maps(f.scene, s)))),
     gpu: |s, f| indirect_on_gpu(f, s, RsmIndirect::Exhaustive),
+    // Its pass is an entry point composed after the gather (rsm/gather_passes.wgsl), not an
+    // interface `main`.
+    shader: None,
     ..RSM_GATHER
 };
 

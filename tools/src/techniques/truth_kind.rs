@@ -21,6 +21,15 @@ pub enum TruthKind {
 }
 
 impl TruthKind {
+    /// Whether the truth depends on the occlusion radius R (AO, and the environment's direct
+    /// light with occluders within R); the bounce and light truths do not.
+    pub fn uses_radius(&self) -> bool {
+        matches!(
+            self,
+            TruthKind::Ao(..) | TruthKind::DirectEnvironment { finite: true }
+        )
+    }
+
     /// A short name for files and tables.
     pub fn name(&self) -> String {
         match self {
