@@ -3,37 +3,19 @@
 //! taken and checked for drawn content. Like the GPU tests, a missing browser is a failure
 //! with the command that installs one, never a pass by skipping.
 
+// The Chromium lookup is the lab test's (the harness allows its unused parts).
+mod browser;
 mod common;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 use common::tmp_dir;
 
-/// The browser: `SSGI_CHROMIUM` if set, else the first of Debian's and Google's names on PATH.
-fn chromium() -> PathBuf {
-    if let Some(p) = std::env::var_os("SSGI_CHROMIUM") {
-        return PathBuf::from(p);
-    }
-    for name in ["chromium", "chromium-browser", "google-chrome"] {
-        if Command::new(name)
-            .arg("--version")
-            .output()
-            .is_ok_and(|o| o.status.success())
-        {
-            return PathBuf::from(name);
-        }
-    }
-    panic!(
-        "no Chromium found: the report page is tested in a real browser. Install one \
-         (`apt-get install -y chromium` on Debian) or point SSGI_CHROMIUM at it"
-    );
-}
-
 /// Run headless Chromium on `page` with `args`; its stdout.
 fn browse(page: &Path, args: &[&str]) -> String {
     let url = format!("file://{}", page.canonicalize().unwrap().display());
-    let o = Command::new(chromium())
+    let o = Command::new(browser::chromium())
         .args([
             "--headless=new",
             "--no-sandbox",

@@ -234,6 +234,18 @@ impl ParamBlock {
         Ok(ParamBlock { params, patterns })
     }
 
+    /// A built-in pass's block: its TOML `file`'s members, each given its value by `value`
+    /// (from the pass's settings; every member must have one).
+    pub fn builtin(toml: &str, file: &str, value: impl Fn(&str) -> Option<f64>) -> ParamBlock {
+        let mut block =
+            ParamBlock::from_toml(toml).unwrap_or_else(|e| panic!("{file} parses (tested): {e}"));
+        for p in &mut block.params {
+            p.value = value(&p.name)
+                .unwrap_or_else(|| unreachable!("{file}'s member {} has no setting", p.name));
+        }
+        block
+    }
+
     /// RSM settings from a block's members (where it has them, as a gathering shader does).
     fn rsm_settings(&self, samples: f64, radius: f64, resolution: f64) -> RsmSettings {
         RsmSettings {

@@ -22,18 +22,16 @@ use crate::{shaders, upload};
 /// The interface parameter block of these settings (ssdo.toml's members and patterns) with
 /// `layers` G-buffer layers (1, or 2 with the back layer bound).
 pub fn params(s: &SsdoSettings, layers: u32) -> ParamBlock {
-    let mut block = ParamBlock::from_toml(shaders::SSDO_PARAMS).expect("ssdo.toml parses");
-    for p in &mut block.params {
-        p.value = match p.name.as_str() {
+    ParamBlock::builtin(shaders::SSDO_PARAMS, "ssdo.toml", |name| {
+        Some(match name {
             "bias" => s.bias as f64,
             "layers" => layers as f64,
             "march_steps" => s.march_steps as f64,
             "radius" => s.radius as f64,
             "samples" => s.samples as f64,
-            other => unreachable!("ssdo.toml has no member {other}"),
-        };
-    }
-    block
+            _ => return None,
+        })
+    })
 }
 
 /// The uploaded inputs both SSDO passes read besides the G-buffer: the camera, the parameter

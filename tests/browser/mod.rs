@@ -30,7 +30,7 @@ pub fn chromium() -> PathBuf {
         }
     }
     panic!(
-        "no Chromium found: the lab is tested in a real browser. Install one \
+        "no Chromium found: the report page and the lab are tested in a real browser. Install one \
          (`apt-get install -y chromium` on Debian) or point SSGI_CHROMIUM at it"
     );
 }

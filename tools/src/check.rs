@@ -283,6 +283,18 @@ struct View {
     rsm: Option<Vec<ssgi_reference::rsm::RsmView>>,
 }
 
+impl View {
+    /// The interface's inputs: these and the scene's environment.
+    fn inputs<'a>(&'a self, scene: &'a Scene) -> Inputs<'a> {
+        Inputs {
+            environment: Some(&scene.environment),
+            back: self.back.as_ref(),
+            rsm: self.rsm.as_deref(),
+            ..Inputs::new(&self.g, &self.cam)
+        }
+    }
+}
+
 /// A compiled user shader on the default adapter.
 pub struct Checker {
     ctx: GpuContext,
@@ -405,14 +417,9 @@ impl Checker {
         pixel: [u32; 2],
     ) -> Result<PixelProbe> {
         let probing = InterfacePass::probing(&self.ctx, self.pass.shader().clone())?;
-        let View { cam, g, back, rsm } = self.view(scene)?;
-        let inputs = Inputs {
-            environment: Some(&scene.environment),
-            back: back.as_ref(),
-            rsm: rsm.as_deref(),
-            ..Inputs::new(&g, &cam)
-        };
-        let (_, probe) = probing.probe(&self.ctx, &inputs, pixel)?;
+        let view = self.view(scene)?;
+        let g = &view.g;
+        let (_, probe) = probing.probe(&self.ctx, &view.inputs(scene), pixel)?;
         let k = (pixel[1] * g.width + pixel[0]) as usize;
         let names: &[&str] = match self.pass.shader().output {
             OutputKind::Scalar => &["Y"],
@@ -448,16 +455,10 @@ impl Checker {
                 definition.output()
             );
         }
-        let View { cam, g, back, rsm } = self.view(scene)?;
-        let inputs = Inputs {
-            environment: Some(&scene.environment),
-            back: back.as_ref(),
-            rsm: rsm.as_deref(),
-            ..Inputs::new(&g, &cam)
-        };
-        let run = self.pass.run(&self.ctx, &inputs)?;
-        let (tested, preview) = shader_image(&run, &g, output);
-        let mut result = measure(scene, &g, definition, tested, preview)?;
+        let view = self.view(scene)?;
+        let (g, run) = (&view.g, self.pass.run(&self.ctx, &view.inputs(scene))?);
+        let (tested, preview) = shader_image(&run, g, output);
+        let mut result = measure(scene, g, definition, tested, preview)?;
         result.figures.unwritten = run.unwritten;
         result.figures.non_finite = run.non_finite;
         result.figures.written_uncovered = run.written_uncovered;

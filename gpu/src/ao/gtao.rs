@@ -18,16 +18,14 @@ pub struct GtaoPass(AoPass);
 
 /// The interface parameter block of these settings (gtao.toml's members).
 pub fn params(s: &GtaoSettings) -> ParamBlock {
-    let mut block = ParamBlock::from_toml(shaders::GTAO_PARAMS).expect("gtao.toml parses");
-    for p in &mut block.params {
-        p.value = match p.name.as_str() {
+    ParamBlock::builtin(shaders::GTAO_PARAMS, "gtao.toml", |name| {
+        Some(match name {
             "radius" => s.radius as f64,
             "slices" => s.slices as f64,
             "steps" => s.steps as f64,
-            other => unreachable!("gtao.toml has no member {other}"),
-        };
-    }
-    block
+            _ => return None,
+        })
+    })
 }
 
 impl GtaoPass {

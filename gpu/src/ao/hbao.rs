@@ -18,18 +18,16 @@ pub struct HbaoPass(AoPass);
 
 /// The interface parameter block of these settings (hbao.toml's members).
 pub fn params(s: &HbaoSettings) -> ParamBlock {
-    let mut block = ParamBlock::from_toml(shaders::HBAO_PARAMS).expect("hbao.toml parses");
-    for p in &mut block.params {
-        p.value = match p.name.as_str() {
+    ParamBlock::builtin(shaders::HBAO_PARAMS, "hbao.toml", |name| {
+        Some(match name {
             "angle_bias" => s.angle_bias as f64,
             "attenuation" => u32::from(s.attenuation) as f64,
             "directions" => s.directions as f64,
             "radius" => s.radius as f64,
             "steps" => s.steps as f64,
-            other => unreachable!("hbao.toml has no member {other}"),
-        };
-    }
-    block
+            _ => return None,
+        })
+    })
 }
 
 impl HbaoPass {

@@ -18,18 +18,16 @@ pub struct SsaoPass(AoPass);
 
 /// The interface parameter block of these settings (ssao.toml's members and patterns).
 pub fn params(s: &SsaoSettings) -> ParamBlock {
-    let mut block = ParamBlock::from_toml(shaders::SSAO_PARAMS).expect("ssao.toml parses");
-    for p in &mut block.params {
-        p.value = match p.name.as_str() {
+    ParamBlock::builtin(shaders::SSAO_PARAMS, "ssao.toml", |name| {
+        Some(match name {
             "bias" => s.bias as f64,
             "hemisphere" => u32::from(s.hemisphere) as f64,
             "radius" => s.radius as f64,
             "range_check" => u32::from(s.range_check) as f64,
             "samples" => s.samples as f64,
-            other => unreachable!("ssao.toml has no member {other}"),
-        };
-    }
-    block
+            _ => return None,
+        })
+    })
 }
 
 impl SsaoPass {

@@ -87,16 +87,14 @@ fn header(ctx: &GpuContext, views: &[CameraMatrices]) -> wgpu::Buffer {
 
 /// The gather's parameter block (rsm/gather.toml) at settings `s`.
 pub fn gather_params(s: &RsmSettings) -> ParamBlock {
-    let mut block = ParamBlock::from_toml(shaders::RSM_GATHER_TOML).expect("gather.toml parses");
-    for p in &mut block.params {
-        p.value = match p.name.as_str() {
+    ParamBlock::builtin(shaders::RSM_GATHER_TOML, "gather.toml", |name| {
+        Some(match name {
             "radius" => s.radius as f64,
             "resolution" => s.resolution as f64,
             "samples" => s.samples as f64,
-            other => unreachable!("gather.toml has no member {other}"),
-        };
-    }
-    block
+            _ => return None,
+        })
+    })
 }
 
 /// The entry points of `rsm/gather.wgsl`, one pipeline each.
