@@ -757,6 +757,35 @@ fn bench_quick_json() {
     }
     assert!(v["machine"]["cpu"].as_str().is_some_and(|c| !c.is_empty()));
     assert!(out.is_file());
+    assert_eq!(v["profile"], "quick");
+    // It says what it will measure and how long that takes, then each item as it goes (a line
+    // each where stderr is not a terminal, as here).
+    let o = ssgi(&["bench", "--profile", "quick", "--json"]);
+    assert!(o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    let first = err
+        .lines()
+        .find(|l| l.starts_with("ssgi bench"))
+        .unwrap_or("");
+    assert!(
+        first.contains("256×192")
+            && first.contains("about 20 s")
+            && first.contains("--profile full"),
+        "{err}"
+    );
+    let steps: Vec<&str> = err.lines().filter(|l| l.starts_with("bench [")).collect();
+    assert!(steps.len() > 20, "{err}");
+    assert!(steps.iter().any(|l| l.contains("courtyard: gtao")), "{err}");
+    assert!(
+        steps
+            .last()
+            .unwrap()
+            .contains(&format!("/{}]", steps.len())),
+        "{err}"
+    );
+    // --quick and --profile are one choice.
+    let o = ssgi(&["bench", "--quick", "--profile", "full"]);
+    assert!(!o.status.success());
 }
 
 /// The floor and wall of [`floor_scene`] under a grey sky and a spot light, so that the

@@ -182,8 +182,13 @@ pub enum Command {
         /// Also write the JSON to this file.
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Fewer repetitions and a smaller image (for a smoke test, not for quoting).
-        #[arg(long)]
+        /// How much to measure: quick (256×192, one run, a smoke test), standard (512×384,
+        /// median of 3, about 3 minutes on 2 cores) or full (1024×768, median of 5, about 20
+        /// minutes: the README's figures).
+        #[arg(long, value_enum, default_value_t = crate::commands::BenchProfile::Standard)]
+        profile: crate::commands::BenchProfile,
+        /// The same as `--profile quick`.
+        #[arg(long, conflicts_with = "profile")]
         quick: bool,
     },
 }

@@ -1,6 +1,8 @@
 //! `ssgi bench`: how fast the reference is, measured, with the machine named.
 //!
-//! Per scene at 1024×768: every screen-space technique (default settings, blur included) on
+//! Per scene (at 512×384 by default, 1024×768 with `--profile full`, 256×192 with `quick`;
+//! the expected time is printed first and each item as it is measured): every screen-space
+//! technique (default settings, blur included) on
 //! the CPU reference and on the GPU, with the ratio; BVH build time, CPU G-buffer time, GPU
 //! G-buffer pass time (GPU
 //! timestamps where the adapter has them, wall time of submit-to-idle otherwise, labelled) and
@@ -35,6 +37,7 @@ const SCENES: [&str; 2] = ["cornell-box", "courtyard"];
 
 #[derive(Serialize)]
 struct Bench {
+    profile: Profile,
     machine: Machine,
     /// Why there are no GPU figures, when there are none.
     gpu_unavailable: Option<String>,
@@ -122,15 +125,109 @@ fn time<T>(reps: usize, mut f: impl FnMut() -> T) -> f64 {
     )
 }
 
-pub fn run(json: bool, out: Option<&Path>, quick: bool) -> Result<()> {
+/// How much `ssgi bench` measures: the image size, the repetitions (each figure their median)
+/// and the truth's rays per pixel.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum Profile {
+    /// 256×192, one run: a smoke test, not for quoting.
+    Quick,
+    /// 512×384, median of 3: the default, a few minutes.
+    Standard,
+    /// 1024×768, median of 5: the figures the README quotes.
+    Full,
+}
+
+impl Profile {
+    /// (width, height, repetitions, truth spp).
+    fn size(self) -> (u32, u32, usize, u32) {
+        match self {
+            Profile::Quick => (256, 192, 1, 1),
+            Profile::Standard => (512, 384, 3, 4),
+            Profile::Full => (1024, 768, 5, 8),
+        }
+    }
+
+    /// What it costs on the development machine (2 cores, lavapipe), stated before the run
+    /// starts: quick and standard measured with this build (22 s, 167 s), full estimated
+    /// from standard (4× the pixels, 5/3 the runs; a run of it was stopped past 15 minutes).
+    fn expected(self) -> &'static str {
+        match self {
+            Profile::Quick => "about 20 s on 2 cores",
+            Profile::Standard => "about 3 minutes on 2 cores",
+            Profile::Full => "about 20 minutes on 2 cores",
+        }
+    }
+}
+
+/// One line per measured item on stderr: a bar where stderr is a terminal, else a line each
+/// (so a log shows the run moving too).
+struct Progress {
+    bar: Option<indicatif::ProgressBar>,
+    done: u64,
+    total: u64,
+    start: Instant,
+}
+
+impl Progress {
+    fn new(total: u64) -> Progress {
+        use std::io::IsTerminal;
+        let bar = std::io::stderr()
+            .is_terminal()
+            .then(|| crate::progress::bar(total, "bench"));
+        Progress {
+            bar,
+            done: 0,
+            total,
+            start: Instant::now(),
+        }
+    }
+
+    /// `what` is measured next.
+    fn step(&mut self, what: &str) {
+        self.done += 1;
+        match &self.bar {
+            Some(bar) => {
+                bar.set_message(what.to_string());
+                bar.inc(1);
+            }
+            None => eprintln!(
+                "bench [{:>3}/{}] {what} ({:.0} s)",
+                self.done,
+                self.total,
+                self.start.elapsed().as_secs_f64()
+            ),
+        }
+    }
+
+    fn finish(&self) {
+        if let Some(bar) = &self.bar {
+            bar.finish_and_clear();
+        }
+    }
+}
+
+pub fn run(json: bool, out: Option<&Path>, profile: Profile) -> Result<()> {
     if let Some(out) = out {
         check_parent(out)?;
     }
-    let (width, height, reps, spp) = if quick {
-        (256, 192, 1, 1)
-    } else {
-        (1024, 768, 5, 8)
-    };
+    let (width, height, reps, spp) = profile.size();
+    eprintln!(
+        "ssgi bench ({profile:?}: {width}×{height}, median of {reps}; {}): {}{}",
+        profile.expected(),
+        SCENES.join(", "),
+        if profile == Profile::Full {
+            String::new()
+        } else {
+            format!(
+                "; --profile full measures 1024×768 ({})",
+                Profile::Full.expected()
+            )
+        }
+    );
+    // Per scene: BVH, CPU and GPU G-buffer, each technique, the full splat, two AO truths.
+    let per_scene = 3 + reported().count() as u64 + 1 + 2;
+    let mut progress = Progress::new(per_scene * SCENES.len() as u64);
     let gpu = GpuContext::new().and_then(|ctx| {
         let pass = GBufferPass::new(&ctx)?;
         Ok((ctx, pass))
@@ -143,13 +240,16 @@ pub fn run(json: bool, out: Option<&Path>, quick: bool) -> Result<()> {
             height: Some(height),
         })?;
         let cam = scene.matrices()?;
+        progress.step(&format!("{name}: BVH build"));
         let bvh_s = time(reps, || Tracer::build(&scene.mesh));
+        progress.step(&format!("{name}: CPU G-buffer"));
         // Buffers reused across frames, as a renderer would: the time is the work, not the
         // first touch of fresh memory.
         let (mut frame, mut fragments) = (GBuffer::empty(), rasterize(&scene.mesh, &cam));
         let gbuffer_s = time(reps, || {
             frame.rasterize_into(&scene.mesh, &cam, &mut fragments)
         });
+        progress.step(&format!("{name}: GPU G-buffer"));
         let gbuffer_gpu = match &gpu {
             Ok((ctx, pass)) => Some(gpu_gbuffer_time(ctx, pass, &scene.mesh, &cam, reps)?),
             Err(_) => None,
@@ -177,6 +277,7 @@ pub fn run(json: bool, out: Option<&Path>, quick: bool) -> Result<()> {
             scene: &scene,
         };
         for (entry, label, sets) in runs {
+            progress.step(&format!("{name}: {label}"));
             let t = entry.configure(&scene, &sets)?;
             let cpu_ms = time(reps, || t.run_cpu(&frame)) * 1e3;
             let gpu_time = match &gpu_ao {
@@ -217,6 +318,7 @@ pub fn run(json: bool, out: Option<&Path>, quick: bool) -> Result<()> {
         }
         let mut ao = Vec::new();
         for radius in [0.5, f32::INFINITY] {
+            progress.step(&format!("{name}: AO truth rays, R = {radius}"));
             let s = AoTruthSettings {
                 spp,
                 seed: 0,
@@ -248,7 +350,9 @@ pub fn run(json: bool, out: Option<&Path>, quick: bool) -> Result<()> {
             techniques,
         });
     }
+    progress.finish();
     let bench = Bench {
+        profile,
         machine: describe(gpu.as_ref().ok().map(|(ctx, _)| ctx.description.clone())),
         gpu_unavailable: gpu.as_ref().err().map(|e| e.to_string()),
         width,

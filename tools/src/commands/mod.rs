@@ -6,6 +6,7 @@ mod check_page;
 mod compare;
 mod gbuffer;
 mod lab;
+pub use bench::Profile as BenchProfile;
 mod lab_assets;
 mod lab_serve;
 mod lab_site;
@@ -108,6 +109,15 @@ pub fn run(cli: Cli) -> Result<()> {
             json,
             out: out.as_deref(),
         }),
-        Command::Bench { json, out, quick } => bench::run(json, out.as_deref(), quick),
+        Command::Bench {
+            json,
+            out,
+            profile,
+            quick,
+        } => bench::run(
+            json,
+            out.as_deref(),
+            if quick { BenchProfile::Quick } else { profile },
+        ),
     }
 }
