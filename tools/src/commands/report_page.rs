@@ -103,7 +103,8 @@ pub fn page(r: &Report, rsm_chart: Option<&str>) -> String {
                 p {
                     "Each technique on the CPU G-buffer with R = " (radius) ", against the physical truth \
                      (cosine-weighted, no falloff) and against the truth of its own definition. Times: CPU \
-                     reference median of 3 (blur included); GPU passes on " (adapter) ", median of 3. The heatmap \
+                     reference median of 3 (blur included); GPU passes on " (adapter) ", median of 3; a run \
+                     over 1 s is timed once. The heatmap \
                      is the signed error against the physical truth (blue: darker than the truth, red: brighter; \
                      full scale ±0.5)."
                 }

@@ -26,6 +26,11 @@ use crate::commands::truth::truth_ao;
 use crate::techniques::{Frame, GpuFrame, GpuPasses, TruthKind, reported};
 use crate::timing::median_of;
 
+/// A row's time is the median of three runs, or the first alone when it exceeds this (ms): a
+/// slow pass (the RSM shooting on a software adapter, 12 s a run at 512²) varies little beside
+/// its length, and three runs of it would be most of the report's time.
+const ONCE_OVER_MS: f64 = 1000.0;
+
 /// Error figures against one truth.
 #[derive(Clone, Debug, Serialize)]
 pub struct Figures {
@@ -209,7 +214,7 @@ pub fn technique_rows(
         let t = entry.configure(scene, &sets)?;
         let name = entry.name();
         let mut output = None;
-        let cpu_ms = median_of(3, None, || {
+        let cpu_ms = median_of(3, Some(ONCE_OVER_MS), || {
             let start = Instant::now();
             output = Some(t.run_cpu(&frame)?);
             Ok(start.elapsed().as_secs_f64() * 1e3)
@@ -228,7 +233,7 @@ pub fn technique_rows(
                 timer: timer.as_ref(),
             };
             let mut gpu_image = None;
-            gpu_ms = Some(median_of(3, None, || {
+            gpu_ms = Some(median_of(3, Some(ONCE_OVER_MS), || {
                 let (image, ms) = t.run_gpu(&frame)?;
                 gpu_image = Some(image.to_image());
                 Ok(ms)
