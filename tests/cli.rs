@@ -736,6 +736,16 @@ fn bench_quick_json() {
     assert_eq!(scenes.len(), 2);
     for s in scenes {
         assert!(s["ao"][0]["rays_per_second"].as_f64().unwrap() > 0.0);
+        // Any-hit and closest-hit rates on the same rays, which hit as often.
+        let rays = &s["rays"];
+        assert!(rays["rays"].as_u64().unwrap() > 1000, "{rays}");
+        assert!(rays["any_hit_per_second"].as_f64().unwrap() > 0.0, "{rays}");
+        assert!(
+            rays["closest_hit_per_second"].as_f64().unwrap() > 0.0,
+            "{rays}"
+        );
+        let hit = rays["hit_fraction"].as_f64().unwrap();
+        assert!(hit > 0.0 && hit < 1.0, "{rays}");
         assert!(s["bvh_build_ms"].as_f64().unwrap() > 0.0);
         let rows = s["techniques"].as_array().unwrap();
         let row = |name: &str| {
@@ -758,6 +768,7 @@ fn bench_quick_json() {
     assert!(v["machine"]["cpu"].as_str().is_some_and(|c| !c.is_empty()));
     assert!(out.is_file());
     assert_eq!(v["profile"], "quick");
+    assert!(v["ray_anchor"].as_str().unwrap().contains("Embree"));
     // It says what it will measure and how long that takes, then each item as it goes (a line
     // each where stderr is not a terminal, as here).
     let o = ssgi(&["bench", "--profile", "quick", "--json"]);

@@ -41,6 +41,8 @@ struct Bench {
     machine: Machine,
     /// Why there are no GPU figures, when there are none.
     gpu_unavailable: Option<String>,
+    /// What the ray rates are read against (not measured here).
+    ray_anchor: &'static str,
     width: u32,
     height: u32,
     repetitions: usize,
@@ -55,6 +57,8 @@ struct SceneBench {
     gbuffer_cpu_ms: f64,
     gbuffer_gpu: Option<GpuTime>,
     ao: Vec<AoBench>,
+    /// The traversal's any-hit and closest-hit rates on the AO truth's rays.
+    rays: super::bench_rays::RayRates,
     /// Each screen-space technique (default settings, blur included) on CPU and GPU.
     techniques: Vec<TechniqueBench>,
     /// SSDO's cost relative to SSAO's on each backend (the paper reports a few percent more).
@@ -226,7 +230,7 @@ pub fn run(json: bool, out: Option<&Path>, profile: Profile) -> Result<()> {
         }
     );
     // Per scene: BVH, CPU and GPU G-buffer, each technique, the full splat, two AO truths.
-    let per_scene = 3 + reported().count() as u64 + 1 + 2;
+    let per_scene = 3 + reported().count() as u64 + 1 + 2 + 1;
     let mut progress = Progress::new(per_scene * SCENES.len() as u64);
     let gpu = GpuContext::new().and_then(|ctx| {
         let pass = GBufferPass::new(&ctx)?;
@@ -335,6 +339,8 @@ pub fn run(json: bool, out: Option<&Path>, profile: Profile) -> Result<()> {
                 rays_per_second: rays as f64 / seconds,
             });
         }
+        progress.step(&format!("{name}: any-hit and closest-hit rays"));
+        let rays = super::bench_rays::measure(&tracer, &g, &cam, spp, reps.min(3));
         results.push(SceneBench {
             scene: name.to_string(),
             triangles: scene.mesh.triangle_count(),
@@ -342,6 +348,7 @@ pub fn run(json: bool, out: Option<&Path>, profile: Profile) -> Result<()> {
             gbuffer_cpu_ms: gbuffer_s * 1e3,
             gbuffer_gpu,
             ao,
+            rays,
             ssdo_over_ssao_cpu: cost_ratio(&techniques, "ssdo", "ssao").0,
             ssdo_over_ssao_gpu: cost_ratio(&techniques, "ssdo", "ssao").1,
             ssdo_indirect_over_ssao_cpu: cost_ratio(&techniques, "ssdo-indirect", "ssao").0,
@@ -355,6 +362,7 @@ pub fn run(json: bool, out: Option<&Path>, profile: Profile) -> Result<()> {
         profile,
         machine: describe(gpu.as_ref().ok().map(|(ctx, _)| ctx.description.clone())),
         gpu_unavailable: gpu.as_ref().err().map(|e| e.to_string()),
+        ray_anchor: super::bench_rays::EMBREE_ANCHOR,
         width,
         height,
         repetitions: reps,
@@ -445,6 +453,19 @@ fn print_table(b: &Bench) {
             s.ao[1].rays_per_second / 1e6
         );
     }
+    println!();
+    println!("BVH traversal on the AO truth's rays (R = ∞): any-hit and closest-hit");
+    for s in &b.scenes {
+        println!(
+            "{:<12} {:>9} rays  any-hit {:>7.2} Mrays/s  closest-hit {:>7.2} Mrays/s  ({:.0} % hit)",
+            s.scene,
+            s.rays.rays,
+            s.rays.any_hit_per_second / 1e6,
+            s.rays.closest_hit_per_second / 1e6,
+            100.0 * s.rays.hit_fraction
+        );
+    }
+    println!("anchor: {}", b.ray_anchor);
     println!();
     println!(
         "{:<12} {:<20} {:>10} {:>16} {:>12}",

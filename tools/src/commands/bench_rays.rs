@@ -1,0 +1,89 @@
+//! Ray throughput of the truth's BVH traversal, for `ssgi bench`: the AO truth's rays — from
+//! every covered pixel's surface point, `spp` cosine-distributed directions about its
+//! geometric normal (the truth's pcg4d samples), unbounded — traced any-hit
+//! (`Tracer::occluded`, what AO and shadow rays ask) and closest-hit
+//! (`Tracer::closest_skipping`, what the bounce asks), in parallel over the rays. The rays are
+//! made before the clock starts, so the rates are the traversal's alone.
+
+use glam::Vec3;
+use rayon::prelude::*;
+use serde::Serialize;
+use ssgi_reference::bvh::{Tracer, offset_origin};
+use ssgi_reference::camera::CameraMatrices;
+use ssgi_reference::gbuffer::GBuffer;
+use ssgi_reference::hash::{pcg4d, unit_float};
+use ssgi_reference::sampling::{cosine_hemisphere, orthonormal_basis};
+
+/// The figure the issue names as the goal: Embree 3 on an Intel Xeon of this machine class
+/// (2 cores), a 57k-triangle interior, R = 0.5 m, 4096 cosine rays per pixel, as measured by
+/// the issue's author — not on these scenes or this machine, so an anchor, not a comparison.
+pub const EMBREE_ANCHOR: &str = "Embree 3 (issue 14's measurement, a 2-core Xeon, 57k-triangle interior, R = 0.5 m): rtcOccluded1 about 34 Mrays/s, 16-ray packets about 82 Mrays/s";
+
+#[derive(Serialize)]
+pub struct RayRates {
+    pub rays: u64,
+    /// Any-hit rays per second (stopping at the first hit).
+    pub any_hit_per_second: f64,
+    /// Closest-hit rays per second.
+    pub closest_hit_per_second: f64,
+    /// The fraction of rays that hit something (the same for both: a check).
+    pub hit_fraction: f64,
+}
+
+/// The rays of `g` seen through `cam`: (origin, direction, the primitive they leave).
+fn rays(g: &GBuffer, cam: &CameraMatrices, spp: u32) -> Vec<(Vec3, Vec3, u32)> {
+    (0..g.len())
+        .filter(|&k| g.covered(k))
+        .flat_map(|k| {
+            let p = cam.to_world_point(g.position[k]);
+            let n = cam.to_world_dir(g.geo_normal[k]).normalize();
+            let (t, b) = orthonormal_basis(n);
+            let origin = offset_origin(p, n);
+            let (x, y) = (k as u32 % g.width, k as u32 / g.width);
+            (0..spp).map(move |s| {
+                let h = pcg4d([x, y, s, 0x6265_6e63]);
+                let d = cosine_hemisphere(unit_float(h[0]), unit_float(h[1]));
+                (origin, (t * d.x + b * d.y + n * d.z).normalize(), g.prim[k])
+            })
+        })
+        .collect()
+}
+
+/// The median over `reps` runs of each traversal's rate.
+pub fn measure(
+    tracer: &Tracer,
+    g: &GBuffer,
+    cam: &CameraMatrices,
+    spp: u32,
+    reps: usize,
+) -> RayRates {
+    let rays = rays(g, cam, spp);
+    let n = rays.len() as u64;
+    let rate = |trace: &(dyn Fn(&(Vec3, Vec3, u32)) -> bool + Sync)| {
+        let mut hits = 0;
+        let seconds = crate::timing::median(
+            (0..reps.max(1))
+                .map(|_| {
+                    let start = std::time::Instant::now();
+                    hits = rays.par_iter().filter(|r| trace(r)).count();
+                    start.elapsed().as_secs_f64()
+                })
+                .collect(),
+        );
+        (n as f64 / seconds, hits)
+    };
+    let (any, any_hits) = rate(&|&(o, d, skip)| tracer.occluded(o, d, f32::INFINITY, skip));
+    let (closest, closest_hits) =
+        rate(&|&(o, d, skip)| tracer.closest_skipping(o, d, f32::INFINITY, skip).is_some());
+    debug_assert_eq!(any_hits, closest_hits);
+    RayRates {
+        rays: n,
+        any_hit_per_second: any,
+        closest_hit_per_second: closest,
+        hit_fraction: if any_hits == closest_hits && n > 0 {
+            any_hits as f64 / n as f64
+        } else {
+            f64::NAN
+        },
+    }
+}
