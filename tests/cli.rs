@@ -1314,3 +1314,29 @@ fn report_rsm_study() {
     }
     assert!(svg.contains("rsm-multires") && svg.contains("missing visibility"));
 }
+
+#[test]
+#[cfg(unix)]
+fn output_into_a_closed_pipe_ends_quietly() {
+    use std::os::unix::process::ExitStatusExt;
+    use std::process::Stdio;
+    // `ssgi techniques | true`: the reader is gone before ssgi prints its first line. Without
+    // SIGPIPE's default action println! panics ("failed printing to stdout").
+    let mut child = Command::new(env!("CARGO_BIN_EXE_ssgi"))
+        .arg("techniques")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    // Ended by SIGPIPE, as `ls | true` ends its ls.
+    assert_eq!(
+        out.status.signal(),
+        Some(libc::SIGPIPE),
+        "{:?}: {err}",
+        out.status
+    );
+}

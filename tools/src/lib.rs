@@ -25,6 +25,15 @@ pub use crate::scenes::{resolve_scene, scenes_dir};
 
 /// Run the program with the process arguments.
 pub fn main() -> ExitCode {
+    // Rust ignores SIGPIPE, so printing into a pipe its reader closed (`ssgi techniques |
+    // head`) panics in println!. Restore the default action, ending quietly as Unix tools do;
+    // sockets are unaffected (std writes them with MSG_NOSIGNAL), so `lab --serve` survives a
+    // browser that drops a connection.
+    #[cfg(unix)]
+    // SAFETY: signal() with SIG_DFL installs no handler; nothing else has touched SIGPIPE.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     match commands::run(cli) {
         Ok(()) => ExitCode::SUCCESS,
