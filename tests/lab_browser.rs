@@ -470,6 +470,19 @@ fn the_lab_runs_every_technique_in_a_browser() {
     let file = format!("file://{}", site.join("index.html").display());
     let s = open(&mut b, &file, "");
     assert!(s["message"].as_str().unwrap().contains("--serve"), "{s}");
+
+    // Last (it leaves the browser's GPU thread spinning): a shader whose loop never ends is
+    // reported as hung after the timeout, here 3 s, instead of freezing the page silently.
+    open(&mut b, &url, "?technique=gtao&timeout=3");
+    b.eval("(() => { const t = document.getElementById('source'); t.focus(); t.select(); })()");
+    b.type_text("@compute @workgroup_size(8, 8)\nfn main(@builtin(global_invocation_id) id: vec3<u32>) {\n    var i = 0u;\n    loop {\n        if camera.resolution.x < 0.0 {\n            break;\n        }\n        i += 1u;\n    }\n    output[output_index(id.xy)] = f32(i);\n}\n");
+    b.wait_for(
+        "JSON.parse(document.getElementById('lab-state').textContent).message !== null",
+        Duration::from_secs(60),
+    );
+    let s = state(&mut b);
+    let message = s["message"].as_str().unwrap();
+    assert!(message.contains("did not finish within 3 s"), "{message}");
 }
 
 /// The site's truth file for the state's truth kind and radius, as an image.

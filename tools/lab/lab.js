@@ -6,13 +6,14 @@
 // shader; this file restates none of it.
 //
 // The page's state is mirrored as JSON in <pre id="lab-state"> for tests and scripts; URL
-// parameters set the start: ?view=1&technique=gtao&set=radius=1&set=steps=4&probe=40,60.
+// parameters set the start: ?view=1&technique=gtao&set=radius=1&set=steps=4&probe=40,60
+// (and &timeout=S, the seconds after which a pass is reported as hung; 20 by default).
 
 const SENTINEL = 0x7fa55a5a;
 // The most storage buffers a lab module binds (see main).
 const NEEDED_STORAGE_BUFFERS = 10;
-// A pass that has not finished after this long is reported as hung.
-const PASS_TIMEOUT_MS = 20000;
+// A pass that has not finished after this long is reported as hung (`?timeout=S` sets it).
+let PASS_TIMEOUT_MS = 20000;
 
 const $ = (id) => document.getElementById(id);
 const state = {
@@ -611,6 +612,11 @@ async function main() {
   lab.views.forEach((v, k) => $('view').add(new Option(`${v.name}: ${v.doc}`, k)));
   lab.techniques.forEach((t) => $('technique').add(new Option(`${t.name} (${t.family})`, t.name)));
   const params = new URLSearchParams(location.search);
+  if (params.has('timeout')) {
+    const t = Number(params.get('timeout'));
+    if (!(t > 0)) { fail(`?timeout=${params.get('timeout')}: a number of seconds above 0`); return; }
+    PASS_TIMEOUT_MS = 1000 * t;
+  }
   state.view = Number(params.get('view') ?? 0);
   if (!(state.view >= 0 && state.view < lab.views.length)) { fail(`?view=${params.get('view')}: the site has views 0..${lab.views.length - 1}`); return; }
   $('view').value = state.view;
