@@ -302,11 +302,7 @@ pub fn run(json: bool, out: Option<&Path>, profile: Profile) -> Result<()> {
                     }
                     Some(GpuTime {
                         ms: median(ms),
-                        method: if timer.is_some() {
-                            TimingMethod::GpuTimestamps
-                        } else {
-                            TimingMethod::WallClock
-                        },
+                        method: t.gpu_timing(timer.is_some()),
                     })
                 }
                 None => None,

@@ -238,11 +238,7 @@ pub fn technique_rows(
                 gpu_image = Some(image.to_image());
                 Ok(ms)
             })?);
-            gpu_timing = Some(if timer.is_some() {
-                TimingMethod::GpuTimestamps
-            } else {
-                TimingMethod::WallClock
-            });
+            gpu_timing = Some(t.gpu_timing(timer.is_some()));
             gpu_diff = match gpu_image {
                 Some(gi) => Some(compare(&test, &gi)?.max_abs),
                 None => None,

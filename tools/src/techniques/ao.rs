@@ -48,6 +48,7 @@ pub const SSAO: Technique<SsaoSettings> = Technique {
             Run::FINAL.timed(f.timer),
         )?))
     },
+    gpu_timestamps: true,
     shader: Some(Shader {
         path: "gpu/shaders/ao/ssao.wgsl",
         source: shaders::SSAO_SOURCE,
@@ -90,6 +91,7 @@ pub const HBAO: Technique<HbaoSettings> = Technique {
             Run::FINAL.timed(f.timer),
         )?))
     },
+    gpu_timestamps: true,
     shader: Some(Shader {
         path: "gpu/shaders/ao/hbao.wgsl",
         source: shaders::HBAO_SOURCE,
@@ -119,6 +121,7 @@ pub const GTAO: Technique<GtaoSettings> = Technique {
             Run::FINAL.timed(f.timer),
         )?))
     },
+    gpu_timestamps: true,
     shader: Some(Shader {
         path: "gpu/shaders/ao/gtao.wgsl",
         source: shaders::GTAO_SOURCE,

@@ -124,8 +124,14 @@ pub struct Technique<S> {
     pub vpls: Option<fn(&S, &Scene) -> usize>,
     /// The CPU reference's run.
     pub cpu: fn(&S, &Frame) -> Result<Output>,
-    /// The GPU run: the image and its time, ms (GPU timestamps where available).
+    /// The GPU run: the image and its time, ms (GPU timestamps where available and
+    /// `gpu_timestamps`, else wall clock).
     pub gpu: fn(&S, &GpuFrame) -> Result<(Output, f64)>,
+    /// Whether its GPU run times its passes with the frame's timestamp timer where there is
+    /// one. The RSM techniques do not (several dispatches and CPU work between them: map
+    /// generation, VPL selection and readback, tile lists): their time is always wall clock,
+    /// and their rows say so on every adapter.
+    pub gpu_timestamps: bool,
     /// Its raw pass as a pass-interface shader (`docs/pass-interface-v1.md`), where it is one:
     /// what `ssgi check` and the browser lab run.
     pub shader: Option<Shader<S>>,
@@ -190,6 +196,8 @@ pub trait Configured: Send + Sync {
     fn vpl_count(&self, scene: &Scene) -> Option<usize>;
     fn run_cpu(&self, frame: &Frame) -> Result<Output>;
     fn run_gpu(&self, frame: &GpuFrame) -> Result<(Output, f64)>;
+    /// How `run_gpu`'s time was measured, given whether the frame had a timestamp timer.
+    fn gpu_timing(&self, timer: bool) -> ssgi_gpu::timing::TimingMethod;
     /// Its interface shader's parameter block at these settings, where it has one.
     fn block(&self) -> Option<ParamBlock>;
 
@@ -228,6 +236,13 @@ impl<S: TableSettings> Configured for With<S> {
     }
     fn run_gpu(&self, frame: &GpuFrame) -> Result<(Output, f64)> {
         (self.technique.gpu)(&self.settings, frame)
+    }
+    fn gpu_timing(&self, timer: bool) -> ssgi_gpu::timing::TimingMethod {
+        if timer && self.technique.gpu_timestamps {
+            ssgi_gpu::timing::TimingMethod::GpuTimestamps
+        } else {
+            ssgi_gpu::timing::TimingMethod::WallClock
+        }
     }
     fn block(&self) -> Option<ParamBlock> {
         self.technique

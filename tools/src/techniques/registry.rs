@@ -88,4 +88,27 @@ mod tests {
             }
         }
     }
+
+    /// The timing label follows what a technique's GPU run does with the timer: the RSM
+    /// techniques time by wall clock even where the adapter has timestamps.
+    #[test]
+    fn gpu_timing_labels_say_how_the_time_was_taken() {
+        use ssgi_gpu::timing::TimingMethod::{GpuTimestamps, WallClock};
+        let scene = crate::scenes::load(&crate::cli::SceneArgs {
+            scene: "cornell-box".into(),
+            width: Some(8),
+            height: Some(8),
+        })
+        .unwrap();
+        for t in REGISTRY {
+            let c = t.configure(&scene, &[]).unwrap();
+            assert_eq!(c.gpu_timing(false), WallClock, "{}", t.name());
+            let with_timer = c.gpu_timing(true);
+            if t.name().starts_with("rsm") {
+                assert_eq!(with_timer, WallClock, "{}", t.name());
+            } else {
+                assert_eq!(with_timer, GpuTimestamps, "{}", t.name());
+            }
+        }
+    }
 }

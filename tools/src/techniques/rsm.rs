@@ -82,6 +82,7 @@ pub const RSM_GATHER: Technique<RsmSettings> = Technique {
     vpls: None,
     cpu: |s, f| Ok(Output::Color(gather(f.g, f.cam, &maps(f.scene, s), s))),
     gpu: |s, f| indirect_on_gpu(f, s, RsmIndirect::Gather),
+    gpu_timestamps: false,
     shader: Some(Shader {
         path: "gpu/shaders/rsm/gather.wgsl",
         source: shaders::RSM_GATHER_SOURCE,
@@ -102,6 +103,7 @@ pub const RSM_EXHAUSTIVE: Technique<RsmSettings> = Technique {
     gpu: |s, f| indirect_on_gpu(f, s, RsmIndirect::Exhaustive),
     // Its pass is an entry point composed after the gather (rsm/gather_passes.wgsl), not an
     // interface `main`.
+    gpu_timestamps: false,
     shader: None,
     ..RSM_GATHER
 };
@@ -124,6 +126,7 @@ pub const RSM_INTERPOLATED: Technique<(RsmSettings, LowResSettings)> = Technique
         ))
     },
     gpu: |(s, l), f| indirect_on_gpu(f, s, RsmIndirect::Interpolated(*l)),
+    gpu_timestamps: false,
     shader: None,
 };
 
@@ -140,6 +143,7 @@ pub const RSM_SHOOT: Technique<(RsmSettings, ShootSettings)> = Technique {
     vpls: Some(|(s, sh), scene| vpl_count(scene, s, sh)),
     cpu: |(s, sh), f| Ok(Output::Color(shoot(f.g, f.cam, &maps(f.scene, s), sh))),
     gpu: |(s, sh), f| indirect_on_gpu(f, s, RsmIndirect::Shoot(*sh)),
+    gpu_timestamps: false,
     shader: None,
 };
 
@@ -177,5 +181,6 @@ pub const RSM_MULTIRES: Technique<(RsmSettings, ShootSettings, MultiresSettings)
         let run = f.passes.multires.run_vpls(f.ctx, f.gb, f.cam, &vpls, m)?;
         Ok((Output::Color(run.image), generate_ms + run.ms))
     },
+    gpu_timestamps: false,
     shader: None,
 };
