@@ -594,7 +594,7 @@ fn rsm_pipeline_parity() {
             [
                 gathered(RsmIndirect::Gather).to_image(),
                 gathered(RsmIndirect::Interpolated(l)).to_image(),
-                pass.shoot(&ctx, &gb, &cam, &vpls, &s, &sh)
+                pass.shoot(&ctx, &gb, &cam, &vpls, &sh)
                     .unwrap()
                     .0
                     .to_image(),

@@ -12,7 +12,7 @@
 use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::gbuffer::GBuffer;
 use ssgi_reference::params::InterfaceCamera;
-use ssgi_reference::rsm::{RsmSettings, RsmView};
+use ssgi_reference::rsm::{RsmSettings, RsmTexel, RsmView};
 use ssgi_reference::scene::Environment;
 
 use crate::compute::ComputePass;
@@ -20,6 +20,7 @@ use crate::context::GpuContext;
 use crate::error::{GpuError, Result};
 use crate::gpu_gbuffer::{GpuGBuffer, texture_with};
 use crate::readback::read_buffer;
+use crate::rsm::GpuTexels;
 use crate::{shaders, upload};
 
 /// The interface's version, stated in its docs and in every check's output.
@@ -45,6 +46,9 @@ pub const BINDINGS: [&str; 14] = [
     "rsm_normal",
     "rsm_flux",
 ];
+
+/// The reflective shadow maps' inputs (v1.wgsl's `rsm` … bindings).
+pub const RSM_INPUTS: [&str; 4] = ["rsm", "rsm_position", "rsm_normal", "rsm_flux"];
 
 /// The optional inputs: the scene's environment map, the depth-peeled back layer and the
 /// reflective shadow maps.
@@ -246,24 +250,16 @@ impl ParamBlock {
         block
     }
 
-    /// RSM settings from a block's members (where it has them, as a gathering shader does).
-    fn rsm_settings(&self, samples: f64, radius: f64, resolution: f64) -> RsmSettings {
-        RsmSettings {
-            resolution: resolution as u32,
-            samples: samples as u32,
-            radius: radius as f32,
-        }
-    }
-
-    /// The reflective shadow maps a shader reading the `rsm` inputs is given: those of
-    /// `params.resolution` (and the other RSM settings at the block's values or defaults).
+    /// The RSM settings of this block: its `resolution` (the side of the maps a shader
+    /// reading the `rsm` inputs is given), `samples` and `radius`, `RsmSettings`' defaults
+    /// where it lacks one.
     pub fn rsm(&self) -> RsmSettings {
         let d = RsmSettings::default();
-        self.rsm_settings(
-            self.value("samples").unwrap_or(d.samples as f64),
-            self.value("radius").unwrap_or(d.radius as f64),
-            self.value("resolution").unwrap_or(d.resolution as f64),
-        )
+        RsmSettings {
+            resolution: self.value("resolution").map_or(d.resolution, |v| v as u32),
+            samples: self.value("samples").map_or(d.samples, |v| v as u32),
+            radius: self.value("radius").map_or(d.radius, |v| v as f32),
+        }
     }
 
     /// The value of member `name`, if the block has it.
@@ -305,20 +301,17 @@ impl ParamBlock {
                     }
                     "rotation_pattern" => ssgi_reference::ao::rotation_pattern(),
                     "rsm_pattern" => {
-                        let (Some(samples), Some(radius), Some(resolution)) = (
-                            self.value("samples"),
-                            self.value("radius"),
-                            self.value("resolution"),
-                        ) else {
+                        if pattern_reads("rsm_pattern")
+                            .iter()
+                            .any(|m| self.value(m).is_none())
+                        {
                             return Err(format!(
                                 "patterns.{name}: rsm_pattern reads params.samples (u32), \
                                  params.radius (f32) and params.resolution (u32), which the \
                                  block lacks"
                             ));
                         };
-                        ssgi_reference::rsm::gather_pattern(
-                            &self.rsm_settings(samples, radius, resolution),
-                        )
+                        ssgi_reference::rsm::gather_pattern(&self.rsm())
                     }
                     other => return Err(format!("patterns.{name}: unknown pattern `{other}`")),
                 };
@@ -491,14 +484,11 @@ pub fn rsm_header_words(side: u32, views: &[CameraMatrices]) -> Vec<[u32; 4]> {
     words
 }
 
-/// The `rsm_position`, `rsm_normal` and `rsm_flux` inputs' texels, the views one after
-/// another: xyz of each, w = 0.
-pub fn rsm_texel_words(views: &[RsmView]) -> [Vec<[f32; 4]>; 3] {
-    let each = |f: &dyn Fn(&ssgi_reference::rsm::RsmTexel) -> glam::Vec3| -> Vec<[f32; 4]> {
-        views
-            .iter()
-            .flat_map(|v| v.texels.iter().map(|t| f(t).extend(0.0).to_array()))
-            .collect()
+/// The `rsm_position`, `rsm_normal` and `rsm_flux` inputs' words for `texels` (a map's views
+/// one after another, or VPLs): xyz of each, w = 0.
+pub fn rsm_texel_words(texels: &[RsmTexel]) -> [Vec<[f32; 4]>; 3] {
+    let each = |f: &dyn Fn(&RsmTexel) -> glam::Vec3| -> Vec<[f32; 4]> {
+        texels.iter().map(|t| f(t).extend(0.0).to_array()).collect()
     };
     [
         each(&|t| t.position),
@@ -552,8 +542,8 @@ pub struct Probe {
     pub made: u32,
 }
 
-/// One `probe(pixel, tag, a, b)` call (v1.wgsl names the tags `PROBE_SAMPLE`, `PROBE_HORIZON`
-/// and `PROBE_LIGHT`).
+/// One `probe(pixel, tag, a, b)` call (v1.wgsl names the tags `PROBE_SAMPLE`,
+/// `PROBE_HORIZON`, `PROBE_LIGHT` and `PROBE_VPL`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ProbeRecord {
     pub tag: u32,
@@ -566,6 +556,19 @@ pub const PROBE_SAMPLE: u32 = 1;
 pub const PROBE_HORIZON: u32 = 2;
 pub const PROBE_LIGHT: u32 = 3;
 pub const PROBE_VPL: u32 = 4;
+
+/// The tags by the names the lab and `ssgi check --probe` show them under.
+pub const PROBE_TAGS: [(&str, u32); 4] = [
+    ("sample", PROBE_SAMPLE),
+    ("horizon", PROBE_HORIZON),
+    ("light", PROBE_LIGHT),
+    ("vpl", PROBE_VPL),
+];
+
+/// The name of `tag`, or `None` for a shader's own number.
+pub fn probe_tag_name(tag: u32) -> Option<&'static str> {
+    PROBE_TAGS.iter().find(|(_, t)| *t == tag).map(|(n, _)| *n)
+}
 
 /// The records a probe run keeps.
 pub const PROBE_CAPACITY: usize = 1024;
@@ -754,6 +757,11 @@ impl InterfacePass {
         &self.shader
     }
 
+    /// Whether `main` reads any of the reflective shadow maps' inputs ([`RSM_INPUTS`]).
+    pub fn reads_rsm(&self) -> bool {
+        RSM_INPUTS.iter().any(|n| self.reads(n))
+    }
+
     /// Whether `main` reads the interface input `name` (an optional one is bound only then).
     pub fn reads(&self, name: &str) -> bool {
         self.pass.binding_names().any(|n| n == name)
@@ -820,22 +828,9 @@ impl InterfacePass {
             (true, Some(back)) => Some(GpuGBuffer::upload(ctx, back)),
             (true, None) => return Err(lacks("gbuffer_back_position", "back layer")),
         };
-        let reads_rsm = ["rsm", "rsm_position", "rsm_normal", "rsm_flux"]
-            .iter()
-            .any(|n| self.reads(n));
-        let rsm = match (reads_rsm, inputs.rsm) {
+        let rsm = match (self.reads_rsm(), inputs.rsm) {
             (false, _) => None,
-            (true, Some(views)) => {
-                let side = views.first().map_or(0, |v| v.view.width);
-                let [p, n, f] = rsm_texel_words(views);
-                let cams: Vec<CameraMatrices> = views.iter().map(|v| v.view).collect();
-                Some([
-                    upload::storage(ctx, "interface_rsm", &rsm_header_words(side, &cams)),
-                    upload::storage(ctx, "interface_rsm_position", &p),
-                    upload::storage(ctx, "interface_rsm_normal", &n),
-                    upload::storage(ctx, "interface_rsm_flux", &f),
-                ])
-            }
+            (true, Some(views)) => Some(GpuTexels::from_views(ctx, views)),
             (true, None) => return Err(lacks("rsm", "reflective shadow maps")),
         };
         let gb = GpuGBuffer::upload(ctx, g);
@@ -880,11 +875,9 @@ impl InterfacePass {
         if let Some(back) = &back {
             bindings = bindings.texture("gbuffer_back_position", &back.position);
         }
-        if let Some(buffers) = &rsm {
-            for (name, buffer) in ["rsm", "rsm_position", "rsm_normal", "rsm_flux"]
-                .iter()
-                .zip(buffers)
-            {
+        if let Some(maps) = &rsm {
+            let buffers = [&maps.header, &maps.position, &maps.normal, &maps.flux];
+            for (name, buffer) in RSM_INPUTS.iter().zip(buffers) {
                 if self.reads(name) {
                     bindings = bindings.buffer(name, buffer);
                 }

@@ -177,7 +177,7 @@ pub fn rsm_vpls() -> String {
 pub fn rsm_shoot() -> String {
     [
         SCREEN,
-        RSM_GATHER_PARAMS,
+        RSM_SHOOT_PARAMS,
         PIXEL_LIGHT,
         RSM_LIGHT,
         include_str!("../shaders/rsm/shoot.wgsl"),
@@ -185,8 +185,8 @@ pub fn rsm_shoot() -> String {
     .concat()
 }
 
-/// Twin of `ssgi_reference::params::RsmGatherParams`.
-pub const RSM_GATHER_PARAMS: &str = include_str!("../shaders/common/rsm_gather_params.wgsl");
+/// Twin of `ssgi_reference::params::RsmShootParams`.
+pub const RSM_SHOOT_PARAMS: &str = include_str!("../shaders/common/rsm_shoot_params.wgsl");
 
 /// The hash-evaluation compute pass (`shaders/hash_check.wgsl`).
 pub fn hash() -> String {

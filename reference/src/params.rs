@@ -197,8 +197,8 @@ gpu_params! {
 }
 
 gpu_params! {
-    /// VPL shooting (`rsm/shoot.wgsl`).
-    pub struct RsmGatherParams {
+    /// VPL shooting (`rsm/shoot.wgsl`): the camera's view → world transform and the image.
+    pub struct RsmShootParams {
         /// Columns of the camera's view → world matrix.
         pub inv_view_x: [f32; 4],
         pub inv_view_y: [f32; 4],
@@ -206,19 +206,6 @@ gpu_params! {
         pub inv_view_w: [f32; 4],
         /// (width, height) of the image in zw.
         pub image: [f32; 4],
-        pub view_count: u32,
-        /// Side of every map, texels.
-        pub size: u32,
-        /// Gather samples per view; in the shooting mode, the VPL count.
-        pub samples: u32,
-        /// Low-resolution block side and grid size (`grid_samples` and `interpolate`).
-        pub factor: u32,
-        pub grid_width: u32,
-        pub grid_height: u32,
-        pub pad0: u32,
-        pub pad1: u32,
-        /// (τ_p, τ_n, 0, 0).
-        pub thresholds: [f32; 4],
     }
 }
 

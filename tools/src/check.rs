@@ -202,13 +202,7 @@ impl ProbeRow {
     fn of(r: &interface::ProbeRecord) -> ProbeRow {
         ProbeRow {
             tag: r.tag,
-            kind: match r.tag {
-                interface::PROBE_SAMPLE => "sample",
-                interface::PROBE_HORIZON => "horizon",
-                interface::PROBE_LIGHT => "light",
-                interface::PROBE_VPL => "vpl",
-                _ => "own",
-            },
+            kind: interface::probe_tag_name(r.tag).unwrap_or("own"),
             a: r.a,
             b: r.b,
         }
@@ -390,10 +384,7 @@ impl Checker {
         } else {
             (GBuffer::rasterize(&scene.mesh, &cam), None)
         };
-        let reads_rsm = ["rsm", "rsm_position", "rsm_normal", "rsm_flux"]
-            .iter()
-            .any(|n| self.pass.reads(n));
-        let rsm = if reads_rsm {
+        let rsm = if self.pass.reads_rsm() {
             let s = self.pass.shader().params.rsm();
             ssgi_reference::settings::Settings::validate(&s)
                 .context("the shader's RSM settings (resolution, samples, radius)")?;

@@ -230,6 +230,21 @@ pub struct AoArgs {
     pub lights_only: bool,
 }
 
+impl AoArgs {
+    /// The light the light quantities include, from `--environment-only` / `--lights-only`
+    /// (clap keeps the two exclusive).
+    pub fn sources(&self) -> ssgi_reference::truth::direct::DirectSources {
+        use ssgi_reference::truth::direct::DirectSources;
+        if self.environment_only {
+            DirectSources::EnvironmentOnly
+        } else if self.lights_only {
+            DirectSources::LightsOnly
+        } else {
+            DirectSources::All
+        }
+    }
+}
+
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Weight {
     Cosine,

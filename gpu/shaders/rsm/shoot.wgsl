@@ -8,7 +8,7 @@
 // Same as ssgi_reference::rsm::shoot::TILE.
 const TILE: u32 = 16u;
 
-@group(0) @binding(0) var<uniform> params: RsmGatherParams;
+@group(0) @binding(0) var<uniform> params: RsmShootParams;
 @group(0) @binding(1) var gbuffer_position: texture_2d<u32>;
 @group(0) @binding(2) var gbuffer_normal: texture_2d<u32>;
 @group(0) @binding(3) var gbuffer_albedo: texture_2d<u32>;

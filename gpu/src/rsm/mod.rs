@@ -8,7 +8,7 @@ pub mod multires;
 use glam::Vec3;
 use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::image::ColorImage;
-use ssgi_reference::params::{InterfaceCamera, RsmGatherParams, RsmLowresParams, RsmVplParams};
+use ssgi_reference::params::{InterfaceCamera, RsmLowresParams, RsmShootParams, RsmVplParams};
 use ssgi_reference::rsm::lowres::LowResSettings;
 use ssgi_reference::rsm::shoot::{ShootSettings, splat_rects, tile_lists};
 use ssgi_reference::rsm::{RsmSettings, RsmTexel, RsmView, view_params};
@@ -47,22 +47,20 @@ pub struct GpuTexels {
     pub position: wgpu::Buffer,
     pub normal: wgpu::Buffer,
     pub flux: wgpu::Buffer,
-    header: wgpu::Buffer,
+    /// The interface's `rsm` input: (side, views), then the views' light matrices.
+    pub header: wgpu::Buffer,
     pub view_count: u32,
 }
 
 impl GpuTexels {
     /// Upload texels computed elsewhere (the CPU's maps, or selected VPLs).
     pub fn upload(ctx: &GpuContext, texels: &[RsmTexel], views: &[CameraMatrices]) -> GpuTexels {
-        let vec4 = |v: Vec3| v.extend(0.0).to_array();
         // (upload::storage pads empty slices: a scene without lights has no views.)
-        let each = |f: &dyn Fn(&RsmTexel) -> Vec3| -> Vec<[f32; 4]> {
-            texels.iter().map(|t| vec4(f(t))).collect()
-        };
+        let [position, normal, flux] = interface::rsm_texel_words(texels);
         GpuTexels {
-            position: upload::storage(ctx, "rsm_texel_position", &each(&|t| t.position)),
-            normal: upload::storage(ctx, "rsm_texel_normal", &each(&|t| t.normal)),
-            flux: upload::storage(ctx, "rsm_texel_flux", &each(&|t| t.flux)),
+            position: upload::storage(ctx, "rsm_texel_position", &position),
+            normal: upload::storage(ctx, "rsm_texel_normal", &normal),
+            flux: upload::storage(ctx, "rsm_texel_flux", &flux),
             header: header(ctx, views),
             view_count: views.len() as u32,
         }
@@ -364,7 +362,7 @@ impl RsmPass {
                 let start = std::time::Instant::now();
                 let vpls = self.select_vpls(ctx, maps, s, sh)?;
                 let select_ms = start.elapsed().as_secs_f64() * 1e3;
-                let (image, ms) = self.shoot(ctx, gb, cam, &vpls, s, sh)?;
+                let (image, ms) = self.shoot(ctx, gb, cam, &vpls, sh)?;
                 return Ok((image, select_ms + ms));
             }
         };
@@ -431,7 +429,6 @@ impl RsmPass {
         gb: &GpuGBuffer,
         cam: &CameraMatrices,
         vpls: &[RsmTexel],
-        s: &RsmSettings,
         sh: &ShootSettings,
     ) -> Result<(ColorImage, f64)> {
         let rects = splat_rects(vpls, cam, sh);
@@ -439,21 +436,12 @@ impl RsmPass {
         let rects: Vec<[f32; 4]> = rects.iter().map(|r| r.map(|v| v as f32)).collect();
         let texels = GpuTexels::upload(ctx, vpls, &[]);
         let inv = cam.inv_view.to_cols_array_2d();
-        let block = RsmGatherParams {
+        let block = RsmShootParams {
             inv_view_x: inv[0],
             inv_view_y: inv[1],
             inv_view_z: inv[2],
             inv_view_w: inv[3],
             image: [0.0, 0.0, gb.width as f32, gb.height as f32],
-            view_count: 0,
-            size: s.resolution,
-            samples: s.samples,
-            factor: 1,
-            grid_width: 1,
-            grid_height: 1,
-            pad0: 0,
-            pad1: 0,
-            thresholds: [0.0; 4],
         };
         let params = upload::uniform(ctx, "rsm_shoot_params", &block);
         let rects = upload::storage(ctx, "rsm_splat_rects", &rects);

@@ -10,7 +10,6 @@ use anyhow::{Context, Result, bail};
 use serde::Serialize;
 use ssgi_reference::image::exr::read_exr;
 use ssgi_reference::truth::ao::AoTruthSettings;
-use ssgi_reference::truth::direct::DirectSources;
 
 use crate::check::{Checker, Definition, Figures, SceneResult, VERSION, check_image, load_shader};
 use crate::cli::{AoArgs, Quantity, SceneArgs};
@@ -82,13 +81,7 @@ pub fn run(a: &CheckArgs) -> Result<()> {
             weight: a.truth.weight.into(),
             falloff: a.truth.falloff.into(),
         },
-        sources: if a.truth.environment_only {
-            DirectSources::EnvironmentOnly
-        } else if a.truth.lights_only {
-            DirectSources::LightsOnly
-        } else {
-            DirectSources::All
-        },
+        sources: a.truth.sources(),
     };
     definition
         .truth

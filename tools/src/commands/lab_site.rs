@@ -332,7 +332,11 @@ fn rsm_files(scene: &Scene, dir: &Path, o: &LabOptions) -> Result<LabRsm> {
     let views = ssgi_reference::rsm::generate(&scene.mesh, &scene.lights, &s);
     let cams: Vec<_> = views.iter().map(|v| v.view).collect();
     let header = interface::rsm_header_words(o.rsm_resolution, &cams);
-    let [p, n, f] = interface::rsm_texel_words(&views);
+    let texels: Vec<_> = views
+        .iter()
+        .flat_map(|v| v.texels.iter().copied())
+        .collect();
+    let [p, n, f] = interface::rsm_texel_words(&texels);
     let mut files = BTreeMap::new();
     fs::write(dir.join("rsm.bin"), bytemuck::cast_slice(&header))?;
     files.insert("rsm", "rsm.bin".to_string());
@@ -432,7 +436,9 @@ fn technique(
     let bindings = shaders::bindings(&composed, "main").map_err(anyhow::Error::msg)?;
     // A shader given the maps is given them at the lab's resolution: its `resolution` is
     // fixed there (the site holds one set of maps).
-    let reads_rsm = bindings.iter().any(|b| b.used && b.name.starts_with("rsm"));
+    let reads_rsm = bindings
+        .iter()
+        .any(|b| b.used && interface::RSM_INPUTS.contains(&b.name.as_str()));
     if reads_rsm && block.value("resolution").is_some() {
         block
             .set("resolution", &o.rsm_resolution.to_string())
@@ -562,14 +568,7 @@ fn probe_mode(
         record_size,
         record: record.into_iter().collect(),
         capacity: interface::PROBE_CAPACITY,
-        tags: [
-            ("sample", interface::PROBE_SAMPLE),
-            ("horizon", interface::PROBE_HORIZON),
-            ("light", interface::PROBE_LIGHT),
-            ("vpl", interface::PROBE_VPL),
-        ]
-        .into_iter()
-        .collect(),
+        tags: interface::PROBE_TAGS.into_iter().collect(),
     })
 }
 

@@ -40,13 +40,7 @@ pub fn run(args: &SceneArgs, quantity: Quantity, ao: &AoArgs, out: &Path) -> Res
     let result = match quantity {
         Quantity::Ao => truth_ao(&scene, &settings)?,
         Quantity::Direct | Quantity::Onebounce | Quantity::OnebounceNovis => {
-            let sources = if ao.environment_only {
-                DirectSources::EnvironmentOnly
-            } else if ao.lights_only {
-                DirectSources::LightsOnly
-            } else {
-                DirectSources::All
-            };
+            let sources = ao.sources();
             if ao.environment_only && quantity != Quantity::Direct {
                 anyhow::bail!("--environment-only applies to --quantity direct only");
             }
