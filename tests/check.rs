@@ -853,35 +853,11 @@ fn check_probes_a_pixel_with_the_shaders_own_records() {
     // The truth beside it, with a confidence interval from its variance.
     assert!(p["truth"][0].as_f64().unwrap() > 0.0 && p["ci95"][0].as_f64().unwrap() > 0.0);
     // The table names the records too.
-    let o = ssgi(&[
-        "check",
-        "--shader",
-        ssao.to_str().unwrap(),
-        "--scene",
-        "cornell-box",
-        "--width",
-        "64",
-        "--height",
-        "64",
-        "--quantity",
-        "ao",
-        "--spp",
-        "4",
-        "--probe",
-        "40,50",
-    ]);
-    assert!(o.status.success());
-    let table = String::from_utf8_lossy(&o.stdout);
-    assert!(
-        table.contains("probe (40, 50): shader") && table.contains(" sample "),
-        "{table}"
-    );
-    // Bad pixels: malformed, outside the image; and an image has no probe.
-    for (arg, says) in [("40", "expected X,Y"), ("64,3", "outside the 64×64 image")] {
-        let o = ssgi(&[
+    let at = |tested: &str, path: &Path, pixel: &str| {
+        ssgi(&[
             "check",
-            "--shader",
-            ssao.to_str().unwrap(),
+            tested,
+            path.to_str().unwrap(),
             "--scene",
             "cornell-box",
             "--width",
@@ -893,8 +869,32 @@ fn check_probes_a_pixel_with_the_shaders_own_records() {
             "--spp",
             "4",
             "--probe",
-            arg,
-        ]);
+            pixel,
+        ])
+    };
+    let o = at("--shader", &ssao, "40,50");
+    assert!(o.status.success());
+    let table = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        table.contains("probe (40, 50): shader") && table.contains(" sample "),
+        "{table}"
+    );
+    // Bad pixels: malformed, outside the image; and an image has no probe.
+    for (tested, arg, says) in [
+        ("--shader", "40", "expected X,Y"),
+        ("--shader", "64,3", "outside the 64×64 image"),
+        (
+            "--image",
+            "40,50",
+            "--probe apply to a shader, not to --image",
+        ),
+    ] {
+        let path = if tested == "--image" {
+            ssao.with_extension("exr")
+        } else {
+            ssao.clone()
+        };
+        let o = at(tested, &path, arg);
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(!o.status.success() && err.contains(says), "{arg}: {err}");
         assert!(!err.contains("panicked"), "{err}");

@@ -111,12 +111,14 @@ const PROBE_Y: u32 = 50;
 /// The page's probe at (PROBE_X, PROBE_Y): the probe-mode run wrote the shown bits there, and
 /// its records are the estimator's (tests/probe.rs proves the same natively): as many as the
 /// technique's settings say, of its kind, and for SSAO and SSDO giving the value back.
-/// Whether the probe's map or polar plot is shown (a state the page publishes).
-fn v_drawn(s: &Value) -> bool {
-    s["probe"]["made"].as_u64().unwrap_or(0) > 0
+/// Replace the editor's text with `source`, typed as a user would (the page recompiles on
+/// the input events).
+fn type_shader(b: &mut Browser, source: &str) {
+    b.eval("(() => { const t = document.getElementById('source'); t.focus(); t.select(); })()");
+    b.type_text(source);
 }
 
-fn check_probe(name: &str, s: &Value, tested: &Image, g: &GBuffer) {
+fn check_probe(b: &mut Browser, name: &str, s: &Value, tested: &Image, g: &GBuffer) {
     let p = &s["probe"];
     assert_eq!(
         p["pixel"],
@@ -169,8 +171,6 @@ fn check_probe(name: &str, s: &Value, tested: &Image, g: &GBuffer) {
                     "{name} {ch}: {again} vs {v}"
                 );
             }
-            // Drawn on the map.
-            assert!(v_drawn(s), "{name}: {p}");
         }
         _ => {
             assert!(name.starts_with("ssdo"), "{name}");
@@ -178,6 +178,11 @@ fn check_probe(name: &str, s: &Value, tested: &Image, g: &GBuffer) {
             assert!(open > 0, "{name}: {p}");
         }
     }
+    // Horizons (a polar plot) and pixel lights (the map) are drawn on the probe's canvas;
+    // samples on the technique's image, with the canvas hidden.
+    let plotted = matches!(name, "hbao" | "gtao" | "rsm-gather");
+    let hidden = b.eval("document.getElementById('probe-plot').hidden");
+    assert_eq!(hidden, Value::Bool(!plotted), "{name}: the probe's canvas");
     assert_eq!(
         p["made"].as_u64().unwrap() as usize,
         records.len(),
@@ -273,7 +278,7 @@ fn the_lab_runs_every_technique_in_a_browser() {
             tolerance,
         );
         if v == 0 {
-            check_probe(name, &s, &tested, &g);
+            check_probe(&mut b, name, &s, &tested, &g);
         }
         // The page's figures are ssgi compare's on the same two images (the site's truth).
         let truth = site_truth(&site, &manifest, &s);
@@ -397,8 +402,10 @@ fn the_lab_runs_every_technique_in_a_browser() {
     // A broken shader typed into the editor: the message names its line (3 of the user's
     // file, not the prelude's).
     let runs = state(&mut b)["runs"].as_u64().unwrap();
-    b.eval("(() => { const t = document.getElementById('source'); t.focus(); t.select(); })()");
-    b.type_text("@compute @workgroup_size(8, 8)\nfn main(@builtin(global_invocation_id) id: vec3<u32>) {\n    let x: u32 = 1.5;\n    output[output_index(id.xy)] = 1.0;\n}\n");
+    type_shader(
+        &mut b,
+        "@compute @workgroup_size(8, 8)\nfn main(@builtin(global_invocation_id) id: vec3<u32>) {\n    let x: u32 = 1.5;\n    output[output_index(id.xy)] = 1.0;\n}\n",
+    );
     b.wait_for(
         "JSON.parse(document.getElementById('lab-state').textContent).errors.length > 0",
         Duration::from_secs(30),
@@ -423,8 +430,10 @@ fn the_lab_runs_every_technique_in_a_browser() {
     // A shader of the user's own with a probe call of its own: run, and its record listed at
     // the probed pixel (still (6, 60)) under its own tag.
     let runs = state(&mut b)["runs"].as_u64().unwrap();
-    b.eval("(() => { const t = document.getElementById('source'); t.focus(); t.select(); })()");
-    b.type_text("@compute @workgroup_size(8, 8)\nfn main(@builtin(global_invocation_id) id: vec3<u32>) {\n    if !covered(vec2<i32>(id.xy)) {\n        return;\n    }\n    probe(id.xy, 7u, vec4<f32>(f32(id.x), f32(id.y), 0.25, 1.0), vec4<f32>(0.0));\n    output[output_index(id.xy)] = 0.25;\n}\n");
+    type_shader(
+        &mut b,
+        "@compute @workgroup_size(8, 8)\nfn main(@builtin(global_invocation_id) id: vec3<u32>) {\n    if !covered(vec2<i32>(id.xy)) {\n        return;\n    }\n    probe(id.xy, 7u, vec4<f32>(f32(id.x), f32(id.y), 0.25, 1.0), vec4<f32>(0.0));\n    output[output_index(id.xy)] = 0.25;\n}\n",
+    );
     b.wait_for(
         &format!("(s => s.runs > {runs} && s.probe && s.probe.agrees)(JSON.parse(document.getElementById('lab-state').textContent))"),
         Duration::from_secs(30),
@@ -474,8 +483,10 @@ fn the_lab_runs_every_technique_in_a_browser() {
     // Last (it leaves the browser's GPU thread spinning): a shader whose loop never ends is
     // reported as hung after the timeout, here 3 s, instead of freezing the page silently.
     open(&mut b, &url, "?technique=gtao&timeout=3");
-    b.eval("(() => { const t = document.getElementById('source'); t.focus(); t.select(); })()");
-    b.type_text("@compute @workgroup_size(8, 8)\nfn main(@builtin(global_invocation_id) id: vec3<u32>) {\n    var i = 0u;\n    loop {\n        if camera.resolution.x < 0.0 {\n            break;\n        }\n        i += 1u;\n    }\n    output[output_index(id.xy)] = f32(i);\n}\n");
+    type_shader(
+        &mut b,
+        "@compute @workgroup_size(8, 8)\nfn main(@builtin(global_invocation_id) id: vec3<u32>) {\n    var i = 0u;\n    loop {\n        if camera.resolution.x < 0.0 {\n            break;\n        }\n        i += 1u;\n    }\n    output[output_index(id.xy)] = f32(i);\n}\n",
+    );
     b.wait_for(
         "JSON.parse(document.getElementById('lab-state').textContent).message !== null",
         Duration::from_secs(60),
