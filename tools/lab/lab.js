@@ -26,7 +26,7 @@ const cache = new Map();
 let current = null; // { technique, source }
 let lastRun = null;  // { tested: Float32Array (RGB per pixel), truth, view }
 let running = false, again = false, runId = 0;
-let lastRsmFlux = null; // the maps' flux, for the probe's map
+let rsmFlux = null; // the maps' flux (the same for every view), for the probe's map
 
 function publish() { $('lab-state').textContent = JSON.stringify(state); }
 
@@ -245,7 +245,6 @@ async function runOnce() {
   const plainBits = bits.slice(0);
   const result = await measure({ id, bits, comps, truthMean, truthVar, channels: truth.files.channels, covered, width: lab.width, height: lab.height });
   if (id !== runId) return;
-  lastRsmFlux = new Float32Array(await bytes(lab.rsm.files.rsm_flux));
   lastRun = { tested: result.tested, bits: plainBits, comps, truthMean, truthVar, channels: truth.files.channels, covered, position, source };
   draw('tested', result.testedPx);
   draw('truth', result.truthPx);
@@ -427,7 +426,7 @@ function polar(c, size, horizons) {
 // largest ringed.
 function rsmMap(c, size, vpls) {
   const side = lab.rsm.resolution;
-  const flux = lastRsmFlux;
+  const flux = rsmFlux;
   const view = vpls[0].a[2];
   const img = c.createImageData(side, side);
   let peak = 0;
@@ -603,6 +602,7 @@ async function main() {
   device.lost.then((l) => { if (l.reason !== 'destroyed') fail(`The GPU device was lost: ${l.message}`); });
   try {
     lab = await (await fetchOk('lab.json')).json();
+    rsmFlux = new Float32Array(await bytes(lab.rsm.files.rsm_flux));
   } catch (e) {
     fail(e.message);
     return;

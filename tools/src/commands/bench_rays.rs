@@ -1,7 +1,7 @@
-//! Ray throughput of the truth's BVH traversal, for `ssgi bench`: the AO truth's rays — from
-//! every covered pixel's surface point, `spp` cosine-distributed directions about its
-//! geometric normal (the truth's pcg4d samples), unbounded — traced any-hit
-//! (`Tracer::occluded`, what AO and shadow rays ask) and closest-hit
+//! Ray throughput of the truth's BVH traversal, for `ssgi bench`: rays like the AO truth's —
+//! from every covered pixel's surface point, `spp` cosine-distributed directions about its
+//! geometric normal (drawn with the project's pcg4d, as the truth draws its own), unbounded —
+//! traced any-hit (`Tracer::occluded`, what AO and shadow rays ask) and closest-hit
 //! (`Tracer::closest_skipping`, what the bounce asks), in parallel over the rays. The rays are
 //! made before the clock starts, so the rates are the traversal's alone.
 
