@@ -101,7 +101,7 @@ pub enum Command {
         #[arg(long, default_value_t = 256)]
         spp: u32,
         /// The radii (m) the truths are traced at, the radius control's choices; repeatable.
-        #[arg(long = "radius", default_values_t = [0.25, 0.5, 1.0])]
+        #[arg(long = "radius", default_values_t = [0.25, 0.5, 1.0], allow_negative_numbers = true)]
         radii: Vec<f32>,
         /// The side of the reflective shadow maps the RSM gather is given (fixed in the lab).
         #[arg(long, default_value_t = 128)]
@@ -158,7 +158,7 @@ pub enum Command {
         /// Also show what the shader did at pixel X,Y of each scene: its probe() records
         /// (samples, horizons, light samples; docs/pass-interface-v1.md "Probes") beside its
         /// value and the truth's there.
-        #[arg(long, value_name = "X,Y", value_parser = parse_pixel)]
+        #[arg(long, value_name = "X,Y", value_parser = parse_pixel, allow_hyphen_values = true)]
         probe: Option<[u32; 2]>,
         /// Print the figures as JSON.
         #[arg(long)]
