@@ -1239,7 +1239,7 @@ fn rsm_settings_are_shared_by_the_rsm_techniques() {
 fn report_rsm_study() {
     let dir = tmp_dir("cli_report_rsm");
     let out = dir.join("r");
-    ok(&[
+    let args = [
         "report",
         "--scene",
         "cornell-box-dark",
@@ -1251,9 +1251,44 @@ fn report_rsm_study() {
         out.to_str().unwrap(),
         "--spp",
         "8",
-    ]);
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    ];
+    let read = || -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap()
+    };
+    // By default a software adapter's study is not timed on the GPU, and the page says why.
+    ok(&args);
+    let v = read();
+    if v["gpu_timing"]["software"] == true {
+        let rsm = &v["rsm"];
+        assert!(
+            rsm["gpu_not_timed"]
+                .as_str()
+                .unwrap()
+                .contains("software adapter"),
+            "{}",
+            rsm["gpu_not_timed"]
+        );
+        assert!(rsm["cutoff_sweep"][0]["gpu_ms"].is_null());
+        assert!(rsm["splatting"][0]["multires_gpu_ms"].is_null());
+        assert_eq!(v["gpu_timing"]["row_runs"], 1);
+        let html = std::fs::read_to_string(out.join("index.html")).unwrap();
+        assert!(html.contains("The GPU columns below are empty"));
+    }
+    // The report's own time, split into phases that sum to less than the whole.
+    let phases = v["phases"].as_array().unwrap();
+    assert!(
+        phases
+            .iter()
+            .any(|p| p["name"] == "RSM study (its truths apart)")
+    );
+    assert!(phases.iter().all(|p| p["seconds"].as_f64().unwrap() >= 0.0));
+    // --full-gpu-timing times it anyway (what the rest of this test reads).
+    let mut full = args.to_vec();
+    full.push("--full-gpu-timing");
+    ok(&full);
+    let v = read();
+    assert!(v["rsm"]["gpu_not_timed"].is_null());
+    assert_eq!(v["gpu_timing"]["row_runs"], 3);
     let rsm = &v["rsm"];
     let split = rsm["split"].as_array().unwrap();
     let names: Vec<&str> = split

@@ -117,8 +117,32 @@ fn both_covered(reference: &Image, test: &Image) -> Result<Vec<bool>> {
     Ok((0..n).map(|i| a[i] && b[i]).collect())
 }
 
-/// Compare `test` against `reference`.
-pub fn compare(reference: &Image, test: &Image) -> Result<Comparison> {
+/// The pointwise figures of a comparison (no SSIM, no FLIP): what a sweep of many comparisons
+/// needs, at a fraction of [`compare`]'s cost. Its figures equal [`compare`]'s bit for bit.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Errors {
+    pub pixels: usize,
+    pub coverage_mismatch: usize,
+    pub rmse: f64,
+    pub bias: f64,
+    pub max_abs: f64,
+    pub psnr: f64,
+    pub reference_variance: Option<f64>,
+    pub rmse_noise_corrected: Option<f64>,
+}
+
+/// The pointwise figures of `test` against `reference`.
+pub fn errors(reference: &Image, test: &Image) -> Result<Errors> {
+    Ok(pointwise(reference, test)?.0)
+}
+
+/// The pointwise figures, with the channel, the quantities, the mask they were computed from
+/// and SSIM's dynamic range.
+#[allow(clippy::type_complexity)]
+fn pointwise(
+    reference: &Image,
+    test: &Image,
+) -> Result<(Errors, &'static str, Vec<f32>, Vec<f32>, Vec<bool>, f64)> {
     let mask = both_covered(reference, test)?;
     let (cr, r, rvar) = quantity(reference).ok_or_else(|| no_quantity("reference"))?;
     let (ct, t, _) = quantity(test).ok_or_else(|| no_quantity("test"))?;
@@ -155,14 +179,7 @@ pub fn compare(reference: &Image, test: &Image) -> Result<Comparison> {
     let mse = sum_sq / pixels as f64;
     let peak = if peak > 0.0 { peak } else { 1.0 };
     let reference_variance = rvar.as_ref().map(|_| var_sum / pixels as f64);
-    let (w, h) = (reference.width as usize, reference.height as usize);
-    let range = if cr == "Y" { 1.0 } else { peak };
-    let ssim = ssim(&r, &t, &mask, w, h, range);
-    let flip = flip_mean(reference, test, &mask)?;
-    Ok(Comparison {
-        channel: cr.to_string(),
-        width: reference.width,
-        height: reference.height,
+    let errors = Errors {
         pixels,
         coverage_mismatch,
         rmse: mse.sqrt(),
@@ -175,6 +192,30 @@ pub fn compare(reference: &Image, test: &Image) -> Result<Comparison> {
         },
         reference_variance,
         rmse_noise_corrected: reference_variance.map(|v| (mse - v).max(0.0).sqrt()),
+    };
+    // SSIM's dynamic range: 1 for accessibility, the reference's peak for radiance.
+    let peak = if cr == "Y" { 1.0 } else { peak };
+    Ok((errors, cr, r, t, mask, peak))
+}
+
+/// Compare `test` against `reference`.
+pub fn compare(reference: &Image, test: &Image) -> Result<Comparison> {
+    let (e, channel, r, t, mask, range) = pointwise(reference, test)?;
+    let (w, h) = (reference.width as usize, reference.height as usize);
+    let ssim = ssim(&r, &t, &mask, w, h, range);
+    let flip = flip_mean(reference, test, &mask)?;
+    Ok(Comparison {
+        channel: channel.to_string(),
+        width: reference.width,
+        height: reference.height,
+        pixels: e.pixels,
+        coverage_mismatch: e.coverage_mismatch,
+        rmse: e.rmse,
+        bias: e.bias,
+        max_abs: e.max_abs,
+        psnr: e.psnr,
+        reference_variance: e.reference_variance,
+        rmse_noise_corrected: e.rmse_noise_corrected,
         ssim,
         flip,
     })

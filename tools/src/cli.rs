@@ -87,6 +87,11 @@ pub enum Command {
         /// AO radius R of the ground truth in metres, or `inf`.
         #[arg(long, default_value = "0.5", allow_negative_numbers = true)]
         radius: f32,
+        /// On a software adapter (lavapipe, llvmpipe) too, time every GPU pass as on hardware:
+        /// the rows' median of 3 and the RSM study's GPU columns (minutes longer; by default a
+        /// software adapter's rows are timed by their one run and the study's GPU is not timed).
+        #[arg(long)]
+        full_gpu_timing: bool,
     },
     /// The browser lab: a static site running the techniques' own WGSL in WebGPU beside the
     /// ray-traced truth, with live settings, error figures and a shader editor.

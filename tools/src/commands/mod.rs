@@ -57,7 +57,8 @@ pub fn run(cli: Cli) -> Result<()> {
             out,
             spp,
             radius,
-        } => report::run(&scene, out, spp, radius),
+            full_gpu_timing,
+        } => report::run(&scene, out, spp, radius, full_gpu_timing),
         Command::Techniques { json } => techniques::run(json),
         Command::Lab {
             scene,

@@ -17,7 +17,7 @@ use ssgi_reference::scene::Mesh;
 use ssgi_reference::truth::ao::AoTruthSettings;
 
 use crate::cli::SceneArgs;
-use crate::commands::report_rows::{TechniqueRow, Truths, technique_rows};
+use crate::commands::report_rows::{GpuTimingPolicy, TechniqueRow, Truths, technique_rows};
 use crate::commands::report_rsm::{self, RsmStudy};
 use crate::commands::truth::truth_ao;
 use crate::commands::{report_chart, report_page};
@@ -35,12 +35,53 @@ pub(super) struct Report {
     pub(super) gpu: Option<GpuFacts>,
     /// Why there are no GPU figures, when there are none.
     pub(super) gpu_unavailable: Option<String>,
+    /// How GPU passes were timed.
+    pub(super) gpu_timing: GpuTimingPolicy,
     pub(super) truth: TruthFacts,
     /// One row per screen-space technique.
     pub(super) techniques: Vec<TechniqueRow>,
     /// The reflective-shadow-map study (error split, cut-off sweep, multi-resolution
     /// splatting at equal error); `None` for a scene without lights.
     pub(super) rsm: Option<RsmStudy>,
+    /// Where the report's own time went, in order (the files' writing not included).
+    pub(super) phases: Vec<Phase>,
+}
+
+/// One part of the report's time.
+#[derive(Serialize)]
+pub(super) struct Phase {
+    pub(super) name: String,
+    pub(super) seconds: f64,
+}
+
+/// The report's phases, timed lap by lap.
+struct Phases {
+    done: Vec<Phase>,
+    lap: Instant,
+}
+
+impl Default for Phases {
+    fn default() -> Phases {
+        Phases {
+            done: Vec::new(),
+            lap: Instant::now(),
+        }
+    }
+}
+
+impl Phases {
+    /// The time since the last lap, less `apart` seconds counted elsewhere.
+    fn lap(&mut self, name: &str, apart: f64) {
+        self.add(name, self.lap.elapsed().as_secs_f64() - apart);
+        self.lap = Instant::now();
+    }
+
+    fn add(&mut self, name: &str, seconds: f64) {
+        self.done.push(Phase {
+            name: name.to_string(),
+            seconds,
+        });
+    }
 }
 
 #[derive(Serialize)]
@@ -92,7 +133,13 @@ pub(super) struct AoFacts {
     pub(super) rays_per_second: f64,
 }
 
-pub fn run(args: &SceneArgs, out: Option<PathBuf>, spp: u32, radius: f32) -> Result<()> {
+pub fn run(
+    args: &SceneArgs,
+    out: Option<PathBuf>,
+    spp: u32,
+    radius: f32,
+    full_gpu_timing: bool,
+) -> Result<()> {
     let settings = AoTruthSettings {
         spp,
         seed: 0,
@@ -100,6 +147,7 @@ pub fn run(args: &SceneArgs, out: Option<PathBuf>, spp: u32, radius: f32) -> Res
         ..Default::default()
     };
     settings.validate().context("ground-truth settings")?;
+    let total = Instant::now();
     let scene = scenes::load(args)?;
     let dir = out.unwrap_or_else(|| Path::new("report").join(&scene.name));
     if dir.exists() && !dir.is_dir() {
@@ -108,6 +156,7 @@ pub fn run(args: &SceneArgs, out: Option<PathBuf>, spp: u32, radius: f32) -> Res
 
     // Compute everything before writing anything.
     let cam = scene.matrices()?;
+    let mut phases = Phases::default();
     let start = Instant::now();
     let g = GBuffer::rasterize(&scene.mesh, &cam);
     let gbuffer_ms = start.elapsed().as_secs_f64() * 1e3;
@@ -126,12 +175,23 @@ pub fn run(args: &SceneArgs, out: Option<PathBuf>, spp: u32, radius: f32) -> Res
         ),
         Err(e) => (Err(e), None),
     };
+    phases.lap("G-buffers, CPU and GPU (adapter start included)", 0.0);
     let ao = truth_ao(&scene, &settings)?;
+    phases.lap("AO truth", 0.0);
     let mut truths = Truths::new(&scene, settings, &ao.estimate);
-    let rows = technique_rows(&scene, &g, &cam, &mut truths, ctx.as_ref().ok())?;
-    let rsm = report_rsm::study(&scene, &g, &cam, &mut truths, ctx.as_ref().ok())?;
+    let software = adapter.as_ref().is_some_and(|a| a.is_software());
+    let policy = GpuTimingPolicy::new(software, full_gpu_timing);
+    let rows = technique_rows(&scene, &g, &cam, &mut truths, ctx.as_ref().ok(), policy)?;
+    let row_truths = truths.seconds;
+    phases.lap("technique rows (their truths apart)", row_truths);
+    let rsm = report_rsm::study(&scene, &g, &cam, &mut truths, ctx.as_ref().ok(), policy)?;
+    let study_truths = truths.seconds - row_truths;
+    phases.lap("RSM study (its truths apart)", study_truths);
     let rsm_chart = rsm.as_ref().map(report_chart::error_split).transpose()?;
     let gviews = views::gbuffer_views(&g);
+    for (kind, seconds) in &truths.times {
+        phases.add(&format!("truth {kind}"), *seconds);
+    }
     let e = &ao.estimate;
     let ao_view = Rgb8::scalar(e.width, e.height, &e.coverage, &e.mean);
 
@@ -191,6 +251,7 @@ pub fn run(args: &SceneArgs, out: Option<PathBuf>, spp: u32, radius: f32) -> Res
         .write_png(&dir.join("overview.png"))
         .context("writing overview.png")?;
 
+    phases.lap("images (the SSDO figure's unoccluded light included)", 0.0);
     let report = Report {
         ssgi_version: env!("CARGO_PKG_VERSION"),
         scene: SceneFacts {
@@ -211,6 +272,7 @@ pub fn run(args: &SceneArgs, out: Option<PathBuf>, spp: u32, radius: f32) -> Res
             views: gviews.iter().map(|(n, _)| format!("{n}.png")).collect(),
         },
         gpu_unavailable: gpu.as_ref().err().cloned(),
+        gpu_timing: policy,
         gpu: gpu.ok(),
         truth: TruthFacts {
             ao: AoFacts {
@@ -228,6 +290,7 @@ pub fn run(args: &SceneArgs, out: Option<PathBuf>, spp: u32, radius: f32) -> Res
         },
         techniques: rows.into_iter().map(|(row, _)| row).collect(),
         rsm,
+        phases: phases.done,
     };
     let json = serde_json::to_string_pretty(&report)?;
     std::fs::write(dir.join("report.json"), json).context("writing report.json")?;
@@ -243,6 +306,16 @@ pub fn run(args: &SceneArgs, out: Option<PathBuf>, spp: u32, radius: f32) -> Res
         ao.seconds,
         ao.rays as f64 / ao.seconds / 1e6,
         dir.join("index.html").display()
+    );
+    let split: Vec<String> = report
+        .phases
+        .iter()
+        .map(|p| format!("{} {:.1} s", p.name, p.seconds))
+        .collect();
+    eprintln!(
+        "report: {:.1} s in all: {}",
+        total.elapsed().as_secs_f64(),
+        split.join(", ")
     );
     Ok(())
 }

@@ -31,6 +31,42 @@ use crate::timing::median_of;
 /// its length, and three runs of it would be most of the report's time.
 const ONCE_OVER_MS: f64 = 1000.0;
 
+/// How the report times GPU passes on the adapter it has.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct GpuTimingPolicy {
+    /// Runs per row's GPU time (their median; a first run over 1 s stands alone).
+    pub row_runs: usize,
+    /// Whether the RSM study's GPU columns are timed.
+    pub study: bool,
+    /// The adapter is a software rasterizer.
+    pub software: bool,
+}
+
+impl GpuTimingPolicy {
+    /// A hardware adapter's passes are timed as the CPU's are (median of 3) and the study's
+    /// too. A software adapter's (lavapipe, llvmpipe) times measure the CPU's emulation of a
+    /// GPU — the study's GPU columns would be two thirds of the report's time on 2 cores — so
+    /// unless `full` asks for them, its rows are timed by the one run that makes their image
+    /// and the study's GPU is not timed.
+    pub fn new(software: bool, full: bool) -> GpuTimingPolicy {
+        let reduced = software && !full;
+        GpuTimingPolicy {
+            row_runs: if reduced { 1 } else { 3 },
+            study: !reduced,
+            software,
+        }
+    }
+
+    /// What the rows' GPU column is, in words.
+    pub fn rows_in_words(&self) -> String {
+        if self.row_runs == 1 {
+            "one run (a software adapter; `--full-gpu-timing` times the median of 3)".to_string()
+        } else {
+            format!("median of {}; a run over 1 s is timed once", self.row_runs)
+        }
+    }
+}
+
 /// Error figures against one truth.
 #[derive(Clone, Debug, Serialize)]
 pub struct Figures {
@@ -87,6 +123,10 @@ pub struct Truths<'a> {
     scene: &'a Scene,
     base: AoTruthSettings,
     pub images: BTreeMap<String, Image>,
+    /// Wall time spent computing them (s), for the report's split of its own time.
+    pub seconds: f64,
+    /// The same, truth by truth, in the order computed.
+    pub times: Vec<(String, f64)>,
 }
 
 impl<'a> Truths<'a> {
@@ -100,6 +140,8 @@ impl<'a> Truths<'a> {
             scene,
             base,
             images,
+            seconds: 0.0,
+            times: Vec::new(),
         }
     }
 
@@ -109,12 +151,15 @@ impl<'a> Truths<'a> {
             scene,
             base,
             images: BTreeMap::new(),
+            seconds: 0.0,
+            times: Vec::new(),
         }
     }
 
     pub(crate) fn get(&mut self, kind: TruthKind) -> Result<&Image> {
         let key = kind.name();
         if !self.images.contains_key(&key) {
+            let start = Instant::now();
             let image = match kind {
                 TruthKind::Ao(weight, falloff) => {
                     let s = AoTruthSettings {
@@ -185,6 +230,9 @@ impl<'a> Truths<'a> {
                 }
             };
             self.images.insert(key.clone(), image);
+            let seconds = start.elapsed().as_secs_f64();
+            self.seconds += seconds;
+            self.times.push((key.clone(), seconds));
         }
         Ok(&self.images[&key])
     }
@@ -197,6 +245,7 @@ pub fn technique_rows(
     cam: &CameraMatrices,
     truths: &mut Truths,
     gpu: Option<&GpuContext>,
+    policy: GpuTimingPolicy,
 ) -> Result<Vec<(TechniqueRow, RowImages)>> {
     let gpu = match gpu {
         Some(ctx) => Some((ctx, GpuPasses::new(ctx)?, GpuGBuffer::upload(ctx, g))),
@@ -233,7 +282,7 @@ pub fn technique_rows(
                 timer: timer.as_ref(),
             };
             let mut gpu_image = None;
-            gpu_ms = Some(median_of(3, Some(ONCE_OVER_MS), || {
+            gpu_ms = Some(median_of(policy.row_runs, Some(ONCE_OVER_MS), || {
                 let (image, ms) = t.run_gpu(&frame)?;
                 gpu_image = Some(image.to_image());
                 Ok(ms)

@@ -27,7 +27,7 @@ use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::gbuffer::GBuffer;
 use ssgi_reference::image::png::Rgb8;
 use ssgi_reference::image::{ColorImage, Image};
-use ssgi_reference::metrics::compare;
+use ssgi_reference::metrics::errors;
 use ssgi_reference::rsm::lowres::{LowResSettings, gather_interpolated};
 use ssgi_reference::rsm::multires::{MultiresSettings, multires};
 use ssgi_reference::rsm::shoot::{ShootSettings, shoot};
@@ -35,7 +35,7 @@ use ssgi_reference::rsm::{RsmSettings, exhaustive, gather, generate};
 use ssgi_reference::scene::Scene;
 use ssgi_reference::settings::line;
 
-use crate::commands::report_rows::Truths;
+use crate::commands::report_rows::{GpuTimingPolicy, Truths};
 use crate::techniques::TruthKind;
 use crate::timing::median_of;
 
@@ -61,7 +61,7 @@ pub struct Error {
 }
 
 fn error(reference: &Image, test: &Image) -> Result<Error> {
-    let c = compare(reference, test)?;
+    let c = errors(reference, test)?;
     Ok(Error {
         rmse: c.rmse,
         bias: c.bias,
@@ -121,6 +121,8 @@ pub struct RsmStudy {
     pub map_resolution: u32,
     pub views: usize,
     pub exhaustive_cpu_ms: f64,
+    /// Why the GPU columns are empty, when they are.
+    pub gpu_not_timed: Option<String>,
     /// `onebounce-novis-lights` against the exhaustive sum's limit: the exhaustive sum
     /// against the no-visibility truth.
     pub discretisation: Error,
@@ -153,6 +155,7 @@ pub fn study(
     cam: &CameraMatrices,
     truths: &mut Truths,
     gpu: Option<&GpuContext>,
+    policy: GpuTimingPolicy,
 ) -> Result<Option<RsmStudy>> {
     if scene.lights.is_empty() {
         return Ok(None);
@@ -164,7 +167,7 @@ pub fn study(
     let views = generate(&scene.mesh, &scene.lights, &s);
     let m = MultiresSettings::default();
     // On the GPU: the same G-buffer and maps, uploaded once and kept there.
-    let passes = match gpu {
+    let passes = match gpu.filter(|_| policy.study) {
         Some(ctx) => Some(GpuStudy {
             ctx,
             rsm: RsmPass::new(ctx)?,
@@ -307,6 +310,15 @@ pub fn study(
         map_resolution: MAPS,
         views: views.len(),
         exhaustive_cpu_ms,
+        gpu_not_timed: match gpu {
+            None => Some("no GPU adapter".to_string()),
+            Some(ctx) if !policy.study => Some(format!(
+                "{} is a software adapter: its times would measure the CPU's emulation of a GPU \
+                 (`ssgi report --full-gpu-timing` times them anyway; `ssgi bench` times the RSM passes)",
+                ctx.description
+            )),
+            Some(_) => None,
+        },
         discretisation: error(&novis, &all)?,
         missing_visibility: error(&full_vis, &novis)?,
         split,

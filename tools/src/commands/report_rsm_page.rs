@@ -25,6 +25,9 @@ pub fn section(r: &RsmStudy, chart: &str) -> Markup {
              bounce surface and the receiver). RMSE is a norm, so the three stacked bound the total (the black \
              tick, the technique against " code { "onebounce-lights" } ") from above."
         }
+        @if let Some(why) = &r.gpu_not_timed {
+            p { "The GPU columns below are empty: " (why) "." }
+        }
         (PreEscaped(chart))
         br;
         @for f in &r.images {

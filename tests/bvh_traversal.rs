@@ -1,0 +1,144 @@
+//! The wide BVH's traversal against the plain one (every triangle tested): the same answer to
+//! every query, ray for ray, on both node tests (AVX2 where the CPU has it, and the portable
+//! loop), for random rays, rays aimed at triangle edges and vertices, and grazing rays that
+//! skim a surface at angles down to 10⁻⁴ rad.
+
+mod common;
+
+use glam::Vec3;
+use ssgi::reference::bvh::node_test::NodeTest;
+use ssgi::reference::bvh::{AFTER_ORIGIN, Hit, Tracer, plain};
+use ssgi::reference::hash::{pcg4d, unit_float};
+use ssgi::reference::scene::Mesh;
+
+/// Uniform random numbers in [0, 1), four per call.
+fn rand4(i: u32, stream: u32) -> [f32; 4] {
+    pcg4d([i, stream, 7, 11]).map(unit_float)
+}
+
+fn unit(u: f32, v: f32) -> Vec3 {
+    let z = 2.0 * u - 1.0;
+    let r = (1.0 - z * z).max(0.0).sqrt();
+    let phi = std::f32::consts::TAU * v;
+    Vec3::new(r * phi.cos(), r * phi.sin(), z)
+}
+
+/// The scene's bounds, grown by a quarter on every side (origins outside the geometry too).
+fn bounds(mesh: &Mesh) -> (Vec3, Vec3) {
+    let (mut lo, mut hi) = (Vec3::INFINITY, Vec3::NEG_INFINITY);
+    for t in 0..mesh.triangle_count() {
+        for v in mesh.triangle(t) {
+            lo = lo.min(v);
+            hi = hi.max(v);
+        }
+    }
+    let grow = (hi - lo) * 0.25;
+    (lo - grow, hi + grow)
+}
+
+/// (origin, unit direction, tmax, skip) of the three families.
+fn rays(mesh: &Mesh, n: u32) -> Vec<(Vec3, Vec3, f32, u32)> {
+    let (lo, hi) = bounds(mesh);
+    let tris = mesh.triangle_count() as u32;
+    let mut out = Vec::new();
+    for i in 0..n {
+        let [a, b, c, d] = rand4(i, 0);
+        let [e, f, g, h] = rand4(i, 1);
+        let origin = lo + (hi - lo) * Vec3::new(a, b, c);
+        // Random: any direction, tmax random or infinite.
+        let tmax = if d < 0.5 { f32::INFINITY } else { 4.0 * d };
+        out.push((origin, unit(e, f), tmax, u32::MAX));
+        // Aimed at a point on an edge of a triangle (or one of its vertices).
+        let t = (g * tris as f32) as u32 % tris;
+        let [v0, v1, v2] = mesh.triangle(t as usize);
+        let on_edge = match (h * 4.0) as u32 {
+            0 => v0 + (v1 - v0) * a,
+            1 => v1 + (v2 - v1) * b,
+            2 => v2 + (v0 - v2) * c,
+            _ => [v0, v1, v2][(d * 3.0) as usize % 3],
+        };
+        let to = on_edge - origin;
+        if to.length() > 1e-4 {
+            out.push((origin, to.normalize(), f32::INFINITY, u32::MAX));
+        }
+        // Grazing: from a point on triangle t, along its plane tilted by 1e-4..1e-1 rad, the
+        // ray skipping t (as the truth's rays skip the surface they leave).
+        let nrm = (v1 - v0).cross(v2 - v0).normalize_or_zero();
+        if nrm != Vec3::ZERO {
+            let (s, r) = (a.sqrt(), b);
+            let x = v0 * (1.0 - s) + v1 * (s * (1.0 - r)) + v2 * (s * r);
+            let along = unit(e, f).reject_from(nrm).normalize_or_zero();
+            let tilt = 10f32.powf(-4.0 + 3.0 * c);
+            let dir = (along + nrm * tilt * if d < 0.5 { 1.0 } else { -1.0 }).normalize_or_zero();
+            if along != Vec3::ZERO {
+                out.push((x, dir, f32::INFINITY, t));
+            }
+        }
+    }
+    out
+}
+
+/// Every query of `tracer` against the plain traversal on `rays`; the number of mismatches.
+fn mismatches(tracer: &Tracer, rays: &[(Vec3, Vec3, f32, u32)]) -> usize {
+    let mut bad = 0;
+    for &(o, d, tmax, skip) in rays {
+        let occluded = tracer.occluded(o, d, tmax, skip);
+        let closest = tracer.closest_skipping(o, d, tmax, skip);
+        let mut all = Vec::new();
+        tracer.for_each_hit(o, d, tmax, skip, |t, prim| all.push(Hit { t, prim }));
+        all.sort_by(|a, b| a.t.total_cmp(&b.t).then(a.prim.cmp(&b.prim)));
+        let ok = occluded == plain::occluded(tracer, o, d, tmax, skip)
+            && closest == plain::closest(tracer, o, d, AFTER_ORIGIN, tmax, skip)
+            && all == plain::all_hits(tracer, o, d, tmax, skip)
+            && tracer.closest(o, d, 0.5, tmax) == plain::closest(tracer, o, d, 0.5, tmax, u32::MAX);
+        if !ok {
+            if bad < 5 {
+                eprintln!(
+                    "mismatch: origin {o:?} dir {d:?} tmax {tmax} skip {skip}: occluded {occluded} vs {}, closest {closest:?} vs {:?}",
+                    plain::occluded(tracer, o, d, tmax, skip),
+                    plain::closest(tracer, o, d, AFTER_ORIGIN, tmax, skip)
+                );
+            }
+            bad += 1;
+        }
+    }
+    bad
+}
+
+fn check_scene(mesh: &Mesh, n: u32) {
+    let mut tracer = Tracer::build(mesh);
+    let rays = rays(mesh, n);
+    for test in [NodeTest::Portable, NodeTest::Avx2] {
+        if !tracer.set_node_test(test) {
+            eprintln!("{test:?}: not on this CPU");
+            continue;
+        }
+        assert_eq!(
+            mismatches(&tracer, &rays),
+            0,
+            "{test:?}: {} rays",
+            rays.len()
+        );
+    }
+}
+
+#[test]
+fn cornell_box_hits_equal_the_plain_traversal() {
+    check_scene(&common::shipped("cornell-box", 64, 64).mesh, 3000);
+}
+
+#[test]
+fn courtyard_hits_equal_the_plain_traversal() {
+    // 57k triangles: the plain traversal is slow, so fewer rays.
+    check_scene(&common::shipped("courtyard", 64, 64).mesh, 300);
+}
+
+#[test]
+fn a_mutated_node_test_is_caught() {
+    // Shrinking every box by 1 % (the mutation a non-conservative test would make) must
+    // lose hits the plain traversal finds.
+    let mesh = common::shipped("cornell-box", 64, 64).mesh;
+    let mut tracer = Tracer::build(&mesh);
+    tracer.shrink_boxes_for_test(0.01);
+    assert!(mismatches(&tracer, &rays(&mesh, 1000)) > 0);
+}
