@@ -26,7 +26,7 @@ use obvhs::triangle::Triangle;
 
 use crate::scene::Mesh;
 use node_test::{NodeTest, RayBoxes};
-use traverse::{Visit, traverse};
+use traverse::{Leaves, Visit, traverse};
 use triangles::{LANES, Tri4};
 use wide::WideBvh;
 
@@ -150,28 +150,14 @@ impl Tracer {
     /// Primitive `skip` (the surface the ray leaves) is ignored. Stops at the first hit.
     #[inline]
     pub fn occluded(&self, origin: Vec3, dir: Vec3, tmax: f32, skip: u32) -> bool {
-        let skip = self.slot(skip);
-        let mut hit = false;
-        traverse::<false>(
-            &self.bvh,
-            self.test,
-            &boxes(origin, dir),
-            tmax,
-            |leaf, _| {
-                self.leaf_hits(leaf, origin, dir, AFTER_ORIGIN, tmax, |s, _| {
-                    if s != skip {
-                        hit = true;
-                    }
-                    hit
-                });
-                if hit {
-                    Visit::Stop
-                } else {
-                    Visit::Continue(tmax)
-                }
-            },
-        );
-        hit
+        let mut q = Occluded {
+            tracer: self,
+            ray: (origin, dir),
+            skip: self.slot(skip),
+            hit: false,
+        };
+        traverse::<false>(&self.bvh, self.test, &boxes(origin, dir), tmax, &mut q);
+        q.hit
     }
 
     /// The closest hit along unit `dir` with t ∈ (0, tmax], ignoring primitive `skip`.
@@ -193,28 +179,15 @@ impl Tracer {
         tmax: f32,
         skip: u32,
     ) -> Option<Hit> {
-        let skip = self.slot(skip);
-        let mut best: Option<Hit> = None;
-        traverse::<true>(
-            &self.bvh,
-            self.test,
-            &boxes(origin, dir),
-            tmax,
-            |leaf, tmax| {
-                let mut tmax = tmax;
-                self.leaf_hits(leaf, origin, dir, tmin, tmax, |s, t| {
-                    // The smallest t; ties go to the smaller primitive id.
-                    let prim = self.prim_of[s as usize];
-                    if s != skip && best.is_none_or(|b| t < b.t || (t == b.t && prim < b.prim)) {
-                        best = Some(Hit { t, prim });
-                        tmax = t;
-                    }
-                    false
-                });
-                Visit::Continue(tmax)
-            },
-        );
-        best
+        let mut q = Closest {
+            tracer: self,
+            ray: (origin, dir),
+            tmin,
+            skip: self.slot(skip),
+            best: None,
+        };
+        traverse::<true>(&self.bvh, self.test, &boxes(origin, dir), tmax, &mut q);
+        q.best
     }
 
     /// Call `f(t, prim)` for every intersection along unit `dir` with t ∈ (0, tmax], in the
@@ -225,24 +198,15 @@ impl Tracer {
         dir: Vec3,
         tmax: f32,
         skip: u32,
-        mut f: impl FnMut(f32, u32),
+        f: impl FnMut(f32, u32),
     ) {
-        let skip = self.slot(skip);
-        traverse::<true>(
-            &self.bvh,
-            self.test,
-            &boxes(origin, dir),
-            tmax,
-            |leaf, _| {
-                self.leaf_hits(leaf, origin, dir, AFTER_ORIGIN, tmax, |s, t| {
-                    if s != skip {
-                        f(t, self.prim_of[s as usize]);
-                    }
-                    false
-                });
-                Visit::Continue(tmax)
-            },
-        );
+        let mut q = AllHits {
+            tracer: self,
+            ray: (origin, dir),
+            skip: self.slot(skip),
+            f,
+        };
+        traverse::<true>(&self.bvh, self.test, &boxes(origin, dir), tmax, &mut q);
     }
 
     /// The BVH slot of mesh primitive `prim` (`u32::MAX` for none: a ray that skips nothing).
@@ -320,6 +284,84 @@ impl Tracer {
     /// The wide BVH itself (its nodes, leaves and depth).
     pub fn wide(&self) -> &WideBvh {
         &self.bvh
+    }
+}
+
+/// An any-hit query's leaves: stop at the first hit.
+struct Occluded<'a> {
+    tracer: &'a Tracer,
+    ray: (Vec3, Vec3),
+    skip: u32,
+    hit: bool,
+}
+
+impl Leaves for Occluded<'_> {
+    #[inline(always)]
+    fn visit(&mut self, leaf: wide::Leaf, tmax: f32) -> Visit {
+        let (skip, hit) = (self.skip, &mut self.hit);
+        let (o, d) = self.ray;
+        self.tracer
+            .leaf_hits(leaf, o, d, AFTER_ORIGIN, tmax, |s, _| {
+                *hit = s != skip;
+                *hit
+            });
+        if self.hit {
+            Visit::Stop
+        } else {
+            Visit::Continue(tmax)
+        }
+    }
+}
+
+/// A closest-hit query's leaves: keep the smallest (t, primitive id), shrink t_max to it.
+struct Closest<'a> {
+    tracer: &'a Tracer,
+    ray: (Vec3, Vec3),
+    tmin: f32,
+    skip: u32,
+    best: Option<Hit>,
+}
+
+impl Leaves for Closest<'_> {
+    #[inline(always)]
+    fn visit(&mut self, leaf: wide::Leaf, tmax: f32) -> Visit {
+        let (skip, best, prim_of) = (self.skip, &mut self.best, &self.tracer.prim_of);
+        let (o, d) = self.ray;
+        let mut tmax = tmax;
+        self.tracer.leaf_hits(leaf, o, d, self.tmin, tmax, |s, t| {
+            // The smallest t; ties go to the smaller primitive id.
+            let prim = prim_of[s as usize];
+            if s != skip && best.is_none_or(|b| t < b.t || (t == b.t && prim < b.prim)) {
+                *best = Some(Hit { t, prim });
+                tmax = t;
+            }
+            false
+        });
+        Visit::Continue(tmax)
+    }
+}
+
+/// An all-hits query's leaves: every hit to `f`.
+struct AllHits<'a, F> {
+    tracer: &'a Tracer,
+    ray: (Vec3, Vec3),
+    skip: u32,
+    f: F,
+}
+
+impl<F: FnMut(f32, u32)> Leaves for AllHits<'_, F> {
+    #[inline(always)]
+    fn visit(&mut self, leaf: wide::Leaf, tmax: f32) -> Visit {
+        let (skip, f, prim_of) = (self.skip, &mut self.f, &self.tracer.prim_of);
+        let (o, d) = self.ray;
+        self.tracer
+            .leaf_hits(leaf, o, d, AFTER_ORIGIN, tmax, |s, t| {
+                if s != skip {
+                    f(t, prim_of[s as usize]);
+                }
+                false
+            });
+        Visit::Continue(tmax)
     }
 }
 

@@ -28,6 +28,7 @@ pub struct RayBoxes {
 }
 
 impl RayBoxes {
+    #[inline(always)]
     pub fn new(origin: [f32; 3], dir: [f32; 3]) -> RayBoxes {
         let inv = dir.map(|d| 1.0 / d);
         RayBoxes {

@@ -17,8 +17,16 @@ pub enum Visit {
     Stop,
 }
 
-/// Walk `bvh` along the ray from t = 0 to `tmax`, calling `leaf` for each leaf whose box the
-/// ray meets (nearest box first), with the current t_max.
+/// What a query does at a leaf. (A trait with an always-inlined method rather than a closure:
+/// a closure defined outside the AVX2 function would be compiled without AVX2 and called, not
+/// inlined, once per leaf.)
+pub trait Leaves {
+    /// The leaf's triangles, given the current t_max.
+    fn visit(&mut self, leaf: Leaf, tmax: f32) -> Visit;
+}
+
+/// Walk `bvh` along the ray from t = 0 to `tmax`, calling `leaves` for each leaf whose box
+/// the ray meets, with the current t_max.
 /// `SORTED`: visit children nearest first (what a closest-hit ray wants); an any-hit ray
 /// takes them in slot order and saves the sort.
 #[inline]
@@ -27,7 +35,7 @@ pub fn traverse<const SORTED: bool>(
     test: NodeTest,
     ray: &RayBoxes,
     tmax: f32,
-    leaf: impl FnMut(Leaf, f32) -> Visit,
+    leaf: &mut impl Leaves,
 ) {
     match test {
         #[cfg(target_arch = "x86_64")]
@@ -43,7 +51,7 @@ fn traverse_avx2<const SORTED: bool>(
     bvh: &WideBvh,
     ray: &RayBoxes,
     tmax: f32,
-    leaf: impl FnMut(Leaf, f32) -> Visit,
+    leaf: &mut impl Leaves,
 ) {
     // SAFETY: this function runs only with AVX2 enabled.
     walk::<SORTED>(bvh, ray, tmax, leaf, |n, r, t| unsafe {
@@ -56,7 +64,7 @@ fn walk<const SORTED: bool>(
     bvh: &WideBvh,
     ray: &RayBoxes,
     mut tmax: f32,
-    mut leaf: impl FnMut(Leaf, f32) -> Visit,
+    leaf: &mut impl Leaves,
     test: impl Fn(&crate::bvh::wide::Node, &RayBoxes, f32) -> (u32, [f32; WIDTH]),
 ) {
     if bvh.nodes.is_empty() {
@@ -83,7 +91,7 @@ fn walk<const SORTED: bool>(
             continue;
         }
         if code & LEAF != 0 {
-            match leaf(bvh.leaf_of(code), tmax) {
+            match leaf.visit(bvh.leaf_of(code), tmax) {
                 Visit::Continue(t) => tmax = t,
                 Visit::Stop => return,
             }
@@ -91,28 +99,30 @@ fn walk<const SORTED: bool>(
         }
         let node = &bvh.nodes[code as usize];
         let (mut mask, dist) = test(node, ray, tmax);
-        // Leaves met are intersected at once (an any-hit ray may stop there); the inner
-        // children met are sorted nearest first (insertion sort of at most eight).
+        // The children met, in the order they are to be visited: a closest-hit ray takes them
+        // nearest first (insertion sort of at most eight), so that the nearest leaf shrinks
+        // t_max before the farther ones are reached; an any-hit ray takes its leaves first (it
+        // may stop there), then its inner children, each in slot order, and saves the sort.
+        // (One call site of `leaf` keeps it inlined.)
         let mut hits = [(0u32, 0.0f32); WIDTH];
         let mut count = 0;
+        let mut leaves = 0;
         while mask != 0 {
             let c = mask.trailing_zeros() as usize;
             mask &= mask - 1;
             let entry = (node.child[c], dist[c]);
             debug_assert_ne!(entry.0, EMPTY);
-            if entry.0 & LEAF != 0 {
-                if entry.1 <= tmax {
-                    match leaf(bvh.leaf_of(entry.0), tmax) {
-                        Visit::Continue(t) => tmax = t,
-                        Visit::Stop => return,
-                    }
-                }
-                continue;
-            }
             let mut k = count;
-            while SORTED && k > 0 && hits[k - 1].1 > entry.1 {
-                hits[k] = hits[k - 1];
-                k -= 1;
+            if SORTED {
+                while k > 0 && hits[k - 1].1 > entry.1 {
+                    hits[k] = hits[k - 1];
+                    k -= 1;
+                }
+            } else if entry.0 & LEAF != 0 {
+                // After the leaves so far: move the first inner child to the end.
+                hits[k] = hits[leaves];
+                k = leaves;
+                leaves += 1;
             }
             hits[k] = entry;
             count += 1;
@@ -120,7 +130,7 @@ fn walk<const SORTED: bool>(
         if count == 0 {
             continue;
         }
-        // The nearest next; the others pushed farthest first.
+        // The first next; the others pushed last first.
         for &entry in hits[1..count].iter().rev() {
             stack[top].write(entry);
             top += 1;
