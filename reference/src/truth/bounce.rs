@@ -47,25 +47,58 @@ fn bounce_radiance(
     u: f32,
     v: f32,
 ) -> Vec3 {
-    let mesh = &scene.mesh;
-    let t = prim as usize;
-    // The side of y that faces x: against the incoming direction.
-    let face = mesh.face_normal(t);
-    let ng = if face.dot(w) < 0.0 { face } else { -face };
-    let b = barycentrics(mesh.triangle(t), y);
-    let ns =
-        mesh.normals[3 * t] * b.x + mesh.normals[3 * t + 1] * b.y + mesh.normals[3 * t + 2] * b.z;
-    let ns = ns.try_normalize().unwrap_or(ng);
-    let n = if ns.dot(ng) < 0.0 { -ns } else { ns };
-    let mut e = irradiance(tracer, &scene.lights, y, n, ng, prim);
-    // The environment at y, one cosine sample: E_env ≈ π L_env V.
-    let (tb, bb) = orthonormal_basis(n);
-    let l = cosine_hemisphere(u, v);
-    let we = tb * l.x + bb * l.y + n * l.z;
-    if we.dot(ng) > 0.0 && !tracer.occluded(offset_origin(y, ng), we, f32::INFINITY, prim) {
-        e += std::f32::consts::PI * environment_radiance(&scene.environment, we);
+    let at = BouncePoint::new(scene, y, prim, w);
+    let mut e = at.lights(scene, tracer);
+    if let Some(env) = at.environment(scene, tracer, u, v) {
+        e += env;
     }
-    mesh.albedo[t] / std::f32::consts::PI * e
+    at.radiance(scene, e)
+}
+
+/// A bounce point y on `prim`, with the normals of its side that faces x.
+struct BouncePoint {
+    y: Vec3,
+    prim: u32,
+    n: Vec3,
+    ng: Vec3,
+}
+
+impl BouncePoint {
+    fn new(scene: &Scene, y: Vec3, prim: u32, w: Vec3) -> BouncePoint {
+        let mesh = &scene.mesh;
+        let t = prim as usize;
+        // The side of y that faces x: against the incoming direction.
+        let face = mesh.face_normal(t);
+        let ng = if face.dot(w) < 0.0 { face } else { -face };
+        let b = barycentrics(mesh.triangle(t), y);
+        let ns = mesh.normals[3 * t] * b.x
+            + mesh.normals[3 * t + 1] * b.y
+            + mesh.normals[3 * t + 2] * b.z;
+        let ns = ns.try_normalize().unwrap_or(ng);
+        let n = if ns.dot(ng) < 0.0 { -ns } else { ns };
+        BouncePoint { y, prim, n, ng }
+    }
+
+    /// E from the scene's lights (exact).
+    fn lights(&self, scene: &Scene, tracer: &Tracer) -> Vec3 {
+        irradiance(tracer, &scene.lights, self.y, self.n, self.ng, self.prim)
+    }
+
+    /// The environment at y, one cosine sample: E_env ≈ π L_env V, or `None` where the
+    /// sample is blocked (or points below the surface).
+    fn environment(&self, scene: &Scene, tracer: &Tracer, u: f32, v: f32) -> Option<Vec3> {
+        let (tb, bb) = orthonormal_basis(self.n);
+        let l = cosine_hemisphere(u, v);
+        let we = tb * l.x + bb * l.y + self.n * l.z;
+        let open = we.dot(self.ng) > 0.0
+            && !tracer.occluded(offset_origin(self.y, self.ng), we, f32::INFINITY, self.prim);
+        open.then(|| std::f32::consts::PI * environment_radiance(&scene.environment, we))
+    }
+
+    /// L₁ = ρ(y)/π · E.
+    fn radiance(&self, scene: &Scene, e: Vec3) -> Vec3 {
+        scene.mesh.albedo[self.prim as usize] / std::f32::consts::PI * e
+    }
 }
 
 /// One-bounce indirect radiance at one pixel: (mean, variance of the mean) per channel.
@@ -120,6 +153,68 @@ pub fn bounce_pixel(
     }
     let (mean, var) = mean_and_variance3(sum, sum_sq, s.spp);
     Some((mean, var))
+}
+
+/// The three one-bounce truths the report compares against, from one traversal of each
+/// sample's ray: `[onebounce (lights and environment, full visibility), onebounce of the
+/// lights alone (full visibility), onebounce of the lights alone without visibility]`.
+///
+/// Each equals [`bounce_truth`]'s image for the same settings to the bit: the first hit of
+/// [`Tracer::for_each_hit`] (smallest t, then primitive id) is the hit `closest_skipping`
+/// returns, E from the lights at a hit is the same sum, the lights-alone scene adds a black
+/// environment's zero, and the no-visibility sum runs in the same traversal order.
+pub fn bounce_truths_shared(
+    scene: &Scene,
+    tracer: &Tracer,
+    g: &GBuffer,
+    cam: &CameraMatrices,
+    s: &AoTruthSettings,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<[ColorEstimate; 3]> {
+    s.validate()?;
+    let lights_only = scene.lights_only();
+    Ok(ColorEstimate::per_pixel_many(g, progress, |i, j| {
+        let k = (j * g.width + i) as usize;
+        if !g.covered(k) {
+            return None;
+        }
+        let r = Receiver::at(g, cam, k);
+        let mut sums = [(glam::DVec3::ZERO, glam::DVec3::ZERO); 3];
+        for sample in 0..s.spp {
+            let h = pcg4d([i, j, sample, s.seed]);
+            let w = r.world(cosine_hemisphere(unit_float(h[0]), unit_float(h[1])));
+            let (u, v) = (unit_float(h[2]), unit_float(h[3]));
+            let mut values = [Vec3::ZERO; 3];
+            if w.dot(r.ng) > 0.0 {
+                // (t, prim, E from the lights) of the first hit so far.
+                let mut first: Option<(f32, u32, BouncePoint, Vec3)> = None;
+                tracer.for_each_hit(r.origin, w, f32::INFINITY, r.prim, |t, p| {
+                    let at = BouncePoint::new(&lights_only, r.origin + w * t, p, w);
+                    let e = at.lights(&lights_only, tracer);
+                    values[2] += r.albedo * at.radiance(&lights_only, e);
+                    if first
+                        .as_ref()
+                        .is_none_or(|f| t < f.0 || (t == f.0 && p < f.1))
+                    {
+                        first = Some((t, p, at, e));
+                    }
+                });
+                if let Some((_, _, at, e_lights)) = first {
+                    values[1] = r.albedo * at.radiance(&lights_only, e_lights);
+                    let mut e = e_lights;
+                    if let Some(env) = at.environment(scene, tracer, u, v) {
+                        e += env;
+                    }
+                    values[0] = r.albedo * at.radiance(scene, e);
+                }
+            }
+            for (sum, value) in sums.iter_mut().zip(values) {
+                sum.0 += value.as_dvec3();
+                sum.1 += (value * value).as_dvec3();
+            }
+        }
+        Some(sums.map(|(sum, sum_sq)| mean_and_variance3(sum, sum_sq, s.spp)))
+    }))
 }
 
 /// One-bounce indirect radiance for every covered pixel.

@@ -56,29 +56,41 @@ impl ColorEstimate {
         progress: &(dyn Fn(u64) + Sync),
         f: impl Fn(u32, u32) -> Option<(glam::Vec3, glam::Vec3)> + Sync,
     ) -> ColorEstimate {
+        let [e] = Self::per_pixel_many(g, progress, |i, j| f(i, j).map(|x| [x]));
+        e
+    }
+
+    /// `N` estimates at once: `f(i, j)` → N (mean, variance) pairs, rows in parallel.
+    pub(crate) fn per_pixel_many<const N: usize>(
+        g: &crate::gbuffer::GBuffer,
+        progress: &(dyn Fn(u64) + Sync),
+        f: impl Fn(u32, u32) -> Option<[(glam::Vec3, glam::Vec3); N]> + Sync,
+    ) -> [ColorEstimate; N] {
         use rayon::prelude::*;
         let w = g.width as usize;
-        let mut mean = vec![glam::Vec3::ZERO; g.len()];
-        let mut variance = vec![glam::Vec3::ZERO; g.len()];
-        mean.par_chunks_mut(w)
-            .zip(variance.par_chunks_mut(w))
-            .enumerate()
-            .for_each(|(j, (m, v))| {
-                for i in 0..w {
-                    if let Some((a, b)) = f(i as u32, j as u32) {
-                        m[i] = a;
-                        v[i] = b;
-                    }
-                }
+        let rows: Vec<Vec<Option<[(glam::Vec3, glam::Vec3); N]>>> = (0..g.height as usize)
+            .into_par_iter()
+            .map(|j| {
+                let row = (0..w).map(|i| f(i as u32, j as u32)).collect();
                 progress(1);
-            });
-        ColorEstimate {
-            width: g.width,
-            height: g.height,
-            mean,
-            variance,
-            coverage: g.coverage(),
-        }
+                row
+            })
+            .collect();
+        std::array::from_fn(|n| {
+            let pick = |which: fn(&(glam::Vec3, glam::Vec3)) -> glam::Vec3| {
+                rows.iter()
+                    .flatten()
+                    .map(|p| p.as_ref().map_or(glam::Vec3::ZERO, |p| which(&p[n])))
+                    .collect()
+            };
+            ColorEstimate {
+                width: g.width,
+                height: g.height,
+                mean: pick(|p| p.0),
+                variance: pick(|p| p.1),
+                coverage: g.coverage(),
+            }
+        })
     }
 
     /// The EXR layout: `A`, `R`, `G`, `B` and `R.var`, `G.var`, `B.var`.

@@ -19,8 +19,9 @@ use ssgi_reference::metrics::{Comparison, compare, signed_error};
 use ssgi_reference::scene::Scene;
 use ssgi_reference::truth::Estimate;
 use ssgi_reference::truth::ao::AoTruthSettings;
-use ssgi_reference::truth::bounce::{Visibility, bounce_truth};
-use ssgi_reference::truth::direct::{DirectSources, direct_truth};
+use ssgi_reference::truth::ColorEstimate;
+use ssgi_reference::truth::bounce::{Visibility, bounce_truth, bounce_truths_shared};
+use ssgi_reference::truth::direct::{DirectSources, direct_truth, environment_truths_shared};
 
 use crate::commands::truth::truth_ao;
 use crate::techniques::{Frame, GpuFrame, GpuPasses, TruthKind, reported};
@@ -127,6 +128,9 @@ pub struct Truths<'a> {
     pub seconds: f64,
     /// The same, truth by truth, in the order computed.
     pub times: Vec<(String, f64)>,
+    /// Compute the truths that share their rays together (the report, which asks for all of
+    /// them), not one by one (the lab, which asks for a few).
+    share: bool,
 }
 
 impl<'a> Truths<'a> {
@@ -142,10 +146,11 @@ impl<'a> Truths<'a> {
             images,
             seconds: 0.0,
             times: Vec::new(),
+            share: true,
         }
     }
 
-    /// None computed yet.
+    /// None computed yet; each computed alone.
     pub fn empty(scene: &'a Scene, base: AoTruthSettings) -> Truths<'a> {
         Truths {
             scene,
@@ -153,11 +158,65 @@ impl<'a> Truths<'a> {
             images: BTreeMap::new(),
             seconds: 0.0,
             times: Vec::new(),
+            share: false,
         }
+    }
+
+    /// The truths that share `kind`'s rays, computed in one pass: the three one-bounce
+    /// truths (one traversal of every hit along each sample), the environment light within R
+    /// and within ∞ (one closest hit per sample). Each is the same image, to the bit, as when
+    /// computed alone (tests/truth_sharing.rs).
+    fn shared(&self, kind: TruthKind) -> Result<Option<Vec<(TruthKind, Image)>>> {
+        let bounce = [
+            TruthKind::OneBounce,
+            TruthKind::OneBounceLights,
+            TruthKind::OneBounceNoVisLights,
+        ];
+        let environment = [
+            TruthKind::DirectEnvironment { finite: true },
+            TruthKind::DirectEnvironment { finite: false },
+        ];
+        let (in_bounce, in_environment) = (bounce.contains(&kind), environment.contains(&kind));
+        if !self.share || !(in_bounce || in_environment) {
+            return Ok(None);
+        }
+        let cam = self.scene.matrices()?;
+        let g = GBuffer::rasterize(&self.scene.mesh, &cam);
+        let tracer = Tracer::build(&self.scene.mesh);
+        let images: Vec<ColorEstimate> = if in_bounce {
+            let s = AoTruthSettings {
+                radius: f32::INFINITY,
+                ..self.base
+            };
+            bounce_truths_shared(self.scene, &tracer, &g, &cam, &s, &|_| {})?.into()
+        } else {
+            environment_truths_shared(self.scene, &tracer, &g, &cam, &self.base, &|_| {})?.into()
+        };
+        let kinds: &[TruthKind] = if in_bounce { &bounce } else { &environment };
+        Ok(Some(
+            kinds
+                .iter()
+                .zip(images)
+                .map(|(k, e)| (*k, e.to_image()))
+                .collect(),
+        ))
     }
 
     pub(crate) fn get(&mut self, kind: TruthKind) -> Result<&Image> {
         let key = kind.name();
+        if !self.images.contains_key(&key) {
+            let start = Instant::now();
+            if let Some(all) = self.shared(kind)? {
+                let names: Vec<String> = all.iter().map(|(k, _)| k.name()).collect();
+                for (k, image) in all {
+                    self.images.insert(k.name(), image);
+                }
+                let seconds = start.elapsed().as_secs_f64();
+                self.seconds += seconds;
+                self.times.push((names.join(" + "), seconds));
+                return Ok(&self.images[&key]);
+            }
+        }
         if !self.images.contains_key(&key) {
             let start = Instant::now();
             let image = match kind {
