@@ -49,8 +49,16 @@ fn shared_truths_equal_the_truths_alone() {
     let r = AoTruthSettings { radius: 0.5, ..s };
     let shared = environment_truths_shared(&scene, &tracer, &g, &cam, &r, &|_| {}).unwrap();
     let env = |s: &AoTruthSettings| {
-        direct_truth(&scene, &tracer, &g, &cam, s, DirectSources::EnvironmentOnly, &|_| {})
-            .unwrap()
+        direct_truth(
+            &scene,
+            &tracer,
+            &g,
+            &cam,
+            s,
+            DirectSources::EnvironmentOnly,
+            &|_| {},
+        )
+        .unwrap()
     };
     assert_eq!(bits(&shared[0]), bits(&env(&r)), "environment within R");
     assert_eq!(bits(&shared[1]), bits(&env(&s)), "environment within ∞");

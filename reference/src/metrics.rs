@@ -229,12 +229,15 @@ pub fn ssim(a: &[f32], b: &[f32], mask: &[bool], w: usize, h: usize, range: f64)
         .map(|d| (-(d * d) as f64 / (2.0 * SIGMA * SIGMA)).exp())
         .collect();
     let (c1, c2) = ((0.01 * range).powi(2), (0.03 * range).powi(2));
-    let (mut sum, mut n) = (0.0f64, 0usize);
-    for y in 0..h as i64 {
-        for x in 0..w as i64 {
-            let k = y as usize * w + x as usize;
+    // Each covered pixel's index in parallel, then their sum in pixel order (the same bits
+    // for any thread count).
+    use rayon::prelude::*;
+    let index: Vec<Option<f64>> = (0..w * h)
+        .into_par_iter()
+        .map(|k| {
+            let (x, y) = ((k % w) as i64, (k / w) as i64);
             if !mask[k] {
-                continue;
+                return None;
             }
             // Gaussian-weighted means, variances and covariance over covered neighbours.
             let (mut sw, mut ma, mut mb, mut saa, mut sbb, mut sab) =
@@ -267,10 +270,16 @@ pub fn ssim(a: &[f32], b: &[f32], mask: &[bool], w: usize, h: usize, range: f64)
             let var_a = (saa / sw - ma * ma).max(0.0);
             let var_b = (sbb / sw - mb * mb).max(0.0);
             let cov = sab / sw - ma * mb;
-            sum += ((2.0 * ma * mb + c1) * (2.0 * cov + c2))
-                / ((ma * ma + mb * mb + c1) * (var_a + var_b + c2));
-            n += 1;
-        }
+            Some(
+                ((2.0 * ma * mb + c1) * (2.0 * cov + c2))
+                    / ((ma * ma + mb * mb + c1) * (var_a + var_b + c2)),
+            )
+        })
+        .collect();
+    let (mut sum, mut n) = (0.0f64, 0usize);
+    for s in index.into_iter().flatten() {
+        sum += s;
+        n += 1;
     }
     sum / n.max(1) as f64
 }

@@ -2,6 +2,12 @@
 
 use anyhow::Result;
 
+/// The report times a pass by its first run alone when that run exceeds this (ms): such a
+/// pass varies by a few per cent from run to run (the Cornell box's RSM gather: 462, 473 and
+/// 474 ms in three reports), little beside its length, and two more runs of every such pass
+/// would add a sixth to the report's time on 2 cores.
+pub const ONCE_OVER_MS: f64 = 250.0;
+
 /// The median of `v` (the upper one of an even count); `v` must not be empty.
 pub fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);

@@ -103,7 +103,7 @@ pub fn page(r: &Report, rsm_chart: Option<&str>) -> String {
                 p {
                     "Each technique on the CPU G-buffer with R = " (radius) ", against the physical truth \
                      (cosine-weighted, no falloff) and against the truth of its own definition. Times: CPU \
-                     reference median of 3 (blur included), a run over 1 s timed once; GPU passes on " (adapter) ", "
+                     reference median of 3 (blur included), a run over " (crate::timing::ONCE_OVER_MS) " ms timed once; GPU passes on " (adapter) ", "
                      (r.gpu_timing.rows_in_words()) ". The heatmap \
                      is the signed error against the physical truth (blue: darker than the truth, red: brighter; \
                      full scale ±0.5)."

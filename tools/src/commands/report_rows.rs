@@ -15,27 +15,22 @@ use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::gbuffer::GBuffer;
 use ssgi_reference::image::Image;
 use ssgi_reference::image::png::Rgb8;
-use ssgi_reference::metrics::{Comparison, compare, signed_error};
+use ssgi_reference::metrics::{Comparison, compare, errors, signed_error};
 use ssgi_reference::scene::Scene;
+use ssgi_reference::truth::ColorEstimate;
 use ssgi_reference::truth::Estimate;
 use ssgi_reference::truth::ao::AoTruthSettings;
-use ssgi_reference::truth::ColorEstimate;
 use ssgi_reference::truth::bounce::{Visibility, bounce_truth, bounce_truths_shared};
 use ssgi_reference::truth::direct::{DirectSources, direct_truth, environment_truths_shared};
 
 use crate::commands::truth::truth_ao;
 use crate::techniques::{Frame, GpuFrame, GpuPasses, TruthKind, reported};
-use crate::timing::median_of;
-
-/// A row's time is the median of three runs, or the first alone when it exceeds this (ms): a
-/// slow pass (the RSM shooting on a software adapter, 12 s a run at 512²) varies little beside
-/// its length, and three runs of it would be most of the report's time.
-const ONCE_OVER_MS: f64 = 1000.0;
+use crate::timing::{ONCE_OVER_MS, median_of};
 
 /// How the report times GPU passes on the adapter it has.
 #[derive(Clone, Copy, Debug, Serialize)]
 pub struct GpuTimingPolicy {
-    /// Runs per row's GPU time (their median; a first run over 1 s stands alone).
+    /// Runs per row's GPU time (their median; a first run over `ONCE_OVER_MS` stands alone).
     pub row_runs: usize,
     /// Whether the RSM study's GPU columns are timed.
     pub study: bool,
@@ -63,7 +58,10 @@ impl GpuTimingPolicy {
         if self.row_runs == 1 {
             "one run (a software adapter; `--full-gpu-timing` times the median of 3)".to_string()
         } else {
-            format!("median of {}; a run over 1 s is timed once", self.row_runs)
+            format!(
+                "median of {}; a run over {ONCE_OVER_MS} ms is timed once",
+                self.row_runs
+            )
         }
     }
 }
@@ -348,15 +346,24 @@ pub fn technique_rows(
             })?);
             gpu_timing = Some(t.gpu_timing(timer.is_some()));
             gpu_diff = match gpu_image {
-                Some(gi) => Some(compare(&test, &gi)?.max_abs),
+                Some(gi) => Some(errors(&test, &gi)?.max_abs),
                 None => None,
             };
         }
         let physical_kind = t.physical_truth();
         let matched_kind = t.matched_truth();
         let physical_truth = truths.get(physical_kind)?.clone();
-        let physical = compare(&physical_truth, &test)?;
-        let matched = compare(truths.get(matched_kind)?, &test)?;
+        let (physical, matched) = if matched_kind == physical_kind {
+            let c = compare(&physical_truth, &test)?;
+            (c.clone(), c)
+        } else {
+            let matched_truth = truths.get(matched_kind)?;
+            let (p, m) = rayon::join(
+                || compare(&physical_truth, &test),
+                || compare(matched_truth, &test),
+            );
+            (p?, m?)
+        };
         let (err, mask) = signed_error(&physical_truth, &test)?;
         let row = TechniqueRow {
             technique: name.to_string(),

@@ -15,7 +15,7 @@
 //!
 //! Times are of the indirect pass alone (maps given — on the GPU, uploaded once and kept
 //! there; VPL selection included for shooting and splatting, and each pass's own uploads and
-//! readback; wall clock), medians of three (one run for passes over 1 s).
+//! readback; wall clock), medians of three (one run for passes over 250 ms).
 
 use anyhow::Result;
 use serde::Serialize;
@@ -37,20 +37,19 @@ use ssgi_reference::settings::line;
 
 use crate::commands::report_rows::{GpuTimingPolicy, Truths};
 use crate::techniques::TruthKind;
-use crate::timing::median_of;
+use crate::timing::{ONCE_OVER_MS, median_of};
 
 /// Map side of the study.
 const MAPS: u32 = 64;
 /// VPL stride of the study's shooting and splatting: up to 1024 VPLs per 64² view, as many
 /// as the defaults take from a 256² view.
 pub const STRIDE: u32 = 2;
-/// Repetitions of each timing, unless the first run takes over `LONG_MS`: the study's long
-/// passes (the exhaustive sum, full splats of thousands of VPLs) are timed once.
+/// Repetitions of each timing, unless the first run takes over `ONCE_OVER_MS`: the study's
+/// long passes (the exhaustive sum, full splats of thousands of VPLs) are timed once.
 const REPS: usize = 3;
-const LONG_MS: f64 = 1000.0;
 
 fn median_ms(f: impl FnMut() -> Result<f64>) -> Result<f64> {
-    median_of(REPS, Some(LONG_MS), f)
+    median_of(REPS, Some(ONCE_OVER_MS), f)
 }
 
 /// RMSE and bias of one comparison.
@@ -216,6 +215,31 @@ pub fn study(
     let all = all_colour.to_image();
     let shoot_settings = |stride: u32, cutoff: f32| ShootSettings { stride, cutoff };
 
+    // 2. The cut-off sweep (first: its images serve the split and its own "lost" column).
+    // (The notes show 1 %, 5 % and 7 %; 20 % and 50 %, r = 2.2 m and 1.4 m, reach into a
+    // room-sized scene.)
+    let mut swept = Vec::new();
+    for c in [0.0, 0.01, 0.05, 0.07, 0.2, 0.5] {
+        let sh = shoot_settings(STRIDE, c);
+        let (image, cpu_ms) = timed(|| shoot(g, cam, &views, &sh))?;
+        let gpu_ms = gpu_ms(&|st| shoot_gpu(st, sh))?;
+        swept.push((c, sh, image, cpu_ms, gpu_ms));
+    }
+    let uncut = swept[0].2.to_image();
+    let mut cutoff_sweep = Vec::new();
+    for (c, sh, image, cpu_ms, gpu_ms) in &swept {
+        let image = image.to_image();
+        cutoff_sweep.push(CutoffRow {
+            cutoff: *c,
+            radius_m: sh.radius().is_finite().then_some(sh.radius()),
+            lost: error(&uncut, &image)?,
+            vs_truth: error(&novis, &image)?,
+            cpu_ms: *cpu_ms,
+            gpu_ms: *gpu_ms,
+        });
+    }
+    let shot_at_5 = swept.swap_remove(2).2;
+
     // 1. The split.
     let techniques: [(&str, String, ColorImage); 4] = [
         ("rsm-gather", line(&s), gather(g, cam, &views, &s)),
@@ -227,7 +251,7 @@ pub fn study(
         (
             "rsm-shoot",
             line(&(s, shoot_settings(STRIDE, 0.05))),
-            shoot(g, cam, &views, &shoot_settings(STRIDE, 0.05)),
+            shot_at_5,
         ),
         (
             "rsm-multires",
@@ -253,26 +277,6 @@ pub fn study(
     for (name, _, image) in &techniques {
         images.push(format!("rsm-study-{}.png", name.trim_start_matches("rsm-")));
         previews.push(preview(image));
-    }
-
-    // 2. The cut-off sweep.
-    let uncut = shoot(g, cam, &views, &shoot_settings(STRIDE, 0.0)).to_image();
-    let mut cutoff_sweep = Vec::new();
-    // (The notes show 1 %, 5 % and 7 %; 20 % and 50 %, r = 2.2 m and 1.4 m, reach into a
-    // room-sized scene.)
-    for c in [0.0, 0.01, 0.05, 0.07, 0.2, 0.5] {
-        let sh = shoot_settings(STRIDE, c);
-        let (image, cpu_ms) = timed(|| shoot(g, cam, &views, &sh))?;
-        let image = image.to_image();
-        let gpu_ms = gpu_ms(&|st| shoot_gpu(st, sh))?;
-        cutoff_sweep.push(CutoffRow {
-            cutoff: c,
-            radius_m: sh.radius().is_finite().then_some(sh.radius()),
-            lost: error(&uncut, &image)?,
-            vs_truth: error(&novis, &image)?,
-            cpu_ms,
-            gpu_ms,
-        });
     }
 
     // 3. Full- against multi-resolution splatting, VPL counts from every texel down.
