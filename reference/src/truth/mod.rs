@@ -67,8 +67,9 @@ impl ColorEstimate {
         f: impl Fn(u32, u32) -> Option<[(glam::Vec3, glam::Vec3); N]> + Sync,
     ) -> [ColorEstimate; N] {
         use rayon::prelude::*;
+        type Pixel<const N: usize> = Option<[(glam::Vec3, glam::Vec3); N]>;
         let w = g.width as usize;
-        let rows: Vec<Vec<Option<[(glam::Vec3, glam::Vec3); N]>>> = (0..g.height as usize)
+        let rows: Vec<Vec<Pixel<N>>> = (0..g.height as usize)
             .into_par_iter()
             .map(|j| {
                 let row = (0..w).map(|i| f(i as u32, j as u32)).collect();
