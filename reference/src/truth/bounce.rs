@@ -173,48 +173,38 @@ pub fn bounce_truths_shared(
 ) -> Result<[ColorEstimate; 3]> {
     s.validate()?;
     let lights_only = scene.lights_only();
-    Ok(ColorEstimate::per_pixel_many(g, progress, |i, j| {
-        let k = (j * g.width + i) as usize;
-        if !g.covered(k) {
-            return None;
-        }
-        let r = Receiver::at(g, cam, k);
-        let mut sums = [(glam::DVec3::ZERO, glam::DVec3::ZERO); 3];
-        for sample in 0..s.spp {
-            let h = pcg4d([i, j, sample, s.seed]);
-            let w = r.world(cosine_hemisphere(unit_float(h[0]), unit_float(h[1])));
+    Ok(ColorEstimate::cosine_samples(
+        g,
+        cam,
+        s,
+        progress,
+        |r, w, h| {
             let (u, v) = (unit_float(h[2]), unit_float(h[3]));
             let mut values = [Vec3::ZERO; 3];
-            if w.dot(r.ng) > 0.0 {
-                // (t, prim, E from the lights) of the first hit so far.
-                let mut first: Option<(f32, u32, BouncePoint, Vec3)> = None;
-                tracer.for_each_hit(r.origin, w, f32::INFINITY, r.prim, |t, p| {
-                    let at = BouncePoint::new(&lights_only, r.origin + w * t, p, w);
-                    let e = at.lights(&lights_only, tracer);
-                    values[2] += r.albedo * at.radiance(&lights_only, e);
-                    if first
-                        .as_ref()
-                        .is_none_or(|f| t < f.0 || (t == f.0 && p < f.1))
-                    {
-                        first = Some((t, p, at, e));
-                    }
-                });
-                if let Some((_, _, at, e_lights)) = first {
-                    values[1] = r.albedo * at.radiance(&lights_only, e_lights);
-                    let mut e = e_lights;
-                    if let Some(env) = at.environment(scene, tracer, u, v) {
-                        e += env;
-                    }
-                    values[0] = r.albedo * at.radiance(scene, e);
+            // (t, prim, the point, E from the lights) of the first hit so far.
+            let mut first: Option<(f32, u32, BouncePoint, Vec3)> = None;
+            tracer.for_each_hit(r.origin, w, f32::INFINITY, r.prim, |t, p| {
+                let at = BouncePoint::new(&lights_only, r.origin + w * t, p, w);
+                let e = at.lights(&lights_only, tracer);
+                values[2] += r.albedo * at.radiance(&lights_only, e);
+                if first
+                    .as_ref()
+                    .is_none_or(|f| t < f.0 || (t == f.0 && p < f.1))
+                {
+                    first = Some((t, p, at, e));
                 }
+            });
+            if let Some((_, _, at, e_lights)) = first {
+                values[1] = r.albedo * at.radiance(&lights_only, e_lights);
+                let mut e = e_lights;
+                if let Some(env) = at.environment(scene, tracer, u, v) {
+                    e += env;
+                }
+                values[0] = r.albedo * at.radiance(scene, e);
             }
-            for (sum, value) in sums.iter_mut().zip(values) {
-                sum.0 += value.as_dvec3();
-                sum.1 += (value * value).as_dvec3();
-            }
-        }
-        Some(sums.map(|(sum, sum_sq)| mean_and_variance3(sum, sum_sq, s.spp)))
-    }))
+            values
+        },
+    ))
 }
 
 /// One-bounce indirect radiance for every covered pixel.

@@ -94,37 +94,24 @@ pub fn environment_truths_shared(
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<[ColorEstimate; 2]> {
     s.validate()?;
-    Ok(ColorEstimate::per_pixel_many(g, progress, |i, j| {
-        let k = (j * g.width + i) as usize;
-        if !g.covered(k) {
-            return None;
-        }
-        let r = Receiver::at(g, cam, k);
-        let mut sums = [(glam::DVec3::ZERO, glam::DVec3::ZERO); 2];
-        for sample in 0..s.spp {
-            let h = pcg4d([i, j, sample, s.seed]);
-            let w = r.world(cosine_hemisphere(unit_float(h[0]), unit_float(h[1])));
-            let mut values = [Vec3::ZERO; 2];
-            if w.dot(r.ng) > 0.0 {
-                let hit = tracer.closest_skipping(r.origin, w, f32::INFINITY, r.prim);
-                let l = r.albedo * environment_radiance(&scene.environment, w);
+    Ok(ColorEstimate::cosine_samples(
+        g,
+        cam,
+        s,
+        progress,
+        |r, w, _| {
+            let hit = tracer.closest_skipping(r.origin, w, f32::INFINITY, r.prim);
+            let l = r.albedo * environment_radiance(&scene.environment, w);
+            [
                 if hit.is_none_or(|h| h.t > s.radius) {
-                    values[0] = l;
-                }
-                if hit.is_none() {
-                    values[1] = l;
-                }
-            }
-            for (sum, v) in sums.iter_mut().zip(values) {
-                sum.0 += v.as_dvec3();
-                sum.1 += (v * v).as_dvec3();
-            }
-        }
-        Some(sums.map(|(sum, sum_sq)| {
-            let (mean, var) = mean_and_variance3(sum, sum_sq, s.spp);
-            (Vec3::ZERO + mean, var)
-        }))
-    }))
+                    l
+                } else {
+                    Vec3::ZERO
+                },
+                if hit.is_none() { l } else { Vec3::ZERO },
+            ]
+        },
+    ))
 }
 
 /// Direct radiance for every covered pixel.

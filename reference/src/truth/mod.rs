@@ -94,6 +94,43 @@ impl ColorEstimate {
         })
     }
 
+    /// `N` estimates that draw the same directions: at every covered pixel, for each sample
+    /// a cosine-distributed direction w about the shading normal (pcg4d(i, j, sample, seed),
+    /// the first two numbers), and `f(receiver, w, hash)` → its N values (the hash's last two
+    /// numbers are the caller's); a direction below the geometric surface gives zeros.
+    pub(crate) fn cosine_samples<const N: usize>(
+        g: &crate::gbuffer::GBuffer,
+        cam: &crate::camera::CameraMatrices,
+        s: &crate::truth::ao::AoTruthSettings,
+        progress: &(dyn Fn(u64) + Sync),
+        f: impl Fn(&Receiver, glam::Vec3, [u32; 4]) -> [glam::Vec3; N] + Sync,
+    ) -> [ColorEstimate; N] {
+        use crate::hash::{pcg4d, unit_float};
+        Self::per_pixel_many(g, progress, |i, j| {
+            let k = (j * g.width + i) as usize;
+            if !g.covered(k) {
+                return None;
+            }
+            let r = Receiver::at(g, cam, k);
+            let mut sums = [(glam::DVec3::ZERO, glam::DVec3::ZERO); N];
+            for sample in 0..s.spp {
+                let h = pcg4d([i, j, sample, s.seed]);
+                let l = crate::sampling::cosine_hemisphere(unit_float(h[0]), unit_float(h[1]));
+                let w = r.world(l);
+                let values = if w.dot(r.ng) > 0.0 {
+                    f(&r, w, h)
+                } else {
+                    [glam::Vec3::ZERO; N]
+                };
+                for (sum, v) in sums.iter_mut().zip(values) {
+                    sum.0 += v.as_dvec3();
+                    sum.1 += (v * v).as_dvec3();
+                }
+            }
+            Some(sums.map(|(sum, sum_sq)| mean_and_variance3(sum, sum_sq, s.spp)))
+        })
+    }
+
     /// The EXR layout: `A`, `R`, `G`, `B` and `R.var`, `G.var`, `B.var`.
     pub fn to_image(&self) -> Image {
         let mut img = Image::new(self.width, self.height);
