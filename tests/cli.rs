@@ -1356,14 +1356,16 @@ fn output_into_a_closed_pipe_ends_quietly() {
     use std::os::unix::process::ExitStatusExt;
     use std::process::Stdio;
     // `ssgi techniques | true`: the reader is gone before ssgi prints its first line. Without
-    // SIGPIPE's default action println! panics ("failed printing to stdout").
-    let mut child = Command::new(env!("CARGO_BIN_EXE_ssgi"))
+    // SIGPIPE's default action println! panics ("failed printing to stdout"). The pipe's
+    // read end is closed before the child starts, so no write can land in its buffer first.
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    let child = Command::new(env!("CARGO_BIN_EXE_ssgi"))
         .arg("techniques")
-        .stdout(Stdio::piped())
+        .stdout(Stdio::from(writer))
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    drop(child.stdout.take());
     let out = child.wait_with_output().unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!err.contains("panicked"), "{err}");
