@@ -23,6 +23,7 @@ pub mod shaders;
 pub mod shadow;
 pub mod ssdo;
 pub mod timing;
+pub mod truth;
 pub mod upload;
 
 pub use context::{AdapterDescription, GpuContext};

@@ -188,6 +188,18 @@ pub fn rsm_shoot() -> String {
 /// Twin of `ssgi_reference::params::RsmShootParams`.
 pub const RSM_SHOOT_PARAMS: &str = include_str!("../shaders/common/rsm_shoot_params.wgsl");
 
+/// The ray-traced AO truth (`shaders/truth/ao.wgsl`) over the BVH traversal
+/// (`shaders/truth/bvh.wgsl`).
+pub fn truth_ao() -> String {
+    [
+        HASH,
+        BASIS,
+        include_str!("../shaders/truth/bvh.wgsl"),
+        include_str!("../shaders/truth/ao.wgsl"),
+    ]
+    .concat()
+}
+
 /// The hash-evaluation compute pass (`shaders/hash_check.wgsl`).
 pub fn hash() -> String {
     [HASH, include_str!("../shaders/hash_check.wgsl")].concat()
@@ -197,6 +209,7 @@ pub fn hash() -> String {
 pub fn all() -> Vec<(&'static str, String)> {
     vec![
         ("gbuffer", gbuffer()),
+        ("truth_ao", truth_ao()),
         ("gbuffer_peel", gbuffer_peel()),
         ("hash", hash()),
         ("ssao", ssao()),

@@ -268,3 +268,13 @@ gpu_params! {
         pub view_count: u32,
     }
 }
+
+gpu_params! {
+    /// The ray-traced AO truth on the GPU (`truth/ao.wgsl`; `ssgi_reference::truth::ao`).
+    pub struct AoTruthParams {
+        /// (width, height, rays per pixel, seed).
+        pub image: [u32; 4],
+        /// (R, 1/R², weight: 0 cosine / 1 uniform, falloff: 0 none / 1 quadratic).
+        pub settings: [f32; 4],
+    }
+}

@@ -245,22 +245,25 @@ impl Tracer {
 
     /// The triangles in BVH order with their mesh primitive ids (for [`plain`]).
     pub(crate) fn triangles(&self) -> impl Iterator<Item = (RtTriangle, u32)> + '_ {
-        self.prim_of
-            .iter()
-            .enumerate()
-            .filter(|&(_, &prim)| prim != wide::PAD)
-            .map(|(slot, &prim)| {
-                let g = &self.groups[slot / LANES];
-                let lane = slot % LANES;
-                let v = |a: &[[f32; LANES]; 3]| Vec3A::new(a[0][lane], a[1][lane], a[2][lane]);
-                let tri = RtTriangle {
-                    v0: v(&g.v0),
-                    e1: v(&g.e1),
-                    e2: v(&g.e2),
-                    ng: v(&g.ng),
-                };
-                (tri, prim)
-            })
+        self.slots().filter(|&(_, prim)| prim != wide::PAD)
+    }
+
+    /// Every slot of the BVH's triangle order, as the leaves index them: the triangle (zero
+    /// in an unused lane) and its mesh primitive id ([`wide::PAD`] there) — what the GPU
+    /// traversal uploads.
+    pub fn slots(&self) -> impl Iterator<Item = (RtTriangle, u32)> + '_ {
+        self.prim_of.iter().enumerate().map(|(slot, &prim)| {
+            let g = &self.groups[slot / LANES];
+            let lane = slot % LANES;
+            let v = |a: &[[f32; LANES]; 3]| Vec3A::new(a[0][lane], a[1][lane], a[2][lane]);
+            let tri = RtTriangle {
+                v0: v(&g.v0),
+                e1: v(&g.e1),
+                e2: v(&g.e2),
+                ng: v(&g.ng),
+            };
+            (tri, prim)
+        })
     }
 
     /// A mutation for the traversal tests: every box shrunk about its centre by `fraction` of

@@ -1,0 +1,100 @@
+// Ground-truth AO by ray tracing on the GPU: twin of ssgi_reference::truth::ao::ao_truth_pixel,
+// the same pcg4d samples, the same directions, the BVH of bvh.wgsl.
+//
+//   A_R(x) ≈ (1/N) Σ_k value_k,  value = V_R (no falloff) or t²/R² for a hit within R
+//   (quadratic falloff), 0 for a direction below the geometric surface;
+//
+// mean and the variance of the mean, s²/N with s² = (Σv² − N m²)/(N − 1), in f32 (the CPU sums
+// in f64; for V ∈ {0, 1} both are exact up to 2²⁴ rays).
+
+// Twin of ssgi_reference::params::AoTruthParams.
+struct AoTruthParams {
+    image: vec4<u32>,     // (width, height, rays per pixel, seed)
+    settings: vec4<f32>,  // (R, 1/R², uniform weight, quadratic falloff)
+}
+
+@group(0) @binding(0) var<uniform> params: AoTruthParams;
+// Per pixel, three vec4: world point (w: 1 covered, 0 not), shading normal (w: the mesh
+// primitive id's bits), geometric normal — as the CPU truth computes them from the G-buffer.
+@group(0) @binding(1) var<storage, read> receivers: array<vec4<f32>>;
+// Per pixel: (mean, variance of the mean).
+@group(0) @binding(2) var<storage, read_write> estimate: array<vec2<f32>>;
+
+const TAU: f32 = 6.28318530717958647692;
+
+// Twin of ssgi_reference::bvh::offset_origin (Wächter and Binder, Ray Tracing Gems ch. 6).
+fn offset_component(p: f32, n: f32) -> f32 {
+    if abs(p) < 1.0 / 32.0 {
+        return p + (1.0 / 65536.0) * n;
+    }
+    var step = i32(256.0 * n);
+    if p < 0.0 {
+        step = -step;
+    }
+    return bitcast<f32>(bitcast<i32>(p) + step);
+}
+
+fn offset_origin(p: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
+    return vec3<f32>(offset_component(p.x, n.x), offset_component(p.y, n.y), offset_component(p.z, n.z));
+}
+
+@compute @workgroup_size(8, 8)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let size = params.image.xy;
+    if id.x >= size.x || id.y >= size.y {
+        return;
+    }
+    let k = id.y * size.x + id.x;
+    let xw = receivers[3u * k];
+    if xw.w == 0.0 {
+        estimate[k] = vec2<f32>(0.0);
+        return;
+    }
+    let n = receivers[3u * k + 1u].xyz;
+    let prim = bitcast<u32>(receivers[3u * k + 1u].w);
+    let ng = receivers[3u * k + 2u].xyz;
+    let origin = offset_origin(xw.xyz, ng);
+    let t = basis_t(n);
+    let b = basis_b(n);
+    let spp = params.image.z;
+    let radius = params.settings.x;
+    let inv_r2 = params.settings.y;
+    let uniform_weight = params.settings.z != 0.0;
+    let quadratic = params.settings.w != 0.0;
+    var sum = 0.0;
+    var sum_sq = 0.0;
+    for (var s = 0u; s < spp; s++) {
+        let h = pcg4d(vec4<u32>(id.x, id.y, s, params.image.w));
+        let u1 = unit_float(h.x);
+        let u2 = unit_float(h.y);
+        var l: vec3<f32>;
+        if uniform_weight {
+            // ssgi_reference::sampling::uniform_hemisphere.
+            let r = sqrt(max(1.0 - u1 * u1, 0.0));
+            l = vec3<f32>(r * cos(TAU * u2), r * sin(TAU * u2), u1);
+        } else {
+            // ssgi_reference::sampling::cosine_hemisphere (Malley).
+            let r = sqrt(u1);
+            l = vec3<f32>(r * cos(TAU * u2), r * sin(TAU * u2), sqrt(max(1.0 - u1, 0.0)));
+        }
+        let dir = t * l.x + b * l.y + n * l.z;
+        var value = 0.0;
+        if dot(dir, ng) > 0.0 {
+            let hit = bvh_trace(origin, dir, radius, prim, !quadratic);
+            if hit.t < 0.0 {
+                value = 1.0;
+            } else if quadratic {
+                value = hit.t * hit.t * inv_r2;
+            }
+        }
+        sum += value;
+        sum_sq += value * value;
+    }
+    let nf = f32(spp);
+    let mean = sum / nf;
+    var variance = 0.0;
+    if spp > 1u {
+        variance = max((sum_sq - nf * mean * mean) / (nf - 1.0), 0.0) / nf;
+    }
+    estimate[k] = vec2<f32>(mean, variance);
+}

@@ -1,0 +1,122 @@
+// Traversal of the CPU's eight-wide BVH (twin of ssgi_reference::bvh: the same nodes, the
+// same leaves, the same Möller–Trumbore formula), one invocation per ray, a fixed stack.
+//
+// Layout (gpu/src/truth.rs): per node, per child c, two vec4: (lo.xyz, code as f32 bits) and
+// (hi.xyz, 0); a leaf code is LEAF | count << 28 | first slot, or LEAF | index into
+// `bvh_leaves` (count 0); an empty slot is 0xffffffff. Per triangle slot, four vec4: v0, e1 =
+// v0 − v1, e2 = v2 − v0, n = e1 × e2 (obvhs' layout); `bvh_prims` maps a slot to its mesh
+// primitive id. WGSL leaves the fusing of a·b + c to the compiler, so a t may differ from the
+// CPU's in its last bits: a ray's hit decision can differ where it passes within about 1e-6
+// (relative) of a triangle's edge or of its range's end — the parity tests allow for exactly
+// that.
+
+const BVH_LEAF: u32 = 0x80000000u;
+const BVH_EMPTY: u32 = 0xffffffffu;
+const BVH_STACK: u32 = 192u;
+// The nearest hit that counts (ssgi_reference::bvh::AFTER_ORIGIN, the smallest positive f32).
+const AFTER_ORIGIN: f32 = 1.4e-45;
+
+@group(0) @binding(10) var<storage, read> bvh_nodes: array<vec4<f32>>;
+@group(0) @binding(11) var<storage, read> bvh_leaves: array<vec2<u32>>;
+@group(0) @binding(12) var<storage, read> bvh_tris: array<vec4<f32>>;
+@group(0) @binding(13) var<storage, read> bvh_prims: array<u32>;
+
+// Möller–Trumbore: t of triangle slot s along (o, d) within [tmin, tmax], or -1.
+fn bvh_triangle(s: u32, o: vec3<f32>, d: vec3<f32>, tmin: f32, tmax: f32) -> f32 {
+    let v0 = bvh_tris[4u * s].xyz;
+    let e1 = bvh_tris[4u * s + 1u].xyz;
+    let e2 = bvh_tris[4u * s + 2u].xyz;
+    let ng = bvh_tris[4u * s + 3u].xyz;
+    let c = v0 - o;
+    let r = cross(d, c);
+    let inv_det = 1.0 / dot(ng, d);
+    let u = dot(r, e2) * inv_det;
+    let v = dot(r, e1) * inv_det;
+    let w = 1.0 - u - v;
+    // As obvhs: a −0 coordinate counts as outside.
+    let signs = bitcast<u32>(u) | bitcast<u32>(v) | bitcast<u32>(w);
+    if inv_det != 0.0 && (signs & 0x80000000u) == 0u {
+        let t = dot(ng, c) * inv_det;
+        if t >= tmin && t <= tmax {
+            return t;
+        }
+    }
+    return -1.0;
+}
+
+// The first slot and count of leaf `code`.
+fn bvh_leaf(code: u32) -> vec2<u32> {
+    let count = (code >> 28u) & 7u;
+    if count != 0u {
+        return vec2<u32>(code & 0x0fffffffu, count);
+    }
+    return bvh_leaves[code & 0x0fffffffu];
+}
+
+struct BvhHit {
+    // t of the hit (−1: none) and its mesh primitive id.
+    t: f32,
+    prim: u32,
+}
+
+// The closest hit (smallest t, then primitive id, as the CPU) along unit d within
+// (0, tmax], ignoring primitive `skip`; with `any`, the first hit found.
+fn bvh_trace(o: vec3<f32>, d: vec3<f32>, tmax_in: f32, skip: u32, any: bool) -> BvhHit {
+    var best = BvhHit(-1.0, 0u);
+    var tmax = tmax_in;
+    // 1/d with IEEE's ±∞ for ±0 is not guaranteed by WGSL: a component below 1e-30 becomes
+    // ±1e-30, whose slab distances (≥ 1e24 times a box's margin) are as unbounded.
+    let tiny = abs(d) < vec3<f32>(1e-30);
+    let plus = select(vec3<f32>(-1e-30), vec3<f32>(1e-30), d >= vec3<f32>(0.0));
+    let inv = 1.0 / select(d, plus, tiny);
+    var stack: array<u32, 192>;
+    var top = 0u;
+    stack[0] = 0u;
+    top = 1u;
+    loop {
+        if top == 0u {
+            break;
+        }
+        top -= 1u;
+        let code = stack[top];
+        if (code & BVH_LEAF) != 0u {
+            let leaf = bvh_leaf(code);
+            for (var k = 0u; k < leaf.y; k++) {
+                let s = leaf.x + k;
+                let prim = bvh_prims[s];
+                if prim == skip {
+                    continue;
+                }
+                let t = bvh_triangle(s, o, d, AFTER_ORIGIN, tmax);
+                if t >= 0.0 && (best.t < 0.0 || t < best.t || (t == best.t && prim < best.prim)) {
+                    best = BvhHit(t, prim);
+                    if any {
+                        return best;
+                    }
+                    tmax = t;
+                }
+            }
+            continue;
+        }
+        for (var c = 0u; c < 8u; c++) {
+            let a = bvh_nodes[16u * code + 2u * c];
+            let b = bvh_nodes[16u * code + 2u * c + 1u];
+            let child = bitcast<u32>(a.w);
+            if child == BVH_EMPTY {
+                continue;
+            }
+            let t0 = (a.xyz - o) * inv;
+            let t1 = (b.xyz - o) * inv;
+            let near = min(t0, t1);
+            let far = max(t0, t1);
+            let tn = max(max(near.x, near.y), max(near.z, 0.0));
+            // 1 + 2γ₃ (Ize 2013) on the exit distance keeps the test conservative.
+            let tf = min(min(far.x, far.y), min(far.z, tmax)) * 1.0000004;
+            if tn <= tf && top < BVH_STACK {
+                stack[top] = child;
+                top += 1u;
+            }
+        }
+    }
+    return best;
+}

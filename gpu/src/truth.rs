@@ -1,0 +1,194 @@
+//! The ray-traced truth on the GPU: the CPU's eight-wide BVH uploaded as it is
+//! ([`GpuBvh`]) and traversed in WGSL (`shaders/truth/bvh.wgsl`), and the AO truth over it
+//! ([`AoTruthPass`], `shaders/truth/ao.wgsl`): twin of `ssgi_reference::truth::ao`, the same
+//! pcg4d samples, directions, weights and falloffs. Its hits can differ from the CPU's only
+//! for rays within rounding of a triangle's edge or of their range's end (WGSL lets a
+//! compiler fuse a·b + c, and its sin/cos are not the CPU's); `tests/gpu_truth.rs` bounds
+//! how many.
+
+use ssgi_reference::bvh::Tracer;
+use ssgi_reference::bvh::wide::{EMPTY, MAX_DEPTH, WIDTH};
+use ssgi_reference::camera::CameraMatrices;
+use ssgi_reference::gbuffer::GBuffer;
+use ssgi_reference::params::AoTruthParams;
+use ssgi_reference::truth::Estimate;
+use ssgi_reference::truth::ao::{AoFalloff, AoTruthSettings, AoWeight};
+
+use crate::compute::ComputePass;
+use crate::context::GpuContext;
+use crate::error::{GpuError, Result};
+use crate::readback::read_buffer;
+use crate::{shaders, upload};
+
+/// Deepest BVH the WGSL stack (192 entries; each level leaves at most seven siblings)
+/// holds.
+pub const GPU_MAX_DEPTH: usize = 27;
+
+/// A tracer's BVH in GPU buffers (layout in `shaders/truth/bvh.wgsl`).
+pub struct GpuBvh {
+    nodes: wgpu::Buffer,
+    leaves: wgpu::Buffer,
+    tris: wgpu::Buffer,
+    prims: wgpu::Buffer,
+}
+
+impl GpuBvh {
+    /// Upload `tracer`'s nodes, leaves and triangles; a BVH deeper than [`GPU_MAX_DEPTH`]
+    /// is refused (the CPU's traversal has no such limit).
+    pub fn upload(ctx: &GpuContext, tracer: &Tracer) -> Result<GpuBvh> {
+        let w = tracer.wide();
+        debug_assert!(MAX_DEPTH >= GPU_MAX_DEPTH);
+        if w.depth > GPU_MAX_DEPTH {
+            return Err(GpuError::Validation {
+                pass: "truth".into(),
+                message: format!(
+                    "the BVH is {} levels deep; the GPU traversal holds {GPU_MAX_DEPTH}",
+                    w.depth
+                ),
+            });
+        }
+        let mut nodes: Vec<[f32; 4]> = Vec::with_capacity(w.nodes.len() * 2 * WIDTH);
+        for node in &w.nodes {
+            for c in 0..WIDTH {
+                let code = node.child[c];
+                nodes.push([
+                    node.lo[0][c],
+                    node.lo[1][c],
+                    node.lo[2][c],
+                    f32::from_bits(code),
+                ]);
+                nodes.push([node.hi[0][c], node.hi[1][c], node.hi[2][c], 0.0]);
+                debug_assert!(code != EMPTY || node.lo[0][c] > node.hi[0][c]);
+            }
+        }
+        let leaves: Vec<[u32; 2]> = w.leaves.iter().map(|l| [l.first, l.count]).collect();
+        let mut tris: Vec<[f32; 4]> = Vec::new();
+        let mut prims: Vec<u32> = Vec::new();
+        for (t, prim) in tracer.slots() {
+            for v in [t.v0, t.e1, t.e2, t.ng] {
+                tris.push([v.x, v.y, v.z, 0.0]);
+            }
+            prims.push(prim);
+        }
+        // Empty buffers cannot be bound: one unused element each.
+        let nonempty = |v: &mut Vec<[f32; 4]>| {
+            if v.is_empty() {
+                v.push([0.0; 4]);
+            }
+        };
+        nonempty(&mut nodes);
+        nonempty(&mut tris);
+        if nodes.len() == 1 {
+            // No triangles: a root whose children are all empty.
+            nodes = vec![[0.0, 0.0, 0.0, f32::from_bits(EMPTY)]; 2 * WIDTH];
+        }
+        Ok(GpuBvh {
+            nodes: upload::storage(ctx, "bvh_nodes", &nodes),
+            leaves: upload::storage(ctx, "bvh_leaves", &leaves_or_one(leaves)),
+            tris: upload::storage(ctx, "bvh_tris", &tris),
+            prims: upload::storage(ctx, "bvh_prims", &prims_or_one(prims)),
+        })
+    }
+}
+
+fn leaves_or_one(mut v: Vec<[u32; 2]>) -> Vec<[u32; 2]> {
+    if v.is_empty() {
+        v.push([0, 0]);
+    }
+    v
+}
+
+fn prims_or_one(mut v: Vec<u32>) -> Vec<u32> {
+    if v.is_empty() {
+        v.push(u32::MAX);
+    }
+    v
+}
+
+/// The AO truth's compute pass.
+pub struct AoTruthPass {
+    pass: ComputePass,
+}
+
+impl AoTruthPass {
+    pub fn new(ctx: &GpuContext) -> Result<AoTruthPass> {
+        Self::with_source(ctx, shaders::truth_ao())
+    }
+
+    /// The pass compiled from another source (the parity tests' mutations).
+    #[doc(hidden)]
+    pub fn with_source(ctx: &GpuContext, source: String) -> Result<AoTruthPass> {
+        Ok(AoTruthPass {
+            pass: ComputePass::new(ctx, "truth_ao", source)?,
+        })
+    }
+
+    /// The AO truth of `g` (seen through `cam`) with settings `s`, and the pass's wall time
+    /// in ms (submission to idle).
+    pub fn run(
+        &self,
+        ctx: &GpuContext,
+        bvh: &GpuBvh,
+        g: &GBuffer,
+        cam: &CameraMatrices,
+        s: &AoTruthSettings,
+    ) -> Result<(Estimate, f64)> {
+        s.validate().map_err(|e| GpuError::Validation {
+            pass: "truth_ao".into(),
+            message: e.to_string(),
+        })?;
+        // The receivers as the CPU truth computes them.
+        let mut receivers: Vec<[f32; 4]> = Vec::with_capacity(3 * g.len());
+        for k in 0..g.len() {
+            if !g.covered(k) {
+                receivers.extend([[0.0; 4]; 3]);
+                continue;
+            }
+            let x = cam.to_world_point(g.position[k]);
+            let n = cam.to_world_dir(g.normal[k]).normalize();
+            let ng = cam.to_world_dir(g.geo_normal[k]).normalize();
+            receivers.push([x.x, x.y, x.z, 1.0]);
+            receivers.push([n.x, n.y, n.z, f32::from_bits(g.prim[k])]);
+            receivers.push([ng.x, ng.y, ng.z, 0.0]);
+        }
+        let params = AoTruthParams {
+            image: [g.width, g.height, s.spp, s.seed],
+            settings: [
+                s.radius,
+                1.0 / (s.radius * s.radius),
+                (s.weight == AoWeight::Uniform) as u32 as f32,
+                (s.falloff == AoFalloff::Quadratic) as u32 as f32,
+            ],
+        };
+        let params = upload::uniform(ctx, "truth_ao_params", &params);
+        let receivers = upload::storage(ctx, "truth_ao_receivers", &receivers);
+        let out = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("truth_ao_estimate"),
+            size: (g.len().max(1) * 8) as u64,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        });
+        let ms = self
+            .pass
+            .bind()
+            .buffer("params", &params)
+            .buffer("receivers", &receivers)
+            .buffer("estimate", &out)
+            .buffer("bvh_nodes", &bvh.nodes)
+            .buffer("bvh_leaves", &bvh.leaves)
+            .buffer("bvh_tris", &bvh.tris)
+            .buffer("bvh_prims", &bvh.prims)
+            .dispatch(ctx, g.width, g.height, None)?;
+        let values: Vec<[f32; 2]> = read_buffer(ctx, &out, g.len())?;
+        Ok((
+            Estimate {
+                width: g.width,
+                height: g.height,
+                mean: values.iter().map(|v| v[0]).collect(),
+                variance: values.iter().map(|v| v[1]).collect(),
+                coverage: g.coverage(),
+            },
+            ms,
+        ))
+    }
+}
