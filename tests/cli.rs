@@ -1090,6 +1090,62 @@ fn report_has_a_row_per_technique() {
 }
 
 #[test]
+fn truth_on_the_gpu_equals_the_truth_on_the_cpu() {
+    // As a user checks it: `ssgi truth --backend gpu` against `--backend cpu` through
+    // `ssgi compare` (the ray-for-ray bounds are in tests/gpu_truth.rs).
+    let dir = tmp_dir("cli_truth_gpu");
+    let path = |b: &str| dir.join(format!("ao-{b}.exr"));
+    for b in ["cpu", "gpu"] {
+        ok(&[
+            "truth",
+            "--scene",
+            "courtyard",
+            "--width",
+            "48",
+            "--height",
+            "36",
+            "--quantity",
+            "ao",
+            "--spp",
+            "16",
+            "--radius",
+            "0.5",
+            "--backend",
+            b,
+            "--out",
+            path(b).to_str().unwrap(),
+        ]);
+    }
+    let json = ok(&[
+        "compare",
+        path("cpu").to_str().unwrap(),
+        path("gpu").to_str().unwrap(),
+        "--json",
+    ]);
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(v["coverage_mismatch"], 0, "{v}");
+    // Measured: 0 (no ray decided differently); a bound of one ray in one pixel.
+    assert!(v["max_abs"].as_f64().unwrap() <= 1.0 / 16.0, "{v}");
+    // The GPU traces AO only so far: the others say so and write nothing.
+    let out = dir.join("direct.exr");
+    fails(
+        &[
+            "truth",
+            "--scene",
+            "cornell-box",
+            "--quantity",
+            "direct",
+            "--backend",
+            "gpu",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        "--backend gpu traces --quantity ao only",
+        Some(&out),
+    );
+}
+
+#[test]
 fn truth_direct_and_one_bounce() {
     let dir = tmp_dir("cli_truth_light");
     let out = dir.join("l.exr");

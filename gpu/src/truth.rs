@@ -37,7 +37,7 @@ impl GpuBvh {
     /// is refused (the CPU's traversal has no such limit).
     pub fn upload(ctx: &GpuContext, tracer: &Tracer) -> Result<GpuBvh> {
         let w = tracer.wide();
-        debug_assert!(MAX_DEPTH >= GPU_MAX_DEPTH);
+        const { assert!(MAX_DEPTH >= GPU_MAX_DEPTH) };
         if w.depth > GPU_MAX_DEPTH {
             return Err(GpuError::Validation {
                 pass: "truth".into(),

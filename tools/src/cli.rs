@@ -56,6 +56,9 @@ pub enum Command {
         quantity: Quantity,
         #[command(flatten)]
         ao: AoArgs,
+        /// Where to trace: the CPU, or the GPU (`--quantity ao` only, so far).
+        #[arg(long, value_enum, default_value_t = Backend::Cpu)]
+        backend: Backend,
         /// Output EXR file.
         #[arg(long)]
         out: PathBuf,

@@ -44,8 +44,9 @@ pub fn run(cli: Cli) -> Result<()> {
             scene,
             quantity,
             ao,
+            backend,
             out,
-        } => truth::run(&scene, quantity, &ao, &out),
+        } => truth::run(&scene, quantity, &ao, backend, &out),
         Command::Compare {
             reference,
             test,

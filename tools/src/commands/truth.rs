@@ -14,11 +14,17 @@ use ssgi_reference::truth::ao::{AoTruthSettings, ao_truth};
 use ssgi_reference::truth::bounce::{Visibility, bounce_truth};
 use ssgi_reference::truth::direct::{DirectSources, direct_truth};
 
-use crate::cli::{AoArgs, Quantity, SceneArgs};
+use crate::cli::{AoArgs, Backend, Quantity, SceneArgs};
 use crate::output::{check_exr_path, write_with_preview};
 use crate::{progress, scenes};
 
-pub fn run(args: &SceneArgs, quantity: Quantity, ao: &AoArgs, out: &Path) -> Result<()> {
+pub fn run(
+    args: &SceneArgs,
+    quantity: Quantity,
+    ao: &AoArgs,
+    backend: Backend,
+    out: &Path,
+) -> Result<()> {
     let AoArgs {
         spp,
         seed,
@@ -36,8 +42,20 @@ pub fn run(args: &SceneArgs, quantity: Quantity, ao: &AoArgs, out: &Path) -> Res
         falloff: falloff.into(),
     };
     settings.validate().context("ground-truth settings")?;
+    if backend == Backend::Gpu && quantity != Quantity::Ao {
+        anyhow::bail!(
+            "--backend gpu traces --quantity ao only so far; the direct and one-bounce truths \
+             run on the CPU (--backend cpu)"
+        );
+    }
     let scene = scenes::load(args)?;
+    let mut on = "cpu".to_string();
     let result = match quantity {
+        Quantity::Ao if backend == Backend::Gpu => {
+            let (run, adapter) = truth_ao_gpu(&scene, &settings)?;
+            on = adapter;
+            run
+        }
         Quantity::Ao => truth_ao(&scene, &settings)?,
         Quantity::Direct | Quantity::Onebounce | Quantity::OnebounceNovis => {
             let sources = ao.sources();
@@ -58,7 +76,7 @@ pub fn run(args: &SceneArgs, quantity: Quantity, ao: &AoArgs, out: &Path) -> Res
     let preview = Rgb8::scalar(e.width, e.height, cov, &e.mean);
     write_with_preview(out, &e.to_image(), &preview)?;
     eprintln!(
-        "truth ao: {} {}×{}, {} spp, R = {} m, {:?} weight, {:?} falloff: mean A = {:.4}, \
+        "truth ao: {} {}×{} on {on}, {} spp, R = {} m, {:?} weight, {:?} falloff: mean A = {:.4}, \
          mean std. error {:.2e}; BVH {:.1} ms, {:.2} s, {:.1} Mrays/s → {}",
         scene.name,
         e.width,
@@ -157,6 +175,29 @@ impl TruthRun {
 }
 
 /// Rasterize, build the BVH and trace the AO truth with a progress bar.
+/// The AO truth traced on the GPU (the CPU's BVH uploaded), its time the pass's (upload of
+/// the receivers and readback included, BVH upload not), and the adapter's name.
+pub fn truth_ao_gpu(scene: &Scene, settings: &AoTruthSettings) -> Result<(TruthRun, String)> {
+    let ctx = ssgi_gpu::GpuContext::new()?;
+    let cam = scene.matrices()?;
+    let g = GBuffer::rasterize(&scene.mesh, &cam);
+    let tracer = Tracer::build(&scene.mesh);
+    let bvh = ssgi_gpu::truth::GpuBvh::upload(&ctx, &tracer)?;
+    let pass = ssgi_gpu::truth::AoTruthPass::new(&ctx)?;
+    let start = Instant::now();
+    let (estimate, _) = pass.run(&ctx, &bvh, &g, &cam, settings)?;
+    let seconds = start.elapsed().as_secs_f64();
+    Ok((
+        TruthRun {
+            rays: g.coverage_count() as u64 * settings.spp as u64,
+            estimate,
+            bvh_ms: tracer.build_time.as_secs_f64() * 1e3,
+            seconds,
+        },
+        ctx.description.to_string(),
+    ))
+}
+
 pub fn truth_ao(scene: &Scene, settings: &AoTruthSettings) -> Result<TruthRun> {
     let cam = scene.matrices()?;
     let g = GBuffer::rasterize(&scene.mesh, &cam);
