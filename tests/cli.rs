@@ -1126,7 +1126,35 @@ fn truth_on_the_gpu_equals_the_truth_on_the_cpu() {
     assert_eq!(v["coverage_mismatch"], 0, "{v}");
     // Measured: 0 (no ray decided differently); a bound of one ray in one pixel.
     assert!(v["max_abs"].as_f64().unwrap() <= 1.0 / 16.0, "{v}");
-    // The GPU traces AO only so far: the others say so and write nothing.
+    // The lights' direct light too, exact on both sides.
+    for b in ["cpu", "gpu"] {
+        let out = dir.join(format!("direct-{b}.exr"));
+        ok(&[
+            "truth",
+            "--scene",
+            "cornell-box",
+            "--width",
+            "48",
+            "--height",
+            "36",
+            "--quantity",
+            "direct",
+            "--lights-only",
+            "--backend",
+            b,
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+    }
+    let json = ok(&[
+        "compare",
+        dir.join("direct-cpu.exr").to_str().unwrap(),
+        dir.join("direct-gpu.exr").to_str().unwrap(),
+        "--json",
+    ]);
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert!(v["max_abs"].as_f64().unwrap() <= 1e-5, "{v}");
+    // The GPU traces nothing else so far: the others say so and write nothing.
     let out = dir.join("direct.exr");
     fails(
         &[
@@ -1140,7 +1168,7 @@ fn truth_on_the_gpu_equals_the_truth_on_the_cpu() {
             "--out",
             out.to_str().unwrap(),
         ],
-        "--backend gpu traces --quantity ao only",
+        "--backend gpu traces --quantity ao and --quantity direct --lights-only",
         Some(&out),
     );
 }

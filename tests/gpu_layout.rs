@@ -3,8 +3,8 @@
 
 use ssgi::gpu::shaders;
 use ssgi::reference::params::{
-    AoTruthParams, BlurParams, CameraParams, GpuParams, HashParams, InterfaceCamera,
-    RsmLowresParams, RsmMultiresParams, RsmShootParams, RsmViewParams, RsmVplParams,
+    BlurParams, CameraParams, GpuParams, HashParams, InterfaceCamera, RsmLowresParams,
+    RsmMultiresParams, RsmShootParams, RsmViewParams, RsmVplParams, TruthParams,
 };
 
 /// Compare a Rust block with the WGSL struct of the same name in `source`.
@@ -60,7 +60,7 @@ fn parameter_blocks_match_their_wgsl_twins() {
     layout_matches::<RsmViewParams>(&shaders::rsm()).unwrap();
     layout_matches::<RsmLowresParams>(&shaders::rsm_gather()).unwrap();
     layout_matches::<RsmShootParams>(&shaders::rsm_shoot()).unwrap();
-    layout_matches::<AoTruthParams>(&shaders::truth_ao()).unwrap();
+    layout_matches::<TruthParams>(&shaders::truth_ao()).unwrap();
     layout_matches::<RsmMultiresParams>(&shaders::rsm_multires()).unwrap();
     layout_matches::<RsmVplParams>(&shaders::rsm_vpls()).unwrap();
 }

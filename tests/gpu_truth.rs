@@ -1,10 +1,11 @@
-//! The ray-traced AO truth on the GPU against the CPU's, ray for ray: the same pcg4d samples
+//! The ray-traced truths on the GPU against the CPU's: the AO truth ray for ray: the same pcg4d samples
 //! through the same BVH. A ray's hit decision may differ only where rounding decides it (WGSL
 //! lets the compiler fuse a·b + c; its sin and cos are not the CPU's, so a direction differs
 //! in its last bits), which touches a ray that passes within about 10⁻⁶ (relative) of a
 //! triangle's edge or ends there. On the test scenes at 64 rays per pixel the bound is one
 //! differing ray per 2000 (measured: see each check), and no pixel differs by more than two
-//! rays. A mutation (boxes entered 1 cm late, so near hits are missed) breaks the bound.
+//! rays. A mutation (boxes entered 1 cm late, so near hits are missed) breaks the bound. And
+//! the lights' direct light with ray-traced shadows, pixel for pixel within 10⁻⁵ relative.
 
 mod common;
 mod parity;
@@ -101,4 +102,81 @@ fn a_mutated_traversal_is_caught() {
     let (diff, rays, worst, _) = run("cornell-box", &s, Some(source));
     eprintln!("mutated: {diff} of {rays} rays differ, worst pixel {worst}");
     assert!(diff > rays / 2000.0 || worst > 2.0, "{diff} of {rays}");
+}
+
+/// (pixels whose radiance differs by more than 10⁻⁵ relative, covered pixels, largest
+/// relative difference) of the lights' direct light, GPU against CPU.
+fn direct_differences(
+    scene: &ssgi::reference::scene::Scene,
+    source: Option<String>,
+) -> (usize, usize, f64) {
+    use ssgi::gpu::truth::DirectTruthPass;
+    use ssgi::reference::truth::direct::{DirectSources, direct_truth};
+    let ctx = gpu();
+    let cam = scene.matrices().unwrap();
+    let g = GBuffer::rasterize(&scene.mesh, &cam);
+    let tracer = Tracer::build(&scene.mesh);
+    let s = AoTruthSettings {
+        spp: 1,
+        ..Default::default()
+    };
+    let cpu = direct_truth(
+        scene,
+        &tracer,
+        &g,
+        &cam,
+        &s,
+        DirectSources::LightsOnly,
+        &|_| {},
+    )
+    .unwrap();
+    let bvh = GpuBvh::upload(&ctx, &tracer).unwrap();
+    let pass = match source {
+        Some(src) => DirectTruthPass::with_source(&ctx, src).unwrap(),
+        None => DirectTruthPass::new(&ctx).unwrap(),
+    };
+    let (gpu, _) = pass.run(&ctx, &bvh, &scene.lights, &g, &cam).unwrap();
+    let (mut off, mut covered, mut worst) = (0, 0, 0.0f64);
+    for k in 0..g.len() {
+        if !g.covered(k) {
+            continue;
+        }
+        covered += 1;
+        let (a, b) = (cpu.mean[k], gpu.value[k]);
+        let scale = a.max_element().max(b.max_element()).max(1e-12) as f64;
+        let d = (a - b).abs().max_element() as f64 / scale;
+        worst = worst.max(d);
+        if d > 1e-5 {
+            off += 1;
+        }
+    }
+    (off, covered, worst)
+}
+
+#[test]
+fn gpu_direct_light_equals_the_cpu_truth() {
+    let scenes = [
+        common::shipped("cornell-box", 64, 48),
+        common::shipped("courtyard", 64, 48),
+        common::mixed_lights_scene("gpu_truth_lights"),
+    ];
+    for scene in &scenes {
+        let (off, covered, worst) = direct_differences(scene, None);
+        eprintln!(
+            "{}: {off} of {covered} pixels differ by over 1e-5 relative; worst {worst:.2e}",
+            scene.name
+        );
+        // Measured on lavapipe and llvmpipe GL: no pixel over 1e-5 (worst 2.6e-7, rounding of
+        // 1/d² and n·l). A shadow ray decided differently would show as a whole light's
+        // difference in a pixel: at most one pixel in a thousand.
+        assert!(off * 1000 <= covered, "{}: {off} of {covered}", scene.name);
+    }
+    // Mutation: shadow rays from the surface itself, not offset, not leaving its triangle out.
+    let mutated = shaders::truth_direct().replace(
+        "bvh_trace(origin, l, tmax, prim, true)",
+        "bvh_trace(x, l, tmax, 0xffffffffu, true)",
+    );
+    assert_ne!(mutated, shaders::truth_direct(), "the mutation applies");
+    let (off, covered, _) = direct_differences(&scenes[2], Some(mutated));
+    assert!(off * 1000 > covered, "mutation: {off} of {covered}");
 }

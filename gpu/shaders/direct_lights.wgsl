@@ -15,16 +15,6 @@ struct ShadowParams {
     light_count: u32,
 }
 
-struct LightParams {
-    position: vec4<f32>,
-    direction: vec4<f32>,
-    intensity: vec4<f32>,
-    kind: u32,
-    first_map: u32,
-    pad0: u32,
-    pad1: u32,
-}
-
 @group(0) @binding(0) var<uniform> params: ShadowParams;
 @group(0) @binding(1) var gbuffer_position: texture_2d<u32>;
 @group(0) @binding(2) var gbuffer_normal: texture_2d<u32>;

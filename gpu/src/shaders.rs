@@ -126,8 +126,16 @@ pub fn shadow_depth() -> String {
 
 /// Shadow-mapped direct light (`shaders/direct_lights.wgsl`).
 pub fn direct_lights() -> String {
-    [SCREEN, include_str!("../shaders/direct_lights.wgsl")].concat()
+    [
+        SCREEN,
+        LIGHT_PARAMS,
+        include_str!("../shaders/direct_lights.wgsl"),
+    ]
+    .concat()
 }
+
+/// Twin of `ssgi_reference::params::LightParams`.
+pub const LIGHT_PARAMS: &str = include_str!("../shaders/common/light_params.wgsl");
 
 /// Reflective shadow map generation (`shaders/rsm/rsm.wgsl`).
 pub fn rsm() -> String {
@@ -200,6 +208,16 @@ pub fn truth_ao() -> String {
     .concat()
 }
 
+/// The ray-traced direct light of the scene's lights (`shaders/truth/direct.wgsl`).
+pub fn truth_direct() -> String {
+    [
+        LIGHT_PARAMS,
+        include_str!("../shaders/truth/bvh.wgsl"),
+        include_str!("../shaders/truth/direct.wgsl"),
+    ]
+    .concat()
+}
+
 /// The hash-evaluation compute pass (`shaders/hash_check.wgsl`).
 pub fn hash() -> String {
     [HASH, include_str!("../shaders/hash_check.wgsl")].concat()
@@ -210,6 +228,7 @@ pub fn all() -> Vec<(&'static str, String)> {
     vec![
         ("gbuffer", gbuffer()),
         ("truth_ao", truth_ao()),
+        ("truth_direct", truth_direct()),
         ("gbuffer_peel", gbuffer_peel()),
         ("hash", hash()),
         ("ssao", ssao()),

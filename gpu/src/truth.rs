@@ -1,7 +1,9 @@
 //! The ray-traced truth on the GPU: the CPU's eight-wide BVH uploaded as it is
-//! ([`GpuBvh`]) and traversed in WGSL (`shaders/truth/bvh.wgsl`), and the AO truth over it
+//! ([`GpuBvh`]) and traversed in WGSL (`shaders/truth/bvh.wgsl`); the AO truth over it
 //! ([`AoTruthPass`], `shaders/truth/ao.wgsl`): twin of `ssgi_reference::truth::ao`, the same
-//! pcg4d samples, directions, weights and falloffs. Its hits can differ from the CPU's only
+//! pcg4d samples, directions, weights and falloffs; and the lights' direct light with its
+//! shadow rays ([`DirectTruthPass`], `shaders/truth/direct.wgsl`), twin of
+//! `ssgi_reference::truth::direct` for the lights alone. Its hits can differ from the CPU's only
 //! for rays within rounding of a triangle's edge or of their range's end (WGSL lets a
 //! compiler fuse a·b + c, and its sin/cos are not the CPU's); `tests/gpu_truth.rs` bounds
 //! how many.
@@ -10,7 +12,10 @@ use ssgi_reference::bvh::Tracer;
 use ssgi_reference::bvh::wide::{EMPTY, MAX_DEPTH, WIDTH};
 use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::gbuffer::GBuffer;
-use ssgi_reference::params::AoTruthParams;
+use ssgi_reference::image::ColorImage;
+use ssgi_reference::params::TruthParams;
+use ssgi_reference::scene::Light;
+use ssgi_reference::shadow::light_params;
 use ssgi_reference::truth::Estimate;
 use ssgi_reference::truth::ao::{AoFalloff, AoTruthSettings, AoWeight};
 
@@ -105,6 +110,41 @@ fn prims_or_one(mut v: Vec<u32>) -> Vec<u32> {
     v
 }
 
+/// Per pixel the world point (w: covered), shading normal (w: primitive id bits) and
+/// geometric normal, as the CPU truths compute them from the G-buffer, and the albedo when
+/// asked for.
+fn receivers(g: &GBuffer, cam: &CameraMatrices, albedo: bool) -> Vec<[f32; 4]> {
+    let per = 3 + albedo as usize;
+    let mut out: Vec<[f32; 4]> = Vec::with_capacity(per * g.len());
+    for k in 0..g.len() {
+        if !g.covered(k) {
+            out.extend(std::iter::repeat_n([0.0; 4], per));
+            continue;
+        }
+        let x = cam.to_world_point(g.position[k]);
+        let n = cam.to_world_dir(g.normal[k]).normalize();
+        let ng = cam.to_world_dir(g.geo_normal[k]).normalize();
+        out.push([x.x, x.y, x.z, 1.0]);
+        out.push([n.x, n.y, n.z, f32::from_bits(g.prim[k])]);
+        out.push([ng.x, ng.y, ng.z, 0.0]);
+        if albedo {
+            let a = g.albedo[k];
+            out.push([a.x, a.y, a.z, 0.0]);
+        }
+    }
+    out
+}
+
+/// A storage buffer of `len` elements of `size` bytes the pass writes and the CPU reads.
+fn output(ctx: &GpuContext, label: &str, len: usize, size: usize) -> wgpu::Buffer {
+    ctx.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size: (len.max(1) * size) as u64,
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+        mapped_at_creation: false,
+    })
+}
+
 /// The AO truth's compute pass.
 pub struct AoTruthPass {
     pass: ComputePass,
@@ -137,21 +177,8 @@ impl AoTruthPass {
             pass: "truth_ao".into(),
             message: e.to_string(),
         })?;
-        // The receivers as the CPU truth computes them.
-        let mut receivers: Vec<[f32; 4]> = Vec::with_capacity(3 * g.len());
-        for k in 0..g.len() {
-            if !g.covered(k) {
-                receivers.extend([[0.0; 4]; 3]);
-                continue;
-            }
-            let x = cam.to_world_point(g.position[k]);
-            let n = cam.to_world_dir(g.normal[k]).normalize();
-            let ng = cam.to_world_dir(g.geo_normal[k]).normalize();
-            receivers.push([x.x, x.y, x.z, 1.0]);
-            receivers.push([n.x, n.y, n.z, f32::from_bits(g.prim[k])]);
-            receivers.push([ng.x, ng.y, ng.z, 0.0]);
-        }
-        let params = AoTruthParams {
+        let receivers = receivers(g, cam, false);
+        let params = TruthParams {
             image: [g.width, g.height, s.spp, s.seed],
             settings: [
                 s.radius,
@@ -162,12 +189,7 @@ impl AoTruthPass {
         };
         let params = upload::uniform(ctx, "truth_ao_params", &params);
         let receivers = upload::storage(ctx, "truth_ao_receivers", &receivers);
-        let out = ctx.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("truth_ao_estimate"),
-            size: (g.len().max(1) * 8) as u64,
-            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
-            mapped_at_creation: false,
-        });
+        let out = output(ctx, "truth_ao_estimate", g.len(), 8);
         let ms = self
             .pass
             .bind()
@@ -186,6 +208,80 @@ impl AoTruthPass {
                 height: g.height,
                 mean: values.iter().map(|v| v[0]).collect(),
                 variance: values.iter().map(|v| v[1]).collect(),
+                coverage: g.coverage(),
+            },
+            ms,
+        ))
+    }
+}
+
+/// The direct light of the scene's lights with ray-traced shadows: twin of
+/// `ssgi_reference::truth::direct::direct_truth` with `DirectSources::LightsOnly`.
+pub struct DirectTruthPass {
+    pass: ComputePass,
+}
+
+impl DirectTruthPass {
+    pub fn new(ctx: &GpuContext) -> Result<DirectTruthPass> {
+        Self::with_source(ctx, shaders::truth_direct())
+    }
+
+    /// The pass compiled from another source (the parity tests' mutations).
+    #[doc(hidden)]
+    pub fn with_source(ctx: &GpuContext, source: String) -> Result<DirectTruthPass> {
+        Ok(DirectTruthPass {
+            pass: ComputePass::new(ctx, "truth_direct", source)?,
+        })
+    }
+
+    /// The lights' direct radiance at every covered pixel of `g`, and the pass's wall time
+    /// in ms.
+    pub fn run(
+        &self,
+        ctx: &GpuContext,
+        bvh: &GpuBvh,
+        lights: &[Light],
+        g: &GBuffer,
+        cam: &CameraMatrices,
+    ) -> Result<(ColorImage, f64)> {
+        let mut params = light_params(lights);
+        let count = params.len() as u32;
+        if params.is_empty() {
+            // An empty storage buffer cannot be bound; the pass reads none of it.
+            params = light_params(&[Light::Directional {
+                direction: glam::Vec3::NEG_Y,
+                irradiance: glam::Vec3::ZERO,
+            }]);
+        }
+        let block = TruthParams {
+            image: [g.width, g.height, count, 0],
+            settings: [0.0; 4],
+        };
+        let block = upload::uniform(ctx, "truth_direct_params", &block);
+        let receivers = upload::storage(ctx, "truth_direct_receivers", &receivers(g, cam, true));
+        let lights = upload::storage(ctx, "truth_direct_lights", &params);
+        let out = output(ctx, "truth_direct_radiance", g.len(), 16);
+        let ms = self
+            .pass
+            .bind()
+            .buffer("params", &block)
+            .buffer("receivers", &receivers)
+            .buffer("lights", &lights)
+            .buffer("radiance", &out)
+            .buffer("bvh_nodes", &bvh.nodes)
+            .buffer("bvh_leaves", &bvh.leaves)
+            .buffer("bvh_tris", &bvh.tris)
+            .buffer("bvh_prims", &bvh.prims)
+            .dispatch(ctx, g.width, g.height, None)?;
+        let values: Vec<[f32; 4]> = read_buffer(ctx, &out, g.len())?;
+        Ok((
+            ColorImage {
+                width: g.width,
+                height: g.height,
+                value: values
+                    .iter()
+                    .map(|v| glam::Vec3::new(v[0], v[1], v[2]))
+                    .collect(),
                 coverage: g.coverage(),
             },
             ms,

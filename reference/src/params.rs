@@ -270,9 +270,9 @@ gpu_params! {
 }
 
 gpu_params! {
-    /// The ray-traced AO truth on the GPU (`truth/ao.wgsl`; `ssgi_reference::truth::ao`).
-    pub struct AoTruthParams {
-        /// (width, height, rays per pixel, seed).
+    /// The ray-traced truths on the GPU (`truth/ao.wgsl`, `truth/direct.wgsl`).
+    pub struct TruthParams {
+        /// (width, height, rays per pixel (AO) or lights (direct), seed).
         pub image: [u32; 4],
         /// (R, 1/R², weight: 0 cosine / 1 uniform, falloff: 0 none / 1 quadratic).
         pub settings: [f32; 4],

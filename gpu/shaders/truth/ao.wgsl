@@ -7,13 +7,7 @@
 // mean and the variance of the mean, s²/N with s² = (Σv² − N m²)/(N − 1), in f32 (the CPU sums
 // in f64; for V ∈ {0, 1} both are exact up to 2²⁴ rays).
 
-// Twin of ssgi_reference::params::AoTruthParams.
-struct AoTruthParams {
-    image: vec4<u32>,     // (width, height, rays per pixel, seed)
-    settings: vec4<f32>,  // (R, 1/R², uniform weight, quadratic falloff)
-}
-
-@group(0) @binding(0) var<uniform> params: AoTruthParams;
+@group(0) @binding(0) var<uniform> params: TruthParams;
 // Per pixel, three vec4: world point (w: 1 covered, 0 not), shading normal (w: the mesh
 // primitive id's bits), geometric normal — as the CPU truth computes them from the G-buffer.
 @group(0) @binding(1) var<storage, read> receivers: array<vec4<f32>>;
@@ -21,22 +15,6 @@ struct AoTruthParams {
 @group(0) @binding(2) var<storage, read_write> estimate: array<vec2<f32>>;
 
 const TAU: f32 = 6.28318530717958647692;
-
-// Twin of ssgi_reference::bvh::offset_origin (Wächter and Binder, Ray Tracing Gems ch. 6).
-fn offset_component(p: f32, n: f32) -> f32 {
-    if abs(p) < 1.0 / 32.0 {
-        return p + (1.0 / 65536.0) * n;
-    }
-    var step = i32(256.0 * n);
-    if p < 0.0 {
-        step = -step;
-    }
-    return bitcast<f32>(bitcast<i32>(p) + step);
-}
-
-fn offset_origin(p: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
-    return vec3<f32>(offset_component(p.x, n.x), offset_component(p.y, n.y), offset_component(p.z, n.z));
-}
 
 @compute @workgroup_size(8, 8)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {

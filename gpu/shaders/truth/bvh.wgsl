@@ -10,6 +10,12 @@
 // (relative) of a triangle's edge or of its range's end — the parity tests allow for exactly
 // that.
 
+// Twin of ssgi_reference::params::TruthParams, the truths' block.
+struct TruthParams {
+    image: vec4<u32>,     // (width, height, rays per pixel or lights, seed)
+    settings: vec4<f32>,  // AO: (R, 1/R², uniform weight, quadratic falloff)
+}
+
 const BVH_LEAF: u32 = 0x80000000u;
 const BVH_EMPTY: u32 = 0xffffffffu;
 const BVH_STACK: u32 = 192u;
@@ -119,4 +125,20 @@ fn bvh_trace(o: vec3<f32>, d: vec3<f32>, tmax_in: f32, skip: u32, any: bool) -> 
         }
     }
     return best;
+}
+
+// Twin of ssgi_reference::bvh::offset_origin (Wächter and Binder, Ray Tracing Gems ch. 6).
+fn offset_component(p: f32, n: f32) -> f32 {
+    if abs(p) < 1.0 / 32.0 {
+        return p + (1.0 / 65536.0) * n;
+    }
+    var step = i32(256.0 * n);
+    if p < 0.0 {
+        step = -step;
+    }
+    return bitcast<f32>(bitcast<i32>(p) + step);
+}
+
+fn offset_origin(p: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
+    return vec3<f32>(offset_component(p.x, n.x), offset_component(p.y, n.y), offset_component(p.z, n.z));
 }

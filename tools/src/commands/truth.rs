@@ -9,10 +9,10 @@ use ssgi_reference::bvh::Tracer;
 use ssgi_reference::gbuffer::GBuffer;
 use ssgi_reference::image::png::Rgb8;
 use ssgi_reference::scene::Scene;
-use ssgi_reference::truth::Estimate;
 use ssgi_reference::truth::ao::{AoTruthSettings, ao_truth};
 use ssgi_reference::truth::bounce::{Visibility, bounce_truth};
 use ssgi_reference::truth::direct::{DirectSources, direct_truth};
+use ssgi_reference::truth::{ColorEstimate, Estimate};
 
 use crate::cli::{AoArgs, Backend, Quantity, SceneArgs};
 use crate::output::{check_exr_path, write_with_preview};
@@ -42,10 +42,12 @@ pub fn run(
         falloff: falloff.into(),
     };
     settings.validate().context("ground-truth settings")?;
-    if backend == Backend::Gpu && quantity != Quantity::Ao {
+    let gpu_traces = quantity == Quantity::Ao || (quantity == Quantity::Direct && ao.lights_only);
+    if backend == Backend::Gpu && !gpu_traces {
         anyhow::bail!(
-            "--backend gpu traces --quantity ao only so far; the direct and one-bounce truths \
-             run on the CPU (--backend cpu)"
+            "--backend gpu traces --quantity ao and --quantity direct --lights-only so far; \
+             the environment's direct light and the one-bounce truths run on the CPU \
+             (--backend cpu)"
         );
     }
     let scene = scenes::load(args)?;
@@ -68,7 +70,7 @@ pub fn run(
             } else {
                 scene
             };
-            return truth_light(&scene, quantity, &settings, sources, out);
+            return truth_light(&scene, quantity, &settings, sources, backend, out);
         }
     };
     let e = &result.estimate;
@@ -101,11 +103,13 @@ fn truth_light(
     quantity: Quantity,
     s: &AoTruthSettings,
     sources: DirectSources,
+    backend: Backend,
     out: &Path,
 ) -> Result<()> {
     let cam = scene.matrices()?;
     let g = GBuffer::rasterize(&scene.mesh, &cam);
     let tracer = Tracer::build(&scene.mesh);
+    let mut on = "cpu".to_string();
     let name = match quantity {
         Quantity::Direct => "direct",
         Quantity::Onebounce => "onebounce",
@@ -115,6 +119,21 @@ fn truth_light(
     let start = Instant::now();
     let step = &|rows| bar.inc(rows);
     let e = match quantity {
+        Quantity::Direct if backend == Backend::Gpu => {
+            // The lights alone (checked by the caller): exact, no variance.
+            let ctx = ssgi_gpu::GpuContext::new()?;
+            let bvh = ssgi_gpu::truth::GpuBvh::upload(&ctx, &tracer)?;
+            let pass = ssgi_gpu::truth::DirectTruthPass::new(&ctx)?;
+            let (image, _) = pass.run(&ctx, &bvh, &scene.lights, &g, &cam)?;
+            on = ctx.description.to_string();
+            ColorEstimate {
+                width: image.width,
+                height: image.height,
+                variance: vec![glam::Vec3::ZERO; image.value.len()],
+                mean: image.value,
+                coverage: image.coverage,
+            }
+        }
         Quantity::Direct => direct_truth(scene, &tracer, &g, &cam, s, sources, step)?,
         Quantity::Onebounce => bounce_truth(scene, &tracer, &g, &cam, s, Visibility::Full, step)?,
         _ => bounce_truth(scene, &tracer, &g, &cam, s, Visibility::None, step)?,
@@ -130,7 +149,7 @@ fn truth_light(
         .sum::<glam::DVec3>()
         / covered.len().max(1) as f64;
     eprintln!(
-        "truth {name}: {} {}×{}, {} spp: mean radiance ({:.4}, {:.4}, {:.4}); {:.2} s → {}",
+        "truth {name}: {} {}×{} on {on}, {} spp: mean radiance ({:.4}, {:.4}, {:.4}); {:.2} s → {}",
         scene.name,
         e.width,
         e.height,
