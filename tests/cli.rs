@@ -746,6 +746,11 @@ fn bench_quick_json() {
         );
         let hit = rays["hit_fraction"].as_f64().unwrap();
         assert!(hit > 0.0 && hit < 1.0, "{rays}");
+        // And on the GPU (the test environment has an adapter).
+        let gpu = &s["gpu_rays"];
+        for key in ["any_hit_per_second", "closest_hit_per_second"] {
+            assert!(gpu[key].as_f64().unwrap() > 0.0, "{gpu}");
+        }
         assert!(s["bvh_build_ms"].as_f64().unwrap() > 0.0);
         let rows = s["techniques"].as_array().unwrap();
         let row = |name: &str| {

@@ -59,6 +59,8 @@ struct SceneBench {
     ao: Vec<AoBench>,
     /// The traversal's any-hit and closest-hit rates on the AO truth's rays.
     rays: super::bench_rays::RayRates,
+    /// The same on the GPU (`None` without an adapter): the GPU AO truth's rays.
+    gpu_rays: Option<super::bench_rays::GpuRayRates>,
     /// Each screen-space technique (default settings, blur included) on CPU and GPU.
     techniques: Vec<TechniqueBench>,
     /// SSDO's cost relative to SSAO's on each backend (the paper reports a few percent more).
@@ -230,7 +232,7 @@ pub fn run(json: bool, out: Option<&Path>, profile: Profile) -> Result<()> {
         }
     );
     // Per scene: BVH, CPU and GPU G-buffer, each technique, the full splat, two AO truths.
-    let per_scene = 3 + reported().count() as u64 + 1 + 2 + 1;
+    let per_scene = 3 + reported().count() as u64 + 1 + 2 + 2;
     let mut progress = Progress::new(per_scene * SCENES.len() as u64);
     let gpu = GpuContext::new().and_then(|ctx| {
         let pass = GBufferPass::new(&ctx)?;
@@ -337,12 +339,25 @@ pub fn run(json: bool, out: Option<&Path>, profile: Profile) -> Result<()> {
         }
         progress.step(&format!("{name}: any-hit and closest-hit rays"));
         let rays = super::bench_rays::measure(&tracer, &g, &cam, spp, reps.min(3));
+        progress.step(&format!("{name}: GPU any-hit and closest-hit rays"));
+        let gpu_rays = match &gpu {
+            Ok((ctx, _)) => Some(super::bench_rays::measure_gpu(
+                ctx,
+                &tracer,
+                &g,
+                &cam,
+                spp,
+                reps.min(3),
+            )?),
+            Err(_) => None,
+        };
         results.push(SceneBench {
             scene: name.to_string(),
             triangles: scene.mesh.triangle_count(),
             bvh_build_ms: bvh_s * 1e3,
             gbuffer_cpu_ms: gbuffer_s * 1e3,
             gbuffer_gpu,
+            gpu_rays,
             ao,
             rays,
             ssdo_over_ssao_cpu: cost_ratio(&techniques, "ssdo", "ssao").0,
@@ -460,6 +475,18 @@ fn print_table(b: &Bench) {
             s.rays.closest_hit_per_second / 1e6,
             100.0 * s.rays.hit_fraction
         );
+    }
+    for s in &b.scenes {
+        if let Some(g) = &s.gpu_rays {
+            println!(
+                "{:<12} {:>9} rays  any-hit {:>7.2} Mrays/s  closest-hit {:>7.2} Mrays/s  on the GPU ({}, wall)",
+                s.scene,
+                g.rays,
+                g.any_hit_per_second / 1e6,
+                g.closest_hit_per_second / 1e6,
+                g.adapter
+            );
+        }
     }
     println!("anchor: {}", b.ray_anchor);
     println!();

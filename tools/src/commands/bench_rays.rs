@@ -87,3 +87,50 @@ pub fn measure(
         },
     }
 }
+
+/// The GPU traversal's rates (`ssgi_gpu::truth`), on the GPU AO truth's own rays — cosine
+/// about the shading normal, the truth's seed: the same distribution as the CPU figures', not
+/// the same rays — any-hit unbounded (R = ∞) and closest-hit (the quadratic falloff's hits,
+/// R = 10³⁰); pass time submission to idle (wall clock), median over `reps` runs.
+#[derive(Serialize)]
+pub struct GpuRayRates {
+    pub adapter: String,
+    pub rays: u64,
+    pub any_hit_per_second: f64,
+    pub closest_hit_per_second: f64,
+}
+
+pub fn measure_gpu(
+    ctx: &ssgi_gpu::GpuContext,
+    tracer: &Tracer,
+    g: &GBuffer,
+    cam: &CameraMatrices,
+    spp: u32,
+    reps: usize,
+) -> anyhow::Result<GpuRayRates> {
+    use ssgi_reference::truth::ao::{AoFalloff, AoTruthSettings};
+    let bvh = ssgi_gpu::truth::GpuBvh::upload(ctx, tracer)?;
+    let pass = ssgi_gpu::truth::AoTruthPass::new(ctx)?;
+    let rays = g.coverage_count() as u64 * spp as u64;
+    let rate = |radius: f32, falloff: AoFalloff| -> anyhow::Result<f64> {
+        let s = AoTruthSettings {
+            spp,
+            seed: 0,
+            radius,
+            falloff,
+            ..Default::default()
+        };
+        pass.run(ctx, &bvh, g, cam, &s)?; // warm-up
+        let mut ms = Vec::new();
+        for _ in 0..reps.max(1) {
+            ms.push(pass.run(ctx, &bvh, g, cam, &s)?.1);
+        }
+        Ok(rays as f64 / (crate::timing::median(ms) / 1e3))
+    };
+    Ok(GpuRayRates {
+        adapter: ctx.description.to_string(),
+        rays,
+        any_hit_per_second: rate(f32::INFINITY, AoFalloff::None)?,
+        closest_hit_per_second: rate(1e30, AoFalloff::Quadratic)?,
+    })
+}
