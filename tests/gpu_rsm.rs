@@ -332,7 +332,7 @@ fn rsm_multires_parity() {
         let test = format!("rsm_multires_{}", name);
         let (cpu, cpu_patches) = multires(&g, &cam, &views, &sh, &m);
         let cpu = cpu.to_image();
-        let run = |m: MultiresSettings| pass.run(&ctx, &gb, &cam, &views, &sh, &m).unwrap();
+        let run = |m: MultiresSettings| pass.run(&ctx, &gb, &cam, &views, &sh, &m, None).unwrap();
         let gpu_run = run(m);
         assert_eq!(gpu_run.patches, cpu_patches, "{test}: patch count");
         // The patch list's order depends on the atomics; the image must not.
@@ -451,7 +451,7 @@ fn rsm_parity_with_every_light_kind() {
                 .0
                 .to_image()
         };
-        let multires_run = mr.run(&ctx, &gb, &cam, views, &sh, &m).unwrap();
+        let multires_run = mr.run(&ctx, &gb, &cam, views, &sh, &m, None).unwrap();
         (
             [
                 run(RsmIndirect::Exhaustive),
@@ -598,7 +598,7 @@ fn rsm_pipeline_parity() {
                     .unwrap()
                     .0
                     .to_image(),
-                mr.run_vpls(&ctx, &gb, &cam, &vpls, &m)
+                mr.run_vpls(&ctx, &gb, &cam, &vpls, &m, None)
                     .unwrap()
                     .image
                     .to_image(),

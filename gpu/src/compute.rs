@@ -251,9 +251,44 @@ impl<'a> Bindings<'a> {
         height: u32,
         timer: Option<&GpuTimer>,
     ) -> Result<f64> {
+        let label = self.pass.label;
+        let mut encoder = ctx
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some(label) });
+        self.record(
+            ctx,
+            &mut encoder,
+            Dispatch::Pixels(width, height),
+            timer.map(|t| t.compute_pass_writes()),
+        )?;
+        if let Some(t) = timer {
+            t.resolve(&mut encoder);
+        }
+        let mut submitted = std::time::Instant::now();
+        ctx.scoped(label, || {
+            let commands = encoder.finish();
+            submitted = std::time::Instant::now();
+            ctx.queue.submit([commands]);
+        })?;
+        ctx.wait()?;
+        let wall = submitted.elapsed().as_secs_f64() * 1e3;
+        match timer {
+            Some(t) => t.read_ms(ctx),
+            None => Ok(wall),
+        }
+    }
+
+    /// Record the pass into `encoder` (submitted by the caller, with the other passes of the
+    /// same technique), over `size`, writing `timestamps` where given.
+    pub fn record(
+        self,
+        ctx: &GpuContext,
+        encoder: &mut wgpu::CommandEncoder,
+        size: Dispatch,
+        timestamps: Option<wgpu::ComputePassTimestampWrites>,
+    ) -> Result<()> {
         let pass = self.pass;
         let resolved = pass.resolve(&self.given)?;
-        let mut submitted = std::time::Instant::now();
         ctx.scoped(pass.label, || {
             let views: Vec<Option<wgpu::TextureView>> = resolved
                 .iter()
@@ -279,34 +314,28 @@ impl<'a> Bindings<'a> {
                 layout: &pass.pipeline.get_bind_group_layout(0),
                 entries: &entries,
             });
-            let mut encoder = ctx
-                .device
-                .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                    label: Some(pass.label),
-                });
-            {
-                let mut compute = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                    label: Some(pass.label),
-                    timestamp_writes: timer.map(|t| t.compute_pass_writes()),
-                });
-                compute.set_pipeline(&pass.pipeline);
-                compute.set_bind_group(0, &bind_group, &[]);
-                compute.dispatch_workgroups(width.div_ceil(8), height.div_ceil(8), 1);
+            let mut compute = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some(pass.label),
+                timestamp_writes: timestamps,
+            });
+            compute.set_pipeline(&pass.pipeline);
+            compute.set_bind_group(0, &bind_group, &[]);
+            match size {
+                Dispatch::Pixels(width, height) => {
+                    compute.dispatch_workgroups(width.div_ceil(8), height.div_ceil(8), 1)
+                }
+                Dispatch::Indirect(args) => compute.dispatch_workgroups_indirect(args, 0),
             }
-            if let Some(t) = timer {
-                t.resolve(&mut encoder);
-            }
-            let commands = encoder.finish();
-            submitted = std::time::Instant::now();
-            ctx.queue.submit([commands]);
-        })?;
-        ctx.wait()?;
-        let wall = submitted.elapsed().as_secs_f64() * 1e3;
-        match timer {
-            Some(t) => t.read_ms(ctx),
-            None => Ok(wall),
-        }
+        })
     }
+}
+
+/// How many workgroups a recorded pass runs.
+pub enum Dispatch<'a> {
+    /// 8×8 workgroups over this many pixels (width, height).
+    Pixels(u32, u32),
+    /// The workgroup counts (x, y, z: three u32) an earlier pass wrote into this buffer.
+    Indirect(&'a wgpu::Buffer),
 }
 
 /// A storage buffer of one `vec4<f32>` per pixel.

@@ -70,6 +70,20 @@ impl GpuTimer {
         }
     }
 
+    /// The writes of one compute pass of several spanned by this timer: the start in the
+    /// first, the end in the last, nothing in between (`None`).
+    pub fn span_writes(
+        &self,
+        first: bool,
+        last: bool,
+    ) -> Option<wgpu::ComputePassTimestampWrites<'_>> {
+        (first || last).then(|| wgpu::ComputePassTimestampWrites {
+            query_set: &self.set,
+            beginning_of_pass_write_index: first.then_some(0),
+            end_of_pass_write_index: last.then_some(1),
+        })
+    }
+
     /// Record the resolve of both queries (after the pass, in the same encoder).
     pub fn resolve(&self, encoder: &mut wgpu::CommandEncoder) {
         encoder.resolve_query_set(&self.set, 0..2, &self.resolve, 0);

@@ -246,8 +246,7 @@ gpu_params! {
         /// The level a pass works on.
         pub level: u32,
         pub vpl_count: u32,
-        /// Patches in the list (the shading pass).
-        pub patch_count: u32,
+        pub pad1: u32,
         /// 1: merge bilinearly (`MultiresSettings::bilinear`), 0: nearest.
         pub bilinear: u32,
         /// (τ_z, τ_n, 0, 0).

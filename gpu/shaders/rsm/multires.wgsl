@@ -4,6 +4,8 @@
 //   base           one thread per pixel: the level-0 node of the pyramid;
 //   reduce         one thread per level-ℓ texel (ℓ = 1..L): merge the four nodes below;
 //   list           one thread per level-ℓ texel (every ℓ): append the patches to a list;
+//   shade_args     one thread: the shading's workgroup counts from the list's length, for
+//                an indirect dispatch (the whole technique is one submission, no readback);
 //   shade          one thread per listed patch: E_patch = Σ_v E_v(x̄, n̄), VPLs in index order;
 //   merge_patches  one thread per pixel: L = ρ/π · E, E of the patch above it or interpolated
 //                between the patches of its level around it (rsm::multires::merge_bilinear).
@@ -26,7 +28,7 @@ struct RsmMultiresParams {
     pad: u32,
     level: u32,
     vpl_count: u32,
-    patch_count: u32,
+    pad1: u32,
     /// 1: merge bilinearly, 0: nearest.
     bilinear: u32,
     /// (τ_z, τ_n, 0, 0).
@@ -219,11 +221,22 @@ fn list(@builtin(global_invocation_id) id: vec3<u32>) {
     }
 }
 
+// The shading's 8×8 workgroups: SHADE_ROW threads per row, as many rows as the patches fill.
+@group(0) @binding(12) var<storage, read_write> shade_args: array<u32>;
+
+@compute @workgroup_size(1)
+fn shade_args_from_list() {
+    let rows = (atomicLoad(&patch_counter[0]) + SHADE_ROW - 1u) / SHADE_ROW;
+    shade_args[0] = SHADE_ROW / 8u;
+    shade_args[1] = (rows + 7u) / 8u;
+    shade_args[2] = 1u;
+}
+
 // One thread per listed patch: E_patch = Σ_v E_v(x̄, n̄), VPLs in index order.
 @compute @workgroup_size(8, 8)
 fn shade(@builtin(global_invocation_id) id: vec3<u32>) {
     let t = id.y * SHADE_ROW + id.x;
-    if id.x >= SHADE_ROW || t >= params.patch_count {
+    if id.x >= SHADE_ROW || t >= atomicLoad(&patch_counter[0]) {
         return;
     }
     let i = patches[t].y;

@@ -1,7 +1,8 @@
 //! Multi-resolution splatting on the GPU: twin of `ssgi_reference::rsm::multires` (Nichols and
 //! Wyman 2009). Five entry points of `shaders/rsm/multires.wgsl`: the pyramid's level 0 from
 //! the G-buffer, levels 1..=L each from the one below, the patch list (an atomic append per
-//! level), the shading of every listed patch by every VPL, and the merge into the image. The
+//! level), the shading of every listed patch by every VPL (an indirect dispatch sized by the
+//! list, so that the whole technique is one submission), and the merge into the image. The
 //! VPLs are the reference's selection (`rsm::shoot::select_vpls`) or the GPU's twin of it
 //! (`RsmPass::select_vpls`), uploaded once.
 
@@ -13,15 +14,13 @@ use ssgi_reference::rsm::multires::MultiresSettings;
 use ssgi_reference::rsm::shoot::{ShootSettings, select_vpls};
 use ssgi_reference::rsm::{RsmTexel, RsmView};
 
-use crate::compute::{ComputePass, color_buffer, read_color};
+use crate::compute::{ComputePass, Dispatch, color_buffer, read_color};
 use crate::context::GpuContext;
 use crate::error::Result;
 use crate::gpu_gbuffer::GpuGBuffer;
 use crate::readback::read_buffer;
+use crate::timing::GpuTimer;
 use crate::{shaders, upload};
-
-/// Threads per row of the shading dispatch (`SHADE_ROW` there).
-const SHADE_ROW: u32 = 1024;
 
 /// Vec4s per pyramid node.
 const NODE_VEC4S: usize = 5;
@@ -31,8 +30,8 @@ pub struct MultiresRun {
     pub image: ColorImage,
     /// Patches shaded (the GPU's count; the reference's `multires` returns its own).
     pub patches: usize,
-    /// The passes' wall time, ms (the patch count's readback between list and shading
-    /// included).
+    /// The technique's time, ms: its passes in one submission, from GPU timestamps where a
+    /// timer was given, else submission to idle (wall clock).
     pub ms: f64,
 }
 
@@ -42,6 +41,7 @@ pub struct MultiresPass {
     base: ComputePass,
     reduce: ComputePass,
     list: ComputePass,
+    shade_args: ComputePass,
     shade: ComputePass,
     merge: ComputePass,
 }
@@ -53,6 +53,7 @@ impl MultiresPass {
             base: pass("rsm_multires_base", "base")?,
             reduce: pass("rsm_multires_reduce", "reduce")?,
             list: pass("rsm_multires_list", "list")?,
+            shade_args: pass("rsm_multires_shade_args", "shade_args_from_list")?,
             shade: pass("rsm_multires_shade", "shade")?,
             merge: pass("rsm_multires_merge", "merge_patches")?,
         })
@@ -68,8 +69,9 @@ impl MultiresPass {
         views: &[RsmView],
         sh: &ShootSettings,
         s: &MultiresSettings,
+        timer: Option<&GpuTimer>,
     ) -> Result<MultiresRun> {
-        self.run_vpls(ctx, gb, cam, &select_vpls(views, sh), s)
+        self.run_vpls(ctx, gb, cam, &select_vpls(views, sh), s, timer)
     }
 
     /// The same for given VPLs (the reference's selection or `RsmPass::select_vpls`'s).
@@ -80,6 +82,7 @@ impl MultiresPass {
         cam: &CameraMatrices,
         vpls: &[RsmTexel],
         s: &MultiresSettings,
+        timer: Option<&GpuTimer>,
     ) -> Result<MultiresRun> {
         // Level ℓ: ⌈W/2^ℓ⌉ × ⌈H/2^ℓ⌉ nodes, stored one level after another.
         let mut levels = [[0u32; 4]; 11];
@@ -90,7 +93,7 @@ impl MultiresPass {
             nodes += w * h;
         }
         let inv = cam.inv_view.to_cols_array_2d();
-        let block = |level: u32, patch_count: u32| RsmMultiresParams {
+        let block = |level: u32| RsmMultiresParams {
             inv_view_x: inv[0],
             inv_view_y: inv[1],
             inv_view_z: inv[2],
@@ -101,7 +104,7 @@ impl MultiresPass {
             pad: 0,
             level,
             vpl_count: vpls.len() as u32,
-            patch_count,
+            pad1: 0,
             bilinear: u32::from(s.bilinear),
             thresholds: [s.depth_threshold, s.normal_threshold, 0.0, 0.0],
             levels,
@@ -118,12 +121,44 @@ impl MultiresPass {
         // (level, node) per patch: 8 bytes each, half a color_buffer element.
         let list = color_buffer(ctx, "multires_patches", (nodes as usize).div_ceil(2));
         let counter = upload::storage(ctx, "multires_patch_counter", &[0u32]);
+        let shade_args = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("multires_shade_args"),
+            size: 12,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::INDIRECT,
+            mapped_at_creation: false,
+        });
         let out = color_buffer(ctx, "multires_radiance", gb.pixel_count());
-        // Each step binds what it uses of the module's bindings.
-        let dispatch = |pass: &ComputePass, level: u32, patch_count: u32, w: u32, h: u32| {
-            let params = upload::uniform(ctx, "multires_params", &block(level, patch_count));
+        // Every step recorded into one encoder, one submission: the shading's size comes
+        // from the list through an indirect dispatch, not a readback.
+        let mut steps: Vec<(&ComputePass, u32, Dispatch)> =
+            vec![(&self.base, 0, Dispatch::Pixels(gb.width, gb.height))];
+        for l in 1..=s.levels {
+            let [w, h, _, _] = levels[l as usize];
+            steps.push((&self.reduce, l, Dispatch::Pixels(w, h)));
+        }
+        for l in 0..=s.levels {
+            let [w, h, _, _] = levels[l as usize];
+            steps.push((&self.list, l, Dispatch::Pixels(w, h)));
+        }
+        steps.push((&self.shade_args, 0, Dispatch::Pixels(1, 1)));
+        steps.push((&self.shade, 0, Dispatch::Indirect(&shade_args)));
+        steps.push((&self.merge, 0, Dispatch::Pixels(gb.width, gb.height)));
+        let blocks: Vec<wgpu::Buffer> = steps
+            .iter()
+            .map(|(_, level, _)| upload::uniform(ctx, "multires_params", &block(*level)))
+            .collect();
+        let mut encoder = ctx
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("rsm_multires"),
+            });
+        let last = steps.len() - 1;
+        for (k, ((pass, _, size), params)) in steps.into_iter().zip(&blocks).enumerate() {
+            // Timestamps, where the adapter has them: the first step's start, the last's end.
+            let writes = timer.and_then(|t| t.span_writes(k == 0, k == last));
+            // Each step binds what it uses of the module's bindings.
             pass.bind()
-                .buffer("params", &params)
+                .buffer("params", params)
                 .gbuffer(gb)
                 .buffer("rsm_position", &position)
                 .buffer("rsm_normal", &normal)
@@ -132,31 +167,26 @@ impl MultiresPass {
                 .buffer("irradiance", &irradiance)
                 .buffer("patches", &list)
                 .buffer("patch_counter", &counter)
+                .buffer("shade_args", &shade_args)
                 .buffer("radiance", &out)
-                .dispatch(ctx, w, h, None)
+                .record(ctx, &mut encoder, size, writes)?;
+        }
+        if let Some(t) = timer {
+            t.resolve(&mut encoder);
+        }
+        let mut submitted = std::time::Instant::now();
+        ctx.scoped("rsm_multires", || {
+            let commands = encoder.finish();
+            submitted = std::time::Instant::now();
+            ctx.queue.submit([commands]);
+        })?;
+        ctx.wait()?;
+        let ms = match timer {
+            Some(t) => t.read_ms(ctx)?,
+            None => submitted.elapsed().as_secs_f64() * 1e3,
         };
-        let mut ms = dispatch(&self.base, 0, 0, gb.width, gb.height)?;
-        for l in 1..=s.levels {
-            let [w, h, _, _] = levels[l as usize];
-            ms += dispatch(&self.reduce, l, 0, w, h)?;
-        }
-        for l in 0..=s.levels {
-            let [w, h, _, _] = levels[l as usize];
-            ms += dispatch(&self.list, l, 0, w, h)?;
-        }
-        let start = std::time::Instant::now();
+        // Read after the work, for the figures only.
         let patches = read_buffer::<u32>(ctx, &counter, 1)?[0];
-        ms += start.elapsed().as_secs_f64() * 1e3;
-        if patches > 0 {
-            ms += dispatch(
-                &self.shade,
-                0,
-                patches,
-                SHADE_ROW,
-                patches.div_ceil(SHADE_ROW),
-            )?;
-        }
-        ms += dispatch(&self.merge, 0, 0, gb.width, gb.height)?;
         Ok(MultiresRun {
             image: read_color(ctx, gb, &out)?,
             patches: patches as usize,

@@ -207,7 +207,7 @@ pub fn study(
         let start = std::time::Instant::now();
         let vpls = st.rsm.select_vpls(st.ctx, &st.maps, &s, &sh)?;
         let select_ms = start.elapsed().as_secs_f64() * 1e3;
-        let run = st.multires.run_vpls(st.ctx, &st.gb, cam, &vpls, &m)?;
+        let run = st.multires.run_vpls(st.ctx, &st.gb, cam, &vpls, &m, None)?;
         Ok(select_ms + run.ms)
     };
 

@@ -178,7 +178,10 @@ pub const RSM_MULTIRES: Technique<(RsmSettings, ShootSettings, MultiresSettings)
     },
     gpu: |(s, sh, m), f| {
         let (vpls, generate_ms) = resident_vpls(f, s, sh)?;
-        let run = f.passes.multires.run_vpls(f.ctx, f.gb, f.cam, &vpls, m)?;
+        let run = f
+            .passes
+            .multires
+            .run_vpls(f.ctx, f.gb, f.cam, &vpls, m, None)?;
         Ok((Output::Color(run.image), generate_ms + run.ms))
     },
     gpu_timestamps: false,
