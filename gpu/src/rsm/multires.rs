@@ -61,6 +61,7 @@ impl MultiresPass {
 
     /// Indirect radiance of the VPLs `sh` selects from `views`, splatted into the patches of
     /// the G-buffer's pyramid (twin of `rsm::multires::multires`).
+    #[allow(clippy::too_many_arguments)]
     pub fn run(
         &self,
         ctx: &GpuContext,
