@@ -155,13 +155,13 @@ impl Profile {
     }
 
     /// What it costs on the development machine (2 cores, lavapipe), stated before the run
-    /// starts: quick and standard measured with this build (22 s, 167 s), full estimated
-    /// from standard (4× the pixels, 5/3 the runs; a run of it was stopped past 15 minutes).
+    /// starts: quick and standard measured with this build (28 s, 221 s, the GPU truth's rays
+    /// on lavapipe included), full estimated from standard (4× the pixels, 5/3 the runs).
     fn expected(self) -> &'static str {
         match self {
             Profile::Quick => "about 20 s on 2 cores",
-            Profile::Standard => "about 3 minutes on 2 cores",
-            Profile::Full => "about 20 minutes on 2 cores",
+            Profile::Standard => "about 4 minutes on 2 cores",
+            Profile::Full => "about 25 minutes on 2 cores",
         }
     }
 }
