@@ -222,6 +222,14 @@ impl<'a> Bindings<'a> {
     }
 
     /// Bind a texture to the binding named `name`.
+    /// Several buffers at once, by name.
+    pub fn buffers<const N: usize>(mut self, buffers: [(&'a str, &'a wgpu::Buffer); N]) -> Self {
+        for (name, buffer) in buffers {
+            self = self.buffer(name, buffer);
+        }
+        self
+    }
+
     pub fn texture(mut self, name: &'a str, texture: &'a wgpu::Texture) -> Self {
         self.given.push((name, Resource::Texture(texture)));
         self

@@ -96,6 +96,18 @@ impl GpuBvh {
     }
 }
 
+impl GpuBvh {
+    /// Its buffers by their names in `bvh.wgsl`.
+    fn bindings(&self) -> [(&'static str, &wgpu::Buffer); 4] {
+        [
+            ("bvh_nodes", &self.nodes),
+            ("bvh_leaves", &self.leaves),
+            ("bvh_tris", &self.tris),
+            ("bvh_prims", &self.prims),
+        ]
+    }
+}
+
 fn leaves_or_one(mut v: Vec<[u32; 2]>) -> Vec<[u32; 2]> {
     if v.is_empty() {
         v.push([0, 0]);
@@ -196,10 +208,7 @@ impl AoTruthPass {
             .buffer("params", &params)
             .buffer("receivers", &receivers)
             .buffer("estimate", &out)
-            .buffer("bvh_nodes", &bvh.nodes)
-            .buffer("bvh_leaves", &bvh.leaves)
-            .buffer("bvh_tris", &bvh.tris)
-            .buffer("bvh_prims", &bvh.prims)
+            .buffers(bvh.bindings())
             .dispatch(ctx, g.width, g.height, None)?;
         let values: Vec<[f32; 2]> = read_buffer(ctx, &out, g.len())?;
         Ok((
@@ -268,10 +277,7 @@ impl DirectTruthPass {
             .buffer("receivers", &receivers)
             .buffer("lights", &lights)
             .buffer("radiance", &out)
-            .buffer("bvh_nodes", &bvh.nodes)
-            .buffer("bvh_leaves", &bvh.leaves)
-            .buffer("bvh_tris", &bvh.tris)
-            .buffer("bvh_prims", &bvh.prims)
+            .buffers(bvh.bindings())
             .dispatch(ctx, g.width, g.height, None)?;
         let values: Vec<[f32; 4]> = read_buffer(ctx, &out, g.len())?;
         Ok((
