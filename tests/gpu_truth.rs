@@ -5,7 +5,8 @@
 //! triangle's edge or ends there. On the test scenes at 64 rays per pixel the bound is one
 //! differing ray per 2000 (measured: see each check), and no pixel differs by more than two
 //! rays. A mutation (boxes entered 1 cm late, so near hits are missed) breaks the bound. And
-//! the lights' direct light with ray-traced shadows, pixel for pixel within 10⁻⁵ relative.
+//! the lights' direct light with ray-traced shadows, pixel for pixel within 10⁻⁵ relative, and
+//! the environment's (a constant sky and a lat-long map) within 10⁻⁴.
 
 mod common;
 mod parity;
@@ -179,4 +180,88 @@ fn gpu_direct_light_equals_the_cpu_truth() {
     assert_ne!(mutated, shaders::truth_direct(), "the mutation applies");
     let (off, covered, _) = direct_differences(&scenes[2], Some(mutated));
     assert!(off * 1000 > covered, "mutation: {off} of {covered}");
+}
+
+/// (pixels whose mean differs by more than 10⁻⁴ relative to the pixel's largest channel,
+/// covered pixels, largest |Δ| over that scale) of the environment's direct light.
+fn environment_differences(
+    scene: &ssgi::reference::scene::Scene,
+    radius: f32,
+    source: Option<String>,
+) -> (usize, usize, f64) {
+    use ssgi::gpu::truth::EnvironmentTruthPass;
+    use ssgi::reference::truth::direct::{DirectSources, direct_truth};
+    let ctx = gpu();
+    let cam = scene.matrices().unwrap();
+    let g = GBuffer::rasterize(&scene.mesh, &cam);
+    let tracer = Tracer::build(&scene.mesh);
+    let s = AoTruthSettings {
+        spp: 32,
+        seed: 2,
+        radius,
+        ..Default::default()
+    };
+    let cpu = direct_truth(
+        scene,
+        &tracer,
+        &g,
+        &cam,
+        &s,
+        DirectSources::EnvironmentOnly,
+        &|_| {},
+    )
+    .unwrap();
+    let bvh = GpuBvh::upload(&ctx, &tracer).unwrap();
+    let pass = match source {
+        Some(src) => EnvironmentTruthPass::with_source(&ctx, src).unwrap(),
+        None => EnvironmentTruthPass::new(&ctx).unwrap(),
+    };
+    let (gpu, _) = pass
+        .run(&ctx, &bvh, &scene.environment, &g, &cam, &s)
+        .unwrap();
+    let (mut off, mut covered, mut worst) = (0, 0, 0.0f64);
+    for k in 0..g.len() {
+        if !g.covered(k) {
+            continue;
+        }
+        covered += 1;
+        let (a, b) = (cpu.mean[k], gpu.mean[k]);
+        let scale = a.max_element().max(b.max_element()).max(1e-12) as f64;
+        let d = (a - b).abs().max_element() as f64 / scale;
+        worst = worst.max(d);
+        if d > 1e-4 {
+            off += 1;
+        }
+    }
+    (off, covered, worst)
+}
+
+#[test]
+fn gpu_environment_light_equals_the_cpu_truth() {
+    // A constant sky (the courtyard) and a lat-long map (red-green's sky.exr).
+    for (name, radius) in [
+        ("courtyard", 0.5),
+        ("courtyard", f32::INFINITY),
+        ("red-green", 1.0),
+    ] {
+        let scene = common::shipped(name, 64, 48);
+        let (off, covered, worst) = environment_differences(&scene, radius, None);
+        eprintln!("{name} R = {radius}: {off} of {covered} pixels over 1e-4; worst {worst:.2e}");
+        // Measured on lavapipe and llvmpipe GL: none over 1e-4 (worst 5.1e-7, f32 sums). A
+        // sample whose direction falls on the other side of a texel edge (the GPU's atan2
+        // and acos are not the CPU's) or of an occluder's edge moves a pixel by up to 1/32
+        // of a texel's difference: bound, one pixel in a hundred.
+        assert!(off * 100 <= covered, "{name}: {off} of {covered}");
+    }
+    // Mutation: no occlusion at all.
+    let mutated = shaders::truth_environment()
+        .replace("bvh_trace(origin, w, radius, prim, true).t < 0.0", "true");
+    assert_ne!(
+        mutated,
+        shaders::truth_environment(),
+        "the mutation applies"
+    );
+    let scene = common::shipped("red-green", 64, 48);
+    let (off, covered, _) = environment_differences(&scene, 1.0, Some(mutated));
+    assert!(off * 100 > covered, "mutation: {off} of {covered}");
 }

@@ -442,6 +442,7 @@ fn compose_prelude(params: &ParamBlock, output: OutputKind, probe: &str) -> Stri
         "\n",
         &params.wgsl(),
         &v1,
+        shaders::ENVIRONMENT,
         shaders::PIXEL_LIGHT,
         "\n// ---- the user's shader ----\n",
     ]

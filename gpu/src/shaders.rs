@@ -134,6 +134,11 @@ pub fn direct_lights() -> String {
     .concat()
 }
 
+/// `environment_radiance(d)`: the lat-long lookup of a module that declares the
+/// `environment` binding as the pass interface v1 does (twin of
+/// `ssgi_reference::scene::Environment::radiance`).
+pub const ENVIRONMENT: &str = include_str!("../shaders/common/environment.wgsl");
+
 /// Twin of `ssgi_reference::params::LightParams`.
 pub const LIGHT_PARAMS: &str = include_str!("../shaders/common/light_params.wgsl");
 
@@ -218,6 +223,18 @@ pub fn truth_direct() -> String {
     .concat()
 }
 
+/// The ray-traced direct light of the environment (`shaders/truth/environment.wgsl`).
+pub fn truth_environment() -> String {
+    [
+        HASH,
+        BASIS,
+        include_str!("../shaders/truth/bvh.wgsl"),
+        include_str!("../shaders/truth/environment.wgsl"),
+        ENVIRONMENT,
+    ]
+    .concat()
+}
+
 /// The hash-evaluation compute pass (`shaders/hash_check.wgsl`).
 pub fn hash() -> String {
     [HASH, include_str!("../shaders/hash_check.wgsl")].concat()
@@ -229,6 +246,7 @@ pub fn all() -> Vec<(&'static str, String)> {
         ("gbuffer", gbuffer()),
         ("truth_ao", truth_ao()),
         ("truth_direct", truth_direct()),
+        ("truth_environment", truth_environment()),
         ("gbuffer_peel", gbuffer_peel()),
         ("hash", hash()),
         ("ssao", ssao()),

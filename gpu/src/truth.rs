@@ -14,10 +14,11 @@ use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::gbuffer::GBuffer;
 use ssgi_reference::image::ColorImage;
 use ssgi_reference::params::TruthParams;
+use ssgi_reference::scene::Environment;
 use ssgi_reference::scene::Light;
 use ssgi_reference::shadow::light_params;
-use ssgi_reference::truth::Estimate;
 use ssgi_reference::truth::ao::{AoFalloff, AoTruthSettings, AoWeight};
+use ssgi_reference::truth::{ColorEstimate, Estimate};
 
 use crate::compute::ComputePass;
 use crate::context::GpuContext;
@@ -288,6 +289,72 @@ impl DirectTruthPass {
                     .iter()
                     .map(|v| glam::Vec3::new(v[0], v[1], v[2]))
                     .collect(),
+                coverage: g.coverage(),
+            },
+            ms,
+        ))
+    }
+}
+
+/// The environment's direct light with occluders within R: twin of
+/// `ssgi_reference::truth::direct::direct_truth` with `DirectSources::EnvironmentOnly`.
+pub struct EnvironmentTruthPass {
+    pass: ComputePass,
+}
+
+impl EnvironmentTruthPass {
+    pub fn new(ctx: &GpuContext) -> Result<EnvironmentTruthPass> {
+        Self::with_source(ctx, shaders::truth_environment())
+    }
+
+    /// The pass compiled from another source (the parity tests' mutations).
+    #[doc(hidden)]
+    pub fn with_source(ctx: &GpuContext, source: String) -> Result<EnvironmentTruthPass> {
+        Ok(EnvironmentTruthPass {
+            pass: ComputePass::new(ctx, "truth_environment", source)?,
+        })
+    }
+
+    /// The estimate (mean and variance of the mean per channel) at every covered pixel of
+    /// `g`, with `s`'s rays per pixel, seed and radius, and the pass's wall time in ms.
+    pub fn run(
+        &self,
+        ctx: &GpuContext,
+        bvh: &GpuBvh,
+        environment: &Environment,
+        g: &GBuffer,
+        cam: &CameraMatrices,
+        s: &AoTruthSettings,
+    ) -> Result<(ColorEstimate, f64)> {
+        s.validate().map_err(|e| GpuError::Validation {
+            pass: "truth_environment".into(),
+            message: e.to_string(),
+        })?;
+        let block = TruthParams {
+            image: [g.width, g.height, s.spp, s.seed],
+            settings: [s.radius, 0.0, 0.0, 0.0],
+        };
+        let block = upload::uniform(ctx, "truth_environment_params", &block);
+        let receivers = upload::storage(ctx, "truth_env_receivers", &receivers(g, cam, true));
+        let env = crate::interface::environment_buffer(ctx, environment);
+        let out = output(ctx, "truth_environment_estimate", 2 * g.len(), 16);
+        let ms = self
+            .pass
+            .bind()
+            .buffer("params", &block)
+            .buffer("receivers", &receivers)
+            .buffer("environment", &env)
+            .buffer("estimate", &out)
+            .buffers(bvh.bindings())
+            .dispatch(ctx, g.width, g.height, None)?;
+        let values: Vec<[f32; 4]> = read_buffer(ctx, &out, 2 * g.len())?;
+        let v3 = |v: &[f32; 4]| glam::Vec3::new(v[0], v[1], v[2]);
+        Ok((
+            ColorEstimate {
+                width: g.width,
+                height: g.height,
+                mean: values.iter().step_by(2).map(v3).collect(),
+                variance: values.iter().skip(1).step_by(2).map(v3).collect(),
                 coverage: g.coverage(),
             },
             ms,

@@ -1,0 +1,70 @@
+// Ground-truth direct light of the environment on the GPU: twin of
+// ssgi_reference::truth::direct::direct_pixel's environment part (the same pcg4d samples as
+// the AO truth's, cosine-distributed about the shading normal):
+//
+//   L_env(x) ≈ (1/N) Σ_k ρ(x) L_env(ω_k) V_R(x, ω_k),
+//
+// V_R = no hit within R (R = ∞ allowed), 0 below the geometric surface; per channel the mean
+// and the variance of the mean, in f32 (the CPU sums in f64).
+
+@group(0) @binding(0) var<uniform> params: TruthParams;
+// Per pixel, four vec4 as truth/direct.wgsl reads them.
+@group(0) @binding(1) var<storage, read> receivers: array<vec4<f32>>;
+// Per pixel two vec4: the mean (xyz) and the variance of the mean (xyz).
+@group(0) @binding(2) var<storage, read_write> estimate: array<vec4<f32>>;
+// The lat-long map as the pass interface v1 binds it (ssgi_gpu::interface::environment_words).
+struct InterfaceEnvironment {
+    size: vec4<u32>,
+    texels: array<vec4<f32>>,
+}
+@group(0) @binding(7) var<storage, read> environment: InterfaceEnvironment;
+
+const ENV_TAU: f32 = 6.28318530717958647692;
+
+@compute @workgroup_size(8, 8)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let size = params.image.xy;
+    if id.x >= size.x || id.y >= size.y {
+        return;
+    }
+    let k = id.y * size.x + id.x;
+    let xw = receivers[4u * k];
+    if xw.w == 0.0 {
+        estimate[2u * k] = vec4<f32>(0.0);
+        estimate[2u * k + 1u] = vec4<f32>(0.0);
+        return;
+    }
+    let n = receivers[4u * k + 1u].xyz;
+    let prim = bitcast<u32>(receivers[4u * k + 1u].w);
+    let ng = receivers[4u * k + 2u].xyz;
+    let albedo = receivers[4u * k + 3u].xyz;
+    let origin = offset_origin(xw.xyz, ng);
+    let t = basis_t(n);
+    let b = basis_b(n);
+    let spp = params.image.z;
+    let radius = params.settings.x;
+    var sum = vec3<f32>(0.0);
+    var sum_sq = vec3<f32>(0.0);
+    for (var s = 0u; s < spp; s++) {
+        let h = pcg4d(vec4<u32>(id.x, id.y, s, params.image.w));
+        let u1 = unit_float(h.x);
+        let u2 = unit_float(h.y);
+        let r = sqrt(u1);
+        let l = vec3<f32>(r * cos(ENV_TAU * u2), r * sin(ENV_TAU * u2), sqrt(max(1.0 - u1, 0.0)));
+        let w = t * l.x + b * l.y + n * l.z;
+        var v = vec3<f32>(0.0);
+        if dot(w, ng) > 0.0 && bvh_trace(origin, w, radius, prim, true).t < 0.0 {
+            v = albedo * environment_radiance(w);
+        }
+        sum += v;
+        sum_sq += v * v;
+    }
+    let nf = f32(spp);
+    let mean = sum / nf;
+    var variance = vec3<f32>(0.0);
+    if spp > 1u {
+        variance = max((sum_sq - nf * mean * mean) / (nf - 1.0), vec3<f32>(0.0)) / nf;
+    }
+    estimate[2u * k] = vec4<f32>(mean, 0.0);
+    estimate[2u * k + 1u] = vec4<f32>(variance, 0.0);
+}
