@@ -1131,49 +1131,59 @@ fn truth_on_the_gpu_equals_the_truth_on_the_cpu() {
     assert_eq!(v["coverage_mismatch"], 0, "{v}");
     // Measured: 0 (no ray decided differently); a bound of one ray in one pixel.
     assert!(v["max_abs"].as_f64().unwrap() <= 1.0 / 16.0, "{v}");
-    // The lights' direct light too, exact on both sides.
-    for b in ["cpu", "gpu"] {
-        let out = dir.join(format!("direct-{b}.exr"));
-        ok(&[
-            "truth",
-            "--scene",
-            "cornell-box",
-            "--width",
-            "48",
-            "--height",
-            "36",
-            "--quantity",
-            "direct",
-            "--lights-only",
-            "--backend",
-            b,
-            "--out",
-            out.to_str().unwrap(),
+    // The direct light too: the lights alone (exact on both sides), the environment alone
+    // and both (the environment by the same samples).
+    for (what, flags, bound) in [
+        ("lights", &["--lights-only"][..], 1e-5),
+        ("environment", &["--environment-only"][..], 1e-4),
+        ("both", &[][..], 1e-4),
+    ] {
+        for b in ["cpu", "gpu"] {
+            let out = dir.join(format!("direct-{what}-{b}.exr"));
+            let mut args = vec![
+                "truth",
+                "--scene",
+                "cornell-box",
+                "--width",
+                "48",
+                "--height",
+                "36",
+                "--quantity",
+                "direct",
+                "--spp",
+                "16",
+                "--backend",
+                b,
+                "--out",
+                out.to_str().unwrap(),
+            ];
+            args.extend(flags);
+            ok(&args);
+        }
+        let json = ok(&[
+            "compare",
+            dir.join(format!("direct-{what}-cpu.exr")).to_str().unwrap(),
+            dir.join(format!("direct-{what}-gpu.exr")).to_str().unwrap(),
+            "--json",
         ]);
+        let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+        assert!(v["max_abs"].as_f64().unwrap() <= bound, "{what}: {v}");
     }
-    let json = ok(&[
-        "compare",
-        dir.join("direct-cpu.exr").to_str().unwrap(),
-        dir.join("direct-gpu.exr").to_str().unwrap(),
-        "--json",
-    ]);
-    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
-    assert!(v["max_abs"].as_f64().unwrap() <= 1e-5, "{v}");
-    // The GPU traces nothing else so far: the others say so and write nothing.
-    let out = dir.join("direct.exr");
+    // The GPU traces nothing else so far: the bounce says so and writes nothing.
+    let out = dir.join("bounce.exr");
     fails(
         &[
             "truth",
             "--scene",
             "cornell-box",
             "--quantity",
-            "direct",
+            "onebounce",
             "--backend",
             "gpu",
             "--out",
             out.to_str().unwrap(),
         ],
-        "--backend gpu traces --quantity ao and --quantity direct --lights-only",
+        "--backend gpu traces --quantity ao and --quantity direct",
         Some(&out),
     );
 }

@@ -42,12 +42,11 @@ pub fn run(
         falloff: falloff.into(),
     };
     settings.validate().context("ground-truth settings")?;
-    let gpu_traces = quantity == Quantity::Ao || (quantity == Quantity::Direct && ao.lights_only);
+    let gpu_traces = matches!(quantity, Quantity::Ao | Quantity::Direct);
     if backend == Backend::Gpu && !gpu_traces {
         anyhow::bail!(
-            "--backend gpu traces --quantity ao and --quantity direct --lights-only so far; \
-             the environment's direct light and the one-bounce truths run on the CPU \
-             (--backend cpu)"
+            "--backend gpu traces --quantity ao and --quantity direct so far; the one-bounce \
+             truths run on the CPU (--backend cpu)"
         );
     }
     let scene = scenes::load(args)?;
@@ -120,19 +119,9 @@ fn truth_light(
     let step = &|rows| bar.inc(rows);
     let e = match quantity {
         Quantity::Direct if backend == Backend::Gpu => {
-            // The lights alone (checked by the caller): exact, no variance.
             let ctx = ssgi_gpu::GpuContext::new()?;
-            let bvh = ssgi_gpu::truth::GpuBvh::upload(&ctx, &tracer)?;
-            let pass = ssgi_gpu::truth::DirectTruthPass::new(&ctx)?;
-            let (image, _) = pass.run(&ctx, &bvh, &scene.lights, &g, &cam)?;
             on = ctx.description.to_string();
-            ColorEstimate {
-                width: image.width,
-                height: image.height,
-                variance: vec![glam::Vec3::ZERO; image.value.len()],
-                mean: image.value,
-                coverage: image.coverage,
-            }
+            direct_on_gpu(&ctx, scene, &tracer, &g, &cam, s, sources)?
         }
         Quantity::Direct => direct_truth(scene, &tracer, &g, &cam, s, sources, step)?,
         Quantity::Onebounce => bounce_truth(scene, &tracer, &g, &cam, s, Visibility::Full, step)?,
@@ -161,6 +150,49 @@ fn truth_light(
         out.display()
     );
     Ok(())
+}
+
+/// The direct light on the GPU, as `direct_truth` composes it: the lights exact (no variance)
+/// plus the environment's Monte Carlo estimate, whichever `sources` asks for.
+fn direct_on_gpu(
+    ctx: &ssgi_gpu::GpuContext,
+    scene: &Scene,
+    tracer: &Tracer,
+    g: &GBuffer,
+    cam: &ssgi_reference::camera::CameraMatrices,
+    s: &AoTruthSettings,
+    sources: DirectSources,
+) -> Result<ColorEstimate> {
+    use ssgi_gpu::truth::{DirectTruthPass, EnvironmentTruthPass};
+    let bvh = ssgi_gpu::truth::GpuBvh::upload(ctx, tracer)?;
+    let lights = match sources {
+        DirectSources::EnvironmentOnly => None,
+        _ => Some(
+            DirectTruthPass::new(ctx)?
+                .run(ctx, &bvh, &scene.lights, g, cam)?
+                .0,
+        ),
+    };
+    let mut e = match sources {
+        DirectSources::LightsOnly => ColorEstimate {
+            width: g.width,
+            height: g.height,
+            mean: vec![glam::Vec3::ZERO; g.len()],
+            variance: vec![glam::Vec3::ZERO; g.len()],
+            coverage: g.coverage(),
+        },
+        _ => {
+            let pass = EnvironmentTruthPass::new(ctx)?;
+            pass.run(ctx, &bvh, &scene.environment, g, cam, s)?.0
+        }
+    };
+    if let Some(lights) = lights {
+        for (m, l) in e.mean.iter_mut().zip(&lights.value) {
+            // As the CPU: the lights, then the environment's mean.
+            *m = *l + *m;
+        }
+    }
+    Ok(e)
 }
 
 /// A truth image with the figures of how it was made.
