@@ -105,8 +105,29 @@ fn a_mutated_traversal_is_caught() {
     assert!(diff > rays / 2000.0 || worst > 2.0, "{diff} of {rays}");
 }
 
-/// (pixels whose radiance differs by more than 10⁻⁵ relative, covered pixels, largest
-/// relative difference) of the lights' direct light, GPU against CPU.
+/// (covered pixels whose colour differs by more than `threshold` relative to its largest
+/// channel, covered pixels, the largest such relative difference).
+fn relative_differences(
+    cpu: &[glam::Vec3],
+    gpu: &[glam::Vec3],
+    coverage: &[bool],
+    threshold: f64,
+) -> (usize, usize, f64) {
+    let (mut off, mut covered, mut worst) = (0, 0, 0.0f64);
+    for k in (0..cpu.len()).filter(|&k| coverage[k]) {
+        covered += 1;
+        let (a, b) = (cpu[k], gpu[k]);
+        let scale = a.max_element().max(b.max_element()).max(1e-12) as f64;
+        let d = (a - b).abs().max_element() as f64 / scale;
+        worst = worst.max(d);
+        if d > threshold {
+            off += 1;
+        }
+    }
+    (off, covered, worst)
+}
+
+/// The lights' direct light, GPU against CPU: [`relative_differences`] over 10⁻⁵.
 fn direct_differences(
     scene: &ssgi::reference::scene::Scene,
     source: Option<String>,
@@ -137,21 +158,7 @@ fn direct_differences(
         None => DirectTruthPass::new(&ctx).unwrap(),
     };
     let (gpu, _) = pass.run(&ctx, &bvh, &scene.lights, &g, &cam).unwrap();
-    let (mut off, mut covered, mut worst) = (0, 0, 0.0f64);
-    for k in 0..g.len() {
-        if !g.covered(k) {
-            continue;
-        }
-        covered += 1;
-        let (a, b) = (cpu.mean[k], gpu.value[k]);
-        let scale = a.max_element().max(b.max_element()).max(1e-12) as f64;
-        let d = (a - b).abs().max_element() as f64 / scale;
-        worst = worst.max(d);
-        if d > 1e-5 {
-            off += 1;
-        }
-    }
-    (off, covered, worst)
+    relative_differences(&cpu.mean, &gpu.value, &g.coverage(), 1e-5)
 }
 
 #[test]
@@ -182,8 +189,7 @@ fn gpu_direct_light_equals_the_cpu_truth() {
     assert!(off * 1000 > covered, "mutation: {off} of {covered}");
 }
 
-/// (pixels whose mean differs by more than 10⁻⁴ relative to the pixel's largest channel,
-/// covered pixels, largest |Δ| over that scale) of the environment's direct light.
+/// The environment's direct light, GPU against CPU: [`relative_differences`] over 10⁻⁴.
 fn environment_differences(
     scene: &ssgi::reference::scene::Scene,
     radius: f32,
@@ -219,21 +225,7 @@ fn environment_differences(
     let (gpu, _) = pass
         .run(&ctx, &bvh, &scene.environment, &g, &cam, &s)
         .unwrap();
-    let (mut off, mut covered, mut worst) = (0, 0, 0.0f64);
-    for k in 0..g.len() {
-        if !g.covered(k) {
-            continue;
-        }
-        covered += 1;
-        let (a, b) = (cpu.mean[k], gpu.mean[k]);
-        let scale = a.max_element().max(b.max_element()).max(1e-12) as f64;
-        let d = (a - b).abs().max_element() as f64 / scale;
-        worst = worst.max(d);
-        if d > 1e-4 {
-            off += 1;
-        }
-    }
-    (off, covered, worst)
+    relative_differences(&cpu.mean, &gpu.mean, &g.coverage(), 1e-4)
 }
 
 #[test]

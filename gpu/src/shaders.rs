@@ -208,6 +208,7 @@ pub fn truth_ao() -> String {
         HASH,
         BASIS,
         include_str!("../shaders/truth/bvh.wgsl"),
+        include_str!("../shaders/truth/receivers.wgsl"),
         include_str!("../shaders/truth/ao.wgsl"),
     ]
     .concat()
@@ -218,6 +219,7 @@ pub fn truth_direct() -> String {
     [
         LIGHT_PARAMS,
         include_str!("../shaders/truth/bvh.wgsl"),
+        include_str!("../shaders/truth/receivers.wgsl"),
         include_str!("../shaders/truth/direct.wgsl"),
     ]
     .concat()
@@ -229,6 +231,7 @@ pub fn truth_environment() -> String {
         HASH,
         BASIS,
         include_str!("../shaders/truth/bvh.wgsl"),
+        include_str!("../shaders/truth/receivers.wgsl"),
         include_str!("../shaders/truth/environment.wgsl"),
         ENVIRONMENT,
     ]

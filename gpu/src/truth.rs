@@ -123,15 +123,14 @@ fn prims_or_one(mut v: Vec<u32>) -> Vec<u32> {
     v
 }
 
-/// Per pixel the world point (w: covered), shading normal (w: primitive id bits) and
-/// geometric normal, as the CPU truths compute them from the G-buffer, and the albedo when
-/// asked for.
-fn receivers(g: &GBuffer, cam: &CameraMatrices, albedo: bool) -> Vec<[f32; 4]> {
-    let per = 3 + albedo as usize;
-    let mut out: Vec<[f32; 4]> = Vec::with_capacity(per * g.len());
+/// Per pixel the world point (w: covered), shading normal (w: primitive id bits), geometric
+/// normal and albedo, as the CPU truths compute them from the G-buffer
+/// (`shaders/truth/receivers.wgsl` reads them).
+fn receivers(g: &GBuffer, cam: &CameraMatrices) -> Vec<[f32; 4]> {
+    let mut out: Vec<[f32; 4]> = Vec::with_capacity(4 * g.len());
     for k in 0..g.len() {
         if !g.covered(k) {
-            out.extend(std::iter::repeat_n([0.0; 4], per));
+            out.extend([[0.0; 4]; 4]);
             continue;
         }
         let x = cam.to_world_point(g.position[k]);
@@ -140,10 +139,8 @@ fn receivers(g: &GBuffer, cam: &CameraMatrices, albedo: bool) -> Vec<[f32; 4]> {
         out.push([x.x, x.y, x.z, 1.0]);
         out.push([n.x, n.y, n.z, f32::from_bits(g.prim[k])]);
         out.push([ng.x, ng.y, ng.z, 0.0]);
-        if albedo {
-            let a = g.albedo[k];
-            out.push([a.x, a.y, a.z, 0.0]);
-        }
+        let a = g.albedo[k];
+        out.push([a.x, a.y, a.z, 0.0]);
     }
     out
 }
@@ -190,7 +187,7 @@ impl AoTruthPass {
             pass: "truth_ao".into(),
             message: e.to_string(),
         })?;
-        let receivers = receivers(g, cam, false);
+        let receivers = receivers(g, cam);
         let params = TruthParams {
             image: [g.width, g.height, s.spp, s.seed],
             settings: [
@@ -268,7 +265,7 @@ impl DirectTruthPass {
             settings: [0.0; 4],
         };
         let block = upload::uniform(ctx, "truth_direct_params", &block);
-        let receivers = upload::storage(ctx, "truth_direct_receivers", &receivers(g, cam, true));
+        let receivers = upload::storage(ctx, "truth_direct_receivers", &receivers(g, cam));
         let lights = upload::storage(ctx, "truth_direct_lights", &params);
         let out = output(ctx, "truth_direct_radiance", g.len(), 16);
         let ms = self
@@ -335,7 +332,7 @@ impl EnvironmentTruthPass {
             settings: [s.radius, 0.0, 0.0, 0.0],
         };
         let block = upload::uniform(ctx, "truth_environment_params", &block);
-        let receivers = upload::storage(ctx, "truth_env_receivers", &receivers(g, cam, true));
+        let receivers = upload::storage(ctx, "truth_env_receivers", &receivers(g, cam));
         let env = crate::interface::environment_buffer(ctx, environment);
         let out = output(ctx, "truth_environment_estimate", 2 * g.len(), 16);
         let ms = self

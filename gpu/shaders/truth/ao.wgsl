@@ -8,9 +8,6 @@
 // in f64; for V ∈ {0, 1} both are exact up to 2²⁴ rays).
 
 @group(0) @binding(0) var<uniform> params: TruthParams;
-// Per pixel, three vec4: world point (w: 1 covered, 0 not), shading normal (w: the mesh
-// primitive id's bits), geometric normal — as the CPU truth computes them from the G-buffer.
-@group(0) @binding(1) var<storage, read> receivers: array<vec4<f32>>;
 // Per pixel: (mean, variance of the mean).
 @group(0) @binding(2) var<storage, read_write> estimate: array<vec2<f32>>;
 
@@ -23,15 +20,15 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         return;
     }
     let k = id.y * size.x + id.x;
-    let xw = receivers[3u * k];
-    if xw.w == 0.0 {
+    let r = truth_receiver(k);
+    if !r.covered {
         estimate[k] = vec2<f32>(0.0);
         return;
     }
-    let n = receivers[3u * k + 1u].xyz;
-    let prim = bitcast<u32>(receivers[3u * k + 1u].w);
-    let ng = receivers[3u * k + 2u].xyz;
-    let origin = offset_origin(xw.xyz, ng);
+    let n = r.n;
+    let prim = r.prim;
+    let ng = r.ng;
+    let origin = offset_origin(r.x, ng);
     let t = basis_t(n);
     let b = basis_b(n);
     let spp = params.image.z;
@@ -48,12 +45,12 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         var l: vec3<f32>;
         if uniform_weight {
             // ssgi_reference::sampling::uniform_hemisphere.
-            let r = sqrt(max(1.0 - u1 * u1, 0.0));
-            l = vec3<f32>(r * cos(TAU * u2), r * sin(TAU * u2), u1);
+            let rad = sqrt(max(1.0 - u1 * u1, 0.0));
+            l = vec3<f32>(rad * cos(TAU * u2), rad * sin(TAU * u2), u1);
         } else {
             // ssgi_reference::sampling::cosine_hemisphere (Malley).
-            let r = sqrt(u1);
-            l = vec3<f32>(r * cos(TAU * u2), r * sin(TAU * u2), sqrt(max(1.0 - u1, 0.0)));
+            let rad = sqrt(u1);
+            l = vec3<f32>(rad * cos(TAU * u2), rad * sin(TAU * u2), sqrt(max(1.0 - u1, 0.0)));
         }
         let dir = t * l.x + b * l.y + n * l.z;
         var value = 0.0;

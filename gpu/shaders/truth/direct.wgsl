@@ -8,9 +8,6 @@
 // light, leaving the receiver's own triangle out. Exact light, so no variance.
 
 @group(0) @binding(0) var<uniform> params: TruthParams;
-// Per pixel, four vec4: world point (w: 1 covered, 0 not), shading normal (w: the mesh
-// primitive id's bits), geometric normal, albedo.
-@group(0) @binding(1) var<storage, read> receivers: array<vec4<f32>>;
 @group(0) @binding(2) var<storage, read> lights: array<LightParams>;
 // Per pixel: linear RGB radiance toward the camera.
 @group(0) @binding(3) var<storage, read_write> radiance: array<vec4<f32>>;
@@ -26,16 +23,16 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         return;
     }
     let k = id.y * size.x + id.x;
-    let xw = receivers[4u * k];
-    if xw.w == 0.0 {
+    let r = truth_receiver(k);
+    if !r.covered {
         radiance[k] = vec4<f32>(0.0);
         return;
     }
-    let x = xw.xyz;
-    let n = receivers[4u * k + 1u].xyz;
-    let prim = bitcast<u32>(receivers[4u * k + 1u].w);
-    let ng = receivers[4u * k + 2u].xyz;
-    let albedo = receivers[4u * k + 3u].xyz;
+    let x = r.x;
+    let n = r.n;
+    let prim = r.prim;
+    let ng = r.ng;
+    let albedo = r.albedo;
     let origin = offset_origin(x, ng);
     var e = vec3<f32>(0.0);
     for (var i = 0u; i < params.image.z; i++) {

@@ -8,8 +8,6 @@
 // and the variance of the mean, in f32 (the CPU sums in f64).
 
 @group(0) @binding(0) var<uniform> params: TruthParams;
-// Per pixel, four vec4 as truth/direct.wgsl reads them.
-@group(0) @binding(1) var<storage, read> receivers: array<vec4<f32>>;
 // Per pixel two vec4: the mean (xyz) and the variance of the mean (xyz).
 @group(0) @binding(2) var<storage, read_write> estimate: array<vec4<f32>>;
 // The lat-long map as the pass interface v1 binds it (ssgi_gpu::interface::environment_words).
@@ -28,17 +26,17 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         return;
     }
     let k = id.y * size.x + id.x;
-    let xw = receivers[4u * k];
-    if xw.w == 0.0 {
+    let r = truth_receiver(k);
+    if !r.covered {
         estimate[2u * k] = vec4<f32>(0.0);
         estimate[2u * k + 1u] = vec4<f32>(0.0);
         return;
     }
-    let n = receivers[4u * k + 1u].xyz;
-    let prim = bitcast<u32>(receivers[4u * k + 1u].w);
-    let ng = receivers[4u * k + 2u].xyz;
-    let albedo = receivers[4u * k + 3u].xyz;
-    let origin = offset_origin(xw.xyz, ng);
+    let n = r.n;
+    let prim = r.prim;
+    let ng = r.ng;
+    let albedo = r.albedo;
+    let origin = offset_origin(r.x, ng);
     let t = basis_t(n);
     let b = basis_b(n);
     let spp = params.image.z;
@@ -49,8 +47,8 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         let h = pcg4d(vec4<u32>(id.x, id.y, s, params.image.w));
         let u1 = unit_float(h.x);
         let u2 = unit_float(h.y);
-        let r = sqrt(u1);
-        let l = vec3<f32>(r * cos(ENV_TAU * u2), r * sin(ENV_TAU * u2), sqrt(max(1.0 - u1, 0.0)));
+        let rad = sqrt(u1);
+        let l = vec3<f32>(rad * cos(ENV_TAU * u2), rad * sin(ENV_TAU * u2), sqrt(max(1.0 - u1, 0.0)));
         let w = t * l.x + b * l.y + n * l.z;
         var v = vec3<f32>(0.0);
         if dot(w, ng) > 0.0 && bvh_trace(origin, w, radius, prim, true).t < 0.0 {
