@@ -182,10 +182,10 @@ pub fn run(
     let software = adapter.as_ref().is_some_and(|a| a.is_software());
     let policy = GpuTimingPolicy::new(software, full_gpu_timing);
     let rows = technique_rows(&scene, &g, &cam, &mut truths, ctx.as_ref().ok(), policy)?;
-    let row_truths = truths.seconds;
+    let row_truths = truths.seconds();
     phases.lap("technique rows (their truths apart)", row_truths);
     let rsm = report_rsm::study(&scene, &g, &cam, &mut truths, ctx.as_ref().ok(), policy)?;
-    let study_truths = truths.seconds - row_truths;
+    let study_truths = truths.seconds() - row_truths;
     phases.lap("RSM study (its truths apart)", study_truths);
     let rsm_chart = rsm.as_ref().map(report_chart::error_split).transpose()?;
     let gviews = views::gbuffer_views(&g);

@@ -56,7 +56,8 @@ impl GpuTimingPolicy {
     /// What the rows' GPU column is, in words.
     pub fn rows_in_words(&self) -> String {
         if self.row_runs == 1 {
-            "one run (a software adapter; `--full-gpu-timing` times the median of 3)".to_string()
+            "one run (a software adapter; ssgi report --full-gpu-timing times the median of 3)"
+                .to_string()
         } else {
             format!(
                 "median of {}; a run over {ONCE_OVER_MS} ms is timed once",
@@ -122,9 +123,8 @@ pub struct Truths<'a> {
     scene: &'a Scene,
     base: AoTruthSettings,
     pub images: BTreeMap<String, Image>,
-    /// Wall time spent computing them (s), for the report's split of its own time.
-    pub seconds: f64,
-    /// The same, truth by truth, in the order computed.
+    /// Wall time spent computing them (s), truth by truth in the order computed, for the
+    /// report's split of its own time.
     pub times: Vec<(String, f64)>,
     /// Compute the truths that share their rays together (the report, which asks for all of
     /// them), not one by one (the lab, which asks for a few).
@@ -142,7 +142,6 @@ impl<'a> Truths<'a> {
             scene,
             base,
             images,
-            seconds: 0.0,
             times: Vec::new(),
             share: true,
         }
@@ -154,10 +153,14 @@ impl<'a> Truths<'a> {
             scene,
             base,
             images: BTreeMap::new(),
-            seconds: 0.0,
             times: Vec::new(),
             share: false,
         }
+    }
+
+    /// The time spent computing them so far (s).
+    pub fn seconds(&self) -> f64 {
+        self.times.iter().map(|(_, s)| s).sum()
     }
 
     /// The truths that share `kind`'s rays, computed in one pass: the three one-bounce
@@ -210,7 +213,6 @@ impl<'a> Truths<'a> {
                     self.images.insert(k.name(), image);
                 }
                 let seconds = start.elapsed().as_secs_f64();
-                self.seconds += seconds;
                 self.times.push((names.join(" + "), seconds));
                 return Ok(&self.images[&key]);
             }
@@ -288,7 +290,6 @@ impl<'a> Truths<'a> {
             };
             self.images.insert(key.clone(), image);
             let seconds = start.elapsed().as_secs_f64();
-            self.seconds += seconds;
             self.times.push((key.clone(), seconds));
         }
         Ok(&self.images[&key])

@@ -318,7 +318,7 @@ pub fn study(
             None => Some("no GPU adapter".to_string()),
             Some(ctx) if !policy.study => Some(format!(
                 "{} is a software adapter: its times would measure the CPU's emulation of a GPU \
-                 (`ssgi report --full-gpu-timing` times them anyway; `ssgi bench` times the RSM passes)",
+                 (ssgi report --full-gpu-timing times them anyway; ssgi bench times the RSM passes)",
                 ctx.description
             )),
             Some(_) => None,
