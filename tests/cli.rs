@@ -1169,23 +1169,42 @@ fn truth_on_the_gpu_equals_the_truth_on_the_cpu() {
         let v: serde_json::Value = serde_json::from_str(&json).unwrap();
         assert!(v["max_abs"].as_f64().unwrap() <= bound, "{what}: {v}");
     }
-    // The GPU traces nothing else so far: the bounce says so and writes nothing.
-    let out = dir.join("bounce.exr");
-    fails(
-        &[
-            "truth",
-            "--scene",
-            "cornell-box",
-            "--quantity",
-            "onebounce",
-            "--backend",
-            "gpu",
-            "--out",
-            out.to_str().unwrap(),
-        ],
-        "--backend gpu traces --quantity ao and --quantity direct",
-        Some(&out),
-    );
+    // The one-bounce light, with and without visibility, on the courtyard (a sun and a sky).
+    for q in ["onebounce", "onebounce-novis"] {
+        for b in ["cpu", "gpu"] {
+            let out = dir.join(format!("{q}-{b}.exr"));
+            ok(&[
+                "truth",
+                "--scene",
+                "courtyard",
+                "--width",
+                "48",
+                "--height",
+                "36",
+                "--quantity",
+                q,
+                "--spp",
+                "16",
+                "--backend",
+                b,
+                "--out",
+                out.to_str().unwrap(),
+            ]);
+        }
+        let json = ok(&[
+            "compare",
+            dir.join(format!("{q}-cpu.exr")).to_str().unwrap(),
+            dir.join(format!("{q}-gpu.exr")).to_str().unwrap(),
+            "--json",
+        ]);
+        let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+        assert_eq!(v["coverage_mismatch"], 0, "{q}: {v}");
+        // Measured: max |Δ| 1e-5 or less (f32 sums); one sample of 16 decided differently
+        // would move its pixel by a sixteenth of a bounce's radiance.
+        assert!(v["max_abs"].as_f64().unwrap() <= 1e-4, "{q}: {v}");
+        // A picture, not two black images.
+        assert!(v["reference_variance"].as_f64().unwrap() > 0.0, "{q}: {v}");
+    }
 }
 
 #[test]

@@ -257,3 +257,89 @@ fn gpu_environment_light_equals_the_cpu_truth() {
     let (off, covered, _) = environment_differences(&scene, 1.0, Some(mutated));
     assert!(off * 100 > covered, "mutation: {off} of {covered}");
 }
+
+/// The one-bounce light, GPU against CPU: [`relative_differences`] over 10⁻³.
+fn bounce_differences(
+    scene: &ssgi::reference::scene::Scene,
+    visibility: ssgi::reference::truth::bounce::Visibility,
+    source: Option<String>,
+) -> (usize, usize, f64) {
+    use ssgi::gpu::truth::BounceTruthPass;
+    use ssgi::reference::truth::bounce::bounce_truth;
+    let ctx = gpu();
+    let cam = scene.matrices().unwrap();
+    let g = GBuffer::rasterize(&scene.mesh, &cam);
+    let tracer = Tracer::build(&scene.mesh);
+    let s = AoTruthSettings {
+        spp: 16,
+        seed: 3,
+        ..Default::default()
+    };
+    let cpu = bounce_truth(scene, &tracer, &g, &cam, &s, visibility, &|_| {}).unwrap();
+    let bvh = GpuBvh::upload(&ctx, &tracer).unwrap();
+    let pass = match source {
+        Some(src) => BounceTruthPass::with_source(&ctx, src).unwrap(),
+        None => BounceTruthPass::new(&ctx).unwrap(),
+    };
+    let (gpu, _) = pass
+        .run(&ctx, &bvh, scene, &g, &cam, &s, visibility)
+        .unwrap();
+    relative_differences(&cpu.mean, &gpu.mean, &g.coverage(), 1e-3)
+}
+
+#[test]
+fn gpu_one_bounce_light_equals_the_cpu_truth() {
+    use ssgi::reference::truth::bounce::Visibility;
+    // Point lights in a closed box, a sun and a constant sky, a lat-long map.
+    for name in ["cornell-box", "courtyard", "red-green"] {
+        let scene = common::shipped(name, 64, 48);
+        for visibility in [Visibility::Full, Visibility::None] {
+            let (off, covered, worst) = bounce_differences(&scene, visibility, None);
+            eprintln!(
+                "{name} {visibility:?}: {off} of {covered} pixels over 1e-3; worst {worst:.2e}"
+            );
+            // Measured on lavapipe and llvmpipe GL: none over 1e-3 (worst 2.1e-5 on the
+            // courtyard, 7.0e-7 in the box, f32 sums of the samples). A bounce ray, a
+            // shadow ray at the bounce point or an environment sample decided on the other
+            // side of an edge moves a pixel by one sample in 16: bound, one pixel in a
+            // hundred.
+            assert!(
+                off * 100 <= covered,
+                "{name} {visibility:?}: {off} of {covered}"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_mutated_one_bounce_truth_is_caught() {
+    use ssgi::reference::truth::bounce::Visibility;
+    let scene = common::shipped("cornell-box", 64, 48);
+    // Full visibility: the first hit found instead of the closest.
+    let any_hit = shaders::truth_bounce().replace(
+        "bvh_trace(origin, w, UNBOUNDED, r.prim, false)",
+        "bvh_trace(origin, w, UNBOUNDED, r.prim, true)",
+    );
+    // No visibility: the walk shortened at each hit, so farther surfaces are lost.
+    let shortened = shaders::truth_bounce().replace(
+        "value += r.albedo * bounce_radiance(origin + w * hit.t, hit.prim, w, u, v);",
+        "value += r.albedo * bounce_radiance(origin + w * hit.t, hit.prim, w, u, v);
+                    walk.tmax = hit.t;",
+    );
+    // The bounce point lit from its back: the normal not turned to the side facing x.
+    let back = shaders::truth_bounce().replace("if dot(n, ng) < 0.0 {", "if dot(n, ng) > 0.0 {");
+    for (what, source, visibility) in [
+        ("any hit", any_hit, Visibility::Full),
+        ("shortened walk", shortened, Visibility::None),
+        ("back side", back, Visibility::Full),
+    ] {
+        assert_ne!(
+            source,
+            shaders::truth_bounce(),
+            "{what}: the mutation applies"
+        );
+        let (off, covered, _) = bounce_differences(&scene, visibility, Some(source));
+        eprintln!("mutation {what}: {off} of {covered} pixels over 1e-3");
+        assert!(off * 100 > covered, "mutation {what}: {off} of {covered}");
+    }
+}

@@ -201,41 +201,61 @@ pub fn rsm_shoot() -> String {
 /// Twin of `ssgi_reference::params::RsmShootParams`.
 pub const RSM_SHOOT_PARAMS: &str = include_str!("../shaders/common/rsm_shoot_params.wgsl");
 
-/// The ray-traced AO truth (`shaders/truth/ao.wgsl`) over the BVH traversal
-/// (`shaders/truth/bvh.wgsl`).
-pub fn truth_ao() -> String {
-    [
+/// The truths' common modules: the hash, the basis and hemisphere samples, the BVH traversal
+/// (`shaders/truth/bvh.wgsl`) and the receivers, followed by `rest`.
+fn truth_module(rest: &[&str]) -> String {
+    let mut parts = vec![
         HASH,
         BASIS,
+        include_str!("../shaders/truth/sampling.wgsl"),
         include_str!("../shaders/truth/bvh.wgsl"),
         include_str!("../shaders/truth/receivers.wgsl"),
-        include_str!("../shaders/truth/ao.wgsl"),
-    ]
-    .concat()
+    ];
+    parts.extend_from_slice(rest);
+    parts.concat()
+}
+
+/// The lights' irradiance with shadow rays (`shaders/truth/lights.wgsl`).
+const TRUTH_LIGHTS: [&str; 2] = [LIGHT_PARAMS, include_str!("../shaders/truth/lights.wgsl")];
+
+/// The environment map as the truths bind it and read it.
+const TRUTH_ENVIRONMENT: [&str; 2] = [
+    include_str!("../shaders/truth/environment_map.wgsl"),
+    ENVIRONMENT,
+];
+
+/// The ray-traced AO truth (`shaders/truth/ao.wgsl`).
+pub fn truth_ao() -> String {
+    truth_module(&[include_str!("../shaders/truth/ao.wgsl")])
 }
 
 /// The ray-traced direct light of the scene's lights (`shaders/truth/direct.wgsl`).
 pub fn truth_direct() -> String {
-    [
-        LIGHT_PARAMS,
-        include_str!("../shaders/truth/bvh.wgsl"),
-        include_str!("../shaders/truth/receivers.wgsl"),
+    truth_module(&[
+        TRUTH_LIGHTS[0],
+        TRUTH_LIGHTS[1],
         include_str!("../shaders/truth/direct.wgsl"),
-    ]
-    .concat()
+    ])
 }
 
 /// The ray-traced direct light of the environment (`shaders/truth/environment.wgsl`).
 pub fn truth_environment() -> String {
-    [
-        HASH,
-        BASIS,
-        include_str!("../shaders/truth/bvh.wgsl"),
-        include_str!("../shaders/truth/receivers.wgsl"),
+    truth_module(&[
+        TRUTH_ENVIRONMENT[0],
+        TRUTH_ENVIRONMENT[1],
         include_str!("../shaders/truth/environment.wgsl"),
-        ENVIRONMENT,
-    ]
-    .concat()
+    ])
+}
+
+/// The ray-traced one-bounce indirect light (`shaders/truth/bounce.wgsl`).
+pub fn truth_bounce() -> String {
+    truth_module(&[
+        TRUTH_LIGHTS[0],
+        TRUTH_LIGHTS[1],
+        TRUTH_ENVIRONMENT[0],
+        TRUTH_ENVIRONMENT[1],
+        include_str!("../shaders/truth/bounce.wgsl"),
+    ])
 }
 
 /// The hash-evaluation compute pass (`shaders/hash_check.wgsl`).
@@ -250,6 +270,7 @@ pub fn all() -> Vec<(&'static str, String)> {
         ("truth_ao", truth_ao()),
         ("truth_direct", truth_direct()),
         ("truth_environment", truth_environment()),
+        ("truth_bounce", truth_bounce()),
         ("gbuffer_peel", gbuffer_peel()),
         ("hash", hash()),
         ("ssao", ssao()),

@@ -1,12 +1,16 @@
 //! The ray-traced truth on the GPU: the CPU's eight-wide BVH uploaded as it is
-//! ([`GpuBvh`]) and traversed in WGSL (`shaders/truth/bvh.wgsl`); the AO truth over it
-//! ([`AoTruthPass`], `shaders/truth/ao.wgsl`): twin of `ssgi_reference::truth::ao`, the same
-//! pcg4d samples, directions, weights and falloffs; and the lights' direct light with its
-//! shadow rays ([`DirectTruthPass`], `shaders/truth/direct.wgsl`), twin of
-//! `ssgi_reference::truth::direct` for the lights alone. Its hits can differ from the CPU's only
-//! for rays within rounding of a triangle's edge or of their range's end (WGSL lets a
-//! compiler fuse a·b + c, and its sin/cos are not the CPU's); `tests/gpu_truth.rs` bounds
-//! how many.
+//! ([`GpuBvh`]) and traversed in WGSL (`shaders/truth/bvh.wgsl`), and over it the twins of
+//! the CPU's truths, the same pcg4d samples, directions, weights and falloffs:
+//! - [`AoTruthPass`] (`shaders/truth/ao.wgsl`): `ssgi_reference::truth::ao`;
+//! - [`DirectTruthPass`] (`shaders/truth/direct.wgsl`): the lights' direct light with its
+//!   shadow rays, `ssgi_reference::truth::direct` for the lights alone;
+//! - [`EnvironmentTruthPass`] (`shaders/truth/environment.wgsl`): the environment's, within R;
+//! - [`BounceTruthPass`] (`shaders/truth/bounce.wgsl`): the one-bounce indirect light, with
+//!   and without visibility, `ssgi_reference::truth::bounce`.
+//!
+//! Their hits can differ from the CPU's only for rays within rounding of a triangle's edge
+//! or of their range's end (WGSL lets a compiler fuse a·b + c, and its sin/cos are not the
+//! CPU's); `tests/gpu_truth.rs` bounds how many.
 
 use ssgi_reference::bvh::Tracer;
 use ssgi_reference::bvh::wide::{EMPTY, MAX_DEPTH, WIDTH};
@@ -14,10 +18,10 @@ use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::gbuffer::GBuffer;
 use ssgi_reference::image::ColorImage;
 use ssgi_reference::params::TruthParams;
-use ssgi_reference::scene::Environment;
-use ssgi_reference::scene::Light;
+use ssgi_reference::scene::{Environment, Light, Mesh, Scene};
 use ssgi_reference::shadow::light_params;
 use ssgi_reference::truth::ao::{AoFalloff, AoTruthSettings, AoWeight};
+use ssgi_reference::truth::bounce::Visibility;
 use ssgi_reference::truth::{ColorEstimate, Estimate};
 
 use crate::compute::ComputePass;
@@ -35,7 +39,6 @@ pub struct GpuBvh {
     nodes: wgpu::Buffer,
     leaves: wgpu::Buffer,
     tris: wgpu::Buffer,
-    prims: wgpu::Buffer,
 }
 
 impl GpuBvh {
@@ -69,12 +72,11 @@ impl GpuBvh {
         }
         let leaves: Vec<[u32; 2]> = w.leaves.iter().map(|l| [l.first, l.count]).collect();
         let mut tris: Vec<[f32; 4]> = Vec::new();
-        let mut prims: Vec<u32> = Vec::new();
         for (t, prim) in tracer.slots() {
-            for v in [t.v0, t.e1, t.e2, t.ng] {
+            tris.push([t.v0.x, t.v0.y, t.v0.z, f32::from_bits(prim)]);
+            for v in [t.e1, t.e2, t.ng] {
                 tris.push([v.x, v.y, v.z, 0.0]);
             }
-            prims.push(prim);
         }
         // Empty buffers cannot be bound: one unused element each.
         let nonempty = |v: &mut Vec<[f32; 4]>| {
@@ -92,19 +94,17 @@ impl GpuBvh {
             nodes: upload::storage(ctx, "bvh_nodes", &nodes),
             leaves: upload::storage(ctx, "bvh_leaves", &leaves_or_one(leaves)),
             tris: upload::storage(ctx, "bvh_tris", &tris),
-            prims: upload::storage(ctx, "bvh_prims", &prims_or_one(prims)),
         })
     }
 }
 
 impl GpuBvh {
     /// Its buffers by their names in `bvh.wgsl`.
-    fn bindings(&self) -> [(&'static str, &wgpu::Buffer); 4] {
+    fn bindings(&self) -> [(&'static str, &wgpu::Buffer); 3] {
         [
             ("bvh_nodes", &self.nodes),
             ("bvh_leaves", &self.leaves),
             ("bvh_tris", &self.tris),
-            ("bvh_prims", &self.prims),
         ]
     }
 }
@@ -112,13 +112,6 @@ impl GpuBvh {
 fn leaves_or_one(mut v: Vec<[u32; 2]>) -> Vec<[u32; 2]> {
     if v.is_empty() {
         v.push([0, 0]);
-    }
-    v
-}
-
-fn prims_or_one(mut v: Vec<u32>) -> Vec<u32> {
-    if v.is_empty() {
-        v.push(u32::MAX);
     }
     v
 }
@@ -251,22 +244,13 @@ impl DirectTruthPass {
         g: &GBuffer,
         cam: &CameraMatrices,
     ) -> Result<(ColorImage, f64)> {
-        let mut params = light_params(lights);
-        let count = params.len() as u32;
-        if params.is_empty() {
-            // An empty storage buffer cannot be bound; the pass reads none of it.
-            params = light_params(&[Light::Directional {
-                direction: glam::Vec3::NEG_Y,
-                irradiance: glam::Vec3::ZERO,
-            }]);
-        }
         let block = TruthParams {
-            image: [g.width, g.height, count, 0],
+            image: [g.width, g.height, 0, 0],
             settings: [0.0; 4],
         };
         let block = upload::uniform(ctx, "truth_direct_params", &block);
         let receivers = upload::storage(ctx, "truth_direct_receivers", &receivers(g, cam));
-        let lights = upload::storage(ctx, "truth_direct_lights", &params);
+        let lights = lights_buffer(ctx, lights);
         let out = output(ctx, "truth_direct_radiance", g.len(), 16);
         let ms = self
             .pass
@@ -344,17 +328,112 @@ impl EnvironmentTruthPass {
             .buffer("estimate", &out)
             .buffers(bvh.bindings())
             .dispatch(ctx, g.width, g.height, None)?;
-        let values: Vec<[f32; 4]> = read_buffer(ctx, &out, 2 * g.len())?;
-        let v3 = |v: &[f32; 4]| glam::Vec3::new(v[0], v[1], v[2]);
-        Ok((
-            ColorEstimate {
-                width: g.width,
-                height: g.height,
-                mean: values.iter().step_by(2).map(v3).collect(),
-                variance: values.iter().skip(1).step_by(2).map(v3).collect(),
-                coverage: g.coverage(),
-            },
-            ms,
-        ))
+        Ok((read_color_estimate(ctx, &out, g)?, ms))
+    }
+}
+
+/// The lights as `shaders/truth/lights.wgsl` reads them; a scene without lights binds one of
+/// zero irradiance (an empty storage buffer cannot be bound), which adds nothing.
+fn lights_buffer(ctx: &GpuContext, lights: &[Light]) -> wgpu::Buffer {
+    let mut params = light_params(lights);
+    if params.is_empty() {
+        params = light_params(&[Light::Directional {
+            direction: glam::Vec3::NEG_Y,
+            irradiance: glam::Vec3::ZERO,
+        }]);
+    }
+    upload::storage(ctx, "truth_lights", &params)
+}
+
+/// A colour estimate written as two vec4 per pixel (mean, variance of the mean), read back.
+fn read_color_estimate(ctx: &GpuContext, out: &wgpu::Buffer, g: &GBuffer) -> Result<ColorEstimate> {
+    let values: Vec<[f32; 4]> = read_buffer(ctx, out, 2 * g.len())?;
+    let v3 = |v: &[f32; 4]| glam::Vec3::new(v[0], v[1], v[2]);
+    Ok(ColorEstimate {
+        width: g.width,
+        height: g.height,
+        mean: values.iter().step_by(2).map(v3).collect(),
+        variance: values.iter().skip(1).step_by(2).map(v3).collect(),
+        coverage: g.coverage(),
+    })
+}
+
+/// Per mesh primitive its corners, their normals and its albedo, as
+/// `shaders/truth/bounce.wgsl` reads them (seven vec4).
+fn bounce_mesh(mesh: &Mesh) -> Vec<[f32; 4]> {
+    let mut out: Vec<[f32; 4]> = Vec::with_capacity(7 * mesh.triangle_count().max(1));
+    let v4 = |v: glam::Vec3| [v.x, v.y, v.z, 0.0];
+    for t in 0..mesh.triangle_count() {
+        out.extend(mesh.triangle(t).map(v4));
+        out.extend((0..3).map(|c| v4(mesh.normals[3 * t + c])));
+        out.push(v4(mesh.albedo[t]));
+    }
+    if out.is_empty() {
+        out.push([0.0; 4]);
+    }
+    out
+}
+
+/// The one-bounce indirect light: twin of `ssgi_reference::truth::bounce::bounce_truth`, the
+/// bounce surfaces lit by the scene's lights and its environment (a lights-alone truth is
+/// this pass on `Scene::lights_only`).
+pub struct BounceTruthPass {
+    pass: ComputePass,
+}
+
+impl BounceTruthPass {
+    pub fn new(ctx: &GpuContext) -> Result<BounceTruthPass> {
+        Self::with_source(ctx, shaders::truth_bounce())
+    }
+
+    /// The pass compiled from another source (the parity tests' mutations).
+    #[doc(hidden)]
+    pub fn with_source(ctx: &GpuContext, source: String) -> Result<BounceTruthPass> {
+        Ok(BounceTruthPass {
+            pass: ComputePass::new(ctx, "truth_bounce", source)?,
+        })
+    }
+
+    /// The estimate (mean and variance of the mean per channel) at every covered pixel of
+    /// `g` (rendered from `scene` through `cam`), with `s`'s rays per pixel and seed, and the
+    /// pass's wall time in ms. `tracer` must be `scene`'s mesh's (its `bvh` uploaded).
+    #[allow(clippy::too_many_arguments)]
+    pub fn run(
+        &self,
+        ctx: &GpuContext,
+        bvh: &GpuBvh,
+        scene: &Scene,
+        g: &GBuffer,
+        cam: &CameraMatrices,
+        s: &AoTruthSettings,
+        visibility: Visibility,
+    ) -> Result<(ColorEstimate, f64)> {
+        s.validate().map_err(|e| GpuError::Validation {
+            pass: "truth_bounce".into(),
+            message: e.to_string(),
+        })?;
+        let every_surface = (visibility == Visibility::None) as u32 as f32;
+        let block = TruthParams {
+            image: [g.width, g.height, s.spp, s.seed],
+            settings: [every_surface, 0.0, 0.0, 0.0],
+        };
+        let block = upload::uniform(ctx, "truth_bounce_params", &block);
+        let receivers = upload::storage(ctx, "truth_bounce_receivers", &receivers(g, cam));
+        let lights = lights_buffer(ctx, &scene.lights);
+        let env = crate::interface::environment_buffer(ctx, &scene.environment);
+        let mesh = upload::storage(ctx, "truth_bounce_mesh", &bounce_mesh(&scene.mesh));
+        let out = output(ctx, "truth_bounce_estimate", 2 * g.len(), 16);
+        let ms = self
+            .pass
+            .bind()
+            .buffer("params", &block)
+            .buffer("receivers", &receivers)
+            .buffer("lights", &lights)
+            .buffer("environment", &env)
+            .buffer("bounce_mesh", &mesh)
+            .buffer("estimate", &out)
+            .buffers(bvh.bindings())
+            .dispatch(ctx, g.width, g.height, None)?;
+        Ok((read_color_estimate(ctx, &out, g)?, ms))
     }
 }

@@ -47,7 +47,8 @@ pub enum Command {
         #[arg(long)]
         out: PathBuf,
     },
-    /// Ray-traced ground truth at the G-buffer's surface points (EXR with Y, Y.var and A).
+    /// Ray-traced ground truth at the G-buffer's surface points (EXR: Y, Y.var and A for AO;
+    /// R, G, B and their .var for light).
     Truth {
         #[command(flatten)]
         scene: SceneArgs,
@@ -56,7 +57,7 @@ pub enum Command {
         quantity: Quantity,
         #[command(flatten)]
         ao: AoArgs,
-        /// Where to trace: the CPU, or the GPU (`--quantity ao` only, so far).
+        /// Where to trace: the CPU, or the GPU (the same BVH, samples and estimator in WGSL).
         #[arg(long, value_enum, default_value_t = Backend::Cpu)]
         backend: Backend,
         /// Output EXR file.

@@ -11,8 +11,6 @@
 // Per pixel: (mean, variance of the mean).
 @group(0) @binding(2) var<storage, read_write> estimate: array<vec2<f32>>;
 
-const TAU: f32 = 6.28318530717958647692;
-
 @compute @workgroup_size(8, 8)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let size = params.image.xy;
@@ -42,15 +40,9 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         let h = pcg4d(vec4<u32>(id.x, id.y, s, params.image.w));
         let u1 = unit_float(h.x);
         let u2 = unit_float(h.y);
-        var l: vec3<f32>;
+        var l = cosine_hemisphere(u1, u2);
         if uniform_weight {
-            // ssgi_reference::sampling::uniform_hemisphere.
-            let rad = sqrt(max(1.0 - u1 * u1, 0.0));
-            l = vec3<f32>(rad * cos(TAU * u2), rad * sin(TAU * u2), u1);
-        } else {
-            // ssgi_reference::sampling::cosine_hemisphere (Malley).
-            let rad = sqrt(u1);
-            l = vec3<f32>(rad * cos(TAU * u2), rad * sin(TAU * u2), sqrt(max(1.0 - u1, 0.0)));
+            l = uniform_hemisphere(u1, u2);
         }
         let dir = t * l.x + b * l.y + n * l.z;
         var value = 0.0;

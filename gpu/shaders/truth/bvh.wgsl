@@ -3,17 +3,21 @@
 //
 // Layout (gpu/src/truth.rs): per node, per child c, two vec4: (lo.xyz, code as f32 bits) and
 // (hi.xyz, 0); a leaf code is LEAF | count << 28 | first slot, or LEAF | index into
-// `bvh_leaves` (count 0); an empty slot is 0xffffffff. Per triangle slot, four vec4: v0, e1 =
-// v0 − v1, e2 = v2 − v0, n = e1 × e2 (obvhs' layout); `bvh_prims` maps a slot to its mesh
-// primitive id. WGSL leaves the fusing of a·b + c to the compiler, so a t may differ from the
+// `bvh_leaves` (count 0); an empty slot is 0xffffffff. Per triangle slot, four vec4: (v0, the
+// slot's mesh primitive id as f32 bits), e1 = v0 − v1, e2 = v2 − v0, n = e1 × e2 (obvhs'
+// layout). WGSL leaves the fusing of a·b + c to the compiler, so a t may differ from the
 // CPU's in its last bits: a ray's hit decision can differ where it passes within about 1e-6
 // (relative) of a triangle's edge or of its range's end — the parity tests allow for exactly
 // that.
+//
+// A traversal is a walk (`BvhWalk`) that yields the ray's hits one at a time in traversal
+// order (`bvh_next_hit`), as the CPU's `Tracer::for_each_hit` visits them; the closest and
+// any hit (`bvh_trace`) are walks that shorten the ray at each hit.
 
 // Twin of ssgi_reference::params::TruthParams, the truths' block.
 struct TruthParams {
-    image: vec4<u32>,     // (width, height, rays per pixel or lights, seed)
-    settings: vec4<f32>,  // AO: (R, 1/R², uniform weight, quadratic falloff)
+    image: vec4<u32>,     // (width, height, rays per pixel, seed)
+    settings: vec4<f32>,  // AO: (R, 1/R², uniform weight, quadratic falloff); others: (R, …)
 }
 
 const BVH_LEAF: u32 = 0x80000000u;
@@ -21,11 +25,12 @@ const BVH_EMPTY: u32 = 0xffffffffu;
 const BVH_STACK: u32 = 192u;
 // The nearest hit that counts (ssgi_reference::bvh::AFTER_ORIGIN, the smallest positive f32).
 const AFTER_ORIGIN: f32 = 1.4e-45;
+// The largest f32: an unbounded ray's range.
+const UNBOUNDED: f32 = 3.40282347e38;
 
 @group(0) @binding(10) var<storage, read> bvh_nodes: array<vec4<f32>>;
 @group(0) @binding(11) var<storage, read> bvh_leaves: array<vec2<u32>>;
 @group(0) @binding(12) var<storage, read> bvh_tris: array<vec4<f32>>;
-@group(0) @binding(13) var<storage, read> bvh_prims: array<u32>;
 
 // Möller–Trumbore: t of triangle slot s along (o, d) within [tmin, tmax], or -1.
 fn bvh_triangle(s: u32, o: vec3<f32>, d: vec3<f32>, tmin: f32, tmax: f32) -> f32 {
@@ -65,45 +70,70 @@ struct BvhHit {
     prim: u32,
 }
 
-// The closest hit (smallest t, then primitive id, as the CPU) along unit d within
-// (0, tmax], ignoring primitive `skip`; with `any`, the first hit found.
-fn bvh_trace(o: vec3<f32>, d: vec3<f32>, tmax_in: f32, skip: u32, any: bool) -> BvhHit {
-    var best = BvhHit(-1.0, 0u);
-    var tmax = tmax_in;
+// A ray's traversal in progress: the ray, its range (0, tmax] (a caller may shorten it
+// between hits), the primitive it ignores, the nodes still to visit and the rest of the
+// leaf being tested (next slot, slots left).
+struct BvhWalk {
+    o: vec3<f32>,
+    d: vec3<f32>,
+    inv: vec3<f32>,
+    tmax: f32,
+    skip: u32,
+    top: u32,
+    slot: u32,
+    left: u32,
+    stack: array<u32, 192>,
+}
+
+// Start the walk of unit d from o within (0, tmax], ignoring primitive `skip`.
+fn bvh_walk_start(walk: ptr<function, BvhWalk>, o: vec3<f32>, d: vec3<f32>, tmax: f32, skip: u32) {
     // 1/d with IEEE's ±∞ for ±0 is not guaranteed by WGSL: a component below 1e-30 becomes
     // ±1e-30, whose slab distances (≥ 1e24 times a box's margin) are as unbounded.
     let tiny = abs(d) < vec3<f32>(1e-30);
     let plus = select(vec3<f32>(-1e-30), vec3<f32>(1e-30), d >= vec3<f32>(0.0));
-    let inv = 1.0 / select(d, plus, tiny);
-    var stack: array<u32, 192>;
-    var top = 0u;
-    stack[0] = 0u;
-    top = 1u;
+    (*walk).o = o;
+    (*walk).d = d;
+    (*walk).inv = 1.0 / select(d, plus, tiny);
+    (*walk).tmax = tmax;
+    (*walk).skip = skip;
+    (*walk).stack[0] = 0u;
+    (*walk).top = 1u;
+    (*walk).left = 0u;
+}
+
+// The walk's next hit within its range (t < 0: no more).
+fn bvh_next_hit(walk: ptr<function, BvhWalk>) -> BvhHit {
+    let o = (*walk).o;
+    let d = (*walk).d;
+    let inv = (*walk).inv;
     loop {
-        if top == 0u {
-            break;
+        // The rest of the current leaf.
+        while (*walk).left > 0u {
+            let s = (*walk).slot;
+            (*walk).slot = s + 1u;
+            (*walk).left -= 1u;
+            let first = bvh_tris[4u * s];
+            let prim = bitcast<u32>(first.w);
+            if prim == (*walk).skip {
+                continue;
+            }
+            let t = bvh_triangle(s, o, d, AFTER_ORIGIN, (*walk).tmax);
+            if t >= 0.0 {
+                return BvhHit(t, prim);
+            }
         }
-        top -= 1u;
-        let code = stack[top];
+        if (*walk).top == 0u {
+            return BvhHit(-1.0, 0u);
+        }
+        (*walk).top -= 1u;
+        let code = (*walk).stack[(*walk).top];
         if (code & BVH_LEAF) != 0u {
             let leaf = bvh_leaf(code);
-            for (var k = 0u; k < leaf.y; k++) {
-                let s = leaf.x + k;
-                let prim = bvh_prims[s];
-                if prim == skip {
-                    continue;
-                }
-                let t = bvh_triangle(s, o, d, AFTER_ORIGIN, tmax);
-                if t >= 0.0 && (best.t < 0.0 || t < best.t || (t == best.t && prim < best.prim)) {
-                    best = BvhHit(t, prim);
-                    if any {
-                        return best;
-                    }
-                    tmax = t;
-                }
-            }
+            (*walk).slot = leaf.x;
+            (*walk).left = leaf.y;
             continue;
         }
+        let tmax = (*walk).tmax;
         for (var c = 0u; c < 8u; c++) {
             let a = bvh_nodes[16u * code + 2u * c];
             let b = bvh_nodes[16u * code + 2u * c + 1u];
@@ -118,10 +148,33 @@ fn bvh_trace(o: vec3<f32>, d: vec3<f32>, tmax_in: f32, skip: u32, any: bool) -> 
             let tn = max(max(near.x, near.y), max(near.z, 0.0));
             // 1 + 2γ₃ (Ize 2013) on the exit distance keeps the test conservative.
             let tf = min(min(far.x, far.y), min(far.z, tmax)) * 1.0000004;
-            if tn <= tf && top < BVH_STACK {
-                stack[top] = child;
-                top += 1u;
+            if tn <= tf && (*walk).top < BVH_STACK {
+                (*walk).stack[(*walk).top] = child;
+                (*walk).top += 1u;
             }
+        }
+    }
+    return BvhHit(-1.0, 0u);
+}
+
+// The closest hit (smallest t, then primitive id, as the CPU) along unit d within
+// (0, tmax], ignoring primitive `skip`; with `any`, the first hit found.
+fn bvh_trace(o: vec3<f32>, d: vec3<f32>, tmax: f32, skip: u32, any: bool) -> BvhHit {
+    var walk: BvhWalk;
+    bvh_walk_start(&walk, o, d, tmax, skip);
+    var best = BvhHit(-1.0, 0u);
+    loop {
+        let hit = bvh_next_hit(&walk);
+        if hit.t < 0.0 {
+            break;
+        }
+        if best.t < 0.0 || hit.t < best.t || (hit.t == best.t && hit.prim < best.prim) {
+            best = hit;
+            if any {
+                break;
+            }
+            // Later hits must be as near (a tie goes to the smaller primitive id).
+            walk.tmax = hit.t;
         }
     }
     return best;

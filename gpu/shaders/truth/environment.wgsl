@@ -10,14 +10,6 @@
 @group(0) @binding(0) var<uniform> params: TruthParams;
 // Per pixel two vec4: the mean (xyz) and the variance of the mean (xyz).
 @group(0) @binding(2) var<storage, read_write> estimate: array<vec4<f32>>;
-// The lat-long map as the pass interface v1 binds it (ssgi_gpu::interface::environment_words).
-struct InterfaceEnvironment {
-    size: vec4<u32>,
-    texels: array<vec4<f32>>,
-}
-@group(0) @binding(7) var<storage, read> environment: InterfaceEnvironment;
-
-const ENV_TAU: f32 = 6.28318530717958647692;
 
 @compute @workgroup_size(8, 8)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
@@ -45,10 +37,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     var sum_sq = vec3<f32>(0.0);
     for (var s = 0u; s < spp; s++) {
         let h = pcg4d(vec4<u32>(id.x, id.y, s, params.image.w));
-        let u1 = unit_float(h.x);
-        let u2 = unit_float(h.y);
-        let rad = sqrt(u1);
-        let l = vec3<f32>(rad * cos(ENV_TAU * u2), rad * sin(ENV_TAU * u2), sqrt(max(1.0 - u1, 0.0)));
+        let l = cosine_hemisphere(unit_float(h.x), unit_float(h.y));
         let w = t * l.x + b * l.y + n * l.z;
         var v = vec3<f32>(0.0);
         if dot(w, ng) > 0.0 && bvh_trace(origin, w, radius, prim, true).t < 0.0 {

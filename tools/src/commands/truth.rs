@@ -42,13 +42,6 @@ pub fn run(
         falloff: falloff.into(),
     };
     settings.validate().context("ground-truth settings")?;
-    let gpu_traces = matches!(quantity, Quantity::Ao | Quantity::Direct);
-    if backend == Backend::Gpu && !gpu_traces {
-        anyhow::bail!(
-            "--backend gpu traces --quantity ao and --quantity direct so far; the one-bounce \
-             truths run on the CPU (--backend cpu)"
-        );
-    }
     let scene = scenes::load(args)?;
     let mut on = "cpu".to_string();
     let result = match quantity {
@@ -124,8 +117,15 @@ fn truth_light(
             direct_on_gpu(&ctx, scene, &tracer, &g, &cam, s, sources)?
         }
         Quantity::Direct => direct_truth(scene, &tracer, &g, &cam, s, sources, step)?,
-        Quantity::Onebounce => bounce_truth(scene, &tracer, &g, &cam, s, Visibility::Full, step)?,
-        _ => bounce_truth(scene, &tracer, &g, &cam, s, Visibility::None, step)?,
+        _ if backend == Backend::Gpu => {
+            let ctx = ssgi_gpu::GpuContext::new()?;
+            on = ctx.description.to_string();
+            let bvh = ssgi_gpu::truth::GpuBvh::upload(&ctx, &tracer)?;
+            let pass = ssgi_gpu::truth::BounceTruthPass::new(&ctx)?;
+            pass.run(&ctx, &bvh, scene, &g, &cam, s, visibility(quantity))?
+                .0
+        }
+        _ => bounce_truth(scene, &tracer, &g, &cam, s, visibility(quantity), step)?,
     };
     let seconds = start.elapsed().as_secs_f64();
     bar.finish_and_clear();
@@ -150,6 +150,14 @@ fn truth_light(
         out.display()
     );
     Ok(())
+}
+
+/// The visibility a one-bounce quantity asks for.
+fn visibility(quantity: Quantity) -> Visibility {
+    match quantity {
+        Quantity::OnebounceNovis => Visibility::None,
+        _ => Visibility::Full,
+    }
 }
 
 /// The direct light on the GPU, as `direct_truth` composes it: the lights exact (no variance)
