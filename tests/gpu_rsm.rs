@@ -9,6 +9,7 @@ use parity::{assert_mutation_caught, assert_parity, gpu};
 use ssgi::gpu::gbuffer::GpuMesh;
 use ssgi::gpu::gpu_gbuffer::GpuGBuffer;
 use ssgi::gpu::rsm::{RsmIndirect, RsmPass};
+use ssgi::gpu::submission::Submission;
 use ssgi::reference::gbuffer::GBuffer;
 use ssgi::reference::image::{Channel, Image};
 use ssgi::reference::rsm::{RsmSettings, RsmView, generate};
@@ -515,9 +516,9 @@ fn resident_maps_are_the_read_back_maps() {
         let views = pass
             .generate(&ctx, &scene.mesh, &gpu_mesh, &scene.lights, &s)
             .unwrap();
-        let resident = pass
-            .generate_resident(&ctx, &scene.mesh, &gpu_mesh, &scene.lights, &s)
-            .unwrap();
+        // 24² takes the padded copy and its unpacking pass (rows of 24 texels are not
+        // 256-byte aligned).
+        let resident = resident_maps(&ctx, &pass, &scene.mesh, &gpu_mesh, &scene.lights, &s);
         assert_eq!(resident.view_count, 8);
         for how in [
             RsmIndirect::Exhaustive,
@@ -526,7 +527,7 @@ fn resident_maps_are_the_read_back_maps() {
         ] {
             let (read_back, _) = pass.indirect(&ctx, &gb, &cam, &views, &s, &how).unwrap();
             let (kept, _) = pass
-                .indirect_from(&ctx, &gb, &cam, &resident, &s, &how)
+                .indirect_from(&ctx, &gb, &cam, &resident, &s, &how, None)
                 .unwrap();
             assert!(read_back.value.iter().any(|v| v.x > 0.0));
             assert_eq!(bits(&kept), bits(&read_back), "{how:?} at {resolution}²");
@@ -576,12 +577,10 @@ fn rsm_pipeline_parity() {
         let mesh = GpuMesh::upload(&ctx, &scene.mesh);
         let gb = gbuffer.render_for_passes(&ctx, &mesh, &cam).unwrap();
         let run = |lights: &[Light]| {
-            let resident = pass
-                .generate_resident(&ctx, &scene.mesh, &mesh, lights, &s)
-                .unwrap();
+            let resident = resident_maps(&ctx, &pass, &scene.mesh, &mesh, lights, &s);
             let read_back = pass.generate(&ctx, &scene.mesh, &mesh, lights, &s).unwrap();
-            let gathered = |how| {
-                pass.indirect_from(&ctx, &gb, &cam, &resident, &s, &how)
+            let from_maps = |how| {
+                pass.indirect_from(&ctx, &gb, &cam, &resident, &s, &how, None)
                     .unwrap()
                     .0
             };
@@ -591,17 +590,19 @@ fn rsm_pipeline_parity() {
                 vpls,
                 ssgi::reference::rsm::shoot::select_vpls(&read_back, &sh)
             );
+            // Shooting and splatting as the techniques run them: selection, rectangles, tile
+            // masks and splats (or the pyramid) in one submission, nothing read back.
+            let mut sub = Submission::new(&ctx, "multires", None);
+            let slots = pass
+                .record_select_vpls(&ctx, &mut sub, &resident, &s, &sh)
+                .unwrap();
+            let out = mr.record(&ctx, &mut sub, &gb, &cam, &slots, &m).unwrap();
+            let ms = sub.finish().unwrap();
             [
-                gathered(RsmIndirect::Gather).to_image(),
-                gathered(RsmIndirect::Interpolated(l)).to_image(),
-                pass.shoot(&ctx, &gb, &cam, &vpls, &sh)
-                    .unwrap()
-                    .0
-                    .to_image(),
-                mr.run_vpls(&ctx, &gb, &cam, &vpls, &m, None)
-                    .unwrap()
-                    .image
-                    .to_image(),
+                from_maps(RsmIndirect::Gather).to_image(),
+                from_maps(RsmIndirect::Interpolated(l)).to_image(),
+                from_maps(RsmIndirect::Shoot(sh)).to_image(),
+                mr.read(&ctx, &gb, &out, ms).unwrap().image.to_image(),
             ]
         };
         let gpu_images = run(&scene.lights);
@@ -660,5 +661,141 @@ fn gpu_vpl_selection_is_the_reference_selection() {
         assert!(cpu.len() > 50, "{} VPLs", cpu.len());
         assert_eq!(gpu_vpls.len(), cpu.len(), "stride {stride}");
         assert_eq!(bits(&gpu_vpls), bits(&cpu), "stride {stride}");
+    }
+}
+
+/// The maps of `lights` rendered on the GPU and kept there, in a submission of their own.
+fn resident_maps(
+    ctx: &ssgi::gpu::GpuContext,
+    pass: &RsmPass,
+    mesh: &ssgi::reference::scene::Mesh,
+    gpu_mesh: &GpuMesh,
+    lights: &[Light],
+    s: &RsmSettings,
+) -> ssgi::gpu::rsm::GpuTexels {
+    let mut sub = Submission::new(ctx, "resident_maps", None);
+    let maps = pass
+        .generate_resident(ctx, &mut sub, mesh, gpu_mesh, lights, s)
+        .unwrap();
+    sub.finish().unwrap();
+    maps
+}
+
+/// The GPU's splat rectangles and tile masks are the reference's (`splat_rects`,
+/// `tile_masks`) for the reference's VPLs: the rectangles' corners projected by the GPU may
+/// round to the other side of a pixel edge, at most one VPL in a hundred by one pixel
+/// (measured: none); the masks are integer work on the GPU's rectangles and must equal the
+/// reference's masks of those rectangles exactly. Mutation: the rectangles' y flipped.
+#[test]
+fn gpu_splat_rectangles_and_tile_masks_are_the_reference_ones() {
+    use ssgi::reference::rsm::shoot::{ShootSettings, select_vpls, splat_rects, tile_masks};
+    let ctx = gpu();
+    let s = RsmSettings {
+        resolution: 32,
+        ..Default::default()
+    };
+    let compare = |source: Option<String>| -> (usize, usize, usize) {
+        let pass = match source {
+            Some(src) => RsmPass::with_shoot_source(&ctx, src).unwrap(),
+            None => RsmPass::new(&ctx).unwrap(),
+        };
+        let (mut off, mut worst, mut total) = (0, 0, 0);
+        for (name, w, h) in [("cornell-box", 100, 75), ("courtyard", 128, 96)] {
+            let scene = common::shipped(name, w, h);
+            let cam = scene.matrices().unwrap();
+            let g = GBuffer::rasterize(&scene.mesh, &cam);
+            let gb = GpuGBuffer::upload(&ctx, &g);
+            let views = generate(&scene.mesh, &scene.lights, &s);
+            for cutoff in [0.0, 0.05, 0.5, 0.9] {
+                let sh = ShootSettings { stride: 2, cutoff };
+                let vpls = select_vpls(&views, &sh);
+                let cpu = splat_rects(&vpls, &cam, &sh);
+                let (rects, masks) = pass.splat_lists(&ctx, &gb, &cam, &vpls, &sh).unwrap();
+                assert_eq!(rects.len(), cpu.len());
+                for (a, b) in cpu.iter().zip(&rects) {
+                    let d = (0..4).map(|i| a[i].abs_diff(b[i])).max().unwrap() as usize;
+                    worst = worst.max(d);
+                    off += (d > 0) as usize;
+                }
+                total += vpls.len();
+                assert_eq!(
+                    masks,
+                    tile_masks(&rects, w, h),
+                    "{name} c = {cutoff}: the masks of the GPU's rectangles"
+                );
+            }
+        }
+        (off, worst, total)
+    };
+    let (off, worst, total) = compare(None);
+    eprintln!("{off} of {total} rectangles differ, by at most {worst} px");
+    assert!(
+        off * 100 <= total && worst <= 1,
+        "{off} of {total}, worst {worst}"
+    );
+    let flipped = ssgi::gpu::shaders::rsm_shoot()
+        .replace("(0.5 - c.y / c.w * 0.5)", "(0.5 + c.y / c.w * 0.5)");
+    assert_ne!(
+        flipped,
+        ssgi::gpu::shaders::rsm_shoot(),
+        "the mutation applies"
+    );
+    let (off, worst, total) = compare(Some(flipped));
+    assert!(
+        off * 100 > total || worst > 1,
+        "mutation: {off} of {total}, worst {worst}"
+    );
+}
+
+/// Every RSM technique's GPU frame is one submission timed as a whole: with a timestamp
+/// timer (forced on a software adapter, where only the path, not the figure, is checked) the
+/// same image as without, and a time that is finite and not negative.
+#[test]
+fn an_rsm_frame_timed_by_timestamps_gives_the_same_image() {
+    use ssgi::gpu::timing::GpuTimer;
+    use ssgi::reference::rsm::shoot::ShootSettings;
+    let ctx = gpu();
+    let Some(timer) = GpuTimer::where_supported(&ctx, "test_timestamps") else {
+        eprintln!(
+            "{}: no timestamp queries; nothing to check",
+            ctx.description
+        );
+        return;
+    };
+    let pass = RsmPass::new(&ctx).unwrap();
+    let scene = common::shipped("cornell-box", 64, 48);
+    let cam = scene.matrices().unwrap();
+    let g = GBuffer::rasterize(&scene.mesh, &cam);
+    let gb = GpuGBuffer::upload(&ctx, &g);
+    let gpu_mesh = GpuMesh::upload(&ctx, &scene.mesh);
+    let s = RsmSettings {
+        resolution: 32,
+        ..Default::default()
+    };
+    for how in [
+        RsmIndirect::Gather,
+        RsmIndirect::Interpolated(Default::default()),
+        RsmIndirect::Shoot(ShootSettings::default()),
+    ] {
+        let frame = |timer: Option<&GpuTimer>| {
+            let mut sub = Submission::new(&ctx, "timed_frame", timer);
+            let maps = pass
+                .generate_resident(&ctx, &mut sub, &scene.mesh, &gpu_mesh, &scene.lights, &s)
+                .unwrap();
+            let out = pass
+                .record_indirect(&ctx, &mut sub, &gb, &cam, &maps, &s, &how)
+                .unwrap();
+            let ms = sub.finish().unwrap();
+            let image = ssgi::gpu::compute::read_color(&ctx, &gb, &out).unwrap();
+            (image, ms)
+        };
+        let (timed, ms) = frame(Some(&timer));
+        let (untimed, _) = frame(None);
+        assert!(ms.is_finite() && ms >= 0.0, "{how:?}: {ms} ms");
+        assert_eq!(timed.value, untimed.value, "{how:?}");
+        assert!(
+            timed.value.iter().any(|v| v.x > 0.0),
+            "{how:?}: a black image"
+        );
     }
 }

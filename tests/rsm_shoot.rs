@@ -95,37 +95,50 @@ fn the_cutoff_removes_light_and_strided_vpls_are_unbiased() {
     assert!(previous < 0.95 * mean(&none.to_image()), "{previous}");
 }
 
-/// The GPU twin's tile lists: a VPL is listed in a tile exactly when its rectangle meets the
-/// tile, in index order.
+/// The GPU twin's tile masks: a VPL's bit is set in a tile exactly when its rectangle meets
+/// the tile.
 #[test]
-fn tile_lists_hold_the_rectangles_that_meet_each_tile() {
-    use ssgi::reference::rsm::shoot::{TILE, tile_lists};
+fn tile_masks_hold_the_rectangles_that_meet_each_tile() {
+    use ssgi::reference::rsm::shoot::{TILE, mask_words, tile_masks};
     let (w, h) = (70, 40);
-    let rects = [
+    // 40 rectangles, so that the masks take two words: the first five as written, then
+    // copies of the 2×2 one shifted along the image.
+    let mut rects = vec![
         [0, 0, 69, 39],
         [1, 1, 0, 0],
         [15, 15, 16, 16],
         [40, 20, 40, 20],
         [33, 0, 47, 10],
     ];
-    let (ranges, entries) = tile_lists(&rects, w, h);
+    rects.extend((0..35).map(|k| [2 * k, 30, 2 * k + 1, 31]));
+    let words = mask_words(rects.len()) as usize;
+    assert_eq!(words, 2);
+    let masks = tile_masks(&rects, w, h);
     let tw = w.div_ceil(TILE);
-    assert_eq!(ranges.len() as u32, tw * h.div_ceil(TILE));
-    for (t, [first, count]) in ranges.iter().enumerate() {
+    assert_eq!(masks.len(), (tw * h.div_ceil(TILE)) as usize * words);
+    for t in 0..masks.len() / words {
         let (tx, ty) = (t as u32 % tw, t as u32 / tw);
         let (x0, y0) = (tx * TILE, ty * TILE);
         let (x1, y1) = (x0 + TILE - 1, y0 + TILE - 1);
-        let expected: Vec<u32> = rects
+        let expected: Vec<usize> = rects
             .iter()
             .enumerate()
             .filter(|(_, r)| r[0] <= r[2] && r[0] <= x1 && r[2] >= x0 && r[1] <= y1 && r[3] >= y0)
-            .map(|(v, _)| v as u32)
+            .map(|(v, _)| v)
             .collect();
-        let got = &entries[*first as usize..(*first + *count) as usize];
-        assert_eq!(got, &expected[..], "tile ({tx}, {ty})");
+        let got: Vec<usize> = (0..rects.len())
+            .filter(|&v| masks[t * words + v / 32] & (1 << (v % 32)) != 0)
+            .collect();
+        assert_eq!(got, expected, "tile ({tx}, {ty})");
     }
     // The 2×2 rectangle at (15, 15) straddles four tiles.
-    assert_eq!(entries.iter().filter(|&&v| v == 2).count(), 4);
+    let tiles_of = |v: usize| {
+        (0..masks.len() / words)
+            .filter(|t| masks[t * words + v / 32] & (1 << (v % 32)) != 0)
+            .count()
+    };
+    assert_eq!(tiles_of(2), 4);
+    assert_eq!(tiles_of(1), 0, "an empty rectangle is in no tile");
 }
 
 /// `copies` copies of a map of side n (the Cornell box's spot view, its positions and

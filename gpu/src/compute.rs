@@ -8,6 +8,7 @@ use crate::context::GpuContext;
 use crate::error::{GpuError, Result};
 use crate::gpu_gbuffer::GpuGBuffer;
 use crate::readback::read_buffer;
+use crate::submission::Submission;
 use crate::timing::GpuTimer;
 
 /// Which image a technique's GPU run returns: its raw pass alone (what the level-1 parity
@@ -221,7 +222,6 @@ impl<'a> Bindings<'a> {
         self
     }
 
-    /// Bind a texture to the binding named `name`.
     /// Several buffers at once, by name.
     pub fn buffers<const N: usize>(mut self, buffers: [(&'a str, &'a wgpu::Buffer); N]) -> Self {
         for (name, buffer) in buffers {
@@ -230,6 +230,7 @@ impl<'a> Bindings<'a> {
         self
     }
 
+    /// Bind a texture to the binding named `name`.
     pub fn texture(mut self, name: &'a str, texture: &'a wgpu::Texture) -> Self {
         self.given.push((name, Resource::Texture(texture)));
         self
@@ -259,31 +260,9 @@ impl<'a> Bindings<'a> {
         height: u32,
         timer: Option<&GpuTimer>,
     ) -> Result<f64> {
-        let label = self.pass.label;
-        let mut encoder = ctx
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some(label) });
-        self.record(
-            ctx,
-            &mut encoder,
-            Dispatch::Pixels(width, height),
-            timer.map(|t| t.compute_pass_writes()),
-        )?;
-        if let Some(t) = timer {
-            t.resolve(&mut encoder);
-        }
-        let mut submitted = std::time::Instant::now();
-        ctx.scoped(label, || {
-            let commands = encoder.finish();
-            submitted = std::time::Instant::now();
-            ctx.queue.submit([commands]);
-        })?;
-        ctx.wait()?;
-        let wall = submitted.elapsed().as_secs_f64() * 1e3;
-        match timer {
-            Some(t) => t.read_ms(ctx),
-            None => Ok(wall),
-        }
+        let mut sub = Submission::new(ctx, self.pass.label, timer);
+        self.record(ctx, &mut sub.encoder, Dispatch::Pixels(width, height), None)?;
+        sub.finish()
     }
 
     /// Record the pass into `encoder` (submitted by the caller, with the other passes of the

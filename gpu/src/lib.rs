@@ -6,7 +6,8 @@
 //! - [`ao`]: SSAO, HBAO, GTAO and their blur (twins of `ssgi_reference::ao`);
 //! - [`rsm`] (and [`rsm::multires`]): reflective shadow maps and what is computed from them;
 //! - [`hash`]: the WGSL `pcg4d` (twin of `ssgi_reference::hash`), evaluated by a compute pass;
-//! - [`shaders`]: the WGSL sources, assembled from `shaders/`.
+//! - [`shaders`]: the WGSL sources, assembled from `shaders/`;
+//! - [`submission`] and [`timing`]: a technique's passes in one submission, and its time.
 
 pub mod ao;
 pub mod compute;
@@ -22,6 +23,7 @@ pub mod rsm;
 pub mod shaders;
 pub mod shadow;
 pub mod ssdo;
+pub mod submission;
 pub mod timing;
 pub mod truth;
 pub mod upload;

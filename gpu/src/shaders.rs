@@ -186,7 +186,12 @@ pub fn rsm_vpls() -> String {
     [HASH, include_str!("../shaders/rsm/vpls.wgsl")].concat()
 }
 
-/// VPL shooting, binned into tiles (`shaders/rsm/shoot.wgsl`).
+/// Padded RSM rows packed (`shaders/rsm/unpack.wgsl`).
+pub fn rsm_unpack() -> String {
+    include_str!("../shaders/rsm/unpack.wgsl").to_string()
+}
+
+/// VPL shooting: splat rectangles, tile masks and the splats (`shaders/rsm/shoot.wgsl`).
 pub fn rsm_shoot() -> String {
     [
         SCREEN,
@@ -273,6 +278,7 @@ pub fn all() -> Vec<(&'static str, String)> {
         ("truth_bounce", truth_bounce()),
         ("gbuffer_peel", gbuffer_peel()),
         ("hash", hash()),
+        ("rsm_unpack", rsm_unpack()),
         ("ssao", ssao()),
         ("hbao", hbao()),
         ("gtao", gtao()),

@@ -33,7 +33,17 @@ impl GpuTimer {
     /// `None` when the device cannot write timestamps, or is a software adapter (see the
     /// module docs): time by wall clock then.
     pub fn new(ctx: &GpuContext, label: &str) -> Option<GpuTimer> {
-        if !ctx.timestamps || ctx.description.is_software() {
+        if ctx.description.is_software() {
+            return None;
+        }
+        Self::where_supported(ctx, label)
+    }
+
+    /// A timer wherever the device writes timestamps, software adapters included (whose
+    /// figures mean little): for the tests that check the timestamped path runs.
+    #[doc(hidden)]
+    pub fn where_supported(ctx: &GpuContext, label: &str) -> Option<GpuTimer> {
+        if !ctx.timestamps {
             return None;
         }
         let set = ctx.device.create_query_set(&wgpu::QuerySetDescriptor {

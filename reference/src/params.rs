@@ -197,7 +197,8 @@ gpu_params! {
 }
 
 gpu_params! {
-    /// VPL shooting (`rsm/shoot.wgsl`): the camera's view → world transform and the image.
+    /// VPL shooting (`rsm/shoot.wgsl`): the camera's view → world transform and the image,
+    /// and what the splat rectangles and tile masks are made from.
     pub struct RsmShootParams {
         /// Columns of the camera's view → world matrix.
         pub inv_view_x: [f32; 4],
@@ -206,6 +207,12 @@ gpu_params! {
         pub inv_view_w: [f32; 4],
         /// (width, height) of the image in zw.
         pub image: [f32; 4],
+        /// World → wgpu clip space, column-major (the camera's `view_proj`).
+        pub view_proj: [[f32; 4]; 4],
+        /// (r, 0, 0, 0): the half side of a VPL's cut-off cube, m (0: no cut-off).
+        pub splat: [f32; 4],
+        /// (VPL slots, mask words per tile, tile columns, tile rows).
+        pub counts: [u32; 4],
     }
 }
 

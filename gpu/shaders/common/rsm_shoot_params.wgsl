@@ -7,4 +7,7 @@ struct RsmShootParams {
     inv_view_z: vec4<f32>,
     inv_view_w: vec4<f32>,
     image: vec4<f32>,
+    view_proj: mat4x4<f32>,
+    splat: vec4<f32>,
+    counts: vec4<u32>,
 }

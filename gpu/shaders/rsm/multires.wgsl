@@ -245,6 +245,10 @@ fn shade(@builtin(global_invocation_id) id: vec3<u32>) {
     let normal = world_normal(normalize(n.normal_sum));
     var e = vec3<f32>(0.0);
     for (var v = 0u; v < params.vpl_count; v++) {
+        // A selection slot that reflects nothing (the reference has no such VPL).
+        if all(rsm_flux[v].xyz == vec3<f32>(0.0)) {
+            continue;
+        }
         e += pixel_light(v, x, normal);
     }
     irradiance[i] = vec4<f32>(e, 0.0);

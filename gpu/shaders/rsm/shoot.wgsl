@@ -1,9 +1,17 @@
-// VPL shooting: twin of ssgi_reference::rsm::shoot::shoot. Each VPL is splatted over its
-// screen rectangle (computed once on the CPU, `rects`, as exact f32 integers x0, y0, x1, y1),
-// binned into 16×16-pixel tiles (rsm::shoot::tile_lists): a pixel visits only the VPLs whose
-// rectangle meets its tile, in index order, and adds E_p where the rectangle covers it. The
-// work is the splats' area, as for rasterized splats with additive blending, but the sum's
-// order is fixed, so the image is the reference's up to rounding.
+// VPL shooting: twin of ssgi_reference::rsm::shoot::shoot, in three entry points that run in
+// one submission after the VPL selection (rsm/vpls.wgsl), with nothing read back:
+//
+// - `splat_rects`: each VPL slot's screen rectangle (rsm::shoot::splat_rects): the bounds of
+//   the projected corners of the cube of half side r about the VPL, clamped to the image,
+//   inclusive, as exact f32 integers (x0, y0, x1, y1); the whole image without a cut-off or
+//   where a corner lies behind the eye; empty (x0 > x1) off screen or for a slot that
+//   reflects nothing (the selection writes zero flux there; the reference drops it).
+// - `tile_masks`: per 16×16-pixel tile a bit mask of the VPLs whose rectangle meets it
+//   (rsm::shoot::tile_masks), one word of 32 VPLs per invocation.
+// - `main`: each pixel visits its tile's set bits in ascending order, so the sum runs over
+//   the VPLs in index order as the reference's, and adds E_p where the rectangle covers it.
+//   The work is the splats' area, as for rasterized splats with additive blending, but the
+//   sum's order is fixed, so the image is the reference's up to rounding.
 
 // Same as ssgi_reference::rsm::shoot::TILE.
 const TILE: u32 = 16u;
@@ -15,11 +23,82 @@ const TILE: u32 = 16u;
 @group(0) @binding(4) var<storage, read> rsm_position: array<vec4<f32>>;
 @group(0) @binding(5) var<storage, read> rsm_normal: array<vec4<f32>>;
 @group(0) @binding(6) var<storage, read> rsm_flux: array<vec4<f32>>;
-@group(0) @binding(7) var<storage, read> rects: array<vec4<f32>>;
-// Per tile: (first entry in tile_vpls, count).
-@group(0) @binding(8) var<storage, read> tile_ranges: array<vec2<u32>>;
-@group(0) @binding(9) var<storage, read> tile_vpls: array<u32>;
+@group(0) @binding(7) var<storage, read_write> rects: array<vec4<f32>>;
+// Per tile `params.counts.y` words: bit b of word w is VPL 32w + b.
+@group(0) @binding(8) var<storage, read_write> tile_mask: array<u32>;
 @group(0) @binding(10) var<storage, read_write> radiance: array<vec4<f32>>;
+
+// Slot v = 64 y + x (dispatched over 64 × ⌈slots / 64⌉).
+@compute @workgroup_size(8, 8)
+fn splat_rects(@builtin(global_invocation_id) id: vec3<u32>) {
+    let v = 64u * id.y + id.x;
+    if v >= params.counts.x {
+        return;
+    }
+    let w = params.image.z;
+    let h = params.image.w;
+    let full = vec4<f32>(0.0, 0.0, w - 1.0, h - 1.0);
+    let empty = vec4<f32>(1.0, 1.0, 0.0, 0.0);
+    if all(rsm_flux[v].xyz == vec3<f32>(0.0)) {
+        rects[v] = empty;
+        return;
+    }
+    let r = params.splat.x;
+    if r == 0.0 {
+        rects[v] = full;
+        return;
+    }
+    let view_proj = params.view_proj;
+    let p = rsm_position[v].xyz;
+    var lo = vec2<f32>(3.40282347e38);
+    var hi = vec2<f32>(-3.40282347e38);
+    for (var k = 0u; k < 8u; k++) {
+        let corner = p + vec3<f32>(
+            select(-r, r, (k & 1u) != 0u),
+            select(-r, r, (k & 2u) != 0u),
+            select(-r, r, (k & 4u) != 0u),
+        );
+        let c = view_proj * vec4<f32>(corner, 1.0);
+        if c.w <= 1e-6 {
+            rects[v] = full;
+            return;
+        }
+        let q = vec2<f32>((c.x / c.w * 0.5 + 0.5) * w, (0.5 - c.y / c.w * 0.5) * h);
+        lo = min(lo, q);
+        hi = max(hi, q);
+    }
+    if hi.x < 0.0 || hi.y < 0.0 || lo.x >= w || lo.y >= h {
+        rects[v] = empty;
+        return;
+    }
+    let top = vec2<f32>(w - 1.0, h - 1.0);
+    rects[v] = vec4<f32>(min(floor(max(lo, vec2<f32>(0.0))), top), min(floor(max(hi, vec2<f32>(0.0))), top));
+}
+
+// One word (x: word, y: tile) of the tile masks.
+@compute @workgroup_size(8, 8)
+fn tile_masks(@builtin(global_invocation_id) id: vec3<u32>) {
+    let words = params.counts.y;
+    let tiles = params.counts.z * params.counts.w;
+    if id.x >= words || id.y >= tiles {
+        return;
+    }
+    let tx = id.y % params.counts.z;
+    let ty = id.y / params.counts.z;
+    var bits = 0u;
+    for (var b = 0u; b < 32u; b++) {
+        let v = 32u * id.x + b;
+        if v >= params.counts.x {
+            break;
+        }
+        let r = vec4<u32>(rects[v]);
+        let empty = r.x > r.z || r.y > r.w;
+        if !empty && r.x / TILE <= tx && tx <= r.z / TILE && r.y / TILE <= ty && ty <= r.w / TILE {
+            bits |= 1u << b;
+        }
+    }
+    tile_mask[id.y * words + id.x] = bits;
+}
 
 @compute @workgroup_size(8, 8)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
@@ -37,14 +116,18 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let n = world_normal(load_f32x4(gbuffer_normal, vec2<i32>(id.xy)).xyz);
     let albedo = load_f32x4(gbuffer_albedo, vec2<i32>(id.xy)).xyz;
     let px = vec2<f32>(id.xy);
-    let tile_columns = (size.x + TILE - 1u) / TILE;
-    let range = tile_ranges[(id.y / TILE) * tile_columns + id.x / TILE];
+    let words = params.counts.y;
+    let tile = (id.y / TILE) * params.counts.z + id.x / TILE;
     var e = vec3<f32>(0.0);
-    for (var i = 0u; i < range.y; i++) {
-        let v = tile_vpls[range.x + i];
-        let r = rects[v];
-        if px.x >= r.x && px.x <= r.z && px.y >= r.y && px.y <= r.w {
-            e += pixel_light(v, x, n);
+    for (var word = 0u; word < words; word++) {
+        var bits = tile_mask[tile * words + word];
+        while bits != 0u {
+            let v = 32u * word + countTrailingZeros(bits);
+            bits &= bits - 1u;
+            let r = rects[v];
+            if px.x >= r.x && px.x <= r.z && px.y >= r.y && px.y <= r.w {
+                e += pixel_light(v, x, n);
+            }
         }
     }
     radiance[k] = vec4<f32>(albedo * (1.0 / PI) * e, 0.0);

@@ -2,8 +2,9 @@
 // (stride × stride texels, fewer in the last row and column), looping over the views: the
 // block's texel is picked by pcg4d(bx, by, view, 0x5407) among the block's own w × h texels
 // and its flux multiplied by w·h, so that the VPLs' sum estimates the sum over every texel.
-// Every block writes its own slot, view by view and row by row; the caller drops the VPLs
-// that reflect nothing, as the reference does.
+// Every block writes its own slot, view by view and row by row; a slot whose texel reflects
+// nothing keeps zero flux, and what reads the slots passes it over (the reference drops it:
+// the others keep their order, so sums over the VPLs run in the same order).
 
 struct RsmVplParams {
     /// Side of every map, texels.

@@ -4,25 +4,28 @@
 //! reference's [`RsmView`] type.
 
 pub mod multires;
+pub mod shoot;
 
 use glam::Vec3;
 use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::image::ColorImage;
-use ssgi_reference::params::{InterfaceCamera, RsmLowresParams, RsmShootParams, RsmVplParams};
+use ssgi_reference::params::{InterfaceCamera, RsmLowresParams};
 use ssgi_reference::rsm::lowres::LowResSettings;
-use ssgi_reference::rsm::shoot::{ShootSettings, splat_rects, tile_lists};
+use ssgi_reference::rsm::shoot::ShootSettings;
 use ssgi_reference::rsm::{RsmSettings, RsmTexel, RsmView, view_params};
 use ssgi_reference::scene::{Light, Mesh};
 use ssgi_reference::shadow::light_views;
 
-use crate::compute::{ComputePass, color_buffer, read_color};
+use crate::compute::{ComputePass, Dispatch, color_buffer, read_color};
 use crate::context::GpuContext;
 use crate::error::Result;
 use crate::gbuffer::GpuMesh;
 use crate::gpu_gbuffer::GpuGBuffer;
 use crate::interface::{self, ParamBlock};
 use crate::raster_pipeline::{DEPTH_FORMAT, encode_draw, triangle_pipeline};
-use crate::readback::{read_buffer, read_texture_u32};
+use crate::readback::read_texture_u32;
+use crate::submission::Submission;
+use crate::timing::GpuTimer;
 use crate::{shaders, upload};
 
 const TARGET: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;
@@ -109,10 +112,20 @@ pub struct RsmPass {
     gather: GatherPasses,
     shoot: ComputePass,
     vpls: ComputePass,
+    rects: ComputePass,
+    masks: ComputePass,
+    unpack: ComputePass,
 }
 
 impl RsmPass {
     pub fn new(ctx: &GpuContext) -> Result<RsmPass> {
+        Self::with_shoot_source(ctx, shaders::rsm_shoot())
+    }
+
+    /// The passes with shooting (rectangles, masks, splats) compiled from another source (the
+    /// parity tests' mutations).
+    #[doc(hidden)]
+    pub fn with_shoot_source(ctx: &GpuContext, shoot: String) -> Result<RsmPass> {
         ctx.require_render_target(TARGET)?;
         let pipeline = triangle_pipeline(
             ctx,
@@ -146,8 +159,11 @@ impl RsmPass {
                     "interpolate",
                 )?,
             },
-            shoot: ComputePass::new(ctx, "rsm_shoot", shaders::rsm_shoot())?,
+            shoot: ComputePass::new(ctx, "rsm_shoot", shoot.clone())?,
             vpls: ComputePass::new(ctx, "rsm_vpls", shaders::rsm_vpls())?,
+            rects: ComputePass::entry(ctx, "rsm_splat_rects", shoot.clone(), "splat_rects")?,
+            masks: ComputePass::entry(ctx, "rsm_tile_masks", shoot, "tile_masks")?,
+            unpack: ComputePass::new(ctx, "rsm_unpack", shaders::rsm_unpack())?,
         })
     }
 
@@ -164,7 +180,14 @@ impl RsmPass {
         let mut out = Vec::new();
         for light in lights {
             for view in light_views(light, bounds, s.resolution) {
-                let targets = self.draw(ctx, gpu_mesh, light, &view)?;
+                let mut encoder =
+                    ctx.device
+                        .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                            label: Some("rsm_encoder"),
+                        });
+                let targets = self.draw(ctx, &mut encoder, gpu_mesh, light, &view)?;
+                ctx.queue.submit([encoder.finish()]);
+                ctx.wait()?;
                 let read = |k: usize| -> Result<Vec<f32>> {
                     Ok(read_texture_u32(ctx, &targets[k])?
                         .into_iter()
@@ -186,60 +209,70 @@ impl RsmPass {
         Ok(out)
     }
 
-    /// Render every light's RSM views into storage buffers that stay on the GPU (each target
-    /// copied in place, no readback), for [`RsmPass::gather_from`]. Rows of a copy must be
-    /// 256-byte aligned, so a resolution that is not a multiple of 16 is read back and
-    /// uploaded instead (same bits).
+    /// Record the render passes of every light's RSM views into `sub`, each target copied
+    /// into storage buffers that stay on the GPU (no readback), for
+    /// [`RsmPass::record_indirect`]. Rows of a texture-to-buffer copy are 256-byte aligned:
+    /// for a side that is not a multiple of 16 texels the copy goes to padded rows and a
+    /// compute pass (`rsm/unpack.wgsl`) packs them (same bits).
     pub fn generate_resident(
         &self,
         ctx: &GpuContext,
+        sub: &mut Submission,
         mesh: &Mesh,
         gpu_mesh: &GpuMesh,
         lights: &[Light],
         s: &RsmSettings,
     ) -> Result<GpuTexels> {
         let n = s.resolution;
-        let row = n * 16;
-        if !row.is_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) {
-            let views = self.generate(ctx, mesh, gpu_mesh, lights, s)?;
-            return Ok(GpuTexels::from_views(ctx, &views));
-        }
+        let row = (n * 16).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
+        let pitch = row / 16;
         let bounds = mesh.bounds();
         let views: Vec<(&Light, CameraMatrices)> = lights
             .iter()
             .flat_map(|l| light_views(l, bounds, n).into_iter().map(move |v| (l, v)))
             .collect();
         let cams: Vec<CameraMatrices> = views.iter().map(|(_, v)| *v).collect();
-        let map_bytes = n as u64 * n as u64 * 16;
-        let buffer = |label: &str| {
+        let count = views.len().max(1) as u64;
+        let buffer = |label: &str, texels_per_map: u64| {
             ctx.device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some(label),
-                size: views.len().max(1) as u64 * map_bytes,
+                size: count * texels_per_map * 16,
                 usage: wgpu::BufferUsages::STORAGE
                     | wgpu::BufferUsages::COPY_DST
                     | wgpu::BufferUsages::COPY_SRC,
                 mapped_at_creation: false,
             })
         };
+        let tight = n as u64 * n as u64;
         let maps = GpuTexels {
-            position: buffer("rsm_resident_position"),
-            normal: buffer("rsm_resident_normal"),
-            flux: buffer("rsm_resident_flux"),
+            position: buffer("rsm_resident_position", tight),
+            normal: buffer("rsm_resident_normal", tight),
+            flux: buffer("rsm_resident_flux", tight),
             header: header(ctx, &cams),
             view_count: cams.len() as u32,
         };
+        let padded: Vec<wgpu::Buffer> = if pitch == n {
+            Vec::new()
+        } else {
+            [
+                "rsm_padded_position",
+                "rsm_padded_normal",
+                "rsm_padded_flux",
+            ]
+            .iter()
+            .map(|l| buffer(l, pitch as u64 * n as u64))
+            .collect()
+        };
+        let map_bytes = pitch as u64 * n as u64 * 16;
         for (k, (light, cam)) in views.iter().enumerate() {
-            let targets = self.draw(ctx, gpu_mesh, light, cam)?;
-            let mut encoder = ctx
-                .device
-                .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                    label: Some("rsm_resident_copy"),
-                });
-            for (target, dst) in targets
-                .iter()
-                .zip([&maps.position, &maps.normal, &maps.flux])
-            {
-                encoder.copy_texture_to_buffer(
+            let targets = self.draw(ctx, &mut sub.encoder, gpu_mesh, light, cam)?;
+            let dsts: [&wgpu::Buffer; 3] = if padded.is_empty() {
+                [&maps.position, &maps.normal, &maps.flux]
+            } else {
+                [&padded[0], &padded[1], &padded[2]]
+            };
+            for (target, dst) in targets.iter().zip(dsts) {
+                sub.encoder.copy_texture_to_buffer(
                     wgpu::TexelCopyTextureInfo {
                         texture: target,
                         mip_level: 0,
@@ -261,9 +294,27 @@ impl RsmPass {
                     },
                 );
             }
-            ctx.queue.submit([encoder.finish()]);
         }
-        ctx.wait()?;
+        if !padded.is_empty() {
+            let params =
+                upload::uniform(ctx, "rsm_unpack_params", &[n, pitch, views.len() as u32, 0]);
+            for (src, dst) in padded
+                .iter()
+                .zip([&maps.position, &maps.normal, &maps.flux])
+            {
+                self.unpack
+                    .bind()
+                    .buffer("params", &params)
+                    .buffer("padded", src)
+                    .buffer("packed", dst)
+                    .record(
+                        ctx,
+                        &mut sub.encoder,
+                        Dispatch::Pixels(n, n * views.len() as u32),
+                        None,
+                    )?;
+            }
+        }
         Ok(maps)
     }
 
@@ -280,7 +331,28 @@ impl RsmPass {
         s: &RsmSettings,
         how: &RsmIndirect,
     ) -> Result<(ColorImage, f64)> {
-        self.indirect_from(ctx, gb, cam, &GpuTexels::from_views(ctx, views), s, how)
+        let maps = GpuTexels::from_views(ctx, views);
+        self.indirect_from(ctx, gb, cam, &maps, s, how, None)
+    }
+
+    /// Indirect radiance from maps already on the GPU (uploaded, or rendered by
+    /// [`RsmPass::generate_resident`]), in one submission: the image and its time, ms (GPU
+    /// timestamps where `timer` is given, else wall clock).
+    #[allow(clippy::too_many_arguments)]
+    pub fn indirect_from(
+        &self,
+        ctx: &GpuContext,
+        gb: &GpuGBuffer,
+        cam: &CameraMatrices,
+        maps: &GpuTexels,
+        s: &RsmSettings,
+        how: &RsmIndirect,
+        timer: Option<&GpuTimer>,
+    ) -> Result<(ColorImage, f64)> {
+        let mut sub = Submission::new(ctx, "rsm_indirect", timer);
+        let out = self.record_indirect(ctx, &mut sub, gb, cam, maps, s, how)?;
+        let ms = sub.finish()?;
+        Ok((read_color(ctx, gb, &out)?, ms))
     }
 
     /// The low-resolution gather's block for this image.
@@ -302,18 +374,25 @@ impl RsmPass {
         }
     }
 
-    /// Indirect radiance from maps already on the GPU (uploaded, or rendered by
-    /// [`RsmPass::generate_resident`]); shooting selects its VPLs from them on the GPU
-    /// ([`RsmPass::select_vpls`]).
-    pub fn indirect_from(
+    /// Record the indirect radiance from `maps` into `sub`: the returned buffer (a vec4 per
+    /// pixel) holds it once `sub` is finished. Shooting selects its VPLs from the maps, makes
+    /// their rectangles and tile masks and splats them, all on the GPU
+    /// ([`RsmPass::record_select_vpls`], [`RsmPass::record_shoot`]).
+    #[allow(clippy::too_many_arguments)]
+    pub fn record_indirect(
         &self,
         ctx: &GpuContext,
+        sub: &mut Submission,
         gb: &GpuGBuffer,
         cam: &CameraMatrices,
         maps: &GpuTexels,
         s: &RsmSettings,
         how: &RsmIndirect,
-    ) -> Result<(ColorImage, f64)> {
+    ) -> Result<wgpu::Buffer> {
+        if let RsmIndirect::Shoot(sh) = how {
+            let vpls = self.record_select_vpls(ctx, sub, maps, s, sh)?;
+            return Ok(self.record_shoot(ctx, sub, gb, cam, &vpls, sh)?.radiance);
+        }
         // The gather is an interface shader (rsm/gather.wgsl): the interface's camera, the
         // G-buffer, its parameter block and pattern, the maps as its `rsm` inputs, `output`.
         let block = gather_params(s);
@@ -334,7 +413,7 @@ impl RsmPass {
         };
         // Every entry point binds what it uses of these; the grid is written by
         // `grid_samples` and read by `interpolate`.
-        let run = |pass: &ComputePass, (w, h)| {
+        let mut run = |pass: &ComputePass, (w, h)| {
             pass.bind()
                 .buffer("camera", &camera)
                 .buffer("params", &params)
@@ -347,126 +426,28 @@ impl RsmPass {
                 .buffer("output", &out)
                 .buffer("lowres", &lowres)
                 .buffer("grid", &grid)
-                .dispatch(ctx, w, h, None)
+                .record(ctx, &mut sub.encoder, Dispatch::Pixels(w, h), None)
         };
         let image = (gb.width, gb.height);
         let passes = &self.gather;
-        let ms = match how {
+        match how {
             RsmIndirect::Exhaustive => run(&passes.exhaustive, image)?,
             RsmIndirect::Gather => run(&passes.gather, image)?,
             RsmIndirect::Interpolated(l) => {
-                let (gw, gh) = l.grid(gb.width, gb.height);
-                run(&passes.grid_samples, (gw, gh))? + run(&passes.interpolate, image)?
+                run(&passes.grid_samples, l.grid(gb.width, gb.height))?;
+                run(&passes.interpolate, image)?;
             }
-            RsmIndirect::Shoot(sh) => {
-                let start = std::time::Instant::now();
-                let vpls = self.select_vpls(ctx, maps, s, sh)?;
-                let select_ms = start.elapsed().as_secs_f64() * 1e3;
-                let (image, ms) = self.shoot(ctx, gb, cam, &vpls, sh)?;
-                return Ok((image, select_ms + ms));
-            }
-        };
-        Ok((read_color(ctx, gb, &out)?, ms))
+            RsmIndirect::Shoot(_) => unreachable!("shooting returned above"),
+        }
+        Ok(out)
     }
 
-    /// The VPLs of maps on the GPU (twin of `rsm::shoot::select_vpls`): selected by a compute
-    /// pass, read back (a few kilobytes, not the maps) and those that reflect nothing
-    /// dropped, as the reference does. The CPU then computes their splat rectangles, so both
-    /// backends splat the same VPLs into the same rectangles.
-    pub fn select_vpls(
-        &self,
-        ctx: &GpuContext,
-        maps: &GpuTexels,
-        s: &RsmSettings,
-        sh: &ShootSettings,
-    ) -> Result<Vec<RsmTexel>> {
-        let blocks = s.resolution.div_ceil(sh.stride);
-        let slots = (maps.view_count * blocks * blocks) as usize;
-        let params = upload::uniform(
-            ctx,
-            "rsm_vpl_params",
-            &RsmVplParams {
-                size: s.resolution,
-                stride: sh.stride,
-                blocks,
-                view_count: maps.view_count,
-            },
-        );
-        let out: Vec<wgpu::Buffer> = ["rsm_vpl_position", "rsm_vpl_normal", "rsm_vpl_flux"]
-            .iter()
-            .map(|l| color_buffer(ctx, l, slots))
-            .collect();
-        self.vpls
-            .bind()
-            .buffer("params", &params)
-            .buffer("rsm_position", &maps.position)
-            .buffer("rsm_normal", &maps.normal)
-            .buffer("rsm_flux", &maps.flux)
-            .buffer("vpl_position", &out[0])
-            .buffer("vpl_normal", &out[1])
-            .buffer("vpl_flux", &out[2])
-            .dispatch(ctx, blocks, blocks, None)?;
-        let read = |b: &wgpu::Buffer| -> Result<Vec<Vec3>> {
-            let v: Vec<[f32; 4]> = read_buffer(ctx, b, slots)?;
-            Ok(v.iter().map(|x| Vec3::new(x[0], x[1], x[2])).collect())
-        };
-        let (position, normal, flux) = (read(&out[0])?, read(&out[1])?, read(&out[2])?);
-        Ok((0..slots)
-            .filter(|&k| flux[k] != Vec3::ZERO)
-            .map(|k| RsmTexel {
-                position: position[k],
-                normal: normal[k],
-                flux: flux[k],
-            })
-            .collect())
-    }
-
-    /// VPL shooting of `vpls` (the reference's or [`RsmPass::select_vpls`]'s): their splat
-    /// rectangles computed on the CPU, binned into tiles, splatted by the shooting pass.
-    pub fn shoot(
-        &self,
-        ctx: &GpuContext,
-        gb: &GpuGBuffer,
-        cam: &CameraMatrices,
-        vpls: &[RsmTexel],
-        sh: &ShootSettings,
-    ) -> Result<(ColorImage, f64)> {
-        let rects = splat_rects(vpls, cam, sh);
-        let (ranges, entries) = tile_lists(&rects, gb.width, gb.height);
-        let rects: Vec<[f32; 4]> = rects.iter().map(|r| r.map(|v| v as f32)).collect();
-        let texels = GpuTexels::upload(ctx, vpls, &[]);
-        let inv = cam.inv_view.to_cols_array_2d();
-        let block = RsmShootParams {
-            inv_view_x: inv[0],
-            inv_view_y: inv[1],
-            inv_view_z: inv[2],
-            inv_view_w: inv[3],
-            image: [0.0, 0.0, gb.width as f32, gb.height as f32],
-        };
-        let params = upload::uniform(ctx, "rsm_shoot_params", &block);
-        let rects = upload::storage(ctx, "rsm_splat_rects", &rects);
-        let ranges = upload::storage(ctx, "rsm_tile_ranges", &ranges);
-        let entries = upload::storage(ctx, "rsm_tile_vpls", &entries);
-        let out = color_buffer(ctx, "rsm_indirect", gb.pixel_count());
-        let ms = self
-            .shoot
-            .bind()
-            .buffer("params", &params)
-            .gbuffer(gb)
-            .buffer("rsm_position", &texels.position)
-            .buffer("rsm_normal", &texels.normal)
-            .buffer("rsm_flux", &texels.flux)
-            .buffer("rects", &rects)
-            .buffer("tile_ranges", &ranges)
-            .buffer("tile_vpls", &entries)
-            .buffer("radiance", &out)
-            .dispatch(ctx, gb.width, gb.height, None)?;
-        Ok((read_color(ctx, gb, &out)?, ms))
-    }
-
+    /// Record the render pass of one light view into `encoder`: its three targets (kept
+    /// alive by the recorded commands until they have run).
     fn draw(
         &self,
         ctx: &GpuContext,
+        encoder: &mut wgpu::CommandEncoder,
         mesh: &GpuMesh,
         light: &Light,
         view: &CameraMatrices,
@@ -476,7 +457,7 @@ impl RsmPass {
             height: view.height,
             depth_or_array_layers: 1,
         };
-        let targets = ctx.scoped("rsm_pass", || {
+        ctx.scoped("rsm_pass", || {
             let texture = |label: &str, format, extra| {
                 ctx.device.create_texture(&wgpu::TextureDescriptor {
                     label: Some(label),
@@ -515,13 +496,8 @@ impl RsmPass {
                 ],
             });
             let colours: Vec<(&wgpu::TextureView, f64)> = views.iter().map(|v| (v, 0.0)).collect();
-            let mut encoder = ctx
-                .device
-                .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                    label: Some("rsm_encoder"),
-                });
             encode_draw(
-                &mut encoder,
+                encoder,
                 "rsm_pass",
                 &self.pipeline,
                 &bind_group,
@@ -530,10 +506,7 @@ impl RsmPass {
                 &depth_view,
                 None,
             );
-            ctx.queue.submit([encoder.finish()]);
             targets
-        })?;
-        ctx.wait()?;
-        Ok(targets)
+        })
     }
 }

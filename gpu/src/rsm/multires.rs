@@ -3,10 +3,10 @@
 //! the G-buffer, levels 1..=L each from the one below, the patch list (an atomic append per
 //! level), the shading of every listed patch by every VPL (an indirect dispatch sized by the
 //! list, so that the whole technique is one submission), and the merge into the image. The
-//! VPLs are the reference's selection (`rsm::shoot::select_vpls`) or the GPU's twin of it
-//! (`RsmPass::select_vpls`), uploaded once.
+//! VPLs are the reference's selection (`rsm::shoot::select_vpls`), uploaded, or the GPU's
+//! twin of it left on the GPU (`RsmPass::record_select_vpls`), whose slots of zero flux the
+//! shading passes over.
 
-use glam::Vec3;
 use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::image::ColorImage;
 use ssgi_reference::params::RsmMultiresParams;
@@ -14,11 +14,14 @@ use ssgi_reference::rsm::multires::MultiresSettings;
 use ssgi_reference::rsm::shoot::{ShootSettings, select_vpls};
 use ssgi_reference::rsm::{RsmTexel, RsmView};
 
+use super::GpuTexels;
+use super::shoot::GpuVpls;
 use crate::compute::{ComputePass, Dispatch, color_buffer, read_color};
 use crate::context::GpuContext;
 use crate::error::Result;
 use crate::gpu_gbuffer::GpuGBuffer;
 use crate::readback::read_buffer;
+use crate::submission::Submission;
 use crate::timing::GpuTimer;
 use crate::{shaders, upload};
 
@@ -33,6 +36,14 @@ pub struct MultiresRun {
     /// The technique's time, ms: its passes in one submission, from GPU timestamps where a
     /// timer was given, else submission to idle (wall clock).
     pub ms: f64,
+}
+
+/// What [`MultiresPass::record`] leaves on the GPU once its submission has run.
+pub struct MultiresBuffers {
+    /// The indirect radiance, a vec4 per pixel.
+    pub radiance: wgpu::Buffer,
+    /// The number of patches listed.
+    pub counter: wgpu::Buffer,
 }
 
 /// The compiled multi-resolution splatting passes: the entry points of `rsm/multires.wgsl`,
@@ -75,7 +86,8 @@ impl MultiresPass {
         self.run_vpls(ctx, gb, cam, &select_vpls(views, sh), s, timer)
     }
 
-    /// The same for given VPLs (the reference's selection or `RsmPass::select_vpls`'s).
+    /// The same for given VPLs (the reference's selection or `RsmPass::select_vpls`'s),
+    /// uploaded, in one submission of its own.
     pub fn run_vpls(
         &self,
         ctx: &GpuContext,
@@ -85,6 +97,44 @@ impl MultiresPass {
         s: &MultiresSettings,
         timer: Option<&GpuTimer>,
     ) -> Result<MultiresRun> {
+        let uploaded = GpuVpls {
+            texels: GpuTexels::upload(ctx, vpls, &[]),
+            slots: vpls.len() as u32,
+        };
+        let mut sub = Submission::new(ctx, "rsm_multires", timer);
+        let out = self.record(ctx, &mut sub, gb, cam, &uploaded, s)?;
+        let ms = sub.finish()?;
+        self.read(ctx, gb, &out, ms)
+    }
+
+    /// The image and the patch count of a finished [`MultiresPass::record`].
+    pub fn read(
+        &self,
+        ctx: &GpuContext,
+        gb: &GpuGBuffer,
+        out: &MultiresBuffers,
+        ms: f64,
+    ) -> Result<MultiresRun> {
+        // Read after the work, for the figures only.
+        let patches = read_buffer::<u32>(ctx, &out.counter, 1)?[0];
+        Ok(MultiresRun {
+            image: read_color(ctx, gb, &out.radiance)?,
+            patches: patches as usize,
+            ms,
+        })
+    }
+
+    /// Record the technique for VPLs on the GPU (uploaded, or the GPU's selection, whose
+    /// slots of zero flux the shading passes over) into `sub`.
+    pub fn record(
+        &self,
+        ctx: &GpuContext,
+        sub: &mut Submission,
+        gb: &GpuGBuffer,
+        cam: &CameraMatrices,
+        vpls: &GpuVpls,
+        s: &MultiresSettings,
+    ) -> Result<MultiresBuffers> {
         // Level ℓ: ⌈W/2^ℓ⌉ × ⌈H/2^ℓ⌉ nodes, stored one level after another.
         let mut levels = [[0u32; 4]; 11];
         let mut nodes = 0u32;
@@ -104,19 +154,17 @@ impl MultiresPass {
             top: s.levels,
             pad: 0,
             level,
-            vpl_count: vpls.len() as u32,
+            vpl_count: vpls.slots,
             pad1: 0,
             bilinear: u32::from(s.bilinear),
             thresholds: [s.depth_threshold, s.normal_threshold, 0.0, 0.0],
             levels,
         };
-        let vec4 = |v: Vec3| v.extend(0.0).to_array();
-        let texels = |f: &dyn Fn(&RsmTexel) -> Vec3| -> Vec<[f32; 4]> {
-            vpls.iter().map(|t| vec4(f(t))).collect()
-        };
-        let position = upload::storage(ctx, "multires_vpl_position", &texels(&|t| t.position));
-        let normal = upload::storage(ctx, "multires_vpl_normal", &texels(&|t| t.normal));
-        let flux = upload::storage(ctx, "multires_vpl_flux", &texels(&|t| t.flux));
+        let (position, normal, flux) = (
+            &vpls.texels.position,
+            &vpls.texels.normal,
+            &vpls.texels.flux,
+        );
         let pyramid = color_buffer(ctx, "multires_pyramid", nodes as usize * NODE_VEC4S);
         let irradiance = color_buffer(ctx, "multires_irradiance", nodes as usize);
         // (level, node) per patch: 8 bytes each, half a color_buffer element.
@@ -148,50 +196,25 @@ impl MultiresPass {
             .iter()
             .map(|(_, level, _)| upload::uniform(ctx, "multires_params", &block(*level)))
             .collect();
-        let mut encoder = ctx
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("rsm_multires"),
-            });
-        let last = steps.len() - 1;
-        for (k, ((pass, _, size), params)) in steps.into_iter().zip(&blocks).enumerate() {
-            // Timestamps, where the adapter has them: the first step's start, the last's end.
-            let writes = timer.and_then(|t| t.span_writes(k == 0, k == last));
+        for ((pass, _, size), params) in steps.into_iter().zip(&blocks) {
             // Each step binds what it uses of the module's bindings.
             pass.bind()
                 .buffer("params", params)
                 .gbuffer(gb)
-                .buffer("rsm_position", &position)
-                .buffer("rsm_normal", &normal)
-                .buffer("rsm_flux", &flux)
+                .buffer("rsm_position", position)
+                .buffer("rsm_normal", normal)
+                .buffer("rsm_flux", flux)
                 .buffer("pyramid", &pyramid)
                 .buffer("irradiance", &irradiance)
                 .buffer("patches", &list)
                 .buffer("patch_counter", &counter)
                 .buffer("shade_args", &shade_args)
                 .buffer("radiance", &out)
-                .record(ctx, &mut encoder, size, writes)?;
+                .record(ctx, &mut sub.encoder, size, None)?;
         }
-        if let Some(t) = timer {
-            t.resolve(&mut encoder);
-        }
-        let mut submitted = std::time::Instant::now();
-        ctx.scoped("rsm_multires", || {
-            let commands = encoder.finish();
-            submitted = std::time::Instant::now();
-            ctx.queue.submit([commands]);
-        })?;
-        ctx.wait()?;
-        let ms = match timer {
-            Some(t) => t.read_ms(ctx)?,
-            None => submitted.elapsed().as_secs_f64() * 1e3,
-        };
-        // Read after the work, for the figures only.
-        let patches = read_buffer::<u32>(ctx, &counter, 1)?[0];
-        Ok(MultiresRun {
-            image: read_color(ctx, gb, &out)?,
-            patches: patches as usize,
-            ms,
+        Ok(MultiresBuffers {
+            radiance: out,
+            counter,
         })
     }
 }

@@ -24,11 +24,10 @@
 //! VPL's full E_p (see [`crate::rsm`]) — the rectangle, not the sphere, is what a splat
 //! clips to, so light beyond r inside the rectangle is kept and light outside it is lost.
 //!
-//! The rectangles are computed once on the CPU ([`splat_rects`]) and shared with the GPU
-//! twin, so both backends make the same choice; the per-pixel sum runs over the VPLs in index
-//! order on both sides. The GPU twin bins the rectangles into screen tiles ([`tile_lists`]) so
-//! that a pixel visits only the VPLs whose rectangle meets its tile: its work, like a
-//! rasterized splat's, is the splats' area.
+//! The GPU twin computes the same rectangles ([`splat_rects`], one invocation per VPL) and
+//! bins them into screen tiles ([`tile_masks`]) so that a pixel visits only the VPLs whose
+//! rectangle meets its tile: its work, like a rasterized splat's, is the splats' area. The
+//! per-pixel sum runs over the VPLs in index order on both sides.
 
 use glam::Vec3;
 
@@ -220,26 +219,30 @@ pub fn shoot(
 /// Side of the GPU twin's tiles, pixels.
 pub const TILE: u32 = 16;
 
-/// For every `TILE`-pixel tile (rows from the top) the VPLs whose rectangle meets it, in
-/// index order: (first entry, count) per tile and the entries.
-pub fn tile_lists(rects: &[[u32; 4]], width: u32, height: u32) -> (Vec<[u32; 2]>, Vec<u32>) {
+/// Words of a tile's mask for `vpls` VPLs: one bit per VPL, ⌈vpls / 32⌉.
+pub fn mask_words(vpls: usize) -> u32 {
+    vpls.div_ceil(32) as u32
+}
+
+/// For every `TILE`-pixel tile (rows from the top) a bit mask of the VPLs whose rectangle
+/// meets it: bit b of word w of tile t, at `t · words + w`, is VPL 32w + b; `words` is
+/// [`mask_words`]. A pixel visits the set bits in ascending order, so the sum runs in index
+/// order as the reference's does. A mask, unlike a list, has a size known before the
+/// rectangles are (tiles × words), so the GPU fills it in place, one word per invocation,
+/// with no count, scan or readback.
+pub fn tile_masks(rects: &[[u32; 4]], width: u32, height: u32) -> Vec<u32> {
     let (tw, th) = (width.div_ceil(TILE), height.div_ceil(TILE));
-    let mut lists: Vec<Vec<u32>> = vec![Vec::new(); (tw * th) as usize];
+    let words = mask_words(rects.len()) as usize;
+    let mut masks = vec![0u32; (tw * th) as usize * words];
     for (v, r) in rects.iter().enumerate() {
         if r[0] > r[2] || r[1] > r[3] {
             continue;
         }
         for ty in r[1] / TILE..=r[3] / TILE {
             for tx in r[0] / TILE..=r[2] / TILE {
-                lists[(ty * tw + tx) as usize].push(v as u32);
+                masks[(ty * tw + tx) as usize * words + v / 32] |= 1 << (v % 32);
             }
         }
     }
-    let mut ranges = Vec::with_capacity(lists.len());
-    let mut entries = Vec::new();
-    for l in &lists {
-        ranges.push([entries.len() as u32, l.len() as u32]);
-        entries.extend_from_slice(l);
-    }
-    (ranges, entries)
+    masks
 }

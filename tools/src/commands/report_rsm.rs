@@ -14,8 +14,10 @@
 //!    1/d⁴ — so on one VPL set full splatting's RMSE need not fall with the VPL count.)
 //!
 //! Times are of the indirect pass alone (maps given — on the GPU, uploaded once and kept
-//! there; VPL selection included for shooting and splatting, and each pass's own uploads and
-//! readback; wall clock), medians of three (one run for passes over 250 ms).
+//! there; VPL selection included for shooting and splatting), medians of three (one run for
+//! passes over 250 ms): on the CPU wall clock; on the GPU each technique's passes in one
+//! submission, timed by GPU timestamps where the adapter has them (`gpu_timing`), else
+//! submission to idle.
 
 use anyhow::Result;
 use serde::Serialize;
@@ -23,6 +25,8 @@ use ssgi_gpu::GpuContext;
 use ssgi_gpu::gpu_gbuffer::GpuGBuffer;
 use ssgi_gpu::rsm::multires::MultiresPass;
 use ssgi_gpu::rsm::{GpuTexels, RsmIndirect, RsmPass};
+use ssgi_gpu::submission::Submission;
+use ssgi_gpu::timing::{GpuTimer, TimingMethod};
 use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::gbuffer::GBuffer;
 use ssgi_reference::image::png::Rgb8;
@@ -122,6 +126,8 @@ pub struct RsmStudy {
     pub exhaustive_cpu_ms: f64,
     /// Why the GPU columns are empty, when they are.
     pub gpu_not_timed: Option<String>,
+    /// How the GPU columns were timed, where they were.
+    pub gpu_timing: Option<TimingMethod>,
     /// `onebounce-novis-lights` against the exhaustive sum's limit: the exhaustive sum
     /// against the no-visibility truth.
     pub discretisation: Error,
@@ -145,6 +151,8 @@ struct GpuStudy<'a> {
     multires: MultiresPass,
     gb: GpuGBuffer,
     maps: GpuTexels,
+    /// Where the adapter has timestamps.
+    timer: Option<GpuTimer>,
 }
 
 /// The study, or `None` for a scene without lights (an RSM has nothing to carry).
@@ -173,6 +181,7 @@ pub fn study(
             multires: MultiresPass::new(ctx)?,
             gb: GpuGBuffer::upload(ctx, g),
             maps: GpuTexels::from_views(ctx, &views),
+            timer: GpuTimer::new(ctx, "rsm_study_timestamps"),
         }),
         None => None,
     };
@@ -198,17 +207,20 @@ pub fn study(
     // Shooting selects its VPLs on the GPU (timed), and so does multi-resolution splatting.
     let shoot_gpu = |st: &GpuStudy, sh: ShootSettings| -> Result<f64> {
         let how = RsmIndirect::Shoot(sh);
+        let timer = st.timer.as_ref();
         Ok(st
             .rsm
-            .indirect_from(st.ctx, &st.gb, cam, &st.maps, &s, &how)?
+            .indirect_from(st.ctx, &st.gb, cam, &st.maps, &s, &how, timer)?
             .1)
     };
     let multires_gpu = |st: &GpuStudy, sh: ShootSettings| -> Result<f64> {
-        let start = std::time::Instant::now();
-        let vpls = st.rsm.select_vpls(st.ctx, &st.maps, &s, &sh)?;
-        let select_ms = start.elapsed().as_secs_f64() * 1e3;
-        let run = st.multires.run_vpls(st.ctx, &st.gb, cam, &vpls, &m, None)?;
-        Ok(select_ms + run.ms)
+        let mut sub = Submission::new(st.ctx, "rsm_study_multires", st.timer.as_ref());
+        let vpls = st
+            .rsm
+            .record_select_vpls(st.ctx, &mut sub, &st.maps, &s, &sh)?;
+        st.multires
+            .record(st.ctx, &mut sub, &st.gb, cam, &vpls, &m)?;
+        Ok(sub.finish()?)
     };
 
     let (all_colour, exhaustive_cpu_ms) = timed(|| exhaustive(g, cam, &views))?;
@@ -314,6 +326,10 @@ pub fn study(
         map_resolution: MAPS,
         views: views.len(),
         exhaustive_cpu_ms,
+        gpu_timing: passes.as_ref().map(|p| match p.timer {
+            Some(_) => TimingMethod::GpuTimestamps,
+            None => TimingMethod::WallClock,
+        }),
         gpu_not_timed: match gpu {
             None => Some("no GPU adapter".to_string()),
             Some(ctx) if !policy.study => Some(format!(

@@ -28,6 +28,16 @@ pub fn section(r: &RsmStudy, chart: &str) -> Markup {
         @if let Some(why) = &r.gpu_not_timed {
             p { "The GPU columns below are empty: " (why) "." }
         }
+        @if let Some(how) = r.gpu_timing {
+            p {
+                "GPU times: each technique's passes in one submission, timed by "
+                @if how == ssgi_gpu::timing::TimingMethod::GpuTimestamps {
+                    "GPU timestamps"
+                } @else {
+                    "wall clock from submission to idle (the adapter has no usable timestamps)"
+                } "."
+            }
+        }
         (PreEscaped(chart))
         br;
         @for f in &r.images {

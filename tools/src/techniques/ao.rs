@@ -48,7 +48,6 @@ pub const SSAO: Technique<SsaoSettings> = Technique {
             Run::FINAL.timed(f.timer),
         )?))
     },
-    gpu_timestamps: true,
     shader: Some(Shader {
         path: "gpu/shaders/ao/ssao.wgsl",
         source: shaders::SSAO_SOURCE,
@@ -91,7 +90,6 @@ pub const HBAO: Technique<HbaoSettings> = Technique {
             Run::FINAL.timed(f.timer),
         )?))
     },
-    gpu_timestamps: true,
     shader: Some(Shader {
         path: "gpu/shaders/ao/hbao.wgsl",
         source: shaders::HBAO_SOURCE,
@@ -121,7 +119,6 @@ pub const GTAO: Technique<GtaoSettings> = Technique {
             Run::FINAL.timed(f.timer),
         )?))
     },
-    gpu_timestamps: true,
     shader: Some(Shader {
         path: "gpu/shaders/ao/gtao.wgsl",
         source: shaders::GTAO_SOURCE,

@@ -48,6 +48,5 @@ pub const DIRECT_LIGHTS: Technique<ShadowSettings> = Technique {
         let (image, ms) = lights_on_gpu(f, sh)?;
         Ok((Output::Color(image), ms))
     },
-    gpu_timestamps: true,
     shader: None,
 };

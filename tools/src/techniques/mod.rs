@@ -124,14 +124,10 @@ pub struct Technique<S> {
     pub vpls: Option<fn(&S, &Scene) -> usize>,
     /// The CPU reference's run.
     pub cpu: fn(&S, &Frame) -> Result<Output>,
-    /// The GPU run: the image and its time, ms (GPU timestamps where available and
-    /// `gpu_timestamps`, else wall clock).
+    /// The GPU run: the image and its time, ms: its passes in one submission, timed by the
+    /// frame's timestamp timer where there is one, else by wall clock (the RSM techniques
+    /// from the maps' render passes to the image).
     pub gpu: fn(&S, &GpuFrame) -> Result<(Output, f64)>,
-    /// Whether its GPU run times its passes with the frame's timestamp timer where there is
-    /// one. The RSM techniques do not (several dispatches and CPU work between them: map
-    /// generation, VPL selection and readback, tile lists): their time is always wall clock,
-    /// and their rows say so on every adapter.
-    pub gpu_timestamps: bool,
     /// Its raw pass as a pass-interface shader (`docs/pass-interface-v1.md`), where it is one:
     /// what `ssgi check` and the browser lab run.
     pub shader: Option<Shader<S>>,
@@ -238,7 +234,7 @@ impl<S: TableSettings> Configured for With<S> {
         (self.technique.gpu)(&self.settings, frame)
     }
     fn gpu_timing(&self, timer: bool) -> ssgi_gpu::timing::TimingMethod {
-        if timer && self.technique.gpu_timestamps {
+        if timer {
             ssgi_gpu::timing::TimingMethod::GpuTimestamps
         } else {
             ssgi_gpu::timing::TimingMethod::WallClock

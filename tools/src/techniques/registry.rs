@@ -89,8 +89,8 @@ mod tests {
         }
     }
 
-    /// The timing label follows what a technique's GPU run does with the timer: the RSM
-    /// techniques time by wall clock even where the adapter has timestamps.
+    /// The timing label follows the timer: every technique's GPU run, the RSM techniques'
+    /// included, is timed by timestamps where the adapter has them.
     #[test]
     fn gpu_timing_labels_say_how_the_time_was_taken() {
         use ssgi_gpu::timing::TimingMethod::{GpuTimestamps, WallClock};
@@ -103,12 +103,7 @@ mod tests {
         for t in REGISTRY {
             let c = t.configure(&scene, &[]).unwrap();
             assert_eq!(c.gpu_timing(false), WallClock, "{}", t.name());
-            let with_timer = c.gpu_timing(true);
-            if t.name().starts_with("rsm") {
-                assert_eq!(with_timer, WallClock, "{}", t.name());
-            } else {
-                assert_eq!(with_timer, GpuTimestamps, "{}", t.name());
-            }
+            assert_eq!(c.gpu_timing(true), GpuTimestamps, "{}", t.name());
         }
     }
 }

@@ -5,12 +5,15 @@
 //! bounce and its senders are lit by the lights alone, so each matches that truth.
 
 use anyhow::Result;
+use ssgi_gpu::compute::read_color;
 use ssgi_gpu::gbuffer::GpuMesh;
 use ssgi_gpu::rsm::{GpuTexels, RsmIndirect};
+use ssgi_gpu::submission::Submission;
+use ssgi_gpu::wgpu;
 use ssgi_reference::rsm::lowres::{LowResSettings, gather_interpolated};
 use ssgi_reference::rsm::multires::{MultiresSettings, multires};
 use ssgi_reference::rsm::shoot::{ShootSettings, select_vpls, shoot};
-use ssgi_reference::rsm::{RsmSettings, RsmTexel, RsmView, exhaustive, gather, generate};
+use ssgi_reference::rsm::{RsmSettings, RsmView, exhaustive, gather, generate};
 use ssgi_reference::scene::Scene;
 
 use ssgi_gpu::interface::OutputKind;
@@ -28,37 +31,38 @@ fn vpl_count(scene: &Scene, s: &RsmSettings, sh: &ShootSettings) -> usize {
     select_vpls(&maps(scene, s), sh).len()
 }
 
-/// The scene's maps rendered on the GPU and kept there, and the generation's wall time, ms.
-fn resident_maps(f: &GpuFrame, s: &RsmSettings) -> Result<(GpuTexels, f64)> {
-    let start = std::time::Instant::now();
-    let (scene, rsm) = (f.scene, &f.passes.rsm);
-    let gpu_mesh = GpuMesh::upload(f.ctx, &scene.mesh);
-    let maps = rsm.generate_resident(f.ctx, &scene.mesh, &gpu_mesh, &scene.lights, s)?;
-    Ok((maps, start.elapsed().as_secs_f64() * 1e3))
-}
-
-/// The maps on the GPU read by the RSM pass as `how` says (shooting selects its VPLs there
-/// and reads back only those, for the splat rectangles the CPU computes for both backends).
-/// The time is the generation's wall time plus the pass's.
-fn indirect_on_gpu(f: &GpuFrame, s: &RsmSettings, how: RsmIndirect) -> Result<(Output, f64)> {
-    let (maps, generate_ms) = resident_maps(f, s)?;
-    let (image, ms) = f
-        .passes
-        .rsm
-        .indirect_from(f.ctx, f.gb, f.cam, &maps, s, &how)?;
-    Ok((Output::Color(image), generate_ms + ms))
-}
-
-/// The VPLs selected on the GPU from maps rendered there; the wall time of both, ms.
-fn resident_vpls(
+/// A technique's GPU frame in one submission: the scene's maps rendered on the GPU and kept
+/// there, then what `record` reads from them (an image buffer, a vec4 per pixel), with no
+/// readback before the image. Its time spans the whole submission: GPU timestamps where the
+/// frame has a timer, else wall clock.
+fn frame_on_gpu(
     f: &GpuFrame,
     s: &RsmSettings,
-    sh: &ShootSettings,
-) -> Result<(Vec<RsmTexel>, f64)> {
-    let (maps, generate_ms) = resident_maps(f, s)?;
-    let start = std::time::Instant::now();
-    let vpls = f.passes.rsm.select_vpls(f.ctx, &maps, s, sh)?;
-    Ok((vpls, generate_ms + start.elapsed().as_secs_f64() * 1e3))
+    label: &'static str,
+    record: impl FnOnce(&mut Submission, &GpuTexels) -> Result<wgpu::Buffer>,
+) -> Result<(Output, f64)> {
+    let (scene, rsm) = (f.scene, &f.passes.rsm);
+    let gpu_mesh = GpuMesh::upload(f.ctx, &scene.mesh);
+    let mut sub = Submission::new(f.ctx, label, f.timer);
+    let maps = rsm.generate_resident(f.ctx, &mut sub, &scene.mesh, &gpu_mesh, &scene.lights, s)?;
+    let out = record(&mut sub, &maps)?;
+    let ms = sub.finish()?;
+    Ok((Output::Color(read_color(f.ctx, f.gb, &out)?), ms))
+}
+
+/// The maps read by the RSM pass as `how` says (shooting selects its VPLs, makes their
+/// rectangles and tile masks and splats them, all on the GPU).
+fn indirect_on_gpu(
+    f: &GpuFrame,
+    s: &RsmSettings,
+    label: &'static str,
+    how: RsmIndirect,
+) -> Result<(Output, f64)> {
+    frame_on_gpu(f, s, label, |sub, maps| {
+        Ok(f.passes
+            .rsm
+            .record_indirect(f.ctx, sub, f.gb, f.cam, maps, s, &how)?)
+    })
 }
 
 fn one_bounce<S>(_: &S) -> TruthKind {
@@ -81,8 +85,7 @@ pub const RSM_GATHER: Technique<RsmSettings> = Technique {
     matched_truth: no_visibility_lights,
     vpls: None,
     cpu: |s, f| Ok(Output::Color(gather(f.g, f.cam, &maps(f.scene, s), s))),
-    gpu: |s, f| indirect_on_gpu(f, s, RsmIndirect::Gather),
-    gpu_timestamps: false,
+    gpu: |s, f| indirect_on_gpu(f, s, "rsm-gather", RsmIndirect::Gather),
     shader: Some(Shader {
         path: "gpu/shaders/rsm/gather.wgsl",
         source: shaders::RSM_GATHER_SOURCE,
@@ -100,10 +103,9 @@ pub const RSM_EXHAUSTIVE: Technique<RsmSettings> = Technique {
         ..Default::default()
     },
     cpu: |s, f| Ok(Output::Color(exhaustive(f.g, f.cam, &maps(f.scene, s)))),
-    gpu: |s, f| indirect_on_gpu(f, s, RsmIndirect::Exhaustive),
+    gpu: |s, f| indirect_on_gpu(f, s, "rsm-exhaustive", RsmIndirect::Exhaustive),
     // Its pass is an entry point composed after the gather (rsm/gather_passes.wgsl), not an
     // interface `main`.
-    gpu_timestamps: false,
     shader: None,
     ..RSM_GATHER
 };
@@ -125,8 +127,7 @@ pub const RSM_INTERPOLATED: Technique<(RsmSettings, LowResSettings)> = Technique
             gather_interpolated(f.g, f.cam, &views, s, l).0,
         ))
     },
-    gpu: |(s, l), f| indirect_on_gpu(f, s, RsmIndirect::Interpolated(*l)),
-    gpu_timestamps: false,
+    gpu: |(s, l), f| indirect_on_gpu(f, s, "rsm-interpolated", RsmIndirect::Interpolated(*l)),
     shader: None,
 };
 
@@ -142,8 +143,7 @@ pub const RSM_SHOOT: Technique<(RsmSettings, ShootSettings)> = Technique {
     matched_truth: no_visibility_lights,
     vpls: Some(|(s, sh), scene| vpl_count(scene, s, sh)),
     cpu: |(s, sh), f| Ok(Output::Color(shoot(f.g, f.cam, &maps(f.scene, s), sh))),
-    gpu: |(s, sh), f| indirect_on_gpu(f, s, RsmIndirect::Shoot(*sh)),
-    gpu_timestamps: false,
+    gpu: |(s, sh), f| indirect_on_gpu(f, s, "rsm-shoot", RsmIndirect::Shoot(*sh)),
     shader: None,
 };
 
@@ -177,13 +177,15 @@ pub const RSM_MULTIRES: Technique<(RsmSettings, ShootSettings, MultiresSettings)
         ))
     },
     gpu: |(s, sh, m), f| {
-        let (vpls, generate_ms) = resident_vpls(f, s, sh)?;
-        let run = f
-            .passes
-            .multires
-            .run_vpls(f.ctx, f.gb, f.cam, &vpls, m, None)?;
-        Ok((Output::Color(run.image), generate_ms + run.ms))
+        frame_on_gpu(f, s, "rsm-multires", |sub, maps| {
+            let rsm = &f.passes.rsm;
+            let vpls = rsm.record_select_vpls(f.ctx, sub, maps, s, sh)?;
+            let out = f
+                .passes
+                .multires
+                .record(f.ctx, sub, f.gb, f.cam, &vpls, m)?;
+            Ok(out.radiance)
+        })
     },
-    gpu_timestamps: false,
     shader: None,
 };

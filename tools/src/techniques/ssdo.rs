@@ -54,7 +54,6 @@ pub const SSDO: Technique<SsdoSettings> = Technique {
             Run::FINAL.timed(f.timer),
         )?))
     },
-    gpu_timestamps: true,
     shader: Some(SSDO_SHADER),
 };
 
@@ -97,7 +96,6 @@ pub const SSDO_TWO_LAYER: Technique<SsdoSettings> = Technique {
             Run::FINAL.timed(f.timer),
         )?))
     },
-    gpu_timestamps: true,
     shader: Some(Shader {
         block: |s| ssgi_gpu::ssdo::params(s, 2),
         ..SSDO_SHADER
@@ -142,7 +140,6 @@ pub const SSDO_INDIRECT: Technique<SsdoSettings> = Technique {
         Ok((indirect.0, lights_ms + direct.1 + indirect.1))
     },
     // The bounce is not an interface shader (it reads the direct-lit buffer).
-    gpu_timestamps: true,
     shader: None,
     ..SSDO
 };
