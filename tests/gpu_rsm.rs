@@ -441,6 +441,7 @@ fn rsm_parity_with_every_light_kind() {
     let sh = ShootSettings {
         stride: 2,
         cutoff: 0.3,
+        ..Default::default()
     };
     let m = MultiresSettings::default();
     let mr = MultiresPass::new(&ctx).unwrap();
@@ -707,7 +708,11 @@ fn gpu_splat_rectangles_and_tile_masks_are_the_reference_ones() {
             let gb = GpuGBuffer::upload(&ctx, &g);
             let views = generate(&scene.mesh, &scene.lights, &s);
             for cutoff in [0.0, 0.05, 0.5, 0.9] {
-                let sh = ShootSettings { stride: 2, cutoff };
+                let sh = ShootSettings {
+                    stride: 2,
+                    cutoff,
+                    ..Default::default()
+                };
                 let vpls = select_vpls(&views, &sh);
                 let cpu = splat_rects(&vpls, &cam, &sh);
                 let (rects, masks) = pass.splat_lists(&ctx, &gb, &cam, &vpls, &sh).unwrap();
@@ -797,5 +802,73 @@ fn an_rsm_frame_timed_by_timestamps_gives_the_same_image() {
             timed.value.iter().any(|v| v.x > 0.0),
             "{how:?}: a black image"
         );
+    }
+}
+
+/// Shooting with the 3D bounding volume (`volume = true`): a pixel gets a VPL only where its
+/// surface lies within the cut-off radius, and the GPU culls whole tiles whose surface box
+/// misses the sphere. Against the CPU at 5 % (r = 4.5 m) and 50 % (r = 1.4 m, where the
+/// sphere cuts into the rectangles). Mutations: the GPU's per-pixel test left out (the
+/// rectangle alone), and tiles culled by a sphere of half the radius.
+#[test]
+fn rsm_shoot_volume_parity() {
+    use parity::tolerances::RSM_INDIRECT;
+    use ssgi::reference::rsm::shoot::{ShootSettings, shoot};
+    let ctx = gpu();
+    let source = ssgi::gpu::shaders::rsm_shoot();
+    let no_pixel_test = source.replace("if !volume || dot(d, d) <= radius * radius {", "if true {");
+    let small_tiles = source.replace("* 1.00001;", "* 0.25;");
+    for mutated in [&no_pixel_test, &small_tiles] {
+        assert_ne!(mutated, &source, "the mutation applies");
+    }
+    let pass = RsmPass::new(&ctx).unwrap();
+    let mutants = [
+        (
+            "no per-pixel test",
+            RsmPass::with_shoot_source(&ctx, no_pixel_test).unwrap(),
+        ),
+        (
+            "tiles culled at r/2",
+            RsmPass::with_shoot_source(&ctx, small_tiles).unwrap(),
+        ),
+    ];
+    let s = RsmSettings {
+        resolution: 64,
+        ..Default::default()
+    };
+    for Case {
+        name,
+        cam,
+        g,
+        gb,
+        views,
+    } in cases(&ctx, [(128, 128), (128, 96)], &s)
+    {
+        for cutoff in [0.05, 0.5] {
+            let sh = ShootSettings {
+                stride: 4,
+                cutoff,
+                volume: true,
+            };
+            let test = format!("rsm_shoot_volume_{name}_{cutoff}");
+            let cpu = shoot(&g, &cam, &views, &sh).to_image();
+            let run = |p: &RsmPass| {
+                p.indirect(&ctx, &gb, &cam, &views, &s, &RsmIndirect::Shoot(sh))
+                    .unwrap()
+                    .0
+                    .to_image()
+            };
+            assert_parity(&test, &ctx.description, &cpu, &run(&pass), &RSM_INDIRECT);
+            if cutoff == 0.5 {
+                for (what, mutant) in &mutants {
+                    assert_mutation_caught(
+                        &format!("{test}: {what}"),
+                        &cpu,
+                        &run(mutant),
+                        &RSM_INDIRECT,
+                    );
+                }
+            }
+        }
     }
 }

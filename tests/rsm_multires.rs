@@ -160,6 +160,7 @@ fn the_bilinear_merge_is_closer_than_the_nearest() {
         let sh = ShootSettings {
             stride: 1,
             cutoff: 0.0,
+            volume: false,
         };
         let m = MultiresSettings::default();
         let rmse = |m: MultiresSettings| {

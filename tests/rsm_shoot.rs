@@ -27,6 +27,7 @@ fn every_texel_without_cutoff_is_the_exhaustive_sum() {
     let all = ShootSettings {
         stride: 1,
         cutoff: 0.0,
+        volume: false,
     };
     assert_eq!(
         shoot(&g, &cam, &views, &all).value,
@@ -161,6 +162,7 @@ fn vpl_flux_sum(views: &[RsmView], stride: u32) -> f64 {
     let s = ShootSettings {
         stride,
         cutoff: 0.0,
+        volume: false,
     };
     select_vpls(views, &s).iter().map(|t| t.flux.x as f64).sum()
 }
@@ -192,4 +194,87 @@ fn vpls_estimate_the_exhaustive_sum_when_the_side_is_not_a_multiple_of_the_strid
         (m - exact).abs() < 4.0 * se.max(1e-6 * exact),
         "{m} vs {exact} ± {se}"
     );
+}
+
+/// The 3D bounding volume: a pixel gets a VPL exactly where the rectangle covers it and its
+/// surface lies within the cut-off radius — the brute-force sum over every VPL, bit for bit
+/// (the same terms in the same order) —, never more light than the rectangle alone, and
+/// `splat_work` counts those pairs.
+#[test]
+fn the_volume_splats_inside_the_cutoff_sphere_only() {
+    use ssgi::reference::rsm::pixel_light;
+    use ssgi::reference::rsm::shoot::{splat_rects, splat_work};
+    let scene = common::shipped("courtyard", 64, 48);
+    let cam = scene.matrices().unwrap();
+    let g = ssgi::reference::gbuffer::GBuffer::rasterize(&scene.mesh, &cam);
+    let s = RsmSettings {
+        resolution: 32,
+        ..Default::default()
+    };
+    let views = generate(&scene.mesh, &scene.lights, &s);
+    for cutoff in [0.05, 0.5] {
+        let rect = ShootSettings {
+            stride: 2,
+            cutoff,
+            volume: false,
+        };
+        let vol = ShootSettings {
+            volume: true,
+            ..rect
+        };
+        let (a, b) = (
+            shoot(&g, &cam, &views, &rect),
+            shoot(&g, &cam, &views, &vol),
+        );
+        let vpls = select_vpls(&views, &vol);
+        let rects = splat_rects(&vpls, &cam, &vol);
+        let r = vol.radius();
+        let (mut pairs, mut inside) = (0u64, 0u64);
+        for k in (0..g.len()).filter(|&k| g.covered(k)) {
+            let (i, j) = (k as u32 % g.width, k as u32 / g.width);
+            let x = cam.to_world_point(g.position[k]);
+            let n = cam.to_world_dir(g.normal[k]).normalize();
+            let mut e = glam::Vec3::ZERO;
+            for (t, q) in vpls.iter().zip(&rects) {
+                if i < q[0] || i > q[2] || j < q[1] || j > q[3] {
+                    continue;
+                }
+                pairs += 1;
+                if (x - t.position).length_squared() <= r * r {
+                    inside += 1;
+                    e += pixel_light(t, x, n);
+                }
+            }
+            let expected = g.albedo[k] * std::f32::consts::FRAC_1_PI * e;
+            assert_eq!(b.value[k], expected, "c = {cutoff}, pixel ({i}, {j})");
+            // A subset of the same non-negative terms, added in the same order.
+            assert!(
+                b.value[k].cmple(a.value[k]).all(),
+                "c = {cutoff}, pixel ({i}, {j})"
+            );
+        }
+        let work = splat_work(&g, &cam, &views, &vol);
+        assert_eq!(
+            (work.rectangle, work.volume),
+            (pairs, inside),
+            "c = {cutoff}"
+        );
+        eprintln!("c = {cutoff}: {inside} of {pairs} pairs inside the sphere");
+        if cutoff == 0.5 {
+            // r = 1.4 m cuts into the rectangles: light and work both drop.
+            assert!(inside < pairs && work.saved() > 0.1, "{work:?}");
+            let sum = |c: &ssgi::reference::image::ColorImage| -> f64 {
+                c.value.iter().map(|v| v.x as f64).sum()
+            };
+            assert!(sum(&b) < sum(&a));
+        }
+    }
+    // Without a cut-off the volume is everything.
+    let none = ShootSettings {
+        stride: 2,
+        cutoff: 0.0,
+        volume: true,
+    };
+    let work = splat_work(&g, &cam, &views, &none);
+    assert_eq!(work.volume, work.rectangle);
 }

@@ -6,12 +6,17 @@
 //   inclusive, as exact f32 integers (x0, y0, x1, y1); the whole image without a cut-off or
 //   where a corner lies behind the eye; empty (x0 > x1) off screen or for a slot that
 //   reflects nothing (the selection writes zero flux there; the reference drops it).
-// - `tile_masks`: per 16×16-pixel tile a bit mask of the VPLs whose rectangle meets it
-//   (rsm::shoot::tile_masks), one word of 32 VPLs per invocation.
+// - `tile_bounds`: per 16×16-pixel tile the bounding box of its pixels' surface points (for
+//   the 3D volume, `params.splat.y` = 1).
+// - `tile_masks`: per tile a bit mask of the VPLs whose rectangle meets it
+//   (rsm::shoot::tile_masks), one word of 32 VPLs per invocation; with the 3D volume, only
+//   those whose cut-off sphere also meets the tile's box (conservative: a pixel inside the
+//   sphere has its box meet it), so that whole tiles outside the sphere cost nothing.
 // - `main`: each pixel visits its tile's set bits in ascending order, so the sum runs over
 //   the VPLs in index order as the reference's, and adds E_p where the rectangle covers it.
-//   The work is the splats' area, as for rasterized splats with additive blending, but the
-//   sum's order is fixed, so the image is the reference's up to rounding.
+//   With the 3D volume, only where |x − p|² ≤ r² (ShootSettings::reaches). The work is the
+//   splats' area, as for rasterized splats with additive blending, but the sum's order is
+//   fixed, so the image is the reference's up to rounding.
 
 // Same as ssgi_reference::rsm::shoot::TILE.
 const TILE: u32 = 16u;
@@ -26,6 +31,8 @@ const TILE: u32 = 16u;
 @group(0) @binding(7) var<storage, read_write> rects: array<vec4<f32>>;
 // Per tile `params.counts.y` words: bit b of word w is VPL 32w + b.
 @group(0) @binding(8) var<storage, read_write> tile_mask: array<u32>;
+// Per tile two vec4: (lowest corner, 1 where the tile covers a surface, else 0), (highest).
+@group(0) @binding(9) var<storage, read_write> tile_box: array<vec4<f32>>;
 @group(0) @binding(10) var<storage, read_write> radiance: array<vec4<f32>>;
 
 // Slot v = 64 y + x (dispatched over 64 × ⌈slots / 64⌉).
@@ -75,6 +82,34 @@ fn splat_rects(@builtin(global_invocation_id) id: vec3<u32>) {
     rects[v] = vec4<f32>(min(floor(max(lo, vec2<f32>(0.0))), top), min(floor(max(hi, vec2<f32>(0.0))), top));
 }
 
+// One tile (x, y) of the tile boxes.
+@compute @workgroup_size(8, 8)
+fn tile_bounds(@builtin(global_invocation_id) id: vec3<u32>) {
+    let size = vec2<u32>(params.image.zw);
+    if id.x >= params.counts.z || id.y >= params.counts.w {
+        return;
+    }
+    var lo = vec3<f32>(3.40282347e38);
+    var hi = vec3<f32>(-3.40282347e38);
+    var covered = 0.0;
+    let first = id.xy * TILE;
+    let last = min(first + vec2<u32>(TILE), size);
+    for (var y = first.y; y < last.y; y++) {
+        for (var x = first.x; x < last.x; x++) {
+            let pd = load_f32x4(gbuffer_position, vec2<i32>(vec2<u32>(x, y)));
+            if pd.w > 0.0 {
+                let w = world_point(pd.xyz);
+                lo = min(lo, w);
+                hi = max(hi, w);
+                covered = 1.0;
+            }
+        }
+    }
+    let t = id.y * params.counts.z + id.x;
+    tile_box[2u * t] = vec4<f32>(lo, covered);
+    tile_box[2u * t + 1u] = vec4<f32>(hi, 0.0);
+}
+
 // One word (x: word, y: tile) of the tile masks.
 @compute @workgroup_size(8, 8)
 fn tile_masks(@builtin(global_invocation_id) id: vec3<u32>) {
@@ -85,6 +120,16 @@ fn tile_masks(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     let tx = id.y % params.counts.z;
     let ty = id.y / params.counts.z;
+    let volume = params.splat.y != 0.0;
+    let lo = tile_box[2u * id.y];
+    let hi = tile_box[2u * id.y + 1u].xyz;
+    if volume && lo.w == 0.0 {
+        // No surface in the tile: nothing to splat onto.
+        tile_mask[id.y * words + id.x] = 0u;
+        return;
+    }
+    // The sphere test of the box, with a margin for the rounding of the pixels' own test.
+    let r2 = params.splat.x * params.splat.x * 1.00001;
     var bits = 0u;
     for (var b = 0u; b < 32u; b++) {
         let v = 32u * id.x + b;
@@ -94,7 +139,11 @@ fn tile_masks(@builtin(global_invocation_id) id: vec3<u32>) {
         let r = vec4<u32>(rects[v]);
         let empty = r.x > r.z || r.y > r.w;
         if !empty && r.x / TILE <= tx && tx <= r.z / TILE && r.y / TILE <= ty && ty <= r.w / TILE {
-            bits |= 1u << b;
+            let p = rsm_position[v].xyz;
+            let q = clamp(p, lo.xyz, hi) - p;
+            if !volume || dot(q, q) <= r2 {
+                bits |= 1u << b;
+            }
         }
     }
     tile_mask[id.y * words + id.x] = bits;
@@ -118,6 +167,8 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let px = vec2<f32>(id.xy);
     let words = params.counts.y;
     let tile = (id.y / TILE) * params.counts.z + id.x / TILE;
+    let volume = params.splat.y != 0.0;
+    let radius = params.splat.x;
     var e = vec3<f32>(0.0);
     for (var word = 0u; word < words; word++) {
         var bits = tile_mask[tile * words + word];
@@ -126,7 +177,10 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
             bits &= bits - 1u;
             let r = rects[v];
             if px.x >= r.x && px.x <= r.z && px.y >= r.y && px.y <= r.w {
-                e += pixel_light(v, x, n);
+                let d = x - rsm_position[v].xyz;
+                if !volume || dot(d, d) <= radius * radius {
+                    e += pixel_light(v, x, n);
+                }
             }
         }
     }

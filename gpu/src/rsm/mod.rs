@@ -1,7 +1,10 @@
 //! Reflective shadow maps on the GPU: twin of `ssgi_reference::rsm::generate`. Each light
 //! view is a render pass with the reference's matrices writing world position, normal and
 //! flux (f32 bits in Rgba32Uint targets) over a Depth32Float buffer; read back into the
-//! reference's [`RsmView`] type.
+//! reference's [`RsmView`] type ([`RsmPass::generate`]), or copied into storage buffers that
+//! stay on the GPU ([`RsmPass::generate_resident`]), recorded into a technique's one
+//! [`Submission`] before its gathering ([`RsmPass::record_indirect`]) or shooting
+//! ([`shoot`]), so that a frame reads nothing back before its image.
 
 pub mod multires;
 pub mod shoot;
@@ -113,6 +116,7 @@ pub struct RsmPass {
     shoot: ComputePass,
     vpls: ComputePass,
     rects: ComputePass,
+    bounds: ComputePass,
     masks: ComputePass,
     unpack: ComputePass,
 }
@@ -162,6 +166,7 @@ impl RsmPass {
             shoot: ComputePass::new(ctx, "rsm_shoot", shoot.clone())?,
             vpls: ComputePass::new(ctx, "rsm_vpls", shaders::rsm_vpls())?,
             rects: ComputePass::entry(ctx, "rsm_splat_rects", shoot.clone(), "splat_rects")?,
+            bounds: ComputePass::entry(ctx, "rsm_tile_bounds", shoot.clone(), "tile_bounds")?,
             masks: ComputePass::entry(ctx, "rsm_tile_masks", shoot, "tile_masks")?,
             unpack: ComputePass::new(ctx, "rsm_unpack", shaders::rsm_unpack())?,
         })

@@ -118,8 +118,9 @@ impl RsmPass {
             .collect())
     }
 
-    /// Record the shooting of `vpls`: their splat rectangles, the tile masks and the splats
-    /// (twins of `rsm::shoot::splat_rects`, `tile_masks` and `shoot`).
+    /// Record the shooting of `vpls`: their splat rectangles, the tiles' boxes, the tile
+    /// masks and the splats (twins of `rsm::shoot::splat_rects`, `tile_masks` and `shoot`;
+    /// the boxes cull tiles for the 3D volume).
     pub fn record_shoot(
         &self,
         ctx: &GpuContext,
@@ -140,8 +141,13 @@ impl RsmPass {
             inv_view_w: inv[3],
             image: [0.0, 0.0, gb.width as f32, gb.height as f32],
             view_proj: cam.view_proj.to_cols_array_2d(),
-            // No cut-off (r = ∞): 0, the whole image.
-            splat: [if r.is_finite() { r } else { 0.0 }, 0.0, 0.0, 0.0],
+            // No cut-off (r = ∞): 0, the whole image, and no volume.
+            splat: [
+                if r.is_finite() { r } else { 0.0 },
+                (sh.volume && r.is_finite()) as u32 as f32,
+                0.0,
+                0.0,
+            ],
             counts: [vpls.slots, words, tw, th],
         };
         let params = upload::uniform(ctx, "rsm_shoot_params", &block);
@@ -152,13 +158,16 @@ impl RsmPass {
             usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
             mapped_at_creation: false,
         });
+        let boxes = color_buffer(ctx, "rsm_tile_boxes", 2 * (tw * th) as usize);
         let radiance = color_buffer(ctx, "rsm_indirect", gb.pixel_count());
         let t = &vpls.texels;
-        let steps = [
-            (&self.rects, Dispatch::Pixels(64, vpls.slots.div_ceil(64))),
-            (&self.masks, Dispatch::Pixels(words, tw * th)),
-            (&self.shoot, Dispatch::Pixels(gb.width, gb.height)),
-        ];
+        let mut steps = vec![(&self.rects, Dispatch::Pixels(64, vpls.slots.div_ceil(64)))];
+        if block.splat[1] != 0.0 {
+            // The tiles' boxes, for the volume's culling only.
+            steps.push((&self.bounds, Dispatch::Pixels(tw, th)));
+        }
+        steps.push((&self.masks, Dispatch::Pixels(words, tw * th)));
+        steps.push((&self.shoot, Dispatch::Pixels(gb.width, gb.height)));
         for (pass, size) in steps {
             // Each entry point binds what it uses.
             pass.bind()
@@ -169,6 +178,7 @@ impl RsmPass {
                 .buffer("rsm_flux", &t.flux)
                 .buffer("rects", &rects)
                 .buffer("tile_mask", &masks)
+                .buffer("tile_box", &boxes)
                 .buffer("radiance", &radiance)
                 .record(ctx, &mut sub.encoder, size, None)?;
         }

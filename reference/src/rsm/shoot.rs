@@ -24,6 +24,13 @@
 //! VPL's full E_p (see [`crate::rsm`]) — the rectangle, not the sphere, is what a splat
 //! clips to, so light beyond r inside the rectangle is kept and light outside it is lost.
 //!
+//! The 3D bounding volume (the notes' alternative to the 2D rectangle; setting `volume`):
+//! inside the rectangle, a pixel gets the VPL only where its surface point x lies within the
+//! sphere, |x − p| ≤ r, as a depth-tested sphere would splat it. The light it drops is the
+//! light the cut-off meant to drop, and the pairs it leaves out are the work it saves
+//! ([`splat_work`]; the GPU twin skips whole tiles whose surface points' bounding box misses
+//! the sphere).
+//!
 //! The GPU twin computes the same rectangles ([`splat_rects`], one invocation per VPL) and
 //! bins them into screen tiles ([`tile_masks`]) so that a pixel visits only the VPLs whose
 //! rectangle meets its tile: its work, like a rasterized splat's, is the splats' area. The
@@ -47,6 +54,9 @@ pub struct ShootSettings {
     pub stride: u32,
     /// c: the cut-off as a fraction of the VPL's irradiance at 1 m (default 0.05; 0 = none).
     pub cutoff: f32,
+    /// Splat only where the receiver lies inside the sphere of the cut-off radius (the notes'
+    /// 3D bounding volume), not over the whole screen rectangle (default false).
+    pub volume: bool,
 }
 
 impl Default for ShootSettings {
@@ -54,6 +64,7 @@ impl Default for ShootSettings {
         ShootSettings {
             stride: 8,
             cutoff: 0.05,
+            volume: false,
         }
     }
 }
@@ -73,10 +84,33 @@ impl Settings for ShootSettings {
             Range::Fraction,
             "c: the cut-off, a fraction of the VPL's irradiance at 1 m (0: none)",
         ),
+        Key::new(
+            "volume",
+            "",
+            Range::Flag,
+            "splat only inside the sphere of the cut-off radius, not the whole rectangle",
+        ),
     ]];
 }
 
 impl ShootSettings {
+    /// Whether receiver x is inside the splat volume of the VPL at p: always without the
+    /// volume test or without a cut-off, else |x − p|² ≤ r² (the same expression as the WGSL
+    /// twin's).
+    #[inline(always)]
+    pub fn reaches(&self, p: Vec3, x: Vec3) -> bool {
+        self.reach().contains(p, x)
+    }
+
+    /// The volume test with r² computed once, for loops over many pairs.
+    #[inline(always)]
+    pub fn reach(&self) -> Reach {
+        let r = self.radius();
+        Reach {
+            r2: (self.volume && r.is_finite()).then_some(r * r),
+        }
+    }
+
     /// r = 1 m / √c, infinite without a cut-off.
     pub fn radius(&self) -> f32 {
         if self.cutoff > 0.0 {
@@ -84,6 +118,19 @@ impl ShootSettings {
         } else {
             f32::INFINITY
         }
+    }
+}
+
+/// [`ShootSettings::reaches`] with r² computed once: `None` where every receiver is reached.
+#[derive(Clone, Copy, Debug)]
+pub struct Reach {
+    r2: Option<f32>,
+}
+
+impl Reach {
+    #[inline(always)]
+    pub fn contains(&self, p: Vec3, x: Vec3) -> bool {
+        self.r2.is_none_or(|r2| (x - p).length_squared() <= r2)
     }
 }
 
@@ -176,7 +223,8 @@ pub fn splat_rects(vpls: &[RsmTexel], cam: &CameraMatrices, s: &ShootSettings) -
         .collect()
 }
 
-/// Indirect radiance from the VPLs, each added where its rectangle covers the pixel. Splatted
+/// Indirect radiance from the VPLs, each added where its rectangle covers the pixel (and,
+/// with `volume`, where the pixel's surface lies inside its cut-off sphere). Splatted
 /// row by row: a row visits only the VPLs whose rectangle spans it and adds each over its
 /// columns, so the work is the splats' area; every pixel still sums its VPLs in index order.
 pub fn shoot(
@@ -185,35 +233,75 @@ pub fn shoot(
     views: &[RsmView],
     s: &ShootSettings,
 ) -> ColorImage {
+    splat::<false>(g, cam, views, s).0
+}
+
+/// [`shoot`]'s image and its work: the (pixel, VPL) pairs over covered pixels that the
+/// rectangles hold and, of those, the pairs inside the cut-off spheres (what the 3D volume
+/// evaluates), whatever `s.volume` says.
+pub fn shoot_counted(
+    g: &GBuffer,
+    cam: &CameraMatrices,
+    views: &[RsmView],
+    s: &ShootSettings,
+) -> (ColorImage, SplatWork) {
+    splat::<true>(g, cam, views, s)
+}
+
+/// Shooting, counting its work only when `COUNT` (the plain image does not pay for it).
+fn splat<const COUNT: bool>(
+    g: &GBuffer,
+    cam: &CameraMatrices,
+    views: &[RsmView],
+    s: &ShootSettings,
+) -> (ColorImage, SplatWork) {
     use rayon::prelude::*;
     let vpls = select_vpls(views, s);
     let rects = splat_rects(&vpls, cam, s);
+    let with_volume = ShootSettings { volume: true, ..*s }.reach();
+    let reach = s.reach();
     let w = g.width as usize;
     let mut e = vec![Vec3::ZERO; g.len()];
-    e.par_chunks_mut(w).enumerate().for_each(|(j, row)| {
-        let j = j as u32;
-        let receivers: Vec<(Vec3, Vec3)> = (0..w)
-            .map(|i| {
-                let k = j as usize * w + i;
-                (
-                    cam.to_world_point(g.position[k]),
-                    cam.to_world_dir(g.normal[k]).normalize(),
-                )
-            })
-            .collect();
-        for (t, r) in vpls.iter().zip(&rects) {
-            if j < r[1] || j > r[3] {
-                continue;
+    let work = e
+        .par_chunks_mut(w)
+        .enumerate()
+        .map(|(j, row)| {
+            let mut work = SplatWork::default();
+            let receivers: Vec<(Vec3, Vec3)> = (0..w)
+                .map(|i| {
+                    let k = j * w + i;
+                    (
+                        cam.to_world_point(g.position[k]),
+                        cam.to_world_dir(g.normal[k]).normalize(),
+                    )
+                })
+                .collect();
+            let j = j as u32;
+            for (t, r) in vpls.iter().zip(&rects) {
+                if j < r[1] || j > r[3] {
+                    continue;
+                }
+                for i in r[0]..=r[2] {
+                    let (x, n) = receivers[i as usize];
+                    if COUNT && g.covered(j as usize * w + i as usize) {
+                        work.rectangle += 1;
+                        work.volume += with_volume.contains(t.position, x) as u64;
+                    }
+                    if reach.contains(t.position, x) {
+                        row[i as usize] += pixel_light(t, x, n);
+                    }
+                }
             }
-            for i in r[0]..=r[2] {
-                let (x, n) = receivers[i as usize];
-                row[i as usize] += pixel_light(t, x, n);
-            }
-        }
-    });
-    ColorImage::from_fn(g, |_, _, k| {
+            work
+        })
+        .reduce(SplatWork::default, |a, b| SplatWork {
+            rectangle: a.rectangle + b.rectangle,
+            volume: a.volume + b.volume,
+        });
+    let image = ColorImage::from_fn(g, |_, _, k| {
         g.albedo[k] * std::f32::consts::FRAC_1_PI * e[k]
-    })
+    });
+    (image, work)
 }
 
 /// Side of the GPU twin's tiles, pixels.
@@ -245,4 +333,36 @@ pub fn tile_masks(rects: &[[u32; 4]], width: u32, height: u32) -> Vec<u32> {
         }
     }
     masks
+}
+
+/// The work of splatting: (pixel, VPL) pairs over covered pixels.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct SplatWork {
+    /// Pairs a splat over the screen rectangle evaluates.
+    pub rectangle: u64,
+    /// Pairs whose receiver lies inside the VPL's cut-off sphere: what a depth-tested 3D
+    /// volume evaluates (equal to `rectangle` without a cut-off).
+    pub volume: u64,
+}
+
+impl SplatWork {
+    /// The fraction of the rectangle's pairs the volume leaves out.
+    pub fn saved(&self) -> f64 {
+        if self.rectangle == 0 {
+            0.0
+        } else {
+            1.0 - self.volume as f64 / self.rectangle as f64
+        }
+    }
+}
+
+/// How many (pixel, VPL) pairs shooting with `s`'s cut-off evaluates over covered pixels,
+/// by rectangle and by volume (whatever `s.volume` says): [`shoot_counted`]'s count.
+pub fn splat_work(
+    g: &GBuffer,
+    cam: &CameraMatrices,
+    views: &[RsmView],
+    s: &ShootSettings,
+) -> SplatWork {
+    shoot_counted(g, cam, views, s).1
 }

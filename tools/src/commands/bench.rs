@@ -23,6 +23,8 @@ use ssgi_reference::bvh::Tracer;
 use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::gbuffer::GBuffer;
 use ssgi_reference::raster::rasterize;
+use ssgi_reference::rsm::shoot::{ShootSettings, splat_work};
+use ssgi_reference::rsm::{RsmSettings, generate};
 use ssgi_reference::scene::Mesh;
 use ssgi_reference::truth::ao::{AoTruthSettings, ao_truth};
 
@@ -34,6 +36,11 @@ use crate::techniques::{Entry, Frame, GpuFrame, GpuPasses, RSM_SHOOT, reported};
 use crate::timing::median;
 
 const SCENES: [&str; 2] = ["cornell-box", "courtyard"];
+
+/// The scene and cut-offs (the course notes' 1 %, 5 % and 7 %) at which shooting is also
+/// measured with the 3D bounding volume (`volume = true`) against the rectangle alone.
+const VOLUME_SCENE: &str = "courtyard";
+const VOLUME_CUTOFFS: [f32; 3] = [0.01, 0.05, 0.07];
 
 #[derive(Serialize)]
 struct Bench {
@@ -73,6 +80,17 @@ struct SceneBench {
     /// (CPU, GPU) time of full-resolution splatting over multi-resolution splatting of the
     /// same VPLs (the paper's speed-up; their error is compared in the report).
     full_splat_over_multires: (f64, Option<f64>),
+    /// On the courtyard: shooting's work by rectangle and by 3D volume at each cut-off.
+    volume_work: Vec<VolumeWork>,
+}
+
+#[derive(Serialize)]
+struct VolumeWork {
+    cutoff: f32,
+    /// (pixel, VPL) pairs over covered pixels (`rsm::shoot::splat_work`).
+    work: ssgi_reference::rsm::shoot::SplatWork,
+    /// The fraction of the rectangle's pairs the volume leaves out.
+    saved: f64,
 }
 
 #[derive(Serialize)]
@@ -231,9 +249,11 @@ pub fn run(json: bool, out: Option<&Path>, profile: Profile) -> Result<()> {
             )
         }
     );
-    // Per scene: BVH, CPU and GPU G-buffer, each technique, the full splat, two AO truths.
+    // Per scene: BVH, CPU and GPU G-buffer, each technique, the full splat, two AO truths,
+    // CPU and GPU rays; on one scene the volume's five rows and its work counts.
     let per_scene = 3 + reported().count() as u64 + 1 + 2 + 2;
-    let mut progress = Progress::new(per_scene * SCENES.len() as u64);
+    let volume = 2 * VOLUME_CUTOFFS.len() as u64 - 1 + 1;
+    let mut progress = Progress::new(per_scene * SCENES.len() as u64 + volume);
     let gpu = GpuContext::new().and_then(|ctx| {
         let pass = GBufferPass::new(&ctx)?;
         Ok((ctx, pass))
@@ -270,13 +290,29 @@ pub fn run(json: bool, out: Option<&Path>, profile: Profile) -> Result<()> {
         // Every technique at its defaults, and full-resolution splatting (shooting without
         // cut-off): the baseline multi-resolution splatting is measured against.
         let full_splat: &'static dyn Entry = &RSM_SHOOT;
-        let runs = reported()
+        let mut runs: Vec<(&dyn Entry, String, Vec<String>)> = reported()
             .map(|t| (t, t.name().to_string(), vec![]))
             .chain([(
                 full_splat,
                 "rsm-shoot cutoff=0".to_string(),
                 vec!["cutoff=0".to_string()],
-            )]);
+            )])
+            .collect();
+        if name == VOLUME_SCENE {
+            for c in VOLUME_CUTOFFS {
+                for volume in [false, true] {
+                    // The default cut-off's rectangle row is rsm-shoot's own.
+                    if c == ShootSettings::default().cutoff && !volume {
+                        continue;
+                    }
+                    let mut sets = vec![format!("cutoff={c}")];
+                    if volume {
+                        sets.push("volume=true".to_string());
+                    }
+                    runs.push((&RSM_SHOOT, format!("rsm-shoot {}", sets.join(" ")), sets));
+                }
+            }
+        }
         let frame = Frame {
             g: &g,
             cam: &cam,
@@ -365,6 +401,29 @@ pub fn run(json: bool, out: Option<&Path>, profile: Profile) -> Result<()> {
             ssdo_indirect_over_ssao_cpu: cost_ratio(&techniques, "ssdo-indirect", "ssao").0,
             ssdo_indirect_over_ssao_gpu: cost_ratio(&techniques, "ssdo-indirect", "ssao").1,
             full_splat_over_multires: cost_ratio(&techniques, "rsm-shoot cutoff=0", "rsm-multires"),
+            volume_work: if name == VOLUME_SCENE {
+                progress.step(&format!(
+                    "{name}: shooting's work by rectangle and by volume"
+                ));
+                let views = generate(&scene.mesh, &scene.lights, &RsmSettings::default());
+                VOLUME_CUTOFFS
+                    .iter()
+                    .map(|&cutoff| {
+                        let sh = ShootSettings {
+                            cutoff,
+                            ..Default::default()
+                        };
+                        let work = splat_work(&g, &cam, &views, &sh);
+                        VolumeWork {
+                            cutoff,
+                            work,
+                            saved: work.saved(),
+                        }
+                    })
+                    .collect()
+            } else {
+                Vec::new()
+            },
             techniques,
         });
     }
@@ -534,6 +593,17 @@ fn print_table(b: &Bench) {
             s.full_splat_over_multires.0,
             gpu(s.full_splat_over_multires.1)
         );
+        for v in &s.volume_work {
+            println!(
+                "{:<12} shooting at cut-off {} %: the 3D volume evaluates {} of the rectangle's {} \
+                 (pixel, VPL) pairs, {:.1} % fewer",
+                s.scene,
+                100.0 * v.cutoff,
+                v.work.volume,
+                v.work.rectangle,
+                100.0 * v.saved
+            );
+        }
     }
     if let Some(why) = &b.gpu_unavailable {
         println!("no GPU figures: {why}");

@@ -34,7 +34,7 @@ use ssgi_reference::image::{ColorImage, Image};
 use ssgi_reference::metrics::errors;
 use ssgi_reference::rsm::lowres::{LowResSettings, gather_interpolated};
 use ssgi_reference::rsm::multires::{MultiresSettings, multires};
-use ssgi_reference::rsm::shoot::{ShootSettings, shoot};
+use ssgi_reference::rsm::shoot::{ShootSettings, shoot, shoot_counted};
 use ssgi_reference::rsm::{RsmSettings, exhaustive, gather, generate};
 use ssgi_reference::scene::Scene;
 use ssgi_reference::settings::line;
@@ -95,6 +95,20 @@ pub struct CutoffRow {
     pub vs_truth: Error,
     pub cpu_ms: f64,
     pub gpu_ms: Option<f64>,
+    /// The same cut-off with the 3D bounding volume (`volume = true`); `None` without one.
+    pub volume: Option<VolumeRow>,
+}
+
+/// Shooting at one cut-off splatted only inside the VPLs' cut-off spheres.
+#[derive(Debug, Serialize)]
+pub struct VolumeRow {
+    /// Against the same VPLs without cut-off.
+    pub lost: Error,
+    /// Against `onebounce-novis-lights`.
+    pub vs_truth: Error,
+    /// The fraction of the rectangle's (pixel, VPL) pairs it leaves out (0 where the sphere
+    /// holds the scene: then its image is the rectangle's).
+    pub pairs_saved: f64,
 }
 
 /// One VPL count of full- and multi-resolution splatting.
@@ -198,7 +212,7 @@ pub fn study(
         })?;
         Ok((image.expect("median_ms ran the pass"), ms))
     }
-    let gpu_ms = |how: &dyn Fn(&GpuStudy) -> Result<f64>| -> Result<Option<f64>> {
+    let gpu_ms_of = |how: &dyn Fn(&GpuStudy) -> Result<f64>| -> Result<Option<f64>> {
         match &passes {
             Some(study) => Ok(Some(median_ms(|| how(study))?)),
             None => Ok(None),
@@ -225,7 +239,11 @@ pub fn study(
 
     let (all_colour, exhaustive_cpu_ms) = timed(|| exhaustive(g, cam, &views))?;
     let all = all_colour.to_image();
-    let shoot_settings = |stride: u32, cutoff: f32| ShootSettings { stride, cutoff };
+    let shoot_settings = |stride: u32, cutoff: f32| ShootSettings {
+        stride,
+        cutoff,
+        volume: false,
+    };
 
     // 2. The cut-off sweep (first: its images serve the split and its own "lost" column).
     // (The notes show 1 %, 5 % and 7 %; 20 % and 50 %, r = 2.2 m and 1.4 m, reach into a
@@ -234,13 +252,40 @@ pub fn study(
     for c in [0.0, 0.01, 0.05, 0.07, 0.2, 0.5] {
         let sh = shoot_settings(STRIDE, c);
         let (image, cpu_ms) = timed(|| shoot(g, cam, &views, &sh))?;
-        let gpu_ms = gpu_ms(&|st| shoot_gpu(st, sh))?;
+        let gpu_ms = gpu_ms_of(&|st| shoot_gpu(st, sh))?;
         swept.push((c, sh, image, cpu_ms, gpu_ms));
     }
     let uncut = swept[0].2.to_image();
     let mut cutoff_sweep = Vec::new();
     for (c, sh, image, cpu_ms, gpu_ms) in &swept {
         let image = image.to_image();
+        // The same cut-off splatted inside its sphere (the notes' 3D bounding volume), with
+        // the pairs it leaves out (its time is the bench's). Where the sphere holds the whole
+        // scene it computes the rectangle's image to the bit (the same terms in the same
+        // order), so it is not run again.
+        let (lo, hi) = scene.mesh.bounds();
+        let holds_scene = (hi - lo).length_squared() <= 0.999 * sh.radius() * sh.radius();
+        let volume = match (*c > 0.0, holds_scene) {
+            (false, _) => None,
+            (true, true) => Some(VolumeRow {
+                lost: error(&uncut, &image)?,
+                vs_truth: error(&novis, &image)?,
+                pairs_saved: 0.0,
+            }),
+            (true, false) => {
+                let vol = ShootSettings {
+                    volume: true,
+                    ..*sh
+                };
+                let (v_image, work) = shoot_counted(g, cam, &views, &vol);
+                let v_image = v_image.to_image();
+                Some(VolumeRow {
+                    lost: error(&uncut, &v_image)?,
+                    vs_truth: error(&novis, &v_image)?,
+                    pairs_saved: work.saved(),
+                })
+            }
+        };
         cutoff_sweep.push(CutoffRow {
             cutoff: *c,
             radius_m: sh.radius().is_finite().then_some(sh.radius()),
@@ -248,6 +293,7 @@ pub fn study(
             vs_truth: error(&novis, &image)?,
             cpu_ms: *cpu_ms,
             gpu_ms: *gpu_ms,
+            volume,
         });
     }
     let shot_at_5 = swept.swap_remove(2).2;
@@ -304,8 +350,8 @@ pub fn study(
             image
         })?;
         let pyramid = pyramid.to_image();
-        let full_gpu_ms = gpu_ms(&|st| shoot_gpu(st, sh))?;
-        let multires_gpu_ms = gpu_ms(&|st| multires_gpu(st, sh))?;
+        let full_gpu_ms = gpu_ms_of(&|st| shoot_gpu(st, sh))?;
+        let multires_gpu_ms = gpu_ms_of(&|st| multires_gpu(st, sh))?;
         let (full, multires) = (error(&all, &full)?, error(&all, &pyramid)?);
         splatting.push(SplatRow {
             stride,

@@ -71,7 +71,8 @@ pub fn section(r: &RsmStudy, chart: &str) -> Markup {
         }
         table {
             (heads(&["cut-off c", "radius", "lost RMSE", "lost bias", "RMSE vs onebounce-novis-lights",
-                     "CPU ms", "GPU ms"]))
+                     "CPU ms", "GPU ms", "volume: lost RMSE", "volume: RMSE vs truth",
+                     "volume: pairs saved"]))
             @for c in &r.cutoff_sweep {
                 tr {
                     td { (if c.cutoff == 0.0 { "0 (none)".to_string() } else { format!("{} %", c.cutoff * 100.0) }) }
@@ -81,8 +82,23 @@ pub fn section(r: &RsmStudy, chart: &str) -> Markup {
                     td { (format!("{:.4}", c.vs_truth.rmse)) }
                     td { (format!("{:.1}", c.cpu_ms)) }
                     td { (opt(c.gpu_ms, 1)) }
+                    @if let Some(v) = &c.volume {
+                        td { (format!("{:.4}", v.lost.rmse)) }
+                        td { (format!("{:.4}", v.vs_truth.rmse)) }
+                        td { (format!("{:.0} %", 100.0 * v.pairs_saved)) }
+                    } @else {
+                        td { "–" } td { "–" } td { "–" }
+                    }
                 }
             }
+        }
+        p {
+            "The “volume” columns splat each VPL only where the receiver lies inside its cut-off sphere (the \
+             notes' 3D bounding volume, " code { "volume = true" } "), not over the whole rectangle: they lose the \
+             light beyond r that the rectangle's corners kept, and save the (pixel, VPL) pairs outside the \
+             sphere (on the GPU whole 16×16 tiles whose surfaces miss it are skipped; " code { "ssgi bench" } " \
+             times it on the courtyard at 1 %, 5 % and 7 %). Where the sphere holds the whole scene nothing \
+             is saved and the image is the rectangle's."
         }
         h3 { "Multi-resolution splatting against full-resolution splatting" }
         p {
