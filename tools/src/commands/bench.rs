@@ -549,8 +549,16 @@ fn print_table(b: &Bench) {
     }
     println!("anchor: {}", b.ray_anchor);
     println!();
+    // The technique column as wide as its longest label.
+    let tw = b
+        .scenes
+        .iter()
+        .flat_map(|s| s.techniques.iter().map(|t| t.technique.chars().count()))
+        .max()
+        .unwrap_or(0)
+        .max(20);
     println!(
-        "{:<12} {:<20} {:>10} {:>16} {:>12}",
+        "{:<12} {:<tw$} {:>10} {:>16} {:>12}",
         "scene", "technique", "CPU ms", "GPU ms", "CPU / GPU"
     );
     println!("(settings of each row: `settings` in the JSON)");
@@ -572,7 +580,7 @@ fn print_table(b: &Bench) {
                 .map_or("-".to_string(), |r| format!("{r:.2}"));
             let vpls = t.vpls.map_or(String::new(), |n| format!("  ({n} VPLs)"));
             println!(
-                "{:<12} {:<20} {:>10.2} {:>16} {:>12}{vpls}",
+                "{:<12} {:<tw$} {:>10.2} {:>16} {:>12}{vpls}",
                 s.scene, t.technique, t.cpu_ms, gpu, ratio
             );
         }
