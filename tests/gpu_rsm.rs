@@ -597,7 +597,7 @@ fn rsm_pipeline_parity() {
             let slots = pass
                 .record_select_vpls(&ctx, &mut sub, &resident, &s, &sh)
                 .unwrap();
-            let out = mr.record(&ctx, &mut sub, &gb, &cam, &slots, &m).unwrap();
+            let out = mr.record(&ctx, &mut sub, &gb, &cam, &slots, &m, 0).unwrap();
             let ms = sub.finish().unwrap();
             [
                 from_maps(RsmIndirect::Gather).to_image(),
@@ -868,6 +868,107 @@ fn rsm_shoot_volume_parity() {
                         &RSM_INDIRECT,
                     );
                 }
+            }
+        }
+    }
+}
+
+/// Occlusion by ray marching in the camera's depth buffer (`occlusion_steps` = 8) in the
+/// gather, its low-resolution variant, shooting and multi-resolution splatting, GPU against
+/// CPU on the CPU's G-buffer and maps. A sample's pixel is the floor of its projection, so a
+/// sample within rounding of a pixel edge can read the neighbour's depth on one side only: the
+/// tolerance's outliers allow for it. Mutation: samples counted as blocked only 50 % behind
+/// the stored surface instead of 2 %.
+#[test]
+fn rsm_occlusion_parity() {
+    use parity::tolerances::RSM_OCCLUSION;
+    use ssgi::gpu::rsm::multires::MultiresPass;
+    use ssgi::reference::rsm::gather;
+    use ssgi::reference::rsm::lowres::gather_interpolated;
+    use ssgi::reference::rsm::multires::{MultiresSettings, multires_occluded};
+    use ssgi::reference::rsm::shoot::{ShootSettings, shoot_occluded};
+    let ctx = gpu();
+    let bias = "const RSM_OCCLUSION_BIAS: f32 = 0.02;";
+    let lax = |src: String| {
+        assert!(src.contains(bias), "the mutation applies");
+        src.replace(bias, "const RSM_OCCLUSION_BIAS: f32 = 0.5;")
+    };
+    let pass = RsmPass::new(&ctx).unwrap();
+    let mutant = RsmPass::with_shoot_source(&ctx, lax(ssgi::gpu::shaders::rsm_shoot())).unwrap();
+    let mr = MultiresPass::new(&ctx).unwrap();
+    let mr_mutant =
+        MultiresPass::with_source(&ctx, lax(ssgi::gpu::shaders::rsm_multires())).unwrap();
+    let s = RsmSettings {
+        resolution: 64,
+        occlusion_steps: 8,
+        ..Default::default()
+    };
+    let sh = ShootSettings {
+        stride: 4,
+        cutoff: 0.0,
+        ..Default::default()
+    };
+    let m = MultiresSettings::default();
+    for Case {
+        name,
+        cam,
+        g,
+        gb,
+        views,
+    } in cases(&ctx, [(128, 128), (128, 96)], &s)
+    {
+        let maps = ssgi::gpu::rsm::GpuTexels::from_views(&ctx, &views);
+        let indirect = |p: &RsmPass, how| {
+            p.indirect_from(&ctx, &gb, &cam, &maps, &s, &how, None)
+                .unwrap()
+                .0
+                .to_image()
+        };
+        let splat = |p: &MultiresPass| {
+            let vpls = ssgi::reference::rsm::shoot::select_vpls(&views, &sh);
+            let uploaded = ssgi::gpu::rsm::shoot::GpuVpls {
+                texels: ssgi::gpu::rsm::GpuTexels::upload(&ctx, &vpls, &[]),
+                slots: vpls.len() as u32,
+            };
+            let mut sub = Submission::new(&ctx, "multires_occluded", None);
+            let out = p
+                .record(&ctx, &mut sub, &gb, &cam, &uploaded, &m, 8)
+                .unwrap();
+            let ms = sub.finish().unwrap();
+            p.read(&ctx, &gb, &out, ms).unwrap().image.to_image()
+        };
+        let l = Default::default();
+        let cases = [
+            (
+                "gather",
+                gather(&g, &cam, &views, &s).to_image(),
+                indirect(&pass, RsmIndirect::Gather),
+                None,
+            ),
+            (
+                "interpolated",
+                gather_interpolated(&g, &cam, &views, &s, &l).0.to_image(),
+                indirect(&pass, RsmIndirect::Interpolated(l)),
+                None,
+            ),
+            (
+                "shoot",
+                shoot_occluded(&g, &cam, &views, &sh, 8).to_image(),
+                indirect(&pass, RsmIndirect::Shoot(sh)),
+                Some(indirect(&mutant, RsmIndirect::Shoot(sh))),
+            ),
+            (
+                "multires",
+                multires_occluded(&g, &cam, &views, &sh, &m, 8).0.to_image(),
+                splat(&mr),
+                Some(splat(&mr_mutant)),
+            ),
+        ];
+        for (what, cpu, gpu_image, wrong) in cases {
+            let test = format!("rsm_occlusion_{name}_{what}");
+            assert_parity(&test, &ctx.description, &cpu, &gpu_image, &RSM_OCCLUSION);
+            if let Some(wrong) = wrong {
+                assert_mutation_caught(&format!("{test}: bias 50 %"), &cpu, &wrong, &RSM_OCCLUSION);
             }
         }
     }

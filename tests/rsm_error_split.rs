@@ -38,6 +38,7 @@ fn error_split_on_the_cornell_box() {
         resolution: 64,
         samples: 400,
         radius: 0.3,
+        occlusion_steps: 0,
     };
     let views = generate(&scene.mesh, &scene.lights, &settings);
     let full = exhaustive(&g, &cam, &views).to_image();
@@ -113,6 +114,7 @@ fn gathering_the_whole_map_converges_to_the_exhaustive_sum() {
         resolution: 32,
         samples: 4096,
         radius: 1.5,
+        occlusion_steps: 0,
     };
     let views = generate(&scene.mesh, &scene.lights, &settings);
     let full = exhaustive(&g, &cam, &views).to_image();

@@ -251,14 +251,17 @@ impl ParamBlock {
     }
 
     /// The RSM settings of this block: its `resolution` (the side of the maps a shader
-    /// reading the `rsm` inputs is given), `samples` and `radius`, `RsmSettings`' defaults
-    /// where it lacks one.
+    /// reading the `rsm` inputs is given), `samples`, `radius` and `occlusion_steps`,
+    /// `RsmSettings`' defaults where it lacks one.
     pub fn rsm(&self) -> RsmSettings {
         let d = RsmSettings::default();
         RsmSettings {
             resolution: self.value("resolution").map_or(d.resolution, |v| v as u32),
             samples: self.value("samples").map_or(d.samples, |v| v as u32),
             radius: self.value("radius").map_or(d.radius, |v| v as f32),
+            occlusion_steps: self
+                .value("occlusion_steps")
+                .map_or(d.occlusion_steps, |v| v as u32),
         }
     }
 
@@ -444,6 +447,7 @@ fn compose_prelude(params: &ParamBlock, output: OutputKind, probe: &str) -> Stri
         &v1,
         shaders::ENVIRONMENT,
         shaders::PIXEL_LIGHT,
+        shaders::RSM_OCCLUSION,
         "\n// ---- the user's shader ----\n",
     ]
     .concat()

@@ -150,6 +150,9 @@ pub fn rsm() -> String {
 /// E_p of an RSM texel or VPL (twin of `ssgi_reference::rsm::pixel_light`).
 pub const PIXEL_LIGHT: &str = include_str!("../shaders/common/pixel_light.wgsl");
 
+/// The occlusion test of RSM indirect light (twin of `ssgi_reference::rsm::occlusion`).
+pub const RSM_OCCLUSION: &str = include_str!("../shaders/common/rsm_occlusion.wgsl");
+
 /// The view → world transforms of the RSM passes that bind their own blocks.
 pub const RSM_LIGHT: &str = include_str!("../shaders/common/rsm_light.wgsl");
 
@@ -159,6 +162,7 @@ pub fn rsm_multires() -> String {
         SCREEN,
         PIXEL_LIGHT,
         RSM_LIGHT,
+        RSM_OCCLUSION,
         include_str!("../shaders/rsm/multires.wgsl"),
     ]
     .concat()
@@ -198,6 +202,7 @@ pub fn rsm_shoot() -> String {
         RSM_SHOOT_PARAMS,
         PIXEL_LIGHT,
         RSM_LIGHT,
+        RSM_OCCLUSION,
         include_str!("../shaders/rsm/shoot.wgsl"),
     ]
     .concat()

@@ -209,7 +209,9 @@ gpu_params! {
         pub image: [f32; 4],
         /// World → wgpu clip space, column-major (the camera's `view_proj`).
         pub view_proj: [[f32; 4]; 4],
-        /// (r, 0, 0, 0): the half side of a VPL's cut-off cube, m (0: no cut-off).
+        /// (r, volume, occlusion steps, 0): the half side of a VPL's cut-off cube, m (0: no
+        /// cut-off); 1 to splat inside its sphere only; the occlusion test's ray-march steps
+        /// (`rsm::occlusion`; 0: none).
         pub splat: [f32; 4],
         /// (VPL slots, mask words per tile, tile columns, tile rows).
         pub counts: [u32; 4],
@@ -253,13 +255,16 @@ gpu_params! {
         /// The level a pass works on.
         pub level: u32,
         pub vpl_count: u32,
-        pub pad1: u32,
+        /// Ray-march steps of the occlusion test (`rsm::occlusion`; 0: none).
+        pub occlusion_steps: u32,
         /// 1: merge bilinearly (`MultiresSettings::bilinear`), 0: nearest.
         pub bilinear: u32,
         /// (τ_z, τ_n, 0, 0).
         pub thresholds: [f32; 4],
         /// Per level ℓ ≤ 10: (width, height, index of its first node, 0).
         pub levels: [[u32; 4]; 11],
+        /// World → wgpu clip space, column-major (the occlusion test's projection).
+        pub view_proj: [[f32; 4]; 4],
     }
 }
 

@@ -287,6 +287,25 @@ pub const RSM_INDIRECT: Tolerance = Tolerance {
     why: "same inputs and operations; f32 rounding (contracted multiply-adds) in the sums",
 };
 
+/// [`RSM_INDIRECT`] with the occlusion test (`rsm::occlusion`, 8 steps): the same sums, and
+/// a sample of the march whose projection falls within rounding of a pixel edge reads the
+/// neighbour's depth on one side only, so a pixel light can be blocked on one side and not
+/// on the other. Measured on lavapipe (128² Cornell box, 128×96 courtyard, 64² maps, gather,
+/// interpolated, shooting, multires): the box bit-identical; the courtyard's gather one pixel
+/// at 7.7e-4 scaled, p99.9 3.3e-6. Bounds: at most 0.5 % of pixels over RSM_INDIRECT's 3e-4,
+/// none over 1e-2 (a few pixel lights of one pixel); the weakest mutation (blocked only 50 %
+/// behind a surface) moves pixels by 0.28 scaled.
+pub const RSM_OCCLUSION: Tolerance = Tolerance {
+    name: "rsm_occlusion",
+    coverage_fraction: 0.0,
+    channel_max_scaled: &[("R", 1e-2), ("G", 1e-2), ("B", 1e-2)],
+    channel_p999: &[("R", 2e-5), ("G", 2e-5), ("B", 2e-5)],
+    channel_outliers: &[("R", 3e-4, 0.005), ("G", 3e-4, 0.005), ("B", 3e-4, 0.005)],
+    id_fraction: 0.0,
+    ids_agree: None,
+    why: "RSM_INDIRECT's rounding, and march samples on a pixel edge reading either pixel's depth",
+};
+
 /// The whole GPU RSM pipeline (GPU G-buffer → GPU maps → GPU pass) against the whole CPU
 /// pipeline: the passes' rounding ([`RSM_INDIRECT`]) on top of the G-buffers' and the maps'
 /// ([`GBUFFER`], [`RSM`]); a map texel that sees another surface (a depth tie) moves the

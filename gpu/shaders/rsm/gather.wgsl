@@ -10,11 +10,16 @@
 // Σ_i w_i E_{p_i}(x, n) over the pattern in every view (rsm::gather_at): the irradiance at a
 // receiver (world position x, unit normal n), before ρ/π. The pattern is centred on the
 // receiver's projection into the map, clamped to the map; a receiver behind the light has no
-// projection and gathers around the map's centre. `pixel` names the receiver for probes.
+// projection and gathers around the map's centre; with occlusion steps, a pixel light whose
+// segment to the receiver passes behind the depth buffer is left out (rsm_blocked, in the
+// interface prelude). `pixel` names the receiver for probes.
 fn gather_at(pixel: vec2<u32>, x: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
     let size = rsm.size.x;
     let texels = size * size;
     let side = f32(size);
+    // The occlusion test's projection (rsm_occlusion.wgsl), where params.occlusion_steps > 0.
+    let view_proj = camera.proj * camera.view;
+    let image = camera.resolution.xy;
     var e = vec3<f32>(0.0);
     for (var v = 0u; v < rsm.size.y; v++) {
         let c = rsm.view_proj[v] * vec4<f32>(x, 1.0);
@@ -29,7 +34,13 @@ fn gather_at(pixel: vec2<u32>, x: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
                 continue;
             }
             let t = v * texels + u32(q.y) * size + u32(q.x);
-            let light = pixel_light(t, x, n) * p.z;
+            let sent = pixel_light(t, x, n);
+            // (A pixel light that sends nothing needs no occlusion test.)
+            if params.occlusion_steps > 0u
+                && (all(sent == vec3<f32>(0.0)) || rsm_blocked(x, rsm_position[t].xyz, view_proj, image, params.occlusion_steps)) {
+                continue;
+            }
+            let light = sent * p.z;
             e += light;
             probe(pixel, PROBE_VPL, vec4<f32>(q, f32(v), p.z), vec4<f32>(light, f32(t)));
         }

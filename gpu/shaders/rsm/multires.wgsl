@@ -28,13 +28,16 @@ struct RsmMultiresParams {
     pad: u32,
     level: u32,
     vpl_count: u32,
-    pad1: u32,
+    /// Ray-march steps of the occlusion test (common/rsm_occlusion.wgsl; 0: none).
+    occlusion_steps: u32,
     /// 1: merge bilinearly, 0: nearest.
     bilinear: u32,
     /// (τ_z, τ_n, 0, 0).
     thresholds: vec4<f32>,
     /// Per level: (width, height, index of its first node, 0).
     levels: array<vec4<u32>, 11>,
+    /// World → clip space, for the occlusion test.
+    view_proj: mat4x4<f32>,
 }
 
 @group(0) @binding(0) var<uniform> params: RsmMultiresParams;
@@ -244,12 +247,19 @@ fn shade(@builtin(global_invocation_id) id: vec3<u32>) {
     let x = world_point(n.position_sum / n.z.z);
     let normal = world_normal(normalize(n.normal_sum));
     var e = vec3<f32>(0.0);
+    let size = vec2<f32>(f32(params.width), f32(params.height));
     for (var v = 0u; v < params.vpl_count; v++) {
         // A selection slot that reflects nothing (the reference has no such VPL).
         if all(rsm_flux[v].xyz == vec3<f32>(0.0)) {
             continue;
         }
-        e += pixel_light(v, x, normal);
+        let light = pixel_light(v, x, normal);
+        // (A VPL that sends nothing needs no occlusion test.)
+        if params.occlusion_steps == 0u
+            || (any(light != vec3<f32>(0.0))
+                && !rsm_blocked(x, rsm_position[v].xyz, params.view_proj, size, params.occlusion_steps)) {
+            e += light;
+        }
     }
     irradiance[i] = vec4<f32>(e, 0.0);
 }

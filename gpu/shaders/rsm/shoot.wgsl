@@ -14,7 +14,9 @@
 //   sphere has its box meet it), so that whole tiles outside the sphere cost nothing.
 // - `main`: each pixel visits its tile's set bits in ascending order, so the sum runs over
 //   the VPLs in index order as the reference's, and adds E_p where the rectangle covers it.
-//   With the 3D volume, only where |x − p|² ≤ r² (ShootSettings::reaches). The work is the
+//   With the 3D volume, only where |x − p|² ≤ r² (ShootSettings::reaches); with occlusion
+//   steps, only where the segment to the VPL passes in front of the depth buffer
+//   (common/rsm_occlusion.wgsl). The work is the
 //   splats' area, as for rasterized splats with additive blending, but the sum's order is
 //   fixed, so the image is the reference's up to rounding.
 
@@ -169,6 +171,8 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let tile = (id.y / TILE) * params.counts.z + id.x / TILE;
     let volume = params.splat.y != 0.0;
     let radius = params.splat.x;
+    let steps = u32(params.splat.z);
+    let size_f = params.image.zw;
     var e = vec3<f32>(0.0);
     for (var word = 0u; word < words; word++) {
         var bits = tile_mask[tile * words + word];
@@ -179,7 +183,13 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
             if px.x >= r.x && px.x <= r.z && px.y >= r.y && px.y <= r.w {
                 let d = x - rsm_position[v].xyz;
                 if !volume || dot(d, d) <= radius * radius {
-                    e += pixel_light(v, x, n);
+                    let light = pixel_light(v, x, n);
+                    // (A VPL that sends nothing needs no occlusion test.)
+                    if steps == 0u
+                        || (any(light != vec3<f32>(0.0))
+                            && !rsm_blocked(x, rsm_position[v].xyz, params.view_proj, size_f, steps)) {
+                        e += light;
+                    }
                 }
             }
         }

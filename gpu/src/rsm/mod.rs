@@ -96,6 +96,7 @@ pub fn gather_params(s: &RsmSettings) -> ParamBlock {
             "radius" => s.radius as f64,
             "resolution" => s.resolution as f64,
             "samples" => s.samples as f64,
+            "occlusion_steps" => s.occlusion_steps as f64,
             _ => return None,
         })
     })
@@ -396,7 +397,10 @@ impl RsmPass {
     ) -> Result<wgpu::Buffer> {
         if let RsmIndirect::Shoot(sh) = how {
             let vpls = self.record_select_vpls(ctx, sub, maps, s, sh)?;
-            return Ok(self.record_shoot(ctx, sub, gb, cam, &vpls, sh)?.radiance);
+            let steps = s.occlusion_steps;
+            return Ok(self
+                .record_shoot(ctx, sub, gb, cam, &vpls, sh, steps)?
+                .radiance);
         }
         // The gather is an interface shader (rsm/gather.wgsl): the interface's camera, the
         // G-buffer, its parameter block and pattern, the maps as its `rsm` inputs, `output`.

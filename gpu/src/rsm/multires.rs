@@ -59,7 +59,13 @@ pub struct MultiresPass {
 
 impl MultiresPass {
     pub fn new(ctx: &GpuContext) -> Result<MultiresPass> {
-        let pass = |label, entry| ComputePass::entry(ctx, label, shaders::rsm_multires(), entry);
+        Self::with_source(ctx, shaders::rsm_multires())
+    }
+
+    /// The passes compiled from another source (the parity tests' mutations).
+    #[doc(hidden)]
+    pub fn with_source(ctx: &GpuContext, source: String) -> Result<MultiresPass> {
+        let pass = |label, entry| ComputePass::entry(ctx, label, source.clone(), entry);
         Ok(MultiresPass {
             base: pass("rsm_multires_base", "base")?,
             reduce: pass("rsm_multires_reduce", "reduce")?,
@@ -102,7 +108,7 @@ impl MultiresPass {
             slots: vpls.len() as u32,
         };
         let mut sub = Submission::new(ctx, "rsm_multires", timer);
-        let out = self.record(ctx, &mut sub, gb, cam, &uploaded, s)?;
+        let out = self.record(ctx, &mut sub, gb, cam, &uploaded, s, 0)?;
         let ms = sub.finish()?;
         self.read(ctx, gb, &out, ms)
     }
@@ -125,7 +131,8 @@ impl MultiresPass {
     }
 
     /// Record the technique for VPLs on the GPU (uploaded, or the GPU's selection, whose
-    /// slots of zero flux the shading passes over) into `sub`.
+    /// slots of zero flux the shading passes over) into `sub`, with the occlusion test of
+    /// `occlusion_steps` steps between each patch and each VPL (0: none).
     pub fn record(
         &self,
         ctx: &GpuContext,
@@ -134,6 +141,7 @@ impl MultiresPass {
         cam: &CameraMatrices,
         vpls: &GpuVpls,
         s: &MultiresSettings,
+        occlusion_steps: u32,
     ) -> Result<MultiresBuffers> {
         // Level ℓ: ⌈W/2^ℓ⌉ × ⌈H/2^ℓ⌉ nodes, stored one level after another.
         let mut levels = [[0u32; 4]; 11];
@@ -155,10 +163,11 @@ impl MultiresPass {
             pad: 0,
             level,
             vpl_count: vpls.slots,
-            pad1: 0,
+            occlusion_steps,
             bilinear: u32::from(s.bilinear),
             thresholds: [s.depth_threshold, s.normal_threshold, 0.0, 0.0],
             levels,
+            view_proj: cam.view_proj.to_cols_array_2d(),
         };
         let (position, normal, flux) = (
             &vpls.texels.position,

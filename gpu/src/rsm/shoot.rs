@@ -119,8 +119,9 @@ impl RsmPass {
     }
 
     /// Record the shooting of `vpls`: their splat rectangles, the tiles' boxes, the tile
-    /// masks and the splats (twins of `rsm::shoot::splat_rects`, `tile_masks` and `shoot`;
-    /// the boxes cull tiles for the 3D volume).
+    /// masks and the splats (twins of `rsm::shoot::splat_rects`, `tile_masks` and
+    /// `shoot_occluded`; the boxes cull tiles for the 3D volume; `occlusion_steps` 0: no
+    /// occlusion test).
     pub fn record_shoot(
         &self,
         ctx: &GpuContext,
@@ -129,6 +130,7 @@ impl RsmPass {
         cam: &CameraMatrices,
         vpls: &GpuVpls,
         sh: &ShootSettings,
+        occlusion_steps: u32,
     ) -> Result<ShootBuffers> {
         let (tw, th) = (gb.width.div_ceil(TILE), gb.height.div_ceil(TILE));
         let words = mask_words(vpls.slots as usize);
@@ -145,7 +147,7 @@ impl RsmPass {
             splat: [
                 if r.is_finite() { r } else { 0.0 },
                 (sh.volume && r.is_finite()) as u32 as f32,
-                0.0,
+                occlusion_steps as f32,
                 0.0,
             ],
             counts: [vpls.slots, words, tw, th],
@@ -204,7 +206,7 @@ impl RsmPass {
             slots: vpls.len() as u32,
         };
         let mut sub = Submission::new(ctx, "rsm_shoot", None);
-        let out = self.record_shoot(ctx, &mut sub, gb, cam, &uploaded, sh)?;
+        let out = self.record_shoot(ctx, &mut sub, gb, cam, &uploaded, sh, 0)?;
         let ms = sub.finish()?;
         Ok((read_color(ctx, gb, &out.radiance)?, ms))
     }
@@ -224,7 +226,7 @@ impl RsmPass {
             slots: vpls.len() as u32,
         };
         let mut sub = Submission::new(ctx, "rsm_splat_lists", None);
-        let out = self.record_shoot(ctx, &mut sub, gb, cam, &uploaded, sh)?;
+        let out = self.record_shoot(ctx, &mut sub, gb, cam, &uploaded, sh, 0)?;
         sub.finish()?;
         let rects: Vec<[f32; 4]> = read_buffer(ctx, &out.rects, vpls.len())?;
         let (tw, th) = (gb.width.div_ceil(TILE), gb.height.div_ceil(TILE));

@@ -22,6 +22,7 @@ use glam::Vec3;
 use crate::camera::CameraMatrices;
 use crate::gbuffer::GBuffer;
 use crate::image::ColorImage;
+use crate::rsm::occlusion::Occlusion;
 use crate::rsm::{RsmSettings, RsmView, gather_at, gather_pattern};
 use crate::settings::{Key, Range, Settings};
 use serde::{Deserialize, Serialize};
@@ -122,6 +123,7 @@ pub fn gather_samples(
 ) -> Vec<Vec3> {
     use rayon::prelude::*;
     let pattern = gather_pattern(s);
+    let occlusion = Occlusion::new(g, cam, s.occlusion_steps);
     let (lw, lh) = l.grid(g.width, g.height);
     (0..lw * lh)
         .into_par_iter()
@@ -132,7 +134,7 @@ pub fn gather_samples(
             }
             let x = cam.to_world_point(g.position[p]);
             let n = cam.to_world_dir(g.normal[p]).normalize();
-            gather_at(x, n, views, &pattern, s)
+            gather_at(x, n, views, &pattern, s, occlusion.as_ref())
         })
         .collect()
 }
@@ -148,6 +150,7 @@ pub fn gather_interpolated(
 ) -> (ColorImage, usize) {
     let samples = gather_samples(g, cam, views, s, l);
     let pattern = gather_pattern(s);
+    let occlusion = Occlusion::new(g, cam, s.occlusion_steps);
     let (lw, lh) = l.grid(g.width, g.height);
     let refined = std::sync::atomic::AtomicUsize::new(0);
     let image = ColorImage::from_fn(g, |x, y, k| {
@@ -175,7 +178,7 @@ pub fn gather_interpolated(
             refined.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
             let xw = cam.to_world_point(p);
             let nw = cam.to_world_dir(n).normalize();
-            e = gather_at(xw, nw, views, &pattern, s);
+            e = gather_at(xw, nw, views, &pattern, s, occlusion.as_ref());
         }
         g.albedo[k] * std::f32::consts::FRAC_1_PI * e
     });

@@ -23,6 +23,7 @@
 
 pub mod lowres;
 pub mod multires;
+pub mod occlusion;
 pub mod shoot;
 
 use glam::{Vec2, Vec3};
@@ -32,6 +33,7 @@ use crate::gbuffer::GBuffer;
 use crate::hash::{pcg4d, unit_float};
 use crate::image::ColorImage;
 use crate::raster::{NO_PRIMITIVE, rasterize};
+use crate::rsm::occlusion::{Occlusion, visible};
 use crate::scene::{Light, Mesh};
 use crate::settings::{Key, Range, Settings};
 use crate::shadow::light_views;
@@ -68,6 +70,11 @@ pub struct RsmSettings {
     /// 0.7 → 0.011, −0.003. 0.5 keeps the pattern denser near the centre while reaching most
     /// of a light's map.
     pub radius: f32,
+    /// Ray-march steps of the occlusion test between receiver and pixel light in the camera's
+    /// depth buffer ([`occlusion`]; default 0: none, the paper's choice). Read by the gather,
+    /// its low-resolution variant, shooting and multi-resolution splatting; the exhaustive
+    /// sum stays without (it is the sampling split's reference).
+    pub occlusion_steps: u32,
 }
 
 impl Default for RsmSettings {
@@ -76,6 +83,7 @@ impl Default for RsmSettings {
             resolution: 256,
             samples: 400,
             radius: 0.5,
+            occlusion_steps: 0,
         }
     }
 }
@@ -100,6 +108,12 @@ impl Settings for RsmSettings {
             "",
             Range::Positive,
             "gathering radius, as a fraction of the map's side",
+        ),
+        Key::new(
+            "occlusion_steps",
+            "",
+            Range::Count { min: 0, max: 64 },
+            "ray-march steps of the occlusion test in the camera's depth buffer (0: none)",
         ),
     ]];
 }
@@ -233,21 +247,25 @@ pub fn gather_pattern(s: &RsmSettings) -> Vec<[f32; 4]> {
 /// projection into each view (see [`gather_pattern`]).
 pub fn gather(g: &GBuffer, cam: &CameraMatrices, views: &[RsmView], s: &RsmSettings) -> ColorImage {
     let pattern = gather_pattern(s);
+    let occlusion = Occlusion::new(g, cam, s.occlusion_steps);
     ColorImage::from_fn(g, |_, _, k| {
         let x = cam.to_world_point(g.position[k]);
         let n = cam.to_world_dir(g.normal[k]).normalize();
-        g.albedo[k] * std::f32::consts::FRAC_1_PI * gather_at(x, n, views, &pattern, s)
+        let e = gather_at(x, n, views, &pattern, s, occlusion.as_ref());
+        g.albedo[k] * std::f32::consts::FRAC_1_PI * e
     })
 }
 
 /// Σ_i w_i E_{p_i}(x, n) over the pattern in every view: the gathered irradiance at one
-/// receiver (world position and unit normal), before ρ/π.
+/// receiver (world position and unit normal), before ρ/π; with `occlusion`, the pixel lights
+/// it finds blocked left out.
 pub fn gather_at(
     x: Vec3,
     n: Vec3,
     views: &[RsmView],
     pattern: &[[f32; 4]],
     s: &RsmSettings,
+    occlusion: Option<&Occlusion>,
 ) -> Vec3 {
     let size = s.resolution as f32;
     let mut e = Vec3::ZERO;
@@ -271,7 +289,11 @@ pub fn gather_at(
                 continue;
             }
             let t = &v.texels[q.y as usize * s.resolution as usize + q.x as usize];
-            e += pixel_light(t, x, n) * p[2];
+            // (A pixel light that sends nothing needs no occlusion test.)
+            let light = pixel_light(t, x, n);
+            if light != Vec3::ZERO && visible(occlusion, x, t.position) {
+                e += light * p[2];
+            }
         }
     }
     e

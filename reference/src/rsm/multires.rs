@@ -41,6 +41,7 @@ use glam::Vec3;
 use crate::camera::CameraMatrices;
 use crate::gbuffer::GBuffer;
 use crate::image::ColorImage;
+use crate::rsm::occlusion::{Occlusion, visible};
 use crate::rsm::shoot::{ShootSettings, select_vpls};
 use crate::rsm::{RsmTexel, RsmView, pixel_light};
 use crate::settings::{Key, Range, Settings};
@@ -303,18 +304,26 @@ fn patches_of(pyramid: &Pyramid, s: &MultiresSettings) -> Vec<Patch> {
     out
 }
 
-/// E_patch = Σ_v E_v(x̄, n̄) over the VPLs in index order, x̄ and n̄ taken to world space.
+/// E_patch = Σ_v E_v(x̄, n̄) over the VPLs in index order, x̄ and n̄ taken to world space;
+/// with `occlusion`, the VPLs it finds blocked from x̄ left out.
 pub fn patch_irradiance(
     cam: &CameraMatrices,
     vpls: &[RsmTexel],
     position: Vec3,
     normal: Vec3,
+    occlusion: Option<&Occlusion>,
 ) -> Vec3 {
     let x = cam.to_world_point(position);
     let n = cam.to_world_dir(normal).normalize();
-    vpls.iter()
-        .map(|t| pixel_light(t, x, n))
-        .fold(Vec3::ZERO, |a, b| a + b)
+    let mut e = Vec3::ZERO;
+    for t in vpls {
+        let light = pixel_light(t, x, n);
+        // (A VPL that sends nothing needs no occlusion test.)
+        if occlusion.is_none() || (light != Vec3::ZERO && visible(occlusion, x, t.position)) {
+            e += light;
+        }
+    }
+    e
 }
 
 /// Indirect radiance of the VPLs (`shoot`'s selection, no cut-off) splatted into the patches;
@@ -326,13 +335,27 @@ pub fn multires(
     sh: &ShootSettings,
     s: &MultiresSettings,
 ) -> (ColorImage, usize) {
+    multires_occluded(g, cam, views, sh, s, 0)
+}
+
+/// [`multires`] with the occlusion test of `occlusion_steps` steps between each patch's mean
+/// point and each VPL ([`crate::rsm::occlusion`]; 0: none).
+pub fn multires_occluded(
+    g: &GBuffer,
+    cam: &CameraMatrices,
+    views: &[RsmView],
+    sh: &ShootSettings,
+    s: &MultiresSettings,
+    occlusion_steps: u32,
+) -> (ColorImage, usize) {
     use rayon::prelude::*;
     let vpls = select_vpls(views, sh);
+    let occlusion = Occlusion::new(g, cam, occlusion_steps);
     let pyramid = Pyramid::build(g, s.levels);
     let list = patches_of(&pyramid, s);
     let irradiance: Vec<Vec3> = list
         .par_iter()
-        .map(|p| patch_irradiance(cam, &vpls, p.position, p.normal))
+        .map(|p| patch_irradiance(cam, &vpls, p.position, p.normal, occlusion.as_ref()))
         .collect();
     // Each level's shaded texels, then every pixel reads the level of its patch.
     let mut shaded: Vec<Vec<Vec3>> = pyramid

@@ -42,6 +42,7 @@ use crate::camera::CameraMatrices;
 use crate::gbuffer::GBuffer;
 use crate::hash::pcg4d;
 use crate::image::ColorImage;
+use crate::rsm::occlusion::{Occlusion, visible};
 use crate::rsm::{RsmTexel, RsmView, pixel_light};
 use crate::settings::{Key, Range, Settings};
 use serde::{Deserialize, Serialize};
@@ -233,7 +234,20 @@ pub fn shoot(
     views: &[RsmView],
     s: &ShootSettings,
 ) -> ColorImage {
-    splat::<false>(g, cam, views, s).0
+    splat::<false>(g, cam, views, s, None).0
+}
+
+/// [`shoot`] with the occlusion test of `occlusion_steps` steps between each receiver and
+/// each VPL ([`crate::rsm::occlusion`]; 0: none).
+pub fn shoot_occluded(
+    g: &GBuffer,
+    cam: &CameraMatrices,
+    views: &[RsmView],
+    s: &ShootSettings,
+    occlusion_steps: u32,
+) -> ColorImage {
+    let occlusion = Occlusion::new(g, cam, occlusion_steps);
+    splat::<false>(g, cam, views, s, occlusion.as_ref()).0
 }
 
 /// [`shoot`]'s image and its work: the (pixel, VPL) pairs over covered pixels that the
@@ -245,7 +259,7 @@ pub fn shoot_counted(
     views: &[RsmView],
     s: &ShootSettings,
 ) -> (ColorImage, SplatWork) {
-    splat::<true>(g, cam, views, s)
+    splat::<true>(g, cam, views, s, None)
 }
 
 /// Shooting, counting its work only when `COUNT` (the plain image does not pay for it).
@@ -254,6 +268,7 @@ fn splat<const COUNT: bool>(
     cam: &CameraMatrices,
     views: &[RsmView],
     s: &ShootSettings,
+    occlusion: Option<&Occlusion>,
 ) -> (ColorImage, SplatWork) {
     use rayon::prelude::*;
     let vpls = select_vpls(views, s);
@@ -287,8 +302,15 @@ fn splat<const COUNT: bool>(
                         work.rectangle += 1;
                         work.volume += with_volume.contains(t.position, x) as u64;
                     }
-                    if reach.contains(t.position, x) {
-                        row[i as usize] += pixel_light(t, x, n);
+                    if !reach.contains(t.position, x) {
+                        continue;
+                    }
+                    let light = pixel_light(t, x, n);
+                    // (A VPL that sends nothing needs no occlusion test.)
+                    if occlusion.is_none()
+                        || (light != Vec3::ZERO && visible(occlusion, x, t.position))
+                    {
+                        row[i as usize] += light;
                     }
                 }
             }

@@ -233,7 +233,7 @@ pub fn study(
             .rsm
             .record_select_vpls(st.ctx, &mut sub, &st.maps, &s, &sh)?;
         st.multires
-            .record(st.ctx, &mut sub, &st.gb, cam, &vpls, &m)?;
+            .record(st.ctx, &mut sub, &st.gb, cam, &vpls, &m, s.occlusion_steps)?;
         Ok(sub.finish()?)
     };
 

@@ -11,8 +11,8 @@ use ssgi_gpu::rsm::{GpuTexels, RsmIndirect};
 use ssgi_gpu::submission::Submission;
 use ssgi_gpu::wgpu;
 use ssgi_reference::rsm::lowres::{LowResSettings, gather_interpolated};
-use ssgi_reference::rsm::multires::{MultiresSettings, multires};
-use ssgi_reference::rsm::shoot::{ShootSettings, select_vpls, shoot};
+use ssgi_reference::rsm::multires::{MultiresSettings, multires_occluded};
+use ssgi_reference::rsm::shoot::{ShootSettings, select_vpls, shoot_occluded};
 use ssgi_reference::rsm::{RsmSettings, RsmView, exhaustive, gather, generate};
 use ssgi_reference::scene::Scene;
 
@@ -142,7 +142,16 @@ pub const RSM_SHOOT: Technique<(RsmSettings, ShootSettings)> = Technique {
     physical_truth: one_bounce,
     matched_truth: no_visibility_lights,
     vpls: Some(|(s, sh), scene| vpl_count(scene, s, sh)),
-    cpu: |(s, sh), f| Ok(Output::Color(shoot(f.g, f.cam, &maps(f.scene, s), sh))),
+    cpu: |(s, sh), f| {
+        let views = maps(f.scene, s);
+        Ok(Output::Color(shoot_occluded(
+            f.g,
+            f.cam,
+            &views,
+            sh,
+            s.occlusion_steps,
+        )))
+    },
     gpu: |(s, sh), f| indirect_on_gpu(f, s, "rsm-shoot", RsmIndirect::Shoot(*sh)),
     shader: None,
 };
@@ -173,17 +182,17 @@ pub const RSM_MULTIRES: Technique<(RsmSettings, ShootSettings, MultiresSettings)
     vpls: Some(|(s, sh, _), scene| vpl_count(scene, s, sh)),
     cpu: |(s, sh, m), f| {
         Ok(Output::Color(
-            multires(f.g, f.cam, &maps(f.scene, s), sh, m).0,
+            multires_occluded(f.g, f.cam, &maps(f.scene, s), sh, m, s.occlusion_steps).0,
         ))
     },
     gpu: |(s, sh, m), f| {
         frame_on_gpu(f, s, "rsm-multires", |sub, maps| {
             let rsm = &f.passes.rsm;
             let vpls = rsm.record_select_vpls(f.ctx, sub, maps, s, sh)?;
-            let out = f
-                .passes
-                .multires
-                .record(f.ctx, sub, f.gb, f.cam, &vpls, m)?;
+            let out =
+                f.passes
+                    .multires
+                    .record(f.ctx, sub, f.gb, f.cam, &vpls, m, s.occlusion_steps)?;
             Ok(out.radiance)
         })
     },
