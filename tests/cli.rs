@@ -1311,7 +1311,7 @@ fn rsm_settings_are_shared_by_the_rsm_techniques() {
             &["--technique", "rsm-shoot", "--set", "cutof=0.1", "--out", o],
         ]
         .concat(),
-        "rsm.cutof: unknown setting (known: resolution, samples, radius, factor",
+        "rsm.cutof: unknown setting (known: resolution, samples, radius, occlusion_steps, factor",
         Some(&out),
     );
     fails(

@@ -133,6 +133,7 @@ impl MultiresPass {
     /// Record the technique for VPLs on the GPU (uploaded, or the GPU's selection, whose
     /// slots of zero flux the shading passes over) into `sub`, with the occlusion test of
     /// `occlusion_steps` steps between each patch and each VPL (0: none).
+    #[allow(clippy::too_many_arguments)]
     pub fn record(
         &self,
         ctx: &GpuContext,

@@ -122,6 +122,7 @@ impl RsmPass {
     /// masks and the splats (twins of `rsm::shoot::splat_rects`, `tile_masks` and
     /// `shoot_occluded`; the boxes cull tiles for the 3D volume; `occlusion_steps` 0: no
     /// occlusion test).
+    #[allow(clippy::too_many_arguments)]
     pub fn record_shoot(
         &self,
         ctx: &GpuContext,

@@ -33,7 +33,7 @@ use ssgi_reference::image::png::Rgb8;
 use ssgi_reference::image::{ColorImage, Image};
 use ssgi_reference::metrics::errors;
 use ssgi_reference::rsm::lowres::{LowResSettings, gather_interpolated};
-use ssgi_reference::rsm::multires::{MultiresSettings, multires};
+use ssgi_reference::rsm::multires::{MultiresSettings, multires, multires_occluded};
 use ssgi_reference::rsm::shoot::{ShootSettings, shoot, shoot_counted};
 use ssgi_reference::rsm::{RsmSettings, exhaustive, gather, generate};
 use ssgi_reference::scene::Scene;
@@ -81,6 +81,24 @@ pub struct SplitRow {
     /// Against `onebounce-lights`.
     pub total: Error,
 }
+
+/// One technique with and without the occlusion test (`rsm::occlusion`).
+#[derive(Debug, Serialize)]
+pub struct OcclusionRow {
+    pub technique: String,
+    /// Against `onebounce-lights` (full visibility), without and with the test.
+    pub total: Error,
+    pub total_occluded: Error,
+    /// Against `onebounce-novis-lights` (what the technique converges to without it).
+    pub novis: Error,
+    pub novis_occluded: Error,
+    /// CPU time without and with the test (one run each).
+    pub cpu_ms: f64,
+    pub occluded_cpu_ms: f64,
+}
+
+/// The occlusion test's ray-march steps in the report's study.
+pub const OCCLUSION_STEPS: u32 = 4;
 
 /// One cut-off threshold of VPL shooting.
 #[derive(Debug, Serialize)]
@@ -148,6 +166,11 @@ pub struct RsmStudy {
     /// `onebounce-lights` against `onebounce-novis-lights`.
     pub missing_visibility: Error,
     pub split: Vec<SplitRow>,
+    /// The gather, its interpolated variant and multires with the occlusion test
+    /// ([`OCCLUSION_STEPS`] steps) against without (shooting, which marches from every pixel
+    /// to every VPL within its cut-off, would cost the report many seconds: see
+    /// docs/rsm-study.md).
+    pub occlusion: Vec<OcclusionRow>,
     pub cutoff_sweep: Vec<CutoffRow>,
     pub splatting: Vec<SplatRow>,
     /// The study's images (PNG files in the report folder): the exhaustive sum, then each
@@ -329,6 +352,42 @@ pub fn study(
             })
         })
         .collect::<Result<Vec<_>>>()?;
+    // 1b. Occlusion by ray marching: how much of the missing visibility it recovers.
+    let once = |f: &dyn Fn() -> ColorImage| {
+        let start = std::time::Instant::now();
+        let image = f();
+        (image.to_image(), start.elapsed().as_secs_f64() * 1e3)
+    };
+    let occluded_s = RsmSettings {
+        occlusion_steps: OCCLUSION_STEPS,
+        ..s
+    };
+    let l = LowResSettings::default();
+    let sh0 = shoot_settings(STRIDE, 0.0);
+    let pairs: [(&str, &dyn Fn(&RsmSettings) -> ColorImage); 3] = [
+        ("rsm-gather", &|s| gather(g, cam, &views, s)),
+        ("rsm-interpolated", &|s| {
+            gather_interpolated(g, cam, &views, s, &l).0
+        }),
+        ("rsm-multires", &|s| {
+            multires_occluded(g, cam, &views, &sh0, &m, s.occlusion_steps).0
+        }),
+    ];
+    let mut occlusion = Vec::new();
+    for (name, run) in pairs {
+        let (open, cpu_ms) = once(&|| run(&s));
+        let (blocked, occluded_cpu_ms) = once(&|| run(&occluded_s));
+        occlusion.push(OcclusionRow {
+            technique: name.to_string(),
+            total: error(&full_vis, &open)?,
+            total_occluded: error(&full_vis, &blocked)?,
+            novis: error(&novis, &open)?,
+            novis_occluded: error(&novis, &blocked)?,
+            cpu_ms,
+            occluded_cpu_ms,
+        });
+    }
+
     let preview = |c: &ColorImage| Rgb8::color(c.width, c.height, &c.coverage, &c.value);
     let mut images = vec!["rsm-study-exhaustive.png".to_string()];
     let mut previews = vec![preview(&all_colour)];
@@ -388,6 +447,7 @@ pub fn study(
         discretisation: error(&novis, &all)?,
         missing_visibility: error(&full_vis, &novis)?,
         split,
+        occlusion,
         cutoff_sweep,
         splatting,
         images,

@@ -4,7 +4,7 @@
 use maud::{Markup, PreEscaped, html};
 
 use crate::commands::report_page::opt;
-use crate::commands::report_rsm::{RsmStudy, STRIDE};
+use crate::commands::report_rsm::{OCCLUSION_STEPS, RsmStudy, STRIDE};
 
 /// A header row.
 fn heads(names: &[&str]) -> Markup {
@@ -62,6 +62,31 @@ pub fn section(r: &RsmStudy, chart: &str) -> Markup {
         p {
             "Biases of the shared parts: discretisation " (format!("{:+.4}", r.discretisation.bias))
             ", missing visibility " (format!("{:+.4}", r.missing_visibility.bias)) "."
+        }
+        h3 { "Occlusion by ray marching" }
+        p {
+            "The same techniques with " code { "occlusion_steps = " (OCCLUSION_STEPS) } ": each pixel light \
+             left out where the segment from the receiver to it passes behind a surface of the camera's depth \
+             buffer (the notes' suggestion; the paper ignores occlusion). Against " code { "onebounce-lights" }
+            " it should recover the missing visibility; it also blocks where the depth buffer hides empty space \
+             (a surface is taken as infinitely thick) and misses what the camera does not see."
+        }
+        table {
+            (heads(&["technique", "RMSE vs onebounce-lights", "with occlusion", "bias", "with occlusion",
+                     "RMSE vs onebounce-novis-lights", "with occlusion", "CPU ms", "with occlusion"]))
+            @for o in &r.occlusion {
+                tr {
+                    td { (o.technique) }
+                    td { (format!("{:.4}", o.total.rmse)) }
+                    td { (format!("{:.4}", o.total_occluded.rmse)) }
+                    td { (format!("{:+.4}", o.total.bias)) }
+                    td { (format!("{:+.4}", o.total_occluded.bias)) }
+                    td { (format!("{:.4}", o.novis.rmse)) }
+                    td { (format!("{:.4}", o.novis_occluded.rmse)) }
+                    td { (format!("{:.0}", o.cpu_ms)) }
+                    td { (format!("{:.0}", o.occluded_cpu_ms)) }
+                }
+            }
         }
         h3 { "VPL shooting: the cut-off" }
         p {
