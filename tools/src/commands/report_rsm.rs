@@ -364,7 +364,8 @@ pub fn study(
     };
     let l = LowResSettings::default();
     let sh0 = shoot_settings(STRIDE, 0.0);
-    let pairs: [(&str, &dyn Fn(&RsmSettings) -> ColorImage); 3] = [
+    type Run<'r> = &'r dyn Fn(&RsmSettings) -> ColorImage;
+    let pairs: [(&str, Run); 3] = [
         ("rsm-gather", &|s| gather(g, cam, &views, s)),
         ("rsm-interpolated", &|s| {
             gather_interpolated(g, cam, &views, s, &l).0
