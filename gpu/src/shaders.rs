@@ -228,6 +228,9 @@ fn truth_module(rest: &[&str]) -> String {
 /// The lights' irradiance with shadow rays (`shaders/truth/lights.wgsl`).
 const TRUTH_LIGHTS: [&str; 2] = [LIGHT_PARAMS, include_str!("../shaders/truth/lights.wgsl")];
 
+/// The colour truths' output (`shaders/truth/color_estimate.wgsl`).
+const TRUTH_COLOR_ESTIMATE: &str = include_str!("../shaders/truth/color_estimate.wgsl");
+
 /// The environment map as the truths bind it and read it.
 const TRUTH_ENVIRONMENT: [&str; 2] = [
     include_str!("../shaders/truth/environment_map.wgsl"),
@@ -253,6 +256,7 @@ pub fn truth_environment() -> String {
     truth_module(&[
         TRUTH_ENVIRONMENT[0],
         TRUTH_ENVIRONMENT[1],
+        TRUTH_COLOR_ESTIMATE,
         include_str!("../shaders/truth/environment.wgsl"),
     ])
 }
@@ -264,6 +268,7 @@ pub fn truth_bounce() -> String {
         TRUTH_LIGHTS[1],
         TRUTH_ENVIRONMENT[0],
         TRUTH_ENVIRONMENT[1],
+        TRUTH_COLOR_ESTIMATE,
         include_str!("../shaders/truth/bounce.wgsl"),
     ])
 }

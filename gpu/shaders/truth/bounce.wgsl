@@ -11,8 +11,6 @@
 // sums in f64).
 
 @group(0) @binding(0) var<uniform> params: TruthParams;
-// Per pixel two vec4: the mean (xyz) and the variance of the mean (xyz).
-@group(0) @binding(2) var<storage, read_write> estimate: array<vec4<f32>>;
 // Per mesh primitive seven vec4: its corners p0, p1, p2, their normals n0, n1, n2, its albedo
 // (gpu/src/truth.rs, bounce_mesh).
 @group(0) @binding(14) var<storage, read> bounce_mesh: array<vec4<f32>>;
@@ -68,8 +66,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let k = id.y * size.x + id.x;
     let r = truth_receiver(k);
     if !r.covered {
-        estimate[2u * k] = vec4<f32>(0.0);
-        estimate[2u * k + 1u] = vec4<f32>(0.0);
+        write_no_estimate(k);
         return;
     }
     let n = r.n;
@@ -109,12 +106,5 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         sum += value;
         sum_sq += value * value;
     }
-    let nf = f32(spp);
-    let mean = sum / nf;
-    var variance = vec3<f32>(0.0);
-    if spp > 1u {
-        variance = max((sum_sq - nf * mean * mean) / (nf - 1.0), vec3<f32>(0.0)) / nf;
-    }
-    estimate[2u * k] = vec4<f32>(mean, 0.0);
-    estimate[2u * k + 1u] = vec4<f32>(variance, 0.0);
+    write_color_estimate(k, sum, sum_sq, spp);
 }

@@ -8,8 +8,6 @@
 // and the variance of the mean, in f32 (the CPU sums in f64).
 
 @group(0) @binding(0) var<uniform> params: TruthParams;
-// Per pixel two vec4: the mean (xyz) and the variance of the mean (xyz).
-@group(0) @binding(2) var<storage, read_write> estimate: array<vec4<f32>>;
 
 @compute @workgroup_size(8, 8)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
@@ -20,8 +18,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let k = id.y * size.x + id.x;
     let r = truth_receiver(k);
     if !r.covered {
-        estimate[2u * k] = vec4<f32>(0.0);
-        estimate[2u * k + 1u] = vec4<f32>(0.0);
+        write_no_estimate(k);
         return;
     }
     let n = r.n;
@@ -46,12 +43,5 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         sum += v;
         sum_sq += v * v;
     }
-    let nf = f32(spp);
-    let mean = sum / nf;
-    var variance = vec3<f32>(0.0);
-    if spp > 1u {
-        variance = max((sum_sq - nf * mean * mean) / (nf - 1.0), vec3<f32>(0.0)) / nf;
-    }
-    estimate[2u * k] = vec4<f32>(mean, 0.0);
-    estimate[2u * k + 1u] = vec4<f32>(variance, 0.0);
+    write_color_estimate(k, sum, sum_sq, spp);
 }
