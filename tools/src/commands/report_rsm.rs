@@ -319,26 +319,30 @@ pub fn study(
             volume,
         });
     }
+    // The sweep's uncut shooting is section 3's full splat at the study's stride.
+    let uncut_run = (swept[0].2.clone(), swept[0].3, swept[0].4);
     let shot_at_5 = swept.swap_remove(2).2;
 
-    // 1. The split.
+    // 1. The split (each image's time kept for the occlusion rows below, one run each).
+    let once = |f: &dyn Fn() -> ColorImage| {
+        let start = std::time::Instant::now();
+        let image = f();
+        (image, start.elapsed().as_secs_f64() * 1e3)
+    };
+    let l = LowResSettings::default();
+    let sh0 = shoot_settings(STRIDE, 0.0);
+    let (gathered, gather_ms) = once(&|| gather(g, cam, &views, &s));
+    let (interpolated, interpolated_ms) = once(&|| gather_interpolated(g, cam, &views, &s, &l).0);
+    let (splatted, multires_ms) = once(&|| multires(g, cam, &views, &sh0, &m).0);
     let techniques: [(&str, String, ColorImage); 4] = [
-        ("rsm-gather", line(&s), gather(g, cam, &views, &s)),
-        (
-            "rsm-interpolated",
-            line(&(s, LowResSettings::default())),
-            gather_interpolated(g, cam, &views, &s, &LowResSettings::default()).0,
-        ),
+        ("rsm-gather", line(&s), gathered),
+        ("rsm-interpolated", line(&(s, l)), interpolated),
         (
             "rsm-shoot",
             line(&(s, shoot_settings(STRIDE, 0.05))),
             shot_at_5,
         ),
-        (
-            "rsm-multires",
-            line(&(s, shoot_settings(STRIDE, 0.0), m)),
-            multires(g, cam, &views, &shoot_settings(STRIDE, 0.0), &m).0,
-        ),
+        ("rsm-multires", line(&(s, sh0, m)), splatted),
     ];
     let split = techniques
         .iter()
@@ -352,32 +356,33 @@ pub fn study(
             })
         })
         .collect::<Result<Vec<_>>>()?;
-    // 1b. Occlusion by ray marching: how much of the missing visibility it recovers.
-    let once = |f: &dyn Fn() -> ColorImage| {
-        let start = std::time::Instant::now();
-        let image = f();
-        (image.to_image(), start.elapsed().as_secs_f64() * 1e3)
-    };
+    // 1b. Occlusion by ray marching: how much of the missing visibility it recovers (the
+    // same techniques and settings as the split's, whose images and times serve as "without").
     let occluded_s = RsmSettings {
         occlusion_steps: OCCLUSION_STEPS,
         ..s
     };
-    let l = LowResSettings::default();
-    let sh0 = shoot_settings(STRIDE, 0.0);
     type Run<'r> = &'r dyn Fn(&RsmSettings) -> ColorImage;
-    let pairs: [(&str, Run); 3] = [
-        ("rsm-gather", &|s| gather(g, cam, &views, s)),
-        ("rsm-interpolated", &|s| {
-            gather_interpolated(g, cam, &views, s, &l).0
-        }),
-        ("rsm-multires", &|s| {
-            multires_occluded(g, cam, &views, &sh0, &m, s.occlusion_steps).0
-        }),
+    let pairs: [(&str, Run, usize, f64); 3] = [
+        ("rsm-gather", &|s| gather(g, cam, &views, s), 0, gather_ms),
+        (
+            "rsm-interpolated",
+            &|s| gather_interpolated(g, cam, &views, s, &l).0,
+            1,
+            interpolated_ms,
+        ),
+        (
+            "rsm-multires",
+            &|s| multires_occluded(g, cam, &views, &sh0, &m, s.occlusion_steps).0,
+            3,
+            multires_ms,
+        ),
     ];
     let mut occlusion = Vec::new();
-    for (name, run) in pairs {
-        let (open, cpu_ms) = once(&|| run(&s));
+    for (name, run, k, cpu_ms) in pairs {
+        let open = techniques[k].2.to_image();
         let (blocked, occluded_cpu_ms) = once(&|| run(&occluded_s));
+        let blocked = blocked.to_image();
         occlusion.push(OcclusionRow {
             technique: name.to_string(),
             total: error(&full_vis, &open)?,
@@ -401,7 +406,13 @@ pub fn study(
     let mut splatting = Vec::new();
     for stride in [1, 2, 4, 8] {
         let sh = shoot_settings(stride, 0.0);
-        let (full, full_cpu_ms) = timed(|| shoot(g, cam, &views, &sh))?;
+        let (full, full_cpu_ms, full_gpu_ms) = match stride == STRIDE {
+            true => uncut_run.clone(),
+            false => {
+                let (image, ms) = timed(|| shoot(g, cam, &views, &sh))?;
+                (image, ms, gpu_ms_of(&|st| shoot_gpu(st, sh))?)
+            }
+        };
         let full = full.to_image();
         let mut patches = 0;
         let (pyramid, multires_cpu_ms) = timed(|| {
@@ -410,7 +421,6 @@ pub fn study(
             image
         })?;
         let pyramid = pyramid.to_image();
-        let full_gpu_ms = gpu_ms_of(&|st| shoot_gpu(st, sh))?;
         let multires_gpu_ms = gpu_ms_of(&|st| multires_gpu(st, sh))?;
         let (full, multires) = (error(&all, &full)?, error(&all, &pyramid)?);
         splatting.push(SplatRow {
