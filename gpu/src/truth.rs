@@ -138,6 +138,47 @@ fn receivers(g: &GBuffer, cam: &CameraMatrices) -> Vec<[f32; 4]> {
     out
 }
 
+/// Settings checked before a pass, as the CPU truth checks them.
+fn validated(s: &AoTruthSettings, pass: &str) -> Result<()> {
+    s.validate().map_err(|e| GpuError::Validation {
+        pass: pass.into(),
+        message: e.to_string(),
+    })
+}
+
+/// The colour truths' output: two vec4 per pixel (`truth/color_estimate.wgsl`).
+const ESTIMATE: (&str, usize) = ("estimate", 32);
+
+/// One truth pass over `g` (seen through `cam`): its block, the receivers, the BVH, `inputs`
+/// by name, and its output (name, bytes per pixel); the output buffer and the pass's wall
+/// time in ms (submission to idle).
+#[allow(clippy::too_many_arguments)]
+fn dispatch_truth(
+    pass: &ComputePass,
+    ctx: &GpuContext,
+    bvh: &GpuBvh,
+    g: &GBuffer,
+    cam: &CameraMatrices,
+    block: &TruthParams,
+    inputs: &[(&str, &wgpu::Buffer)],
+    (name, bytes): (&str, usize),
+) -> Result<(wgpu::Buffer, f64)> {
+    let params = upload::uniform(ctx, "truth_params", block);
+    let receivers = upload::storage(ctx, "truth_receivers", &receivers(g, cam));
+    let out = output(ctx, name, g.len(), bytes);
+    let mut bind = pass
+        .bind()
+        .buffer("params", &params)
+        .buffer("receivers", &receivers)
+        .buffer(name, &out)
+        .buffers(bvh.bindings());
+    for (input, buffer) in inputs {
+        bind = bind.buffer(input, buffer);
+    }
+    let ms = bind.dispatch(ctx, g.width, g.height, None)?;
+    Ok((out, ms))
+}
+
 /// A storage buffer of `len` elements of `size` bytes the pass writes and the CPU reads.
 fn output(ctx: &GpuContext, label: &str, len: usize, size: usize) -> wgpu::Buffer {
     ctx.device.create_buffer(&wgpu::BufferDescriptor {
@@ -176,12 +217,8 @@ impl AoTruthPass {
         cam: &CameraMatrices,
         s: &AoTruthSettings,
     ) -> Result<(Estimate, f64)> {
-        s.validate().map_err(|e| GpuError::Validation {
-            pass: "truth_ao".into(),
-            message: e.to_string(),
-        })?;
-        let receivers = receivers(g, cam);
-        let params = TruthParams {
+        validated(s, "truth_ao")?;
+        let block = TruthParams {
             image: [g.width, g.height, s.spp, s.seed],
             settings: [
                 s.radius,
@@ -190,17 +227,7 @@ impl AoTruthPass {
                 (s.falloff == AoFalloff::Quadratic) as u32 as f32,
             ],
         };
-        let params = upload::uniform(ctx, "truth_ao_params", &params);
-        let receivers = upload::storage(ctx, "truth_ao_receivers", &receivers);
-        let out = output(ctx, "truth_ao_estimate", g.len(), 8);
-        let ms = self
-            .pass
-            .bind()
-            .buffer("params", &params)
-            .buffer("receivers", &receivers)
-            .buffer("estimate", &out)
-            .buffers(bvh.bindings())
-            .dispatch(ctx, g.width, g.height, None)?;
+        let (out, ms) = dispatch_truth(&self.pass, ctx, bvh, g, cam, &block, &[], ("estimate", 8))?;
         let values: Vec<[f32; 2]> = read_buffer(ctx, &out, g.len())?;
         Ok((
             Estimate {
@@ -248,19 +275,18 @@ impl DirectTruthPass {
             image: [g.width, g.height, 0, 0],
             settings: [0.0; 4],
         };
-        let block = upload::uniform(ctx, "truth_direct_params", &block);
-        let receivers = upload::storage(ctx, "truth_direct_receivers", &receivers(g, cam));
         let lights = lights_buffer(ctx, lights);
-        let out = output(ctx, "truth_direct_radiance", g.len(), 16);
-        let ms = self
-            .pass
-            .bind()
-            .buffer("params", &block)
-            .buffer("receivers", &receivers)
-            .buffer("lights", &lights)
-            .buffer("radiance", &out)
-            .buffers(bvh.bindings())
-            .dispatch(ctx, g.width, g.height, None)?;
+        let inputs = [("lights", &lights)];
+        let (out, ms) = dispatch_truth(
+            &self.pass,
+            ctx,
+            bvh,
+            g,
+            cam,
+            &block,
+            &inputs,
+            ("radiance", 16),
+        )?;
         let values: Vec<[f32; 4]> = read_buffer(ctx, &out, g.len())?;
         Ok((
             ColorImage {
@@ -307,27 +333,14 @@ impl EnvironmentTruthPass {
         cam: &CameraMatrices,
         s: &AoTruthSettings,
     ) -> Result<(ColorEstimate, f64)> {
-        s.validate().map_err(|e| GpuError::Validation {
-            pass: "truth_environment".into(),
-            message: e.to_string(),
-        })?;
+        validated(s, "truth_environment")?;
         let block = TruthParams {
             image: [g.width, g.height, s.spp, s.seed],
             settings: [s.radius, 0.0, 0.0, 0.0],
         };
-        let block = upload::uniform(ctx, "truth_environment_params", &block);
-        let receivers = upload::storage(ctx, "truth_env_receivers", &receivers(g, cam));
         let env = crate::interface::environment_buffer(ctx, environment);
-        let out = output(ctx, "truth_environment_estimate", 2 * g.len(), 16);
-        let ms = self
-            .pass
-            .bind()
-            .buffer("params", &block)
-            .buffer("receivers", &receivers)
-            .buffer("environment", &env)
-            .buffer("estimate", &out)
-            .buffers(bvh.bindings())
-            .dispatch(ctx, g.width, g.height, None)?;
+        let inputs = [("environment", &env)];
+        let (out, ms) = dispatch_truth(&self.pass, ctx, bvh, g, cam, &block, &inputs, ESTIMATE)?;
         Ok((read_color_estimate(ctx, &out, g)?, ms))
     }
 }
@@ -408,32 +421,21 @@ impl BounceTruthPass {
         s: &AoTruthSettings,
         visibility: Visibility,
     ) -> Result<(ColorEstimate, f64)> {
-        s.validate().map_err(|e| GpuError::Validation {
-            pass: "truth_bounce".into(),
-            message: e.to_string(),
-        })?;
+        validated(s, "truth_bounce")?;
         let every_surface = (visibility == Visibility::None) as u32 as f32;
         let block = TruthParams {
             image: [g.width, g.height, s.spp, s.seed],
             settings: [every_surface, 0.0, 0.0, 0.0],
         };
-        let block = upload::uniform(ctx, "truth_bounce_params", &block);
-        let receivers = upload::storage(ctx, "truth_bounce_receivers", &receivers(g, cam));
         let lights = lights_buffer(ctx, &scene.lights);
         let env = crate::interface::environment_buffer(ctx, &scene.environment);
         let mesh = upload::storage(ctx, "truth_bounce_mesh", &bounce_mesh(&scene.mesh));
-        let out = output(ctx, "truth_bounce_estimate", 2 * g.len(), 16);
-        let ms = self
-            .pass
-            .bind()
-            .buffer("params", &block)
-            .buffer("receivers", &receivers)
-            .buffer("lights", &lights)
-            .buffer("environment", &env)
-            .buffer("bounce_mesh", &mesh)
-            .buffer("estimate", &out)
-            .buffers(bvh.bindings())
-            .dispatch(ctx, g.width, g.height, None)?;
+        let inputs = [
+            ("lights", &lights),
+            ("environment", &env),
+            ("bounce_mesh", &mesh),
+        ];
+        let (out, ms) = dispatch_truth(&self.pass, ctx, bvh, g, cam, &block, &inputs, ESTIMATE)?;
         Ok((read_color_estimate(ctx, &out, g)?, ms))
     }
 }
