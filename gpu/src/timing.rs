@@ -72,14 +72,6 @@ impl GpuTimer {
         }
     }
 
-    pub fn compute_pass_writes(&self) -> wgpu::ComputePassTimestampWrites<'_> {
-        wgpu::ComputePassTimestampWrites {
-            query_set: &self.set,
-            beginning_of_pass_write_index: Some(0),
-            end_of_pass_write_index: Some(1),
-        }
-    }
-
     /// The writes of one compute pass of several spanned by this timer: the start in the
     /// first, the end in the last, nothing in between (`None`).
     pub fn span_writes(

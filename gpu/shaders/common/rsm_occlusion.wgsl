@@ -26,3 +26,10 @@ fn rsm_blocked(x: vec3<f32>, p: vec3<f32>, view_proj: mat4x4<f32>, size: vec2<f3
     }
     return false;
 }
+
+// Whether a pixel light at p sending `light` to the receiver x counts (twin of
+// rsm::occlusion::counts): always without a test (steps = 0); with one, when it sends
+// something and its segment is not blocked.
+fn rsm_counts(light: vec3<f32>, x: vec3<f32>, p: vec3<f32>, view_proj: mat4x4<f32>, size: vec2<f32>, steps: u32) -> bool {
+    return steps == 0u || (any(light != vec3<f32>(0.0)) && !rsm_blocked(x, p, view_proj, size, steps));
+}

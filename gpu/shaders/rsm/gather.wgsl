@@ -11,7 +11,7 @@
 // receiver (world position x, unit normal n), before ρ/π. The pattern is centred on the
 // receiver's projection into the map, clamped to the map; a receiver behind the light has no
 // projection and gathers around the map's centre; with occlusion steps, a pixel light whose
-// segment to the receiver passes behind the depth buffer is left out (rsm_blocked, in the
+// segment to the receiver passes behind the depth buffer is left out (rsm_counts, in the
 // interface prelude). `pixel` names the receiver for probes.
 fn gather_at(pixel: vec2<u32>, x: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
     let size = rsm.size.x;
@@ -35,9 +35,7 @@ fn gather_at(pixel: vec2<u32>, x: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
             }
             let t = v * texels + u32(q.y) * size + u32(q.x);
             let sent = pixel_light(t, x, n);
-            // (A pixel light that sends nothing needs no occlusion test.)
-            if params.occlusion_steps > 0u
-                && (all(sent == vec3<f32>(0.0)) || rsm_blocked(x, rsm_position[t].xyz, view_proj, image, params.occlusion_steps)) {
+            if !rsm_counts(sent, x, rsm_position[t].xyz, view_proj, image, params.occlusion_steps) {
                 continue;
             }
             let light = sent * p.z;

@@ -254,10 +254,7 @@ fn shade(@builtin(global_invocation_id) id: vec3<u32>) {
             continue;
         }
         let light = pixel_light(v, x, normal);
-        // (A VPL that sends nothing needs no occlusion test.)
-        if params.occlusion_steps == 0u
-            || (any(light != vec3<f32>(0.0))
-                && !rsm_blocked(x, rsm_position[v].xyz, params.view_proj, size, params.occlusion_steps)) {
+        if rsm_counts(light, x, rsm_position[v].xyz, params.view_proj, size, params.occlusion_steps) {
             e += light;
         }
     }

@@ -14,7 +14,7 @@
 //   sphere has its box meet it), so that whole tiles outside the sphere cost nothing.
 // - `main`: each pixel visits its tile's set bits in ascending order, so the sum runs over
 //   the VPLs in index order as the reference's, and adds E_p where the rectangle covers it.
-//   With the 3D volume, only where |x − p|² ≤ r² (ShootSettings::reaches); with occlusion
+//   With the 3D volume, only where |x − p|² ≤ r² (ShootSettings::reach); with occlusion
 //   steps, only where the segment to the VPL passes in front of the depth buffer
 //   (common/rsm_occlusion.wgsl). The work is the
 //   splats' area, as for rasterized splats with additive blending, but the sum's order is
@@ -184,10 +184,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
                 let d = x - rsm_position[v].xyz;
                 if !volume || dot(d, d) <= radius * radius {
                     let light = pixel_light(v, x, n);
-                    // (A VPL that sends nothing needs no occlusion test.)
-                    if steps == 0u
-                        || (any(light != vec3<f32>(0.0))
-                            && !rsm_blocked(x, rsm_position[v].xyz, params.view_proj, size_f, steps)) {
+                    if rsm_counts(light, x, rsm_position[v].xyz, params.view_proj, size_f, steps) {
                         e += light;
                     }
                 }

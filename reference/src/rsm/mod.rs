@@ -33,7 +33,7 @@ use crate::gbuffer::GBuffer;
 use crate::hash::{pcg4d, unit_float};
 use crate::image::ColorImage;
 use crate::raster::{NO_PRIMITIVE, rasterize};
-use crate::rsm::occlusion::{Occlusion, visible};
+use crate::rsm::occlusion::{Occlusion, counts};
 use crate::scene::{Light, Mesh};
 use crate::settings::{Key, Range, Settings};
 use crate::shadow::light_views;
@@ -289,9 +289,8 @@ pub fn gather_at(
                 continue;
             }
             let t = &v.texels[q.y as usize * s.resolution as usize + q.x as usize];
-            // (A pixel light that sends nothing needs no occlusion test.)
             let light = pixel_light(t, x, n);
-            if light != Vec3::ZERO && visible(occlusion, x, t.position) {
+            if counts(occlusion, light, x, t.position) {
                 e += light * p[2];
             }
         }

@@ -41,7 +41,7 @@ use glam::Vec3;
 use crate::camera::CameraMatrices;
 use crate::gbuffer::GBuffer;
 use crate::image::ColorImage;
-use crate::rsm::occlusion::{Occlusion, visible};
+use crate::rsm::occlusion::{Occlusion, counts};
 use crate::rsm::shoot::{ShootSettings, select_vpls};
 use crate::rsm::{RsmTexel, RsmView, pixel_light};
 use crate::settings::{Key, Range, Settings};
@@ -318,8 +318,7 @@ pub fn patch_irradiance(
     let mut e = Vec3::ZERO;
     for t in vpls {
         let light = pixel_light(t, x, n);
-        // (A VPL that sends nothing needs no occlusion test.)
-        if occlusion.is_none() || (light != Vec3::ZERO && visible(occlusion, x, t.position)) {
+        if counts(occlusion, light, x, t.position) {
             e += light;
         }
     }

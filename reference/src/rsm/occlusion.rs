@@ -68,8 +68,10 @@ impl<'a> Occlusion<'a> {
     }
 }
 
-/// Whether the light of p reaches x: always without a test.
+/// Whether a pixel light at p sending `light` to the receiver x counts: always without a
+/// test; with one, when it sends something (a light that sends nothing needs no march) and
+/// its segment is not blocked. The WGSL twin is `rsm_counts`.
 #[inline(always)]
-pub fn visible(occlusion: Option<&Occlusion>, x: Vec3, p: Vec3) -> bool {
-    occlusion.is_none_or(|o| !o.blocked(x, p))
+pub fn counts(occlusion: Option<&Occlusion>, light: Vec3, x: Vec3, p: Vec3) -> bool {
+    occlusion.is_none_or(|o| light != Vec3::ZERO && !o.blocked(x, p))
 }

@@ -42,7 +42,7 @@ use crate::camera::CameraMatrices;
 use crate::gbuffer::GBuffer;
 use crate::hash::pcg4d;
 use crate::image::ColorImage;
-use crate::rsm::occlusion::{Occlusion, visible};
+use crate::rsm::occlusion::{Occlusion, counts};
 use crate::rsm::{RsmTexel, RsmView, pixel_light};
 use crate::settings::{Key, Range, Settings};
 use serde::{Deserialize, Serialize};
@@ -95,15 +95,9 @@ impl Settings for ShootSettings {
 }
 
 impl ShootSettings {
-    /// Whether receiver x is inside the splat volume of the VPL at p: always without the
-    /// volume test or without a cut-off, else |x − p|² ≤ r² (the same expression as the WGSL
-    /// twin's).
-    #[inline(always)]
-    pub fn reaches(&self, p: Vec3, x: Vec3) -> bool {
-        self.reach().contains(p, x)
-    }
-
-    /// The volume test with r² computed once, for loops over many pairs.
+    /// Whether a receiver is inside the splat volume of a VPL ([`Reach::contains`]): always
+    /// without the volume test or without a cut-off, else |x − p|² ≤ r² (the same
+    /// expression as the WGSL twin's), r² computed once.
     #[inline(always)]
     pub fn reach(&self) -> Reach {
         let r = self.radius();
@@ -122,7 +116,7 @@ impl ShootSettings {
     }
 }
 
-/// [`ShootSettings::reaches`] with r² computed once: `None` where every receiver is reached.
+/// [`ShootSettings::reach`]: r², or `None` where every receiver is reached.
 #[derive(Clone, Copy, Debug)]
 pub struct Reach {
     r2: Option<f32>,
@@ -306,10 +300,7 @@ fn splat<const COUNT: bool>(
                         continue;
                     }
                     let light = pixel_light(t, x, n);
-                    // (A VPL that sends nothing needs no occlusion test.)
-                    if occlusion.is_none()
-                        || (light != Vec3::ZERO && visible(occlusion, x, t.position))
-                    {
+                    if counts(occlusion, light, x, t.position) {
                         row[i as usize] += light;
                     }
                 }
