@@ -102,6 +102,10 @@ pub const RSM_EXHAUSTIVE: Technique<RsmSettings> = Technique {
         resolution: 64,
         ..Default::default()
     },
+    fixed: &[Fixed {
+        key: "occlusion_steps",
+        why: "0: the exhaustive sum is the error split's reference, without occlusion",
+    }],
     cpu: |s, f| Ok(Output::Color(exhaustive(f.g, f.cam, &maps(f.scene, s)))),
     gpu: |s, f| indirect_on_gpu(f, s, "rsm-exhaustive", RsmIndirect::Exhaustive),
     // Its pass is an entry point composed after the gather (rsm/gather_passes.wgsl), not an
