@@ -13,7 +13,7 @@ use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::gbuffer::GBuffer;
 use ssgi_reference::params::InterfaceCamera;
 use ssgi_reference::rsm::{RsmSettings, RsmTexel, RsmView};
-use ssgi_reference::scene::Environment;
+use ssgi_reference::scene::{Environment, EnvironmentLevels};
 
 use crate::compute::ComputePass;
 use crate::context::GpuContext;
@@ -446,6 +446,7 @@ fn compose_prelude(params: &ParamBlock, output: OutputKind, probe: &str) -> Stri
         &params.wgsl(),
         &v1,
         shaders::ENVIRONMENT,
+        shaders::ENVIRONMENT_LEVELS,
         shaders::PIXEL_LIGHT,
         shaders::RSM_OCCLUSION,
         "\n// ---- the user's shader ----\n",
@@ -458,17 +459,21 @@ fn user_position(prelude_lines: u32, line: u32, column: u32) -> Option<(u32, u32
     (line > prelude_lines).then(|| (line - prelude_lines, column))
 }
 
-/// The `environment` input: a header (width, height, 0, 0) and the map's texels, as v1.wgsl's
-/// `InterfaceEnvironment` lays them out.
+/// The `environment` input: a header (width, height, levels, 0) and every prefiltered level's
+/// texels, as v1.wgsl's `InterfaceEnvironment` lays them out.
 pub fn environment_buffer(ctx: &GpuContext, env: &Environment) -> wgpu::Buffer {
     upload::storage(ctx, "interface_environment", &environment_words(env))
 }
 
-/// The `environment` input's words: (width, height, 0, 0), then each texel's RGBA f32 bits.
+/// The `environment` input's words: (width, height, levels, 0) of level 0, then the texels'
+/// RGBA f32 bits, level after level (`ssgi_reference::scene::EnvironmentLevels`: level 0 is
+/// the map, each next one half its sides).
 pub fn environment_words(env: &Environment) -> Vec<[u32; 4]> {
-    let ((width, height), texels) = ssgi_reference::ssdo::environment_texels(env);
-    let mut words: Vec<[u32; 4]> = vec![[width, height, 0, 0]];
-    words.extend(texels.iter().map(|t| t.map(f32::to_bits)));
+    let levels = EnvironmentLevels::new(env);
+    let base = &levels.levels[0];
+    let count = levels.levels.len() as u32;
+    let mut words: Vec<[u32; 4]> = vec![[base.width, base.height, count, 0]];
+    words.extend(levels.texels().map(|t| t.extend(0.0).to_array().map(f32::to_bits)));
     words
 }
 

@@ -139,6 +139,10 @@ pub fn direct_lights() -> String {
 /// `ssgi_reference::scene::Environment::radiance`).
 pub const ENVIRONMENT: &str = include_str!("../shaders/common/environment.wgsl");
 
+/// `environment_lod(Ω)`, `environment_radiance_lod(d, λ)`: the prefiltered levels of the
+/// `environment` binding (twin of `ssgi_reference::scene::environment_levels`).
+pub const ENVIRONMENT_LEVELS: &str = include_str!("../shaders/common/environment_levels.wgsl");
+
 /// Twin of `ssgi_reference::params::LightParams`.
 pub const LIGHT_PARAMS: &str = include_str!("../shaders/common/light_params.wgsl");
 

@@ -27,6 +27,7 @@ pub fn params(s: &SsdoSettings, layers: u32) -> ParamBlock {
             "bias" => s.bias as f64,
             "layers" => layers as f64,
             "march_steps" => s.march_steps as f64,
+            "prefilter" => s.prefilter as u32 as f64,
             "radius" => s.radius as f64,
             "samples" => s.samples as f64,
             _ => return None,

@@ -11,7 +11,10 @@
 //!
 //!   L_ssdo(x) = ρ/π ∫ L_env(ω) V(ω) cos θ dω  ≈  ρ · (1/N) Σ_k L_env(ω_k) V_k,
 //!
-//! cosine sampling cancelling the cosine and π. The matched truth is the ray-traced direct
+//! cosine sampling cancelling the cosine and π. With `prefilter`, L_env(ω_k) is read from the
+//! sky's prefiltered levels at the level that matches the sample's solid angle π/(N cos θ_k)
+//! (the course notes' "prefiltered environment maps"; [`crate::scene::environment_levels`]),
+//! so that a sample stands for the sky around its direction instead of one point of it. The matched truth is the ray-traced direct
 //! light from the environment with occluders within R (`ssgi truth --quantity direct
 //! --environment-only --radius R`). The 4×4 geometry-aware blur of the AO techniques then
 //! removes the pattern's noise.
@@ -25,7 +28,7 @@ use crate::gbuffer::GBuffer;
 use crate::hash::{pcg4d, unit_float};
 use crate::image::ColorImage;
 use crate::sampling::{TurnedBasis, cosine_hemisphere};
-use crate::scene::Environment;
+use crate::scene::{Environment, EnvironmentLevels};
 use crate::settings::{Key, Range, Settings};
 use serde::{Deserialize, Serialize};
 
@@ -44,6 +47,10 @@ pub struct SsdoSettings {
     /// and the direction is blocked when any is behind the depth buffer — the fix its
     /// limitations section proposes, an estimate of V_R(ω) itself.
     pub march_steps: u32,
+    /// Read each open direction's sky from the prefiltered levels, at the level matching its
+    /// solid angle (default true; see [`crate::scene::environment_levels`]). Without it, the
+    /// nearest texel of the map itself.
+    pub prefilter: bool,
     /// Apply the geometry-aware 4×4 blur (default true).
     pub blur: bool,
     #[serde(flatten)]
@@ -78,6 +85,12 @@ impl Settings for SsdoSettings {
                 Range::Count { min: 0, max: 64 },
                 "points tested along each direction out to R (0: the sample point alone)",
             ),
+            Key::new(
+                "prefilter",
+                "",
+                Range::Flag,
+                "read the sky's prefiltered level matching each sample's solid angle",
+            ),
             Key::new("blur", "", Range::Flag, "apply the geometry-aware 4×4 blur"),
         ],
         &BLUR_KEYS,
@@ -91,6 +104,7 @@ impl Default for SsdoSettings {
             samples: 16,
             bias: 0.02,
             march_steps: 0,
+            prefilter: true,
             blur: true,
             blur_settings: BlurSettings::default(),
         }
@@ -128,17 +142,37 @@ pub fn kernel(samples: u32) -> Vec<[f32; 4]> {
         .collect()
 }
 
-/// The environment as the GPU reads it: (width, height) and texels (a 1×1 map for a constant).
-pub fn environment_texels(env: &Environment) -> ((u32, u32), Vec<[f32; 4]>) {
-    match env {
-        Environment::Constant { radiance } => ((1, 1), vec![radiance.extend(0.0).to_array()]),
-        Environment::LatLong(map) => (
-            (map.width, map.height),
-            map.texels
+/// The sky as SSDO's samples read it: the map's nearest texel, or with `prefilter` its
+/// prefiltered levels at the level matching each kernel sample's solid angle.
+pub struct Sky<'a> {
+    env: &'a Environment,
+    /// The levels and each kernel sample's level λ_k, with `prefilter`.
+    levels: Option<(EnvironmentLevels, Vec<f32>)>,
+}
+
+impl<'a> Sky<'a> {
+    /// The sky of `env` for `kernel` (see [`kernel`]) and these settings. Cosine sample k of
+    /// N stands for Ω_k = 1/(N p(ω_k)) = π/(N cos θ_k) steradians, cos θ_k its z.
+    pub fn new(env: &'a Environment, kernel: &[[f32; 4]], s: &SsdoSettings) -> Sky<'a> {
+        let levels = s.prefilter.then(|| {
+            let levels = EnvironmentLevels::new(env);
+            let n = s.samples as f32;
+            let lods = kernel
                 .iter()
-                .map(|t| t.extend(0.0).to_array())
-                .collect(),
-        ),
+                .map(|k| levels.lod(std::f32::consts::PI / (n * k[2])))
+                .collect();
+            (levels, lods)
+        });
+        Sky { env, levels }
+    }
+
+    /// The radiance towards world direction `d` of kernel sample `k`.
+    #[inline]
+    pub fn radiance(&self, d: Vec3, k: usize) -> Vec3 {
+        match &self.levels {
+            Some((levels, lods)) => levels.radiance(d, lods[k]),
+            None => self.env.radiance(d),
+        }
     }
 }
 
@@ -165,6 +199,7 @@ pub fn ssdo_raw_layers(
 ) -> ColorImage {
     let blocking = s.blocking(g, back, cam);
     let kernel = kernel(s.samples);
+    let sky = Sky::new(env, &kernel, s);
     let pattern = rotation_pattern();
     let to_world = Mat3::from_mat4(cam.inv_view);
     ColorImage::from_fn(g, |i, j, k| {
@@ -173,10 +208,10 @@ pub fn ssdo_raw_layers(
         // The kernel turned about n by the tile pattern's angle.
         let frame = TurnedBasis::new(n, std::f32::consts::TAU * pattern[tile_index(i, j)][0]);
         let mut sum = Vec3::ZERO;
-        for kv in &kernel {
+        for (index, kv) in kernel.iter().enumerate() {
             let w = frame.apply(*kv);
             if blocking.blocker(p, w, kv[3], bias).is_none() {
-                sum += env.radiance(to_world * w);
+                sum += sky.radiance(to_world * w, index);
             }
         }
         g.albedo[k] * sum / s.samples as f32

@@ -35,9 +35,10 @@ struct InterfaceCamera {
 
 // Optional inputs: bound only where `main` reads them.
 
-// The environment: a lat-long map of linear RGB radiance (xyz), `size` = (width, height, 0,
-// 0) texels, row 0 at the zenith (1×1 for a constant sky); read it with
-// `environment_radiance`.
+// The environment: a lat-long map of linear RGB radiance (xyz), `size` = (width, height,
+// levels, 0) texels of level 0, row 0 at the zenith (1×1 for a constant sky), followed in
+// `texels` by its prefiltered levels, each half the sides of the one before; read it with
+// `environment_radiance` (the map) or `environment_radiance_lod` (a prefiltered level).
 struct InterfaceEnvironment {
     size: vec4<u32>,
     texels: array<vec4<f32>>,

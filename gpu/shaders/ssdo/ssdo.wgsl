@@ -45,7 +45,17 @@ fn blocker(p: vec3<f32>, w: vec3<f32>, lambda: f32, bias: f32) -> vec2<i32> {
 }
 
 // L(p) = ρ/N Σ_k L_env(ω_k) [ω_k not blocked]: the cosine-distributed kernel turned about n
-// by the tile pattern's angle, each open direction letting the sky through.
+// by the tile pattern's angle, each open direction letting the sky through. With
+// `params.prefilter` the sky is read at the prefiltered level matching the sample's solid
+// angle Ω_k = 1/(N p(ω_k)) = π/(N cos θ_k), cos θ_k the kernel vector's z.
+fn sky_radiance(w: vec3<f32>, kv: vec4<f32>) -> vec3<f32> {
+    if params.prefilter == 0u {
+        return environment_radiance(to_world(w));
+    }
+    let lod = environment_lod(PI / (f32(params.samples) * kv.z));
+    return environment_radiance_lod(to_world(w), lod);
+}
+
 @compute @workgroup_size(8, 8)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     if !covered(vec2<i32>(id.xy)) {
@@ -61,7 +71,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     for (var s = 0u; s < params.samples; s++) {
         let kv = kernel[s];
         let w = turned_apply(frame, kv);
-        let sky = environment_radiance(to_world(w));
+        let sky = sky_radiance(w, kv);
         let open = blocker(p, w, kv.w, bias).x < 0;
         if open {
             sum += sky;

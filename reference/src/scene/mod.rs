@@ -2,6 +2,7 @@
 //! TOML format of DESIGN.md (see [`file`]) with the mesh from OBJ + MTL (see [`obj`]).
 
 pub mod environment;
+pub mod environment_levels;
 mod file;
 pub mod obj;
 pub mod settings;
@@ -13,6 +14,7 @@ use glam::Vec3;
 use crate::camera::Camera;
 use crate::error::{Error, Result};
 pub use crate::scene::environment::{Environment, LatLong};
+pub use crate::scene::environment_levels::EnvironmentLevels;
 pub use crate::scene::file::MAX_IMAGE_SIDE;
 use crate::scene::file::{Located, SceneFile};
 pub use crate::scene::obj::{DEFAULT_ALBEDO, Mesh};
