@@ -415,3 +415,125 @@ fn two_layer_ssdo_parity() {
         );
     }
 }
+
+/// A scene of this test's own: a floor, a box and a wall under a 48×24 sky of random texels
+/// with two bright ones (its levels: 48×24, 24×12, 12×6, 6×3).
+fn own_sky_scene() -> ssgi::reference::scene::Scene {
+    use ssgi::reference::hash::{pcg4d, unit_float};
+    use ssgi::reference::image::exr::write_exr;
+    use ssgi::reference::image::{Channel, Image};
+    let dir = common::tmp_dir("ssdo_prefilter_own_scene");
+    let (w, h) = (48u32, 24u32);
+    let mut sky = Image::new(w, h);
+    for (c, channel) in ["R", "G", "B"].into_iter().enumerate() {
+        let values = (0..w * h)
+            .map(|i| {
+                let bright = i == 5 * w + 7 || i == 9 * w + 30;
+                let u = unit_float(pcg4d([i, c as u32, 7, 0x5c1e])[0]);
+                if bright { 40.0 + 10.0 * c as f32 } else { 0.3 * u }
+            })
+            .collect();
+        sky.push(Channel::f32(channel, values));
+    }
+    write_exr(&dir.join("own-sky.exr"), &sky).unwrap();
+    let obj = common::quads_obj(&[
+        [[-3.0, 0.0, 3.0], [3.0, 0.0, 3.0], [3.0, 0.0, -3.0], [-3.0, 0.0, -3.0]],
+        [[-3.0, 0.0, -1.0], [-3.0, 2.0, -1.0], [3.0, 2.0, -1.0], [3.0, 0.0, -1.0]],
+        [[0.0, 0.4, 0.0], [0.0, 0.4, 0.6], [0.6, 0.4, 0.6], [0.6, 0.4, 0.0]],
+        [[0.0, 0.0, 0.6], [0.6, 0.0, 0.6], [0.6, 0.4, 0.6], [0.0, 0.4, 0.6]],
+    ]);
+    let toml = common::scene_toml([1.8, 1.5, 2.4], [0.2, 0.3, -0.4], 60.0)
+        + "[environment]\nkind = \"latlong\"\npath = \"own-sky.exr\"\n";
+    let path = common::write_scene(&dir, "own", &toml, &obj);
+    ssgi::reference::scene::Scene::load(&path).unwrap()
+}
+
+/// SSDO's prefiltered sky (`prefilter = true`, the default) on the GPU against the CPU: the
+/// shipped spots scene (the courtyard under five bright discs) and a scene and sky of this
+/// test's own, raw and blurred; and mutations of the levels' lookup caught.
+#[test]
+fn ssdo_prefilter_parity() {
+    use parity::tolerances::SSDO_PREFILTER;
+    use ssgi::gpu::shaders;
+    let ctx = gpu();
+    let pass = SsdoPass::new(&ctx).unwrap();
+    let mutated = |what: &str, from: &str, to: &str| {
+        let source = shaders::ssdo();
+        assert!(source.contains(from), "{what}: `{from}` not in the shader");
+        (
+            what.to_string(),
+            SsdoPass::with_direct_source(&ctx, source.replace(from, to)).unwrap(),
+        )
+    };
+    let mutants = [
+        mutated(
+            "one level coarser",
+            "return clamp(0.5 * log2(ratio), 0.0, last);",
+            "return clamp(0.5 * log2(ratio) + 1.0, 0.0, last);",
+        ),
+        mutated(
+            "nearest texel instead of bilinear",
+            "return environment_bilinear(d, width, height, first);",
+            "return environment_texel(d, width, height, first);",
+        ),
+        mutated(
+            "the next level's fraction dropped",
+            "return a * (1.0 - f) + b * f;",
+            "return a;",
+        ),
+    ];
+    for scene in [common::shipped("spots", 128, 96), own_sky_scene()] {
+        let cam = scene.matrices().unwrap();
+        let g = GBuffer::rasterize(&scene.mesh, &cam);
+        let gb = GpuGBuffer::upload(&ctx, &g);
+        let env = &scene.environment;
+        let test = format!("ssdo_prefilter_{}", scene.name);
+        for samples in [8, 32] {
+            let s = SsdoSettings {
+                samples,
+                prefilter: true,
+                ..Default::default()
+            };
+            let cpu_raw = ssdo_raw(&g, &cam, env, &s).to_image();
+            let gpu_raw = pass.run(&ctx, &gb, &cam, env, &s, Run::RAW).unwrap();
+            let name = format!("{test}_{samples}");
+            assert_parity(
+                &format!("{name}_raw"),
+                &ctx.description,
+                &cpu_raw,
+                &gpu_raw.image.to_image(),
+                &SSDO_PREFILTER,
+            );
+            let cpu_final = ssdo(&g, &cam, env, &s).unwrap().to_image();
+            let gpu_final = pass.run(&ctx, &gb, &cam, env, &s, Run::FINAL).unwrap();
+            assert_parity(
+                &format!("{name}_blurred"),
+                &ctx.description,
+                &cpu_final,
+                &gpu_final.image.to_image(),
+                &SSDO_PREFILTER,
+            );
+            // The map itself read on the GPU where the CPU read the levels.
+            let plain = SsdoSettings {
+                prefilter: false,
+                ..s
+            };
+            let img = pass.run(&ctx, &gb, &cam, env, &plain, Run::RAW).unwrap();
+            assert_mutation_caught(
+                &format!("{name}: prefilter off"),
+                &cpu_raw,
+                &img.image.to_image(),
+                &SSDO_PREFILTER,
+            );
+            for (what, mutant) in &mutants {
+                let img = mutant.run(&ctx, &gb, &cam, env, &s, Run::RAW).unwrap();
+                assert_mutation_caught(
+                    &format!("{name}: {what}"),
+                    &cpu_raw,
+                    &img.image.to_image(),
+                    &SSDO_PREFILTER,
+                );
+            }
+        }
+    }
+}

@@ -99,8 +99,15 @@ pub struct SsdoRun {
 
 impl SsdoPass {
     pub fn new(ctx: &GpuContext) -> Result<SsdoPass> {
+        Self::with_direct_source(ctx, shaders::ssdo())
+    }
+
+    /// The passes with the direct pass compiled from `source` (the composed module; for
+    /// mutation tests).
+    #[doc(hidden)]
+    pub fn with_direct_source(ctx: &GpuContext, source: String) -> Result<SsdoPass> {
         Ok(SsdoPass {
-            raw: ComputePass::new(ctx, "ssdo", shaders::ssdo())?,
+            raw: ComputePass::new(ctx, "ssdo", source)?,
             indirect: ComputePass::entry(
                 ctx,
                 "ssdo_indirect",

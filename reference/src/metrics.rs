@@ -72,10 +72,17 @@ pub fn quantity(img: &Image) -> Option<Quantity> {
         img.f32_channel("G.var"),
         img.f32_channel("B.var"),
     ) {
-        // Variance of the mean of three estimates, treated as independent.
+        // Variance of the mean of three estimates made from the same rays: Var((r + g + b)/3)
+        // = (Σ var + 2 Σ cov)/9 ≤ (σ_r + σ_g + σ_b)²/9, with equality when the channels move
+        // together, as they do when one ray's visibility and sky texel drive all three (a
+        // ray that finds a bright patch of sky raises every channel). Treating them as
+        // independent, Σ var/9, understated the truth's noise up to threefold.
         (Some(vr), Some(vg), Some(vb)) => Some(
             (0..r.len())
-                .map(|i| (vr[i] + vg[i] + vb[i]) / 9.0)
+                .map(|i| {
+                    let s = vr[i].max(0.0).sqrt() + vg[i].max(0.0).sqrt() + vb[i].max(0.0).sqrt();
+                    s * s / 9.0
+                })
                 .collect(),
         ),
         _ => None,
@@ -387,5 +394,23 @@ mod tests {
                 .to_string()
                 .contains("sizes differ")
         );
+    }
+
+    /// The variance of the channels' mean for channels made from the same rays: grey samples
+    /// (R = G = B, each of variance v) have a mean of variance v, not v/3; channels of
+    /// different sizes add their deviations.
+    #[test]
+    fn the_rgb_means_variance_counts_the_channels_as_moving_together() {
+        let mut i = Image::new(2, 1);
+        for (c, v) in [("R", [0.04, 0.01]), ("G", [0.04, 0.04]), ("B", [0.04, 0.09])] {
+            i.push(Channel::f32(c, vec![0.5, 0.5]));
+            i.push(Channel::f32(&format!("{c}.var"), v.to_vec()));
+        }
+        let (channel, _, var) = quantity(&i).unwrap();
+        assert_eq!(channel, "RGB");
+        let var = var.unwrap();
+        assert!((var[0] - 0.04).abs() < 1e-7, "{}", var[0]);
+        // (0.1 + 0.2 + 0.3)² / 9
+        assert!((var[1] - 0.04).abs() < 1e-7, "{}", var[1]);
     }
 }

@@ -189,6 +189,24 @@ pub const SSDO: Tolerance = Tolerance {
     why: "same inputs; sky-texel choice at region boundaries",
 };
 
+/// SSDO with the prefiltered sky (`ssdo.prefilter`), fed the CPU's G-buffer: the levels are
+/// the CPU's (uploaded), but the level λ = ½ log2(…) and the bilinear weights come from the
+/// GPU's log2, atan2 and acos, a few ulps from the CPU's, and the texels they weigh differ
+/// by up to 30 (the spots sky's discs against its sky). Measured on lavapipe (spots 128×96
+/// and the test's own scene, N = 8 and 32, raw and blurred): max scaled 1.44e-4, p99.9
+/// 2.1e-4, mean 3e-5. Bounds: max scaled 1e-3 (7×), p99.9 5e-4; the mutations (one level
+/// coarser, nearest texel, the level fraction dropped, prefilter off) err by 2e-2 to 3.4.
+pub const SSDO_PREFILTER: Tolerance = Tolerance {
+    name: "ssdo_prefilter",
+    coverage_fraction: 0.0,
+    channel_max_scaled: &[("R", 1e-3), ("G", 1e-3), ("B", 1e-3)],
+    channel_p999: &[("R", 5e-4), ("G", 5e-4), ("B", 5e-4)],
+    channel_outliers: &[],
+    id_fraction: 0.0,
+    ids_agree: None,
+    why: "the level and bilinear weights from the GPU's transcendentals",
+};
+
 /// GPU G-buffer → GPU SSDO against the CPU pipeline: like [`AO_PIPELINE`], a sample whose
 /// depth comparison lands on the G-buffers' rounding difference flips at a few pixels.
 /// Measured on lavapipe and llvmpipe GL (direct, indirect, two-layer; red-green, Cornell box,

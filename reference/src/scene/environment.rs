@@ -53,16 +53,47 @@ impl LatLong {
         })
     }
 
-    /// The texel index a direction falls in (see the module docs).
+    /// The map coordinates (u, v) ∈ [0, 1]² of a direction: u = φ/2π + ½, v = θ/π.
     #[inline]
-    pub fn texel_index(&self, d: Vec3) -> usize {
+    fn coordinates(d: Vec3) -> (f32, f32) {
         let phi = d.x.atan2(-d.z);
         let theta = d.y.clamp(-1.0, 1.0).acos();
         let u = phi * (0.5 / std::f32::consts::PI) + 0.5;
         let v = theta * std::f32::consts::FRAC_1_PI;
+        (u, v)
+    }
+
+    /// The texel index a direction falls in (see the module docs).
+    #[inline]
+    pub fn texel_index(&self, d: Vec3) -> usize {
+        let (u, v) = Self::coordinates(d);
         let x = ((u * self.width as f32).floor() as i64).rem_euclid(self.width as i64) as usize;
         let y = ((v * self.height as f32).floor() as usize).min(self.height as usize - 1);
         y * self.width as usize + x
+    }
+
+    /// The radiance towards `d` filtered bilinearly between the four texel centres around it
+    /// (the prefiltered levels' lookup): with s = uW − ½ and t = vH − ½, x₀ = ⌊s⌋, y₀ = ⌊t⌋,
+    /// f = s − x₀, g = t − y₀,
+    ///
+    ///   L = (1 − g) [(1 − f) L(x₀, y₀) + f L(x₀+1, y₀)] + g [(1 − f) L(x₀, y₀+1) + f L(x₀+1, y₀+1)],
+    ///
+    /// columns wrapping around, rows clamped at the poles.
+    #[inline]
+    pub fn bilinear(&self, d: Vec3) -> Vec3 {
+        let (u, v) = Self::coordinates(d);
+        let (w, h) = (self.width as i64, self.height as i64);
+        let (s, t) = (u * self.width as f32 - 0.5, v * self.height as f32 - 0.5);
+        let (x0, y0) = (s.floor(), t.floor());
+        let (f, g) = (s - x0, t - y0);
+        let column = |x: i64| x.rem_euclid(w) as usize;
+        let row = |y: i64| y.clamp(0, h - 1) as usize;
+        let (xa, xb) = (column(x0 as i64), column(x0 as i64 + 1));
+        let (ya, yb) = (row(y0 as i64), row(y0 as i64 + 1));
+        let at = |x: usize, y: usize| self.texels[y * self.width as usize + x];
+        let top = at(xa, ya) * (1.0 - f) + at(xb, ya) * f;
+        let bottom = at(xa, yb) * (1.0 - f) + at(xb, yb) * f;
+        top * (1.0 - g) + bottom * g
     }
 
     #[inline]

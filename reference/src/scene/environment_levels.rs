@@ -21,8 +21,11 @@
 //!
 //!   λ = clamp(½ log2(Ω_s W H / 4π), 0, levels − 1),
 //!
-//! and the radiance is the nearest texel ([`LatLong`]'s rule) at level ⌊λ⌋ and at level
-//! ⌊λ⌋ + 1, mixed linearly by f = λ − ⌊λ⌋ as L_a (1 − f) + L_b f (level ⌊λ⌋ alone when f = 0).
+//! and the radiance is read bilinearly ([`LatLong::bilinear`]) at level ⌊λ⌋ and at level
+//! ⌊λ⌋ + 1, mixed linearly by f = λ − ⌊λ⌋ as L_a (1 − f) + L_b f (level ⌊λ⌋ alone when
+//! f = 0): the trilinear lookup of a mip-mapped texture. Bilinear, because a coarse level
+//! read at its nearest texel is a sky of 20°-wide blocks whose edges every pixel's samples
+//! see at the same elevations.
 //! `gpu/shaders/common/environment_levels.wgsl` is the twin.
 
 use glam::Vec3;
@@ -102,17 +105,17 @@ impl EnvironmentLevels {
         (0.5 * ratio.log2()).clamp(0.0, (self.levels.len() - 1) as f32)
     }
 
-    /// The radiance towards world direction `d` (unit) at fractional level `lod`: the nearest
-    /// texel of level ⌊λ⌋ and of level ⌊λ⌋ + 1 mixed by the fraction (see the module docs).
+    /// The radiance towards world direction `d` (unit) at fractional level `lod`: levels ⌊λ⌋
+    /// and ⌊λ⌋ + 1, each read bilinearly, mixed by the fraction (see the module docs).
     #[inline]
     pub fn radiance(&self, d: Vec3, lod: f32) -> Vec3 {
         let lo = lod.floor();
         let f = lod - lo;
-        let a = self.levels[lo as usize].radiance(d);
+        let a = self.levels[lo as usize].bilinear(d);
         if f == 0.0 {
             return a;
         }
-        let b = self.levels[lo as usize + 1].radiance(d);
+        let b = self.levels[lo as usize + 1].bilinear(d);
         a * (1.0 - f) + b * f
     }
 
@@ -243,7 +246,7 @@ mod tests {
         assert_eq!(levels.lod(texel / 16.0), 0.0);
         assert_eq!(levels.lod(1e9), 5.0);
         let d = Vec3::new(0.3, 0.4, -0.866).normalize();
-        let (a, b) = (levels.levels[2].radiance(d), levels.levels[3].radiance(d));
+        let (a, b) = (levels.levels[2].bilinear(d), levels.levels[3].bilinear(d));
         assert_eq!(levels.radiance(d, 2.0), a);
         let mixed = levels.radiance(d, 2.25);
         assert!((mixed - (a * 0.75 + b * 0.25)).abs().max_element() < 1e-5);
