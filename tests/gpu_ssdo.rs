@@ -38,7 +38,11 @@ fn ssdo_parity() {
         let g = GBuffer::rasterize(&scene.mesh, &cam);
         let gb = GpuGBuffer::upload(&ctx, &g);
         let env = &scene.environment;
-        let s = SsdoSettings::default();
+        // The map read at its nearest texel (the prefiltered levels: ssdo_prefilter_parity).
+        let s = SsdoSettings {
+            prefilter: false,
+            ..Default::default()
+        };
         let test = format!("ssdo_{}", scene.name);
         let cpu_raw = ssdo_raw(&g, &cam, env, &s).to_image();
         let gpu_raw = pass
@@ -449,8 +453,8 @@ fn own_sky_scene() -> ssgi::reference::scene::Scene {
 }
 
 /// SSDO's prefiltered sky (`prefilter = true`, the default) on the GPU against the CPU: the
-/// shipped spots scene (the courtyard under five bright discs) and a scene and sky of this
-/// test's own, raw and blurred; and mutations of the levels' lookup caught.
+/// shipped spots scene (the courtyard under five bright discs), red-green, and a scene and
+/// sky of this test's own, raw and blurred; and mutations of the levels' lookup caught.
 #[test]
 fn ssdo_prefilter_parity() {
     use parity::tolerances::SSDO_PREFILTER;
@@ -473,8 +477,9 @@ fn ssdo_prefilter_parity() {
         ),
         mutated(
             "nearest texel instead of bilinear",
-            "return environment_bilinear(d, width, height, first);",
-            "return environment_texel(d, width, height, first);",
+            "return environment_bilinear(uv, width, height, first);",
+            "return environment.texels[first + min(u32(uv.y * f32(height)), height - 1u) * width \
+             + min(u32(uv.x * f32(width)), width - 1u)].xyz;",
         ),
         mutated(
             "the next level's fraction dropped",
@@ -482,7 +487,11 @@ fn ssdo_prefilter_parity() {
             "return a;",
         ),
     ];
-    for scene in [common::shipped("spots", 128, 96), own_sky_scene()] {
+    for scene in [
+        common::shipped("spots", 128, 96),
+        common::shipped("red-green", 96, 96),
+        own_sky_scene(),
+    ] {
         let cam = scene.matrices().unwrap();
         let g = GBuffer::rasterize(&scene.mesh, &cam);
         let gb = GpuGBuffer::upload(&ctx, &g);

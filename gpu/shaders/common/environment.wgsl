@@ -23,12 +23,12 @@ fn environment_texel(d: vec3<f32>, width: u32, height: u32, first: u32) -> vec3<
     return environment.texels[first + y * width + u32(x)].xyz;
 }
 
-// The same level filtered bilinearly between the four texel centres around d (twin of
+// The same level filtered bilinearly between the four texel centres around the map
+// coordinates uv = environment_coordinates(d) (twin of
 // ssgi_reference::scene::LatLong::bilinear): s = uW − ½, t = vH − ½, x₀ = ⌊s⌋, y₀ = ⌊t⌋,
 // f = s − x₀, g = t − y₀, L = (1 − g)[(1 − f) L₀₀ + f L₁₀] + g[(1 − f) L₀₁ + f L₁₁], columns
 // wrapping, rows clamped.
-fn environment_bilinear(d: vec3<f32>, width: u32, height: u32, first: u32) -> vec3<f32> {
-    let uv = environment_coordinates(d);
+fn environment_bilinear(uv: vec2<f32>, width: u32, height: u32, first: u32) -> vec3<f32> {
     let s = uv.x * f32(width) - 0.5;
     let t = uv.y * f32(height) - 0.5;
     let x0 = floor(s);

@@ -13,9 +13,9 @@ fn environment_lod(solid_angle: f32) -> f32 {
     return clamp(0.5 * log2(ratio), 0.0, last);
 }
 
-// Level `level` towards d, read bilinearly (its sides and its first texel found by halving
-// from level 0).
-fn environment_level(d: vec3<f32>, level: u32) -> vec3<f32> {
+// Level `level` at the map coordinates uv, read bilinearly (its sides and its first texel
+// found by halving from level 0).
+fn environment_level(uv: vec2<f32>, level: u32) -> vec3<f32> {
     var width = environment.size.x;
     var height = environment.size.y;
     var first = 0u;
@@ -24,19 +24,20 @@ fn environment_level(d: vec3<f32>, level: u32) -> vec3<f32> {
         width /= 2u;
         height /= 2u;
     }
-    return environment_bilinear(d, width, height, first);
+    return environment_bilinear(uv, width, height, first);
 }
 
 // The radiance towards the world-space unit direction d at fractional level `lod`: levels ⌊λ⌋
 // and ⌊λ⌋ + 1, each read bilinearly, mixed as L_a (1 − f) + L_b f, f = λ − ⌊λ⌋ (level ⌊λ⌋
 // alone when f = 0): the trilinear lookup of a mip-mapped texture.
 fn environment_radiance_lod(d: vec3<f32>, lod: f32) -> vec3<f32> {
+    let uv = environment_coordinates(d);
     let lo = floor(lod);
     let f = lod - lo;
-    let a = environment_level(d, u32(lo));
+    let a = environment_level(uv, u32(lo));
     if f == 0.0 {
         return a;
     }
-    let b = environment_level(d, u32(lo) + 1u);
+    let b = environment_level(uv, u32(lo) + 1u);
     return a * (1.0 - f) + b * f;
 }

@@ -55,7 +55,7 @@ impl LatLong {
 
     /// The map coordinates (u, v) ∈ [0, 1]² of a direction: u = φ/2π + ½, v = θ/π.
     #[inline]
-    fn coordinates(d: Vec3) -> (f32, f32) {
+    pub fn coordinates(d: Vec3) -> (f32, f32) {
         let phi = d.x.atan2(-d.z);
         let theta = d.y.clamp(-1.0, 1.0).acos();
         let u = phi * (0.5 / std::f32::consts::PI) + 0.5;
@@ -82,6 +82,12 @@ impl LatLong {
     #[inline]
     pub fn bilinear(&self, d: Vec3) -> Vec3 {
         let (u, v) = Self::coordinates(d);
+        self.bilinear_at(u, v)
+    }
+
+    /// [`LatLong::bilinear`] at map coordinates (u, v) (see [`LatLong::coordinates`]).
+    #[inline]
+    pub fn bilinear_at(&self, u: f32, v: f32) -> Vec3 {
         let (w, h) = (self.width as i64, self.height as i64);
         let (s, t) = (u * self.width as f32 - 0.5, v * self.height as f32 - 0.5);
         let (x0, y0) = (s.floor(), t.floor());

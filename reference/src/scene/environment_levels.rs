@@ -109,13 +109,14 @@ impl EnvironmentLevels {
     /// and ⌊λ⌋ + 1, each read bilinearly, mixed by the fraction (see the module docs).
     #[inline]
     pub fn radiance(&self, d: Vec3, lod: f32) -> Vec3 {
+        let (u, v) = LatLong::coordinates(d);
         let lo = lod.floor();
         let f = lod - lo;
-        let a = self.levels[lo as usize].bilinear(d);
+        let a = self.levels[lo as usize].bilinear_at(u, v);
         if f == 0.0 {
             return a;
         }
-        let b = self.levels[lo as usize + 1].bilinear(d);
+        let b = self.levels[lo as usize + 1].bilinear_at(u, v);
         a * (1.0 - f) + b * f
     }
 

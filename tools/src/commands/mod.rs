@@ -18,6 +18,8 @@ mod report_page;
 mod report_rows;
 mod report_rsm;
 mod report_rsm_page;
+mod report_ssdo;
+mod report_ssdo_page;
 mod techniques;
 mod truth;
 

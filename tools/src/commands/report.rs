@@ -19,6 +19,7 @@ use ssgi_reference::truth::ao::AoTruthSettings;
 use crate::cli::SceneArgs;
 use crate::commands::report_rows::{GpuTimingPolicy, TechniqueRow, Truths, technique_rows};
 use crate::commands::report_rsm::{self, RsmStudy};
+use crate::commands::report_ssdo::{self, SsdoPrefilterStudy};
 use crate::commands::truth::truth_ao;
 use crate::commands::{report_chart, report_page};
 use crate::machine::{Machine, describe};
@@ -43,6 +44,9 @@ pub(super) struct Report {
     /// The reflective-shadow-map study (error split, cut-off sweep, multi-resolution
     /// splatting at equal error); `None` for a scene without lights.
     pub(super) rsm: Option<RsmStudy>,
+    /// SSDO's prefiltered sky at N = 8, 16, 32 against the truth; `None` for a scene whose
+    /// sky is not a lat-long map.
+    pub(super) ssdo_prefilter: Option<SsdoPrefilterStudy>,
     /// Where the report's own time went, in order (the files' writing not included).
     pub(super) phases: Vec<Phase>,
 }
@@ -187,6 +191,12 @@ pub fn run(
     let rsm = report_rsm::study(&scene, &g, &cam, &mut truths, ctx.as_ref().ok(), policy)?;
     let study_truths = truths.seconds() - row_truths;
     phases.lap("RSM study (its truths apart)", study_truths);
+    let before = truths.seconds();
+    let ssdo_prefilter =
+        report_ssdo::study(&scene, &g, &cam, &mut truths, ctx.as_ref().ok(), policy)?;
+    if ssdo_prefilter.is_some() {
+        phases.lap("SSDO prefilter study (its truths apart)", truths.seconds() - before);
+    }
     let rsm_chart = rsm.as_ref().map(report_chart::error_split).transpose()?;
     let gviews = views::gbuffer_views(&g);
     for (kind, seconds) in &truths.times {
@@ -246,6 +256,11 @@ pub fn run(
                 .with_context(|| format!("writing {file}"))?;
         }
     }
+    if let Some(Some(strip)) = ssdo_prefilter.as_ref().map(|s| &s.preview) {
+        strip
+            .write_png(&dir.join("ssdo-prefilter.png"))
+            .context("writing ssdo-prefilter.png")?;
+    }
     let overview = Rgb8::side_by_side(&[&gviews[3].1, &gviews[1].1, &gviews[0].1, &ao_view], 4);
     overview
         .write_png(&dir.join("overview.png"))
@@ -290,6 +305,7 @@ pub fn run(
         },
         techniques: rows.into_iter().map(|(row, _)| row).collect(),
         rsm,
+        ssdo_prefilter,
         phases: phases.done,
     };
     let json = serde_json::to_string_pretty(&report)?;

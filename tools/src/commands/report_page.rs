@@ -6,6 +6,7 @@ use maud::{DOCTYPE, Markup, PreEscaped, html};
 
 use crate::commands::report::Report;
 use crate::commands::report_rsm_page;
+use crate::commands::report_ssdo_page;
 
 /// The pages' style sheet (the report's and `ssgi check`'s).
 pub const STYLE: &str = "
@@ -139,6 +140,9 @@ pub fn page(r: &Report, rsm_chart: Option<&str>) -> String {
                     (figure(&t.image, &t.technique))
                     (figure(&t.matched_truth_image, &format!("{} truth", t.matched.truth)))
                     (figure(&t.heatmap, "error vs physical truth"))
+                }
+                @if let Some(study) = &r.ssdo_prefilter {
+                    (report_ssdo_page::section(study))
                 }
                 @if let Some(study) = &r.rsm {
                     (report_rsm_page::section(study, rsm_chart.unwrap_or_default()))

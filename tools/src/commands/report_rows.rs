@@ -158,6 +158,11 @@ impl<'a> Truths<'a> {
         }
     }
 
+    /// The truths' occlusion radius R (the report's `--radius`).
+    pub fn radius(&self) -> f32 {
+        self.base.radius
+    }
+
     /// The time spent computing them so far (s).
     pub fn seconds(&self) -> f64 {
         self.times.iter().map(|(_, s)| s).sum()
