@@ -713,27 +713,33 @@ fn the_builtin_ssdo_runs_as_a_users_shader() {
 #[test]
 fn the_builtin_ssdo_is_checked_like_its_reference() {
     // Through the command against each SSDO variant's CPU reference at the shader's settings:
-    // measured max 0 (lavapipe and llvmpipe; the level-1 SSDO parity) on red-green's lat-long
-    // sky and the courtyard's thin walls; bound 1e-5.
+    // with the map read at its nearest texel (`prefilter=0`) measured max 0 (lavapipe and
+    // llvmpipe; the level-1 SSDO parity) on red-green's lat-long sky and the courtyard's thin
+    // walls, bound 1e-5; with its prefiltered levels (the default) measured max 5.8e-5 on
+    // red-green (the GPU's log2 and atan2 in the level and bilinear weights; SSDO_PREFILTER in
+    // tests/parity/tolerances.rs), bound 5e-4.
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("gpu/shaders/ssdo/ssdo.wgsl");
     let like = |file: &Path, scene: &str, extra: &[&str]| {
         let v = check_quantity(file, &[scene], "direct", extra).unwrap();
         v["scenes"][0]["like"].clone()
     };
-    for (scene, extra) in [
-        ("red-green", &["--like", "ssdo"][..]),
+    for (scene, extra, bound) in [
+        ("red-green", &["--like", "ssdo"][..], 5e-4),
+        ("red-green", &["--like", "ssdo", "--set", "prefilter=0"][..], 1e-5),
         (
             "red-green",
-            &["--like", "ssdo-marched", "--set", "march_steps=8"],
+            &["--like", "ssdo-marched", "--set", "march_steps=8", "--set", "prefilter=0"],
+            1e-5,
         ),
         (
             "courtyard",
             &["--like", "ssdo-two-layer", "--set", "layers=2"],
+            1e-5,
         ),
     ] {
         let same = like(&path, scene, extra);
         assert!(
-            same["max_abs"].as_f64().unwrap() < 1e-5,
+            same["max_abs"].as_f64().unwrap() < bound,
             "{extra:?}: {same}"
         );
     }
@@ -744,10 +750,10 @@ fn the_builtin_ssdo_is_checked_like_its_reference() {
     // A shader that looks the sky up in view space instead of world space is caught.
     let dir = tmp_dir("check_ssdo_mutation");
     let source = std::fs::read_to_string(&path).unwrap();
-    let mutated = source.replace(
-        "environment_radiance(to_world(w))",
-        "environment_radiance(w)",
-    );
+    // (Both lookups: the map's nearest texel and the prefiltered levels.)
+    let mutated = source
+        .replace("environment_radiance(to_world(w))", "environment_radiance(w)")
+        .replace("environment_radiance_lod(to_world(w), lod)", "environment_radiance_lod(w, lod)");
     assert_ne!(mutated, source);
     std::fs::write(dir.join("ssdo.wgsl"), mutated).unwrap();
     std::fs::copy(path.with_extension("toml"), dir.join("ssdo.toml")).unwrap();

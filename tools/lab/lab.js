@@ -311,7 +311,9 @@ async function probe(x, y) {
   const q = (arr, s) => (s === 1 ? arr[k] : (arr[k * s] + arr[k * s + 1] + arr[k * s + 2]) / 3);
   const value = channels === 1 ? tested[k * 3] : (tested[k * 3] + tested[k * 3 + 1] + tested[k * 3 + 2]) / 3;
   const truth = q(truthMean, channels);
-  const variance = channels === 1 ? truthVar[k] : (truthVar[k * 3] + truthVar[k * 3 + 1] + truthVar[k * 3 + 2]) / 9;
+  // The mean's variance as metrics.js counts it: (σ_r + σ_g + σ_b)² / 9.
+  const sigma = (c) => Math.sqrt(Math.max(truthVar[k * 3 + c], 0));
+  const variance = channels === 1 ? truthVar[k] : ((sigma(0) + sigma(1) + sigma(2)) ** 2) / 9;
   const half = 1.96 * Math.sqrt(variance);
   state.probe = {
     pixel: [x, y], covered: !!covered[k], value, truth, ci95: [truth - half, truth + half],

@@ -9,6 +9,14 @@
 
 const SENTINEL = 0x7fa55a5a;
 
+// The variance of pixel k's mean of R, G, B from their variances (stride 3), the channels
+// counted as moving together: (σ_r + σ_g + σ_b)² / 9 (lab.js has the same for its probe).
+function meanVariance(v, k) {
+  const s = Math.sqrt(Math.max(v[k * 3], 0)) + Math.sqrt(Math.max(v[k * 3 + 1], 0))
+    + Math.sqrt(Math.max(v[k * 3 + 2], 0));
+  return (s * s) / 9;
+}
+
 function srgb(x) {
   x = Math.min(Math.max(x, 0), 1);
   return x <= 0.0031308 ? 12.92 * x : 1.055 * Math.pow(x, 1 / 2.4) - 0.055;
@@ -76,9 +84,9 @@ self.onmessage = (event) => {
     if (!covered[k]) continue;
     t[k] = channels === 1 ? tested[k * 3] : (tested[k * 3] + tested[k * 3 + 1] + tested[k * 3 + 2]) / 3;
     r[k] = quantity(truthMean, channels, k);
-    // Variance of the mean of three estimates treated as independent: Σ var / 9.
-    const v = channels === 1 ? truthVar[k]
-      : (truthVar[k * 3] + truthVar[k * 3 + 1] + truthVar[k * 3 + 2]) / 9;
+    // Variance of the mean of three estimates made from the same rays, the channels moving
+    // together (ssgi_reference::metrics::quantity): (σ_r + σ_g + σ_b)² / 9.
+    const v = channels === 1 ? truthVar[k] : meanVariance(truthVar, k);
     const e = t[k] - r[k];
     pixels++; sum += e; sumSq += e * e; maxAbs = Math.max(maxAbs, Math.abs(e));
     peak = Math.max(peak, r[k]); varSum += v;
