@@ -82,6 +82,8 @@ fn the_report_page_renders_in_a_browser() {
     assert!(dom.contains("radius = 0.5, samples = 16"));
     assert!(!dom.contains("Settings {") && !dom.contains("tools/.."));
     assert!(dom.contains("scenes/cornell-box.toml"));
+    // A constant sky has no prefiltered levels to study.
+    assert!(json["ssdo_prefilter"].is_null() && !dom.contains("the sky prefiltered"));
     // The RSM study's chart, drawn (bars and labels) inside the page.
     let svg = dom.split("<svg").nth(1).expect("the error split's chart");
     assert!(svg.matches("<rect").count() >= 12, "3 parts × 4 techniques");
@@ -115,6 +117,45 @@ fn the_report_page_renders_in_a_browser() {
     let share = inked as f64 / (img.width() * img.height()) as f64;
     // Measured: 24 % of the top 1300 × 2400 pixels carry text or images (an error page: < 1 %).
     assert!(share > 0.05, "screenshot nearly blank: {share:.3} inked");
+}
+
+/// On a scene whose sky is a map the report has SSDO's prefilter study: its section, one table
+/// row per (N, prefilter) of report.json with the same figures, and its picture.
+#[test]
+fn the_ssdo_prefilter_study_renders_in_a_browser() {
+    let dir = tmp_dir("report_browser_ssdo");
+    let out = dir.join("r");
+    let o = Command::new(env!("CARGO_BIN_EXE_ssgi"))
+        .args(["report", "--scene", "red-green", "--width", "64", "--height", "64"])
+        .args(["--spp", "16", "--radius", "1", "--out", out.to_str().unwrap()])
+        .output()
+        .expect("run ssgi");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    let study = &json["ssdo_prefilter"];
+    assert_eq!(study["map"], serde_json::json!([64, 32]));
+    assert_eq!(study["levels"], 6);
+    let rows = study["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 6, "N = 8, 16, 32, each off and on");
+    let dom = browse(&out.join("index.html"), &["--dump-dom"]);
+    let section = dom
+        .split("SSDO: the sky prefiltered")
+        .nth(1)
+        .expect("the study's section");
+    let table = &section[section.find("<table>").unwrap()..section.find("</table>").unwrap()];
+    assert_eq!(table.matches("<tr>").count(), 1 + rows.len(), "{table}");
+    for r in rows {
+        let cells = format!(
+            "<td>{}</td><td>{}</td><td>{:.4}</td>",
+            r["samples"],
+            if r["prefilter"].as_bool().unwrap() { "on" } else { "off" },
+            r["blurred"]["rmse"].as_f64().unwrap()
+        );
+        assert!(table.contains(&cells), "{cells} in {table}");
+    }
+    assert!(section.contains("<img src=\"ssdo-prefilter.png\" style="));
+    assert!(out.join("ssdo-prefilter.png").is_file());
 }
 
 #[test]

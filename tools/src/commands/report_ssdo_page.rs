@@ -20,7 +20,7 @@ pub fn section(s: &SsdoPrefilterStudy) -> Markup {
              what the 4×4 blur removes."
         }
         figure {
-            img src=(s.image) alt="truth, N = 8 without and with prefiltering";
+            img src=(s.image) style="width: 100%; max-width: 1000px" alt="truth, N = 8 without and with prefiltering";
             figcaption { "truth · N = 8 without prefiltering · N = 8 prefiltered (blurred)" }
         }
         table {
