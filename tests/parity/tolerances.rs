@@ -192,9 +192,11 @@ pub const SSDO: Tolerance = Tolerance {
 /// SSDO with the prefiltered sky (`ssdo.prefilter`), fed the CPU's G-buffer: the levels are
 /// the CPU's (uploaded), but the level λ = ½ log2(…) and the bilinear weights come from the
 /// GPU's log2, atan2 and acos, a few ulps from the CPU's, and the texels they weigh differ
-/// by up to 30 (the spots sky's discs against its sky). Measured on lavapipe (spots 128×96
-/// and the test's own scene, N = 8 and 32, raw and blurred): max scaled 1.44e-4, p99.9
-/// 2.1e-4, mean 3e-5. Bounds: max scaled 1e-3 (7×), p99.9 5e-4; the mutations (one level
+/// by up to 30 (the spots sky's discs against its sky). Measured on lavapipe and llvmpipe GL
+/// (spots 128×96, red-green 96², the test's own scene; N = 8 and 32, raw and blurred): max
+/// scaled 1.44e-4, p99.9 2.1e-4, mean 3e-5 on both. (On GL a negative operand of `%`, which
+/// GLSL leaves undefined, once wrapped the bilinear columns wrongly: 1.3e-2 scaled, caught
+/// here.) Bounds: max scaled 1e-3 (7×), p99.9 5e-4; the mutations (one level
 /// coarser, nearest texel, the level fraction dropped, prefilter off) err by 2e-2 to 3.4.
 pub const SSDO_PREFILTER: Tolerance = Tolerance {
     name: "ssdo_prefilter",

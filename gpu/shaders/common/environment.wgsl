@@ -35,9 +35,11 @@ fn environment_bilinear(uv: vec2<f32>, width: u32, height: u32, first: u32) -> v
     let y0 = floor(t);
     let f = s - x0;
     let g = t - y0;
+    // x₀ ≥ −1 (s ≥ −½), so x₀ + W ≥ 0: no negative operand of %, whose result GLSL leaves
+    // undefined.
     let w = i32(width);
-    let xa = u32(((i32(x0) % w) + w) % w);
-    let xb = u32(((i32(x0) + 1) % w + w) % w);
+    let xa = u32(i32(x0) + w) % width;
+    let xb = u32(i32(x0) + 1 + w) % width;
     let ya = u32(clamp(i32(y0), 0, i32(height) - 1));
     let yb = u32(clamp(i32(y0) + 1, 0, i32(height) - 1));
     let l00 = environment.texels[first + ya * width + xa].xyz;
