@@ -376,6 +376,7 @@ pub fn rows<S: Settings>(s: &S) -> crate::Result<Vec<(&'static str, String)>> {
 mod tests {
     use super::*;
     use crate::ao::gtao::GtaoSettings;
+    use crate::ao::vbao::VbaoSettings;
     use crate::ao::hbao::HbaoSettings;
     use crate::ao::ssao::SsaoSettings;
     use crate::rsm::RsmSettings;
@@ -412,6 +413,7 @@ mod tests {
         schema_matches::<SsaoSettings>();
         schema_matches::<HbaoSettings>();
         schema_matches::<GtaoSettings>();
+        schema_matches::<VbaoSettings>();
         schema_matches::<SsdoSettings>();
         schema_matches::<ShadowSettings>();
         schema_matches::<RsmSettings>();

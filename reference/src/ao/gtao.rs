@@ -28,12 +28,11 @@
 //! surface with any number of slices, and no longer dependent on the blur accepting all 16
 //! rotations of its window (it rejects neighbours across depth changes).
 
-use std::f32::consts::{FRAC_PI_2, PI};
-
-use glam::{Vec2, Vec3};
+use std::f32::consts::FRAC_PI_2;
 
 use crate::ao::blur::{BLUR_KEYS, BlurSettings, blur};
-use crate::ao::{AoImage, Projection, rotation_pattern, tile_index};
+use crate::ao::slice::{March, Slice, slice_directions};
+use crate::ao::{AoImage, Projection};
 use crate::camera::CameraMatrices;
 use crate::gbuffer::GBuffer;
 use crate::settings::{Key, Range, Settings};
@@ -93,71 +92,29 @@ impl Default for GtaoSettings {
 /// GTAO before the blur (not clamped).
 pub fn gtao_raw(g: &GBuffer, cam: &CameraMatrices, s: &GtaoSettings) -> AoImage {
     let proj = Projection::new(cam);
-    let pattern = rotation_pattern();
-    // (sin φ, cos φ) of every slice of every tile pattern, once per frame.
-    let dirs: Vec<(f32, f32)> = (0..16)
-        .flat_map(|r| {
-            let offset = pattern[r][0];
-            (0..s.slices).map(move |k| (PI * (k as f32 + offset) / s.slices as f32).sin_cos())
-        })
-        .collect();
-    let r2_max = s.radius * s.radius;
+    let dirs = slice_directions(s.slices);
     AoImage::from_fn(g, |i, j, k| {
-        let (p, n) = (g.position[k], g.normal[k]);
-        let rp = pattern[tile_index(i, j)];
-        let r_px = s.radius * proj.pixels_per_metre(g.depth[k]);
-        let v = (-p).normalize();
-        let centre = Vec2::new(i as f32 + 0.5, j as f32 + 0.5);
-        let step = (r_px - 1.0).max(0.0) / s.steps as f32;
+        let m = March::new(g, &proj, s.radius, s.steps, (i, j, k));
         let (mut visibility, mut open) = (0.0f32, 0.0f32);
-        let tile = tile_index(i, j);
-        for &(sin, cos) in &dirs[tile * s.slices as usize..(tile + 1) * s.slices as usize] {
-            let screen = Vec2::new(cos, -sin);
-            // The slice plane through v and the view-space direction (cos φ, sin φ, 0).
-            let dir = Vec3::new(cos, sin, 0.0);
-            let ortho = dir - v * dir.dot(v);
-            let axis = ortho.cross(v).normalize();
-            let n_proj = n - axis * n.dot(axis);
-            let len = n_proj.length();
-            if len < 1e-6 {
+        let slices = s.slices as usize;
+        for &dir in &dirs[m.tile * slices..(m.tile + 1) * slices] {
+            let Some(slice) = Slice::new(m.v, m.n, dir) else {
                 continue;
-            }
-            let sign = if ortho.dot(n_proj) < 0.0 { -1.0 } else { 1.0 };
-            let cos_n = (n_proj.dot(v) / len).clamp(-1.0, 1.0);
-            let gamma = sign * cos_n.acos();
+            };
             // Horizons, as the largest elevation α of a sample above the tangent line in the
-            // slice (sin α = n·D / (|D| |n_p|) for D in the slice), per side; 0 when open.
+            // slice, per side; 0 when open. asin is monotonic: keep the largest sine, take asin
+            // once per side.
             let mut elevation = [0.0f32; 2];
-            if r_px > 1.0 {
-                for t in 0..s.steps {
-                    let offset = screen * (1.0 + (t as f32 + rp[1]) * step);
-                    for (side, q) in [centre + offset, centre - offset].into_iter().enumerate() {
-                        let Some(idx) = proj.pixel_index(q) else {
-                            continue;
-                        };
-                        if !g.covered(idx) {
-                            continue;
-                        }
-                        let dv = g.position[idx] - p;
-                        let r2 = dv.length_squared();
-                        if r2 >= r2_max || r2 == 0.0 {
-                            continue;
-                        }
-                        // asin is monotonic: keep the largest sine, take asin once per side.
-                        let e = (n.dot(dv) / (r2.sqrt() * len)).clamp(-1.0, 1.0);
-                        elevation[side] = elevation[side].max(e);
-                    }
-                }
-            }
+            m.for_each_sample(g, &proj, slice.screen, |side, dv, r2| {
+                elevation[side] = elevation[side].max(slice.elevation(m.n, dv, r2));
+            });
             // Horizon angles from v: the tangent line at γ ± π/2, lowered towards n by α.
-            let h0 = gamma - FRAC_PI_2 + elevation[1].asin();
-            let h1 = gamma + FRAC_PI_2 - elevation[0].asin();
-            let sin_g = gamma.sin();
-            let arc0 = (cos_n + 2.0 * h0 * sin_g - (2.0 * h0 - gamma).cos()) * 0.25;
-            let arc1 = (cos_n + 2.0 * h1 * sin_g - (2.0 * h1 - gamma).cos()) * 0.25;
-            visibility += len * (arc0 + arc1);
-            // The same slice with nothing above the tangent (h = γ ± π/2): |n_p|(cos γ + γ sin γ).
-            open += len * (cos_n + gamma * sin_g);
+            let h0 = slice.gamma - FRAC_PI_2 + elevation[1].asin();
+            let h1 = slice.gamma + FRAC_PI_2 - elevation[0].asin();
+            let sin_g = slice.gamma.sin();
+            visibility += slice.len * (slice.arc(h0, sin_g) + slice.arc(h1, sin_g));
+            // The same slice with nothing above the tangent (h = γ ± π/2).
+            open += slice.open(sin_g);
         }
         if open > 0.0 { visibility / open } else { 1.0 }
     })

@@ -4,6 +4,9 @@
 //!   normal-oriented hemisphere variant;
 //! - [`hbao`]: horizon-based AO (Bavoil and Sainz 2008);
 //! - [`gtao`]: ground-truth AO (Jimenez et al. 2016), exact cosine integration per slice;
+//! - [`vbao`]: the visibility bitmask (Therrien et al. 2023), GTAO's slices with samples of
+//!   finite thickness occluding sectors;
+//! - [`slice`]: the slices GTAO and the visibility bitmask share;
 //! - [`blur`]: the geometry-aware 4×4 blur they share.
 //!
 //! Shared conventions, mirrored in `gpu/shaders/common/screen.wgsl`: a view-space point
@@ -15,7 +18,9 @@
 pub mod blur;
 pub mod gtao;
 pub mod hbao;
+pub mod slice;
 pub mod ssao;
+pub mod vbao;
 
 use glam::{Vec2, Vec3};
 

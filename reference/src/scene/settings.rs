@@ -6,6 +6,7 @@
 
 use crate::Error;
 use crate::ao::gtao::GtaoSettings;
+use crate::ao::vbao::VbaoSettings;
 use crate::ao::hbao::HbaoSettings;
 use crate::ao::ssao::SsaoSettings;
 use crate::rsm::RsmSettings;
@@ -17,7 +18,7 @@ use crate::shadow::ShadowSettings;
 use crate::ssdo::SsdoSettings;
 
 /// The technique tables, in the order the README lists them.
-pub const TABLES: [&str; 6] = ["ssao", "hbao", "gtao", "ssdo", "shadow", "rsm"];
+pub const TABLES: [&str; 7] = ["ssao", "hbao", "gtao", "vbao", "ssdo", "shadow", "rsm"];
 
 /// Every key of the table `table` (one of [`TABLES`]): the keys of every settings type that
 /// reads it, each name once (`[rsm]` is shared by four: maps, low resolution, shooting and
@@ -27,6 +28,7 @@ pub fn table_keys(table: &str) -> Option<Vec<&'static Key>> {
         "ssao" => keys::<SsaoSettings>(),
         "hbao" => keys::<HbaoSettings>(),
         "gtao" => keys::<GtaoSettings>(),
+        "vbao" => keys::<VbaoSettings>(),
         "ssdo" => keys::<SsdoSettings>(),
         "shadow" => keys::<ShadowSettings>(),
         "rsm" => [

@@ -1,0 +1,175 @@
+//! The slices of the horizon-based estimators, GTAO ([`crate::ao::gtao`]) and the visibility
+//! bitmask ([`crate::ao::vbao`]); `gpu/shaders/common/ao_slice.wgsl` is the twin.
+//!
+//! A slice is the plane through the view vector v = normalize(−p) and the view-space direction
+//! (cos φ, sin φ, 0), at the screen angle φ = π (k + o)/N_slices of slice k, o the pixel's tile
+//! pattern offset. In it the normal projects to n_p, of length |n_p| at the signed angle γ
+//! from v (positive towards the slice's direction). Samples march the screen both ways from
+//! the pixel centre, side 0 along the direction (towards positive angles), side 1 against it,
+//! at 1 + (t + o') step pixels, t = 0..steps, o' the pattern's second offset, step =
+//! (R_px − 1)/steps; a sample counts when its pixel is covered and its surface lies within R
+//! (|D| < R, D ≠ 0, D the sample's position minus p).
+//!
+//! A sample's elevation above the slice's tangent line (the line at γ ± π/2, the surface's
+//! trace in the slice) is read from its sine, sin α = n·D / (|D| |n_p|): exact for samples on
+//! the pixel's plane, which have n·D = 0 wherever the pixel centre puts them off the slice.
+
+use glam::{Vec2, Vec3};
+
+use crate::ao::{Projection, rotation_pattern, tile_index};
+use crate::gbuffer::GBuffer;
+
+/// (sin φ, cos φ) of every slice of every one of the 16 tile patterns: `slices` per pattern.
+pub fn slice_directions(slices: u32) -> Vec<(f32, f32)> {
+    let pattern = rotation_pattern();
+    (0..16)
+        .flat_map(|r| {
+            let offset = pattern[r][0];
+            (0..slices).map(move |k| {
+                (std::f32::consts::PI * (k as f32 + offset) / slices as f32).sin_cos()
+            })
+        })
+        .collect()
+}
+
+/// The marching of one pixel: its point, normal, view vector, centre and step, and its
+/// pattern's step offset.
+pub struct March {
+    pub p: Vec3,
+    pub n: Vec3,
+    pub v: Vec3,
+    pub centre: Vec2,
+    /// R in pixels at the pixel's depth.
+    pub r_px: f32,
+    pub step: f32,
+    pub jitter: f32,
+    pub r2_max: f32,
+    pub steps: u32,
+    /// The pixel's tile (the index of its slices in [`slice_directions`]).
+    pub tile: usize,
+}
+
+impl March {
+    /// The marching of pixel (i, j) (index k) for radius R and `steps` steps per side.
+    pub fn new(
+        g: &GBuffer,
+        proj: &Projection,
+        radius: f32,
+        steps: u32,
+        (i, j, k): (u32, u32, usize),
+    ) -> March {
+        let tile = tile_index(i, j);
+        let r_px = radius * proj.pixels_per_metre(g.depth[k]);
+        let p = g.position[k];
+        March {
+            p,
+            n: g.normal[k],
+            v: (-p).normalize(),
+            centre: Vec2::new(i as f32 + 0.5, j as f32 + 0.5),
+            r_px,
+            step: (r_px - 1.0).max(0.0) / steps as f32,
+            jitter: rotation_pattern()[tile][1],
+            r2_max: radius * radius,
+            steps,
+            tile,
+        }
+    }
+
+    /// Every sample of the slice along `screen` that counts (see the module docs), in marching
+    /// order (step by step, side 0 before side 1): `f(side, D, |D|²)`.
+    #[inline]
+    pub fn for_each_sample(
+        &self,
+        g: &GBuffer,
+        proj: &Projection,
+        screen: Vec2,
+        mut f: impl FnMut(usize, Vec3, f32),
+    ) {
+        if self.r_px <= 1.0 {
+            return;
+        }
+        for t in 0..self.steps {
+            let offset = screen * (1.0 + (t as f32 + self.jitter) * self.step);
+            let sides = [self.centre + offset, self.centre - offset];
+            for (side, q) in sides.into_iter().enumerate() {
+                let Some(idx) = proj.pixel_index(q) else {
+                    continue;
+                };
+                if !g.covered(idx) {
+                    continue;
+                }
+                let dv = g.position[idx] - self.p;
+                let r2 = dv.length_squared();
+                if r2 >= self.r2_max || r2 == 0.0 {
+                    continue;
+                }
+                f(side, dv, r2);
+            }
+        }
+    }
+}
+
+/// One slice's geometry: its screen step direction (pixels, y down), |n_p|, cos γ and γ.
+#[derive(Clone, Copy, Debug)]
+pub struct Slice {
+    pub screen: Vec2,
+    pub len: f32,
+    pub cos_n: f32,
+    pub gamma: f32,
+}
+
+impl Slice {
+    /// The slice at (sin φ, cos φ) for view vector v and normal n; `None` where the normal is
+    /// perpendicular to the slice (|n_p| < 1e-6: the slice sees no hemisphere).
+    #[inline]
+    pub fn new(v: Vec3, n: Vec3, (sin, cos): (f32, f32)) -> Option<Slice> {
+        let dir = Vec3::new(cos, sin, 0.0);
+        let ortho = dir - v * dir.dot(v);
+        let axis = ortho.cross(v).normalize();
+        let n_proj = n - axis * n.dot(axis);
+        let len = n_proj.length();
+        if len < 1e-6 {
+            return None;
+        }
+        let sign = if ortho.dot(n_proj) < 0.0 { -1.0 } else { 1.0 };
+        let cos_n = (n_proj.dot(v) / len).clamp(-1.0, 1.0);
+        Some(Slice {
+            screen: Vec2::new(cos, -sin),
+            len,
+            cos_n,
+            gamma: sign * cos_n.acos(),
+        })
+    }
+
+    /// sin α of a sample D (|D|² = r2) above the tangent line: n·D / (|D| |n_p|), in [−1, 1].
+    #[inline]
+    pub fn elevation(&self, n: Vec3, dv: Vec3, r2: f32) -> f32 {
+        (n.dot(dv) / (r2.sqrt() * self.len)).clamp(-1.0, 1.0)
+    }
+
+    /// The cosine-weighted measure of the slice's hemisphere from v's side h = 0 to the angle h
+    /// (signed, from v), ∫₀^h cos(h' − γ) |sin h'| dh', which is
+    ///
+    ///   W(h) = sign(h) · ¼ (cos γ + 2h sin γ − cos(2h − γ)):
+    ///
+    /// GTAO's arc integral of each side. The open slice weighs W(γ + π/2) − W(γ − π/2) =
+    /// cos γ + γ sin γ.
+    #[inline]
+    pub fn measure(&self, h: f32, sin_g: f32) -> f32 {
+        let w = self.arc(h, sin_g);
+        if h < 0.0 { -w } else { w }
+    }
+
+    /// GTAO's arc integral ¼ (cos γ + 2h sin γ − cos(2h − γ)): the measure between v and a
+    /// horizon h on either side (`sin_g` = sin γ).
+    #[inline]
+    pub fn arc(&self, h: f32, sin_g: f32) -> f32 {
+        (self.cos_n + 2.0 * h * sin_g - (2.0 * h - self.gamma).cos()) * 0.25
+    }
+
+    /// The open slice's weight |n_p| (cos γ + γ sin γ).
+    #[inline]
+    pub fn open(&self, sin_g: f32) -> f32 {
+        self.len * (self.cos_n + self.gamma * sin_g)
+    }
+}
