@@ -447,6 +447,7 @@ fn compose_prelude(params: &ParamBlock, output: OutputKind, probe: &str) -> Stri
         &v1,
         shaders::ENVIRONMENT,
         shaders::ENVIRONMENT_LEVELS,
+        shaders::AO_SLICE,
         shaders::PIXEL_LIGHT,
         shaders::RSM_OCCLUSION,
         "\n// ---- the user's shader ----\n",
@@ -553,7 +554,7 @@ pub struct Probe {
 }
 
 /// One `probe(pixel, tag, a, b)` call (v1.wgsl names the tags `PROBE_SAMPLE`,
-/// `PROBE_HORIZON`, `PROBE_LIGHT` and `PROBE_VPL`).
+/// `PROBE_HORIZON`, `PROBE_LIGHT`, `PROBE_VPL` and `PROBE_SECTORS`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ProbeRecord {
     pub tag: u32,
@@ -566,13 +567,15 @@ pub const PROBE_SAMPLE: u32 = 1;
 pub const PROBE_HORIZON: u32 = 2;
 pub const PROBE_LIGHT: u32 = 3;
 pub const PROBE_VPL: u32 = 4;
+pub const PROBE_SECTORS: u32 = 5;
 
 /// The tags by the names the lab and `ssgi check --probe` show them under.
-pub const PROBE_TAGS: [(&str, u32); 4] = [
+pub const PROBE_TAGS: [(&str, u32); 5] = [
     ("sample", PROBE_SAMPLE),
     ("horizon", PROBE_HORIZON),
     ("light", PROBE_LIGHT),
     ("vpl", PROBE_VPL),
+    ("sectors", PROBE_SECTORS),
 ];
 
 /// The name of `tag`, or `None` for a shader's own number.

@@ -84,6 +84,18 @@ pub const GTAO_SOURCE: &str = include_str!("../shaders/ao/gtao.wgsl");
 /// GTAO's parameter block (pass interface v1).
 pub const GTAO_PARAMS: &str = include_str!("../shaders/ao/gtao.toml");
 
+/// Visibility-bitmask AO (`shaders/ao/vbao.wgsl`), written against the pass interface v1 as
+/// GTAO is.
+pub fn vbao() -> String {
+    interface_pass(VBAO_PARAMS, VBAO_SOURCE)
+}
+
+/// `shaders/ao/vbao.wgsl` as written.
+pub const VBAO_SOURCE: &str = include_str!("../shaders/ao/vbao.wgsl");
+
+/// VB-AO's parameter block (pass interface v1).
+pub const VBAO_PARAMS: &str = include_str!("../shaders/ao/vbao.toml");
+
 /// The geometry-aware AO blur (`shaders/ao/blur.wgsl`).
 pub fn ao_blur() -> String {
     [SCREEN, include_str!("../shaders/ao/blur.wgsl")].concat()
@@ -142,6 +154,9 @@ pub const ENVIRONMENT: &str = include_str!("../shaders/common/environment.wgsl")
 /// `environment_lod(Ω)`, `environment_radiance_lod(d, λ)`: the prefiltered levels of the
 /// `environment` binding (twin of `ssgi_reference::scene::environment_levels`).
 pub const ENVIRONMENT_LEVELS: &str = include_str!("../shaders/common/environment_levels.wgsl");
+
+/// The slices of GTAO and the visibility bitmask (twin of `ssgi_reference::ao::slice`).
+pub const AO_SLICE: &str = include_str!("../shaders/common/ao_slice.wgsl");
 
 /// Twin of `ssgi_reference::params::LightParams`.
 pub const LIGHT_PARAMS: &str = include_str!("../shaders/common/light_params.wgsl");
@@ -296,6 +311,7 @@ pub fn all() -> Vec<(&'static str, String)> {
         ("ssao", ssao()),
         ("hbao", hbao()),
         ("gtao", gtao()),
+        ("vbao", vbao()),
         ("ao_blur", ao_blur()),
         ("ssdo", ssdo()),
         ("ssdo_blur", ssdo_blur()),

@@ -484,6 +484,14 @@ function recordsTable(p) {
   }
   const horizons = count('horizon');
   if (horizons.length) lines.push(`${horizons.length} horizons (the polar plot: direction around, elevation out, centre 0°, rim 90°).`);
+  const slices = count('sectors');
+  if (slices.length) {
+    // a.w holds the 32-bit mask of occluded sectors as f32 bits; bit 0 first (from the side
+    // of the slice's direction φ + π).
+    const bits = new Uint32Array(new Float32Array(slices.map((r) => r.a[3])).buffer);
+    const marks = Array.from(bits, (m) => Array.from({ length: 32 }, (_, k) => ((m >>> k) & 1 ? '█' : '·')).join(''));
+    lines.push(`${slices.length} slices of the visibility bitmask, their occluded sectors (█) from one side of the hemisphere to the other: ${marks.map((m, i) => `<code>${m}</code> (${(100 * slices[i].b[0] / (slices[i].b[1] || 1)).toFixed(0)} % open)`).join('; ')}.`);
+  }
   const vpls = count('vpl');
   if (vpls.length) {
     const lum = (r) => r.b[0] + r.b[1] + r.b[2];

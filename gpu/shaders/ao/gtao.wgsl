@@ -9,7 +9,6 @@ const HALF_PI: f32 = 1.5707963267948966;
 
 @compute @workgroup_size(8, 8)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    let projection = screen();
     if !covered(vec2<i32>(id.xy)) {
         return;
     }
@@ -18,57 +17,33 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let p = pd.xyz;
     let n = load_f32x4(gbuffer_normal, vec2<i32>(id.xy)).xyz;
     let rp = rotation(tile_index(id.xy));
-    let r_px = params.radius * pixels_per_metre(projection, pd.w);
+    let r_px = params.radius * pixels_per_metre(screen(), pd.w);
     let v = normalize(-p);
     let centre = vec2<f32>(id.xy) + 0.5;
     let step = max(r_px - 1.0, 0.0) / f32(params.steps);
     let r2_max = params.radius * params.radius;
     var visibility = 0.0;
     var open = 0.0;
-    for (var slice = 0u; slice < params.slices; slice++) {
-        let phi = PI * (f32(slice) + rp.x) / f32(params.slices);
-        let s = sin(phi);
-        let c = cos(phi);
-        let screen = vec2<f32>(c, -s);
-        let dir = vec3<f32>(c, s, 0.0);
-        let ortho = dir - v * dot(dir, v);
-        let axis = normalize(cross(ortho, v));
-        let n_proj = n - axis * dot(n, axis);
-        let len = length(n_proj);
-        if len < 1e-6 {
+    for (var k = 0u; k < params.slices; k++) {
+        let phi = PI * (f32(k) + rp.x) / f32(params.slices);
+        let slice = ao_slice(v, n, phi);
+        if slice.len < 1e-6 {
             continue;
         }
-        var sign = 1.0;
-        if dot(ortho, n_proj) < 0.0 {
-            sign = -1.0;
-        }
-        let cos_n = clamp(dot(n_proj, v) / len, -1.0, 1.0);
-        let gamma = sign * acos(cos_n);
+        let len = slice.len;
+        let cos_n = slice.cos_n;
+        let gamma = slice.gamma;
         // Largest sine of a sample's elevation above the tangent line, per side.
         var elevation = array<f32, 2>(0.0, 0.0);
         if r_px > 1.0 {
             for (var t = 0u; t < params.steps; t++) {
-                let offset = screen * (1.0 + (f32(t) + rp.y) * step);
                 for (var side = 0u; side < 2u; side++) {
-                    var q = centre + offset;
-                    if side == 1u {
-                        q = centre - offset;
-                    }
-                    let pix = pixel_of(projection, q);
-                    if pix.x < 0 {
-                        continue;
-                    }
-                    let sd = load_f32x4(gbuffer_position, pix);
-                    if sd.w <= 0.0 {
-                        continue;
-                    }
-                    let dv = sd.xyz - p;
-                    let r2 = dot(dv, dv);
-                    if r2 >= r2_max || r2 == 0.0 {
+                    let d = ao_slice_sample(slice, p, centre, t, side, rp.y, step, r2_max);
+                    if d.w == 0.0 {
                         continue;
                     }
                     // asin is monotonic: keep the largest sine, take asin once per side.
-                    let e = clamp(dot(n, dv) / (sqrt(r2) * len), -1.0, 1.0);
+                    let e = ao_slice_elevation(slice, n, d.xyz, d.w);
                     elevation[side] = max(elevation[side], e);
                 }
             }
@@ -76,15 +51,15 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         let h0 = gamma - HALF_PI + asin(elevation[1]);
         let h1 = gamma + HALF_PI - asin(elevation[0]);
         let sin_g = sin(gamma);
-        let arc0 = (cos_n + 2.0 * h0 * sin_g - cos(2.0 * h0 - gamma)) * 0.25;
-        let arc1 = (cos_n + 2.0 * h1 * sin_g - cos(2.0 * h1 - gamma)) * 0.25;
+        let arc0 = ao_slice_arc(slice, h0, sin_g);
+        let arc1 = ao_slice_arc(slice, h1, sin_g);
         // Each side's horizon: its elevation above the slice's tangent line, weight = the
         // slice's projected-normal length; b = (the horizon angle from the view vector, γ, the
         // side's arc integral, cos γ).
         probe(id.xy, PROBE_HORIZON, vec4<f32>(phi, asin(elevation[0]), len, 0.0), vec4<f32>(h1, gamma, arc1, cos_n));
         probe(id.xy, PROBE_HORIZON, vec4<f32>(phi + PI, asin(elevation[1]), len, 0.0), vec4<f32>(h0, gamma, arc0, cos_n));
         visibility += len * (arc0 + arc1);
-        open += len * (cos_n + gamma * sin_g);
+        open += ao_slice_open(slice, sin_g);
     }
     if open > 0.0 {
         output[k] = visibility / open;

@@ -109,7 +109,7 @@ fn to_world(w: vec3<f32>) -> vec3<f32> {
 // Probes: what the estimator did at one pixel, for the lab's probe view and
 // `ssgi check --probe X,Y`. `probe(pixel, tag, a, b)` records (a, b) under `tag` when `pixel`
 // is the probed one; in an ordinary run it does nothing (its body is empty, and the compiler
-// drops the call). The lab draws the three tags below; any other number is listed as it is.
+// drops the call). The lab draws the tags below; any other number is listed as it is.
 // PROBE_SAMPLE: a = (x, y, open, depth): a sample point at pixel coordinates (x, y) (−1, −1
 // when it is behind the camera), open = 1 when it did not occlude, its linear depth.
 const PROBE_SAMPLE: u32 = 1u;
@@ -124,4 +124,9 @@ const PROBE_LIGHT: u32 = 3u;
 // with weight w; b = (r, g, b, t): its contribution w·E_p (irradiance, before ρ/π) and its
 // index t.
 const PROBE_VPL: u32 = 4u;
+// PROBE_SECTORS: a = (φ, w, γ, mask): a slice of a visibility bitmask in screen direction φ,
+// its weight w (|n_p|), the projected normal's angle γ from the view vector, and the 32-bit
+// mask of occluded sectors (bitcast to f32; bit k covers the angles γ − π/2 + π [k, k+1]/32
+// from the view vector); b = (the open sectors' weighted measure, the whole slice's, 0, 0).
+const PROBE_SECTORS: u32 = 5u;
 PROBE_BODY

@@ -5,6 +5,7 @@ pub mod blur;
 pub mod gtao;
 pub mod hbao;
 pub mod ssao;
+pub mod vbao;
 
 use ssgi_reference::ao::AoImage;
 

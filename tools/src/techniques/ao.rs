@@ -6,6 +6,7 @@
 use ssgi_gpu::ao::AoRun;
 use ssgi_gpu::compute::Run;
 use ssgi_reference::ao::gtao::{GtaoSettings, gtao};
+use ssgi_reference::ao::vbao::{VbaoSettings, vbao};
 use ssgi_reference::ao::hbao::{HbaoSettings, hbao};
 use ssgi_reference::ao::ssao::{SsaoSettings, ssao};
 use ssgi_reference::truth::ao::{AoFalloff, AoWeight};
@@ -124,5 +125,35 @@ pub const GTAO: Technique<GtaoSettings> = Technique {
         source: shaders::GTAO_SOURCE,
         output: OutputKind::Scalar,
         block: ssgi_gpu::ao::gtao::params,
+    }),
+};
+
+pub const VBAO: Technique<VbaoSettings> = Technique {
+    name: "vbao",
+    doc: "Visibility-bitmask AO: GTAO's slices, samples as slabs of finite thickness (Therrien et al. 2023)",
+    family: Family::AmbientOcclusion,
+    in_report: true,
+    defaults: VbaoSettings::default,
+    fixed: &[],
+    occlusion_radius: true,
+    physical_truth: accessibility,
+    // Its sectors are weighed by the cosine-weighted measure the physical truth integrates.
+    matched_truth: |_| TruthKind::Ao(AoWeight::Cosine, AoFalloff::None),
+    vpls: None,
+    cpu: |s, f| Ok(Output::Ao(vbao(f.g, f.cam, s)?)),
+    gpu: |s, f| {
+        Ok(ao(f.passes.vbao.run(
+            f.ctx,
+            f.gb,
+            f.cam,
+            s,
+            Run::FINAL.timed(f.timer),
+        )?))
+    },
+    shader: Some(Shader {
+        path: "gpu/shaders/ao/vbao.wgsl",
+        source: shaders::VBAO_SOURCE,
+        output: OutputKind::Scalar,
+        block: ssgi_gpu::ao::vbao::params,
     }),
 };

@@ -5,6 +5,7 @@ use ssgi_gpu::GpuContext;
 use ssgi_gpu::ao::gtao::GtaoPass;
 use ssgi_gpu::ao::hbao::HbaoPass;
 use ssgi_gpu::ao::ssao::SsaoPass;
+use ssgi_gpu::ao::vbao::VbaoPass;
 use ssgi_gpu::gbuffer::GBufferPass;
 use ssgi_gpu::rsm::RsmPass;
 use ssgi_gpu::rsm::multires::MultiresPass;
@@ -16,6 +17,7 @@ pub struct GpuPasses {
     pub ssao: SsaoPass,
     pub hbao: HbaoPass,
     pub gtao: GtaoPass,
+    pub vbao: VbaoPass,
     pub ssdo: SsdoPass,
     pub shadow: ShadowPass,
     pub rsm: RsmPass,
@@ -29,6 +31,7 @@ impl GpuPasses {
             ssao: SsaoPass::new(ctx)?,
             hbao: HbaoPass::new(ctx)?,
             gtao: GtaoPass::new(ctx)?,
+            vbao: VbaoPass::new(ctx)?,
             ssdo: SsdoPass::new(ctx)?,
             shadow: ShadowPass::new(ctx)?,
             rsm: RsmPass::new(ctx)?,

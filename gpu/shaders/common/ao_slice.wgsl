@@ -1,0 +1,90 @@
+// The slices of the horizon-based estimators, GTAO and the visibility bitmask (twin of
+// ssgi_reference::ao::slice, whose docs give the parametrization): the plane through the view
+// vector v and the view-space direction (cos φ, sin φ, 0), the normal's projection n_p into
+// it (length |n_p|, signed angle γ from v), samples marched both ways on the screen.
+
+struct AoSlice {
+    // Screen-space step direction (pixels, y down).
+    screen: vec2<f32>,
+    // |n_p|; 0 where the normal is perpendicular to the slice (no hemisphere in it).
+    len: f32,
+    cos_n: f32,
+    gamma: f32,
+}
+
+fn ao_slice(v: vec3<f32>, n: vec3<f32>, phi: f32) -> AoSlice {
+    let s = sin(phi);
+    let c = cos(phi);
+    let dir = vec3<f32>(c, s, 0.0);
+    let ortho = dir - v * dot(dir, v);
+    let axis = normalize(cross(ortho, v));
+    let n_proj = n - axis * dot(n, axis);
+    let len = length(n_proj);
+    if len < 1e-6 {
+        return AoSlice(vec2<f32>(c, -s), 0.0, 1.0, 0.0);
+    }
+    var sign = 1.0;
+    if dot(ortho, n_proj) < 0.0 {
+        sign = -1.0;
+    }
+    let cos_n = clamp(dot(n_proj, v) / len, -1.0, 1.0);
+    return AoSlice(vec2<f32>(c, -s), len, cos_n, sign * acos(cos_n));
+}
+
+// The sample of step t on `side` (0 along the slice's screen direction, 1 against it) from the
+// pixel at view-space point p: (D, |D|²) with D its surface minus p, or r2 = 0 where it does
+// not count (outside the image, no surface, or not within R: r2_max = R²).
+fn ao_slice_sample(
+    slice: AoSlice,
+    p: vec3<f32>,
+    centre: vec2<f32>,
+    t: u32,
+    side: u32,
+    jitter: f32,
+    step: f32,
+    r2_max: f32,
+) -> vec4<f32> {
+    let offset = slice.screen * (1.0 + (f32(t) + jitter) * step);
+    var q = centre + offset;
+    if side == 1u {
+        q = centre - offset;
+    }
+    let pix = pixel_of(screen(), q);
+    if pix.x < 0 {
+        return vec4<f32>(0.0);
+    }
+    let sd = load_f32x4(gbuffer_position, pix);
+    if sd.w <= 0.0 {
+        return vec4<f32>(0.0);
+    }
+    let dv = sd.xyz - p;
+    let r2 = dot(dv, dv);
+    if r2 >= r2_max || r2 == 0.0 {
+        return vec4<f32>(0.0);
+    }
+    return vec4<f32>(dv, r2);
+}
+
+// sin α of a sample D (|D|² = r2) above the slice's tangent line: n·D / (|D| |n_p|).
+fn ao_slice_elevation(slice: AoSlice, n: vec3<f32>, dv: vec3<f32>, r2: f32) -> f32 {
+    return clamp(dot(n, dv) / (sqrt(r2) * slice.len), -1.0, 1.0);
+}
+
+// GTAO's arc integral ¼ (cos γ + 2h sin γ − cos(2h − γ)) between v and the angle h.
+fn ao_slice_arc(slice: AoSlice, h: f32, sin_g: f32) -> f32 {
+    return (slice.cos_n + 2.0 * h * sin_g - cos(2.0 * h - slice.gamma)) * 0.25;
+}
+
+// W(h) = sign(h) · arc(h): the cosine-weighted measure of the slice from v to h.
+fn ao_slice_measure(slice: AoSlice, h: f32, sin_g: f32) -> f32 {
+    let w = ao_slice_arc(slice, h, sin_g);
+    if h < 0.0 {
+        return -w;
+    }
+    return w;
+}
+
+// The open slice's weight |n_p| (cos γ + γ sin γ).
+fn ao_slice_open(slice: AoSlice, sin_g: f32) -> f32 {
+    return slice.len * (slice.cos_n + slice.gamma * sin_g);
+}

@@ -1,0 +1,62 @@
+//! VB-AO on the GPU: twin of `ssgi_reference::ao::vbao`. Its shader is written against the pass
+//! interface v1 (`gpu/shaders/ao/vbao.wgsl` + `vbao.toml`), so `ssgi check` runs the same
+//! source as a user's shader.
+
+use ssgi_reference::ao::vbao::VbaoSettings;
+use ssgi_reference::camera::CameraMatrices;
+use ssgi_reference::params::InterfaceCamera;
+
+use crate::ao::{AoInputs, AoPass, AoRun, Finish};
+use crate::compute::{Run, Stage};
+use crate::context::GpuContext;
+use crate::error::Result;
+use crate::gpu_gbuffer::GpuGBuffer;
+use crate::interface::ParamBlock;
+use crate::{shaders, upload};
+
+pub struct VbaoPass(AoPass);
+
+/// The interface parameter block of these settings (vbao.toml's members).
+pub fn params(s: &VbaoSettings) -> ParamBlock {
+    ParamBlock::builtin(shaders::VBAO_PARAMS, "vbao.toml", |name| {
+        Some(match name {
+            "radius" => s.radius as f64,
+            "slices" => s.slices as f64,
+            "steps" => s.steps as f64,
+            "thickness" => s.thickness as f64,
+            _ => return None,
+        })
+    })
+}
+
+impl VbaoPass {
+    pub fn new(ctx: &GpuContext) -> Result<VbaoPass> {
+        Ok(VbaoPass(AoPass::new(ctx, "vbao", shaders::vbao())?))
+    }
+
+    /// VB-AO with the settings' blur; a raw run (`Run::RAW`) skips the blur and returns the
+    /// unclamped raw value (what the reference's `vbao_raw` returns).
+    pub fn run(
+        &self,
+        ctx: &GpuContext,
+        gb: &GpuGBuffer,
+        cam: &CameraMatrices,
+        s: &VbaoSettings,
+        run: Run,
+    ) -> Result<AoRun> {
+        let params = upload::bytes(ctx, "vbao_params", &params(s).bytes());
+        let camera = upload::uniform(ctx, "vbao_camera", &InterfaceCamera::new(cam));
+        // Without the blur the reference clamps the final value, except for the raw image.
+        let unblurred = match run.stage {
+            Stage::Raw => Finish::AsIs,
+            Stage::Final => Finish::Clamp,
+        };
+        let inputs = AoInputs {
+            params: &params,
+            patterns: &[("camera", &camera)],
+            output: "output",
+            finish: Finish::of(s.blur, &s.blur_settings, run.stage, unblurred),
+        };
+        self.0.run(ctx, gb, inputs, run.timer)
+    }
+}
