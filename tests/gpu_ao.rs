@@ -1,4 +1,4 @@
-//! Parity of the GPU AO passes (SSAO, its hemisphere variant, HBAO, GTAO, the blur) with their
+//! Parity of the GPU AO passes (SSAO, its hemisphere variant, HBAO, GTAO, VB-AO, the blur) with their
 //! CPU twins: first each pass fed the CPU's own G-buffer, then the whole GPU pipeline (GPU
 //! G-buffer → GPU AO) against the whole CPU pipeline. Each with mutation checks.
 
@@ -13,6 +13,7 @@ use ssgi::gpu::GpuContext;
 use ssgi::gpu::ao::gtao::GtaoPass;
 use ssgi::gpu::ao::hbao::HbaoPass;
 use ssgi::gpu::ao::ssao::SsaoPass;
+use ssgi::gpu::ao::vbao::VbaoPass;
 use ssgi::gpu::gbuffer::{GBufferPass, GpuMesh};
 use ssgi::gpu::gpu_gbuffer::GpuGBuffer;
 use ssgi::reference::ao::AoImage;
@@ -20,6 +21,7 @@ use ssgi::reference::ao::blur::BlurSettings;
 use ssgi::reference::ao::gtao::{GtaoSettings, gtao, gtao_raw};
 use ssgi::reference::ao::hbao::{HbaoSettings, hbao, hbao_raw};
 use ssgi::reference::ao::ssao::{SsaoSettings, ssao, ssao_raw};
+use ssgi::reference::ao::vbao::{VbaoSettings, vbao, vbao_raw};
 use ssgi::reference::camera::CameraMatrices;
 use ssgi::reference::gbuffer::GBuffer;
 use ssgi::reference::scene::Scene;
@@ -53,6 +55,7 @@ const NO_EDGE_STOPS: BlurSettings = BlurSettings {
 struct Ssao(SsaoPass, bool);
 struct Hbao(HbaoPass);
 struct Gtao(GtaoPass);
+struct Vbao(VbaoPass);
 
 impl Technique for Ssao {
     type Settings = SsaoSettings;
@@ -218,6 +221,63 @@ impl Technique for Gtao {
     }
 }
 
+impl Technique for Vbao {
+    type Settings = VbaoSettings;
+    fn name(&self) -> &'static str {
+        "vbao"
+    }
+    fn cpu_raw(&self, g: &GBuffer, cam: &CameraMatrices, s: &VbaoSettings) -> AoImage {
+        vbao_raw(g, cam, s)
+    }
+    fn cpu(&self, g: &GBuffer, cam: &CameraMatrices, s: &VbaoSettings) -> AoImage {
+        vbao(g, cam, s).unwrap()
+    }
+    fn gpu(
+        &self,
+        ctx: &GpuContext,
+        gb: &GpuGBuffer,
+        cam: &CameraMatrices,
+        s: &VbaoSettings,
+        stage: Stage,
+    ) -> AoImage {
+        self.0
+            .run(ctx, gb, cam, s, Run { stage, timer: None })
+            .unwrap()
+            .image
+    }
+    fn with_blur(&self, s: &VbaoSettings, b: BlurSettings) -> VbaoSettings {
+        VbaoSettings {
+            blur_settings: b,
+            ..*s
+        }
+    }
+    fn mutations(&self, s: &VbaoSettings) -> Vec<(&'static str, VbaoSettings)> {
+        vec![
+            (
+                "radius × 1.05",
+                VbaoSettings {
+                    radius: s.radius * 1.05,
+                    ..*s
+                },
+            ),
+            (
+                "one step dropped",
+                VbaoSettings {
+                    steps: s.steps - 1,
+                    ..*s
+                },
+            ),
+            (
+                "thickness × 1.5",
+                VbaoSettings {
+                    thickness: s.thickness * 1.5,
+                    ..*s
+                },
+            ),
+        ]
+    }
+}
+
 fn parity_on<T: Technique>(ctx: &GpuContext, t: &T, scene: &Scene, s: T::Settings) {
     let cam = scene.matrices().unwrap();
     let g = GBuffer::rasterize(&scene.mesh, &cam);
@@ -334,5 +394,53 @@ fn gtao_parity() {
     let t = Gtao(GtaoPass::new(&ctx).unwrap());
     for scene in scenes() {
         parity_on(&ctx, &t, &scene, GtaoSettings::default());
+    }
+}
+
+#[test]
+fn vbao_parity() {
+    let ctx = gpu();
+    let t = Vbao(VbaoPass::new(&ctx).unwrap());
+    for scene in scenes() {
+        parity_on(&ctx, &t, &scene, VbaoSettings::default());
+    }
+}
+
+/// Mutations of the shader itself that its settings cannot express, each caught against the
+/// CPU reference: the slab's back point in front of the surface, the sectors' centres put at
+/// their lower edges, and the sectors counted uniformly (the paper's 1 − bits/32).
+#[test]
+fn vbao_shader_mutations_are_caught() {
+    use ssgi::gpu::shaders;
+    let ctx = gpu();
+    let s = VbaoSettings::default();
+    for scene in scenes() {
+        let cam = scene.matrices().unwrap();
+        let g = GBuffer::rasterize(&scene.mesh, &cam);
+        let gb = GpuGBuffer::upload(&ctx, &g);
+        let cpu_raw = vbao_raw(&g, &cam, &s).to_image();
+        for (what, from, to) in [
+            ("back point in front", "let db = d.xyz - back;", "let db = d.xyz + back;"),
+            (
+                "the sector centres half a sector off",
+                "let centre = CENTRE_SINES[j];",
+                "let centre = sin(3.141592653589793 * f32(j) / 32.0);",
+            ),
+            (
+                "sectors counted uniformly",
+                "sum += above - below;",
+                "sum += ao_slice_open(slice, sin_g) / (slice.len * f32(SECTORS));",
+            ),
+        ] {
+            let source = shaders::vbao();
+            assert!(source.contains(from), "{what}: `{from}` not in the shader");
+            let pass = VbaoPass::with_source(&ctx, source.replace(from, to)).unwrap();
+            let img = pass
+                .run(&ctx, &gb, &cam, &s, Run { stage: Stage::Raw, timer: None })
+                .unwrap()
+                .image
+                .to_image();
+            assert_mutation_caught(&format!("vbao_{}: {what}", scene.name), &cpu_raw, &img, &AO);
+        }
     }
 }

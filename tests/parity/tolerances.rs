@@ -136,7 +136,8 @@ pub const GBUFFER: Tolerance = Tolerance {
 
 /// An AO pass fed the CPU's own G-buffer. Measured on lavapipe (Cornell box 192², courtyard
 /// 256×192): SSAO and its hemisphere variant bit-identical; HBAO ≤ 6e-7; GTAO ≤ 1.3e-4, raw
-/// and blurred.
+/// and blurred; VB-AO ≤ 5.1e-5 scaled on lavapipe and llvmpipe GL (its sectors compared as
+/// sines: with an arcsine, lavapipe's asin flipped whole sectors, 2.6e-2 at 42 pixels).
 pub const AO: Tolerance = Tolerance {
     name: "ao",
     coverage_fraction: 0.0,
@@ -153,7 +154,8 @@ pub const AO: Tolerance = Tolerance {
 /// GPU G-buffer → GPU AO against CPU G-buffer → CPU AO. Measured on lavapipe and llvmpipe GL
 /// (Cornell box 192², courtyard 256×192): Cornell box within 2e-4 everywhere (GTAO); on the
 /// courtyard p99.9 ≤ 1.7e-4, and at most 9 of 40 580 pixels (0.022 %, GTAO on lavapipe)
-/// above 1e-3 scaled, the largest 4.1e-2 (GTAO), 3.2e-2 (HBAO), 7.8e-3 (SSAO hemisphere).
+/// above 1e-3 scaled, the largest 4.1e-2 (GTAO), 3.2e-2 (HBAO), 7.8e-3 (SSAO hemisphere);
+/// VB-AO 9 pixels on lavapipe (largest 3.1e-2), none on GL.
 pub const AO_PIPELINE: Tolerance = Tolerance {
     name: "ao_pipeline",
     coverage_fraction: 1e-4,

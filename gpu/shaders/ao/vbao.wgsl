@@ -8,34 +8,30 @@ const PI: f32 = 3.141592653589793;
 const HALF_PI: f32 = 1.5707963267948966;
 const SECTORS: u32 = 32u;
 
-// The sectors whose centre (k + ½)/32 lies in [lo, hi] (clamped to [0, 1]), as a mask.
-fn sectors(lo_in: f32, hi_in: f32) -> u32 {
-    let n = f32(SECTORS);
-    let lo = clamp(lo_in, 0.0, 1.0);
-    let hi = clamp(hi_in, 0.0, 1.0);
-    let first = max(ceil(lo * n - 0.5), 0.0);
-    let last = floor(hi * n - 0.5);
-    if last < first {
-        return 0u;
-    }
-    let count = u32(last) - u32(first) + 1u;
-    var ones = 0xffffffffu;
-    if count < SECTORS {
-        ones = (1u << count) - 1u;
-    }
-    return ones << u32(first);
-}
+// sin β_j of the sector centres' elevations above the tangent line, β_j = π (j + ½)/32 (the
+// literals of ssgi_reference::ao::vbao::CENTRE_SINES).
+const CENTRE_SINES = array<f32, 16>(
+    0.049067676, 0.14673047, 0.24298018, 0.33688986, 0.42755508, 0.51410276, 0.5956993, 0.671559,
+    0.7409511, 0.8032075, 0.8577286, 0.9039893, 0.94154406, 0.97003126, 0.9891765, 0.99879545,
+);
 
-// The mask one sample sets from its front and back elevation sines on `side`.
+// The mask one sample sets on `side` from its front and back elevation sines: the sectors j
+// with min ≤ sin β_j ≤ max, bit j on side 1 and bit 31 − j on side 0.
 fn sample_sectors(side: u32, front: f32, back: f32) -> u32 {
-    let a = asin(front) / PI;
-    let b = asin(back) / PI;
-    let lo = min(a, b);
-    let hi = max(a, b);
-    if side == 0u {
-        return sectors(1.0 - hi, 1.0 - lo);
+    let lo = min(front, back);
+    let hi = max(front, back);
+    var bits = 0u;
+    for (var j = 0u; j < 16u; j++) {
+        let centre = CENTRE_SINES[j];
+        if lo <= centre && centre <= hi {
+            if side == 0u {
+                bits |= 1u << (31u - j);
+            } else {
+                bits |= 1u << j;
+            }
+        }
     }
-    return sectors(lo, hi);
+    return bits;
 }
 
 // The open sectors' measure over |n_p|: Σ_{k open} W(h_{k+1}) − W(h_k), h_k = γ − π/2 + πk/32.

@@ -31,7 +31,13 @@ pub fn params(s: &VbaoSettings) -> ParamBlock {
 
 impl VbaoPass {
     pub fn new(ctx: &GpuContext) -> Result<VbaoPass> {
-        Ok(VbaoPass(AoPass::new(ctx, "vbao", shaders::vbao())?))
+        Self::with_source(ctx, shaders::vbao())
+    }
+
+    /// The pass compiled from `source` (the composed module; for mutation tests).
+    #[doc(hidden)]
+    pub fn with_source(ctx: &GpuContext, source: String) -> Result<VbaoPass> {
+        Ok(VbaoPass(AoPass::new(ctx, "vbao", source)?))
     }
 
     /// VB-AO with the settings' blur; a raw run (`Run::RAW`) skips the blur and returns the

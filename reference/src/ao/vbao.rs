@@ -11,12 +11,16 @@
 //! covering x ∈ [k/32, (k + 1)/32) of x = (h − γ + π/2)/π, and a 32-bit mask marks the ones a
 //! sample occludes.
 //!
-//! A sample on side 0 at elevation α above the tangent line lies at h = γ + π/2 − α (x = 1 −
-//! α/π), on side 1 at h = γ − π/2 + α (x = α/π); its front (D) and back (D − t v) elevations,
-//! sin α = n·D/(|D| |n_p|) as in GTAO, bound an interval [x_lo, x_hi], clamped to [0, 1], and
-//! it occludes the sectors whose centre (k + ½)/32 lies in that interval (the paper's `round`
-//! rule: a sector half covered counts; with `ceil`, a sample grazing the tangent line would
-//! mark the first sector, and an open plane would not come out as 1).
+//! A sample on side 0 at elevation α above the tangent line lies at h = γ + π/2 − α, on side
+//! 1 at h = γ − π/2 + α, so each side holds 16 sectors, sector j of a side (j = 0 at the
+//! tangent line, bit j on side 1 and bit 31 − j on side 0) centred at the elevation
+//! β_j = π (j + ½)/32. A sample's front (D) and back (D − t v) elevations, sin α = n·D/(|D|
+//! |n_p|) as in GTAO, bound an interval, and it occludes the sectors of its side whose centre
+//! lies in it (the paper's `round` rule: a sector half covered counts; with `ceil`, a sample
+//! grazing the tangent line would mark the first sector, and an open plane would not come out
+//! as 1). The test compares sines, sin α_lo ≤ sin β_j ≤ sin α_hi ([`CENTRE_SINES`]), without
+//! an arcsine: WGSL's asin is only as exact as its atan2 (thousands of ulps), and a sector
+//! flipped by it moves a pixel by a few per cent.
 //!
 //! The sectors are counted with their cosine-weighted measure in the slice, the measure GTAO
 //! integrates (W of [`crate::ao::slice::Slice::measure`]): sector k weighs |n_p| (W(h_{k+1}) −
@@ -107,37 +111,39 @@ impl Default for VbaoSettings {
     }
 }
 
-/// The sectors whose centre (k + ½)/32 lies in [lo, hi] (clamped to [0, 1]), as a mask.
-#[inline]
-pub fn sectors(lo: f32, hi: f32) -> u32 {
-    let n = SECTORS as f32;
-    let (lo, hi) = (lo.clamp(0.0, 1.0), hi.clamp(0.0, 1.0));
-    // First and last k with lo ≤ (k + ½)/32 ≤ hi.
-    let first = (lo * n - 0.5).ceil().max(0.0) as u32;
-    let last = (hi * n - 0.5).floor();
-    if last < first as f32 {
-        return 0;
-    }
-    let count = last as u32 - first + 1;
-    let ones = if count >= SECTORS {
-        u32::MAX
-    } else {
-        (1u32 << count) - 1
-    };
-    ones << first
-}
+/// sin β_j of the sector centres' elevations above the tangent line, β_j = π (j + ½)/32,
+/// j = 0..16 (f64 sines rounded to f32; `vbao.wgsl` holds the same literals).
+pub const CENTRE_SINES: [f32; 16] = [
+    0.049067676,
+    0.14673047,
+    0.24298018,
+    0.33688986,
+    0.42755508,
+    0.51410276,
+    0.5956993,
+    0.671559,
+    0.7409511,
+    0.8032075,
+    0.8577286,
+    0.9039893,
+    0.94154406,
+    0.97003126,
+    0.9891765,
+    0.99879545,
+];
 
-/// The mask one sample sets: its front elevation sine `front` and back elevation sine `back`
-/// on `side` (see the module docs).
+/// The mask one sample sets on `side` from its front and back elevation sines: the sectors j
+/// with min ≤ sin β_j ≤ max, bit j on side 1 and bit 31 − j on side 0 (see the module docs).
 #[inline]
 pub fn sample_sectors(side: usize, front: f32, back: f32) -> u32 {
-    let (a, b) = (front.asin() / PI, back.asin() / PI);
-    let (lo, hi) = (a.min(b), a.max(b));
-    if side == 0 {
-        sectors(1.0 - hi, 1.0 - lo)
-    } else {
-        sectors(lo, hi)
+    let (lo, hi) = (front.min(back), front.max(back));
+    let mut bits = 0u32;
+    for (j, &centre) in CENTRE_SINES.iter().enumerate() {
+        if lo <= centre && centre <= hi {
+            bits |= 1 << if side == 0 { 31 - j } else { j };
+        }
     }
+    bits
 }
 
 /// The open sectors' cosine-weighted measure in `slice`, over |n_p| (Σ_{k open} W(h_{k+1}) −
@@ -205,18 +211,29 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_centre_sines_are_those_of_the_sector_centres() {
+        for (j, &s) in CENTRE_SINES.iter().enumerate() {
+            let beta = std::f64::consts::PI * (j as f64 + 0.5) / 32.0;
+            assert_eq!(s, beta.sin() as f32, "sector {j}");
+        }
+    }
+
+    /// A side's sectors are those whose centre lies between the front and back elevations:
+    /// from the tangent line up to 45° on side 1 are bits 0..8 (centres at 2.8° … 42.2°), on
+    /// side 0 the same elevations are bits 31 down to 24.
+    #[test]
     fn sectors_are_those_whose_centre_is_covered() {
-        assert_eq!(sectors(0.0, 1.0), u32::MAX);
-        assert_eq!(sectors(0.0, 0.0), 0);
-        assert_eq!(sectors(1.0, 1.0), 0);
-        // Sector 0's centre is 1/64: covered from 0 to 1/32, not by [0, 1/100].
-        assert_eq!(sectors(0.0, 1.0 / 32.0), 1);
-        assert_eq!(sectors(0.0, 0.01), 0);
-        // [0.5, 0.75] holds the centres of sectors 16..=23.
-        assert_eq!(sectors(0.5, 0.75), 0xff << 16);
-        // Clamped to the hemisphere.
-        assert_eq!(sectors(-1.0, 0.02), 1);
-        assert_eq!(sectors(0.98, 3.0), 1 << 31);
+        let sin = |deg: f32| deg.to_radians().sin();
+        assert_eq!(sample_sectors(1, sin(45.0), 0.0), 0xff);
+        assert_eq!(sample_sectors(0, sin(45.0), 0.0), 0xff << 24);
+        // Front and back in either order; below the tangent line nothing.
+        assert_eq!(sample_sectors(1, 0.0, sin(45.0)), 0xff);
+        assert_eq!(sample_sectors(1, -0.5, -0.1), 0);
+        // A sector counts once half covered: 0°–2.9° holds sector 0's centre, 0°–2.7° not.
+        assert_eq!(sample_sectors(1, sin(2.9), 0.0), 1);
+        assert_eq!(sample_sectors(1, sin(2.7), 0.0), 0);
+        // A thin slab high above: 50°–60° holds the centres at 53.4° and 59.1° (j = 9, 10).
+        assert_eq!(sample_sectors(1, sin(60.0), sin(50.0)), 0b11 << 9);
     }
 
     /// The measure of all 32 sectors is the open slice's (cos γ + γ sin γ), for any γ; a
@@ -238,7 +255,7 @@ mod tests {
         }
         assert_eq!(sample_sectors(0, 0.0, -0.3), 0);
         assert_eq!(sample_sectors(1, 0.0, -0.3), 0);
-        // A sample straight above the tangent's end (α = π/2) covers half the slice at most.
+        // A sample straight above the tangent's end (α = π/2) covers its side's half.
         assert_eq!(sample_sectors(1, 1.0, 0.0), 0xffff);
         assert_eq!(sample_sectors(0, 1.0, 0.0), 0xffff << 16);
     }
