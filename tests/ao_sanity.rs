@@ -1,6 +1,7 @@
 //! Screen-space AO on the analytic scenes: an open plane must come out unoccluded for every
 //! technique, and each technique's bias on the corner (floor meeting a wall) is pinned to its
-//! measured value, next to the ray-traced truth of its own definition.
+//! measured value, next to the ray-traced truth of its own definition; and what VB-AO's
+//! thickness does under a thin shelf.
 
 mod common;
 
@@ -8,6 +9,7 @@ use ssgi::reference::ao::AoImage;
 use ssgi::reference::ao::gtao::{GtaoSettings, gtao};
 use ssgi::reference::ao::hbao::{HbaoSettings, hbao};
 use ssgi::reference::ao::ssao::{SsaoSettings, ssao};
+use ssgi::reference::ao::vbao::{VbaoSettings, vbao};
 use ssgi::reference::bvh::Tracer;
 use ssgi::reference::camera::CameraMatrices;
 use ssgi::reference::gbuffer::GBuffer;
@@ -32,6 +34,7 @@ fn techniques() -> Vec<(&'static str, Run)> {
         }),
         ("hbao", |g, c| hbao(g, c, &HbaoSettings::default()).unwrap()),
         ("gtao", |g, c| gtao(g, c, &GtaoSettings::default()).unwrap()),
+        ("vbao", |g, c| vbao(g, c, &VbaoSettings::default()).unwrap()),
     ]
 }
 
@@ -65,7 +68,7 @@ fn open_plane_is_unoccluded() {
         // slope-scaled bias, HBAO and GTAO because they measure elevations from the tangent
         // plane, and GTAO normalizes by its slices' open value (see each module), which leaves
         // the rounding of that f32 ratio (a few ulps).
-        let tol = if name == "gtao" { 1e-6 } else { 0.0 };
+        let tol = if name == "gtao" || name == "vbao" { 1e-6 } else { 0.0 };
         assert!(
             lo >= 1.0 - tol,
             "{name}: open plane has accessibility {lo} somewhere"
@@ -165,12 +168,16 @@ fn corner_bias_of_each_technique() {
     //                             pairs folded onto N/2 points);
     //   hbao             0.8474  +0.10 vs uniform+quadratic: the 0.2 rad angle bias cuts the
     //                             low part of the wall's horizon;
-    //   gtao             0.6597  −0.02 vs cosine: nearly exact, the wall is in the depth buffer.
+    //   gtao             0.6597  −0.02 vs cosine: nearly exact, the wall is in the depth buffer;
+    //   vbao             0.6563  −0.02 vs cosine: GTAO's, the wall deeper than its 0.25 m
+    //                             slabs everywhere a sample lands; a sector half covered
+    //                             counts whole, so a little darker.
     let expected = [
         ("ssao", 0.9740),
         ("ssao-hemisphere", 0.8932),
         ("hbao", 0.8474),
         ("gtao", 0.6597),
+        ("vbao", 0.6563),
     ];
     for ((name, run), (_, want)) in techniques().into_iter().zip(expected) {
         let (mean, _, _) = mean_over(&run(&c.g, &c.cam), band.iter().copied());
@@ -263,6 +270,15 @@ fn slab_floor_out_of_reach_is_unoccluded_and_in_reach_is_missed() {
                 },
             )
             .unwrap(),
+            "vbao" => vbao(
+                &g,
+                &cam,
+                &VbaoSettings {
+                    radius: r,
+                    ..Default::default()
+                },
+            )
+            .unwrap(),
             _ => gtao(
                 &g,
                 &cam,
@@ -274,13 +290,15 @@ fn slab_floor_out_of_reach_is_unoccluded_and_in_reach_is_missed() {
             .unwrap(),
         }
     };
-    // Bias about +0.75 for all four; the little that HBAO and GTAO pick up is ceiling their
-    // 2 m march reaches where the ceiling shows near the top of the image.
+    // Bias about +0.75 for all five; the little that HBAO, GTAO and VB-AO pick up is ceiling
+    // their 2 m march reaches where the ceiling shows near the top of the image (VB-AO less:
+    // its 0.25 m slabs of ceiling occlude a band, not everything below a horizon).
     let measured = [
         ("ssao", 1.0),
         ("ssao-hemisphere", 1.0),
         ("hbao", 0.9980),
         ("gtao", 0.9906),
+        ("vbao", 0.9968),
     ];
     for (name, want) in measured {
         let (mean, _, _) = mean_over(&with_radius(name, 2.0), floor.iter().copied());
@@ -337,3 +355,87 @@ fn hbao_bias_on_a_tilted_floor_depends_on_the_view() {
 /// HBAO's bias on the corner band for eye heights 0.6, 1.2 and 2.4 m (floor tilted 76°, 63°
 /// and 44° from the view; truths 0.7741, 0.7456, 0.7558 over each view's band pixels).
 const MEASURED_HBAO_TILT: [f64; 3] = [0.0163, 0.0417, 0.0460];
+
+/// What VB-AO's thickness does: a shelf 4 cm thick (a box, 0.20–0.24 m above the floor, its
+/// front face towards the camera) over a floor, and the floor in front of and beside it. The
+/// depth buffer holds the shelf's top and front; each sample stands for a slab t deep along
+/// the view ray. Thinner than the shelf (t = 1 cm) the slab misses most of it, and VB-AO is
+/// too bright; as thick (4 cm) it holds the shelf where the view ray crosses its depth; much
+/// thicker (25 cm, the default; 100 m) it also fills the space under and behind the shelf,
+/// and with t → ∞ it is GTAO's height field. The band's AO falls with t, and at 100 m equals
+/// GTAO's to the sectors' quantisation.
+#[test]
+fn vbao_thickness_against_a_thin_shelf() {
+    let dir = common::tmp_dir("vbao_shelf");
+    let (y0, y1) = (0.20f32, 0.24f32);
+    let (x0, x1, z0, z1) = (-0.6f32, 0.6f32, -0.8f32, 0.0f32);
+    let obj = common::quads_obj(&[
+        // The floor.
+        [[-3.0, 0.0, 3.0], [3.0, 0.0, 3.0], [3.0, 0.0, -3.0], [-3.0, 0.0, -3.0]],
+        // The shelf's top, bottom, front, back and sides.
+        [[x0, y1, z1], [x1, y1, z1], [x1, y1, z0], [x0, y1, z0]],
+        [[x0, y0, z0], [x1, y0, z0], [x1, y0, z1], [x0, y0, z1]],
+        [[x0, y0, z1], [x1, y0, z1], [x1, y1, z1], [x0, y1, z1]],
+        [[x1, y0, z0], [x0, y0, z0], [x0, y1, z0], [x1, y1, z0]],
+        [[x0, y0, z0], [x0, y0, z1], [x0, y1, z1], [x0, y1, z0]],
+        [[x1, y0, z1], [x1, y0, z0], [x1, y1, z0], [x1, y1, z1]],
+    ]);
+    let toml = common::scene_toml([0.0, 0.9, 1.6], [0.0, 0.1, -0.2], 50.0);
+    let path = common::write_scene(&dir, "shelf", &toml, &obj);
+    let scene = Scene::load(&path).unwrap().with_resolution(128, 128).unwrap();
+    let cam = scene.matrices().unwrap();
+    let g = GBuffer::rasterize(&scene.mesh, &cam);
+    let tracer = Tracer::build(&scene.mesh);
+    // Floor pixels in front of the shelf, 2–12 cm from its front face.
+    let band: Vec<usize> = (0..g.len())
+        .filter(|&k| {
+            let p = cam.to_world_point(g.position[k]);
+            g.covered(k) && p.y.abs() < 1e-4 && p.x.abs() < 0.4 && (0.02..0.12).contains(&p.z)
+        })
+        .collect();
+    assert!(band.len() > 30, "{} pixels in the band", band.len());
+    let truth = {
+        let s = AoTruthSettings {
+            spp: 1024,
+            radius: 0.5,
+            ..Default::default()
+        };
+        band.iter()
+            .map(|&k| {
+                let (i, j) = ((k % 128) as u32, (k / 128) as u32);
+                ao_truth_pixel(&tracer, &g, &cam, &s, i, j).unwrap().0 as f64
+            })
+            .sum::<f64>()
+            / band.len() as f64
+    };
+    let at = |thickness: f32| {
+        let s = VbaoSettings {
+            thickness,
+            ..Default::default()
+        };
+        mean_over(&vbao(&g, &cam, &s).unwrap(), band.iter().copied()).0
+    };
+    let gtao_mean = mean_over(
+        &gtao(&g, &cam, &GtaoSettings::default()).unwrap(),
+        band.iter().copied(),
+    )
+    .0;
+    let measured: Vec<(f32, f64)> = [0.01, 0.04, 0.25, 100.0].map(|t| (t, at(t))).to_vec();
+    for (t, mean) in &measured {
+        eprintln!("vbao t = {t} m: shelf band mean {mean:.4} (truth {truth:.4}, bias {:+.4})", mean - truth);
+    }
+    eprintln!("gtao: {gtao_mean:.4} (bias {:+.4})", gtao_mean - truth);
+    // Thicker slabs occlude at least as much.
+    for w in measured.windows(2) {
+        assert!(w[1].1 <= w[0].1 + 1e-9, "AO rose from t = {} to t = {}", w[0].0, w[1].0);
+    }
+    // Measured (CPU, 128², R = 0.5 m, truth 1024 rays per pixel: 0.7354), pinned to ±0.002:
+    // 1 cm +0.233, 4 cm +0.135 (the slab as thick as the shelf still misses its underside,
+    // which no view ray reaches), 25 cm −0.062, 100 m −0.075, GTAO −0.076. The truth lies
+    // between 4 and 25 cm: a thickness to tune (issue 16's `ssgi tune`).
+    assert!((truth - 0.7354).abs() < 0.01, "truth {truth}");
+    for ((t, mean), want) in measured.iter().zip([0.9683, 0.8707, 0.6735, 0.6605]) {
+        assert!((mean - want).abs() < 0.002, "t = {t}: {mean:.4}, measured {want}");
+    }
+    assert!((measured[3].1 - gtao_mean).abs() < 0.005, "t → ∞ is GTAO's height field");
+}
