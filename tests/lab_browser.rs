@@ -151,6 +151,17 @@ fn check_probe(b: &mut Browser, name: &str, s: &Value, tested: &Image, g: &GBuff
         }
         "hbao" => assert_eq!(kinds("horizon"), setting("directions"), "{name}: {p}"),
         "gtao" => assert_eq!(kinds("horizon"), 2 * setting("slices"), "{name}: {p}"),
+        "vbao" => {
+            // One record per slice, and the value from them: Σ open measure / Σ whole.
+            assert_eq!(kinds("sectors"), setting("slices"), "{name}: {p}");
+            let (mut seen, mut whole) = (0.0f64, 0.0f64);
+            for r in records {
+                seen += r["b"][0].as_f64().unwrap();
+                whole += r["b"][1].as_f64().unwrap();
+            }
+            let v = tested.f32_channel("Y").unwrap()[k] as f64;
+            assert!((seen / whole - v).abs() < 1e-5, "{name}: {} vs {v}", seen / whole);
+        }
         "rsm-gather" => {
             // The gathered pixel lights (those of the pattern on the map), and the light they
             // give: L = ρ/π Σ contributions.

@@ -1,7 +1,8 @@
 //! Probe mode of the pass interface (docs/pass-interface-v1.md, "Probes"): the built-in
 //! passes, composed with the probing prelude, record what they did at one pixel, and those
 //! records are the estimator's own numbers — from them the pixel's written value follows again,
-//! exactly (SSAO, HBAO, SSDO) or to f32 rounding (GTAO: sin γ and the sums in f64 here).
+//! exactly (SSAO, HBAO, SSDO) or to f32 rounding (GTAO, VB-AO: sin γ and the sums in f64
+//! here).
 //! Probing changes no pixel's bits, and a mutated record is caught.
 
 mod common;
@@ -10,7 +11,8 @@ use std::path::Path;
 
 use ssgi::gpu::GpuContext;
 use ssgi::gpu::interface::{
-    Inputs, InterfacePass, OutputKind, PROBE_HORIZON, PROBE_LIGHT, PROBE_SAMPLE, PROBE_VPL,
+    Inputs, InterfacePass, OutputKind, PROBE_HORIZON, PROBE_LIGHT, PROBE_SAMPLE, PROBE_SECTORS,
+    PROBE_VPL,
     ParamBlock, Probe, UserShader,
 };
 use ssgi::reference::gbuffer::GBuffer;
@@ -215,6 +217,41 @@ fn gtaos_horizons_give_its_value_back() {
         let again = visibility / open;
         assert!((again - v as f64).abs() < 1e-5, "{again} vs {v}: {probe:?}");
     }
+}
+
+#[test]
+fn vbaos_sectors_give_its_value_back() {
+    use ssgi::reference::ao::slice::Slice;
+    use ssgi::reference::ao::vbao::open_measure;
+    let p = probed("gpu/shaders/ao/vbao.wgsl", None, "cornell-box", &[]);
+    let slices = param(&p, "slices");
+    let mut occluded = 0;
+    for probe in &p.probes {
+        let v = value(&p, probe)[0];
+        let r = &probe.records;
+        assert_eq!(r.len() as u32, slices, "{probe:?}");
+        assert!(r.iter().all(|r| r.tag == PROBE_SECTORS));
+        // Per slice: b.x = |n_p| × the open sectors' measure of its mask (recomputed on the
+        // CPU from the recorded mask, |n_p|, γ and cos γ), and AO = Σ b.x / Σ b.y.
+        let (mut visibility, mut open) = (0.0f64, 0.0f64);
+        for s in r {
+            let (len, gamma, mask) = (s.a[1], s.a[2], s.a[3].to_bits());
+            let slice = Slice {
+                screen: glam::Vec2::X,
+                len,
+                cos_n: s.b[2],
+                gamma,
+            };
+            let again = len * open_measure(&slice, mask, gamma.sin());
+            assert!((again - s.b[0]).abs() < 1e-5, "{again} vs {s:?}");
+            occluded += (mask != 0) as u32;
+            visibility += s.b[0] as f64;
+            open += s.b[1] as f64;
+        }
+        let again = visibility / open;
+        assert!((again - v as f64).abs() < 1e-5, "{again} vs {v}: {probe:?}");
+    }
+    assert!(occluded > 5, "{occluded} probed slices occlude a sector");
 }
 
 #[test]

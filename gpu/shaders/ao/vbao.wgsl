@@ -92,8 +92,8 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         let sin_g = sin(slice.gamma);
         let seen = slice.len * open_measure(slice, mask, sin_g);
         // The slice's mask (a: φ, |n_p|, γ, the mask's bits as f32) and its share (b: the open
-        // sectors' measure, the whole slice's).
-        probe(id.xy, PROBE_SECTORS, vec4<f32>(phi, slice.len, slice.gamma, bitcast<f32>(mask)), vec4<f32>(seen, ao_slice_open(slice, sin_g), 0.0, 0.0));
+        // sectors' measure, the whole slice's, cos γ).
+        probe(id.xy, PROBE_SECTORS, vec4<f32>(phi, slice.len, slice.gamma, bitcast<f32>(mask)), vec4<f32>(seen, ao_slice_open(slice, sin_g), slice.cos_n, 0.0));
         visibility += seen;
         open += ao_slice_open(slice, sin_g);
     }

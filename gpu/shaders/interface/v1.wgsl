@@ -127,6 +127,7 @@ const PROBE_VPL: u32 = 4u;
 // PROBE_SECTORS: a = (φ, w, γ, mask): a slice of a visibility bitmask in screen direction φ,
 // its weight w (|n_p|), the projected normal's angle γ from the view vector, and the 32-bit
 // mask of occluded sectors (bitcast to f32; bit k covers the angles γ − π/2 + π [k, k+1]/32
-// from the view vector); b = (the open sectors' weighted measure, the whole slice's, 0, 0).
+// from the view vector); b = (the open sectors' weighted measure, the whole slice's, cos γ,
+// 0).
 const PROBE_SECTORS: u32 = 5u;
 PROBE_BODY
