@@ -423,13 +423,13 @@ fn vbao_shader_mutations_are_caught() {
             ("back point in front", "let db = d.xyz - back;", "let db = d.xyz + back;"),
             (
                 "the sector centres half a sector off",
-                "let centre = CENTRE_SINES[j];",
+                "let centre = AO_SLICE_CENTRE_SINES[j];",
                 "let centre = sin(3.141592653589793 * f32(j) / 32.0);",
             ),
             (
                 "sectors counted uniformly",
                 "sum += above - below;",
-                "sum += ao_slice_open(slice, sin_g) / (slice.len * f32(SECTORS));",
+                "sum += ao_slice_open(slice, sin_g) / (slice.len * f32(AO_SLICE_SECTORS));",
             ),
         ] {
             let source = shaders::vbao();

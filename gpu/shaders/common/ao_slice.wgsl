@@ -88,3 +88,50 @@ fn ao_slice_measure(slice: AoSlice, h: f32, sin_g: f32) -> f32 {
 fn ao_slice_open(slice: AoSlice, sin_g: f32) -> f32 {
     return slice.len * (slice.cos_n + slice.gamma * sin_g);
 }
+
+// The visibility bitmask's sectors (twin of ssgi_reference::ao::vbao): 32 per slice, 16 per
+// side, sector j of a side centred at the elevation β_j = π (j + ½)/32 above the tangent line,
+// bit j on side 1 and bit 31 − j on side 0.
+const AO_SLICE_SECTORS: u32 = 32u;
+
+// sin β_j (the literals of ssgi_reference::ao::vbao::CENTRE_SINES).
+const AO_SLICE_CENTRE_SINES = array<f32, 16>(
+    0.049067676, 0.14673047, 0.24298018, 0.33688986, 0.42755508, 0.51410276, 0.5956993, 0.671559,
+    0.7409511, 0.8032075, 0.8577286, 0.9039893, 0.94154406, 0.97003126, 0.9891765, 0.99879545,
+);
+
+// The sectors one sample occludes on `side` from its front and back elevation sines: those j
+// with min ≤ sin β_j ≤ max.
+fn ao_slice_sectors(side: u32, front: f32, back: f32) -> u32 {
+    let lo = min(front, back);
+    let hi = max(front, back);
+    var bits = 0u;
+    for (var j = 0u; j < 16u; j++) {
+        let centre = AO_SLICE_CENTRE_SINES[j];
+        if lo <= centre && centre <= hi {
+            if side == 0u {
+                bits |= 1u << (31u - j);
+            } else {
+                bits |= 1u << j;
+            }
+        }
+    }
+    return bits;
+}
+
+// The sectors' measure over |n_p|: Σ_{k in bits} W(h_{k+1}) − W(h_k), h_k = γ − π/2 + πk/32.
+fn ao_slice_sectors_measure(slice: AoSlice, bits: u32, sin_g: f32) -> f32 {
+    let PI = 3.141592653589793;
+    let HALF_PI = 1.5707963267948966;
+    var sum = 0.0;
+    var below = ao_slice_measure(slice, slice.gamma - HALF_PI + PI * 0.0, sin_g);
+    for (var k = 0u; k < AO_SLICE_SECTORS; k++) {
+        let h = slice.gamma - HALF_PI + PI * (f32(k + 1u) / f32(AO_SLICE_SECTORS));
+        let above = ao_slice_measure(slice, h, sin_g);
+        if (bits & (1u << k)) != 0u {
+            sum += above - below;
+        }
+        below = above;
+    }
+    return sum;
+}

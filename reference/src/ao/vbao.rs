@@ -112,7 +112,7 @@ impl Default for VbaoSettings {
 }
 
 /// sin β_j of the sector centres' elevations above the tangent line, β_j = π (j + ½)/32,
-/// j = 0..16 (f64 sines rounded to f32; `vbao.wgsl` holds the same literals).
+/// j = 0..16 (f64 sines rounded to f32; `common/ao_slice.wgsl` holds the same literals).
 pub const CENTRE_SINES: [f32; 16] = [
     0.049067676,
     0.14673047,
@@ -146,21 +146,27 @@ pub fn sample_sectors(side: usize, front: f32, back: f32) -> u32 {
     bits
 }
 
-/// The open sectors' cosine-weighted measure in `slice`, over |n_p| (Σ_{k open} W(h_{k+1}) −
-/// W(h_k), h_k = γ − π/2 + π k/32).
+/// The cosine-weighted measure in `slice` of the sectors in `bits`, over |n_p|:
+/// Σ_{k in bits} W(h_{k+1}) − W(h_k), h_k = γ − π/2 + π k/32.
 #[inline]
-pub fn open_measure(slice: &Slice, mask: u32, sin_g: f32) -> f32 {
+pub fn sectors_measure(slice: &Slice, bits: u32, sin_g: f32) -> f32 {
     let h = |k: u32| slice.gamma - FRAC_PI_2 + PI * (k as f32 / SECTORS as f32);
     let mut sum = 0.0f32;
     let mut below = slice.measure(h(0), sin_g);
     for k in 0..SECTORS {
         let above = slice.measure(h(k + 1), sin_g);
-        if mask & (1 << k) == 0 {
+        if bits & (1 << k) != 0 {
             sum += above - below;
         }
         below = above;
     }
     sum
+}
+
+/// The open sectors' measure: [`sectors_measure`] of the bits not in `mask`.
+#[inline]
+pub fn open_measure(slice: &Slice, mask: u32, sin_g: f32) -> f32 {
+    sectors_measure(slice, !mask, sin_g)
 }
 
 /// VB-AO before the blur (not clamped).
