@@ -851,9 +851,10 @@ fn render_every_technique_on_cpu_and_gpu() {
         let img = read_exr(&c).unwrap();
         let quantity = match entry.family() {
             Family::AmbientOcclusion => "Y",
-            Family::DirectionalOcclusion | Family::DirectLight | Family::ReflectiveShadowMaps => {
-                "R"
-            }
+            Family::DirectionalOcclusion
+            | Family::DirectLight
+            | Family::ReflectiveShadowMaps
+            | Family::IndirectLight => "R",
         };
         assert!(img.f32_channel(quantity).is_some() && img.f32_channel("A").is_some());
         assert!(dir.join(format!("{t}-cpu.png")).is_file());
@@ -879,7 +880,10 @@ fn render_every_technique_on_cpu_and_gpu() {
         let (max_abs, rmse) = (v["max_abs"].as_f64().unwrap(), v["rmse"].as_f64().unwrap());
         let max_bound = match entry.family() {
             Family::ReflectiveShadowMaps => 1e-2,
-            Family::AmbientOcclusion | Family::DirectionalOcclusion | Family::DirectLight => 1e-3,
+            Family::AmbientOcclusion
+            | Family::DirectionalOcclusion
+            | Family::DirectLight
+            | Family::IndirectLight => 1e-3,
         };
         assert!(
             max_abs < max_bound * mean && rmse < 1e-4 * mean,

@@ -23,6 +23,7 @@ pub mod rsm;
 pub mod shaders;
 pub mod shadow;
 pub mod ssdo;
+pub mod ssilvb;
 pub mod submission;
 pub mod timing;
 pub mod truth;

@@ -93,6 +93,12 @@ pub fn vbao() -> String {
 /// `shaders/ao/vbao.wgsl` as written.
 pub const VBAO_SOURCE: &str = include_str!("../shaders/ao/vbao.wgsl");
 
+/// The visibility bitmask's bounce (`shaders/ao/ssilvb.wgsl`): the interface's prelude with
+/// VB-AO's parameter block, RGB output, and its own `direct` input.
+pub fn ssilvb() -> String {
+    rgb_interface_pass(VBAO_PARAMS, include_str!("../shaders/ao/ssilvb.wgsl"))
+}
+
 /// VB-AO's parameter block (pass interface v1).
 pub const VBAO_PARAMS: &str = include_str!("../shaders/ao/vbao.toml");
 
@@ -312,6 +318,7 @@ pub fn all() -> Vec<(&'static str, String)> {
         ("hbao", hbao()),
         ("gtao", gtao()),
         ("vbao", vbao()),
+        ("ssilvb", ssilvb()),
         ("ao_blur", ao_blur()),
         ("ssdo", ssdo()),
         ("ssdo_blur", ssdo_blur()),

@@ -6,6 +6,7 @@
 
 use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::image::ColorImage;
+use ssgi_reference::ao::blur::BlurSettings;
 use ssgi_reference::params::{BlurParams, InterfaceCamera};
 use ssgi_reference::scene::Environment;
 use ssgi_reference::ssdo::SsdoSettings;
@@ -275,25 +276,38 @@ impl SsdoPass {
         if !s.blur || run.stage == Stage::Raw {
             return Ok((input, None));
         }
-        let blur_params = upload::uniform(
-            ctx,
-            "ssdo_blur_params",
-            &BlurParams {
-                depth_threshold: s.blur_settings.depth_threshold,
-                normal_threshold: s.blur_settings.normal_threshold,
-                width: gb.width,
-                height: gb.height,
-            },
-        );
-        let blurred = color_buffer(ctx, "ssdo_blur_out", gb.pixel_count());
-        let ms = self
-            .blur
-            .bind()
-            .buffer("params", &blur_params)
-            .gbuffer(gb)
-            .buffer("color_in", &input)
-            .buffer("color_out", &blurred)
-            .dispatch(ctx, gb.width, gb.height, run.timer)?;
+        let (blurred, ms) = blur_color(ctx, &self.blur, gb, &input, &s.blur_settings, run)?;
         Ok((blurred, Some(ms)))
     }
+}
+
+/// The geometry-aware colour blur (`ssdo/blur.wgsl`, compiled as `pass`) of `input`: the
+/// blurred buffer and the pass's time (twin of `ssgi_reference::ssdo::blur_color`).
+pub(crate) fn blur_color(
+    ctx: &GpuContext,
+    pass: &ComputePass,
+    gb: &GpuGBuffer,
+    input: &wgpu::Buffer,
+    s: &BlurSettings,
+    run: Run,
+) -> Result<(wgpu::Buffer, f64)> {
+    let blur_params = upload::uniform(
+        ctx,
+        "color_blur_params",
+        &BlurParams {
+            depth_threshold: s.depth_threshold,
+            normal_threshold: s.normal_threshold,
+            width: gb.width,
+            height: gb.height,
+        },
+    );
+    let blurred = color_buffer(ctx, "color_blur_out", gb.pixel_count());
+    let ms = pass
+        .bind()
+        .buffer("params", &blur_params)
+        .gbuffer(gb)
+        .buffer("color_in", input)
+        .buffer("color_out", &blurred)
+        .dispatch(ctx, gb.width, gb.height, run.timer)?;
+    Ok((blurred, ms))
 }

@@ -23,6 +23,7 @@ pub mod scene;
 pub mod settings;
 pub mod shadow;
 pub mod ssdo;
+pub mod ssilvb;
 pub mod truth;
 
 pub use error::{Error, Result};

@@ -211,6 +211,43 @@ pub const SSDO_PREFILTER: Tolerance = Tolerance {
     why: "the level and bilinear weights from the GPU's transcendentals",
 };
 
+/// The visibility bitmask's bounce (`ssilvb`) fed the CPU's G-buffer and direct-lit buffer:
+/// its sectors compared as sines as VB-AO's, so the same sectors on both sides; each sector's
+/// measure calls cos on the GPU, a few ulps off, times a sender's radiance. Measured on
+/// lavapipe and llvmpipe GL (Cornell box 160², courtyard 192×144, raw and blurred): max
+/// 2.2e-5 scaled, p99.9 1.7e-5. Bounds: max 5e-4 scaled, p99.9 1e-4; the mutations (radius,
+/// thickness, a 2 % dimmer direct buffer, sectors counted again, back-facing senders) err by
+/// 4e-3 to 0.5.
+pub const SSILVB: Tolerance = Tolerance {
+    name: "ssilvb",
+    coverage_fraction: 0.0,
+    channel_max_scaled: &[("R", 5e-4), ("G", 5e-4), ("B", 5e-4)],
+    channel_p999: &[("R", 1e-4), ("G", 1e-4), ("B", 1e-4)],
+    channel_outliers: &[],
+    id_fraction: 0.0,
+    ids_agree: None,
+    why: "same sectors; the sectors' measure from the GPU's cos",
+};
+
+/// The bounce on the GPU's own G-buffer against the CPU's (the same direct-lit buffer). The
+/// G-buffers differ by ~1e-6 m; a sample whose sector test or facing test lands on that
+/// difference hands its sectors to the next sample along the slice, a sender of another
+/// radiance, and the spot-lit senders of the Cornell box are bright. Measured (lavapipe; GL):
+/// Cornell box 160² 82 (170) of 25 600 pixels above 1e-3 scaled, p99.9 4.1e-3 (1.0e-2), max
+/// 1.4e-2 (2.4e-2); courtyard 192×144 6 (7) of 22 817, max 6.9e-2 (0.15); level 1 within
+/// 2.2e-5 everywhere. Bounds: max 0.3, p99.9 2e-2, at most 1.5 % of pixels above 1e-3 (about
+/// 2× the worst each).
+pub const SSILVB_PIPELINE: Tolerance = Tolerance {
+    name: "ssilvb_pipeline",
+    coverage_fraction: 1e-4,
+    channel_max_scaled: &[("R", 0.3), ("G", 0.3), ("B", 0.3)],
+    channel_p999: &[("R", 2e-2), ("G", 2e-2), ("B", 2e-2)],
+    channel_outliers: &[("R", 1e-3, 1.5e-2), ("G", 1e-3, 1.5e-2), ("B", 1e-3, 1.5e-2)],
+    id_fraction: 0.0,
+    ids_agree: None,
+    why: "sector owners moved by G-buffer rounding",
+};
+
 /// GPU G-buffer → GPU SSDO against the CPU pipeline: like [`AO_PIPELINE`], a sample whose
 /// depth comparison lands on the G-buffers' rounding difference flips at a few pixels.
 /// Measured on lavapipe and llvmpipe GL (direct, indirect, two-layer; red-green, Cornell box,

@@ -39,11 +39,11 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
             for (var t = 0u; t < params.steps; t++) {
                 for (var side = 0u; side < 2u; side++) {
                     let d = ao_slice_sample(slice, p, centre, t, side, rp.y, step, r2_max);
-                    if d.w == 0.0 {
+                    if d.r2 == 0.0 {
                         continue;
                     }
                     // asin is monotonic: keep the largest sine, take asin once per side.
-                    let e = ao_slice_elevation(slice, n, d.xyz, d.w);
+                    let e = ao_slice_elevation(slice, n, d.dv, d.r2);
                     elevation[side] = max(elevation[side], e);
                 }
             }

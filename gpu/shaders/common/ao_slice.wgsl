@@ -31,9 +31,17 @@ fn ao_slice(v: vec3<f32>, n: vec3<f32>, phi: f32) -> AoSlice {
     return AoSlice(vec2<f32>(c, -s), len, cos_n, sign * acos(cos_n));
 }
 
+// A sample of a slice: D, its surface minus the pixel's point, |D|² (0 where the sample does
+// not count), and its pixel.
+struct AoSample {
+    dv: vec3<f32>,
+    r2: f32,
+    pixel: vec2<i32>,
+}
+
 // The sample of step t on `side` (0 along the slice's screen direction, 1 against it) from the
-// pixel at view-space point p: (D, |D|²) with D its surface minus p, or r2 = 0 where it does
-// not count (outside the image, no surface, or not within R: r2_max = R²).
+// pixel at view-space point p; r2 = 0 where it does not count (outside the image, no surface,
+// or not within R: r2_max = R²).
 fn ao_slice_sample(
     slice: AoSlice,
     p: vec3<f32>,
@@ -43,26 +51,27 @@ fn ao_slice_sample(
     jitter: f32,
     step: f32,
     r2_max: f32,
-) -> vec4<f32> {
+) -> AoSample {
     let offset = slice.screen * (1.0 + (f32(t) + jitter) * step);
     var q = centre + offset;
     if side == 1u {
         q = centre - offset;
     }
     let pix = pixel_of(screen(), q);
+    let none = AoSample(vec3<f32>(0.0), 0.0, pix);
     if pix.x < 0 {
-        return vec4<f32>(0.0);
+        return none;
     }
     let sd = load_f32x4(gbuffer_position, pix);
     if sd.w <= 0.0 {
-        return vec4<f32>(0.0);
+        return none;
     }
     let dv = sd.xyz - p;
     let r2 = dot(dv, dv);
     if r2 >= r2_max || r2 == 0.0 {
-        return vec4<f32>(0.0);
+        return none;
     }
-    return vec4<f32>(dv, r2);
+    return AoSample(dv, r2, pix);
 }
 
 // sin α of a sample D (|D|² = r2) above the slice's tangent line: n·D / (|D| |n_p|).

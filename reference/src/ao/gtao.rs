@@ -105,7 +105,7 @@ pub fn gtao_raw(g: &GBuffer, cam: &CameraMatrices, s: &GtaoSettings) -> AoImage 
             // slice, per side; 0 when open. asin is monotonic: keep the largest sine, take asin
             // once per side.
             let mut elevation = [0.0f32; 2];
-            m.for_each_sample(g, &proj, slice.screen, |side, dv, r2| {
+            m.for_each_sample(g, &proj, slice.screen, |side, _, dv, r2| {
                 elevation[side] = elevation[side].max(slice.elevation(m.n, dv, r2));
             });
             // Horizon angles from v: the tangent line at γ ± π/2, lowered towards n by α.

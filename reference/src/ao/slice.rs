@@ -76,14 +76,15 @@ impl March {
     }
 
     /// Every sample of the slice along `screen` that counts (see the module docs), in marching
-    /// order (step by step, side 0 before side 1): `f(side, D, |D|²)`.
+    /// order (step by step, side 0 before side 1): `f(side, pixel, D, |D|²)`, `pixel` the
+    /// index of the sample's pixel.
     #[inline]
     pub fn for_each_sample(
         &self,
         g: &GBuffer,
         proj: &Projection,
         screen: Vec2,
-        mut f: impl FnMut(usize, Vec3, f32),
+        mut f: impl FnMut(usize, usize, Vec3, f32),
     ) {
         if self.r_px <= 1.0 {
             return;
@@ -103,7 +104,7 @@ impl March {
                 if r2 >= self.r2_max || r2 == 0.0 {
                     continue;
                 }
-                f(side, dv, r2);
+                f(side, idx, dv, r2);
             }
         }
     }

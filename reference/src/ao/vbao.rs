@@ -184,7 +184,7 @@ pub fn vbao_raw(g: &GBuffer, cam: &CameraMatrices, s: &VbaoSettings) -> AoImage 
             };
             // Each sample occludes the sectors between its front and back surfaces.
             let mut mask = 0u32;
-            m.for_each_sample(g, &proj, slice.screen, |side, dv, r2| {
+            m.for_each_sample(g, &proj, slice.screen, |side, _, dv, r2| {
                 let front = slice.elevation(m.n, dv, r2);
                 let db = dv - back;
                 let behind = slice.elevation(m.n, db, db.length_squared());

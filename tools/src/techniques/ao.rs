@@ -7,6 +7,10 @@ use ssgi_gpu::ao::AoRun;
 use ssgi_gpu::compute::Run;
 use ssgi_reference::ao::gtao::{GtaoSettings, gtao};
 use ssgi_reference::ao::vbao::{VbaoSettings, vbao};
+use ssgi_reference::ssdo::SsdoSettings;
+use ssgi_reference::ssilvb::ssilvb;
+
+use super::ssdo::{direct_lit, direct_lit_on_gpu};
 use ssgi_reference::ao::hbao::{HbaoSettings, hbao};
 use ssgi_reference::ao::ssao::{SsaoSettings, ssao};
 use ssgi_reference::truth::ao::{AoFalloff, AoWeight};
@@ -156,4 +160,27 @@ pub const VBAO: Technique<VbaoSettings> = Technique {
         output: OutputKind::Scalar,
         block: ssgi_gpu::ao::vbao::params,
     }),
+};
+
+pub const SSILVB: Technique<VbaoSettings> = Technique {
+    name: "ssilvb",
+    doc: "The visibility bitmask's indirect light: one bounce from the sectors each sample occludes first (Therrien et al. 2023; the output is the bounce alone)",
+    family: Family::IndirectLight,
+    // Its senders are lit as SSDO's bounce's are: SSDO's environment light (its defaults) plus
+    // the shadow-mapped lights (`[shadow]`'s defaults); the truth's by both, exactly.
+    physical_truth: |_| TruthKind::OneBounce,
+    matched_truth: |_| TruthKind::OneBounce,
+    cpu: |s, f| {
+        let direct = direct_lit(f, &SsdoSettings::default())?;
+        Ok(Output::Color(ssilvb(f.g, f.cam, &direct, s)?))
+    },
+    gpu: |s, f| {
+        let (direct, direct_ms) = direct_lit_on_gpu(f, &SsdoSettings::default())?;
+        let run = f.passes.ssilvb.run(f.ctx, f.gb, f.cam, &direct, s, Run::FINAL.timed(f.timer))?;
+        let ms = run.raw_ms + run.blur_ms.unwrap_or(0.0);
+        Ok((Output::Color(run.image), direct_ms + ms))
+    },
+    // The bounce is not an interface shader (it reads the direct-lit buffer).
+    shader: None,
+    ..VBAO
 };

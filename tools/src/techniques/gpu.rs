@@ -11,6 +11,7 @@ use ssgi_gpu::rsm::RsmPass;
 use ssgi_gpu::rsm::multires::MultiresPass;
 use ssgi_gpu::shadow::ShadowPass;
 use ssgi_gpu::ssdo::SsdoPass;
+use ssgi_gpu::ssilvb::SsilvbPass;
 
 /// Every pass, compiled (a technique's GPU run picks the ones it needs).
 pub struct GpuPasses {
@@ -19,6 +20,7 @@ pub struct GpuPasses {
     pub gtao: GtaoPass,
     pub vbao: VbaoPass,
     pub ssdo: SsdoPass,
+    pub ssilvb: SsilvbPass,
     pub shadow: ShadowPass,
     pub rsm: RsmPass,
     pub multires: MultiresPass,
@@ -33,6 +35,7 @@ impl GpuPasses {
             gtao: GtaoPass::new(ctx)?,
             vbao: VbaoPass::new(ctx)?,
             ssdo: SsdoPass::new(ctx)?,
+            ssilvb: SsilvbPass::new(ctx)?,
             shadow: ShadowPass::new(ctx)?,
             rsm: RsmPass::new(ctx)?,
             multires: MultiresPass::new(ctx)?,

@@ -61,6 +61,8 @@ pub enum Family {
     DirectLight,
     /// Reflective shadow maps: one bounce of the lights' light, RGB.
     ReflectiveShadowMaps,
+    /// Screen-space indirect light from the depth buffer's surfaces, RGB.
+    IndirectLight,
 }
 
 impl Family {
@@ -70,6 +72,7 @@ impl Family {
             Family::DirectionalOcclusion => "directional occlusion",
             Family::DirectLight => "direct light",
             Family::ReflectiveShadowMaps => "reflective shadow maps",
+            Family::IndirectLight => "screen-space indirect light",
         }
     }
 }

@@ -1,18 +1,19 @@
 //! Every technique, in the order the report, the bench and `ssgi techniques` list them.
 
 use super::Entry;
-use super::ao::{GTAO, HBAO, SSAO, SSAO_HEMISPHERE, VBAO};
+use super::ao::{GTAO, HBAO, SSAO, SSAO_HEMISPHERE, SSILVB, VBAO};
 use super::lights::DIRECT_LIGHTS;
 use super::rsm::{RSM_EXHAUSTIVE, RSM_GATHER, RSM_INTERPOLATED, RSM_MULTIRES, RSM_SHOOT};
 use super::ssdo::{SSDO, SSDO_INDIRECT, SSDO_MARCHED, SSDO_TWO_LAYER};
 
 /// The registry: one entry per technique.
-pub static REGISTRY: [&dyn Entry; 15] = [
+pub static REGISTRY: [&dyn Entry; 16] = [
     &SSAO,
     &SSAO_HEMISPHERE,
     &HBAO,
     &GTAO,
     &VBAO,
+    &SSILVB,
     &SSDO,
     &SSDO_MARCHED,
     &SSDO_TWO_LAYER,

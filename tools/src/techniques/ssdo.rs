@@ -13,7 +13,9 @@ use super::lights::lights_on_gpu;
 use ssgi_gpu::interface::OutputKind;
 use ssgi_gpu::shaders;
 
-use super::{Family, Output, Shader, Technique, TruthKind};
+use ssgi_reference::image::ColorImage;
+
+use super::{Family, Frame, GpuFrame, Output, Shader, Technique, TruthKind};
 
 /// A run's image and its time (the raw pass plus the blur).
 fn color(run: SsdoRun) -> (Output, f64) {
@@ -103,6 +105,39 @@ pub const SSDO_TWO_LAYER: Technique<SsdoSettings> = Technique {
     ..SSDO
 };
 
+/// The direct-lit buffer the screen-space bounces read (SSDO's and the visibility
+/// bitmask's): SSDO's environment light at the settings `s` plus the shadow-mapped lights at
+/// `[shadow]`'s defaults.
+pub(super) fn direct_lit(f: &Frame, s: &SsdoSettings) -> anyhow::Result<ColorImage> {
+    let (scene, sh) = (f.scene, ShadowSettings::default());
+    let mut direct = ssdo(f.g, f.cam, &scene.environment, s)?;
+    let maps = render_shadow_maps(&scene.mesh, &scene.lights, &sh);
+    let lights = direct_lights(f.g, f.cam, &scene.lights, &maps, &sh);
+    for (d, l) in direct.value.iter_mut().zip(&lights.value) {
+        *d += *l;
+    }
+    Ok(direct)
+}
+
+/// [`direct_lit`] on the GPU (read back, for the bounce to upload): the image and the time of
+/// its passes.
+pub(super) fn direct_lit_on_gpu(
+    f: &GpuFrame,
+    s: &SsdoSettings,
+) -> anyhow::Result<(ColorImage, f64)> {
+    let (lights, lights_ms) = lights_on_gpu(f, &ShadowSettings::default())?;
+    let env = &f.scene.environment;
+    let mut direct = f
+        .passes
+        .ssdo
+        .run(f.ctx, f.gb, f.cam, env, s, Run::FINAL.timed(f.timer))?;
+    for (d, l) in direct.image.value.iter_mut().zip(&lights.value) {
+        *d += *l;
+    }
+    let ms = direct.raw_ms + direct.blur_ms.unwrap_or(0.0);
+    Ok((direct.image, lights_ms + ms))
+}
+
 pub const SSDO_INDIRECT: Technique<SsdoSettings> = Technique {
     name: "ssdo-indirect",
     doc: "SSDO's one indirect bounce from nearby geometry (the output is the bounce alone)",
@@ -111,33 +146,17 @@ pub const SSDO_INDIRECT: Technique<SsdoSettings> = Technique {
     physical_truth: |_| TruthKind::OneBounce,
     matched_truth: |_| TruthKind::OneBounce,
     cpu: |s, f| {
-        // The direct-lit buffer: SSDO's environment light plus the shadow-mapped lights.
-        let (scene, sh) = (f.scene, ShadowSettings::default());
-        let mut direct = ssdo(f.g, f.cam, &scene.environment, s)?;
-        let maps = render_shadow_maps(&scene.mesh, &scene.lights, &sh);
-        let lights = direct_lights(f.g, f.cam, &scene.lights, &maps, &sh);
-        for (d, l) in direct.value.iter_mut().zip(&lights.value) {
-            *d += *l;
-        }
+        let direct = direct_lit(f, s)?;
         Ok(Output::Color(ssdo_indirect(f.g, f.cam, &direct, s)?))
     },
     gpu: |s, f| {
-        // Environment light (SSDO) plus shadow-mapped lights, summed into the direct-lit
-        // buffer the bounce reads (read back and re-uploaded).
+        let (direct, direct_ms) = direct_lit_on_gpu(f, s)?;
         let p = f.passes;
-        let (lights, lights_ms) = lights_on_gpu(f, &ShadowSettings::default())?;
-        let env = &f.scene.environment;
-        let mut direct = p
+        let indirect = p
             .ssdo
-            .run(f.ctx, f.gb, f.cam, env, s, Run::FINAL.timed(f.timer))?;
-        for (d, l) in direct.image.value.iter_mut().zip(&lights.value) {
-            *d += *l;
-        }
-        let indirect =
-            p.ssdo
-                .run_indirect_from(f.ctx, f.gb, f.cam, &direct.image, s, Stage::Final)?;
-        let (direct, indirect) = (color(direct), color(indirect));
-        Ok((indirect.0, lights_ms + direct.1 + indirect.1))
+            .run_indirect_from(f.ctx, f.gb, f.cam, &direct, s, Stage::Final)?;
+        let (indirect, ms) = color(indirect);
+        Ok((indirect, direct_ms + ms))
     },
     // The bounce is not an interface shader (it reads the direct-lit buffer).
     shader: None,
