@@ -54,3 +54,28 @@ fn an_open_plane_receives_no_bounce() {
     let bounce = ssilvb_raw(&g, &cam, &lit_by_one(&g), &VbaoSettings::default());
     assert!(bounce.value.iter().all(|v| *v == Vec3::ZERO));
 }
+
+#[test]
+fn the_bounce_is_bit_identical_for_1_and_3_threads() {
+    let scene = common::shipped("courtyard", 128, 96);
+    let cam = scene.matrices().unwrap();
+    let g = GBuffer::rasterize(&scene.mesh, &cam);
+    let lit = ColorImage {
+        value: (0..g.len())
+            .map(|k| Vec3::new(k as f32 % 7.0, 1.0, 0.5))
+            .collect(),
+        ..lit_by_one(&g)
+    };
+    let on = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| ssilvb_raw(&g, &cam, &lit, &VbaoSettings::default()))
+            .value
+            .iter()
+            .flat_map(|v| v.to_array().map(f32::to_bits))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(on(1), on(3));
+}
