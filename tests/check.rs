@@ -606,11 +606,9 @@ fn the_builtin_gtao_runs_as_a_users_shader() {
     let dir = tmp_dir("check_gtao_mutation");
     let mutated = dir.join("gtao.wgsl");
     let source = std::fs::read_to_string(&path).unwrap();
-    std::fs::write(
-        &mutated,
-        source.replace("(f32(slice) + rp.x)", "(f32(slice) + rp.x + 0.25)"),
-    )
-    .unwrap();
+    let rotated = source.replace("(f32(k) + rp.x)", "(f32(k) + rp.x + 0.25)");
+    assert_ne!(rotated, source, "the mutation must change the shader");
+    std::fs::write(&mutated, rotated).unwrap();
     std::fs::copy(path.with_extension("toml"), dir.join("gtao.toml")).unwrap();
     let v = check(&mutated, &["corner"], &["--like", "gtao"]).unwrap();
     let off = &v["scenes"][0]["like"];

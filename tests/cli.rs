@@ -876,17 +876,21 @@ fn render_every_technique_on_cpu_and_gpu() {
         // of the mean. The RSM techniques read maps that the GPU rasterized: a texel on a
         // triangle edge may differ, and a gathered texel is a pixel light, so single pixels
         // move more: max 3.1e-3 (the gather; shooting 2.8e-4) and RMSE 6.0e-5 of the mean.
-        // Their bound: max 1e-2, RMSE 1e-4. Both far below a 2 % change of the light.
+        // Their bound: max 1e-2, RMSE 1e-4. Both far below a 2 % change of the light. The
+        // visibility bitmask's bounce hands a sector to another sender where a G-buffer
+        // difference moves a sample's test (tests/parity/tolerances.rs, SSILVB_PIPELINE), and
+        // its senders are the GPU's direct light: max 2.2e-3 and RMSE 2.6e-4 of its mean
+        // (0.0113); bound max 1e-2, RMSE 1e-3.
         let (max_abs, rmse) = (v["max_abs"].as_f64().unwrap(), v["rmse"].as_f64().unwrap());
-        let max_bound = match entry.family() {
-            Family::ReflectiveShadowMaps => 1e-2,
-            Family::AmbientOcclusion
-            | Family::DirectionalOcclusion
-            | Family::DirectLight
-            | Family::IndirectLight => 1e-3,
+        let (max_bound, rmse_bound) = match entry.family() {
+            Family::ReflectiveShadowMaps => (1e-2, 1e-4),
+            Family::IndirectLight => (1e-2, 1e-3),
+            Family::AmbientOcclusion | Family::DirectionalOcclusion | Family::DirectLight => {
+                (1e-3, 1e-4)
+            }
         };
         assert!(
-            max_abs < max_bound * mean && rmse < 1e-4 * mean,
+            max_abs < max_bound * mean && rmse < rmse_bound * mean,
             "{t}: {json}"
         );
     }
@@ -1061,6 +1065,8 @@ fn report_has_a_row_per_technique() {
             "ssao-hemisphere",
             "hbao",
             "gtao",
+            "vbao",
+            "ssilvb",
             "ssdo",
             "ssdo-marched",
             "ssdo-two-layer",
@@ -1088,14 +1094,18 @@ fn report_has_a_row_per_technique() {
             assert!(out.join(r[f].as_str().unwrap()).is_file(), "{f} of {r}");
         }
     }
-    assert_eq!(rows[3]["matched"]["truth"], "cosine-none");
-    assert_eq!(rows[2]["matched"]["truth"], "uniform-quadratic");
-    assert_eq!(rows[4]["physical"]["truth"], "direct-environment");
-    assert_eq!(rows[4]["matched"]["truth"], "direct-environment-r");
-    assert_eq!(rows[5]["matched"]["truth"], "direct-environment-r");
-    assert_eq!(rows[6]["matched"]["truth"], "direct-environment-r");
-    assert_eq!(rows[7]["matched"]["truth"], "onebounce");
-    assert_eq!(rows[8]["matched"]["truth"], "direct-lights");
+    // By name, so that a new row elsewhere does not shift them.
+    let row = |name: &str| rows.iter().find(|r| r["technique"] == name).unwrap();
+    assert_eq!(row("gtao")["matched"]["truth"], "cosine-none");
+    assert_eq!(row("vbao")["matched"]["truth"], "cosine-none");
+    assert_eq!(row("hbao")["matched"]["truth"], "uniform-quadratic");
+    assert_eq!(row("ssilvb")["matched"]["truth"], "onebounce");
+    assert_eq!(row("ssdo")["physical"]["truth"], "direct-environment");
+    assert_eq!(row("ssdo")["matched"]["truth"], "direct-environment-r");
+    assert_eq!(row("ssdo-marched")["matched"]["truth"], "direct-environment-r");
+    assert_eq!(row("ssdo-two-layer")["matched"]["truth"], "direct-environment-r");
+    assert_eq!(row("ssdo-indirect")["matched"]["truth"], "onebounce");
+    assert_eq!(row("direct-lights")["matched"]["truth"], "direct-lights");
 }
 
 #[test]

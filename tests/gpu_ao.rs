@@ -420,7 +420,7 @@ fn vbao_shader_mutations_are_caught() {
         let gb = GpuGBuffer::upload(&ctx, &g);
         let cpu_raw = vbao_raw(&g, &cam, &s).to_image();
         for (what, from, to) in [
-            ("back point in front", "let db = d.xyz - back;", "let db = d.xyz + back;"),
+            ("back point in front", "let db = d.dv - back;", "let db = d.dv + back;"),
             (
                 "the sector centres half a sector off",
                 "let centre = AO_SLICE_CENTRE_SINES[j];",
