@@ -161,6 +161,11 @@ pub struct Key {
     pub range: Range,
     /// One line: what it does.
     pub doc: &'static str,
+    /// The interval `ssgi tune` searches, for a key that changes what the estimator computes
+    /// but not how many samples it takes (a bias, a thickness, a blur threshold); `None` for
+    /// the others (sample counts are the budget, the occlusion radius is the truth's, flags
+    /// choose a variant).
+    pub tune: Option<(f32, f32)>,
 }
 
 impl Key {
@@ -175,6 +180,15 @@ impl Key {
             unit,
             range,
             doc,
+            tune: None,
+        }
+    }
+
+    /// The key with the interval `ssgi tune` searches (see [`Key::tune`]).
+    pub const fn tuned(self, lo: f32, hi: f32) -> Key {
+        Key {
+            tune: Some((lo, hi)),
+            ..self
         }
     }
 }

@@ -88,7 +88,8 @@ impl Settings for HbaoSettings {
                     text: "[0, π/2) radians",
                 },
                 "elevation above the tangent plane below which nothing occludes",
-            ),
+            )
+            .tuned(0.0, 0.6),
             Key::new(
                 "attenuation",
                 "",

@@ -91,7 +91,7 @@ impl Settings for VbaoSettings {
                 "m",
                 Range::Positive,
                 "thickness of every depth sample (the slab that occludes)",
-            ),
+            ).tuned(0.01, 1.0),
             Key::new("blur", "", Range::Flag, "apply the geometry-aware 4×4 blur"),
         ],
         &BLUR_KEYS,

@@ -100,6 +100,46 @@ impl Scene {
         }
     }
 
+    /// A settings file (`ssgi tune` writes one; `ssgi render --settings`, `ssgi report
+    /// --settings` read it): technique tables only (`[vbao] thickness = 0.4`), each key checked
+    /// as a scene file's are, errors naming the file and the line.
+    pub fn settings_file(path: &Path) -> Result<toml::Table> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let at = Located { path, text: &text };
+        let table: toml::Table = text.parse().map_err(|e: toml::de::Error| Error::SceneSyntax {
+            path: path.to_path_buf(),
+            message: e.to_string().trim_end().to_string(),
+        })?;
+        if let Some(key) = table.keys().find(|k| !settings::TABLES.contains(&k.as_str())) {
+            return Err(Error::SceneSyntax {
+                path: path.to_path_buf(),
+                message: format!(
+                    "`{key}`: a settings file holds technique tables only (valid: {})",
+                    settings::TABLES.map(|t| format!("[{t}]")).join(", ")
+                ),
+            });
+        }
+        SceneFile::settings(&at)
+    }
+
+    /// The scene with the tables of a settings file over its own: each key of `file`
+    /// replaces the scene file's (between the scene file and `--set`).
+    pub fn with_settings(mut self, file: &toml::Table) -> Scene {
+        for (table, entries) in file {
+            let toml::Value::Table(entries) = entries else {
+                continue;
+            };
+            let mine = self
+                .settings
+                .entry(table.clone())
+                .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+            if let toml::Value::Table(mine) = mine {
+                mine.extend(entries.clone());
+            }
+        }
+        self
+    }
+
     /// Read a scene file and the mesh it names (relative to the scene file).
     pub fn load(path: &Path) -> Result<Scene> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
