@@ -68,7 +68,11 @@ fn open_plane_is_unoccluded() {
         // slope-scaled bias, HBAO and GTAO because they measure elevations from the tangent
         // plane, and GTAO normalizes by its slices' open value (see each module), which leaves
         // the rounding of that f32 ratio (a few ulps).
-        let tol = if name == "gtao" || name == "vbao" { 1e-6 } else { 0.0 };
+        let tol = if name == "gtao" || name == "vbao" {
+            1e-6
+        } else {
+            0.0
+        };
         assert!(
             lo >= 1.0 - tol,
             "{name}: open plane has accessibility {lo} somewhere"
@@ -371,7 +375,12 @@ fn vbao_thickness_against_a_thin_shelf() {
     let (x0, x1, z0, z1) = (-0.6f32, 0.6f32, -0.8f32, 0.0f32);
     let obj = common::quads_obj(&[
         // The floor.
-        [[-3.0, 0.0, 3.0], [3.0, 0.0, 3.0], [3.0, 0.0, -3.0], [-3.0, 0.0, -3.0]],
+        [
+            [-3.0, 0.0, 3.0],
+            [3.0, 0.0, 3.0],
+            [3.0, 0.0, -3.0],
+            [-3.0, 0.0, -3.0],
+        ],
         // The shelf's top, bottom, front, back and sides.
         [[x0, y1, z1], [x1, y1, z1], [x1, y1, z0], [x0, y1, z0]],
         [[x0, y0, z0], [x1, y0, z0], [x1, y0, z1], [x0, y0, z1]],
@@ -382,7 +391,10 @@ fn vbao_thickness_against_a_thin_shelf() {
     ]);
     let toml = common::scene_toml([0.0, 0.9, 1.6], [0.0, 0.1, -0.2], 50.0);
     let path = common::write_scene(&dir, "shelf", &toml, &obj);
-    let scene = Scene::load(&path).unwrap().with_resolution(128, 128).unwrap();
+    let scene = Scene::load(&path)
+        .unwrap()
+        .with_resolution(128, 128)
+        .unwrap();
     let cam = scene.matrices().unwrap();
     let g = GBuffer::rasterize(&scene.mesh, &cam);
     let tracer = Tracer::build(&scene.mesh);
@@ -422,12 +434,20 @@ fn vbao_thickness_against_a_thin_shelf() {
     .0;
     let measured: Vec<(f32, f64)> = [0.01, 0.04, 0.25, 100.0].map(|t| (t, at(t))).to_vec();
     for (t, mean) in &measured {
-        eprintln!("vbao t = {t} m: shelf band mean {mean:.4} (truth {truth:.4}, bias {:+.4})", mean - truth);
+        eprintln!(
+            "vbao t = {t} m: shelf band mean {mean:.4} (truth {truth:.4}, bias {:+.4})",
+            mean - truth
+        );
     }
     eprintln!("gtao: {gtao_mean:.4} (bias {:+.4})", gtao_mean - truth);
     // Thicker slabs occlude at least as much.
     for w in measured.windows(2) {
-        assert!(w[1].1 <= w[0].1 + 1e-9, "AO rose from t = {} to t = {}", w[0].0, w[1].0);
+        assert!(
+            w[1].1 <= w[0].1 + 1e-9,
+            "AO rose from t = {} to t = {}",
+            w[0].0,
+            w[1].0
+        );
     }
     // Measured (CPU, 128², R = 0.5 m, truth 1024 rays per pixel: 0.7354), pinned to ±0.002:
     // 1 cm +0.233, 4 cm +0.135 (the slab as thick as the shelf still misses its underside,
@@ -435,7 +455,13 @@ fn vbao_thickness_against_a_thin_shelf() {
     // between 4 and 25 cm: a thickness to tune (issue 16's `ssgi tune`).
     assert!((truth - 0.7354).abs() < 0.01, "truth {truth}");
     for ((t, mean), want) in measured.iter().zip([0.9683, 0.8707, 0.6735, 0.6605]) {
-        assert!((mean - want).abs() < 0.002, "t = {t}: {mean:.4}, measured {want}");
+        assert!(
+            (mean - want).abs() < 0.002,
+            "t = {t}: {mean:.4}, measured {want}"
+        );
     }
-    assert!((measured[3].1 - gtao_mean).abs() < 0.005, "t → ∞ is GTAO's height field");
+    assert!(
+        (measured[3].1 - gtao_mean).abs() < 0.005,
+        "t → ∞ is GTAO's height field"
+    );
 }

@@ -723,10 +723,21 @@ fn the_builtin_ssdo_is_checked_like_its_reference() {
     };
     for (scene, extra, bound) in [
         ("red-green", &["--like", "ssdo"][..], 5e-4),
-        ("red-green", &["--like", "ssdo", "--set", "prefilter=0"][..], 1e-5),
         (
             "red-green",
-            &["--like", "ssdo-marched", "--set", "march_steps=8", "--set", "prefilter=0"],
+            &["--like", "ssdo", "--set", "prefilter=0"][..],
+            1e-5,
+        ),
+        (
+            "red-green",
+            &[
+                "--like",
+                "ssdo-marched",
+                "--set",
+                "march_steps=8",
+                "--set",
+                "prefilter=0",
+            ],
             1e-5,
         ),
         (
@@ -750,8 +761,14 @@ fn the_builtin_ssdo_is_checked_like_its_reference() {
     let source = std::fs::read_to_string(&path).unwrap();
     // (Both lookups: the map's nearest texel and the prefiltered levels.)
     let mutated = source
-        .replace("environment_radiance(to_world(w))", "environment_radiance(w)")
-        .replace("environment_radiance_lod(to_world(w), lod)", "environment_radiance_lod(w, lod)");
+        .replace(
+            "environment_radiance(to_world(w))",
+            "environment_radiance(w)",
+        )
+        .replace(
+            "environment_radiance_lod(to_world(w), lod)",
+            "environment_radiance_lod(w, lod)",
+        );
     assert_ne!(mutated, source);
     std::fs::write(dir.join("ssdo.wgsl"), mutated).unwrap();
     std::fs::copy(path.with_extension("toml"), dir.join("ssdo.toml")).unwrap();

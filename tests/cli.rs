@@ -1102,8 +1102,14 @@ fn report_has_a_row_per_technique() {
     assert_eq!(row("ssilvb")["matched"]["truth"], "onebounce");
     assert_eq!(row("ssdo")["physical"]["truth"], "direct-environment");
     assert_eq!(row("ssdo")["matched"]["truth"], "direct-environment-r");
-    assert_eq!(row("ssdo-marched")["matched"]["truth"], "direct-environment-r");
-    assert_eq!(row("ssdo-two-layer")["matched"]["truth"], "direct-environment-r");
+    assert_eq!(
+        row("ssdo-marched")["matched"]["truth"],
+        "direct-environment-r"
+    );
+    assert_eq!(
+        row("ssdo-two-layer")["matched"]["truth"],
+        "direct-environment-r"
+    );
     assert_eq!(row("ssdo-indirect")["matched"]["truth"], "onebounce");
     assert_eq!(row("direct-lights")["matched"]["truth"], "direct-lights");
 }
@@ -1567,5 +1573,175 @@ fn lab_bad_options_are_named_and_leave_nothing() {
         ],
         "expected X,Y, two pixel indices",
         None,
+    );
+}
+
+/// `ssgi tune` on one scene, as a user would check it: the preset it writes is a settings file
+/// that `ssgi render --settings` reads (the same bits as the values given with `--set`), and,
+/// measured independently through `ssgi truth` and `ssgi compare`, the tuned image is no
+/// further from the truth than the defaults' on the scene it was tuned on. Techniques with
+/// nothing to search, a budget key they lack, and a bad settings file are clear errors that
+/// write nothing.
+#[test]
+fn tune_writes_a_preset_that_render_reads_and_that_is_no_worse() {
+    let dir = tmp_dir("cli_tune");
+    let preset = dir.join("preset.toml");
+    let p = preset.to_str().unwrap();
+    let size = ["--width", "64", "--height", "64"];
+    let scene = ["--scene", "cornell-box"];
+    let stdout = ok(&[
+        &["tune", "--technique", "vbao"][..],
+        &scene,
+        &size,
+        &["--spp", "64", "--rounds", "2", "--out", p],
+    ]
+    .concat());
+    let text = std::fs::read_to_string(&preset).unwrap();
+    assert_eq!(stdout, text, "the preset is printed as written");
+    assert!(text.contains("# Mean MSE: defaults"), "{text}");
+    let table: toml::Table = text.parse().unwrap();
+    let vbao = table["vbao"].as_table().unwrap();
+    let keys: Vec<&str> = vbao.keys().map(|k| k.as_str()).collect();
+    assert_eq!(keys, ["blur_depth", "blur_normal", "thickness"], "{text}");
+    // `--settings` is the values given with --set.
+    let (with_file, with_sets) = (dir.join("file.exr"), dir.join("sets.exr"));
+    let sets: Vec<String> = vbao.iter().map(|(k, v)| format!("{k}={v}")).collect();
+    ok(&[
+        &[
+            "render",
+            "--technique",
+            "vbao",
+            "--settings",
+            p,
+            "--out",
+            with_file.to_str().unwrap(),
+        ][..],
+        &scene,
+        &size,
+    ]
+    .concat());
+    let mut args: Vec<&str> = [
+        &[
+            "render",
+            "--technique",
+            "vbao",
+            "--out",
+            with_sets.to_str().unwrap(),
+        ][..],
+        &scene,
+        &size,
+    ]
+    .concat();
+    for s in &sets {
+        args.extend(["--set", s.as_str()]);
+    }
+    ok(&args);
+    assert_eq!(
+        std::fs::read(&with_file).unwrap(),
+        std::fs::read(&with_sets).unwrap()
+    );
+    // No worse than the defaults against an independent truth (another seed).
+    let (truth, defaults) = (dir.join("truth.exr"), dir.join("defaults.exr"));
+    ok(&[
+        &[
+            "truth",
+            "--quantity",
+            "ao",
+            "--radius",
+            "0.5",
+            "--spp",
+            "256",
+            "--seed",
+            "7",
+            "--out",
+            truth.to_str().unwrap(),
+        ][..],
+        &scene,
+        &size,
+    ]
+    .concat());
+    ok(&[
+        &[
+            "render",
+            "--technique",
+            "vbao",
+            "--out",
+            defaults.to_str().unwrap(),
+        ][..],
+        &scene,
+        &size,
+    ]
+    .concat());
+    let rmse = |img: &Path| -> f64 {
+        let json = ok(&[
+            "compare",
+            truth.to_str().unwrap(),
+            img.to_str().unwrap(),
+            "--json",
+        ]);
+        serde_json::from_str::<serde_json::Value>(&json).unwrap()["rmse"]
+            .as_f64()
+            .unwrap()
+    };
+    let (d, t) = (rmse(&defaults), rmse(&with_file));
+    eprintln!("vbao on cornell-box 64²: RMSE defaults {d:.4}, tuned {t:.4}");
+    assert!(t <= d + 1e-3, "tuned {t} vs defaults {d}");
+
+    let out = dir.join("none.toml");
+    let o = out.to_str().unwrap();
+    fails(
+        &[
+            &["tune", "--technique", "direct-lights", "--out", o][..],
+            &scene,
+        ]
+        .concat(),
+        "has no settings to tune",
+        Some(&out),
+    );
+    fails(
+        &[
+            &["tune", "--technique", "vbao", "--samples", "8", "--out", o][..],
+            &scene,
+        ]
+        .concat(),
+        "no `samples` key; its budget is slices, steps",
+        Some(&out),
+    );
+    fails(
+        &[
+            &[
+                "tune",
+                "--technique",
+                "vbao",
+                "--set",
+                "thickness=0.1",
+                "--out",
+                o,
+            ][..],
+            &scene,
+        ]
+        .concat(),
+        "that key is searched",
+        Some(&out),
+    );
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, "[vbao]\nthicknes = 0.3\n").unwrap();
+    let img = dir.join("bad.exr");
+    fails(
+        &[
+            &[
+                "render",
+                "--technique",
+                "vbao",
+                "--settings",
+                bad.to_str().unwrap(),
+                "--out",
+                img.to_str().unwrap(),
+            ][..],
+            &scene,
+        ]
+        .concat(),
+        "unknown setting (valid in [vbao]",
+        Some(&img),
     );
 }

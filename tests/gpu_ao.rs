@@ -420,7 +420,11 @@ fn vbao_shader_mutations_are_caught() {
         let gb = GpuGBuffer::upload(&ctx, &g);
         let cpu_raw = vbao_raw(&g, &cam, &s).to_image();
         for (what, from, to) in [
-            ("back point in front", "let db = d.dv - back;", "let db = d.dv + back;"),
+            (
+                "back point in front",
+                "let db = d.dv - back;",
+                "let db = d.dv + back;",
+            ),
             (
                 "the sector centres half a sector off",
                 "let centre = AO_SLICE_CENTRE_SINES[j];",
@@ -436,7 +440,16 @@ fn vbao_shader_mutations_are_caught() {
             assert!(source.contains(from), "{what}: `{from}` not in the shader");
             let pass = VbaoPass::with_source(&ctx, source.replace(from, to)).unwrap();
             let img = pass
-                .run(&ctx, &gb, &cam, &s, Run { stage: Stage::Raw, timer: None })
+                .run(
+                    &ctx,
+                    &gb,
+                    &cam,
+                    &s,
+                    Run {
+                        stage: Stage::Raw,
+                        timer: None,
+                    },
+                )
                 .unwrap()
                 .image
                 .to_image();

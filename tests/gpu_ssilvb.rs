@@ -47,7 +47,10 @@ fn ssilvb_parity() {
             stage: Stage::Raw,
             timer: None,
         };
-        pass.run(&ctx, gb, cam, direct, s, run).unwrap().image.to_image()
+        pass.run(&ctx, gb, cam, direct, s, run)
+            .unwrap()
+            .image
+            .to_image()
     };
     for scene in [
         common::shipped("cornell-box", 160, 160),
@@ -104,7 +107,11 @@ fn ssilvb_parity() {
         // The shader: every occluded sector instead of the newly occluded ones (a sender
         // behind a nearer one counted again), and back-facing senders let through.
         for (what, from, to) in [
-            ("sectors counted again", "let fresh = bits & ~mask;", "let fresh = bits;"),
+            (
+                "sectors counted again",
+                "let fresh = bits & ~mask;",
+                "let fresh = bits;",
+            ),
             (
                 "back-facing senders",
                 "if fresh != 0u && dot(ns, d.dv) < 0.0 {",
@@ -122,7 +129,9 @@ fn ssilvb_parity() {
             .unwrap()
             .render_for_passes(&ctx, &GpuMesh::upload(&ctx, &scene.mesh), &cam)
             .unwrap();
-        let end = pass.run(&ctx, &gpu_gb, &cam, &direct, &s, Run::FINAL).unwrap();
+        let end = pass
+            .run(&ctx, &gpu_gb, &cam, &direct, &s, Run::FINAL)
+            .unwrap();
         assert_parity(
             &format!("{test}_pipeline"),
             &ctx.description,

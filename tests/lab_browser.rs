@@ -160,7 +160,11 @@ fn check_probe(b: &mut Browser, name: &str, s: &Value, tested: &Image, g: &GBuff
                 whole += r["b"][1].as_f64().unwrap();
             }
             let v = tested.f32_channel("Y").unwrap()[k] as f64;
-            assert!((seen / whole - v).abs() < 1e-5, "{name}: {} vs {v}", seen / whole);
+            assert!(
+                (seen / whole - v).abs() < 1e-5,
+                "{name}: {} vs {v}",
+                seen / whole
+            );
         }
         "rsm-gather" => {
             // The gathered pixel lights (those of the pattern on the map), and the light they

@@ -12,8 +12,7 @@ use std::path::Path;
 use ssgi::gpu::GpuContext;
 use ssgi::gpu::interface::{
     Inputs, InterfacePass, OutputKind, PROBE_HORIZON, PROBE_LIGHT, PROBE_SAMPLE, PROBE_SECTORS,
-    PROBE_VPL,
-    ParamBlock, Probe, UserShader,
+    PROBE_VPL, ParamBlock, Probe, UserShader,
 };
 use ssgi::reference::gbuffer::GBuffer;
 

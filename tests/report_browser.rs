@@ -126,8 +126,23 @@ fn the_ssdo_prefilter_study_renders_in_a_browser() {
     let dir = tmp_dir("report_browser_ssdo");
     let out = dir.join("r");
     let o = Command::new(env!("CARGO_BIN_EXE_ssgi"))
-        .args(["report", "--scene", "red-green", "--width", "64", "--height", "64"])
-        .args(["--spp", "16", "--radius", "1", "--out", out.to_str().unwrap()])
+        .args([
+            "report",
+            "--scene",
+            "red-green",
+            "--width",
+            "64",
+            "--height",
+            "64",
+        ])
+        .args([
+            "--spp",
+            "16",
+            "--radius",
+            "1",
+            "--out",
+            out.to_str().unwrap(),
+        ])
         .output()
         .expect("run ssgi");
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -149,7 +164,11 @@ fn the_ssdo_prefilter_study_renders_in_a_browser() {
         let cells = format!(
             "<td>{}</td><td>{}</td><td>{:.4}</td>",
             r["samples"],
-            if r["prefilter"].as_bool().unwrap() { "on" } else { "off" },
+            if r["prefilter"].as_bool().unwrap() {
+                "on"
+            } else {
+                "off"
+            },
             r["blurred"]["rmse"].as_f64().unwrap()
         );
         assert!(table.contains(&cells), "{cells} in {table}");

@@ -40,8 +40,13 @@ fn a_uniformly_lit_corner_bounces_rho_times_the_occlusion() {
             worst = worst.max((bounce.value[k] - want).abs().max_element());
             occluded += (ao.value[k] < 0.999) as usize;
         }
-        eprintln!("t = {thickness}: {occluded} occluded pixels, worst |bounce − ρ(1 − A)| {worst:e}");
-        assert!(occluded > 500, "the wall must occlude the floor: {occluded}");
+        eprintln!(
+            "t = {thickness}: {occluded} occluded pixels, worst |bounce − ρ(1 − A)| {worst:e}"
+        );
+        assert!(
+            occluded > 500,
+            "the wall must occlude the floor: {occluded}"
+        );
         assert!(worst < 1e-5, "t = {thickness}: {worst}");
     }
 }

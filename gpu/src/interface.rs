@@ -474,7 +474,11 @@ pub fn environment_words(env: &Environment) -> Vec<[u32; 4]> {
     let base = &levels.levels[0];
     let count = levels.levels.len() as u32;
     let mut words: Vec<[u32; 4]> = vec![[base.width, base.height, count, 0]];
-    words.extend(levels.texels().map(|t| t.extend(0.0).to_array().map(f32::to_bits)));
+    words.extend(
+        levels
+            .texels()
+            .map(|t| t.extend(0.0).to_array().map(f32::to_bits)),
+    );
     words
 }
 

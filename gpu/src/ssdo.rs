@@ -4,9 +4,9 @@
 //! and `gbuffer_back_position`), so `ssgi check` runs the same source as a user's shader; the
 //! bounce (`indirect.wgsl`) is composed after it and shares its blocking test.
 
+use ssgi_reference::ao::blur::BlurSettings;
 use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::image::ColorImage;
-use ssgi_reference::ao::blur::BlurSettings;
 use ssgi_reference::params::{BlurParams, InterfaceCamera};
 use ssgi_reference::scene::Environment;
 use ssgi_reference::ssdo::SsdoSettings;

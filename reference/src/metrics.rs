@@ -402,7 +402,11 @@ mod tests {
     #[test]
     fn the_rgb_means_variance_counts_the_channels_as_moving_together() {
         let mut i = Image::new(2, 1);
-        for (c, v) in [("R", [0.04, 0.01]), ("G", [0.04, 0.04]), ("B", [0.04, 0.09])] {
+        for (c, v) in [
+            ("R", [0.04, 0.01]),
+            ("G", [0.04, 0.04]),
+            ("B", [0.04, 0.09]),
+        ] {
             i.push(Channel::f32(c, vec![0.5, 0.5]));
             i.push(Channel::f32(&format!("{c}.var"), v.to_vec()));
         }

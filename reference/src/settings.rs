@@ -390,9 +390,9 @@ pub fn rows<S: Settings>(s: &S) -> crate::Result<Vec<(&'static str, String)>> {
 mod tests {
     use super::*;
     use crate::ao::gtao::GtaoSettings;
-    use crate::ao::vbao::VbaoSettings;
     use crate::ao::hbao::HbaoSettings;
     use crate::ao::ssao::SsaoSettings;
+    use crate::ao::vbao::VbaoSettings;
     use crate::rsm::RsmSettings;
     use crate::rsm::lowres::LowResSettings;
     use crate::rsm::multires::MultiresSettings;

@@ -78,7 +78,8 @@ impl Settings for SsdoSettings {
                 "m",
                 Range::NonNegative,
                 "depth bias, plus SSAO's slope-scaled bias",
-            ).tuned(0.0, 0.1),
+            )
+            .tuned(0.0, 0.1),
             Key::new(
                 "march_steps",
                 "",

@@ -242,7 +242,11 @@ pub const SSILVB_PIPELINE: Tolerance = Tolerance {
     coverage_fraction: 1e-4,
     channel_max_scaled: &[("R", 0.3), ("G", 0.3), ("B", 0.3)],
     channel_p999: &[("R", 2e-2), ("G", 2e-2), ("B", 2e-2)],
-    channel_outliers: &[("R", 1e-3, 1.5e-2), ("G", 1e-3, 1.5e-2), ("B", 1e-3, 1.5e-2)],
+    channel_outliers: &[
+        ("R", 1e-3, 1.5e-2),
+        ("G", 1e-3, 1.5e-2),
+        ("B", 1e-3, 1.5e-2),
+    ],
     id_fraction: 0.0,
     ids_agree: None,
     why: "sector owners moved by G-buffer rounding",

@@ -40,6 +40,10 @@ pub enum Command {
         /// use it) uploaded.
         #[arg(long, value_enum, default_value_t = GBufferSource::Gpu)]
         gbuffer: GBufferSource,
+        /// A settings file (technique tables, as `ssgi tune` writes them), applied after the
+        /// scene file's tables and before `--set`.
+        #[arg(long, value_name = "FILE")]
+        settings: Option<PathBuf>,
         /// Override a setting: key=value or table.key=value (e.g. ssao.radius=0.3); repeatable.
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
@@ -91,11 +95,52 @@ pub enum Command {
         /// AO radius R of the ground truth in metres, or `inf`.
         #[arg(long, default_value = "0.5", allow_negative_numbers = true)]
         radius: f32,
+        /// A settings file (technique tables, as `ssgi tune` writes them) over the scene file's
+        /// tables, for every row of its tables.
+        #[arg(long, value_name = "FILE")]
+        settings: Option<PathBuf>,
         /// On a software adapter (lavapipe, llvmpipe) too, time every GPU pass as on hardware:
         /// the rows' median of 3 and the RSM study's GPU columns (minutes longer; by default a
         /// software adapter's rows are timed by their one run and the study's GPU is not timed).
         #[arg(long)]
         full_gpu_timing: bool,
+    },
+    /// Search a technique's settings for the lowest error against the truth of its own
+    /// definition (its sample counts fixed), and write them as a settings file.
+    Tune {
+        /// The technique (`ssgi techniques` lists them).
+        #[arg(long, value_parser = technique_names())]
+        technique: String,
+        /// A scene to tune on (a file or a built-in name); repeatable.
+        #[arg(long = "scene", required = true)]
+        scenes: Vec<String>,
+        /// A scene measured at the defaults and at the result but not searched on; repeatable.
+        #[arg(long)]
+        holdout: Vec<String>,
+        /// Override every scene's image width.
+        #[arg(long)]
+        width: Option<u32>,
+        /// Override every scene's image height.
+        #[arg(long)]
+        height: Option<u32>,
+        /// Views per scene: 1 (the scene's camera) to 3 (and the lab's ±15° orbits).
+        #[arg(long, default_value_t = 1)]
+        views: usize,
+        /// The sample budget: the technique's `samples` (default: its default).
+        #[arg(long)]
+        samples: Option<u32>,
+        /// Fix a setting that is not searched (key=value); repeatable.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        /// Rays per pixel of the truths.
+        #[arg(long, default_value_t = 256)]
+        spp: u32,
+        /// Grid rounds: the first over the keys' intervals, each next one narrowed.
+        #[arg(long, default_value_t = 3)]
+        rounds: u32,
+        /// The settings file to write.
+        #[arg(long)]
+        out: PathBuf,
     },
     /// The browser lab: a static site running the techniques' own WGSL in WebGPU beside the
     /// ray-traced truth, with live settings, error figures and a shader editor.

@@ -66,6 +66,19 @@ pub fn shown_path(given: &str, resolved: &Path) -> String {
 }
 
 /// Load the scene and apply the resolution overrides.
+/// [`load`], then the tables of a settings file (`--settings`) over the scene file's.
+pub fn load_with_settings(args: &SceneArgs, settings: Option<&Path>) -> Result<Scene> {
+    let scene = load(args)?;
+    Ok(match settings {
+        Some(path) => {
+            let file = Scene::settings_file(path)
+                .with_context(|| format!("--settings {}", path.display()))?;
+            scene.with_settings(&file)
+        }
+        None => scene,
+    })
+}
+
 pub fn load(args: &SceneArgs) -> Result<Scene> {
     let path = resolve_scene(&args.scene)?;
     let scene = Scene::load(&path).with_context(|| format!("loading scene {}", path.display()))?;

@@ -36,13 +36,15 @@ pub const BLUR_KEYS: [Key; 2] = [
         "",
         Range::Positive,
         "largest relative depth difference |Δz|/z the blur averages across",
-    ).tuned(0.01, 0.3),
+    )
+    .tuned(0.01, 0.3),
     Key::new(
         "blur_normal",
         "",
         Range::Cosine,
         "smallest cosine between normals the blur averages across",
-    ).tuned(0.5, 0.99),
+    )
+    .tuned(0.5, 0.99),
 ];
 
 impl Default for BlurSettings {

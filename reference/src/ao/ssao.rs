@@ -91,7 +91,8 @@ impl Settings for SsaoSettings {
                 "m",
                 Range::NonNegative,
                 "how far in front of a sample the stored surface must be to occlude it",
-            ).tuned(0.0, 0.1),
+            )
+            .tuned(0.0, 0.1),
             Key::new(
                 "hemisphere",
                 "",

@@ -91,7 +91,8 @@ impl Settings for VbaoSettings {
                 "m",
                 Range::Positive,
                 "thickness of every depth sample (the slab that occludes)",
-            ).tuned(0.01, 1.0),
+            )
+            .tuned(0.01, 1.0),
             Key::new("blur", "", Range::Flag, "apply the geometry-aware 4×4 blur"),
         ],
         &BLUR_KEYS,
@@ -256,7 +257,10 @@ mod tests {
             let sin_g = gamma.sin();
             let all = open_measure(&slice, 0, sin_g);
             let open = slice.open(sin_g);
-            assert!((all - open).abs() < 1e-5 * open, "γ {gamma}: {all} vs {open}");
+            assert!(
+                (all - open).abs() < 1e-5 * open,
+                "γ {gamma}: {all} vs {open}"
+            );
             assert_eq!(open_measure(&slice, u32::MAX, sin_g), 0.0);
         }
         assert_eq!(sample_sectors(0, 0.0, -0.3), 0);

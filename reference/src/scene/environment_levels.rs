@@ -213,7 +213,8 @@ mod tests {
     /// does not hold the integral, so the test above can fail.
     #[test]
     fn an_unweighted_box_would_not_hold_the_integral() {
-        let Environment::LatLong(m) = map(16, 8, |_, y| Vec3::splat(if y == 0 { 9.0 } else { 1.0 }))
+        let Environment::LatLong(m) =
+            map(16, 8, |_, y| Vec3::splat(if y == 0 { 9.0 } else { 1.0 }))
         else {
             unreachable!()
         };
@@ -221,7 +222,10 @@ mod tests {
             .flat_map(|y| (0..8).map(move |x| (x, y)))
             .map(|(x, y)| {
                 let at = |c: u32, r: u32| m.texels[(r * 16 + c) as usize];
-                (at(2 * x, 2 * y) + at(2 * x + 1, 2 * y) + at(2 * x, 2 * y + 1) + at(2 * x + 1, 2 * y + 1))
+                (at(2 * x, 2 * y)
+                    + at(2 * x + 1, 2 * y)
+                    + at(2 * x, 2 * y + 1)
+                    + at(2 * x + 1, 2 * y + 1))
                     / 4.0
             })
             .collect();

@@ -106,11 +106,16 @@ impl Scene {
     pub fn settings_file(path: &Path) -> Result<toml::Table> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
         let at = Located { path, text: &text };
-        let table: toml::Table = text.parse().map_err(|e: toml::de::Error| Error::SceneSyntax {
-            path: path.to_path_buf(),
-            message: e.to_string().trim_end().to_string(),
-        })?;
-        if let Some(key) = table.keys().find(|k| !settings::TABLES.contains(&k.as_str())) {
+        let table: toml::Table = text
+            .parse()
+            .map_err(|e: toml::de::Error| Error::SceneSyntax {
+                path: path.to_path_buf(),
+                message: e.to_string().trim_end().to_string(),
+            })?;
+        if let Some(key) = table
+            .keys()
+            .find(|k| !settings::TABLES.contains(&k.as_str()))
+        {
             return Err(Error::SceneSyntax {
                 path: path.to_path_buf(),
                 message: format!(

@@ -6,9 +6,9 @@
 
 use crate::Error;
 use crate::ao::gtao::GtaoSettings;
-use crate::ao::vbao::VbaoSettings;
 use crate::ao::hbao::HbaoSettings;
 use crate::ao::ssao::SsaoSettings;
+use crate::ao::vbao::VbaoSettings;
 use crate::rsm::RsmSettings;
 use crate::rsm::lowres::LowResSettings;
 use crate::rsm::multires::MultiresSettings;

@@ -25,15 +25,40 @@ struct Spot {
 const SPOT_RADIUS_DEGREES: f32 = 8.0;
 
 const SPOTS: [Spot; 5] = [
-    Spot { elevation: 25.0, azimuth: -60.0, radiance: [24.0, 18.0, 12.0] },
-    Spot { elevation: 50.0, azimuth: 40.0, radiance: [12.0, 16.0, 24.0] },
-    Spot { elevation: 12.0, azimuth: 120.0, radiance: [30.0, 26.0, 20.0] },
-    Spot { elevation: 70.0, azimuth: -150.0, radiance: [16.0, 16.0, 16.0] },
-    Spot { elevation: 35.0, azimuth: 170.0, radiance: [8.0, 24.0, 8.0] },
+    Spot {
+        elevation: 25.0,
+        azimuth: -60.0,
+        radiance: [24.0, 18.0, 12.0],
+    },
+    Spot {
+        elevation: 50.0,
+        azimuth: 40.0,
+        radiance: [12.0, 16.0, 24.0],
+    },
+    Spot {
+        elevation: 12.0,
+        azimuth: 120.0,
+        radiance: [30.0, 26.0, 20.0],
+    },
+    Spot {
+        elevation: 70.0,
+        azimuth: -150.0,
+        radiance: [16.0, 16.0, 16.0],
+    },
+    Spot {
+        elevation: 35.0,
+        azimuth: 170.0,
+        radiance: [8.0, 24.0, 8.0],
+    },
 ];
 
 /// A sky of `w × h` texels, each RGB given by `texel(x, y)`, written to `path`.
-fn write_sky(path: &str, w: u32, h: u32, texel: impl Fn(u32, u32) -> [f32; 3]) -> Result<(), Box<dyn std::error::Error>> {
+fn write_sky(
+    path: &str,
+    w: u32,
+    h: u32,
+    texel: impl Fn(u32, u32) -> [f32; 3],
+) -> Result<(), Box<dyn std::error::Error>> {
     let (mut r, mut g, mut b) = (Vec::new(), Vec::new(), Vec::new());
     for y in 0..h {
         for x in 0..w {
@@ -56,15 +81,21 @@ fn write_sky(path: &str, w: u32, h: u32, texel: impl Fn(u32, u32) -> [f32; 3]) -
 /// of `ssgi_reference::scene::environment` (φ = atan2(d_x, −d_z), θ = π/2 − e from +Y).
 fn direction(e: f32, phi: f32) -> [f32; 3] {
     let theta = std::f32::consts::FRAC_PI_2 - e;
-    [theta.sin() * phi.sin(), theta.cos(), -theta.sin() * phi.cos()]
+    [
+        theta.sin() * phi.sin(),
+        theta.cos(),
+        -theta.sin() * phi.cos(),
+    ]
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     // Row y < h/2 is above the horizon; column x < w/2 has φ < 0, i.e. d_x < 0.
-    write_sky("scenes/red-green-sky.exr", 64, 32, |x, y| match (y < 16, x < 32) {
-        (true, true) => [1.5, 0.0, 0.0],
-        (true, false) => [0.0, 1.5, 0.0],
-        _ => [0.0, 0.0, 0.0],
+    write_sky("scenes/red-green-sky.exr", 64, 32, |x, y| {
+        match (y < 16, x < 32) {
+            (true, true) => [1.5, 0.0, 0.0],
+            (true, false) => [0.0, 1.5, 0.0],
+            _ => [0.0, 0.0, 0.0],
+        }
     })?;
     let (w, h) = (128u32, 64u32);
     let cos_radius = SPOT_RADIUS_DEGREES.to_radians().cos();
@@ -79,7 +110,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 return s.radiance;
             }
         }
-        if y < h / 2 { [0.12, 0.16, 0.25] } else { [0.04, 0.04, 0.04] }
+        if y < h / 2 {
+            [0.12, 0.16, 0.25]
+        } else {
+            [0.04, 0.04, 0.04]
+        }
     })?;
     Ok(())
 }

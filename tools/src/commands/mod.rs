@@ -22,6 +22,7 @@ mod report_ssdo;
 mod report_ssdo_page;
 mod techniques;
 mod truth;
+mod tune;
 
 use anyhow::Result;
 
@@ -39,9 +40,16 @@ pub fn run(cli: Cli) -> Result<()> {
             technique,
             backend,
             gbuffer,
+            settings,
             sets,
             out,
-        } => render::run(&scene, &technique, (backend, gbuffer), &sets, &out),
+        } => render::run(
+            &scene,
+            &technique,
+            (backend, gbuffer),
+            (settings.as_deref(), &sets),
+            &out,
+        ),
         Command::Truth {
             scene,
             quantity,
@@ -60,8 +68,41 @@ pub fn run(cli: Cli) -> Result<()> {
             out,
             spp,
             radius,
+            settings,
             full_gpu_timing,
-        } => report::run(&scene, out, spp, radius, full_gpu_timing),
+        } => report::run(
+            &scene,
+            out,
+            spp,
+            radius,
+            settings.as_deref(),
+            full_gpu_timing,
+        ),
+        Command::Tune {
+            technique,
+            scenes,
+            holdout,
+            width,
+            height,
+            views,
+            samples,
+            sets,
+            spp,
+            rounds,
+            out,
+        } => tune::run(&tune::TuneArgs {
+            technique: &technique,
+            scenes: &scenes,
+            holdout: &holdout,
+            width,
+            height,
+            views,
+            samples,
+            sets: &sets,
+            spp,
+            rounds,
+            out: &out,
+        }),
         Command::Techniques { json } => techniques::run(json),
         Command::Lab {
             scene,

@@ -19,14 +19,14 @@ pub fn run(
     args: &SceneArgs,
     name: &str,
     (backend, source): (Backend, GBufferSource),
-    sets: &[String],
+    (settings, sets): (Option<&Path>, &[String]),
     out: &Path,
 ) -> Result<()> {
     check_exr_path(out)?;
     if backend == Backend::Cpu && source == GBufferSource::Reference {
         anyhow::bail!("--gbuffer reference is for --backend gpu (the CPU always uses it)");
     }
-    let scene = scenes::load(args)?;
+    let scene = scenes::load_with_settings(args, settings)?;
     let entry = lookup(name).ok_or_else(|| anyhow::anyhow!("unknown technique `{name}`"))?;
     let technique = entry.configure(&scene, sets)?;
     let cam = scene.matrices()?;

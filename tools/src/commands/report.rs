@@ -142,6 +142,7 @@ pub fn run(
     out: Option<PathBuf>,
     spp: u32,
     radius: f32,
+    settings_file: Option<&Path>,
     full_gpu_timing: bool,
 ) -> Result<()> {
     let settings = AoTruthSettings {
@@ -152,7 +153,7 @@ pub fn run(
     };
     settings.validate().context("ground-truth settings")?;
     let total = Instant::now();
-    let scene = scenes::load(args)?;
+    let scene = scenes::load_with_settings(args, settings_file)?;
     let dir = out.unwrap_or_else(|| Path::new("report").join(&scene.name));
     if dir.exists() && !dir.is_dir() {
         anyhow::bail!("--out {}: exists and is not a directory", dir.display());
@@ -195,7 +196,10 @@ pub fn run(
     let ssdo_prefilter =
         report_ssdo::study(&scene, &g, &cam, &mut truths, ctx.as_ref().ok(), policy)?;
     if ssdo_prefilter.is_some() {
-        phases.lap("SSDO prefilter study (its truths apart)", truths.seconds() - before);
+        phases.lap(
+            "SSDO prefilter study (its truths apart)",
+            truths.seconds() - before,
+        );
     }
     let rsm_chart = rsm.as_ref().map(report_chart::error_split).transpose()?;
     let gviews = views::gbuffer_views(&g);

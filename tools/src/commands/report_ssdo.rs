@@ -164,7 +164,9 @@ pub fn study(
     let preview = strip.map(|s| Rgb8::side_by_side(&s.iter().collect::<Vec<_>>(), 4));
     Ok(Some(SsdoPrefilterStudy {
         map: (map.width, map.height),
-        levels: ssgi_reference::scene::EnvironmentLevels::new(env).levels.len(),
+        levels: ssgi_reference::scene::EnvironmentLevels::new(env)
+            .levels
+            .len(),
         radius,
         truth: kind.name(),
         truth_noise,
@@ -173,4 +175,3 @@ pub fn study(
         preview,
     }))
 }
-

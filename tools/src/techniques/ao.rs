@@ -176,7 +176,10 @@ pub const SSILVB: Technique<VbaoSettings> = Technique {
     },
     gpu: |s, f| {
         let (direct, direct_ms) = direct_lit_on_gpu(f, &SsdoSettings::default())?;
-        let run = f.passes.ssilvb.run(f.ctx, f.gb, f.cam, &direct, s, Run::FINAL.timed(f.timer))?;
+        let run = f
+            .passes
+            .ssilvb
+            .run(f.ctx, f.gb, f.cam, &direct, s, Run::FINAL.timed(f.timer))?;
         let ms = run.raw_ms + run.blur_ms.unwrap_or(0.0);
         Ok((Output::Color(run.image), direct_ms + ms))
     },
