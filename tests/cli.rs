@@ -1686,6 +1686,41 @@ fn tune_writes_a_preset_that_render_reads_and_that_is_no_worse() {
     let (d, t) = (rmse(&defaults), rmse(&with_file));
     eprintln!("vbao on cornell-box 64²: RMSE defaults {d:.4}, tuned {t:.4}");
     assert!(t <= d + 1e-3, "tuned {t} vs defaults {d}");
+    // The report reads it too: its vbao row runs at the preset's settings.
+    let report = dir.join("report");
+    ok(&[
+        &[
+            "report",
+            "--spp",
+            "8",
+            "--settings",
+            p,
+            "--out",
+            report.to_str().unwrap(),
+        ][..],
+        &scene,
+        &size,
+    ]
+    .concat());
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(report.join("report.json")).unwrap())
+            .unwrap();
+    let row = json["techniques"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["technique"] == "vbao")
+        .unwrap();
+    let settings: Vec<&str> = row["settings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap())
+        .collect();
+    for (k, v) in vbao {
+        let line = format!("{k} = {}", v.as_float().unwrap() as f32);
+        assert!(settings.contains(&line.as_str()), "{line} in {settings:?}");
+    }
 
     let out = dir.join("none.toml");
     let o = out.to_str().unwrap();

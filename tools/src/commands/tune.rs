@@ -66,14 +66,15 @@ struct View {
     truth: Image,
 }
 
-/// A value as the settings file and `--set` write it: four decimals, trailing zeros dropped.
+/// A value as the settings file and `--set` write it: four decimals, trailing zeros dropped
+/// but one (a TOML float: `1.0`, `0.25`).
 fn text(v: f32) -> String {
     let t = format!("{:.4}", (v as f64 * 1e4).round() / 1e4);
-    let t = t.trim_end_matches('0').trim_end_matches('.');
-    if t.is_empty() || t == "-" {
-        "0".into()
+    let t = t.trim_end_matches('0');
+    if t.ends_with('.') {
+        format!("{t}0")
     } else {
-        t.into()
+        t.to_string()
     }
 }
 
@@ -302,6 +303,32 @@ pub fn run(a: &TuneArgs) -> Result<()> {
                 t.sqrt()
             );
         }
+    }
+    let edges: Vec<&str> = axes
+        .iter()
+        .zip(&best)
+        .filter(|(x, v)| !kept && (**v <= x.lo || **v >= x.hi))
+        .map(|(x, _)| x.key)
+        .collect();
+    if !edges.is_empty() {
+        let _ = writeln!(
+            file,
+            "# At the edge of its interval: {} (the best may lie beyond it).",
+            edges.join(", ")
+        );
+    }
+    let shared: Vec<&str> = crate::techniques::REGISTRY
+        .iter()
+        .filter(|t| t.table() == entry.table() && t.name() != entry.name())
+        .map(|t| t.name())
+        .collect();
+    if !shared.is_empty() {
+        let _ = writeln!(
+            file,
+            "# [{}] is also read by {}: this file sets their keys of it too.",
+            entry.table(),
+            shared.join(", ")
+        );
     }
     let _ = writeln!(file, "[{}]", entry.table());
     for (x, v) in axes.iter().zip(&best) {
