@@ -84,8 +84,24 @@ fn the_report_page_renders_in_a_browser() {
     assert!(dom.contains("scenes/cornell-box.toml"));
     // A constant sky has no prefiltered levels to study.
     assert!(json["ssdo_prefilter"].is_null() && !dom.contains("the sky prefiltered"));
+    // The error against cost: its chart (a point per technique and count, the front ringed)
+    // and a table row per point of report.json.
+    let points = json["cost"]["points"].as_array().unwrap();
+    assert_eq!(points.len(), 15, "5 AO techniques × 3 counts");
+    let cost = dom
+        .split("AO: error against cost")
+        .nth(1)
+        .expect("the error-against-cost section");
+    let cost = &cost[..cost.find("</table>").unwrap()];
+    let chart = cost.split("<svg").nth(1).expect("its chart");
+    assert!(chart.contains("Pareto front") && chart.contains("gtao"));
+    assert_eq!(cost.matches("<tr>").count(), 1 + points.len());
     // The RSM study's chart, drawn (bars and labels) inside the page.
-    let svg = dom.split("<svg").nth(1).expect("the error split's chart");
+    let rsm = dom
+        .split("Reflective shadow maps")
+        .nth(1)
+        .expect("the RSM section");
+    let svg = rsm.split("<svg").nth(1).expect("the error split's chart");
     assert!(svg.matches("<rect").count() >= 12, "3 parts × 4 techniques");
     assert!(svg.contains("rsm-multires") && svg.contains("missing visibility"));
     // Every image the page shows is in the folder.

@@ -14,6 +14,8 @@ mod lab_site;
 mod render;
 mod report;
 mod report_chart;
+mod report_cost;
+mod report_cost_page;
 mod report_page;
 mod report_rows;
 mod report_rsm;

@@ -17,6 +17,7 @@ use ssgi_reference::scene::Mesh;
 use ssgi_reference::truth::ao::AoTruthSettings;
 
 use crate::cli::SceneArgs;
+use crate::commands::report_cost::{self, CostStudy};
 use crate::commands::report_rows::{GpuTimingPolicy, TechniqueRow, Truths, technique_rows};
 use crate::commands::report_rsm::{self, RsmStudy};
 use crate::commands::report_ssdo::{self, SsdoPrefilterStudy};
@@ -41,6 +42,8 @@ pub(super) struct Report {
     pub(super) truth: TruthFacts,
     /// One row per screen-space technique.
     pub(super) techniques: Vec<TechniqueRow>,
+    /// The AO techniques' error against their time across sample counts.
+    pub(super) cost: CostStudy,
     /// The reflective-shadow-map study (error split, cut-off sweep, multi-resolution
     /// splatting at equal error); `None` for a scene without lights.
     pub(super) rsm: Option<RsmStudy>,
@@ -189,8 +192,19 @@ pub fn run(
     let rows = technique_rows(&scene, &g, &cam, &mut truths, ctx.as_ref().ok(), policy)?;
     let row_truths = truths.seconds();
     phases.lap("technique rows (their truths apart)", row_truths);
+    let before = truths.seconds();
+    let cost = report_cost::study(&scene, &g, &cam, &mut truths, ctx.as_ref().ok(), policy)?;
+    let mut cost_charts = vec![report_chart::error_cost(&cost, false)?];
+    if cost.gpu_not_timed.is_none() {
+        cost_charts.push(report_chart::error_cost(&cost, true)?);
+    }
+    phases.lap(
+        "error against cost (its truths apart)",
+        truths.seconds() - before,
+    );
+    let before = truths.seconds();
     let rsm = report_rsm::study(&scene, &g, &cam, &mut truths, ctx.as_ref().ok(), policy)?;
-    let study_truths = truths.seconds() - row_truths;
+    let study_truths = truths.seconds() - before;
     phases.lap("RSM study (its truths apart)", study_truths);
     let before = truths.seconds();
     let ssdo_prefilter =
@@ -308,13 +322,14 @@ pub fn run(
             },
         },
         techniques: rows.into_iter().map(|(row, _)| row).collect(),
+        cost,
         rsm,
         ssdo_prefilter,
         phases: phases.done,
     };
     let json = serde_json::to_string_pretty(&report)?;
     std::fs::write(dir.join("report.json"), json).context("writing report.json")?;
-    let page = report_page::page(&report, rsm_chart.as_deref());
+    let page = report_page::page(&report, rsm_chart.as_deref(), &cost_charts);
     std::fs::write(dir.join("index.html"), page).context("writing index.html")?;
     eprintln!(
         "report: {} {}×{}: G-buffer {:.1} ms, AO truth {} spp in {:.2} s ({:.1} Mrays/s) → {}",

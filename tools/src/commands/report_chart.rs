@@ -1,4 +1,4 @@
-//! The report's chart of the RSM error split, drawn with plotters' SVG backend: one horizontal
+//! The report's charts, drawn with plotters' SVG backend. The RSM error split: one horizontal
 //! bar per technique — its sampling, the shared discretisation and missing-visibility RMSE
 //! stacked — and a black tick at its total RMSE. RMSE is a norm, so the stack bounds the total
 //! from above (the triangle inequality); the chart shows how close each is to that bound.
@@ -7,6 +7,7 @@ use anyhow::{Result, anyhow};
 use plotters::coord::ranged1d::SegmentValue;
 use plotters::prelude::*;
 
+use crate::commands::report_cost::{CostPoint, CostStudy};
 use crate::commands::report_rsm::RsmStudy;
 
 /// The three parts, in stacking order, with their colours.
@@ -100,6 +101,101 @@ pub fn error_split(r: &RsmStudy) -> Result<String> {
             .legend(|(x, y)| {
                 PathElement::new(vec![(x + 6, y - 6), (x + 6, y + 6)], BLACK.stroke_width(2))
             });
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .label_font(("sans-serif", 14))
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK)
+            .draw()
+            .map_err(|e| draw(e.to_string()))?;
+        area.present().map_err(|e| draw(e.to_string()))?;
+    }
+    Ok(svg)
+}
+
+/// The colours of the error-against-cost chart's techniques, in order.
+const SERIES: [RGBColor; 6] = [
+    RGBColor(0x48, 0x78, 0xd0),
+    RGBColor(0xee, 0x85, 0x4a),
+    RGBColor(0x6a, 0xa8, 0x4f),
+    RGBColor(0xc4, 0x4e, 0x52),
+    RGBColor(0x81, 0x72, 0xb3),
+    RGBColor(0x8c, 0x8c, 0x8c),
+];
+
+/// The error-against-cost chart (SVG): each technique's points joined in order of their
+/// sample count, RMSE against its time (`gpu`: the GPU's, else the CPU's) on a log axis, the
+/// Pareto front's points ringed.
+pub fn error_cost(s: &CostStudy, gpu: bool) -> Result<String> {
+    let time = |p: &CostPoint| if gpu { p.gpu_ms } else { Some(p.cpu_ms) };
+    let points: Vec<(&CostPoint, f64)> = s
+        .points
+        .iter()
+        .filter_map(|p| time(p).map(|t| (p, t.max(1e-3))))
+        .collect();
+    let draw = |e: String| anyhow!("drawing the error-against-cost chart: {e}");
+    if points.is_empty() {
+        return Err(draw("no points".into()));
+    }
+    let (lo, hi) = points
+        .iter()
+        .fold((f64::MAX, 0.0f64), |(l, h), (_, t)| (l.min(*t), h.max(*t)));
+    let top = points.iter().map(|(p, _)| p.rmse).fold(1e-6, f64::max);
+    let mut names: Vec<&str> = Vec::new();
+    for (p, _) in &points {
+        if !names.contains(&p.technique.as_str()) {
+            names.push(&p.technique);
+        }
+    }
+    let mut svg = String::new();
+    {
+        let area = SVGBackend::with_string(&mut svg, (760, 420)).into_drawing_area();
+        area.fill(&WHITE).map_err(|e| draw(e.to_string()))?;
+        let mut chart = ChartBuilder::on(&area)
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d((lo / 1.5..hi * 1.5).log_scale(), 0.0..top * 1.15)
+            .map_err(|e| draw(e.to_string()))?;
+        chart
+            .configure_mesh()
+            .x_desc(if gpu { "GPU ms (log)" } else { "CPU ms (log)" })
+            .y_desc(format!("RMSE against {}", s.truth))
+            .label_style(("sans-serif", 14))
+            .axis_desc_style(("sans-serif", 14))
+            .draw()
+            .map_err(|e| draw(e.to_string()))?;
+        for (i, name) in names.iter().enumerate() {
+            let colour = SERIES[i % SERIES.len()];
+            let series: Vec<(f64, f64)> = points
+                .iter()
+                .filter(|(p, _)| p.technique == *name)
+                .map(|(p, t)| (*t, p.rmse))
+                .collect();
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    series.clone(),
+                    colour.stroke_width(2),
+                )))
+                .map_err(|e| draw(e.to_string()))?
+                .label(*name)
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 14, y)], colour.stroke_width(2))
+                });
+            chart
+                .draw_series(series.iter().map(|&xy| Circle::new(xy, 4, colour.filled())))
+                .map_err(|e| draw(e.to_string()))?;
+        }
+        let front = points
+            .iter()
+            .filter(|(p, _)| if gpu { p.front_gpu } else { p.front_cpu })
+            .map(|(p, t)| Circle::new((*t, p.rmse), 8, BLACK.stroke_width(2)));
+        chart
+            .draw_series(front)
+            .map_err(|e| draw(e.to_string()))?
+            .label("Pareto front")
+            .legend(|(x, y)| Circle::new((x + 7, y), 6, BLACK.stroke_width(2)));
         chart
             .configure_series_labels()
             .position(SeriesLabelPosition::UpperRight)

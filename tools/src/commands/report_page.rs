@@ -5,6 +5,7 @@
 use maud::{DOCTYPE, Markup, PreEscaped, html};
 
 use crate::commands::report::Report;
+use crate::commands::report_cost_page;
 use crate::commands::report_rsm_page;
 use crate::commands::report_ssdo_page;
 
@@ -45,7 +46,7 @@ fn gpu_line(r: &Report) -> String {
 }
 
 /// The page; `rsm_chart` is the RSM study's chart (SVG), when the report has the study.
-pub fn page(r: &Report, rsm_chart: Option<&str>) -> String {
+pub fn page(r: &Report, rsm_chart: Option<&str>, cost_charts: &[String]) -> String {
     let s = &r.scene;
     let ao = &r.truth.ao;
     let radius = ao.radius.map_or("∞".to_string(), |r| format!("{r} m"));
@@ -141,6 +142,7 @@ pub fn page(r: &Report, rsm_chart: Option<&str>) -> String {
                     (figure(&t.matched_truth_image, &format!("{} truth", t.matched.truth)))
                     (figure(&t.heatmap, "error vs physical truth"))
                 }
+                (report_cost_page::section(&r.cost, cost_charts))
                 @if let Some(study) = &r.ssdo_prefilter {
                     (report_ssdo_page::section(study))
                 }
