@@ -401,7 +401,11 @@ fn gtao_parity() {
 fn vbao_parity() {
     let ctx = gpu();
     let t = Vbao(VbaoPass::new(&ctx).unwrap());
-    for scene in scenes() {
+    // The shipped scenes and one written here (thin shelves, where the thickness matters).
+    for scene in scenes()
+        .into_iter()
+        .chain([common::shelves_scene("vbao_parity")])
+    {
         parity_on(&ctx, &t, &scene, VbaoSettings::default());
     }
 }

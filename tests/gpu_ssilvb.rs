@@ -55,6 +55,7 @@ fn ssilvb_parity() {
     for scene in [
         common::shipped("cornell-box", 160, 160),
         common::shipped("courtyard", 192, 144),
+        common::shelves_scene("ssilvb_parity"),
     ] {
         let cam = scene.matrices().unwrap();
         let g = GBuffer::rasterize(&scene.mesh, &cam);

@@ -91,3 +91,44 @@ pub fn mixed_lights_scene(test: &str) -> ssgi::reference::scene::Scene {
     .unwrap();
     ssgi::reference::scene::Scene::load(&path).unwrap()
 }
+
+/// A scene of the tests' own, mesh and file written here (nothing shipped): a floor, a back
+/// wall, two shelves 4 cm thick at different heights (boxes) and a crate, under a directional
+/// light and a constant sky, seen from off-centre.
+pub fn shelves_scene(test: &str) -> ssgi::reference::scene::Scene {
+    let dir = tmp_dir(test);
+    let slab = |x0: f32, x1: f32, y0: f32, y1: f32, z0: f32, z1: f32| -> Vec<[[f32; 3]; 4]> {
+        vec![
+            [[x0, y1, z1], [x1, y1, z1], [x1, y1, z0], [x0, y1, z0]],
+            [[x0, y0, z0], [x1, y0, z0], [x1, y0, z1], [x0, y0, z1]],
+            [[x0, y0, z1], [x1, y0, z1], [x1, y1, z1], [x0, y1, z1]],
+            [[x1, y0, z0], [x0, y0, z0], [x0, y1, z0], [x1, y1, z0]],
+            [[x0, y0, z0], [x0, y0, z1], [x0, y1, z1], [x0, y1, z0]],
+            [[x1, y0, z1], [x1, y0, z0], [x1, y1, z0], [x1, y1, z1]],
+        ]
+    };
+    let mut quads = vec![
+        [
+            [-3.0, 0.0, 3.0],
+            [3.0, 0.0, 3.0],
+            [3.0, 0.0, -3.0],
+            [-3.0, 0.0, -3.0],
+        ],
+        [
+            [-3.0, 0.0, -1.0],
+            [3.0, 0.0, -1.0],
+            [3.0, 2.5, -1.0],
+            [-3.0, 2.5, -1.0],
+        ],
+    ];
+    quads.extend(slab(-1.2, 0.4, 0.50, 0.54, -1.0, -0.6));
+    quads.extend(slab(-0.4, 1.2, 1.10, 1.14, -1.0, -0.65));
+    quads.extend(slab(0.5, 1.0, 0.0, 0.45, -0.2, 0.3));
+    let toml = "mesh = \"MESH\"\n[camera]\neye = [1.6, 1.4, 2.4]\ntarget = [0.0, 0.6, -0.6]\n\
+                fov_y_degrees = 55.0\n[image]\nwidth = 128\nheight = 96\n\
+                [[lights]]\nkind = \"directional\"\ndirection = [-0.4, -1.0, -0.5]\n\
+                intensity = [2.0, 1.9, 1.7]\n\
+                [environment]\nkind = \"constant\"\nradiance = [0.3, 0.35, 0.45]\n";
+    let path = write_scene(&dir, "shelves", toml, &quads_obj(&quads));
+    ssgi::reference::scene::Scene::load(&path).unwrap()
+}

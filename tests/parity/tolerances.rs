@@ -214,8 +214,8 @@ pub const SSDO_PREFILTER: Tolerance = Tolerance {
 /// The visibility bitmask's bounce (`ssilvb`) fed the CPU's G-buffer and direct-lit buffer:
 /// its sectors compared as sines as VB-AO's, so the same sectors on both sides; each sector's
 /// measure calls cos on the GPU, a few ulps off, times a sender's radiance. Measured on
-/// lavapipe and llvmpipe GL (Cornell box 160², courtyard 192×144, raw and blurred): max
-/// 2.2e-5 scaled, p99.9 1.7e-5. Bounds: max 5e-4 scaled, p99.9 1e-4; the mutations (radius,
+/// lavapipe and llvmpipe GL (Cornell box 160², courtyard 192×144, the tests' own shelves
+/// 128×96; raw and blurred): max 3.0e-5 scaled, p99.9 2.8e-5. Bounds: max 5e-4 scaled, p99.9 1e-4; the mutations (radius,
 /// thickness, a 2 % dimmer direct buffer, sectors counted again, back-facing senders) err by
 /// 4e-3 to 0.5.
 pub const SSILVB: Tolerance = Tolerance {
@@ -235,7 +235,8 @@ pub const SSILVB: Tolerance = Tolerance {
 /// radiance, and the spot-lit senders of the Cornell box are bright. Measured (lavapipe; GL):
 /// Cornell box 160² 82 (170) of 25 600 pixels above 1e-3 scaled, p99.9 4.1e-3 (1.0e-2), max
 /// 1.4e-2 (2.4e-2); courtyard 192×144 6 (7) of 22 817, max 6.9e-2 (0.15); level 1 within
-/// 2.2e-5 everywhere. Bounds: max 0.3, p99.9 2e-2, at most 1.5 % of pixels above 1e-3 (about
+/// 3.0e-5 everywhere (the shelves' pipeline too). Bounds: max 0.3, p99.9 2e-2, at most 1.5 % of
+/// pixels above 1e-3 (about
 /// 2× the worst each).
 pub const SSILVB_PIPELINE: Tolerance = Tolerance {
     name: "ssilvb_pipeline",
