@@ -606,7 +606,10 @@ fn the_builtin_gtao_runs_as_a_users_shader() {
     let dir = tmp_dir("check_gtao_mutation");
     let mutated = dir.join("gtao.wgsl");
     let source = std::fs::read_to_string(&path).unwrap();
-    let rotated = source.replace("(f32(k) + rp.x)", "(f32(k) + rp.x + 0.25)");
+    let rotated = source.replace(
+        "let phi = ao_march_phi(m, k, params.slices);",
+        "let phi = ao_march_phi(m, k, params.slices) + 0.785398 / f32(params.slices);",
+    );
     assert_ne!(rotated, source, "the mutation must change the shader");
     std::fs::write(&mutated, rotated).unwrap();
     std::fs::copy(path.with_extension("toml"), dir.join("gtao.toml")).unwrap();

@@ -168,12 +168,7 @@ impl SsdoPass {
         s: &SsdoSettings,
         stage: Stage,
     ) -> Result<SsdoRun> {
-        let texels: Vec<[f32; 4]> = direct
-            .value
-            .iter()
-            .map(|v| v.extend(0.0).to_array())
-            .collect();
-        let buffer = upload::storage(ctx, "ssdo_direct_in", &texels);
+        let buffer = upload::colors(ctx, "ssdo_direct_in", direct);
         self.indirect_from_buffer(ctx, gb, cam, &buffer, s, Run { stage, timer: None })
     }
 

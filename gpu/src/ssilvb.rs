@@ -48,12 +48,7 @@ impl SsilvbPass {
         s: &VbaoSettings,
         run: Run,
     ) -> Result<SsdoRun> {
-        let texels: Vec<[f32; 4]> = direct
-            .value
-            .iter()
-            .map(|v| v.extend(0.0).to_array())
-            .collect();
-        let direct = upload::storage(ctx, "ssilvb_direct", &texels);
+        let direct = upload::colors(ctx, "ssilvb_direct", direct);
         let camera = upload::uniform(ctx, "ssilvb_camera", &InterfaceCamera::new(cam));
         let block = upload::bytes(ctx, "ssilvb_params", &params(s).bytes());
         let out = color_buffer(ctx, "ssilvb_out", gb.pixel_count());

@@ -50,3 +50,18 @@ pub fn vertices<T: bytemuck::Pod>(ctx: &GpuContext, label: &str, data: &[T]) -> 
             usage: wgpu::BufferUsages::VERTEX,
         })
 }
+
+/// A colour image as a storage buffer of one `vec4<f32>` per pixel (xyz, w = 0), row-major: the
+/// layout the passes' colour buffers have.
+pub fn colors(
+    ctx: &GpuContext,
+    label: &str,
+    image: &ssgi_reference::image::ColorImage,
+) -> wgpu::Buffer {
+    let texels: Vec<[f32; 4]> = image
+        .value
+        .iter()
+        .map(|v| v.extend(0.0).to_array())
+        .collect();
+    storage(ctx, label, &texels)
+}

@@ -13,20 +13,13 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         return;
     }
     let k = output_index(id.xy);
-    let pd = load_f32x4(gbuffer_position, vec2<i32>(id.xy));
-    let p = pd.xyz;
-    let n = load_f32x4(gbuffer_normal, vec2<i32>(id.xy)).xyz;
-    let rp = rotation(tile_index(id.xy));
-    let r_px = params.radius * pixels_per_metre(screen(), pd.w);
-    let v = normalize(-p);
-    let centre = vec2<f32>(id.xy) + 0.5;
-    let step = max(r_px - 1.0, 0.0) / f32(params.steps);
-    let r2_max = params.radius * params.radius;
+    let m = ao_march(id.xy, params.radius, params.steps);
+    let n = m.n;
     var visibility = 0.0;
     var open = 0.0;
     for (var k = 0u; k < params.slices; k++) {
-        let phi = PI * (f32(k) + rp.x) / f32(params.slices);
-        let slice = ao_slice(v, n, phi);
+        let phi = ao_march_phi(m, k, params.slices);
+        let slice = ao_slice(m.v, n, phi);
         if slice.len < 1e-6 {
             continue;
         }
@@ -35,10 +28,10 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         let gamma = slice.gamma;
         // Largest sine of a sample's elevation above the tangent line, per side.
         var elevation = array<f32, 2>(0.0, 0.0);
-        if r_px > 1.0 {
+        if m.r_px > 1.0 {
             for (var t = 0u; t < params.steps; t++) {
                 for (var side = 0u; side < 2u; side++) {
-                    let d = ao_slice_sample(slice, p, centre, t, side, rp.y, step, r2_max);
+                    let d = ao_march_sample(m, slice, t, side);
                     if d.r2 == 0.0 {
                         continue;
                     }

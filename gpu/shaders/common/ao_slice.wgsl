@@ -31,6 +31,46 @@ fn ao_slice(v: vec3<f32>, n: vec3<f32>, phi: f32) -> AoSlice {
     return AoSlice(vec2<f32>(c, -s), len, cos_n, sign * acos(cos_n));
 }
 
+// The marching of one pixel (twin of ssgi_reference::ao::slice::March): its view-space point
+// and normal, view vector, centre, R in pixels at its depth, the step (R_px − 1)/steps, R²,
+// and its tile pattern's (rotation, step offset).
+struct AoMarch {
+    p: vec3<f32>,
+    n: vec3<f32>,
+    v: vec3<f32>,
+    centre: vec2<f32>,
+    r_px: f32,
+    step: f32,
+    r2_max: f32,
+    rp: vec2<f32>,
+}
+
+fn ao_march(pixel: vec2<u32>, radius: f32, steps: u32) -> AoMarch {
+    let pd = load_f32x4(gbuffer_position, vec2<i32>(pixel));
+    let r_px = radius * pixels_per_metre(screen(), pd.w);
+    return AoMarch(
+        pd.xyz,
+        load_f32x4(gbuffer_normal, vec2<i32>(pixel)).xyz,
+        normalize(-pd.xyz),
+        vec2<f32>(pixel) + 0.5,
+        r_px,
+        max(r_px - 1.0, 0.0) / f32(steps),
+        radius * radius,
+        rotation(tile_index(pixel)),
+    );
+}
+
+// The screen angle φ = π (k + o)/N of slice k of N at this pixel.
+fn ao_march_phi(m: AoMarch, k: u32, slices: u32) -> f32 {
+    let PI = 3.141592653589793;
+    return PI * (f32(k) + m.rp.x) / f32(slices);
+}
+
+// The sample of step t on `side` of `slice` at this pixel (see ao_slice_sample).
+fn ao_march_sample(m: AoMarch, slice: AoSlice, t: u32, side: u32) -> AoSample {
+    return ao_slice_sample(slice, m.p, m.centre, t, side, m.rp.y, m.step, m.r2_max);
+}
+
 // A sample of a slice: D, its surface minus the pixel's point, |D|² (0 where the sample does
 // not count), and its pixel.
 struct AoSample {
