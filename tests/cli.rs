@@ -1780,3 +1780,76 @@ fn tune_writes_a_preset_that_render_reads_and_that_is_no_worse() {
         Some(&img),
     );
 }
+
+/// `ssgi tune --budget-ms`: the sample count a time budget buys is measured, fixed and said in
+/// the preset; a budget that buys nothing, and both budgets at once, are errors.
+#[test]
+fn tune_with_a_time_budget() {
+    let dir = tmp_dir("cli_tune_budget");
+    let preset = dir.join("p.toml");
+    let p = preset.to_str().unwrap();
+    let common = [
+        "--technique",
+        "vbao",
+        "--scene",
+        "corner",
+        "--width",
+        "48",
+        "--height",
+        "48",
+    ];
+    ok(&[
+        &["tune"][..],
+        &common,
+        &[
+            "--spp",
+            "16",
+            "--rounds",
+            "1",
+            "--budget-ms",
+            "10000",
+            "--out",
+            p,
+        ],
+    ]
+    .concat());
+    let text = std::fs::read_to_string(&preset).unwrap();
+    // A generous budget buys the most slices the key allows, doubling from 1: 1, 2, …, 64.
+    assert!(
+        text.contains("# Time budget: the budget of 10000 ms buys slices = 64"),
+        "{text}"
+    );
+    assert!(text.contains("the budget fixed (slices=64)"), "{text}");
+    let out = dir.join("none.toml");
+    let o = out.to_str().unwrap();
+    fails(
+        &[
+            &["tune"][..],
+            &common,
+            &["--budget-ms", "0.000001", "--out", o],
+        ]
+        .concat(),
+        "already takes longer",
+        Some(&out),
+    );
+    fails(
+        &[
+            &["tune"][..],
+            &common,
+            &["--budget-ms", "5", "--samples", "8", "--out", o],
+        ]
+        .concat(),
+        "cannot be used with",
+        Some(&out),
+    );
+    fails(
+        &[
+            &["tune"][..],
+            &common,
+            &["--budget-ms", "5", "--set", "slices=2", "--out", o],
+        ]
+        .concat(),
+        "leave out --set slices",
+        Some(&out),
+    );
+}

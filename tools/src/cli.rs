@@ -127,8 +127,12 @@ pub enum Command {
         #[arg(long, default_value_t = 1)]
         views: usize,
         /// The sample budget: the technique's `samples` (default: its default).
-        #[arg(long)]
+        #[arg(long, conflicts_with = "budget_ms")]
         samples: Option<u32>,
+        /// A time budget instead (ms): the largest sample count (of the technique's first count
+        /// key) whose CPU time on the first view is within it; depends on the machine.
+        #[arg(long)]
+        budget_ms: Option<f64>,
         /// Fix a setting that is not searched (key=value); repeatable.
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,

@@ -45,6 +45,9 @@ pub struct TuneArgs<'a> {
     /// Views per scene: the scene's camera, then the lab's ±15° orbits (1 to 3).
     pub views: usize,
     pub samples: Option<u32>,
+    /// A time budget instead: the largest count of the technique's first count key whose CPU
+    /// time on the first view is within it (ms).
+    pub budget_ms: Option<f64>,
     pub sets: &'a [String],
     pub spp: u32,
     pub rounds: u32,
@@ -182,6 +185,13 @@ pub fn run(a: &TuneArgs) -> Result<()> {
 
     let tuned_views = views_of(entry, a.scenes, a, &base, "tuning")?;
     let holdout_views = views_of(entry, a.holdout, a, &base, "held-out")?;
+    let mut budget_line = None;
+    if let Some(ms) = a.budget_ms {
+        let (set, line) = time_budget(entry, &tuned_views[0], &base, ms)?;
+        eprintln!("tune: {line}");
+        base.push(set);
+        budget_line = Some(line);
+    }
 
     let g = grid_points(axes.len());
     let per_round = g.pow(axes.len() as u32);
@@ -291,6 +301,9 @@ pub fn run(a: &TuneArgs) -> Result<()> {
         best_mse,
         best_mse.sqrt()
     );
+    if let Some(line) = &budget_line {
+        let _ = writeln!(file, "# Time budget: {line} (a figure of this machine).");
+    }
     if kept {
         let _ = writeln!(file, "# No candidate beat the defaults; they are kept.");
     }
@@ -395,6 +408,74 @@ fn views_of(
         }
     }
     Ok(out)
+}
+
+/// The count of the technique's first count key (SSAO's `samples`, HBAO's `directions`,
+/// GTAO's `slices`, …) that a time budget buys: the largest of min, 2 min, 4 min, … ≤ max
+/// whose CPU time on `view` (median of three, blur included) is within `ms`. Its `key=value`
+/// and a line saying what was measured.
+fn time_budget(
+    entry: &'static dyn Entry,
+    view: &View,
+    base: &[String],
+    ms: f64,
+) -> Result<(String, String)> {
+    if !(ms.is_finite() && ms > 0.0) {
+        bail!("--budget-ms {ms}: a time in milliseconds above 0");
+    }
+    let keys = entry.keys();
+    let Some((key, min, max)) = keys.iter().find_map(|k| match k.key.range {
+        Range::Count { min, max } if k.fixed.is_none() => Some((k.key.name, min.max(1), max)),
+        _ => None,
+    }) else {
+        bail!(
+            "--budget-ms: {} has no sample count to choose",
+            entry.name()
+        );
+    };
+    let table = entry.table();
+    if base.iter().any(|s| {
+        let name = s.split('=').next().unwrap_or_default();
+        name == key || name == format!("{table}.{key}")
+    }) {
+        bail!("--budget-ms chooses {key}: leave out --set {key}");
+    }
+    let cam = view.scene.matrices()?;
+    let frame = Frame {
+        g: &view.g,
+        cam: &cam,
+        scene: &view.scene,
+    };
+    let mut chosen: Option<(u32, f64)> = None;
+    let mut n = min;
+    while n <= max {
+        let sets = [base, &[format!("{key}={n}")]].concat();
+        let t = entry.configure(&view.scene, &sets)?;
+        let took = crate::timing::median_of(3, None, || {
+            let start = std::time::Instant::now();
+            t.run_cpu(&frame)?;
+            Ok(start.elapsed().as_secs_f64() * 1e3)
+        })?;
+        if took > ms {
+            break;
+        }
+        chosen = Some((n, took));
+        n = if n >= max { max + 1 } else { (2 * n).min(max) };
+    }
+    let Some((n, took)) = chosen else {
+        bail!(
+            "--budget-ms {ms}: {} with {key} = {min} already takes longer on {}",
+            entry.name(),
+            view.name
+        );
+    };
+    Ok((
+        format!("{key}={n}"),
+        format!(
+            "the budget of {ms} ms buys {key} = {n} ({took:.1} ms on the CPU, {})",
+            view.name
+        ),
+    ))
 }
 
 /// `key=value` of each searched key at `point`.
