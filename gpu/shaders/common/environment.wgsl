@@ -29,6 +29,10 @@ fn environment_texel(d: vec3<f32>, width: u32, height: u32, first: u32) -> vec3<
 // f = s − x₀, g = t − y₀, L = (1 − g)[(1 − f) L₀₀ + f L₁₀] + g[(1 − f) L₀₁ + f L₁₁], columns
 // wrapping, rows clamped.
 fn environment_bilinear(uv: vec2<f32>, width: u32, height: u32, first: u32) -> vec3<f32> {
+    // A 1×1 level (a constant sky) is its texel, to the bit.
+    if width * height == 1u {
+        return environment.texels[first].xyz;
+    }
     let s = uv.x * f32(width) - 0.5;
     let t = uv.y * f32(height) - 0.5;
     let x0 = floor(s);

@@ -88,6 +88,10 @@ impl LatLong {
     /// [`LatLong::bilinear`] at map coordinates (u, v) (see [`LatLong::coordinates`]).
     #[inline]
     pub fn bilinear_at(&self, u: f32, v: f32) -> Vec3 {
+        // A 1×1 map (a constant sky) is its texel, to the bit.
+        if self.texels.len() == 1 {
+            return self.texels[0];
+        }
         let (w, h) = (self.width as i64, self.height as i64);
         let (s, t) = (u * self.width as f32 - 0.5, v * self.height as f32 - 0.5);
         let (x0, y0) = (s.floor(), t.floor());
