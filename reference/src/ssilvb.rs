@@ -25,7 +25,7 @@ use glam::Vec3;
 
 use crate::ao::Projection;
 use crate::ao::slice::{March, Slice, slice_directions};
-use crate::ao::vbao::{VbaoSettings, sample_sectors, sectors_measure};
+use crate::ao::vbao::{VbaoSettings, sectors_measure, slab_sectors};
 use crate::camera::CameraMatrices;
 use crate::gbuffer::GBuffer;
 use crate::image::ColorImage;
@@ -54,10 +54,7 @@ pub fn ssilvb_raw(
             let sin_g = slice.gamma.sin();
             let mut mask = 0u32;
             m.for_each_sample(g, &proj, slice.screen, |side, idx, dv, r2| {
-                let front = slice.elevation(m.n, dv, r2);
-                let db = dv - back;
-                let behind = slice.elevation(m.n, db, db.length_squared());
-                let bits = sample_sectors(side, front, behind);
+                let bits = slab_sectors(&slice, m.n, side, dv, r2, back);
                 let new = bits & !mask;
                 mask |= bits;
                 // The sender faces the receiver: n_s·(x − p_s) = −n_s·D > 0.

@@ -4,8 +4,6 @@
 // `direct`, the direct-lit buffer the senders' radiance is read from (not an interface input:
 // the bounce is a built-in pass, run by SsilvbPass alone).
 
-const PI: f32 = 3.141592653589793;
-
 // The direct light leaving each pixel (xyz), row-major.
 @group(0) @binding(40) var<storage, read> direct: array<vec4<f32>>;
 
@@ -36,10 +34,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
                     if d.r2 == 0.0 {
                         continue;
                     }
-                    let front = ao_slice_elevation(slice, n, d.dv, d.r2);
-                    let db = d.dv - back;
-                    let behind = ao_slice_elevation(slice, n, db, dot(db, db));
-                    let bits = ao_slice_sectors(side, front, behind);
+                    let bits = ao_slice_slab(slice, n, side, d, back);
                     let fresh = bits & ~mask;
                     mask |= bits;
                     // A sender facing the receiver: n_s·(x − p_s) = −n_s·D > 0.

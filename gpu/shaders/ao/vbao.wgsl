@@ -4,9 +4,6 @@
 // it, and `ssgi check --shader gpu/shaders/ao/vbao.wgsl --like vbao` runs it as a user's
 // shader. In probe mode each slice's mask is recorded (PROBE_SECTORS).
 
-const PI: f32 = 3.141592653589793;
-const HALF_PI: f32 = 1.5707963267948966;
-
 @compute @workgroup_size(8, 8)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     if !covered(vec2<i32>(id.xy)) {
@@ -33,10 +30,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
                     if d.r2 == 0.0 {
                         continue;
                     }
-                    let front = ao_slice_elevation(slice, n, d.dv, d.r2);
-                    let db = d.dv - back;
-                    let behind = ao_slice_elevation(slice, n, db, dot(db, db));
-                    mask |= ao_slice_sectors(side, front, behind);
+                    mask |= ao_slice_slab(slice, n, side, d, back);
                 }
             }
         }

@@ -168,6 +168,16 @@ fn ao_slice_sectors(side: u32, front: f32, back: f32) -> u32 {
     return bits;
 }
 
+// The sectors a sample occludes on `side` as a slab from its surface back to D − `back`
+// (`back` = t v): ao_slice_sectors of its front and back elevations (twin of
+// ssgi_reference::ao::vbao::slab_sectors).
+fn ao_slice_slab(slice: AoSlice, n: vec3<f32>, side: u32, d: AoSample, back: vec3<f32>) -> u32 {
+    let front = ao_slice_elevation(slice, n, d.dv, d.r2);
+    let db = d.dv - back;
+    let behind = ao_slice_elevation(slice, n, db, dot(db, db));
+    return ao_slice_sectors(side, front, behind);
+}
+
 // The sectors' measure over |n_p|: Σ_{k in bits} W(h_{k+1}) − W(h_k), h_k = γ − π/2 + πk/32.
 fn ao_slice_sectors_measure(slice: AoSlice, bits: u32, sin_g: f32) -> f32 {
     let PI = 3.141592653589793;

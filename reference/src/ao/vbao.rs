@@ -39,6 +39,8 @@
 
 use std::f32::consts::{FRAC_PI_2, PI};
 
+use glam::Vec3;
+
 use crate::ao::blur::{BLUR_KEYS, BlurSettings, blur};
 use crate::ao::slice::{March, Slice, slice_directions};
 use crate::ao::{AoImage, Projection};
@@ -147,6 +149,16 @@ pub fn sample_sectors(side: usize, front: f32, back: f32) -> u32 {
     bits
 }
 
+/// The sectors a sample D (|D|² = r2) on `side` occludes as a slab from D back to D − `back`
+/// (`back` = t v): [`sample_sectors`] of its front and back elevations.
+#[inline]
+pub fn slab_sectors(slice: &Slice, n: Vec3, side: usize, dv: Vec3, r2: f32, back: Vec3) -> u32 {
+    let front = slice.elevation(n, dv, r2);
+    let db = dv - back;
+    let behind = slice.elevation(n, db, db.length_squared());
+    sample_sectors(side, front, behind)
+}
+
 /// The cosine-weighted measure in `slice` of the sectors in `bits`, over |n_p|:
 /// Σ_{k in bits} W(h_{k+1}) − W(h_k), h_k = γ − π/2 + π k/32.
 #[inline]
@@ -186,10 +198,7 @@ pub fn vbao_raw(g: &GBuffer, cam: &CameraMatrices, s: &VbaoSettings) -> AoImage 
             // Each sample occludes the sectors between its front and back surfaces.
             let mut mask = 0u32;
             m.for_each_sample(g, &proj, slice.screen, |side, _, dv, r2| {
-                let front = slice.elevation(m.n, dv, r2);
-                let db = dv - back;
-                let behind = slice.elevation(m.n, db, db.length_squared());
-                mask |= sample_sectors(side, front, behind);
+                mask |= slab_sectors(&slice, m.n, side, dv, r2, back);
             });
             let sin_g = slice.gamma.sin();
             visibility += slice.len * open_measure(&slice, mask, sin_g);
