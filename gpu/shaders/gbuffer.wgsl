@@ -4,18 +4,20 @@
 // hardware; normals are oriented towards the camera exactly as in the reference.
 
 struct TriangleData {
-    face_normal: vec4<f32>, // world space, unit (xyz)
-    albedo: vec4<f32>,      // linear RGB (xyz)
+    face_normal: vec4<f32>, // world space, unit (xyz); w: its map + 1 as u32 bits (0: none)
+    albedo: vec4<f32>,      // linear RGB factor (xyz)
 }
 
 @group(0) @binding(0) var<uniform> camera: CameraParams;
 @group(0) @binding(1) var<storage, read> triangles: array<TriangleData>;
+@group(0) @binding(3) var<storage, read> albedo_maps: array<u32>;
 
 struct VertexOut {
     @builtin(position) clip: vec4<f32>,
     @location(0) view_position: vec3<f32>,
     @location(1) view_normal: vec3<f32>,
     @location(2) @interpolate(flat) prim: u32,
+    @location(3) uv: vec2<f32>,
 }
 
 @vertex
@@ -23,12 +25,14 @@ fn vs_main(
     @builtin(vertex_index) vertex: u32,
     @location(0) position: vec3<f32>,
     @location(1) normal: vec3<f32>,
+    @location(2) uv: vec2<f32>,
 ) -> VertexOut {
     var out: VertexOut;
     out.clip = camera.view_proj * vec4<f32>(position, 1.0);
     out.view_position = (camera.view * vec4<f32>(position, 1.0)).xyz;
     out.view_normal = (camera.view * vec4<f32>(normal, 0.0)).xyz;
     out.prim = vertex / 3u;
+    out.uv = uv;
     return out;
 }
 
@@ -63,7 +67,9 @@ fn shade(in: VertexOut) -> GBufferOut {
     out.position_depth = bitcast<vec4<u32>>(vec4<f32>(p, -p.z));
     out.normal = bitcast<vec4<u32>>(vec4<f32>(n, 0.0));
     out.geo_normal = bitcast<vec4<u32>>(vec4<f32>(geo, 0.0));
-    out.albedo = bitcast<vec4<u32>>(vec4<f32>(tri.albedo.xyz, 1.0));
+    // The albedo at the pixel centre's texture coordinates (interpolated perspective-correctly).
+    let albedo = albedo_at(tri.albedo.xyz, bitcast<u32>(tri.face_normal.w), in.uv);
+    out.albedo = bitcast<vec4<u32>>(vec4<f32>(albedo, 1.0));
     out.prim = in.prim;
     return out;
 }

@@ -1,6 +1,7 @@
 //! The G-buffer as a GPU render pass: twin of `ssgi_reference::gbuffer`.
 //!
-//! Same scene buffers (the reference's triangle soup, world-space face normals and albedos)
+//! Same scene buffers (the reference's triangle soup, world-space face normals, albedo factors
+//! and base-colour maps, `crate::texture`)
 //! and the same matrices ([`CameraParams`]) as the CPU rasterizer; 32-bit float render targets
 //! and a Depth32Float buffer with LESS; read back into the reference's [`GBuffer`] type.
 //!
@@ -34,31 +35,44 @@ const TARGETS: [wgpu::TextureFormat; 5] = [
 ];
 const TARGET_BYTES: u32 = 4 * 16 + 4;
 
-/// A mesh uploaded once: interleaved (position, normal) vertices and per-triangle data.
+/// A mesh uploaded once: interleaved (position, normal, texture coordinates) vertices,
+/// per-triangle data (face normal with its map + 1 in w as u32 bits, albedo factor) and the
+/// base-colour maps.
 pub struct GpuMesh {
     pub(crate) vertices: wgpu::Buffer,
     pub(crate) triangles: wgpu::Buffer,
+    pub(crate) maps: wgpu::Buffer,
     pub(crate) vertex_count: u32,
 }
 
 impl GpuMesh {
     pub fn upload(ctx: &GpuContext, mesh: &Mesh) -> GpuMesh {
-        let vertices: Vec<[f32; 6]> = (0..mesh.positions.len())
+        let vertices: Vec<[f32; 8]> = (0..mesh.positions.len())
             .map(|v| {
-                let (p, n) = (mesh.positions[v], mesh.normals[v]);
-                [p.x, p.y, p.z, n.x, n.y, n.z]
+                let (p, n, uv) = (mesh.positions[v], mesh.normals[v], mesh.texcoords[v]);
+                [p.x, p.y, p.z, n.x, n.y, n.z, uv.x, uv.y]
             })
             .collect();
         let triangles: Vec<[f32; 8]> = (0..mesh.triangle_count())
             .map(|t| {
                 let (n, a) = (mesh.face_normal(t), mesh.albedo[t]);
-                [n.x, n.y, n.z, 0.0, a.x, a.y, a.z, 1.0]
+                let map = f32::from_bits(mesh.map[t].wrapping_add(1));
+                [n.x, n.y, n.z, map, a.x, a.y, a.z, 1.0]
             })
             .collect();
         GpuMesh {
             vertices: upload::vertices(ctx, "gbuffer_vertices", &vertices),
             triangles: upload::storage(ctx, "gbuffer_triangles", &triangles),
+            maps: crate::texture::upload(ctx, mesh),
             vertex_count: vertices.len() as u32,
+        }
+    }
+
+    /// The bind-group entry of the albedo maps at `binding`.
+    pub(crate) fn map_entry(&self, binding: u32) -> wgpu::BindGroupEntry<'_> {
+        wgpu::BindGroupEntry {
+            binding,
+            resource: self.maps.as_entire_binding(),
         }
     }
 }
@@ -91,7 +105,7 @@ impl GBufferPass {
                 source,
                 entry,
                 constants,
-                &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
+                &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2],
                 &TARGETS,
             )
         };
@@ -256,6 +270,7 @@ impl GBufferPass {
                     resource: mesh.triangles.as_entire_binding(),
                 },
             ];
+            entries.push(mesh.map_entry(3));
             if let Some(view) = &front_view {
                 entries.push(wgpu::BindGroupEntry {
                     binding: 2,

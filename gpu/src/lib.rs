@@ -25,6 +25,7 @@ pub mod shadow;
 pub mod ssdo;
 pub mod ssilvb;
 pub mod submission;
+pub mod texture;
 pub mod timing;
 pub mod truth;
 pub mod upload;

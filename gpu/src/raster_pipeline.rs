@@ -1,5 +1,5 @@
 //! The one render-pipeline shape every rasterizing pass uses (G-buffer, its peel, shadow
-//! maps, RSMs): the reference's triangle soup (24-byte vertices, position first), no culling,
+//! maps, RSMs): the reference's triangle soup (32-byte vertices: position, normal, texture coordinates), no culling,
 //! Depth32Float with LESS and depth writes — the CPU rasterizer's rules — and colour targets
 //! written without blending.
 
@@ -46,7 +46,7 @@ pub fn triangle_pipeline(
                     entry_point: Some("vs_main"),
                     compilation_options: Default::default(),
                     buffers: &[Some(wgpu::VertexBufferLayout {
-                        array_stride: 24,
+                        array_stride: 32,
                         step_mode: wgpu::VertexStepMode::Vertex,
                         attributes,
                     })],

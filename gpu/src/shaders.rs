@@ -8,8 +8,12 @@ pub const HASH: &str = include_str!("../shaders/common/hash.wgsl");
 
 /// The G-buffer render pass (`shaders/gbuffer.wgsl`).
 pub fn gbuffer() -> String {
-    [CAMERA, include_str!("../shaders/gbuffer.wgsl")].concat()
+    [CAMERA, TEXTURE, include_str!("../shaders/gbuffer.wgsl")].concat()
 }
+
+/// Base-colour maps (twin of `ssgi_reference::scene::texture`); the including shader declares
+/// `albedo_maps` and `albedo_texels`.
+pub const TEXTURE: &str = include_str!("../shaders/common/texture.wgsl");
 
 /// The depth-peeling variant of the G-buffer pass (`shaders/gbuffer_peel.wgsl`).
 pub fn gbuffer_peel() -> String {
@@ -169,7 +173,7 @@ pub const LIGHT_PARAMS: &str = include_str!("../shaders/common/light_params.wgsl
 
 /// Reflective shadow map generation (`shaders/rsm/rsm.wgsl`).
 pub fn rsm() -> String {
-    include_str!("../shaders/rsm/rsm.wgsl").to_string()
+    [TEXTURE, include_str!("../shaders/rsm/rsm.wgsl")].concat()
 }
 
 /// E_p of an RSM texel or VPL (twin of `ssgi_reference::rsm::pixel_light`).
@@ -294,6 +298,7 @@ pub fn truth_bounce() -> String {
         TRUTH_ENVIRONMENT[0],
         TRUTH_ENVIRONMENT[1],
         TRUTH_COLOR_ESTIMATE,
+        TEXTURE,
         include_str!("../shaders/truth/bounce.wgsl"),
     ])
 }

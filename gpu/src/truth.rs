@@ -371,15 +371,17 @@ fn read_color_estimate(ctx: &GpuContext, out: &wgpu::Buffer, g: &GBuffer) -> Res
     })
 }
 
-/// Per mesh primitive its corners, their normals and its albedo, as
+/// Per mesh primitive its corners (w: the corner's u), their normals (w: the corner's v) and
+/// its albedo factor (w: its map + 1 as u32 bits, 0 for none), as
 /// `shaders/truth/bounce.wgsl` reads them (seven vec4).
 fn bounce_mesh(mesh: &Mesh) -> Vec<[f32; 4]> {
     let mut out: Vec<[f32; 4]> = Vec::with_capacity(7 * mesh.triangle_count().max(1));
-    let v4 = |v: glam::Vec3| [v.x, v.y, v.z, 0.0];
+    let v4 = |v: glam::Vec3, w: f32| [v.x, v.y, v.z, w];
     for t in 0..mesh.triangle_count() {
-        out.extend(mesh.triangle(t).map(v4));
-        out.extend((0..3).map(|c| v4(mesh.normals[3 * t + c])));
-        out.push(v4(mesh.albedo[t]));
+        let uv = &mesh.texcoords[3 * t..3 * t + 3];
+        out.extend((0..3).map(|c| v4(mesh.positions[3 * t + c], uv[c].x)));
+        out.extend((0..3).map(|c| v4(mesh.normals[3 * t + c], uv[c].y)));
+        out.push(v4(mesh.albedo[t], f32::from_bits(mesh.map[t].wrapping_add(1))));
     }
     if out.is_empty() {
         out.push([0.0; 4]);
@@ -430,10 +432,12 @@ impl BounceTruthPass {
         let lights = lights_buffer(ctx, &scene.lights);
         let env = crate::interface::environment_buffer(ctx, &scene.environment);
         let mesh = upload::storage(ctx, "truth_bounce_mesh", &bounce_mesh(&scene.mesh));
+        let maps = crate::texture::upload(ctx, &scene.mesh);
         let inputs = [
             ("lights", &lights),
             ("environment", &env),
             ("bounce_mesh", &mesh),
+            ("albedo_maps", &maps),
         ];
         let (out, ms) = dispatch_truth(&self.pass, ctx, bvh, g, cam, &block, &inputs, ESTIMATE)?;
         Ok((read_color_estimate(ctx, &out, g)?, ms))

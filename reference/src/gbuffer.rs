@@ -31,7 +31,8 @@ pub struct GBuffer {
     pub normal: Vec<Vec3>,
     /// Unit view-space geometric (face) normal facing the camera.
     pub geo_normal: Vec<Vec3>,
-    /// Linear RGB albedo.
+    /// Linear RGB albedo: the triangle's factor times its base-colour map at the pixel
+    /// centre's texture coordinates ([`Mesh::albedo_at`]).
     pub albedo: Vec<Vec3>,
     /// Primitive (triangle) id, [`NO_PRIMITIVE`] where uncovered.
     pub prim: Vec<u32>,
@@ -116,7 +117,7 @@ impl GBuffer {
                 *depth = -s.position.z;
                 *normal = s.normal;
                 *geo = s.geo_normal;
-                *albedo = mesh.albedo[prim as usize];
+                *albedo = mesh.albedo_at(prim as usize, f.bary[i]);
             });
     }
 
@@ -226,9 +227,10 @@ pub struct GBufferDifference {
     /// Pixels covered in both that see different primitives.
     pub primitive_mismatch: usize,
     /// Over pixels that see the same primitive: largest |Δ position| (metres) and largest
-    /// |Δ shading normal|.
+    /// |Δ shading normal|, and the largest |Δ albedo| of any channel.
     pub max_position_error: f32,
     pub max_normal_error: f32,
+    pub max_albedo_error: f32,
 }
 
 impl GBuffer {
@@ -240,6 +242,7 @@ impl GBuffer {
             primitive_mismatch: 0,
             max_position_error: 0.0,
             max_normal_error: 0.0,
+            max_albedo_error: 0.0,
         };
         for i in 0..self.len() {
             match (self.covered(i), other.covered(i)) {
@@ -251,6 +254,9 @@ impl GBuffer {
                     d.max_normal_error = d
                         .max_normal_error
                         .max((self.normal[i] - other.normal[i]).length());
+                    d.max_albedo_error = d
+                        .max_albedo_error
+                        .max((self.albedo[i] - other.albedo[i]).abs().max_element());
                 }
                 (false, false) => {}
                 _ => d.coverage_mismatch += 1,

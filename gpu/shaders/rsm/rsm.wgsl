@@ -21,19 +21,26 @@ struct TriangleData {
 
 @group(0) @binding(0) var<uniform> params: RsmViewParams;
 @group(0) @binding(1) var<storage, read> triangles: array<TriangleData>;
+@group(0) @binding(2) var<storage, read> albedo_maps: array<u32>;
 
 struct VertexOut {
     @builtin(position) clip: vec4<f32>,
     @location(0) world: vec3<f32>,
     @location(1) @interpolate(flat) prim: u32,
+    @location(2) uv: vec2<f32>,
 }
 
 @vertex
-fn vs_main(@builtin(vertex_index) vertex: u32, @location(0) position: vec3<f32>) -> VertexOut {
+fn vs_main(
+    @builtin(vertex_index) vertex: u32,
+    @location(0) position: vec3<f32>,
+    @location(2) uv: vec2<f32>,
+) -> VertexOut {
     var out: VertexOut;
     out.clip = params.view_proj * vec4<f32>(position, 1.0);
     out.world = position;
     out.prim = vertex / 3u;
+    out.uv = uv;
     return out;
 }
 
@@ -76,6 +83,8 @@ fn fs_main(in: VertexOut) -> RsmOut {
     var out: RsmOut;
     out.position = bitcast<vec4<u32>>(vec4<f32>(in.world, 1.0));
     out.normal = bitcast<vec4<u32>>(vec4<f32>(normal, 0.0));
-    out.flux = bitcast<vec4<u32>>(vec4<f32>(tri.albedo.xyz * texel_power(texel.x, texel.y), 0.0));
+    // ρ at the texel's surface point: the factor times its base-colour map.
+    let albedo = albedo_at(tri.albedo.xyz, bitcast<u32>(tri.face_normal.w), in.uv);
+    out.flux = bitcast<vec4<u32>>(vec4<f32>(albedo * texel_power(texel.x, texel.y), 0.0));
     return out;
 }

@@ -11,15 +11,19 @@
 // sums in f64).
 
 @group(0) @binding(0) var<uniform> params: TruthParams;
-// Per mesh primitive seven vec4: its corners p0, p1, p2, their normals n0, n1, n2, its albedo
-// (gpu/src/truth.rs, bounce_mesh).
+// Per mesh primitive seven vec4: its corners p0, p1, p2 (w: their u), their normals n0, n1,
+// n2 (w: their v), its albedo factor (w: its map + 1 as u32 bits; gpu/src/truth.rs,
+// bounce_mesh).
 @group(0) @binding(14) var<storage, read> bounce_mesh: array<vec4<f32>>;
+// The mesh's base-colour maps (common/texture.wgsl).
+@group(0) @binding(15) var<storage, read> albedo_maps: array<u32>;
 
 const BOUNCE_PI: f32 = 3.14159265358979323846;
 
 // L₁(y → x) of the bounce point y on primitive `prim`, reached along w from x (twin of the
 // CPU's BouncePoint): the side facing x, its interpolated normal turned to that side, E from
-// the lights and one environment sample (u, v), times ρ(y)/π.
+// the lights and one environment sample (u, v), times ρ(y)/π, ρ(y) the factor times the
+// base-colour map at y's interpolated texture coordinates.
 fn bounce_radiance(y: vec3<f32>, prim: u32, w: vec3<f32>, u: f32, v: f32) -> vec3<f32> {
     let p0 = bounce_mesh[7u * prim].xyz;
     let p1 = bounce_mesh[7u * prim + 1u].xyz;
@@ -54,7 +58,15 @@ fn bounce_radiance(y: vec3<f32>, prim: u32, w: vec3<f32>, u: f32, v: f32) -> vec
     if dot(we, ng) > 0.0 && bvh_trace(offset_origin(y, ng), we, UNBOUNDED, prim, true).t < 0.0 {
         e += BOUNCE_PI * environment_radiance(we);
     }
-    return bounce_mesh[7u * prim + 6u].xyz / BOUNCE_PI * e;
+    let q0 = bounce_mesh[7u * prim];
+    let q1 = bounce_mesh[7u * prim + 1u];
+    let q2 = bounce_mesh[7u * prim + 2u];
+    let r0 = bounce_mesh[7u * prim + 3u];
+    let r1 = bounce_mesh[7u * prim + 4u];
+    let r2 = bounce_mesh[7u * prim + 5u];
+    let uv = vec2<f32>(q0.w, r0.w) * b0 + vec2<f32>(q1.w, r1.w) * b1 + vec2<f32>(q2.w, r2.w) * b2;
+    let a = bounce_mesh[7u * prim + 6u];
+    return albedo_at(a.xyz, bitcast<u32>(a.w), uv) / BOUNCE_PI * e;
 }
 
 @compute @workgroup_size(8, 8)

@@ -138,7 +138,19 @@ impl RsmPass {
             shaders::rsm(),
             "fs_main",
             &[],
-            &wgpu::vertex_attr_array![0 => Float32x3],
+            &[
+                wgpu::VertexAttribute {
+                    format: wgpu::VertexFormat::Float32x3,
+                    offset: 0,
+                    shader_location: 0,
+                },
+                // The texture coordinates, after position and normal.
+                wgpu::VertexAttribute {
+                    format: wgpu::VertexFormat::Float32x2,
+                    offset: 24,
+                    shader_location: 2,
+                },
+            ],
             &[TARGET; 3],
         )?;
         Ok(RsmPass {
@@ -502,7 +514,10 @@ impl RsmPass {
                         binding: 1,
                         resource: mesh.triangles.as_entire_binding(),
                     },
-                ],
+                ]
+                .into_iter()
+                .chain([mesh.map_entry(2)])
+                .collect::<Vec<_>>(),
             });
             let colours: Vec<(&wgpu::TextureView, f64)> = views.iter().map(|v| (v, 0.0)).collect();
             encode_draw(

@@ -184,7 +184,7 @@ pub fn generate(mesh: &Mesh, lights: &[Light], s: &RsmSettings) -> Vec<RsmView> 
                     RsmTexel {
                         position,
                         normal,
-                        flux: mesh.albedo[t] * texel_power(light, &view, tx, ty),
+                        flux: mesh.albedo_at(t, b) * texel_power(light, &view, tx, ty),
                     }
                 })
                 .collect();

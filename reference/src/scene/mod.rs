@@ -1,11 +1,16 @@
 //! Scenes: a triangle mesh, a camera, an image size, lights and an environment, read from the
-//! TOML format of DESIGN.md (see [`file`]) with the mesh from OBJ + MTL (see [`obj`]).
+//! TOML format of DESIGN.md (see [`file`]) with the mesh from OBJ + MTL (see [`obj`]) or glTF
+//! 2.0 (see [`gltf`]), textured albedo sampled by the rule of [`texture`].
 
 pub mod environment;
 pub mod environment_levels;
 mod file;
+pub mod gltf;
+pub mod mesh;
 pub mod obj;
 pub mod settings;
+pub mod texture;
+pub mod texture_file;
 
 use std::path::{Path, PathBuf};
 
@@ -17,7 +22,7 @@ pub use crate::scene::environment::{Environment, LatLong};
 pub use crate::scene::environment_levels::EnvironmentLevels;
 pub use crate::scene::file::MAX_IMAGE_SIDE;
 use crate::scene::file::{Located, SceneFile};
-pub use crate::scene::obj::{DEFAULT_ALBEDO, Mesh};
+pub use crate::scene::mesh::{DEFAULT_ALBEDO, Mesh, NO_MAP};
 
 /// A light source. Intensities are linear RGB.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -86,6 +91,30 @@ pub struct Scene {
     pub environment: Environment,
     /// Technique tables (`[ssao]`, …) as written in the scene file.
     pub settings: toml::Table,
+}
+
+/// Read a mesh file: glTF 2.0 when its extension is `.gltf` or `.glb` or its content is a GLB
+/// header or a JSON object, OBJ otherwise.
+pub fn load_mesh(path: &Path) -> Result<Mesh> {
+    let ext = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase());
+    let is_gltf = match ext.as_deref() {
+        Some("gltf" | "glb") => true,
+        Some("obj") => false,
+        _ => {
+            let mut head = [0u8; 64];
+            let n = std::fs::File::open(path)
+                .and_then(|mut f| std::io::Read::read(&mut f, &mut head))
+                .map_err(|e| Error::io(path, e))?;
+            gltf::looks_like_gltf(&head[..n])
+        }
+    };
+    if is_gltf {
+        gltf::load_gltf(path)
+    } else {
+        obj::load_obj(path)
+    }
 }
 
 impl Scene {
@@ -161,7 +190,11 @@ impl Scene {
         let environment = parsed.environment(&at)?;
         let mesh_name = parsed.mesh.get_ref();
         if mesh_name.trim().is_empty() {
-            return Err(at.field(&parsed.mesh, "mesh", "must name an OBJ file"));
+            return Err(at.field(
+                &parsed.mesh,
+                "mesh",
+                "must name an OBJ or glTF (.gltf, .glb) file",
+            ));
         }
         let mesh_path = path.parent().unwrap_or(Path::new(".")).join(mesh_name);
         if !mesh_path.is_file() {
@@ -171,7 +204,7 @@ impl Scene {
                 format!("mesh file {} does not exist", mesh_path.display()),
             ));
         }
-        let mesh = obj::load_obj(&mesh_path)?;
+        let mesh = load_mesh(&mesh_path)?;
         Ok(Scene {
             name: path
                 .file_stem()

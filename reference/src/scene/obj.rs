@@ -1,84 +1,22 @@
 //! OBJ + MTL loading through tobj into the triangle soup both backends draw.
 //!
-//! Faces are triangulated by tobj; MTL `Kd` is the albedo (linear RGB); OBJ vertex normals are
-//! used when present, face normals otherwise. Degenerate triangles (zero area) are skipped and
+//! Faces are triangulated by tobj; MTL `Kd` is the albedo factor (linear RGB) and `map_Kd` a
+//! base-colour map (PNG or JPEG, sRGB, path relative to the OBJ file, glTF's default sampler:
+//! repeat, linear), read through the same path as glTF's `baseColorTexture`; OBJ's `vt` has v
+//! upwards, so v is flipped into glTF's convention (1 − v). A material with `map_Kd` and no
+//! `Kd` has the factor 1. OBJ vertex normals are used when present, face normals otherwise. Degenerate triangles (zero area) are skipped and
 //! counted. tobj reports a bad index without a line number, so on such an error the file is
 //! scanned once more to name the offending line.
 
-use std::cmp::Ordering;
 use std::path::Path;
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 
 use crate::error::{Error, Result};
-
-/// Albedo of faces without a material, or of a material without `Kd`.
-pub const DEFAULT_ALBEDO: Vec3 = Vec3::splat(0.8);
-
-/// A triangle soup: triangle `t` has vertices `3t, 3t+1, 3t+2`; its primitive id is `t`.
-#[derive(Clone, Debug, Default)]
-pub struct Mesh {
-    /// World-space vertex positions, metres, three per triangle.
-    pub positions: Vec<Vec3>,
-    /// Unit shading normals, three per triangle (the face normal where the OBJ has none).
-    pub normals: Vec<Vec3>,
-    /// Linear RGB albedo, one per triangle.
-    pub albedo: Vec<Vec3>,
-    /// Number of zero-area triangles that were skipped.
-    pub degenerate_skipped: usize,
-}
-
-impl Mesh {
-    pub fn triangle_count(&self) -> usize {
-        self.albedo.len()
-    }
-
-    /// The three vertices of triangle `t`.
-    #[inline]
-    pub fn triangle(&self, t: usize) -> [Vec3; 3] {
-        [
-            self.positions[3 * t],
-            self.positions[3 * t + 1],
-            self.positions[3 * t + 2],
-        ]
-    }
-
-    /// Unit face normal of triangle `t` in world space, (p₁ − p₀) × (p₂ − p₀) normalised: the
-    /// winding decides its side; the G-buffer orients it towards the camera.
-    #[inline]
-    pub fn face_normal(&self, t: usize) -> Vec3 {
-        let [a, b, c] = self.triangle(t);
-        (b - a).cross(c - a).normalize()
-    }
-
-    /// Append a triangle unless it is degenerate; `normals` of `None` means "use the face normal".
-    pub fn push(&mut self, p: [Vec3; 3], normals: Option<[Vec3; 3]>, albedo: Vec3) {
-        let cross = (p[1] - p[0]).cross(p[2] - p[0]);
-        let scale = (p[1] - p[0]).length() * (p[2] - p[0]).length();
-        // Zero area, relative to the edge lengths (a needle is degenerate too); NaN counts as
-        // degenerate (it compares as nothing).
-        let area_ok = cross.length().partial_cmp(&(1e-7 * scale)) == Some(Ordering::Greater);
-        if !area_ok {
-            self.degenerate_skipped += 1;
-            return;
-        }
-        let face = cross.normalize();
-        let n = normals
-            .map(|n| n.map(|v| v.try_normalize().unwrap_or(face)))
-            .unwrap_or([face; 3]);
-        self.positions.extend_from_slice(&p);
-        self.normals.extend_from_slice(&n);
-        self.albedo.push(albedo);
-    }
-
-    /// Axis-aligned bounds of all vertices.
-    pub fn bounds(&self) -> (Vec3, Vec3) {
-        self.positions.iter().fold(
-            (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
-            |(lo, hi), &p| (lo.min(p), hi.max(p)),
-        )
-    }
-}
+pub use crate::scene::mesh::{DEFAULT_ALBEDO, Mesh};
+use crate::scene::mesh::NO_MAP;
+use crate::scene::texture::AlbedoMap;
+use crate::scene::texture_file::{self, MAX_TEXELS};
 
 /// Load an OBJ file (and the MTL files it names).
 pub fn load_obj(path: &Path) -> Result<Mesh> {
@@ -114,14 +52,46 @@ pub fn load_obj(path: &Path) -> Result<Mesh> {
     };
 
     let mut mesh = Mesh::default();
+    // One map per material with `map_Kd`, its image decoded once.
+    let mut material_map = vec![NO_MAP; materials.len()];
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let mut texels = 0u64;
+    for (id, mat) in materials.iter().enumerate() {
+        let Some(file) = &mat.diffuse_texture else {
+            continue;
+        };
+        let what = format!("material `{}`: map_Kd `{file}`", mat.name);
+        if file.starts_with('-') {
+            return Err(mesh_err(
+                None,
+                format!("{what}: map options (-s, -o, …) are not supported"),
+            ));
+        }
+        let image_path = dir.join(file);
+        let bytes = std::fs::read(&image_path).map_err(|e| {
+            mesh_err(None, format!("{what}: cannot read {}: {e}", image_path.display()))
+        })?;
+        let image = texture_file::decode(&bytes, &image_path.display().to_string(), None)
+            .map_err(|e| mesh_err(None, format!("{what}: {e}")))?;
+        texels += image.width as u64 * image.height as u64;
+        if texels > MAX_TEXELS {
+            return Err(mesh_err(
+                None,
+                format!("{what}: the textures hold more than {MAX_TEXELS} texels in all"),
+            ));
+        }
+        material_map[id] = mesh.maps.len() as u32;
+        mesh.maps.push(AlbedoMap::new(mesh.images.len() as u32));
+        mesh.images.push(image);
+    }
     for model in &models {
         let m = &model.mesh;
-        let albedo = m
-            .material_id
-            .and_then(|id| materials.get(id))
+        let material = m.material_id.and_then(|id| materials.get(id));
+        let map = m.material_id.map_or(NO_MAP, |id| material_map.get(id).copied().unwrap_or(NO_MAP));
+        let albedo = material
             .and_then(|mat| mat.diffuse)
             .map(Vec3::from_array)
-            .unwrap_or(DEFAULT_ALBEDO);
+            .unwrap_or(if map == NO_MAP { DEFAULT_ALBEDO } else { Vec3::ONE });
         if !albedo.is_finite() || albedo.min_element() < 0.0 {
             return Err(mesh_err(
                 None,
@@ -144,6 +114,21 @@ pub fn load_obj(path: &Path) -> Result<Mesh> {
             Vec3::new(m.normals[3 * i], m.normals[3 * i + 1], m.normals[3 * i + 2])
         };
         let has_normals = m.normals.len() == m.positions.len();
+        let has_texcoords = 3 * m.texcoords.len() == 2 * m.positions.len();
+        if map != NO_MAP && !has_texcoords {
+            return Err(mesh_err(
+                None,
+                format!("`{}` has a map_Kd material but no texture coordinates (vt)", model.name),
+            ));
+        }
+        // OBJ's v points up the image; glTF's (and ssgi's) down.
+        let texcoord = |i: u32| {
+            if !has_texcoords {
+                return Vec2::ZERO;
+            }
+            let i = i as usize;
+            Vec2::new(m.texcoords[2 * i], 1.0 - m.texcoords[2 * i + 1])
+        };
         for tri in m.indices.chunks_exact(3) {
             let p = [vertex(tri[0]), vertex(tri[1]), vertex(tri[2])];
             if !p.iter().all(|v| v.is_finite()) {
@@ -153,7 +138,12 @@ pub fn load_obj(path: &Path) -> Result<Mesh> {
                 ));
             }
             let n = has_normals.then(|| [normal(tri[0]), normal(tri[1]), normal(tri[2])]);
-            mesh.push(p, n.filter(|n| n.iter().all(|v| v.is_finite())), albedo);
+            let uv = [texcoord(tri[0]), texcoord(tri[1]), texcoord(tri[2])];
+            if !uv.iter().all(|t| t.is_finite()) {
+                return Err(mesh_err(None, format!("`{}`: a texture coordinate is not finite", model.name)));
+            }
+            let n = n.filter(|n| n.iter().all(|v| v.is_finite()));
+            mesh.push_textured(p, n, uv, albedo, map);
         }
     }
     if mesh.triangle_count() == 0 {
@@ -222,14 +212,5 @@ mod tests {
         let text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 4\n";
         assert_eq!(first_bad_face_line(text), Some(5));
         assert_eq!(first_bad_face_line("v 0 0 0\nf 1 -1 0\n"), Some(2));
-    }
-
-    #[test]
-    fn degenerate_triangles_are_counted() {
-        let mut m = Mesh::default();
-        m.push([Vec3::ZERO, Vec3::X, Vec3::X * 2.0], None, Vec3::ONE);
-        m.push([Vec3::ZERO, Vec3::X, Vec3::Y], None, Vec3::ONE);
-        assert_eq!((m.triangle_count(), m.degenerate_skipped), (1, 1));
-        assert!((m.normals[0] - Vec3::Z).length() < 1e-6);
     }
 }

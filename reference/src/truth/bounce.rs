@@ -52,15 +52,18 @@ fn bounce_radiance(
     if let Some(env) = at.environment(scene, tracer, u, v) {
         e += env;
     }
-    at.radiance(scene, e)
+    at.radiance(e)
 }
 
-/// A bounce point y on `prim`, with the normals of its side that faces x.
+/// A bounce point y on `prim`, with the normals of its side that faces x and its albedo.
 struct BouncePoint {
     y: Vec3,
     prim: u32,
     n: Vec3,
     ng: Vec3,
+    /// ρ(y): hit → barycentrics → texture coordinates → texel
+    /// ([`crate::scene::Mesh::albedo_at`]).
+    albedo: Vec3,
 }
 
 impl BouncePoint {
@@ -76,7 +79,14 @@ impl BouncePoint {
             + mesh.normals[3 * t + 2] * b.z;
         let ns = ns.try_normalize().unwrap_or(ng);
         let n = if ns.dot(ng) < 0.0 { -ns } else { ns };
-        BouncePoint { y, prim, n, ng }
+        let albedo = mesh.albedo_at(t, b);
+        BouncePoint {
+            y,
+            prim,
+            n,
+            ng,
+            albedo,
+        }
     }
 
     /// E from the scene's lights (exact).
@@ -96,8 +106,8 @@ impl BouncePoint {
     }
 
     /// L₁ = ρ(y)/π · E.
-    fn radiance(&self, scene: &Scene, e: Vec3) -> Vec3 {
-        scene.mesh.albedo[self.prim as usize] / std::f32::consts::PI * e
+    fn radiance(&self, e: Vec3) -> Vec3 {
+        self.albedo / std::f32::consts::PI * e
     }
 }
 
@@ -186,7 +196,7 @@ pub fn bounce_truths_shared(
             tracer.for_each_hit(r.origin, w, f32::INFINITY, r.prim, |t, p| {
                 let at = BouncePoint::new(&lights_only, r.origin + w * t, p, w);
                 let e = at.lights(&lights_only, tracer);
-                values[2] += r.albedo * at.radiance(&lights_only, e);
+                values[2] += r.albedo * at.radiance(e);
                 if first
                     .as_ref()
                     .is_none_or(|f| t < f.0 || (t == f.0 && p < f.1))
@@ -195,12 +205,12 @@ pub fn bounce_truths_shared(
                 }
             });
             if let Some((_, _, at, e_lights)) = first {
-                values[1] = r.albedo * at.radiance(&lights_only, e_lights);
+                values[1] = r.albedo * at.radiance(e_lights);
                 let mut e = e_lights;
                 if let Some(env) = at.environment(scene, tracer, u, v) {
                     e += env;
                 }
-                values[0] = r.albedo * at.radiance(scene, e);
+                values[0] = r.albedo * at.radiance(e);
             }
             values
         },

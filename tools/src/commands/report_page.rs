@@ -33,12 +33,14 @@ fn gpu_line(r: &Report) -> String {
     match (&r.gpu, &r.machine.adapter, &r.gpu_unavailable) {
         (Some(g), Some(a), _) => format!(
             "{a}: G-buffer {:.1} ms with readback; against the CPU: {} coverage and {} primitive \
-             mismatches, max position error {:.2e} m, max normal error {:.2e}",
+             mismatches, max position error {:.2e} m, max normal error {:.2e}, max albedo \
+             error {:.2e}",
             g.gbuffer_ms,
             g.difference.coverage_mismatch,
             g.difference.primitive_mismatch,
             g.difference.max_position_error,
-            g.difference.max_normal_error
+            g.difference.max_normal_error,
+            g.difference.max_albedo_error
         ),
         (_, _, Some(e)) => format!("not available: {e}"),
         _ => String::new(),
