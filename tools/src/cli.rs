@@ -14,13 +14,16 @@ pub struct Cli {
 
 #[derive(Subcommand, Debug)]
 pub enum Command {
-    /// Rasterize the G-buffer and write it as EXR (+ PNG preview of the normals).
+    /// Rasterize the G-buffer and write it as EXR (+ PNG preview of one channel).
     Gbuffer {
         #[command(flatten)]
         scene: SceneArgs,
         /// Which implementation computes the G-buffer.
         #[arg(long, value_enum, default_value_t = Backend::Cpu)]
         backend: Backend,
+        /// The channel the PNG preview shows.
+        #[arg(long, value_enum, default_value_t = Preview::Normal)]
+        preview: Preview,
         /// Output EXR file.
         #[arg(long)]
         out: PathBuf,
@@ -337,7 +340,7 @@ impl From<Falloff> for ssgi_reference::truth::ao::AoFalloff {
 #[derive(Args, Debug, Clone)]
 pub struct SceneArgs {
     /// A scene file, or the name of a scene in scenes/ (cornell-box, cornell-box-dark,
-    /// courtyard, plane, slab, corner, red-green, spots).
+    /// courtyard, plane, slab, corner, red-green, spots, living-room).
     #[arg(long)]
     pub scene: String,
     /// Override the scene's image width.
@@ -354,6 +357,34 @@ pub enum Backend {
     Cpu,
     /// wgpu on the adapter chosen by WGPU_BACKEND / WGPU_ADAPTER_NAME.
     Gpu,
+}
+
+/// The G-buffer channel a preview shows.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Preview {
+    /// Linear depth, near white.
+    Depth,
+    /// Shading normal.
+    Normal,
+    /// Geometric normal.
+    Geonormal,
+    /// Albedo (linear, shown through the sRGB curve).
+    Albedo,
+    /// Primitive id (hashed colours).
+    Primid,
+}
+
+impl Preview {
+    /// The name of its view in `views::gbuffer_views`.
+    pub fn view_name(self) -> &'static str {
+        match self {
+            Preview::Depth => "depth",
+            Preview::Normal => "normal",
+            Preview::Geonormal => "geonormal",
+            Preview::Albedo => "albedo",
+            Preview::Primid => "primid",
+        }
+    }
 }
 
 /// Where a GPU render's G-buffer comes from.

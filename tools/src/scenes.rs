@@ -82,6 +82,10 @@ pub fn load_with_settings(args: &SceneArgs, settings: Option<&Path>) -> Result<S
 pub fn load(args: &SceneArgs) -> Result<Scene> {
     let path = resolve_scene(&args.scene)?;
     let scene = Scene::load(&path).with_context(|| format!("loading scene {}", path.display()))?;
+    // What the mesh's loader skipped or ignored, said once on stderr.
+    for note in &scene.mesh.notes {
+        eprintln!("note: {}: {note}", path.display());
+    }
     let (w, h) = (
         args.width.unwrap_or(scene.width),
         args.height.unwrap_or(scene.height),

@@ -11,7 +11,7 @@ use ssgi_reference::camera::CameraMatrices;
 use ssgi_reference::gbuffer::GBuffer;
 use ssgi_reference::scene::Scene;
 
-use crate::cli::{Backend, SceneArgs};
+use crate::cli::{Backend, Preview, SceneArgs};
 use crate::output::{check_exr_path, write_with_preview};
 use crate::{scenes, views};
 
@@ -53,7 +53,7 @@ fn camera_json(scene: &Scene, cam: &CameraMatrices) -> Result<String> {
     })?)
 }
 
-pub fn run(args: &SceneArgs, backend: Backend, out: &Path) -> Result<()> {
+pub fn run(args: &SceneArgs, backend: Backend, preview: Preview, out: &Path) -> Result<()> {
     check_exr_path(out)?;
     let scene = scenes::load(args)?;
     let cam = scene.matrices()?;
@@ -72,13 +72,13 @@ pub fn run(args: &SceneArgs, backend: Backend, out: &Path) -> Result<()> {
         }
     };
     let elapsed = start.elapsed();
-    let normal = views::gbuffer_views(&g)
+    let picture = views::gbuffer_views(&g)
         .into_iter()
-        .find(|(name, _)| *name == "normal")
+        .find(|(name, _)| *name == preview.view_name())
         .map(|(_, v)| v)
-        .expect("gbuffer_views always has a normal view");
+        .expect("gbuffer_views has every Preview's view");
     let camera = camera_json(&scene, &cam)?;
-    write_with_preview(out, &g.to_image(), &normal)?;
+    write_with_preview(out, &g.to_image(), &picture)?;
     let camera_path = out.with_extension("camera.json");
     std::fs::write(&camera_path, camera)
         .with_context(|| format!("writing {}", camera_path.display()))?;

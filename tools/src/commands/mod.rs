@@ -35,8 +35,9 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Gbuffer {
             scene,
             backend,
+            preview,
             out,
-        } => gbuffer::run(&scene, backend, &out),
+        } => gbuffer::run(&scene, backend, preview, &out),
         Command::Render {
             scene,
             technique,
