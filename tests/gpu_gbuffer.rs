@@ -188,3 +188,72 @@ fn an_uncaptured_wgpu_error_is_an_error_not_a_panic() {
     ctx.scoped("later", || ()).unwrap();
     ctx.wait().unwrap();
 }
+
+/// The textured living room (glTF: every wrap mode, both filters, a texture transform, node
+/// transforms): the albedo at each pixel centre by the one sampling rule, GPU against CPU,
+/// and four mutations of the GPU's texture sampling that the tolerance must catch.
+#[test]
+fn textured_scene() {
+    let ctx = gpu();
+    let scene = common::shipped("living-room", 192, 144);
+    assert!(scene.mesh.is_textured());
+    let cam = scene.matrices().unwrap();
+    let mesh = GpuMesh::upload(&ctx, &scene.mesh);
+    let cpu_g = GBuffer::rasterize(&scene.mesh, &cam);
+    let cpu = cpu_g.to_image();
+    let pass = GBufferPass::new(&ctx).unwrap();
+    let gpu_g = pass.render(&ctx, &mesh, &cam).unwrap();
+    assert_parity(
+        "gbuffer_textured",
+        &ctx.description,
+        &cpu,
+        &gpu_g.to_image(),
+        &parity::tolerances::GBUFFER_TEXTURED,
+    );
+    // The texture shows: the albedo varies within triangles (not one value per primitive).
+    let varied = (0..cpu_g.len())
+        .filter(|&k| k > 0 && cpu_g.prim[k] == cpu_g.prim[k - 1])
+        .filter(|&k| (cpu_g.albedo[k] - cpu_g.albedo[k - 1]).abs().max_element() > 0.05)
+        .count();
+    assert!(
+        varied > cpu_g.len() / 20,
+        "only {varied} pixels differ from their left neighbour"
+    );
+
+    let source = ssgi::gpu::shaders::gbuffer();
+    for (what, from, to) in [
+        (
+            "texels not decoded from sRGB",
+            "return bitcast<f32>(albedo_maps[code & 255u]);",
+            "return f32(code & 255u) / 255.0;",
+        ),
+        (
+            "nearest filter everywhere",
+            "if ((albedo_maps[r + 3u] >> 4u) & 1u) == 1u {",
+            "if true {",
+        ),
+        (
+            "texture transform ignored",
+            "let uv = vec2<f32>(m0 * uv_in.x + m1 * uv_in.y + m2, m3 * uv_in.x + m4 * uv_in.y + m5);",
+            "let uv = uv_in + 0.0 * (m0 + m1 + m2 + m3 + m4 + m5);",
+        ),
+        (
+            "mirrored repeat read as repeat",
+            "if mode == 2u {",
+            "if mode == 99u {",
+        ),
+        (
+            "clamp to edge read as repeat",
+            "if mode == 1u {",
+            "if mode == 99u {",
+        ),
+    ] {
+        assert!(
+            source.contains(from),
+            "mutation `{what}`: `{from}` not in the shader"
+        );
+        let mutated = GBufferPass::with_source(&ctx, source.replace(from, to)).unwrap();
+        let wrong = mutated.render(&ctx, &mesh, &cam).unwrap().to_image();
+        assert_mutation_caught(what, &cpu, &wrong, &parity::tolerances::GBUFFER_TEXTURED);
+    }
+}

@@ -4,7 +4,7 @@ mod common;
 mod parity;
 
 use glam::Vec3;
-use parity::tolerances::RSM;
+use parity::tolerances::{RSM, RSM_TEXTURED};
 use parity::{assert_mutation_caught, assert_parity, gpu};
 use ssgi::gpu::gbuffer::GpuMesh;
 use ssgi::gpu::gpu_gbuffer::GpuGBuffer;
@@ -45,6 +45,8 @@ fn rsm_generation_parity() {
     for scene in [
         common::shipped("cornell-box", 64, 64),
         common::shipped("courtyard", 64, 48),
+        // Textured: each texel's flux carries the base-colour map at its surface point.
+        common::shipped("living-room", 64, 48),
     ] {
         let mesh = GpuMesh::upload(&ctx, &scene.mesh);
         let cpu = generate(&scene.mesh, &scene.lights, &s);
@@ -52,13 +54,18 @@ fn rsm_generation_parity() {
             .generate(&ctx, &scene.mesh, &mesh, &scene.lights, &s)
             .unwrap();
         assert_eq!(cpu.len(), gpu_views.len());
+        let tol = if scene.mesh.is_textured() {
+            &RSM_TEXTURED
+        } else {
+            &RSM
+        };
         for (k, (c, g)) in cpu.iter().zip(&gpu_views).enumerate() {
             assert_parity(
                 &format!("rsm_{}_{k}", scene.name),
                 &ctx.description,
                 &image(c),
                 &image(g),
-                &RSM,
+                tol,
             );
         }
         // Mutation: the light 2 % brighter.
@@ -70,8 +77,31 @@ fn rsm_generation_parity() {
             &format!("rsm_{}: light × 1.02", scene.name),
             &image(&cpu[0]),
             &image(&wrong[0]),
-            &RSM,
+            tol,
         );
+        if scene.mesh.is_textured() {
+            // Mutation: the flux of the factor alone, the map left out.
+            let from =
+                "let albedo = albedo_at(tri.albedo.xyz, bitcast<u32>(tri.face_normal.w), in.uv);";
+            let source = ssgi::gpu::shaders::rsm();
+            assert!(source.contains(from));
+            let untextured = RsmPass::with_rsm_source(
+                &ctx,
+                source.replace(
+                    from,
+                    "let albedo = tri.albedo.xyz + 0.0 * f32(albedo_maps[0]);",
+                ),
+            )
+            .unwrap()
+            .generate(&ctx, &scene.mesh, &mesh, &scene.lights, &s)
+            .unwrap();
+            assert_mutation_caught(
+                &format!("rsm_{}: the base-colour map left out", scene.name),
+                &image(&cpu[0]),
+                &image(&untextured[0]),
+                tol,
+            );
+        }
     }
 }
 

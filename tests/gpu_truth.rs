@@ -291,7 +291,8 @@ fn bounce_differences(
 fn gpu_one_bounce_light_equals_the_cpu_truth() {
     use ssgi::reference::truth::bounce::Visibility;
     // Point lights in a closed box, a sun and a constant sky, a lat-long map.
-    for name in ["cornell-box", "courtyard", "red-green"] {
+    // And a textured room: the bounce point's albedo from its base-colour map.
+    for name in ["cornell-box", "courtyard", "red-green", "living-room"] {
         let scene = common::shipped(name, 64, 48);
         for visibility in [Visibility::Full, Visibility::None] {
             let (off, covered, worst) = bounce_differences(&scene, visibility, None);
@@ -342,4 +343,18 @@ fn a_mutated_one_bounce_truth_is_caught() {
         eprintln!("mutation {what}: {off} of {covered} pixels over 1e-3");
         assert!(off * 100 > covered, "mutation {what}: {off} of {covered}");
     }
+    // In the textured room: the bounce point's albedo without its map.
+    let room = common::shipped("living-room", 64, 48);
+    let from = "return albedo_at(a.xyz, bitcast<u32>(a.w), uv) / BOUNCE_PI * e;";
+    assert!(shaders::truth_bounce().contains(from));
+    let untextured = shaders::truth_bounce().replace(
+        from,
+        "return (a.xyz + 0.0 * f32(albedo_maps[0])) / BOUNCE_PI * e;",
+    );
+    let (off, covered, _) = bounce_differences(&room, Visibility::Full, Some(untextured));
+    eprintln!("mutation bounce map left out: {off} of {covered} pixels over 1e-3");
+    assert!(
+        off * 100 > covered,
+        "mutation bounce map left out: {off} of {covered}"
+    );
 }

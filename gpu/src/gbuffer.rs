@@ -86,6 +86,12 @@ pub struct GBufferPass {
 
 impl GBufferPass {
     pub fn new(ctx: &GpuContext) -> Result<GBufferPass> {
+        Self::with_source(ctx, shaders::gbuffer())
+    }
+
+    /// The pass compiled from another source (the parity tests' mutations).
+    #[doc(hidden)]
+    pub fn with_source(ctx: &GpuContext, source: String) -> Result<GBufferPass> {
         let limits = ctx.device.limits();
         ctx.require(
             &format!(
@@ -109,10 +115,10 @@ impl GBufferPass {
                 &TARGETS,
             )
         };
-        let pipeline = build("gbuffer_pipeline", shaders::gbuffer(), "fs_main", &[])?;
+        let pipeline = build("gbuffer_pipeline", source.clone(), "fs_main", &[])?;
         let peel = build(
             "gbuffer_peel_pipeline",
-            shaders::gbuffer_peel(),
+            [source.as_str(), shaders::GBUFFER_PEEL].concat(),
             "fs_peel",
             &[("peel_epsilon", ssgi_reference::gbuffer::PEEL_EPSILON as f64)],
         )?;

@@ -17,12 +17,11 @@ pub const TEXTURE: &str = include_str!("../shaders/common/texture.wgsl");
 
 /// The depth-peeling variant of the G-buffer pass (`shaders/gbuffer_peel.wgsl`).
 pub fn gbuffer_peel() -> String {
-    [
-        gbuffer().as_str(),
-        include_str!("../shaders/gbuffer_peel.wgsl"),
-    ]
-    .concat()
+    [gbuffer().as_str(), GBUFFER_PEEL].concat()
 }
+
+/// The peeling entry point, appended to the G-buffer pass's source.
+pub const GBUFFER_PEEL: &str = include_str!("../shaders/gbuffer_peel.wgsl");
 
 /// Screen-space helpers of the AO passes (twin of `ssgi_reference::ao`).
 pub const SCREEN: &str = include_str!("../shaders/common/screen.wgsl");

@@ -24,11 +24,7 @@ pub const MAP_WORDS: usize = 12;
 /// The words of `albedo_maps` for `mesh` (the table alone when it has no maps).
 pub fn map_words(mesh: &Mesh) -> Vec<u32> {
     let table = SRGB_TO_LINEAR.len();
-    let texels: usize = mesh
-        .images
-        .iter()
-        .map(|i| i.texels.len())
-        .sum();
+    let texels: usize = mesh.images.iter().map(|i| i.texels.len()).sum();
     let mut words: Vec<u32> = Vec::with_capacity(table + MAP_WORDS * mesh.maps.len() + texels);
     words.extend(SRGB_TO_LINEAR.iter().map(|v| v.to_bits()));
     // Each image's first word, after the table and the records.

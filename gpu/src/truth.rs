@@ -381,7 +381,10 @@ fn bounce_mesh(mesh: &Mesh) -> Vec<[f32; 4]> {
         let uv = &mesh.texcoords[3 * t..3 * t + 3];
         out.extend((0..3).map(|c| v4(mesh.positions[3 * t + c], uv[c].x)));
         out.extend((0..3).map(|c| v4(mesh.normals[3 * t + c], uv[c].y)));
-        out.push(v4(mesh.albedo[t], f32::from_bits(mesh.map[t].wrapping_add(1))));
+        out.push(v4(
+            mesh.albedo[t],
+            f32::from_bits(mesh.map[t].wrapping_add(1)),
+        ));
     }
     if out.is_empty() {
         out.push([0.0; 4]);

@@ -134,6 +134,32 @@ pub const GBUFFER: Tolerance = Tolerance {
     why: "f32 interpolation on both sides; depth ties of coplanar triangles",
 };
 
+/// The G-buffer of a textured scene (living-room, 192×144). Measured on lavapipe (Mesa 22.3.6):
+/// albedo max 2.5e-4 (1.5e-4 scaled), p99.9 1.0e-4, no pixel above 1e-3; positions, normals
+/// and ids as [`GBUFFER`]. The albedo is the base-colour map sampled by the same rule on both sides
+/// (ssgi_reference::scene::texture), from the same 8-bit texels and sRGB table, at texture
+/// coordinates the GPU interpolates itself (perspective-correct) where the CPU interpolates
+/// them with its barycentrics: a few ulps apart, which the bilinear weights pass on (× the
+/// texel contrast, at most 1) and a nearest-filtered texel boundary can turn into a whole
+/// texel in a pixel whose centre lies on it.
+pub const GBUFFER_TEXTURED: Tolerance = Tolerance {
+    name: "gbuffer_textured",
+    coverage_fraction: 1e-4,
+    channel_max_scaled: &[
+        ("P.", 2e-4),
+        ("Z", 2e-4),
+        ("N.", 1e-3),
+        ("Ng.", 1e-6),
+        ("albedo.", 1.0),
+    ],
+    channel_p999: &[("albedo.", 5e-4)],
+    // About 7× the largest error measured; a pixel in a thousand may flip a nearest texel.
+    channel_outliers: &[("albedo.", 1e-3, 1e-3)],
+    id_fraction: 5e-4,
+    ids_agree: Some("primid"),
+    why: "texture coordinates interpolated in f32 on both sides; nearest-texel ties",
+};
+
 /// An AO pass fed the CPU's own G-buffer. Measured on lavapipe (Cornell box 192², courtyard
 /// 256×192): SSAO and its hemisphere variant bit-identical; HBAO ≤ 6e-7; GTAO ≤ 1.3e-4, raw
 /// and blurred; VB-AO ≤ 5.1e-5 scaled on lavapipe and llvmpipe GL (its sectors compared as
@@ -330,6 +356,18 @@ pub const RSM: Tolerance = Tolerance {
     id_fraction: 0.0,
     ids_agree: None,
     why: "f32 interpolation; WGSL pow rounding in the texel's solid angle",
+};
+
+/// [`RSM`] on a textured scene (living-room, 128² maps): each texel's flux is ρ at its surface
+/// point times the light through it, ρ sampled from the base-colour map at texture coordinates
+/// interpolated on each side (see [`GBUFFER_TEXTURED`]: ~1.5e-4 relative). Measured on
+/// lavapipe: Φ max 4.0e-7 W, p99.9 1.3e-7 W, where a texel carries up to ~9e-4 W; the bound
+/// on Φ's 99.9th percentile is 1e-6 W (about 1e-3 of a texel's flux), the rest as RSM.
+pub const RSM_TEXTURED: Tolerance = Tolerance {
+    name: "rsm_textured",
+    channel_p999: &[("P.", 1e-3), ("N.", 1e-6), ("Phi.", 1e-6)],
+    why: "f32 interpolation of positions and texture coordinates; WGSL pow rounding",
+    ..RSM
 };
 
 /// Indirect light from the CPU's RSM views, CPU G-buffer on both sides: the same loops in the

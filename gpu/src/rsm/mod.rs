@@ -131,11 +131,22 @@ impl RsmPass {
     /// parity tests' mutations).
     #[doc(hidden)]
     pub fn with_shoot_source(ctx: &GpuContext, shoot: String) -> Result<RsmPass> {
+        Self::with_sources(ctx, shaders::rsm(), shoot)
+    }
+
+    /// The passes with the RSM's own render pass compiled from another source (the parity
+    /// tests' mutations).
+    #[doc(hidden)]
+    pub fn with_rsm_source(ctx: &GpuContext, rsm: String) -> Result<RsmPass> {
+        Self::with_sources(ctx, rsm, shaders::rsm_shoot())
+    }
+
+    fn with_sources(ctx: &GpuContext, rsm: String, shoot: String) -> Result<RsmPass> {
         ctx.require_render_target(TARGET)?;
         let pipeline = triangle_pipeline(
             ctx,
             "rsm_pipeline",
-            shaders::rsm(),
+            rsm,
             "fs_main",
             &[],
             &[

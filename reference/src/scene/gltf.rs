@@ -79,11 +79,20 @@ pub fn load_gltf(path: &Path) -> Result<Mesh> {
         invalid.push(format!("{}: {e}", p()))
     });
     if !invalid.is_empty() {
-        let shown = invalid.iter().take(5).cloned().collect::<Vec<_>>().join("; ");
+        let shown = invalid
+            .iter()
+            .take(5)
+            .cloned()
+            .collect::<Vec<_>>()
+            .join("; ");
         let more = invalid.len().saturating_sub(5);
         return Err(err(format!(
             "invalid glTF: {shown}{}",
-            if more > 0 { format!(" (and {more} more)") } else { String::new() }
+            if more > 0 {
+                format!(" (and {more} more)")
+            } else {
+                String::new()
+            }
         )));
     }
     let dir = path.parent().unwrap_or(Path::new("."));
@@ -117,7 +126,10 @@ fn notes(doc: &gltf::Document, mesh: &mut Mesh) {
         mesh.notes
             .push("KHR_materials_emissive_strength ignored (ssgi's surfaces do not emit)".into());
     }
-    if doc.materials().any(|m| m.alpha_mode() != gltf::material::AlphaMode::Opaque) {
+    if doc
+        .materials()
+        .any(|m| m.alpha_mode() != gltf::material::AlphaMode::Opaque)
+    {
         mesh.notes
             .push("alphaMode MASK/BLEND ignored: every surface is drawn opaque".into());
     }
@@ -141,7 +153,9 @@ fn load_buffers(
             gltf::buffer::Source::Bin => blob
                 .ok_or_else(|| format!("{at}: refers to the GLB binary chunk, but there is none"))?
                 .to_vec(),
-            gltf::buffer::Source::Uri(uri) => read_uri(uri, dir).map_err(|e| format!("{at}: {e}"))?.0,
+            gltf::buffer::Source::Uri(uri) => {
+                read_uri(uri, dir).map_err(|e| format!("{at}: {e}"))?.0
+            }
         };
         if data.len() < buffer.length() {
             return Err(format!(
@@ -171,7 +185,9 @@ fn read_uri(uri: &str, dir: &Path) -> std::result::Result<(Vec<u8>, Option<Strin
         return Ok((bytes, (!mime.is_empty()).then(|| mime.to_string())));
     }
     if uri.contains("://") {
-        return Err(format!("`{uri}`: only relative file URIs and data: URIs are read"));
+        return Err(format!(
+            "`{uri}`: only relative file URIs and data: URIs are read"
+        ));
     }
     let name = urlencoding::decode(uri).map_err(|e| format!("`{uri}`: {e}"))?;
     let file = dir.join(name.as_ref());
@@ -186,16 +202,17 @@ fn view_bytes<'b>(
 ) -> std::result::Result<&'b [u8], String> {
     let data = &buffers[view.buffer().index()];
     let end = view.offset().checked_add(view.length());
-    end.and_then(|end| data.get(view.offset()..end)).ok_or_else(|| {
-        format!(
-            "bufferViews[{}]: bytes {}..+{} lie outside buffers[{}] ({} bytes)",
-            view.index(),
-            view.offset(),
-            view.length(),
-            view.buffer().index(),
-            data.len()
-        )
-    })
+    end.and_then(|end| data.get(view.offset()..end))
+        .ok_or_else(|| {
+            format!(
+                "bufferViews[{}]: bytes {}..+{} lie outside buffers[{}] ({} bytes)",
+                view.index(),
+                view.offset(),
+                view.length(),
+                view.buffer().index(),
+                data.len()
+            )
+        })
 }
 
 /// Check that accessor `a` (named `at`) has one of the `types`, at least one element, and lies
@@ -234,7 +251,9 @@ fn check_accessor(
     let size = a.size();
     let stride = view.stride().unwrap_or(size);
     if stride < size {
-        return Err(format!("{named}: byteStride {stride} is less than an element ({size} bytes)"));
+        return Err(format!(
+            "{named}: byteStride {stride} is less than an element ({size} bytes)"
+        ));
     }
     let end = (a.count() - 1)
         .checked_mul(stride)
@@ -330,7 +349,13 @@ impl Loader<'_> {
         let position = primitive
             .get(&gltf::Semantic::Positions)
             .ok_or_else(|| format!("{at}.attributes.POSITION: missing"))?;
-        check_accessor(&position, &format!("{at}.attributes.POSITION"), buffers, Dimensions::Vec3, &f32_only)?;
+        check_accessor(
+            &position,
+            &format!("{at}.attributes.POSITION"),
+            buffers,
+            Dimensions::Vec3,
+            &f32_only,
+        )?;
         let count = position.count();
         let reader = primitive.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
         let positions: Vec<Vec3> = reader
@@ -339,7 +364,9 @@ impl Loader<'_> {
             .map(Vec3::from_array)
             .collect();
         if let Some(k) = positions.iter().position(|p| !p.is_finite()) {
-            return Err(format!("{at}.attributes.POSITION: element {k} is not finite"));
+            return Err(format!(
+                "{at}.attributes.POSITION: element {k} is not finite"
+            ));
         }
         let normals: Option<Vec<Vec3>> = match primitive.get(&gltf::Semantic::Normals) {
             None => None,
@@ -347,9 +374,14 @@ impl Loader<'_> {
                 let name = format!("{at}.attributes.NORMAL");
                 check_accessor(&a, &name, buffers, Dimensions::Vec3, &f32_only)?;
                 if a.count() != count {
-                    return Err(format!("{name}: {} elements, POSITION has {count}", a.count()));
+                    return Err(format!(
+                        "{name}: {} elements, POSITION has {count}",
+                        a.count()
+                    ));
                 }
-                reader.read_normals().map(|n| n.map(Vec3::from_array).collect())
+                reader
+                    .read_normals()
+                    .map(|n| n.map(Vec3::from_array).collect())
             }
         };
         let material = primitive.material();
@@ -379,7 +411,9 @@ impl Loader<'_> {
                 let name = format!("{at}.attributes.TEXCOORD_{set}");
                 let a = primitive
                     .get(&gltf::Semantic::TexCoords(set))
-                    .ok_or_else(|| format!("{name}: missing, but {material_at}'s base-colour texture reads it"))?;
+                    .ok_or_else(|| {
+                        format!("{name}: missing, but {material_at}'s base-colour texture reads it")
+                    })?;
                 let types = [
                     (DataType::F32, false),
                     (DataType::U8, true),
@@ -387,7 +421,10 @@ impl Loader<'_> {
                 ];
                 check_accessor(&a, &name, buffers, Dimensions::Vec2, &types)?;
                 if a.count() != count {
-                    return Err(format!("{name}: {} elements, POSITION has {count}", a.count()));
+                    return Err(format!(
+                        "{name}: {} elements, POSITION has {count}",
+                        a.count()
+                    ));
                 }
                 let uv: Vec<Vec2> = reader
                     .read_tex_coords(set)
@@ -510,7 +547,11 @@ impl Loader<'_> {
             gltf::image::Source::Uri { uri, mime_type } => {
                 let (bytes, uri_mime) =
                     read_uri(uri, self.dir).map_err(|e| format!("{at}: {e}"))?;
-                let shown = if uri.starts_with("data:") { "data: URI" } else { uri };
+                let shown = if uri.starts_with("data:") {
+                    "data: URI"
+                } else {
+                    uri
+                };
                 (
                     bytes,
                     mime_type.map(str::to_string).or(uri_mime),
@@ -536,9 +577,9 @@ impl Loader<'_> {
         let mut modes: Vec<_> = self.skipped_modes.into_iter().collect();
         modes.sort();
         for (mode, n) in modes {
-            self.mesh
-                .notes
-                .push(format!("{n} primitive(s) in mode {mode} skipped (ssgi draws triangles)"));
+            self.mesh.notes.push(format!(
+                "{n} primitive(s) in mode {mode} skipped (ssgi draws triangles)"
+            ));
         }
         self.mesh
     }

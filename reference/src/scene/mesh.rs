@@ -151,13 +151,28 @@ mod tests {
             name: "2x2".into(),
             width: 2,
             height: 2,
-            texels: vec![[255, 0, 0, 255], [0, 255, 0, 255], [0, 0, 255, 255], [128; 4]],
+            texels: vec![
+                [255, 0, 0, 255],
+                [0, 255, 0, 255],
+                [0, 0, 255, 255],
+                [128; 4],
+            ],
         });
         let mut map = AlbedoMap::new(0);
         map.filter = Filter::Nearest;
         m.maps.push(map);
-        let uv = [Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0), Vec2::new(0.0, 1.0)];
-        m.push_textured([Vec3::ZERO, Vec3::X, Vec3::Y], None, uv, Vec3::splat(0.5), 0);
+        let uv = [
+            Vec2::new(0.0, 0.0),
+            Vec2::new(1.0, 0.0),
+            Vec2::new(0.0, 1.0),
+        ];
+        m.push_textured(
+            [Vec3::ZERO, Vec3::X, Vec3::Y],
+            None,
+            uv,
+            Vec3::splat(0.5),
+            0,
+        );
         // Near corner 0: uv ≈ (0, 0), the red texel.
         let a = m.albedo_at(0, Vec3::new(0.9, 0.05, 0.05));
         assert_eq!(a, Vec3::new(0.5, 0.0, 0.0));

@@ -13,8 +13,8 @@ use std::path::Path;
 use glam::{Vec2, Vec3};
 
 use crate::error::{Error, Result};
-pub use crate::scene::mesh::{DEFAULT_ALBEDO, Mesh};
 use crate::scene::mesh::NO_MAP;
+pub use crate::scene::mesh::{DEFAULT_ALBEDO, Mesh};
 use crate::scene::texture::AlbedoMap;
 use crate::scene::texture_file::{self, MAX_TEXELS};
 
@@ -69,7 +69,10 @@ pub fn load_obj(path: &Path) -> Result<Mesh> {
         }
         let image_path = dir.join(file);
         let bytes = std::fs::read(&image_path).map_err(|e| {
-            mesh_err(None, format!("{what}: cannot read {}: {e}", image_path.display()))
+            mesh_err(
+                None,
+                format!("{what}: cannot read {}: {e}", image_path.display()),
+            )
         })?;
         let image = texture_file::decode(&bytes, &image_path.display().to_string(), None)
             .map_err(|e| mesh_err(None, format!("{what}: {e}")))?;
@@ -87,11 +90,17 @@ pub fn load_obj(path: &Path) -> Result<Mesh> {
     for model in &models {
         let m = &model.mesh;
         let material = m.material_id.and_then(|id| materials.get(id));
-        let map = m.material_id.map_or(NO_MAP, |id| material_map.get(id).copied().unwrap_or(NO_MAP));
+        let map = m
+            .material_id
+            .map_or(NO_MAP, |id| material_map.get(id).copied().unwrap_or(NO_MAP));
         let albedo = material
             .and_then(|mat| mat.diffuse)
             .map(Vec3::from_array)
-            .unwrap_or(if map == NO_MAP { DEFAULT_ALBEDO } else { Vec3::ONE });
+            .unwrap_or(if map == NO_MAP {
+                DEFAULT_ALBEDO
+            } else {
+                Vec3::ONE
+            });
         if !albedo.is_finite() || albedo.min_element() < 0.0 {
             return Err(mesh_err(
                 None,
@@ -118,7 +127,10 @@ pub fn load_obj(path: &Path) -> Result<Mesh> {
         if map != NO_MAP && !has_texcoords {
             return Err(mesh_err(
                 None,
-                format!("`{}` has a map_Kd material but no texture coordinates (vt)", model.name),
+                format!(
+                    "`{}` has a map_Kd material but no texture coordinates (vt)",
+                    model.name
+                ),
             ));
         }
         // OBJ's v points up the image; glTF's (and ssgi's) down.
@@ -140,7 +152,10 @@ pub fn load_obj(path: &Path) -> Result<Mesh> {
             let n = has_normals.then(|| [normal(tri[0]), normal(tri[1]), normal(tri[2])]);
             let uv = [texcoord(tri[0]), texcoord(tri[1]), texcoord(tri[2])];
             if !uv.iter().all(|t| t.is_finite()) {
-                return Err(mesh_err(None, format!("`{}`: a texture coordinate is not finite", model.name)));
+                return Err(mesh_err(
+                    None,
+                    format!("`{}`: a texture coordinate is not finite", model.name),
+                ));
             }
             let n = n.filter(|n| n.iter().all(|v| v.is_finite()));
             mesh.push_textured(p, n, uv, albedo, map);

@@ -256,7 +256,11 @@ mod tests {
         assert_eq!(map.sample(&img, Vec2::new(0.1, 0.0)), img.linear(1, 0));
         // A quarter turn maps (1, 0) to (0, -1) and (0, 1) to (1, 0).
         let m = AlbedoMap {
-            transform: AlbedoMap::khr_transform([0.0, 0.0], std::f32::consts::FRAC_PI_2, [1.0, 1.0]),
+            transform: AlbedoMap::khr_transform(
+                [0.0, 0.0],
+                std::f32::consts::FRAC_PI_2,
+                [1.0, 1.0],
+            ),
             ..map
         };
         let a = m.transformed(Vec2::X);

@@ -90,7 +90,10 @@ mod tests {
     #[test]
     fn refuses_what_it_cannot_read() {
         let e = decode(b"BM not really", "t", None).unwrap_err();
-        assert!(e.contains("unsupported image format") || e.contains("not a PNG"), "{e}");
+        assert!(
+            e.contains("unsupported image format") || e.contains("not a PNG"),
+            "{e}"
+        );
         let e = decode(&png(2, 2), "t", Some("image/webp")).unwrap_err();
         assert!(e.contains("image/webp"), "{e}");
         let mut broken = png(4, 4);

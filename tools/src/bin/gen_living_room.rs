@@ -28,16 +28,66 @@ struct Material {
 }
 
 const MATERIALS: [Material; 10] = [
-    Material { name: "floor", factor: [1.0; 3], texture: Some(0), transform: None },
-    Material { name: "wallpaper", factor: [1.0; 3], texture: Some(1), transform: Some(([0.0, 0.0], 0.0, [1.5, 1.5])) },
-    Material { name: "fabric", factor: [1.0; 3], texture: Some(2), transform: None },
-    Material { name: "rug", factor: [1.0; 3], texture: Some(3), transform: None },
-    Material { name: "painting", factor: [1.0; 3], texture: Some(4), transform: None },
-    Material { name: "table-wood", factor: [0.9, 0.85, 0.8], texture: Some(0), transform: Some(([0.25, 0.0], std::f32::consts::FRAC_PI_2, [0.5, 0.5])) },
-    Material { name: "ceiling", factor: [0.85, 0.85, 0.82], texture: None, transform: None },
-    Material { name: "shelf", factor: [0.35, 0.22, 0.12], texture: None, transform: None },
-    Material { name: "books-blue", factor: [0.08, 0.15, 0.45], texture: None, transform: None },
-    Material { name: "books-green", factor: [0.1, 0.4, 0.15], texture: None, transform: None },
+    Material {
+        name: "floor",
+        factor: [1.0; 3],
+        texture: Some(0),
+        transform: None,
+    },
+    Material {
+        name: "wallpaper",
+        factor: [1.0; 3],
+        texture: Some(1),
+        transform: Some(([0.0, 0.0], 0.0, [1.5, 1.5])),
+    },
+    Material {
+        name: "fabric",
+        factor: [1.0; 3],
+        texture: Some(2),
+        transform: None,
+    },
+    Material {
+        name: "rug",
+        factor: [1.0; 3],
+        texture: Some(3),
+        transform: None,
+    },
+    Material {
+        name: "painting",
+        factor: [1.0; 3],
+        texture: Some(4),
+        transform: None,
+    },
+    Material {
+        name: "table-wood",
+        factor: [0.9, 0.85, 0.8],
+        texture: Some(0),
+        transform: Some(([0.25, 0.0], std::f32::consts::FRAC_PI_2, [0.5, 0.5])),
+    },
+    Material {
+        name: "ceiling",
+        factor: [0.85, 0.85, 0.82],
+        texture: None,
+        transform: None,
+    },
+    Material {
+        name: "shelf",
+        factor: [0.35, 0.22, 0.12],
+        texture: None,
+        transform: None,
+    },
+    Material {
+        name: "books-blue",
+        factor: [0.08, 0.15, 0.45],
+        texture: None,
+        transform: None,
+    },
+    Material {
+        name: "books-green",
+        factor: [0.1, 0.4, 0.15],
+        texture: None,
+        transform: None,
+    },
 ];
 
 /// Textures: file name, sampler (wrapS, wrapT, magFilter as glTF codes).
@@ -62,14 +112,17 @@ impl Part {
     /// A quad a b c d (counter-clockwise seen from the side `n` points to) with texture
     /// coordinates `t` at its corners.
     fn quad(&mut self, corners: [Vec3; 4], t: [Vec2; 4]) {
-        let n = (corners[1] - corners[0]).cross(corners[2] - corners[0]).normalize();
+        let n = (corners[1] - corners[0])
+            .cross(corners[2] - corners[0])
+            .normalize();
         let base = self.p.len() as u32;
         for k in 0..4 {
             self.p.push(corners[k]);
             self.n.push(n);
             self.uv.push(t[k]);
         }
-        self.idx.extend([base, base + 1, base + 2, base, base + 2, base + 3]);
+        self.idx
+            .extend([base, base + 1, base + 2, base, base + 2, base + 3]);
     }
 
     /// An axis-aligned box with outward faces; texture coordinates are the face's own
@@ -79,17 +132,74 @@ impl Part {
         let c = |x: f32, y: f32, z: f32| vec3(x, y, z);
         let (a, b) = (lo, hi);
         let uvs = |u0: f32, v0: f32, u1: f32, v1: f32| {
-            [Vec2::new(u0, v0), Vec2::new(u1, v0), Vec2::new(u1, v1), Vec2::new(u0, v1)]
+            [
+                Vec2::new(u0, v0),
+                Vec2::new(u1, v0),
+                Vec2::new(u1, v1),
+                Vec2::new(u0, v1),
+            ]
         };
         // Top (+y) and bottom (−y).
-        let top = if top_whole { uvs(0.0, 1.0, 1.0, 0.0) } else { uvs(a.x * s, b.z * s, b.x * s, a.z * s) };
-        self.quad([c(a.x, b.y, b.z), c(b.x, b.y, b.z), c(b.x, b.y, a.z), c(a.x, b.y, a.z)], top);
-        self.quad([c(a.x, a.y, a.z), c(b.x, a.y, a.z), c(b.x, a.y, b.z), c(a.x, a.y, b.z)], uvs(a.x * s, a.z * s, b.x * s, b.z * s));
+        let top = if top_whole {
+            uvs(0.0, 1.0, 1.0, 0.0)
+        } else {
+            uvs(a.x * s, b.z * s, b.x * s, a.z * s)
+        };
+        self.quad(
+            [
+                c(a.x, b.y, b.z),
+                c(b.x, b.y, b.z),
+                c(b.x, b.y, a.z),
+                c(a.x, b.y, a.z),
+            ],
+            top,
+        );
+        self.quad(
+            [
+                c(a.x, a.y, a.z),
+                c(b.x, a.y, a.z),
+                c(b.x, a.y, b.z),
+                c(a.x, a.y, b.z),
+            ],
+            uvs(a.x * s, a.z * s, b.x * s, b.z * s),
+        );
         // Front (+z), back (−z), right (+x), left (−x); v = −y·s (down the image).
-        self.quad([c(a.x, a.y, b.z), c(b.x, a.y, b.z), c(b.x, b.y, b.z), c(a.x, b.y, b.z)], uvs(a.x * s, -a.y * s, b.x * s, -b.y * s));
-        self.quad([c(b.x, a.y, a.z), c(a.x, a.y, a.z), c(a.x, b.y, a.z), c(b.x, b.y, a.z)], uvs(-b.x * s, -a.y * s, -a.x * s, -b.y * s));
-        self.quad([c(b.x, a.y, b.z), c(b.x, a.y, a.z), c(b.x, b.y, a.z), c(b.x, b.y, b.z)], uvs(b.z * s, -a.y * s, a.z * s, -b.y * s));
-        self.quad([c(a.x, a.y, a.z), c(a.x, a.y, b.z), c(a.x, b.y, b.z), c(a.x, b.y, a.z)], uvs(a.z * s, -a.y * s, b.z * s, -b.y * s));
+        self.quad(
+            [
+                c(a.x, a.y, b.z),
+                c(b.x, a.y, b.z),
+                c(b.x, b.y, b.z),
+                c(a.x, b.y, b.z),
+            ],
+            uvs(a.x * s, -a.y * s, b.x * s, -b.y * s),
+        );
+        self.quad(
+            [
+                c(b.x, a.y, a.z),
+                c(a.x, a.y, a.z),
+                c(a.x, b.y, a.z),
+                c(b.x, b.y, a.z),
+            ],
+            uvs(-b.x * s, -a.y * s, -a.x * s, -b.y * s),
+        );
+        self.quad(
+            [
+                c(b.x, a.y, b.z),
+                c(b.x, a.y, a.z),
+                c(b.x, b.y, a.z),
+                c(b.x, b.y, b.z),
+            ],
+            uvs(b.z * s, -a.y * s, a.z * s, -b.y * s),
+        );
+        self.quad(
+            [
+                c(a.x, a.y, a.z),
+                c(a.x, a.y, b.z),
+                c(a.x, b.y, b.z),
+                c(a.x, b.y, a.z),
+            ],
+            uvs(a.z * s, -a.y * s, b.z * s, -b.y * s),
+        );
     }
 }
 
@@ -104,17 +214,47 @@ fn room() -> Room {
     let mut parts: Vec<Part> = (0..MATERIALS.len()).map(|_| Part::default()).collect();
     let (x0, x1, z0, z1, h) = (-2.5f32, 2.5f32, -2.0f32, 2.0f32, 2.7f32);
     let c = |x: f32, y: f32, z: f32| vec3(x, y, z);
-    let uv = |p: [f32; 8]| [Vec2::new(p[0], p[1]), Vec2::new(p[2], p[3]), Vec2::new(p[4], p[5]), Vec2::new(p[6], p[7])];
+    let uv = |p: [f32; 8]| {
+        [
+            Vec2::new(p[0], p[1]),
+            Vec2::new(p[2], p[3]),
+            Vec2::new(p[4], p[5]),
+            Vec2::new(p[6], p[7]),
+        ]
+    };
     // Floor (facing up), one texture repeat per metre.
-    parts[0].quad([c(x0, 0.0, z1), c(x1, 0.0, z1), c(x1, 0.0, z0), c(x0, 0.0, z0)], uv([x0, z1, x1, z1, x1, z0, x0, z0]));
+    parts[0].quad(
+        [
+            c(x0, 0.0, z1),
+            c(x1, 0.0, z1),
+            c(x1, 0.0, z0),
+            c(x0, 0.0, z0),
+        ],
+        uv([x0, z1, x1, z1, x1, z0, x0, z0]),
+    );
     // Ceiling (facing down).
-    parts[6].quad([c(x0, h, z0), c(x1, h, z0), c(x1, h, z1), c(x0, h, z1)], [Vec2::ZERO; 4]);
+    parts[6].quad(
+        [c(x0, h, z0), c(x1, h, z0), c(x1, h, z1), c(x0, h, z1)],
+        [Vec2::ZERO; 4],
+    );
     // Walls facing in; u along the wall, v down from the ceiling, in metres.
     let wall = &mut parts[1];
-    wall.quad([c(x0, 0.0, z0), c(x1, 0.0, z0), c(x1, h, z0), c(x0, h, z0)], uv([0.0, h, 5.0, h, 5.0, 0.0, 0.0, 0.0]));
-    wall.quad([c(x1, 0.0, z1), c(x0, 0.0, z1), c(x0, h, z1), c(x1, h, z1)], uv([0.0, h, 5.0, h, 5.0, 0.0, 0.0, 0.0]));
-    wall.quad([c(x0, 0.0, z1), c(x0, 0.0, z0), c(x0, h, z0), c(x0, h, z1)], uv([0.0, h, 4.0, h, 4.0, 0.0, 0.0, 0.0]));
-    wall.quad([c(x1, 0.0, z0), c(x1, 0.0, z1), c(x1, h, z1), c(x1, h, z0)], uv([0.0, h, 4.0, h, 4.0, 0.0, 0.0, 0.0]));
+    wall.quad(
+        [c(x0, 0.0, z0), c(x1, 0.0, z0), c(x1, h, z0), c(x0, h, z0)],
+        uv([0.0, h, 5.0, h, 5.0, 0.0, 0.0, 0.0]),
+    );
+    wall.quad(
+        [c(x1, 0.0, z1), c(x0, 0.0, z1), c(x0, h, z1), c(x1, h, z1)],
+        uv([0.0, h, 5.0, h, 5.0, 0.0, 0.0, 0.0]),
+    );
+    wall.quad(
+        [c(x0, 0.0, z1), c(x0, 0.0, z0), c(x0, h, z0), c(x0, h, z1)],
+        uv([0.0, h, 4.0, h, 4.0, 0.0, 0.0, 0.0]),
+    );
+    wall.quad(
+        [c(x1, 0.0, z0), c(x1, 0.0, z1), c(x1, h, z1), c(x1, h, z0)],
+        uv([0.0, h, 4.0, h, 4.0, 0.0, 0.0, 0.0]),
+    );
     // Rug: a thin slab, the whole texture on top.
     parts[3].cuboid(vec3(-1.3, 0.0, -0.9), vec3(1.3, 0.012, 0.9), 1.0, true);
     // Painting above the sofa, on the back wall.
@@ -122,7 +262,15 @@ fn room() -> Room {
     let p = &mut parts[4];
     // Its front face (the third quad of the cuboid) shows the whole picture.
     let front = 2 * 4;
-    for (k, t) in [Vec2::new(0.0, 1.0), Vec2::new(1.0, 1.0), Vec2::new(1.0, 0.0), Vec2::new(0.0, 0.0)].into_iter().enumerate() {
+    for (k, t) in [
+        Vec2::new(0.0, 1.0),
+        Vec2::new(1.0, 1.0),
+        Vec2::new(1.0, 0.0),
+        Vec2::new(0.0, 0.0),
+    ]
+    .into_iter()
+    .enumerate()
+    {
         p.uv[front + k] = t;
     }
     // Bookshelf on the right wall, books on its shelves.
@@ -144,7 +292,12 @@ fn room() -> Room {
             let height = 0.22 + 0.15 * unit_float(h[1]);
             let depth = 0.18 + 0.1 * unit_float(h[2]);
             let m = 8 + (h[3] % 2) as usize;
-            parts[m].cuboid(vec3(sx1 - depth, y, z), vec3(sx1 - 0.01, y + height, z + width), 1.0, false);
+            parts[m].cuboid(
+                vec3(sx1 - depth, y, z),
+                vec3(sx1 - 0.01, y + height, z + width),
+                1.0,
+                false,
+            );
             z += width + 0.004;
             i += 1;
         }
@@ -159,15 +312,29 @@ fn room() -> Room {
     fabric.cuboid(vec3(0.02, 0.45, -0.4), vec3(0.95, 0.6, 0.25), 1.0, false);
     let mut legs = Part::default();
     for (x, z) in [(-1.1, -0.4), (1.1, -0.4), (-1.1, 0.4), (1.1, 0.4)] {
-        legs.cuboid(vec3(x - 0.04, 0.0, z - 0.04), vec3(x + 0.04, 0.1, z + 0.04), 1.0, false);
+        legs.cuboid(
+            vec3(x - 0.04, 0.0, z - 0.04),
+            vec3(x + 0.04, 0.1, z + 0.04),
+            1.0,
+            false,
+        );
     }
     // The table in its node's frame.
     let mut top = Part::default();
     top.cuboid(vec3(-0.55, 0.38, -0.32), vec3(0.55, 0.43, 0.32), 1.0, false);
     for (x, z) in [(-0.5, -0.27), (0.5, -0.27), (-0.5, 0.27), (0.5, 0.27)] {
-        top.cuboid(vec3(x - 0.025, 0.0, z - 0.025), vec3(x + 0.025, 0.38, z + 0.025), 1.0, false);
+        top.cuboid(
+            vec3(x - 0.025, 0.0, z - 0.025),
+            vec3(x + 0.025, 0.38, z + 0.025),
+            1.0,
+            false,
+        );
     }
-    Room { parts, sofa: vec![fabric, legs], table: vec![top] }
+    Room {
+        parts,
+        sofa: vec![fabric, legs],
+        table: vec![top],
+    }
 }
 
 /// Texture images (sRGB bytes), procedural.
@@ -180,7 +347,9 @@ fn texture(name: &str) -> image::RgbImage {
             let offset = (row * 173) % 256;
             let plank = (x + offset) / 256;
             let tone = unit_float(pcg4d([row, plank, 3, 9])[0]);
-            let grain = ((y as f32 * 0.35 + 6.0 * (x as f32 * 0.013 + tone * 9.0).sin()).sin() * 0.5 + 0.5) * 0.18;
+            let grain =
+                ((y as f32 * 0.35 + 6.0 * (x as f32 * 0.013 + tone * 9.0).sin()).sin() * 0.5 + 0.5)
+                    * 0.18;
             let joint = (y % 128 < 2) || ((x + offset) % 256 < 2);
             let n = noise(x, y, 1) * 0.06;
             let base = [150.0 + 50.0 * tone, 98.0 + 30.0 * tone, 58.0 + 16.0 * tone];
@@ -238,7 +407,11 @@ fn texture(name: &str) -> image::RgbImage {
             } else if yf > 23.0 {
                 [60, 110, 170]
             } else if yf > hill1.min(hill2) {
-                if yf > hill1 { [60, 130, 60] } else { [90, 160, 70] }
+                if yf > hill1 {
+                    [60, 130, 60]
+                } else {
+                    [90, 160, 70]
+                }
             } else {
                 [140, 190, 235]
             };
@@ -265,9 +438,17 @@ struct Writer {
 }
 
 impl Writer {
-    fn accessor(&mut self, bytes: &[u8], count: usize, kind: &str, component: u32, extra: serde_json::Value) -> usize {
+    fn accessor(
+        &mut self,
+        bytes: &[u8],
+        count: usize,
+        kind: &str,
+        component: u32,
+        extra: serde_json::Value,
+    ) -> usize {
         let (offset, len) = append(&mut self.bin, bytes);
-        self.views.push(json!({"buffer": 0, "byteOffset": offset, "byteLength": len}));
+        self.views
+            .push(json!({"buffer": 0, "byteOffset": offset, "byteLength": len}));
         let mut a = json!({"bufferView": self.views.len() - 1, "componentType": component, "count": count, "type": kind});
         if let (Some(a), Some(e)) = (a.as_object_mut(), extra.as_object()) {
             a.extend(e.clone());
@@ -278,13 +459,22 @@ impl Writer {
 
     fn primitive(&mut self, part: &Part, material: usize) -> serde_json::Value {
         let f32s = |v: &[f32]| v.iter().flat_map(|x| x.to_le_bytes()).collect::<Vec<u8>>();
-        let (lo, hi) = part.p.iter().fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(l, h), &p| (l.min(p), h.max(p)));
+        let (lo, hi) = part.p.iter().fold(
+            (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
+            |(l, h), &p| (l.min(p), h.max(p)),
+        );
         let pos: Vec<f32> = part.p.iter().flat_map(|v| v.to_array()).collect();
         let nor: Vec<f32> = part.n.iter().flat_map(|v| v.to_array()).collect();
         let uv: Vec<f32> = part.uv.iter().flat_map(|v| v.to_array()).collect();
         let idx: Vec<u8> = part.idx.iter().flat_map(|i| i.to_le_bytes()).collect();
         let n = part.p.len();
-        let p = self.accessor(&f32s(&pos), n, "VEC3", 5126, json!({"min": lo.to_array(), "max": hi.to_array()}));
+        let p = self.accessor(
+            &f32s(&pos),
+            n,
+            "VEC3",
+            5126,
+            json!({"min": lo.to_array(), "max": hi.to_array()}),
+        );
         let nn = self.accessor(&f32s(&nor), n, "VEC3", 5126, json!({}));
         let t = self.accessor(&f32s(&uv), n, "VEC2", 5126, json!({}));
         let i = self.accessor(&idx, part.idx.len(), "SCALAR", 5125, json!({}));
@@ -296,7 +486,11 @@ fn main() -> Result<()> {
     let dir = PathBuf::from("scenes/living-room");
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
     let room = room();
-    let mut w = Writer { bin: Vec::new(), views: Vec::new(), accessors: Vec::new() };
+    let mut w = Writer {
+        bin: Vec::new(),
+        views: Vec::new(),
+        accessors: Vec::new(),
+    };
     let room_prims: Vec<_> = room
         .parts
         .iter()
@@ -320,16 +514,22 @@ fn main() -> Result<()> {
             json!({"name": m.name, "pbrMetallicRoughness": pbr})
         })
         .collect();
-    let textures: Vec<_> = (0..TEXTURES.len()).map(|k| json!({"source": k, "sampler": k})).collect();
+    let textures: Vec<_> = (0..TEXTURES.len())
+        .map(|k| json!({"source": k, "sampler": k}))
+        .collect();
     let samplers: Vec<_> = TEXTURES
         .iter()
         .map(|(_, [s, t, mag])| json!({"wrapS": s, "wrapT": t, "magFilter": mag}))
         .collect();
-    let images: Vec<_> = TEXTURES.iter().map(|(f, _)| json!({"uri": f, "mimeType": "image/png"})).collect();
+    let images: Vec<_> = TEXTURES
+        .iter()
+        .map(|(f, _)| json!({"uri": f, "mimeType": "image/png"}))
+        .collect();
     // The sofa against the back wall (TRS: a half turn about y and a translation); the table
     // by a matrix, turned 15° about y.
     let sofa_rotation = Quat::from_rotation_y(std::f32::consts::PI);
-    let table = Mat4::from_translation(vec3(0.1, 0.012, 0.0)) * Mat4::from_rotation_y(15f32.to_radians());
+    let table =
+        Mat4::from_translation(vec3(0.1, 0.012, 0.0)) * Mat4::from_rotation_y(15f32.to_radians());
     let doc = json!({
         "asset": {"version": "2.0", "generator": "ssgi gen-living-room"},
         "extensionsUsed": ["KHR_texture_transform"],
@@ -358,10 +558,15 @@ fn main() -> Result<()> {
         std::fs::write(&path, bytes).with_context(|| format!("writing {}", path.display()))
     };
     write("living-room.bin", &w.bin)?;
-    write("living-room.gltf", serde_json::to_string_pretty(&doc)?.as_bytes())?;
+    write(
+        "living-room.gltf",
+        serde_json::to_string_pretty(&doc)?.as_bytes(),
+    )?;
     for (name, _) in TEXTURES {
         let path = dir.join(name);
-        texture(name).save(&path).with_context(|| format!("writing {}", path.display()))?;
+        texture(name)
+            .save(&path)
+            .with_context(|| format!("writing {}", path.display()))?;
     }
     println!("wrote {} ({} bytes of buffer)", dir.display(), w.bin.len());
     Ok(())
