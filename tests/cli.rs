@@ -373,6 +373,47 @@ fn malformed_toml_names_the_line() {
     gbuffer_fails(&path, &out, "fov_degrees");
 }
 
+/// A scene whose mesh is a glTF file: the obj2gltf fixture renders; a broken copy of it, a
+/// missing texture and a `.glb` that is really an OBJ fail naming the file and the element.
+#[test]
+fn gltf_scenes_render_and_bad_ones_name_the_element() {
+    let dir = tmp_dir("cli_gltf");
+    let fixture = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/obj2gltf");
+    let toml = scene_toml([1.5, 1.6, 3.0], [0.0, 0.5, -0.5], 55.0);
+    let scene = dir.join("room.toml");
+    let glb = fixture.join("room.glb");
+    std::fs::write(&scene, toml.replace("MESH", glb.to_str().unwrap())).unwrap();
+    let out = dir.join("g.exr");
+    let o = ssgi(&[
+        "gbuffer",
+        "--scene",
+        scene.to_str().unwrap(),
+        "--preview",
+        "albedo",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(out.exists() && out.with_extension("png").exists());
+
+    // The separate variant with its gradient texture gone.
+    let broken = dir.join("broken");
+    std::fs::create_dir_all(&broken).unwrap();
+    for f in ["room.gltf", "room.bin", "checker.png"] {
+        std::fs::copy(fixture.join("separate").join(f), broken.join(f)).unwrap();
+    }
+    let scene = dir.join("broken.toml");
+    std::fs::write(&scene, toml.replace("MESH", "broken/room.gltf")).unwrap();
+    let out = dir.join("broken.exr");
+    gbuffer_fails(&scene, &out, "room.gltf: images[1]: cannot read");
+
+    // An OBJ named .glb: read as glTF (by its extension), refused as such.
+    std::fs::write(dir.join("fake.glb"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
+    let scene = dir.join("fake.toml");
+    std::fs::write(&scene, toml.replace("MESH", "fake.glb")).unwrap();
+    gbuffer_fails(&scene, &out, "fake.glb: malformed glTF");
+}
+
 #[test]
 fn obj_with_a_bad_index_names_the_line() {
     let dir = tmp_dir("cli_bad_obj");

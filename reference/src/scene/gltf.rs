@@ -74,6 +74,21 @@ pub fn load_gltf(path: &Path) -> Result<Mesh> {
             SUPPORTED_EXTENSIONS.join(", ")
         )));
     }
+    // gltf-json's own validation reads each POSITION accessor without checking its index.
+    for (m, mesh) in json.meshes.iter().enumerate() {
+        for (p, primitive) in mesh.primitives.iter().enumerate() {
+            let position = gltf::json::validation::Checked::Valid(gltf::Semantic::Positions);
+            if let Some(a) = primitive.attributes.get(&position)
+                && a.value() >= json.accessors.len()
+            {
+                return Err(err(format!(
+                    "meshes[{m}].primitives[{p}].attributes.POSITION: accessor {} does not exist ({} accessors)",
+                    a.value(),
+                    json.accessors.len()
+                )));
+            }
+        }
+    }
     let mut invalid = Vec::new();
     json.validate(json, gltf::json::Path::new, &mut |p, e| {
         invalid.push(format!("{}: {e}", p()))
@@ -461,7 +476,7 @@ impl Loader<'_> {
                 indices
             }
         };
-        if indices.len() % 3 != 0 {
+        if !indices.len().is_multiple_of(3) {
             return Err(format!(
                 "{at}: {} vertices in triangle mode is not a multiple of 3",
                 indices.len()
@@ -536,15 +551,27 @@ impl Loader<'_> {
             return Ok(i);
         }
         let at = format!("images[{}]", image.index());
-        let (bytes, mime, name) = match image.source() {
-            gltf::image::Source::View { view, mime_type } => (
-                view_bytes(&view, self.buffers)
-                    .map_err(|e| format!("{at}: {e}"))?
-                    .to_vec(),
-                Some(mime_type.to_string()),
-                format!("{at} (bufferViews[{}])", view.index()),
-            ),
-            gltf::image::Source::Uri { uri, mime_type } => {
+        // Read from the JSON, not through `Image::source`, which unwraps what §5.17 requires
+        // (a mimeType beside a bufferView; a uri or a bufferView).
+        let json = &self.doc.as_json().images[image.index()];
+        let mime_type = json.mime_type.as_ref().map(|m| m.0.as_str());
+        let (bytes, mime, name) = match (&json.buffer_view, &json.uri) {
+            (Some(view), _) => {
+                let view =
+                    self.doc.views().nth(view.value()).ok_or_else(|| {
+                        format!("{at}.bufferView: no bufferViews[{}]", view.value())
+                    })?;
+                let mime = mime_type
+                    .ok_or_else(|| format!("{at}: a bufferView image needs a mimeType"))?;
+                (
+                    view_bytes(&view, self.buffers)
+                        .map_err(|e| format!("{at}: {e}"))?
+                        .to_vec(),
+                    Some(mime.to_string()),
+                    format!("{at} (bufferViews[{}])", view.index()),
+                )
+            }
+            (None, Some(uri)) => {
                 let (bytes, uri_mime) =
                     read_uri(uri, self.dir).map_err(|e| format!("{at}: {e}"))?;
                 let shown = if uri.starts_with("data:") {
@@ -558,6 +585,7 @@ impl Loader<'_> {
                     format!("{at} (`{shown}`)"),
                 )
             }
+            (None, None) => return Err(format!("{at}: has neither a uri nor a bufferView")),
         };
         let decoded = texture_file::decode(&bytes, &name, mime.as_deref())
             .map_err(|e| format!("{name}: {e}"))?;

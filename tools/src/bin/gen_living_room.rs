@@ -423,7 +423,7 @@ fn texture(name: &str) -> image::RgbImage {
 
 /// Appends `data` to the buffer (4-byte aligned) and returns (offset, length).
 fn append(bin: &mut Vec<u8>, data: &[u8]) -> (usize, usize) {
-    while bin.len() % 4 != 0 {
+    while !bin.len().is_multiple_of(4) {
         bin.push(0);
     }
     let offset = bin.len();
