@@ -496,3 +496,53 @@ fn a_damaged_glb_is_an_error_never_a_panic() {
     );
     assert!(outcomes[0] > good.len(), "most damage must be refused");
 }
+
+#[test]
+fn bad_obj_textures_are_named() {
+    let dir = common::tmp_dir("obj_map_kd_errors");
+    let quad = "v -1 1 0\nv 1 1 0\nv 1 -1 0\nv -1 -1 0\nvt 0 1\nvt 1 1\nvt 1 0\nvt 0 0\n";
+    let cases = [
+        (
+            "gone",
+            "newmtl q\nmap_Kd gone.png\n",
+            "f 1/1 4/4 3/3 2/2\n",
+            "material `q`: map_Kd `gone.png`: cannot read",
+        ),
+        (
+            "options",
+            "newmtl q\nmap_Kd -s 2 2 1 quad.png\n",
+            "f 1/1 4/4 3/3 2/2\n",
+            "map options",
+        ),
+        (
+            "no-vt",
+            "newmtl q\nmap_Kd quad.png\n",
+            "f 1 4 3 2\n",
+            "no texture coordinates (vt)",
+        ),
+        (
+            "not-png",
+            "newmtl q\nmap_Kd quad.obj\n",
+            "f 1/1 4/4 3/3 2/2\n",
+            "not a PNG or JPEG",
+        ),
+        (
+            "bad-vt",
+            "newmtl q\nmap_Kd quad.png\n",
+            "f 1/1 4/4 3/9 2/2\n",
+            "bad-vt.obj:11",
+        ),
+    ];
+    std::fs::write(dir.join("quad.png"), png(4, 4, &texels())).unwrap();
+    std::fs::write(dir.join("quad.obj"), "v 0 0 0\n").unwrap();
+    for (name, mtl, face, needle) in cases {
+        std::fs::write(dir.join(format!("{name}.mtl")), mtl).unwrap();
+        let obj = dir.join(format!("{name}.obj"));
+        std::fs::write(&obj, format!("mtllib {name}.mtl\n{quad}usemtl q\n{face}")).unwrap();
+        let e = load_mesh(&obj).expect_err(name).to_string();
+        assert!(
+            e.contains(needle) && e.contains(&format!("{name}.obj")),
+            "{name}: expected `{needle}` in: {e}"
+        );
+    }
+}

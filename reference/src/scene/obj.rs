@@ -173,13 +173,15 @@ pub fn load_obj(path: &Path) -> Result<Mesh> {
     Ok(mesh)
 }
 
-/// The 1-based line of the first face whose position or normal index is out of range.
+/// The 1-based line of the first face whose position, texture-coordinate or normal index is
+/// out of range.
 fn first_bad_face_line(text: &str) -> Option<usize> {
-    let (mut nv, mut nn) = (0i64, 0i64);
+    let (mut nv, mut nt, mut nn) = (0i64, 0i64, 0i64);
     for (k, line) in text.lines().enumerate() {
         let mut words = line.split_whitespace();
         match words.next() {
             Some("v") => nv += 1,
+            Some("vt") => nt += 1,
             Some("vn") => nn += 1,
             Some("f") => {
                 for word in words {
@@ -193,9 +195,9 @@ fn first_bad_face_line(text: &str) -> Option<usize> {
                         },
                     };
                     let v = parts.next();
-                    let _vt = parts.next();
+                    let vt = parts.next();
                     let vn = parts.next();
-                    if !check(v, nv) || !check(vn, nn) {
+                    if !check(v, nv) || !check(vt, nt) || !check(vn, nn) {
                         return Some(k + 1);
                     }
                 }
@@ -227,5 +229,7 @@ mod tests {
         let text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 4\n";
         assert_eq!(first_bad_face_line(text), Some(5));
         assert_eq!(first_bad_face_line("v 0 0 0\nf 1 -1 0\n"), Some(2));
+        let uv = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/1 3/1\nf 1/1 2/2 3/1\n";
+        assert_eq!(first_bad_face_line(uv), Some(6));
     }
 }
