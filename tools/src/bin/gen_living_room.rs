@@ -1,7 +1,7 @@
 //! Generates scenes/living-room/: a textured interior as glTF 2.0 (`living-room.gltf` with an
 //! external `living-room.bin`) and its five textures (PNG, sRGB), all procedural.
 //!
-//! A 5 × 2.7 × 4 m room: a wooden plank floor, striped wallpaper, a red woven-fabric sofa with
+//! A 5 × 2.7 × 4 m room with a window open to the sky: a wooden plank floor, striped wallpaper, a red woven-fabric sofa with
 //! cushions, a patterned rug, a coffee table in the floor's wood (turned a quarter by
 //! `KHR_texture_transform`), a pixel-art painting (nearest filter), a bookshelf with books of
 //! plain colours, a white ceiling. The samplers cover every wrap mode and both filters; the
@@ -247,10 +247,20 @@ fn room() -> Room {
         [c(x1, 0.0, z1), c(x0, 0.0, z1), c(x0, h, z1), c(x1, h, z1)],
         uv([0.0, h, 5.0, h, 5.0, 0.0, 0.0, 0.0]),
     );
-    wall.quad(
-        [c(x0, 0.0, z1), c(x0, 0.0, z0), c(x0, h, z0), c(x0, h, z1)],
-        uv([0.0, h, 4.0, h, 4.0, 0.0, 0.0, 0.0]),
-    );
+    // The left wall around a window (z in [−1, 0.4], y in [0.9, 2.2]) open to the sky:
+    // u = z₁ − z, v = h − y, as on the other walls.
+    let (wz0, wz1, wy0, wy1) = (-1.0f32, 0.4f32, 0.9f32, 2.2f32);
+    for (za, zb, ya, yb) in [
+        (z1, z0, 0.0, wy0),
+        (z1, z0, wy1, h),
+        (z1, wz1, wy0, wy1),
+        (wz0, z0, wy0, wy1),
+    ] {
+        wall.quad(
+            [c(x0, ya, za), c(x0, ya, zb), c(x0, yb, zb), c(x0, yb, za)],
+            uv([z1 - za, h - ya, z1 - zb, h - ya, z1 - zb, h - yb, z1 - za, h - yb]),
+        );
+    }
     wall.quad(
         [c(x1, 0.0, z0), c(x1, 0.0, z1), c(x1, h, z1), c(x1, h, z0)],
         uv([0.0, h, 4.0, h, 4.0, 0.0, 0.0, 0.0]),
