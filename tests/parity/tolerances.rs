@@ -135,8 +135,8 @@ pub const GBUFFER: Tolerance = Tolerance {
 };
 
 /// The G-buffer of a textured scene (living-room, 192×144). Measured on lavapipe (Mesa 22.3.6):
-/// albedo max 2.5e-4 (1.5e-4 scaled), p99.9 1.0e-4, no pixel above 1e-3; positions, normals
-/// and ids as [`GBUFFER`]. The albedo is the base-colour map sampled by the same rule on both sides
+/// albedo max 2.5e-4 (1.5e-4 scaled), p99.9 1.0e-4; on llvmpipe GL max 2.4e-4, p99.9 1.7e-4;
+/// no pixel above 1e-3 on either; positions, normals and ids as [`GBUFFER`]. The albedo is the base-colour map sampled by the same rule on both sides
 /// (ssgi_reference::scene::texture), from the same 8-bit texels and sRGB table, at texture
 /// coordinates the GPU interpolates itself (perspective-correct) where the CPU interpolates
 /// them with its barycentrics: a few ulps apart, which the bilinear weights pass on (× the
@@ -361,7 +361,8 @@ pub const RSM: Tolerance = Tolerance {
 /// [`RSM`] on a textured scene (living-room, 128² maps): each texel's flux is ρ at its surface
 /// point times the light through it, ρ sampled from the base-colour map at texture coordinates
 /// interpolated on each side (see [`GBUFFER_TEXTURED`]: ~1.5e-4 relative). Measured on
-/// lavapipe: Φ max 4.0e-7 W, p99.9 1.3e-7 W, where a texel carries up to ~9e-4 W; the bound
+/// lavapipe: Φ p99.9 1.3e-7 W (the spot's view; the lamp's six views ≤ 1.4e-8), where a texel
+/// carries up to ~9e-4 W, and one edge texel of the lamp's views 6.8e-5 W; the bound
 /// on Φ's 99.9th percentile is 1e-6 W (about 1e-3 of a texel's flux), the rest as RSM.
 pub const RSM_TEXTURED: Tolerance = Tolerance {
     name: "rsm_textured",
