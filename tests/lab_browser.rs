@@ -511,6 +511,49 @@ fn the_lab_runs_every_technique_in_a_browser() {
     assert!(message.contains("did not finish within 3 s"), "{message}");
 }
 
+/// The lab on the textured living room (glTF): SSDO's direct light in Dawn, from the site's
+/// G-buffer with its textured albedo, against the CPU reference.
+#[test]
+fn the_lab_on_a_textured_scene() {
+    let dir = tmp_dir("lab_browser_textured");
+    let site = dir.join("site");
+    let (child, url) = serve("living-room", &site);
+    let _server = Server(child);
+    let scene = common::shipped("living-room", SIZE, SIZE);
+    let cam = scene.matrices().unwrap();
+    let g = GBuffer::rasterize(&scene.mesh, &cam);
+    let mut b = Browser::start(1500, 1000);
+    let s = open(&mut b, &url, "?technique=ssdo");
+    std::fs::write(dir.join("lab-ssdo-living-room.png"), b.screenshot()).unwrap();
+    assert_eq!(s["message"], Value::Null, "{s}");
+    assert_eq!(s["errors"], serde_json::json!([]), "{s}");
+    let configured = lookup("ssdo")
+        .unwrap()
+        .configure(&scene, &["blur=false".to_string()])
+        .unwrap();
+    let frame = Frame {
+        g: &g,
+        cam: &cam,
+        scene: &scene,
+    };
+    let reference = configured.run_cpu(&frame).unwrap().to_image();
+    let tested = browser_image(&mut b, false, &g);
+    let adapter = ssgi::gpu::AdapterDescription {
+        name: "Chromium WebGPU".into(),
+        backend: "Dawn".into(),
+        driver: String::new(),
+        driver_info: String::new(),
+        device_type: String::new(),
+    };
+    parity::assert_parity(
+        "lab_ssdo_living_room",
+        &adapter,
+        &reference,
+        &tested,
+        &parity::tolerances::SSDO_DAWN,
+    );
+}
+
 /// The site's truth file for the state's truth kind and radius, as an image.
 fn site_truth(site: &Path, manifest: &Value, s: &Value) -> Image {
     let view = &manifest["views"][s["view"].as_u64().unwrap() as usize];

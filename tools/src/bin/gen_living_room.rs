@@ -258,7 +258,16 @@ fn room() -> Room {
     ] {
         wall.quad(
             [c(x0, ya, za), c(x0, ya, zb), c(x0, yb, zb), c(x0, yb, za)],
-            uv([z1 - za, h - ya, z1 - zb, h - ya, z1 - zb, h - yb, z1 - za, h - yb]),
+            uv([
+                z1 - za,
+                h - ya,
+                z1 - zb,
+                h - ya,
+                z1 - zb,
+                h - yb,
+                z1 - za,
+                h - yb,
+            ]),
         );
     }
     wall.quad(
