@@ -546,3 +546,39 @@ fn bad_obj_textures_are_named() {
         );
     }
 }
+
+#[test]
+fn jpeg_textures_and_integer_texture_coordinates_are_read() {
+    let dir = common::tmp_dir("gltf_jpeg_u16");
+    let px = texels();
+    // The quad's texture coordinates as normalised u16 (0 and 65535 are exactly 0 and 1).
+    let (mut doc, bin) = quad_document(1.0, &png(4, 4, &px), json!({"magFilter": 9728}));
+    let floats = load_mesh(&write_embedded(&dir, "f32.gltf", doc.clone(), &bin)).unwrap();
+    let mut b = bin.clone();
+    let uv16: Vec<u8> = [0u16, 0, 65535, 0, 65535, 65535, 0, 65535]
+        .iter()
+        .flat_map(|v| v.to_le_bytes())
+        .collect();
+    b[48..64].copy_from_slice(&uv16);
+    doc["accessors"][1]["componentType"] = json!(5123);
+    doc["accessors"][1]["normalized"] = json!(true);
+    doc["bufferViews"][1]["byteLength"] = json!(16);
+    let ints = load_mesh(&write_embedded(&dir, "u16.gltf", doc.clone(), &b)).unwrap();
+    assert_eq!(ints.texcoords, floats.texcoords);
+
+    // A JPEG base-colour texture (lossy: the albedo within the codec's error of the PNG's).
+    let mut jpeg = Vec::new();
+    let img = image::RgbImage::from_fn(4, 4, |x, y| image::Rgb(px[(y * 4 + x) as usize]));
+    image::DynamicImage::ImageRgb8(img)
+        .write_to(&mut Cursor::new(&mut jpeg), image::ImageFormat::Jpeg)
+        .unwrap();
+    let (mut doc, bin) = quad_document(1.0, &jpeg, json!({"magFilter": 9728}));
+    doc["images"][0]["mimeType"] = json!("image/jpeg");
+    let mesh = load_mesh(&write_embedded(&dir, "jpeg.gltf", doc, &bin)).unwrap();
+    assert_eq!((mesh.images[0].width, mesh.images[0].height), (4, 4));
+    let (a, b) = (quad_view(&mesh, 8), quad_view(&floats, 8));
+    let worst = (0..64)
+        .map(|k| (a.albedo[k] - b.albedo[k]).abs().max_element())
+        .fold(0.0f32, f32::max);
+    assert!(worst < 0.25, "JPEG albedo off by {worst}");
+}
