@@ -1,0 +1,114 @@
+//! Writes the AO truth's rays of a scene to a file, with the scene's triangles, and times
+//! ssgi's own traversal on exactly those rays: the ssgi half of a comparison with another ray
+//! tracer on the same rays, triangles and cores (`tools/embree/bench_embree.cpp` is the
+//! Embree half; see tools/embree/README.md).
+//!
+//! `cargo run --release -p ssgi-tools --bin ray-file -- SCENE SPP OUT`
+//!
+//! The rays are `ssgi bench`'s: from every covered pixel's surface point (offset along its
+//! geometric normal), SPP cosine-distributed directions drawn with pcg4d, in pixel order, a
+//! pixel's rays consecutive. File layout (little-endian): b"SSGIRAYS", u32 triangle count,
+//! u32 ray count, triangles as 9 f32 each, rays as 6 f32 each (origin, unit direction).
+//! Printed: rays per second of any-hit rays at t_max = 0.5 m and unbounded, and of
+//! closest-hit rays unbounded, each the median of five runs over all threads.
+
+use std::io::Write;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::{Context, Result, bail};
+use rayon::prelude::*;
+use ssgi_reference::bvh::{Tracer, offset_origin};
+use ssgi_reference::gbuffer::GBuffer;
+use ssgi_reference::hash::{pcg4d, unit_float};
+use ssgi_reference::sampling::{cosine_hemisphere, orthonormal_basis};
+
+fn main() -> Result<()> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let [scene, spp, out] = args.as_slice() else {
+        bail!("usage: ray-file SCENE SPP OUT");
+    };
+    let spp: u32 = spp.parse().context("SPP must be a whole number")?;
+    let out = PathBuf::from(out);
+    // A scene file, or the name of a built-in scene.
+    let path = if std::path::Path::new(scene).is_file() {
+        PathBuf::from(scene)
+    } else {
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("../scenes/{scene}.toml"))
+    };
+    let scene = ssgi_reference::scene::Scene::load(&path)
+        .with_context(|| format!("loading {}", path.display()))?;
+    let cam = scene.matrices()?;
+    let g = GBuffer::rasterize(&scene.mesh, &cam);
+    let rays: Vec<([f32; 3], [f32; 3], u32)> = (0..g.len())
+        .filter(|&k| g.covered(k))
+        .flat_map(|k| {
+            let p = cam.to_world_point(g.position[k]);
+            let n = cam.to_world_dir(g.geo_normal[k]).normalize();
+            let (t, b) = orthonormal_basis(n);
+            let origin = offset_origin(p, n);
+            let (x, y) = (k as u32 % g.width, k as u32 / g.width);
+            let prim = g.prim[k];
+            (0..spp).map(move |s| {
+                let h = pcg4d([x, y, s, 0x6265_6e63]);
+                let d = cosine_hemisphere(unit_float(h[0]), unit_float(h[1]));
+                let d = (t * d.x + b * d.y + n * d.z).normalize();
+                (origin.to_array(), d.to_array(), prim)
+            })
+        })
+        .collect();
+    let mesh = &scene.mesh;
+    let mut bytes: Vec<u8> = b"SSGIRAYS".to_vec();
+    bytes.extend((mesh.triangle_count() as u32).to_le_bytes());
+    bytes.extend((rays.len() as u32).to_le_bytes());
+    for p in &mesh.positions {
+        bytes.extend(p.to_array().iter().flat_map(|v| v.to_le_bytes()));
+    }
+    for (o, d, _) in &rays {
+        bytes.extend(o.iter().chain(d).flat_map(|v| v.to_le_bytes()));
+    }
+    std::fs::File::create(&out)
+        .and_then(|mut f| f.write_all(&bytes))
+        .with_context(|| format!("writing {}", out.display()))?;
+
+    let start = Instant::now();
+    let tracer = Tracer::build(mesh);
+    let build = start.elapsed().as_secs_f64();
+    println!(
+        "ssgi: {} triangles, {} rays ({} spp), {} threads, BVH build {:.1} ms",
+        mesh.triangle_count(),
+        rays.len(),
+        spp,
+        rayon::current_num_threads(),
+        build * 1e3
+    );
+    let time = |what: &str, trace: &(dyn Fn(&([f32; 3], [f32; 3], u32)) -> bool + Sync)| {
+        let mut runs = Vec::new();
+        let mut hits = 0;
+        for _ in 0..5 {
+            let start = Instant::now();
+            hits = rays.par_iter().filter(|r| trace(r)).count();
+            runs.push(start.elapsed().as_secs_f64());
+        }
+        runs.sort_by(f64::total_cmp);
+        println!(
+            "ssgi {what}: {:.1} Mrays/s (median of 5: {:.3} s), {:.2} % hit",
+            rays.len() as f64 / runs[2] / 1e6,
+            runs[2],
+            100.0 * hits as f64 / rays.len() as f64
+        );
+    };
+    let v = glam::Vec3::from_array;
+    time("any-hit t_max 0.5", &|&(o, d, skip)| {
+        tracer.occluded(v(o), v(d), 0.5, skip)
+    });
+    time("any-hit unbounded", &|&(o, d, skip)| {
+        tracer.occluded(v(o), v(d), f32::INFINITY, skip)
+    });
+    time("closest-hit unbounded", &|&(o, d, skip)| {
+        tracer
+            .closest_skipping(v(o), v(d), f32::INFINITY, skip)
+            .is_some()
+    });
+    Ok(())
+}
