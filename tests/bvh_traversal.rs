@@ -1,7 +1,8 @@
 //! The wide BVH's traversal against the plain one (every triangle tested): the same answer to
 //! every query, ray for ray, on both node tests (AVX2 where the CPU has it, and the portable
 //! loop), for random rays, rays aimed at triangle edges and vertices, and grazing rays that
-//! skim a surface at angles down to 10⁻⁴ rad.
+//! skim a surface at angles down to 10⁻⁴ rad; and rays sharing an origin walked from their
+//! region's node (`Tracer::region`, the AO truth's pixels) against the same plain traversal.
 
 mod common;
 
@@ -141,4 +142,48 @@ fn a_mutated_node_test_is_caught() {
     let mut tracer = Tracer::build(&mesh);
     tracer.shrink_boxes_for_test(0.01);
     assert!(mismatches(&tracer, &rays(&mesh, 1000)) > 0);
+}
+
+/// Rays of one region each: from every origin of [`rays`] (`origins` of each family), 16 directions (random, and the
+/// family's own) to t_max = r for r from 1 cm to 4 m, walked from the region's node.
+fn region_mismatches(tracer: &Tracer, mesh: &Mesh, origins: u32, shrink: f32) -> (usize, usize) {
+    let (mut bad, mut total) = (0, 0);
+    for (i, &(o, d0, _, skip)) in rays(mesh, origins).iter().enumerate() {
+        for (k, r) in [0.01f32, 0.1, 0.5, 1.0, 4.0].into_iter().enumerate() {
+            let region = tracer.region_from_box(o, r, r * shrink);
+            for s in 0..16u32 {
+                let [a, b, _, _] = rand4(i as u32 * 97 + s, 5 + k as u32);
+                let d = if s == 0 { d0 } else { unit(a, b) };
+                total += 1;
+                let ok = tracer.occluded_in(&region, d, r, skip)
+                    == plain::occluded(tracer, o, d, r, skip)
+                    && tracer.closest_skipping_in(&region, d, r, skip)
+                        == plain::closest(tracer, o, d, AFTER_ORIGIN, r, skip);
+                bad += !ok as usize;
+            }
+        }
+    }
+    (bad, total)
+}
+
+#[test]
+fn rays_from_a_region_equal_the_plain_traversal() {
+    // The plain traversal tests every triangle: few origins on the 168k-triangle courtyard.
+    for (name, origins) in [("cornell-box", 300), ("courtyard", 6)] {
+        let mesh = common::shipped(name, 64, 64).mesh;
+        let mut tracer = Tracer::build(&mesh);
+        for test in [NodeTest::Portable, NodeTest::Avx2] {
+            if !tracer.set_node_test(test) {
+                continue;
+            }
+            let (bad, total) = region_mismatches(&tracer, &mesh, origins, 1.0);
+            assert_eq!(bad, 0, "{name} {test:?}: {bad} of {total} rays");
+        }
+        // The mutation: start nodes found for a ball a quarter of the rays' reach lose hits.
+        if name == "courtyard" {
+            let (bad, total) = region_mismatches(&tracer, &mesh, origins, 0.25);
+            eprintln!("{name}: a quarter-radius region misses {bad} of {total} rays");
+            assert!(bad > 0, "a too-small region must lose hits");
+        }
+    }
 }

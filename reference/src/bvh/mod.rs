@@ -46,6 +46,15 @@ pub struct Tracer {
     pub build_time: Duration,
 }
 
+/// The rays that leave one point and end within a distance of it, and the node of the BVH
+/// their walks start from ([`Tracer::region`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Region {
+    entry: u32,
+    center: Vec3,
+    radius: f32,
+}
+
 /// The closest intersection along a ray.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Hit {
@@ -156,8 +165,81 @@ impl Tracer {
             skip: self.slot(skip),
             hit: false,
         };
-        traverse::<false>(&self.bvh, self.test, &boxes(origin, dir), tmax, &mut q);
+        traverse::<false>(&self.bvh, self.test, 0, &boxes(origin, dir), tmax, &mut q);
         q.hit
+    }
+
+    /// The region of the rays that leave `center` and end within `radius` of it (an AO
+    /// truth's rays of one pixel): the node their walks start from ([`WideBvh::entry_for`] of
+    /// the ball's box, padded by 2⁻¹⁰ of the radius and 2⁻²⁰ of the centre's magnitude), found
+    /// once and shared by all of them. An infinite radius gives the root.
+    pub fn region(&self, center: Vec3, radius: f32) -> Region {
+        self.region_from_box(center, radius, radius)
+    }
+
+    /// A region whose start node is found for a ball of `box_radius` (the tests' mutation:
+    /// a ball smaller than the rays' reach must lose hits).
+    #[doc(hidden)]
+    pub fn region_from_box(&self, center: Vec3, radius: f32, box_radius: f32) -> Region {
+        let entry = if box_radius.is_finite() {
+            let pad = box_radius * (1.0 + 1.0 / 1024.0) + center.abs().max_element() / 1_048_576.0;
+            self.bvh
+                .entry_for((center - pad).to_array(), (center + pad).to_array())
+        } else {
+            0
+        };
+        Region {
+            entry,
+            center,
+            radius,
+        }
+    }
+
+    /// [`Tracer::occluded`] for a ray of `region`: from its centre, t_max at most its radius.
+    /// The same answer, without the walk down to the region's node.
+    #[inline]
+    pub fn occluded_in(&self, region: &Region, dir: Vec3, tmax: f32, skip: u32) -> bool {
+        debug_assert!(
+            tmax <= region.radius,
+            "t_max {tmax} beyond the region's {}",
+            region.radius
+        );
+        let origin = region.center;
+        let mut q = Occluded {
+            tracer: self,
+            ray: (origin, dir),
+            skip: self.slot(skip),
+            hit: false,
+        };
+        let ray = boxes(origin, dir);
+        traverse::<false>(&self.bvh, self.test, region.entry, &ray, tmax, &mut q);
+        q.hit
+    }
+
+    /// [`Tracer::closest_skipping`] for a ray of `region` (see [`Tracer::occluded_in`]).
+    pub fn closest_skipping_in(
+        &self,
+        region: &Region,
+        dir: Vec3,
+        tmax: f32,
+        skip: u32,
+    ) -> Option<Hit> {
+        debug_assert!(
+            tmax <= region.radius,
+            "t_max {tmax} beyond the region's {}",
+            region.radius
+        );
+        let origin = region.center;
+        let mut q = Closest {
+            tracer: self,
+            ray: (origin, dir),
+            tmin: AFTER_ORIGIN,
+            skip: self.slot(skip),
+            best: None,
+        };
+        let ray = boxes(origin, dir);
+        traverse::<true>(&self.bvh, self.test, region.entry, &ray, tmax, &mut q);
+        q.best
     }
 
     /// The closest hit along unit `dir` with t ∈ (0, tmax], ignoring primitive `skip`.
@@ -186,7 +268,7 @@ impl Tracer {
             skip: self.slot(skip),
             best: None,
         };
-        traverse::<true>(&self.bvh, self.test, &boxes(origin, dir), tmax, &mut q);
+        traverse::<true>(&self.bvh, self.test, 0, &boxes(origin, dir), tmax, &mut q);
         q.best
     }
 
@@ -206,7 +288,7 @@ impl Tracer {
             skip: self.slot(skip),
             f,
         };
-        traverse::<true>(&self.bvh, self.test, &boxes(origin, dir), tmax, &mut q);
+        traverse::<true>(&self.bvh, self.test, 0, &boxes(origin, dir), tmax, &mut q);
     }
 
     /// The BVH slot of mesh primitive `prim` (`u32::MAX` for none: a ray that skips nothing).

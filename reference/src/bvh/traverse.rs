@@ -25,14 +25,16 @@ pub trait Leaves {
     fn visit(&mut self, leaf: Leaf, tmax: f32) -> Visit;
 }
 
-/// Walk `bvh` along the ray from t = 0 to `tmax`, calling `leaves` for each leaf whose box
-/// the ray meets, with the current t_max.
+/// Walk `bvh` from the node or leaf `start` (0: the root; see [`WideBvh::entry_for`]) along
+/// the ray from t = 0 to `tmax`, calling `leaves` for each leaf whose box the ray meets, with
+/// the current t_max.
 /// `SORTED`: visit children nearest first (what a closest-hit ray wants); an any-hit ray
 /// takes them in slot order and saves the sort.
 #[inline]
 pub fn traverse<const SORTED: bool>(
     bvh: &WideBvh,
     test: NodeTest,
+    start: u32,
     ray: &RayBoxes,
     tmax: f32,
     leaf: &mut impl Leaves,
@@ -40,8 +42,8 @@ pub fn traverse<const SORTED: bool>(
     match test {
         #[cfg(target_arch = "x86_64")]
         // SAFETY: `Avx2` is chosen only where the CPU reports AVX2 (NodeTest::best).
-        NodeTest::Avx2 => unsafe { traverse_avx2::<SORTED>(bvh, ray, tmax, leaf) },
-        _ => walk::<SORTED>(bvh, ray, tmax, leaf, node_test::portable),
+        NodeTest::Avx2 => unsafe { traverse_avx2::<SORTED>(bvh, start, ray, tmax, leaf) },
+        _ => walk::<SORTED>(bvh, start, ray, tmax, leaf, node_test::portable),
     }
 }
 
@@ -49,12 +51,13 @@ pub fn traverse<const SORTED: bool>(
 #[target_feature(enable = "avx2,fma")]
 fn traverse_avx2<const SORTED: bool>(
     bvh: &WideBvh,
+    start: u32,
     ray: &RayBoxes,
     tmax: f32,
     leaf: &mut impl Leaves,
 ) {
     // SAFETY: this function runs only with AVX2 enabled.
-    walk::<SORTED>(bvh, ray, tmax, leaf, |n, r, t| unsafe {
+    walk::<SORTED>(bvh, start, ray, tmax, leaf, |n, r, t| unsafe {
         node_test::avx2(n, r, t)
     })
 }
@@ -62,19 +65,20 @@ fn traverse_avx2<const SORTED: bool>(
 #[inline(always)]
 fn walk<const SORTED: bool>(
     bvh: &WideBvh,
+    start: u32,
     ray: &RayBoxes,
     mut tmax: f32,
     leaf: &mut impl Leaves,
     test: impl Fn(&crate::bvh::wide::Node, &RayBoxes, f32) -> (u32, [f32; WIDTH]),
 ) {
-    if bvh.nodes.is_empty() {
+    if bvh.nodes.is_empty() || start == EMPTY {
         return;
     }
     // (child code, entry distance); a node is at most MAX_DEPTH deep and each level leaves
     // at most seven siblings behind, so STACK entries suffice.
     let mut stack = [const { MaybeUninit::<(u32, f32)>::uninit() }; STACK];
     let mut top = 0usize;
-    let mut next = Some((0u32, 0.0f32));
+    let mut next = Some((start, 0.0f32));
     loop {
         let (code, near) = match next.take() {
             Some(entry) => entry,

@@ -163,6 +163,37 @@ impl WideBvh {
         LEAF | (self.leaves.len() as u32 - 1)
     }
 
+    /// Where a ray confined to the box [lo, hi] may start its walk: the deepest node (or leaf)
+    /// below which lies every child whose box overlaps [lo, hi], found by descending from the
+    /// root while exactly one child of a node overlaps; [`EMPTY`] where none does. A segment
+    /// inside [lo, hi] can only meet triangles of leaves whose boxes overlap it, and all of
+    /// them lie below the returned code, so a walk from it finds the same hits as one from
+    /// the root, in the same order (the nodes it skips have one child the segment can enter).
+    pub fn entry_for(&self, lo: [f32; 3], hi: [f32; 3]) -> u32 {
+        if self.nodes.is_empty() {
+            return EMPTY;
+        }
+        let mut code = 0u32;
+        loop {
+            let node = &self.nodes[code as usize];
+            let mut only = EMPTY;
+            let mut count = 0;
+            for c in 0..WIDTH {
+                let overlaps = (0..3).all(|a| node.lo[a][c] <= hi[a] && node.hi[a][c] >= lo[a]);
+                if overlaps && node.child[c] != EMPTY {
+                    only = node.child[c];
+                    count += 1;
+                }
+            }
+            match count {
+                0 => return EMPTY,
+                1 if only & LEAF == 0 => code = only,
+                1 => return only,
+                _ => return code,
+            }
+        }
+    }
+
     /// The triangles of leaf `code`.
     #[inline(always)]
     pub fn leaf_of(&self, code: u32) -> Leaf {

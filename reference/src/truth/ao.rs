@@ -129,6 +129,8 @@ pub fn ao_truth_pixel(
     let (t, b) = orthonormal_basis(n);
     let prim = g.prim[k];
     let inv_r2 = 1.0 / (s.radius * s.radius);
+    // Every ray of the pixel leaves `origin` and ends within R: their walks share a start.
+    let region = tracer.region(origin, s.radius);
     let (mut sum, mut sum_sq) = (0.0f64, 0.0f64);
     for sample in 0..s.spp {
         let h = pcg4d([i, j, sample, s.seed]);
@@ -144,10 +146,10 @@ pub fn ao_truth_pixel(
         } else {
             match s.falloff {
                 // V_R = 1 when nothing is hit within R.
-                AoFalloff::None => !tracer.occluded(origin, dir, s.radius, prim) as u32 as f32,
+                AoFalloff::None => !tracer.occluded_in(&region, dir, s.radius, prim) as u32 as f32,
                 // 1 − W(t) = t²/R² for the nearest hit within R, 1 for none.
                 AoFalloff::Quadratic => {
-                    match tracer.closest_skipping(origin, dir, s.radius, prim) {
+                    match tracer.closest_skipping_in(&region, dir, s.radius, prim) {
                         Some(hit) => hit.t * hit.t * inv_r2,
                         None => 1.0,
                     }

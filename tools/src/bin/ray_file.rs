@@ -102,6 +102,29 @@ fn main() -> Result<()> {
     time("any-hit t_max 0.5", &|&(o, d, skip)| {
         tracer.occluded(v(o), v(d), 0.5, skip)
     });
+    // The same rays a pixel at a time, each pixel's walks started from its region's node.
+    let pixels: Vec<&[([f32; 3], [f32; 3], u32)]> = rays.chunks(spp as usize).collect();
+    let mut runs = Vec::new();
+    for _ in 0..5 {
+        let start = Instant::now();
+        let hits: usize = pixels
+            .par_iter()
+            .map(|px| {
+                let region = tracer.region(v(px[0].0), 0.5);
+                px.iter()
+                    .filter(|&&(_, d, skip)| tracer.occluded_in(&region, v(d), 0.5, skip))
+                    .count()
+            })
+            .sum();
+        runs.push((start.elapsed().as_secs_f64(), hits));
+    }
+    runs.sort_by(|a, b| a.0.total_cmp(&b.0));
+    println!(
+        "ssgi any-hit t_max 0.5, a pixel's rays from its region: {:.1} Mrays/s (median of 5: {:.3} s), {:.2} % hit",
+        rays.len() as f64 / runs[2].0 / 1e6,
+        runs[2].0,
+        100.0 * runs[2].1 as f64 / rays.len() as f64
+    );
     time("any-hit unbounded", &|&(o, d, skip)| {
         tracer.occluded(v(o), v(d), f32::INFINITY, skip)
     });
