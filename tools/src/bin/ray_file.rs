@@ -23,6 +23,9 @@ use ssgi_reference::gbuffer::GBuffer;
 use ssgi_reference::hash::{pcg4d, unit_float};
 use ssgi_reference::sampling::{cosine_hemisphere, orthonormal_basis};
 
+/// A ray: origin, unit direction, the primitive it leaves.
+type FileRay = ([f32; 3], [f32; 3], u32);
+
 fn main() -> Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let [scene, spp, out] = args.as_slice() else {
@@ -40,7 +43,7 @@ fn main() -> Result<()> {
         .with_context(|| format!("loading {}", path.display()))?;
     let cam = scene.matrices()?;
     let g = GBuffer::rasterize(&scene.mesh, &cam);
-    let rays: Vec<([f32; 3], [f32; 3], u32)> = (0..g.len())
+    let rays: Vec<FileRay> = (0..g.len())
         .filter(|&k| g.covered(k))
         .flat_map(|k| {
             let p = cam.to_world_point(g.position[k]);
@@ -82,7 +85,7 @@ fn main() -> Result<()> {
         rayon::current_num_threads(),
         build * 1e3
     );
-    let time = |what: &str, trace: &(dyn Fn(&([f32; 3], [f32; 3], u32)) -> bool + Sync)| {
+    let time = |what: &str, trace: &(dyn Fn(&FileRay) -> bool + Sync)| {
         let mut runs = Vec::new();
         let mut hits = 0;
         for _ in 0..5 {
@@ -103,7 +106,7 @@ fn main() -> Result<()> {
         tracer.occluded(v(o), v(d), 0.5, skip)
     });
     // The same rays a pixel at a time, each pixel's walks started from its region's node.
-    let pixels: Vec<&[([f32; 3], [f32; 3], u32)]> = rays.chunks(spp as usize).collect();
+    let pixels: Vec<&[FileRay]> = rays.chunks(spp as usize).collect();
     let mut runs = Vec::new();
     for _ in 0..5 {
         let start = Instant::now();
