@@ -66,10 +66,12 @@ pub fn direct_pixel(
     };
     // Environment: ρ · L_env V per cosine-distributed sample.
     let (mut sum, mut sum_sq) = (glam::DVec3::ZERO, glam::DVec3::ZERO);
+    // The pixel's rays leave one point and end within R: their walks share a start.
+    let region = tracer.region(r.origin, s.radius);
     for sample in 0..s.spp {
         let h = pcg4d([i, j, sample, s.seed]);
         let w = r.world(cosine_hemisphere(unit_float(h[0]), unit_float(h[1])));
-        let v = if w.dot(r.ng) > 0.0 && !tracer.occluded(r.origin, w, s.radius, r.prim) {
+        let v = if w.dot(r.ng) > 0.0 && !tracer.occluded_in(&region, w, s.radius, r.prim) {
             r.albedo * environment_radiance(&scene.environment, w)
         } else {
             Vec3::ZERO
