@@ -2,7 +2,8 @@
 //! every query, ray for ray, on both node tests (AVX2 where the CPU has it, and the portable
 //! loop), for random rays, rays aimed at triangle edges and vertices, and grazing rays that
 //! skim a surface at angles down to 10⁻⁴ rad; and rays sharing an origin walked from their
-//! region's node (`Tracer::region`, the AO truth's pixels) against the same plain traversal.
+//! region's node (`Tracer::region`), one at a time and as one stream (`occluded_stream_in`,
+//! the AO truth's pixels), against the same plain traversal.
 
 mod common;
 
@@ -151,12 +152,22 @@ fn region_mismatches(tracer: &Tracer, mesh: &Mesh, origins: u32, shrink: f32) ->
     for (i, &(o, d0, _, skip)) in rays(mesh, origins).iter().enumerate() {
         for (k, r) in [0.01f32, 0.1, 0.5, 1.0, 4.0].into_iter().enumerate() {
             let region = tracer.region_from_box(o, r, r * shrink);
-            for s in 0..16u32 {
-                let [a, b, _, _] = rand4(i as u32 * 97 + s, 5 + k as u32);
-                let d = if s == 0 { d0 } else { unit(a, b) };
+            let dirs: Vec<Vec3> = (0..16u32)
+                .map(|s| {
+                    let [a, b, _, _] = rand4(i as u32 * 97 + s, 5 + k as u32);
+                    if s == 0 { d0 } else { unit(a, b) }
+                })
+                .collect();
+            // The sixteen as one stream, and as streams of 1 and 15.
+            let stream = tracer.occluded_stream_in(&region, &dirs, r, skip);
+            let split = tracer.occluded_stream_in(&region, &dirs[..1], r, skip)
+                | tracer.occluded_stream_in(&region, &dirs[1..], r, skip) << 1;
+            for (s, &d) in dirs.iter().enumerate() {
                 total += 1;
-                let ok = tracer.occluded_in(&region, d, r, skip)
-                    == plain::occluded(tracer, o, d, r, skip)
+                let plain_hit = plain::occluded(tracer, o, d, r, skip);
+                let ok = tracer.occluded_in(&region, d, r, skip) == plain_hit
+                    && (stream >> s & 1 == 1) == plain_hit
+                    && (split >> s & 1 == 1) == plain_hit
                     && tracer.closest_skipping_in(&region, d, r, skip)
                         == plain::closest(tracer, o, d, AFTER_ORIGIN, r, skip);
                 bad += !ok as usize;

@@ -11,6 +11,8 @@
 
 pub mod node_test;
 pub mod plain;
+mod stream;
+pub use stream::STREAM;
 pub mod traverse;
 pub mod triangles;
 pub mod wide;

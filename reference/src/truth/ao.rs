@@ -26,7 +26,7 @@
 use glam::Vec3;
 use rayon::prelude::*;
 
-use crate::bvh::{Tracer, offset_origin};
+use crate::bvh::{STREAM, Tracer, offset_origin};
 use crate::camera::CameraMatrices;
 use crate::error::{Error, Result};
 use crate::gbuffer::GBuffer;
@@ -132,28 +132,60 @@ pub fn ao_truth_pixel(
     // Every ray of the pixel leaves `origin` and ends within R: their walks share a start.
     let region = tracer.region(origin, s.radius);
     let (mut sum, mut sum_sq) = (0.0f64, 0.0f64);
-    for sample in 0..s.spp {
+    let direction = |sample: u32| -> Vec3 {
         let h = pcg4d([i, j, sample, s.seed]);
         let (u1, u2) = (unit_float(h[0]), unit_float(h[1]));
         let l = match s.weight {
             AoWeight::Cosine => cosine_hemisphere(u1, u2),
             AoWeight::Uniform => uniform_hemisphere(u1, u2),
         };
-        let dir: Vec3 = t * l.x + b * l.y + n * l.z;
+        t * l.x + b * l.y + n * l.z
+    };
+    if s.falloff == AoFalloff::None {
+        // V_R = 1 when nothing is hit within R: the samples STREAM at a time, walked together
+        // (the same answer per ray as one at a time), summed in sample order. A direction into
+        // the surface itself is occluded at distance 0 and not traced.
+        let mut dirs = [Vec3::ZERO; STREAM];
+        let mut first = 0;
+        while first < s.spp {
+            let count = (s.spp - first).min(STREAM as u32);
+            let mut traced = 0;
+            let mut into_surface = 0u32;
+            for k in 0..count {
+                let dir = direction(first + k);
+                if dir.dot(ng) <= 0.0 {
+                    into_surface |= 1 << k;
+                } else {
+                    dirs[traced] = dir;
+                    traced += 1;
+                }
+            }
+            let hits = tracer.occluded_stream_in(&region, &dirs[..traced], s.radius, prim);
+            let mut next = 0;
+            for k in 0..count {
+                let value = if into_surface & (1 << k) != 0 {
+                    0.0
+                } else {
+                    next += 1;
+                    (hits & (1 << (next - 1)) == 0) as u32 as f32
+                };
+                sum += value as f64;
+                sum_sq += (value * value) as f64;
+            }
+            first += count;
+        }
+        return Some(mean_and_variance(sum, sum_sq, s.spp));
+    }
+    for sample in 0..s.spp {
+        let dir = direction(sample);
         // A direction into the surface itself is occluded at distance 0.
         let value = if dir.dot(ng) <= 0.0 {
             0.0
         } else {
-            match s.falloff {
-                // V_R = 1 when nothing is hit within R.
-                AoFalloff::None => !tracer.occluded_in(&region, dir, s.radius, prim) as u32 as f32,
-                // 1 − W(t) = t²/R² for the nearest hit within R, 1 for none.
-                AoFalloff::Quadratic => {
-                    match tracer.closest_skipping_in(&region, dir, s.radius, prim) {
-                        Some(hit) => hit.t * hit.t * inv_r2,
-                        None => 1.0,
-                    }
-                }
+            // 1 − W(t) = t²/R² for the nearest hit within R, 1 for none.
+            match tracer.closest_skipping_in(&region, dir, s.radius, prim) {
+                Some(hit) => hit.t * hit.t * inv_r2,
+                None => 1.0,
             }
         };
         sum += value as f64;
