@@ -3,7 +3,7 @@
 //! loop), for random rays, rays aimed at triangle edges and vertices, and grazing rays that
 //! skim a surface at angles down to 10⁻⁴ rad; and rays sharing an origin walked from their
 //! region's node (`Tracer::region`), one at a time and as one stream (`occluded_stream_in`,
-//! the AO truth's pixels), against the same plain traversal.
+//! `closest_stream_in`: the AO truth's pixels), against the same plain traversal.
 
 mod common;
 
@@ -162,6 +162,8 @@ fn region_mismatches(tracer: &Tracer, mesh: &Mesh, origins: u32, shrink: f32) ->
             let stream = tracer.occluded_stream_in(&region, &dirs, r, skip);
             let split = tracer.occluded_stream_in(&region, &dirs[..1], r, skip)
                 | tracer.occluded_stream_in(&region, &dirs[1..], r, skip) << 1;
+            let mut closest = vec![None; dirs.len()];
+            tracer.closest_stream_in(&region, &dirs, r, skip, &mut closest);
             for (s, &d) in dirs.iter().enumerate() {
                 total += 1;
                 let plain_hit = plain::occluded(tracer, o, d, r, skip);
@@ -169,7 +171,8 @@ fn region_mismatches(tracer: &Tracer, mesh: &Mesh, origins: u32, shrink: f32) ->
                     && (stream >> s & 1 == 1) == plain_hit
                     && (split >> s & 1 == 1) == plain_hit
                     && tracer.closest_skipping_in(&region, d, r, skip)
-                        == plain::closest(tracer, o, d, AFTER_ORIGIN, r, skip);
+                        == plain::closest(tracer, o, d, AFTER_ORIGIN, r, skip)
+                    && closest[s] == plain::closest(tracer, o, d, AFTER_ORIGIN, r, skip);
                 bad += !ok as usize;
             }
         }

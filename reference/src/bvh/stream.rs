@@ -1,19 +1,21 @@
-//! Up to 32 any-hit rays of one region (one origin, one reach: a pixel's AO rays) walked
-//! through the wide BVH together, a "ray stream" in the sense of Wald, Gribble, Boulos and
+//! Up to 32 rays of one region (one origin, one reach: a pixel's AO rays) walked through the
+//! wide BVH together, a "ray stream" in the sense of Wald, Gribble, Boulos and
 //! Kensler ("SIMD Ray Stream Tracing", 2007) with the stream held as a bit mask per stack
 //! entry: each node is fetched once for all the rays still active in it, and each of those
 //! rays gets exactly the eight-wide node test it gets alone (`node_test`), so every ray meets
-//! the same boxes and leaves, and finds the same answer, as [`Tracer::occluded_in`] — only
-//! the walking (stack, node fetches, branches) is shared. A ray leaves the stream at its first
-//! hit.
+//! the same boxes and leaves, and finds the same answer, as [`Tracer::occluded_in`] and
+//! [`Tracer::closest_skipping_in`] — only the walking (stack, node fetches, branches) is
+//! shared. An any-hit ray leaves the stream at its first hit; a closest-hit ray's t_max shrinks
+//! to its best hit (the smallest t, then the smallest primitive id: the answer does not depend
+//! on the order leaves are met in).
 
 use std::mem::MaybeUninit;
 
 use glam::Vec3;
 
 use crate::bvh::node_test::{self, NodeTest, RayBoxes};
-use crate::bvh::wide::{EMPTY, LEAF, Node, STACK, WIDTH};
-use crate::bvh::{AFTER_ORIGIN, Region, Tracer, boxes};
+use crate::bvh::wide::{EMPTY, LEAF, Leaf, Node, STACK, WIDTH};
+use crate::bvh::{AFTER_ORIGIN, Hit, Region, Tracer, boxes};
 
 /// The most rays one stream walks (the bits of its masks).
 pub const STREAM: usize = 32;
@@ -23,6 +25,34 @@ impl Tracer {
     /// to t_max (at most the region's radius) hit anything but primitive `skip`? Bit k of the
     /// answer is ray k's; the same as [`Tracer::occluded_in`] ray by ray.
     pub fn occluded_stream_in(&self, region: &Region, dirs: &[Vec3], tmax: f32, skip: u32) -> u32 {
+        let mut q = AnyHit {
+            skip: self.slot(skip),
+            occluded: 0,
+        };
+        self.stream(region, dirs, tmax, &mut q);
+        q.occluded
+    }
+
+    /// For each of `dirs` from `region`'s centre, the closest hit with t ∈ (0, t_max] but on
+    /// primitive `skip`, into `hits[k]`: the same as [`Tracer::closest_skipping_in`] ray by ray.
+    pub fn closest_stream_in(
+        &self,
+        region: &Region,
+        dirs: &[Vec3],
+        tmax: f32,
+        skip: u32,
+        hits: &mut [Option<Hit>],
+    ) {
+        assert_eq!(hits.len(), dirs.len());
+        let mut q = Closest {
+            skip: self.slot(skip),
+            best: [None; STREAM],
+        };
+        self.stream(region, dirs, tmax, &mut q);
+        hits.copy_from_slice(&q.best[..dirs.len()]);
+    }
+
+    fn stream(&self, region: &Region, dirs: &[Vec3], tmax: f32, q: &mut impl StreamLeaves) {
         assert!(dirs.len() <= STREAM, "{} rays in one stream", dirs.len());
         debug_assert!(
             tmax <= region.radius,
@@ -32,17 +62,96 @@ impl Tracer {
         match self.test {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: `Avx2` is chosen only where the CPU reports AVX2 (NodeTest::best).
-            NodeTest::Avx2 => unsafe { stream_avx2(self, region, dirs, tmax, skip) },
-            _ => walk(self, region, dirs, tmax, skip, node_test::portable),
+            NodeTest::Avx2 => unsafe { stream_avx2(self, region, dirs, tmax, q) },
+            _ => walk(self, region, dirs, tmax, q, node_test::portable),
         }
+    }
+}
+
+/// What a stream's query does when one of its rays reaches a leaf.
+trait StreamLeaves {
+    /// Ray `r` (from `origin` along `dir`, its current t_max `tmax`) at `leaf`: its new t_max,
+    /// or `None` when the ray is done.
+    fn visit(
+        &mut self,
+        tracer: &Tracer,
+        leaf: Leaf,
+        r: usize,
+        origin: Vec3,
+        dir: Vec3,
+        tmax: f32,
+    ) -> Option<f32>;
+}
+
+/// Any-hit rays: done at the first hit that is not the skipped primitive.
+struct AnyHit {
+    skip: u32,
+    occluded: u32,
+}
+
+impl StreamLeaves for AnyHit {
+    #[inline(always)]
+    fn visit(
+        &mut self,
+        tracer: &Tracer,
+        leaf: Leaf,
+        r: usize,
+        o: Vec3,
+        d: Vec3,
+        tmax: f32,
+    ) -> Option<f32> {
+        let (skip, mut hit) = (self.skip, false);
+        tracer.leaf_hits(leaf, o, d, AFTER_ORIGIN, tmax, |s, _| {
+            hit = s != skip;
+            hit
+        });
+        self.occluded |= (hit as u32) << r;
+        (!hit).then_some(tmax)
+    }
+}
+
+/// Closest-hit rays: the smallest t, ties to the smaller primitive id (as `Tracer`'s own).
+struct Closest {
+    skip: u32,
+    best: [Option<Hit>; STREAM],
+}
+
+impl StreamLeaves for Closest {
+    #[inline(always)]
+    fn visit(
+        &mut self,
+        tracer: &Tracer,
+        leaf: Leaf,
+        r: usize,
+        o: Vec3,
+        d: Vec3,
+        tmax: f32,
+    ) -> Option<f32> {
+        let (skip, best, prim_of) = (self.skip, &mut self.best[r], &tracer.prim_of);
+        let mut shrunk = tmax;
+        tracer.leaf_hits(leaf, o, d, AFTER_ORIGIN, tmax, |s, t| {
+            let prim = prim_of[s as usize];
+            if s != skip && best.is_none_or(|b| t < b.t || (t == b.t && prim < b.prim)) {
+                *best = Some(Hit { t, prim });
+                shrunk = t;
+            }
+            false
+        });
+        Some(shrunk)
     }
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-fn stream_avx2(tracer: &Tracer, region: &Region, dirs: &[Vec3], tmax: f32, skip: u32) -> u32 {
+fn stream_avx2(
+    tracer: &Tracer,
+    region: &Region,
+    dirs: &[Vec3],
+    tmax: f32,
+    q: &mut impl StreamLeaves,
+) {
     // SAFETY: this function runs only with AVX2 enabled.
-    walk(tracer, region, dirs, tmax, skip, |n, r, t| unsafe {
+    walk(tracer, region, dirs, tmax, q, |n, r, t| unsafe {
         node_test::avx2(n, r, t)
     })
 }
@@ -53,13 +162,13 @@ fn walk(
     region: &Region,
     dirs: &[Vec3],
     tmax: f32,
-    skip: u32,
+    q: &mut impl StreamLeaves,
     test: impl Fn(&Node, &RayBoxes, f32) -> (u32, [f32; WIDTH]),
-) -> u32 {
+) {
     let n = dirs.len();
     let bvh = &tracer.bvh;
     if n == 0 || bvh.nodes.is_empty() || region.entry == EMPTY {
-        return 0;
+        return;
     }
     let all = if n == STREAM {
         u32::MAX
@@ -71,8 +180,9 @@ fn walk(
     for (r, d) in rays.iter_mut().zip(dirs) {
         r.write(boxes(origin, *d));
     }
-    let skip = tracer.slot(skip);
-    let mut occluded = 0u32;
+    let mut reach = [tmax; STREAM];
+    // The rays that are done (an any-hit ray that hit).
+    let mut done = 0u32;
     // (child code, the rays that meet its box); a level leaves at most seven siblings behind.
     let mut stack = [const { MaybeUninit::<(u32, u32)>::uninit() }; STACK];
     stack[0].write((region.entry, all));
@@ -81,7 +191,7 @@ fn walk(
         top -= 1;
         // SAFETY: entries below `top` were written by the pushes.
         let (code, mask) = unsafe { stack[top].assume_init() };
-        let mut live = mask & !occluded;
+        let mut live = mask & !done;
         if live == 0 {
             continue;
         }
@@ -90,15 +200,13 @@ fn walk(
             while live != 0 {
                 let r = live.trailing_zeros() as usize;
                 live &= live - 1;
-                let mut hit = false;
-                tracer.leaf_hits(leaf, origin, dirs[r], AFTER_ORIGIN, tmax, |s, _| {
-                    hit = s != skip;
-                    hit
-                });
-                occluded |= (hit as u32) << r;
+                match q.visit(tracer, leaf, r, origin, dirs[r], reach[r]) {
+                    Some(t) => reach[r] = t,
+                    None => done |= 1 << r,
+                }
             }
-            if occluded == all {
-                return occluded;
+            if done == all {
+                return;
             }
             continue;
         }
@@ -110,15 +218,15 @@ fn walk(
             live &= live - 1;
             // SAFETY: rays 0..n were written above, and masks hold no bit at or above n.
             let ray = unsafe { rays[r].assume_init_ref() };
-            let (mut m, _) = test(node, ray, tmax);
+            let (mut m, _) = test(node, ray, reach[r]);
             while m != 0 {
                 let c = m.trailing_zeros() as usize;
                 m &= m - 1;
                 meets[c] |= 1 << r;
             }
         }
-        // Inner children pushed first, leaves last, so that leaves (where rays may stop) are
-        // taken first.
+        // Inner children pushed first, leaves last, so that leaves (where rays may stop or
+        // shrink their reach) are taken first.
         for leaves in [false, true] {
             for c in 0..WIDTH {
                 let child = node.child[c];
@@ -129,5 +237,4 @@ fn walk(
             }
         }
     }
-    occluded
 }

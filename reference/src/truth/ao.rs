@@ -141,55 +141,54 @@ pub fn ao_truth_pixel(
         };
         t * l.x + b * l.y + n * l.z
     };
-    if s.falloff == AoFalloff::None {
-        // V_R = 1 when nothing is hit within R: the samples STREAM at a time, walked together
-        // (the same answer per ray as one at a time), summed in sample order. A direction into
-        // the surface itself is occluded at distance 0 and not traced.
-        let mut dirs = [Vec3::ZERO; STREAM];
-        let mut first = 0;
-        while first < s.spp {
-            let count = (s.spp - first).min(STREAM as u32);
-            let mut traced = 0;
-            let mut into_surface = 0u32;
-            for k in 0..count {
-                let dir = direction(first + k);
-                if dir.dot(ng) <= 0.0 {
-                    into_surface |= 1 << k;
-                } else {
-                    dirs[traced] = dir;
-                    traced += 1;
+    // The samples STREAM at a time, walked together (the same answer per ray as one at a
+    // time: Tracer::occluded_stream_in, closest_stream_in), summed in sample order. A
+    // direction into the surface itself is occluded at distance 0 and not traced.
+    let mut dirs = [Vec3::ZERO; STREAM];
+    let mut hits = [None; STREAM];
+    let mut first = 0;
+    while first < s.spp {
+        let count = (s.spp - first).min(STREAM as u32);
+        let mut traced = 0;
+        let mut into_surface = 0u32;
+        for k in 0..count {
+            let dir = direction(first + k);
+            if dir.dot(ng) <= 0.0 {
+                into_surface |= 1 << k;
+            } else {
+                dirs[traced] = dir;
+                traced += 1;
+            }
+        }
+        let value_of: &dyn Fn(usize) -> f32 = match s.falloff {
+            // V_R = 1 when nothing is hit within R.
+            AoFalloff::None => {
+                let occluded = tracer.occluded_stream_in(&region, &dirs[..traced], s.radius, prim);
+                &move |k| (occluded & (1 << k) == 0) as u32 as f32
+            }
+            // 1 − W(t) = t²/R² for the nearest hit within R, 1 for none.
+            AoFalloff::Quadratic => {
+                let (d, h) = (&dirs[..traced], &mut hits[..traced]);
+                tracer.closest_stream_in(&region, d, s.radius, prim, h);
+                let hits = &hits;
+                &move |k| match hits[k] {
+                    Some(hit) => hit.t * hit.t * inv_r2,
+                    None => 1.0,
                 }
             }
-            let hits = tracer.occluded_stream_in(&region, &dirs[..traced], s.radius, prim);
-            let mut next = 0;
-            for k in 0..count {
-                let value = if into_surface & (1 << k) != 0 {
-                    0.0
-                } else {
-                    next += 1;
-                    (hits & (1 << (next - 1)) == 0) as u32 as f32
-                };
-                sum += value as f64;
-                sum_sq += (value * value) as f64;
-            }
-            first += count;
-        }
-        return Some(mean_and_variance(sum, sum_sq, s.spp));
-    }
-    for sample in 0..s.spp {
-        let dir = direction(sample);
-        // A direction into the surface itself is occluded at distance 0.
-        let value = if dir.dot(ng) <= 0.0 {
-            0.0
-        } else {
-            // 1 − W(t) = t²/R² for the nearest hit within R, 1 for none.
-            match tracer.closest_skipping_in(&region, dir, s.radius, prim) {
-                Some(hit) => hit.t * hit.t * inv_r2,
-                None => 1.0,
-            }
         };
-        sum += value as f64;
-        sum_sq += (value * value) as f64;
+        let mut next = 0;
+        for k in 0..count {
+            let value = if into_surface & (1 << k) != 0 {
+                0.0
+            } else {
+                next += 1;
+                value_of(next - 1)
+            };
+            sum += value as f64;
+            sum_sq += (value * value) as f64;
+        }
+        first += count;
     }
     Some(mean_and_variance(sum, sum_sq, s.spp))
 }

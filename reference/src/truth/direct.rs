@@ -10,7 +10,7 @@
 
 use glam::Vec3;
 
-use crate::bvh::Tracer;
+use crate::bvh::{STREAM, Tracer};
 use crate::camera::CameraMatrices;
 use crate::error::Result;
 use crate::gbuffer::GBuffer;
@@ -66,18 +66,38 @@ pub fn direct_pixel(
     };
     // Environment: ρ · L_env V per cosine-distributed sample.
     let (mut sum, mut sum_sq) = (glam::DVec3::ZERO, glam::DVec3::ZERO);
-    // The pixel's rays leave one point and end within R: their walks share a start.
+    // The pixel's rays leave one point and end within R: they walk the BVH STREAM at a time
+    // from their region's node (the same answers as one at a time), summed in sample order.
     let region = tracer.region(r.origin, s.radius);
-    for sample in 0..s.spp {
-        let h = pcg4d([i, j, sample, s.seed]);
-        let w = r.world(cosine_hemisphere(unit_float(h[0]), unit_float(h[1])));
-        let v = if w.dot(r.ng) > 0.0 && !tracer.occluded_in(&region, w, s.radius, r.prim) {
-            r.albedo * environment_radiance(&scene.environment, w)
-        } else {
-            Vec3::ZERO
-        };
-        sum += v.as_dvec3();
-        sum_sq += (v * v).as_dvec3();
+    let (mut ws, mut traced) = ([Vec3::ZERO; STREAM], [Vec3::ZERO; STREAM]);
+    let mut first = 0;
+    while first < s.spp {
+        let count = (s.spp - first).min(STREAM as u32) as usize;
+        let mut n = 0;
+        for (k, w) in ws.iter_mut().enumerate().take(count) {
+            let h = pcg4d([i, j, first + k as u32, s.seed]);
+            *w = r.world(cosine_hemisphere(unit_float(h[0]), unit_float(h[1])));
+            if w.dot(r.ng) > 0.0 {
+                traced[n] = *w;
+                n += 1;
+            }
+        }
+        let occluded = tracer.occluded_stream_in(&region, &traced[..n], s.radius, r.prim);
+        let mut next = 0;
+        for &w in &ws[..count] {
+            let open = w.dot(r.ng) > 0.0 && {
+                next += 1;
+                occluded & (1 << (next - 1)) == 0
+            };
+            let v = if open {
+                r.albedo * environment_radiance(&scene.environment, w)
+            } else {
+                Vec3::ZERO
+            };
+            sum += v.as_dvec3();
+            sum_sq += (v * v).as_dvec3();
+        }
+        first += count as u32;
     }
     let (mean, var) = mean_and_variance3(sum, sum_sq, s.spp);
     Some((lights + mean, var))

@@ -128,33 +128,39 @@ fn main() -> Result<()> {
         runs[2].0,
         100.0 * runs[2].1 as f64 / rays.len() as f64
     );
-    // And as streams of up to 32 (what the AO truth traces).
-    let mut runs = Vec::new();
-    for _ in 0..5 {
-        let start = Instant::now();
-        let hits: u32 = pixels
-            .par_iter()
-            .map(|px| {
-                let region = tracer.region(v(px[0].0), 0.5);
-                px.chunks(ssgi_reference::bvh::STREAM)
-                    .map(|c| {
-                        let dirs: Vec<glam::Vec3> = c.iter().map(|r| v(r.1)).collect();
-                        tracer
-                            .occluded_stream_in(&region, &dirs, 0.5, c[0].2)
-                            .count_ones()
-                    })
-                    .sum::<u32>()
-            })
-            .sum();
-        runs.push((start.elapsed().as_secs_f64(), hits as usize));
+    // And as streams of up to 32 (what the AO truth traces), at t_max 0.5 and unbounded.
+    for reach in [0.5f32, f32::INFINITY] {
+        let mut runs = Vec::new();
+        for _ in 0..5 {
+            let start = Instant::now();
+            let hits: u32 = pixels
+                .par_iter()
+                .map(|px| {
+                    let region = tracer.region(v(px[0].0), reach);
+                    let mut dirs = [glam::Vec3::ZERO; ssgi_reference::bvh::STREAM];
+                    px.chunks(ssgi_reference::bvh::STREAM)
+                        .map(|c| {
+                            for (d, r) in dirs.iter_mut().zip(c) {
+                                *d = v(r.1);
+                            }
+                            let n = c.len();
+                            tracer
+                                .occluded_stream_in(&region, &dirs[..n], reach, c[0].2)
+                                .count_ones()
+                        })
+                        .sum::<u32>()
+                })
+                .sum();
+            runs.push((start.elapsed().as_secs_f64(), hits as usize));
+        }
+        runs.sort_by(|a, b| a.0.total_cmp(&b.0));
+        println!(
+            "ssgi any-hit t_max {reach}, a pixel's rays in streams of 32: {:.1} Mrays/s (median of 5: {:.3} s), {:.2} % hit",
+            rays.len() as f64 / runs[2].0 / 1e6,
+            runs[2].0,
+            100.0 * runs[2].1 as f64 / rays.len() as f64
+        );
     }
-    runs.sort_by(|a, b| a.0.total_cmp(&b.0));
-    println!(
-        "ssgi any-hit t_max 0.5, a pixel's rays in streams of 32: {:.1} Mrays/s (median of 5: {:.3} s), {:.2} % hit",
-        rays.len() as f64 / runs[2].0 / 1e6,
-        runs[2].0,
-        100.0 * runs[2].1 as f64 / rays.len() as f64
-    );
     time("any-hit unbounded", &|&(o, d, skip)| {
         tracer.occluded(v(o), v(d), f32::INFINITY, skip)
     });
