@@ -14,10 +14,11 @@ use ssgi_reference::gbuffer::GBuffer;
 use ssgi_reference::hash::{pcg4d, unit_float};
 use ssgi_reference::sampling::{cosine_hemisphere, orthonormal_basis};
 
-/// The figure the issue names as the goal: Embree 3 on an Intel Xeon of this machine class
-/// (2 cores), a 57k-triangle interior, R = 0.5 m, 4096 cosine rays per pixel, as measured by
-/// the issue's author — not on these scenes or this machine, so an anchor, not a comparison.
-pub const EMBREE_ANCHOR: &str = "Embree 3 (issue 14's measurement, a 2-core Xeon, 57k-triangle interior, R = 0.5 m): rtcOccluded1 about 34 Mrays/s, 16-ray packets about 82 Mrays/s";
+/// The figures to hold these against: Embree 3 on an Intel Xeon of this machine class (2
+/// cores), a 57k-triangle interior, R = 0.5 m, as measured by issue 14's author; and Embree
+/// 3.13.5 on the same rays as ssgi's on the courtyard, on the project's 2-thread AMD EPYC
+/// (`ray-file` and `tools/embree/`, docs/truth.md) — not this run's machine, so anchors.
+pub const EMBREE_ANCHOR: &str = "Embree 3: on issue 14's 2-core Xeon (57k-triangle interior, R = 0.5 m) rtcOccluded1 about 34 Mrays/s, 16-ray packets about 82; on the courtyard's AO rays on a 2-thread AMD EPYC (docs/truth.md) rtcOccluded1 24.5 Mrays/s at R = 0.5 m and 21.4 unbounded, rtcOccluded16 48.6 at R = 0.5 m, rtcIntersect1 9.6 (ssgi there: 35 in streams, 17 and 7.6)";
 
 #[derive(Serialize)]
 pub struct RayRates {
