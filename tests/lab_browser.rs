@@ -60,6 +60,17 @@ fn serve(scene: &str, dir: &Path) -> (Child, String) {
     (child, line.trim().to_string())
 }
 
+/// The adapter the parity harness names for Chromium's WebGPU.
+fn dawn() -> ssgi::gpu::AdapterDescription {
+    ssgi::gpu::AdapterDescription {
+        name: "Chromium WebGPU".into(),
+        backend: "Dawn".into(),
+        driver: String::new(),
+        driver_info: String::new(),
+        device_type: String::new(),
+    }
+}
+
 struct Server(Child);
 impl Drop for Server {
     fn drop(&mut self) {
@@ -214,13 +225,7 @@ fn the_lab_runs_every_technique_in_a_browser() {
     let manifest: Value =
         serde_json::from_str(&std::fs::read_to_string(site.join("lab.json")).unwrap()).unwrap();
     let scene0 = common::shipped("cornell-box", SIZE, SIZE);
-    let adapter = ssgi::gpu::AdapterDescription {
-        name: "Chromium WebGPU".into(),
-        backend: "Dawn".into(),
-        driver: String::new(),
-        driver_info: String::new(),
-        device_type: String::new(),
-    };
+    let adapter = dawn();
     let mut b = Browser::start(1500, 1000);
     let names: Vec<String> = manifest["techniques"]
         .as_array()
@@ -538,13 +543,7 @@ fn the_lab_on_a_textured_scene() {
     };
     let reference = configured.run_cpu(&frame).unwrap().to_image();
     let tested = browser_image(&mut b, false, &g);
-    let adapter = ssgi::gpu::AdapterDescription {
-        name: "Chromium WebGPU".into(),
-        backend: "Dawn".into(),
-        driver: String::new(),
-        driver_info: String::new(),
-        device_type: String::new(),
-    };
+    let adapter = dawn();
     parity::assert_parity(
         "lab_ssdo_living_room",
         &adapter,

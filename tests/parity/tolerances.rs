@@ -144,7 +144,6 @@ pub const GBUFFER: Tolerance = Tolerance {
 /// texel in a pixel whose centre lies on it.
 pub const GBUFFER_TEXTURED: Tolerance = Tolerance {
     name: "gbuffer_textured",
-    coverage_fraction: 1e-4,
     channel_max_scaled: &[
         ("P.", 2e-4),
         ("Z", 2e-4),
@@ -155,9 +154,8 @@ pub const GBUFFER_TEXTURED: Tolerance = Tolerance {
     channel_p999: &[("albedo.", 5e-4)],
     // About 7× the largest error measured; a pixel in a thousand may flip a nearest texel.
     channel_outliers: &[("albedo.", 1e-3, 1e-3)],
-    id_fraction: 5e-4,
-    ids_agree: Some("primid"),
     why: "texture coordinates interpolated in f32 on both sides; nearest-texel ties",
+    ..GBUFFER
 };
 
 /// An AO pass fed the CPU's own G-buffer. Measured on lavapipe (Cornell box 192², courtyard

@@ -416,9 +416,8 @@ impl Leaves for Closest<'_> {
         let (o, d) = self.ray;
         let mut tmax = tmax;
         self.tracer.leaf_hits(leaf, o, d, self.tmin, tmax, |s, t| {
-            // The smallest t; ties go to the smaller primitive id.
             let prim = prim_of[s as usize];
-            if s != skip && best.is_none_or(|b| t < b.t || (t == b.t && prim < b.prim)) {
+            if s != skip && closer(best, t, prim) {
                 *best = Some(Hit { t, prim });
                 tmax = t;
             }
@@ -426,6 +425,13 @@ impl Leaves for Closest<'_> {
         });
         Visit::Continue(tmax)
     }
+}
+
+/// Is a hit at `t` on `prim` closer than `best`? The smallest t; ties go to the smaller
+/// primitive id, so that the answer does not depend on the order hits are found in.
+#[inline(always)]
+fn closer(best: &Option<Hit>, t: f32, prim: u32) -> bool {
+    best.is_none_or(|b| t < b.t || (t == b.t && prim < b.prim))
 }
 
 /// An all-hits query's leaves: every hit to `f`.

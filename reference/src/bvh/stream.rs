@@ -15,7 +15,7 @@ use glam::Vec3;
 
 use crate::bvh::node_test::{self, NodeTest, RayBoxes};
 use crate::bvh::wide::{EMPTY, LEAF, Leaf, Node, STACK, WIDTH};
-use crate::bvh::{AFTER_ORIGIN, Hit, Region, Tracer, boxes};
+use crate::bvh::{AFTER_ORIGIN, Hit, Region, Tracer, boxes, closer};
 
 /// The most rays one stream walks (the bits of its masks).
 pub const STREAM: usize = 32;
@@ -131,7 +131,7 @@ impl StreamLeaves for Closest {
         let mut shrunk = tmax;
         tracer.leaf_hits(leaf, o, d, AFTER_ORIGIN, tmax, |s, t| {
             let prim = prim_of[s as usize];
-            if s != skip && best.is_none_or(|b| t < b.t || (t == b.t && prim < b.prim)) {
+            if s != skip && closer(best, t, prim) {
                 *best = Some(Hit { t, prim });
                 shrunk = t;
             }
@@ -228,10 +228,9 @@ fn walk(
         // Inner children pushed first, leaves last, so that leaves (where rays may stop or
         // shrink their reach) are taken first.
         for leaves in [false, true] {
-            for c in 0..WIDTH {
-                let child = node.child[c];
-                if meets[c] != 0 && ((child & LEAF != 0) == leaves) {
-                    stack[top].write((child, meets[c]));
+            for (&child, &rays) in node.child.iter().zip(&meets) {
+                if rays != 0 && ((child & LEAF != 0) == leaves) {
+                    stack[top].write((child, rays));
                     top += 1;
                 }
             }
