@@ -5,7 +5,7 @@
 //! times, where it has one, a base-colour map sampled at the interpolated texture coordinates
 //! by the rule of [`super::texture`]:
 //!
-//!   ρ(t, b) = albedo[t] · T_map[t](b₀ uv₀ + b₁ uv₁ + b₂ uv₂).
+//!   ρ(t, b) = `albedo[t]` · T_map(t)(b₀ uv₀ + b₁ uv₁ + b₂ uv₂), map(t) = `map[t]`.
 
 use std::cmp::Ordering;
 

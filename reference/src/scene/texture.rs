@@ -102,7 +102,7 @@ pub struct AlbedoMap {
     pub wrap_s: Wrap,
     pub wrap_t: Wrap,
     pub filter: Filter,
-    /// The affine map (u, v) ↦ (m[0]u + m[1]v + m[2], m[3]u + m[4]v + m[5]).
+    /// The affine map (u, v) ↦ (m₀u + m₁v + m₂, m₃u + m₄v + m₅), `m = transform`.
     pub transform: [f32; 6],
 }
 
