@@ -158,21 +158,30 @@ fn region_mismatches(tracer: &Tracer, mesh: &Mesh, origins: u32, shrink: f32) ->
                     if s == 0 { d0 } else { unit(a, b) }
                 })
                 .collect();
-            // The sixteen as one stream, and as streams of 1 and 15.
-            let stream = tracer.occluded_stream_in(&region, &dirs, r, skip);
-            let split = tracer.occluded_stream_in(&region, &dirs[..1], r, skip)
-                | tracer.occluded_stream_in(&region, &dirs[1..], r, skip) << 1;
+            // The sixteen as one stream, as streams of 1 and 15, and the odd ones alone (the
+            // even ones masked out: no hit).
+            let all = u32::MAX;
+            let odd = 0xaaaa_aaaau32;
+            let stream = tracer.occluded_stream_in(&region, &dirs, all, r, skip);
+            let split = tracer.occluded_stream_in(&region, &dirs[..1], all, r, skip)
+                | tracer.occluded_stream_in(&region, &dirs[1..], all, r, skip) << 1;
+            let odd_only = tracer.occluded_stream_in(&region, &dirs, odd, r, skip);
             let mut closest = vec![None; dirs.len()];
-            tracer.closest_stream_in(&region, &dirs, r, skip, &mut closest);
+            tracer.closest_stream_in(&region, &dirs, all, r, skip, &mut closest);
+            let mut closest_odd = vec![None; dirs.len()];
+            tracer.closest_stream_in(&region, &dirs, odd, r, skip, &mut closest_odd);
             for (s, &d) in dirs.iter().enumerate() {
                 total += 1;
                 let plain_hit = plain::occluded(tracer, o, d, r, skip);
+                let plain_closest = plain::closest(tracer, o, d, AFTER_ORIGIN, r, skip);
+                let is_odd = s % 2 == 1;
                 let ok = tracer.occluded_in(&region, d, r, skip) == plain_hit
                     && (stream >> s & 1 == 1) == plain_hit
                     && (split >> s & 1 == 1) == plain_hit
-                    && tracer.closest_skipping_in(&region, d, r, skip)
-                        == plain::closest(tracer, o, d, AFTER_ORIGIN, r, skip)
-                    && closest[s] == plain::closest(tracer, o, d, AFTER_ORIGIN, r, skip);
+                    && (odd_only >> s & 1 == 1) == (is_odd && plain_hit)
+                    && tracer.closest_skipping_in(&region, d, r, skip) == plain_closest
+                    && closest[s] == plain_closest
+                    && closest_odd[s] == if is_odd { plain_closest } else { None };
                 bad += !ok as usize;
             }
         }

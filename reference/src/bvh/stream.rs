@@ -21,24 +21,34 @@ use crate::bvh::{AFTER_ORIGIN, Hit, Region, Tracer, boxes, closer};
 pub const STREAM: usize = 32;
 
 impl Tracer {
-    /// For each of `dirs` (unit, at most [`STREAM`]) from `region`'s centre: does the segment
-    /// to t_max (at most the region's radius) hit anything but primitive `skip`? Bit k of the
-    /// answer is ray k's; the same as [`Tracer::occluded_in`] ray by ray.
-    pub fn occluded_stream_in(&self, region: &Region, dirs: &[Vec3], tmax: f32, skip: u32) -> u32 {
+    /// For each ray k of `dirs` (unit, at most [`STREAM`]) whose bit is set in `traced`, from
+    /// `region`'s centre: does the segment to t_max (at most the region's radius) hit anything
+    /// but primitive `skip`? Bit k of the answer is ray k's (0 for a ray not traced); the same
+    /// as [`Tracer::occluded_in`] ray by ray.
+    pub fn occluded_stream_in(
+        &self,
+        region: &Region,
+        dirs: &[Vec3],
+        traced: u32,
+        tmax: f32,
+        skip: u32,
+    ) -> u32 {
         let mut q = AnyHit {
             skip: self.slot(skip),
             occluded: 0,
         };
-        self.stream(region, dirs, tmax, &mut q);
+        self.stream(region, dirs, traced, tmax, &mut q);
         q.occluded
     }
 
-    /// For each of `dirs` from `region`'s centre, the closest hit with t ∈ (0, t_max] but on
-    /// primitive `skip`, into `hits[k]`: the same as [`Tracer::closest_skipping_in`] ray by ray.
+    /// For each ray k of `dirs` whose bit is set in `traced`, from `region`'s centre, the
+    /// closest hit with t ∈ (0, t_max] but on primitive `skip`, into `hits[k]` (`None` for a
+    /// ray not traced): the same as [`Tracer::closest_skipping_in`] ray by ray.
     pub fn closest_stream_in(
         &self,
         region: &Region,
         dirs: &[Vec3],
+        traced: u32,
         tmax: f32,
         skip: u32,
         hits: &mut [Option<Hit>],
@@ -48,11 +58,18 @@ impl Tracer {
             skip: self.slot(skip),
             best: [None; STREAM],
         };
-        self.stream(region, dirs, tmax, &mut q);
+        self.stream(region, dirs, traced, tmax, &mut q);
         hits.copy_from_slice(&q.best[..dirs.len()]);
     }
 
-    fn stream(&self, region: &Region, dirs: &[Vec3], tmax: f32, q: &mut impl StreamLeaves) {
+    fn stream(
+        &self,
+        region: &Region,
+        dirs: &[Vec3],
+        traced: u32,
+        tmax: f32,
+        q: &mut impl StreamLeaves,
+    ) {
         assert!(dirs.len() <= STREAM, "{} rays in one stream", dirs.len());
         debug_assert!(
             tmax <= region.radius,
@@ -62,8 +79,8 @@ impl Tracer {
         match self.test {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: `Avx2` is chosen only where the CPU reports AVX2 (NodeTest::best).
-            NodeTest::Avx2 => unsafe { stream_avx2(self, region, dirs, tmax, q) },
-            _ => walk(self, region, dirs, tmax, q, node_test::portable),
+            NodeTest::Avx2 => unsafe { stream_avx2(self, region, dirs, traced, tmax, q) },
+            _ => walk(self, region, dirs, traced, tmax, q, node_test::portable),
         }
     }
 }
@@ -147,11 +164,12 @@ fn stream_avx2(
     tracer: &Tracer,
     region: &Region,
     dirs: &[Vec3],
+    traced: u32,
     tmax: f32,
     q: &mut impl StreamLeaves,
 ) {
     // SAFETY: this function runs only with AVX2 enabled.
-    walk(tracer, region, dirs, tmax, q, |n, r, t| unsafe {
+    walk(tracer, region, dirs, traced, tmax, q, |n, r, t| unsafe {
         node_test::avx2(n, r, t)
     })
 }
@@ -161,20 +179,23 @@ fn walk(
     tracer: &Tracer,
     region: &Region,
     dirs: &[Vec3],
+    traced: u32,
     tmax: f32,
     q: &mut impl StreamLeaves,
     test: impl Fn(&Node, &RayBoxes, f32) -> (u32, [f32; WIDTH]),
 ) {
     let n = dirs.len();
+    // The traced rays among 0..n.
+    let all = traced
+        & if n == STREAM {
+            u32::MAX
+        } else {
+            (1u32 << n) - 1
+        };
     let bvh = &tracer.bvh;
-    if n == 0 || bvh.nodes.is_empty() || region.entry == EMPTY {
+    if all == 0 || bvh.nodes.is_empty() || region.entry == EMPTY {
         return;
     }
-    let all = if n == STREAM {
-        u32::MAX
-    } else {
-        (1u32 << n) - 1
-    };
     let origin = region.center;
     let mut rays = [const { MaybeUninit::<RayBoxes>::uninit() }; STREAM];
     for (r, d) in rays.iter_mut().zip(dirs) {

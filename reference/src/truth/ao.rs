@@ -146,49 +146,35 @@ pub fn ao_truth_pixel(
     // direction into the surface itself is occluded at distance 0 and not traced.
     let mut dirs = [Vec3::ZERO; STREAM];
     let mut hits = [None; STREAM];
-    let mut first = 0;
-    while first < s.spp {
-        let count = (s.spp - first).min(STREAM as u32);
-        let mut traced = 0;
-        let mut into_surface = 0u32;
-        for k in 0..count {
-            let dir = direction(first + k);
-            if dir.dot(ng) <= 0.0 {
-                into_surface |= 1 << k;
-            } else {
-                dirs[traced] = dir;
-                traced += 1;
-            }
+    for first in (0..s.spp).step_by(STREAM) {
+        let count = (s.spp - first).min(STREAM as u32) as usize;
+        let mut open = 0u32;
+        for (k, dir) in dirs[..count].iter_mut().enumerate() {
+            *dir = direction(first + k as u32);
+            open |= ((dir.dot(ng) > 0.0) as u32) << k;
         }
-        let value_of: &dyn Fn(usize) -> f32 = match s.falloff {
-            // V_R = 1 when nothing is hit within R.
-            AoFalloff::None => {
-                let occluded = tracer.occluded_stream_in(&region, &dirs[..traced], s.radius, prim);
-                &move |k| (occluded & (1 << k) == 0) as u32 as f32
-            }
-            // 1 − W(t) = t²/R² for the nearest hit within R, 1 for none.
+        let (dirs, hits) = (&dirs[..count], &mut hits[..count]);
+        let occluded = match s.falloff {
+            AoFalloff::None => tracer.occluded_stream_in(&region, dirs, open, s.radius, prim),
             AoFalloff::Quadratic => {
-                let (d, h) = (&dirs[..traced], &mut hits[..traced]);
-                tracer.closest_stream_in(&region, d, s.radius, prim, h);
-                let hits = &hits;
-                &move |k| match hits[k] {
-                    Some(hit) => hit.t * hit.t * inv_r2,
-                    None => 1.0,
-                }
+                tracer.closest_stream_in(&region, dirs, open, s.radius, prim, hits);
+                0
             }
         };
-        let mut next = 0;
-        for k in 0..count {
-            let value = if into_surface & (1 << k) != 0 {
+        for (k, hit) in hits.iter().enumerate() {
+            let value = if open & (1 << k) == 0 {
                 0.0
             } else {
-                next += 1;
-                value_of(next - 1)
+                match s.falloff {
+                    // V_R = 1 when nothing is hit within R.
+                    AoFalloff::None => (occluded & (1 << k) == 0) as u32 as f32,
+                    // 1 − W(t) = t²/R² for the nearest hit within R, 1 for none.
+                    AoFalloff::Quadratic => hit.map_or(1.0, |h| h.t * h.t * inv_r2),
+                }
             };
             sum += value as f64;
             sum_sq += (value * value) as f64;
         }
-        first += count;
     }
     Some(mean_and_variance(sum, sum_sq, s.spp))
 }

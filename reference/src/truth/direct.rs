@@ -69,26 +69,19 @@ pub fn direct_pixel(
     // The pixel's rays leave one point and end within R: they walk the BVH STREAM at a time
     // from their region's node (the same answers as one at a time), summed in sample order.
     let region = tracer.region(r.origin, s.radius);
-    let (mut ws, mut traced) = ([Vec3::ZERO; STREAM], [Vec3::ZERO; STREAM]);
-    let mut first = 0;
-    while first < s.spp {
+    let mut ws = [Vec3::ZERO; STREAM];
+    for first in (0..s.spp).step_by(STREAM) {
         let count = (s.spp - first).min(STREAM as u32) as usize;
-        let mut n = 0;
-        for (k, w) in ws.iter_mut().enumerate().take(count) {
+        let mut above = 0u32;
+        for (k, w) in ws[..count].iter_mut().enumerate() {
             let h = pcg4d([i, j, first + k as u32, s.seed]);
             *w = r.world(cosine_hemisphere(unit_float(h[0]), unit_float(h[1])));
-            if w.dot(r.ng) > 0.0 {
-                traced[n] = *w;
-                n += 1;
-            }
+            above |= ((w.dot(r.ng) > 0.0) as u32) << k;
         }
-        let occluded = tracer.occluded_stream_in(&region, &traced[..n], s.radius, r.prim);
-        let mut next = 0;
-        for &w in &ws[..count] {
-            let open = w.dot(r.ng) > 0.0 && {
-                next += 1;
-                occluded & (1 << (next - 1)) == 0
-            };
+        let ws = &ws[..count];
+        let occluded = tracer.occluded_stream_in(&region, ws, above, s.radius, r.prim);
+        for (k, &w) in ws.iter().enumerate() {
+            let open = (above & !occluded) & (1 << k) != 0;
             let v = if open {
                 r.albedo * environment_radiance(&scene.environment, w)
             } else {
@@ -97,7 +90,6 @@ pub fn direct_pixel(
             sum += v.as_dvec3();
             sum_sq += (v * v).as_dvec3();
         }
-        first += count as u32;
     }
     let (mean, var) = mean_and_variance3(sum, sum_sq, s.spp);
     Some((lights + mean, var))

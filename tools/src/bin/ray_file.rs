@@ -145,7 +145,7 @@ fn main() -> Result<()> {
                             }
                             let n = c.len();
                             tracer
-                                .occluded_stream_in(&region, &dirs[..n], reach, c[0].2)
+                                .occluded_stream_in(&region, &dirs[..n], u32::MAX, reach, c[0].2)
                                 .count_ones()
                         })
                         .sum::<u32>()
