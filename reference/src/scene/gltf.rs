@@ -31,7 +31,7 @@ use gltf::texture::{MagFilter, WrappingMode};
 use crate::error::{Error, Result};
 use crate::scene::mesh::{Mesh, NO_MAP};
 use crate::scene::texture::{AlbedoMap, Filter, IDENTITY_TRANSFORM, Wrap};
-use crate::scene::texture_file::{self, MAX_TEXELS};
+use crate::scene::texture_file;
 
 /// The extensions a file may require: the only one that changes what ssgi draws.
 pub const SUPPORTED_EXTENSIONS: [&str; 1] = ["KHR_texture_transform"];
@@ -119,7 +119,6 @@ pub fn load_gltf(path: &Path) -> Result<Mesh> {
         mesh: Mesh::default(),
         images: HashMap::new(),
         maps: HashMap::new(),
-        texels: 0,
         skipped_modes: HashMap::new(),
     };
     loader.scene().map_err(err)?;
@@ -296,7 +295,6 @@ struct Loader<'a> {
     images: HashMap<usize, u32>,
     /// (texture, texcoord set, transform bits) → index into `mesh.maps`.
     maps: HashMap<(usize, [u32; 6]), u32>,
-    texels: u64,
     skipped_modes: HashMap<String, usize>,
 }
 
@@ -589,14 +587,10 @@ impl Loader<'_> {
         };
         let decoded = texture_file::decode(&bytes, &name, mime.as_deref())
             .map_err(|e| format!("{name}: {e}"))?;
-        self.texels += decoded.width as u64 * decoded.height as u64;
-        if self.texels > MAX_TEXELS {
-            return Err(format!(
-                "{name}: the textures hold more than {MAX_TEXELS} texels in all"
-            ));
-        }
-        let i = self.mesh.images.len() as u32;
-        self.mesh.images.push(decoded);
+        let i = self
+            .mesh
+            .add_image(decoded)
+            .map_err(|e| format!("{name}: {e}"))?;
         self.images.insert(image.index(), i);
         Ok(i)
     }

@@ -12,6 +12,7 @@ use std::cmp::Ordering;
 use glam::{Vec2, Vec3};
 
 use crate::scene::texture::{AlbedoMap, TextureImage};
+use crate::scene::texture_file::MAX_TEXELS;
 
 /// Albedo of faces without a material, or of a material without `Kd`.
 pub const DEFAULT_ALBEDO: Vec3 = Vec3::splat(0.8);
@@ -64,6 +65,23 @@ impl Mesh {
     pub fn face_normal(&self, t: usize) -> Vec3 {
         let [a, b, c] = self.triangle(t);
         (b - a).cross(c - a).normalize()
+    }
+
+    /// Append a texture image and return its index, unless the mesh's images would then hold
+    /// more than [`MAX_TEXELS`] texels in all (a message saying so).
+    pub fn add_image(&mut self, image: TextureImage) -> Result<u32, String> {
+        let held: u64 = self
+            .images
+            .iter()
+            .map(|i| i.width as u64 * i.height as u64)
+            .sum();
+        if held + image.width as u64 * image.height as u64 > MAX_TEXELS {
+            return Err(format!(
+                "the textures hold more than {MAX_TEXELS} texels in all"
+            ));
+        }
+        self.images.push(image);
+        Ok(self.images.len() as u32 - 1)
     }
 
     /// Whether any triangle has a base-colour map.
@@ -142,6 +160,24 @@ mod tests {
         assert_eq!((m.triangle_count(), m.degenerate_skipped), (1, 1));
         assert!((m.normals[0] - Vec3::Z).length() < 1e-6);
         assert_eq!((m.texcoords.len(), m.map[0]), (3, NO_MAP));
+    }
+
+    #[test]
+    fn the_texel_budget_is_per_mesh() {
+        // Only the sides count (no texels are allocated here).
+        let image = |w, h| TextureImage {
+            name: "big".into(),
+            width: w,
+            height: h,
+            texels: Vec::new(),
+        };
+        let mut m = Mesh::default();
+        assert_eq!(m.add_image(image(8192, 2048)), Ok(0));
+        assert_eq!(m.add_image(image(8192, 1792)), Ok(1));
+        // 16 Mi + 14 Mi = 30 Mi texels held: one more is refused, and not added.
+        let e = m.add_image(image(1, 1)).unwrap_err();
+        assert!(e.contains("31457280 texels"), "{e}");
+        assert_eq!(m.images.len(), 2);
     }
 
     #[test]

@@ -4,8 +4,8 @@
 //! base-colour map (PNG or JPEG, sRGB, path relative to the OBJ file, glTF's default sampler:
 //! repeat, linear), read through the same path as glTF's `baseColorTexture`; OBJ's `vt` has v
 //! upwards, so v is flipped into glTF's convention (1 − v). A material with `map_Kd` and no
-//! `Kd` has the factor 1. OBJ vertex normals are used when present, face normals otherwise. Degenerate triangles (zero area) are skipped and
-//! counted. tobj reports a bad index without a line number, so on such an error the file is
+//! `Kd` has the factor 1. OBJ vertex normals are used when present, face normals otherwise.
+//! Degenerate triangles (zero area) are skipped and counted. tobj reports a bad index without a line number, so on such an error the file is
 //! scanned once more to name the offending line.
 
 use std::path::Path;
@@ -16,7 +16,7 @@ use crate::error::{Error, Result};
 use crate::scene::mesh::NO_MAP;
 pub use crate::scene::mesh::{DEFAULT_ALBEDO, Mesh};
 use crate::scene::texture::AlbedoMap;
-use crate::scene::texture_file::{self, MAX_TEXELS};
+use crate::scene::texture_file;
 
 /// Load an OBJ file (and the MTL files it names).
 pub fn load_obj(path: &Path) -> Result<Mesh> {
@@ -55,7 +55,6 @@ pub fn load_obj(path: &Path) -> Result<Mesh> {
     // One map per material with `map_Kd`, its image decoded once.
     let mut material_map = vec![NO_MAP; materials.len()];
     let dir = path.parent().unwrap_or(Path::new("."));
-    let mut texels = 0u64;
     for (id, mat) in materials.iter().enumerate() {
         let Some(file) = &mat.diffuse_texture else {
             continue;
@@ -76,16 +75,11 @@ pub fn load_obj(path: &Path) -> Result<Mesh> {
         })?;
         let image = texture_file::decode(&bytes, &image_path.display().to_string(), None)
             .map_err(|e| mesh_err(None, format!("{what}: {e}")))?;
-        texels += image.width as u64 * image.height as u64;
-        if texels > MAX_TEXELS {
-            return Err(mesh_err(
-                None,
-                format!("{what}: the textures hold more than {MAX_TEXELS} texels in all"),
-            ));
-        }
+        let image = mesh
+            .add_image(image)
+            .map_err(|e| mesh_err(None, format!("{what}: {e}")))?;
         material_map[id] = mesh.maps.len() as u32;
-        mesh.maps.push(AlbedoMap::new(mesh.images.len() as u32));
-        mesh.images.push(image);
+        mesh.maps.push(AlbedoMap::new(image));
     }
     for model in &models {
         let m = &model.mesh;
