@@ -1,7 +1,7 @@
 //! The one render-pipeline shape every rasterizing pass uses (G-buffer, its peel, shadow
-//! maps, RSMs): the reference's triangle soup (32-byte vertices: position, normal, texture coordinates), no culling,
-//! Depth32Float with LESS and depth writes — the CPU rasterizer's rules — and colour targets
-//! written without blending.
+//! maps, RSMs): the reference's triangle soup (32-byte vertices: position, normal, texture
+//! coordinates), no culling, Depth32Float with LESS and depth writes — the CPU rasterizer's
+//! rules — and colour targets written without blending.
 
 use crate::context::GpuContext;
 use crate::error::Result;

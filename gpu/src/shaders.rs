@@ -12,7 +12,7 @@ pub fn gbuffer() -> String {
 }
 
 /// Base-colour maps (twin of `ssgi_reference::scene::texture`); the including shader declares
-/// `albedo_maps` and `albedo_texels`.
+/// the storage buffer `albedo_maps` (`crate::texture`).
 pub const TEXTURE: &str = include_str!("../shaders/common/texture.wgsl");
 
 /// The depth-peeling variant of the G-buffer pass (`shaders/gbuffer_peel.wgsl`).

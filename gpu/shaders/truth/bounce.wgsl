@@ -25,9 +25,16 @@ const BOUNCE_PI: f32 = 3.14159265358979323846;
 // the lights and one environment sample (u, v), times ρ(y)/π, ρ(y) the factor times the
 // base-colour map at y's interpolated texture coordinates.
 fn bounce_radiance(y: vec3<f32>, prim: u32, w: vec3<f32>, u: f32, v: f32) -> vec3<f32> {
-    let p0 = bounce_mesh[7u * prim].xyz;
-    let p1 = bounce_mesh[7u * prim + 1u].xyz;
-    let p2 = bounce_mesh[7u * prim + 2u].xyz;
+    // Corners (w: u) and corner normals (w: v), each read once.
+    let q0 = bounce_mesh[7u * prim];
+    let q1 = bounce_mesh[7u * prim + 1u];
+    let q2 = bounce_mesh[7u * prim + 2u];
+    let r0 = bounce_mesh[7u * prim + 3u];
+    let r1 = bounce_mesh[7u * prim + 4u];
+    let r2 = bounce_mesh[7u * prim + 5u];
+    let p0 = q0.xyz;
+    let p1 = q1.xyz;
+    let p2 = q2.xyz;
     // The geometric normal of the side facing x: against w.
     let face = normalize(cross(p1 - p0, p2 - p0));
     var ng = -face;
@@ -40,8 +47,7 @@ fn bounce_radiance(y: vec3<f32>, prim: u32, w: vec3<f32>, u: f32, v: f32) -> vec
     let b1 = dot(cross(y - p0, p2 - p0), m) * inv;
     let b2 = dot(cross(p1 - p0, y - p0), m) * inv;
     let b0 = 1.0 - b1 - b2;
-    let ns = bounce_mesh[7u * prim + 3u].xyz * b0 + bounce_mesh[7u * prim + 4u].xyz * b1
-        + bounce_mesh[7u * prim + 5u].xyz * b2;
+    let ns = r0.xyz * b0 + r1.xyz * b1 + r2.xyz * b2;
     // glam's try_normalize: the geometric normal where ns has no direction.
     let rcp = 1.0 / length(ns);
     var n = ng;
@@ -58,12 +64,6 @@ fn bounce_radiance(y: vec3<f32>, prim: u32, w: vec3<f32>, u: f32, v: f32) -> vec
     if dot(we, ng) > 0.0 && bvh_trace(offset_origin(y, ng), we, UNBOUNDED, prim, true).t < 0.0 {
         e += BOUNCE_PI * environment_radiance(we);
     }
-    let q0 = bounce_mesh[7u * prim];
-    let q1 = bounce_mesh[7u * prim + 1u];
-    let q2 = bounce_mesh[7u * prim + 2u];
-    let r0 = bounce_mesh[7u * prim + 3u];
-    let r1 = bounce_mesh[7u * prim + 4u];
-    let r2 = bounce_mesh[7u * prim + 5u];
     let uv = vec2<f32>(q0.w, r0.w) * b0 + vec2<f32>(q1.w, r1.w) * b1 + vec2<f32>(q2.w, r2.w) * b2;
     let a = bounce_mesh[7u * prim + 6u];
     return albedo_at(a.xyz, bitcast<u32>(a.w), uv) / BOUNCE_PI * e;

@@ -525,10 +525,8 @@ impl RsmPass {
                         binding: 1,
                         resource: mesh.triangles.as_entire_binding(),
                     },
-                ]
-                .into_iter()
-                .chain([mesh.map_entry(2)])
-                .collect::<Vec<_>>(),
+                    mesh.map_entry(2),
+                ],
             });
             let colours: Vec<(&wgpu::TextureView, f64)> = views.iter().map(|v| (v, 0.0)).collect();
             encode_draw(
