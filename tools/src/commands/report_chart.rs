@@ -10,6 +10,20 @@ use plotters::prelude::*;
 use crate::commands::report_cost::{CostPoint, CostStudy};
 use crate::commands::report_rsm::RsmStudy;
 
+/// The legend both charts draw: upper right, on a nearly opaque white box.
+fn legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+) -> std::result::Result<(), String> {
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .label_font(("sans-serif", 14))
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .draw()
+        .map_err(|e| e.to_string())
+}
+
 /// The three parts, in stacking order, with their colours.
 const PARTS: [(&str, RGBColor); 3] = [
     ("sampling", RGBColor(0x48, 0x78, 0xd0)),
@@ -101,14 +115,7 @@ pub fn error_split(r: &RsmStudy) -> Result<String> {
             .legend(|(x, y)| {
                 PathElement::new(vec![(x + 6, y - 6), (x + 6, y + 6)], BLACK.stroke_width(2))
             });
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .label_font(("sans-serif", 14))
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .draw()
-            .map_err(|e| draw(e.to_string()))?;
+        legend(&mut chart).map_err(draw)?;
         area.present().map_err(|e| draw(e.to_string()))?;
     }
     Ok(svg)
@@ -196,14 +203,7 @@ pub fn error_cost(s: &CostStudy, gpu: bool) -> Result<String> {
             .map_err(|e| draw(e.to_string()))?
             .label("Pareto front")
             .legend(|(x, y)| Circle::new((x + 7, y), 6, BLACK.stroke_width(2)));
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .label_font(("sans-serif", 14))
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .draw()
-            .map_err(|e| draw(e.to_string()))?;
+        legend(&mut chart).map_err(draw)?;
         area.present().map_err(|e| draw(e.to_string()))?;
     }
     Ok(svg)
