@@ -13,6 +13,7 @@ mod output;
 mod progress;
 mod scenes;
 pub mod techniques;
+pub use commands::bench_rays::ao_rays;
 mod timing;
 mod views;
 

@@ -5,9 +5,9 @@
 //!
 //! `cargo run --release -p ssgi-tools --bin ray-file -- SCENE SPP OUT`
 //!
-//! The rays are `ssgi bench`'s: from every covered pixel's surface point (offset along its
-//! geometric normal), SPP cosine-distributed directions drawn with pcg4d, in pixel order, a
-//! pixel's rays consecutive. File layout (little-endian): b"SSGIRAYS", u32 triangle count,
+//! The rays are `ssgi bench`'s (`ssgi_tools::ao_rays`): from every covered pixel's surface
+//! point (offset along its geometric normal), SPP cosine-distributed directions drawn with
+//! pcg4d, in pixel order, a pixel's rays consecutive. File layout (little-endian): b"SSGIRAYS", u32 triangle count,
 //! u32 ray count, triangles as 9 f32 each, rays as 6 f32 each (origin, unit direction).
 //! Printed: rays per second of any-hit rays at t_max = 0.5 m and unbounded, and of
 //! closest-hit rays unbounded, each the median of five runs over all threads.
@@ -18,10 +18,8 @@ use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
 use rayon::prelude::*;
-use ssgi_reference::bvh::{Tracer, offset_origin};
+use ssgi_reference::bvh::Tracer;
 use ssgi_reference::gbuffer::GBuffer;
-use ssgi_reference::hash::{pcg4d, unit_float};
-use ssgi_reference::sampling::{cosine_hemisphere, orthonormal_basis};
 
 /// A ray: origin, unit direction, the primitive it leaves.
 type FileRay = ([f32; 3], [f32; 3], u32);
@@ -43,22 +41,9 @@ fn main() -> Result<()> {
         .with_context(|| format!("loading {}", path.display()))?;
     let cam = scene.matrices()?;
     let g = GBuffer::rasterize(&scene.mesh, &cam);
-    let rays: Vec<FileRay> = (0..g.len())
-        .filter(|&k| g.covered(k))
-        .flat_map(|k| {
-            let p = cam.to_world_point(g.position[k]);
-            let n = cam.to_world_dir(g.geo_normal[k]).normalize();
-            let (t, b) = orthonormal_basis(n);
-            let origin = offset_origin(p, n);
-            let (x, y) = (k as u32 % g.width, k as u32 / g.width);
-            let prim = g.prim[k];
-            (0..spp).map(move |s| {
-                let h = pcg4d([x, y, s, 0x6265_6e63]);
-                let d = cosine_hemisphere(unit_float(h[0]), unit_float(h[1]));
-                let d = (t * d.x + b * d.y + n * d.z).normalize();
-                (origin.to_array(), d.to_array(), prim)
-            })
-        })
+    let rays: Vec<FileRay> = ssgi_tools::ao_rays(&g, &cam, spp)
+        .into_iter()
+        .map(|(o, d, prim)| (o.to_array(), d.to_array(), prim))
         .collect();
     let mesh = &scene.mesh;
     let mut bytes: Vec<u8> = b"SSGIRAYS".to_vec();

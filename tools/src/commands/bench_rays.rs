@@ -31,8 +31,9 @@ pub struct RayRates {
     pub hit_fraction: f64,
 }
 
-/// The rays of `g` seen through `cam`: (origin, direction, the primitive they leave).
-fn rays(g: &GBuffer, cam: &CameraMatrices, spp: u32) -> Vec<(Vec3, Vec3, u32)> {
+/// The rays of `g` seen through `cam`: (origin, direction, the primitive they leave), a
+/// pixel's `spp` rays consecutive (also what `ray-file` writes for the Embree comparison).
+pub fn ao_rays(g: &GBuffer, cam: &CameraMatrices, spp: u32) -> Vec<(Vec3, Vec3, u32)> {
     (0..g.len())
         .filter(|&k| g.covered(k))
         .flat_map(|k| {
@@ -58,7 +59,7 @@ pub fn measure(
     spp: u32,
     reps: usize,
 ) -> RayRates {
-    let rays = rays(g, cam, spp);
+    let rays = ao_rays(g, cam, spp);
     let n = rays.len() as u64;
     let rate = |trace: &(dyn Fn(&(Vec3, Vec3, u32)) -> bool + Sync)| {
         let mut hits = 0;

@@ -1,7 +1,7 @@
 //! One module per subcommand.
 
 mod bench;
-mod bench_rays;
+pub(crate) mod bench_rays;
 mod check;
 mod check_page;
 mod compare;
