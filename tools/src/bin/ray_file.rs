@@ -18,7 +18,7 @@ use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
 use rayon::prelude::*;
-use ssgi_reference::bvh::Tracer;
+use ssgi_reference::bvh::{STREAM, Tracer};
 use ssgi_reference::gbuffer::GBuffer;
 
 /// A ray: origin, unit direction, the primitive it leaves.
@@ -70,12 +70,15 @@ fn main() -> Result<()> {
         rayon::current_num_threads(),
         build * 1e3
     );
-    let time = |what: &str, trace: &(dyn Fn(&FileRay) -> bool + Sync)| {
+    // Each measurement: `hits(pixel's rays)` over every pixel in parallel, five times; the
+    // median's rate.
+    let pixels: Vec<&[FileRay]> = rays.chunks(spp as usize).collect();
+    let time = |what: &str, hits: &(dyn Fn(&[FileRay]) -> usize + Sync)| {
         let mut runs = Vec::new();
-        let mut hits = 0;
+        let mut hit = 0;
         for _ in 0..5 {
             let start = Instant::now();
-            hits = rays.par_iter().filter(|r| trace(r)).count();
+            hit = pixels.par_iter().map(|px| hits(px)).sum::<usize>();
             runs.push(start.elapsed().as_secs_f64());
         }
         runs.sort_by(f64::total_cmp);
@@ -83,76 +86,55 @@ fn main() -> Result<()> {
             "ssgi {what}: {:.1} Mrays/s (median of 5: {:.3} s), {:.2} % hit",
             rays.len() as f64 / runs[2] / 1e6,
             runs[2],
-            100.0 * hits as f64 / rays.len() as f64
+            100.0 * hit as f64 / rays.len() as f64
         );
     };
     let v = glam::Vec3::from_array;
-    time("any-hit t_max 0.5", &|&(o, d, skip)| {
-        tracer.occluded(v(o), v(d), 0.5, skip)
+    // One ray at a time, from the root.
+    let tracer = &tracer;
+    let single = |tmax: f32| {
+        move |px: &[FileRay]| {
+            px.iter()
+                .filter(|&&(o, d, skip)| tracer.occluded(v(o), v(d), tmax, skip))
+                .count()
+        }
+    };
+    time("any-hit t_max 0.5", &single(0.5));
+    // The same rays, each pixel's walks started from its region's node.
+    time("any-hit t_max 0.5, a pixel's rays from its region", &|px| {
+        let region = tracer.region(v(px[0].0), 0.5);
+        px.iter()
+            .filter(|&&(_, d, skip)| tracer.occluded_in(&region, v(d), 0.5, skip))
+            .count()
     });
-    // The same rays a pixel at a time, each pixel's walks started from its region's node.
-    let pixels: Vec<&[FileRay]> = rays.chunks(spp as usize).collect();
-    let mut runs = Vec::new();
-    for _ in 0..5 {
-        let start = Instant::now();
-        let hits: usize = pixels
-            .par_iter()
-            .map(|px| {
-                let region = tracer.region(v(px[0].0), 0.5);
-                px.iter()
-                    .filter(|&&(_, d, skip)| tracer.occluded_in(&region, v(d), 0.5, skip))
-                    .count()
-            })
-            .sum();
-        runs.push((start.elapsed().as_secs_f64(), hits));
-    }
-    runs.sort_by(|a, b| a.0.total_cmp(&b.0));
-    println!(
-        "ssgi any-hit t_max 0.5, a pixel's rays from its region: {:.1} Mrays/s (median of 5: {:.3} s), {:.2} % hit",
-        rays.len() as f64 / runs[2].0 / 1e6,
-        runs[2].0,
-        100.0 * runs[2].1 as f64 / rays.len() as f64
-    );
     // And as streams of up to 32 (what the AO truth traces), at t_max 0.5 and unbounded.
     for reach in [0.5f32, f32::INFINITY] {
-        let mut runs = Vec::new();
-        for _ in 0..5 {
-            let start = Instant::now();
-            let hits: u32 = pixels
-                .par_iter()
-                .map(|px| {
-                    let region = tracer.region(v(px[0].0), reach);
-                    let mut dirs = [glam::Vec3::ZERO; ssgi_reference::bvh::STREAM];
-                    px.chunks(ssgi_reference::bvh::STREAM)
-                        .map(|c| {
-                            for (d, r) in dirs.iter_mut().zip(c) {
-                                *d = v(r.1);
-                            }
-                            let n = c.len();
-                            tracer
-                                .occluded_stream_in(&region, &dirs[..n], u32::MAX, reach, c[0].2)
-                                .count_ones()
-                        })
-                        .sum::<u32>()
+        let what = format!("any-hit t_max {reach}, a pixel's rays in streams of 32");
+        time(&what, &|px| {
+            let region = tracer.region(v(px[0].0), reach);
+            let mut dirs = [glam::Vec3::ZERO; STREAM];
+            px.chunks(STREAM)
+                .map(|c| {
+                    for (d, r) in dirs.iter_mut().zip(c) {
+                        *d = v(r.1);
+                    }
+                    let n = c.len();
+                    tracer
+                        .occluded_stream_in(&region, &dirs[..n], u32::MAX, reach, c[0].2)
+                        .count_ones() as usize
                 })
-                .sum();
-            runs.push((start.elapsed().as_secs_f64(), hits as usize));
-        }
-        runs.sort_by(|a, b| a.0.total_cmp(&b.0));
-        println!(
-            "ssgi any-hit t_max {reach}, a pixel's rays in streams of 32: {:.1} Mrays/s (median of 5: {:.3} s), {:.2} % hit",
-            rays.len() as f64 / runs[2].0 / 1e6,
-            runs[2].0,
-            100.0 * runs[2].1 as f64 / rays.len() as f64
-        );
+                .sum()
+        });
     }
-    time("any-hit unbounded", &|&(o, d, skip)| {
-        tracer.occluded(v(o), v(d), f32::INFINITY, skip)
-    });
-    time("closest-hit unbounded", &|&(o, d, skip)| {
-        tracer
-            .closest_skipping(v(o), v(d), f32::INFINITY, skip)
-            .is_some()
+    time("any-hit unbounded", &single(f32::INFINITY));
+    time("closest-hit unbounded", &|px| {
+        px.iter()
+            .filter(|&&(o, d, skip)| {
+                tracer
+                    .closest_skipping(v(o), v(d), f32::INFINITY, skip)
+                    .is_some()
+            })
+            .count()
     });
     Ok(())
 }
