@@ -12,7 +12,7 @@
 //! texel at its ray's hit point. There are no mipmaps, so a minified texture aliases in the
 //! G-buffer exactly as a point-sampled position would; the truth's many rays per pixel average
 //! it. The rule, shared by the CPU ([`AlbedoMap::sample`]) and the GPU
-//! (`gpu/shaders/common/albedo_map.wgsl`):
+//! (`gpu/shaders/common/texture.wgsl`):
 //!
 //! - (u, v) = (0, 0) is the top-left corner of the image's first row, (1, 1) the bottom-right
 //!   (glTF's convention; OBJ's `vt` has v upwards and is flipped on loading);
@@ -52,7 +52,7 @@ impl Wrap {
         k as u32
     }
 
-    /// The code the GPU's map records carry (gpu/shaders/common/albedo_map.wgsl).
+    /// The code the GPU's map records carry (gpu/shaders/common/texture.wgsl).
     pub fn code(self) -> u32 {
         match self {
             Wrap::Repeat => 0,
@@ -177,7 +177,7 @@ impl AlbedoMap {
 
 /// sRGB EOTF of the 8-bit code c: s = c/255; s/12.92 for s ≤ 0.04045, ((s + 0.055)/1.055)^2.4
 /// above (IEC 61966-2-1), computed in f64 and rounded once to f32. The GPU receives this table
-/// (gpu/src/albedo_map.rs), so both backends decode a code to the same bits.
+/// (gpu/src/texture.rs), so both backends decode a code to the same bits.
 pub static SRGB_TO_LINEAR: std::sync::LazyLock<[f32; 256]> = std::sync::LazyLock::new(|| {
     std::array::from_fn(|c| {
         let s = c as f64 / 255.0;
