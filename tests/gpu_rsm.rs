@@ -331,6 +331,59 @@ fn rsm_shoot_parity() {
     }
 }
 
+/// Shooting more VPLs than one uniform chunk holds (`ssgi_gpu::rsm::chunks`, 1 024 slots): 128²
+/// maps at stride 3 give 43² = 1 849 slots a view, two chunks or more, the last partial. Each
+/// chunk's dispatch adds to the sums the one before it left, in VPL order: the image is the
+/// reference's within the indirect-light tolerance. Mutation: each chunk starting from zero
+/// (the image of the last chunk's VPLs alone).
+#[test]
+fn rsm_shoot_carries_the_sum_across_chunks() {
+    use parity::tolerances::RSM_INDIRECT;
+    use ssgi::gpu::rsm::chunks::VPL_CHUNK;
+    use ssgi::reference::rsm::shoot::{ShootSettings, select_vpls, shoot};
+    let ctx = gpu();
+    let source = ssgi::gpu::shaders::rsm_shoot();
+    let carried = "e = radiance[k].xyz;";
+    assert!(source.contains(carried), "the mutation applies");
+    let fresh = RsmPass::with_shoot_source(&ctx, source.replace(carried, "")).unwrap();
+    let pass = RsmPass::new(&ctx).unwrap();
+    let s = RsmSettings {
+        resolution: 128,
+        ..Default::default()
+    };
+    let sh = ShootSettings {
+        stride: 3,
+        ..Default::default()
+    };
+    for Case {
+        name,
+        cam,
+        g,
+        gb,
+        views,
+    } in cases(&ctx, [(96, 96), (128, 96)], &s)
+    {
+        let slots = views.len() as u32 * 128u32.div_ceil(3).pow(2);
+        assert!(slots > VPL_CHUNK && slots % VPL_CHUNK != 0, "{name}: {slots} slots");
+        assert!(!select_vpls(&views, &sh).is_empty());
+        let test = format!("rsm_shoot_chunks_{name}");
+        let cpu = shoot(&g, &cam, &views, &sh).to_image();
+        let run = |p: &RsmPass| {
+            p.indirect(&ctx, &gb, &cam, &views, &s, &RsmIndirect::Shoot(sh))
+                .unwrap()
+                .0
+                .to_image()
+        };
+        assert_parity(&test, &ctx.description, &cpu, &run(&pass), &RSM_INDIRECT);
+        assert_mutation_caught(
+            &format!("{test}: each chunk from zero"),
+            &cpu,
+            &run(&fresh),
+            &RSM_INDIRECT,
+        );
+    }
+}
+
 /// Multi-resolution splatting (`rsm::multires`): the CPU's G-buffer and views on both sides.
 /// The pyramid is built by the same f32 operations in the same order on both sides, so the
 /// patches must agree exactly (their count is compared); the shaded image within the

@@ -65,6 +65,9 @@ pub struct ComputePass {
 /// A resource bound to one of a pass's bindings.
 enum Resource<'a> {
     Buffer(&'a wgpu::Buffer),
+    /// `size` bytes of a buffer from `offset` (a multiple of the adapter's uniform or storage
+    /// offset alignment).
+    Range(&'a wgpu::Buffer, u64, u64),
     Texture(&'a wgpu::Texture),
 }
 
@@ -222,6 +225,12 @@ impl<'a> Bindings<'a> {
         self
     }
 
+    /// Bind `size` bytes of `buffer` from `offset` to the binding named `name`.
+    pub fn buffer_range(mut self, name: &'a str, buffer: &'a wgpu::Buffer, offset: u64, size: u64) -> Self {
+        self.given.push((name, Resource::Range(buffer, offset, size)));
+        self
+    }
+
     /// Several buffers at once, by name.
     pub fn buffers<const N: usize>(mut self, buffers: [(&'a str, &'a wgpu::Buffer); N]) -> Self {
         for (name, buffer) in buffers {
@@ -281,7 +290,7 @@ impl<'a> Bindings<'a> {
                 .iter()
                 .map(|(_, r)| match r {
                     Resource::Texture(t) => Some(t.create_view(&Default::default())),
-                    Resource::Buffer(_) => None,
+                    Resource::Buffer(_) | Resource::Range(..) => None,
                 })
                 .collect();
             let entries: Vec<wgpu::BindGroupEntry> = resolved
@@ -291,6 +300,13 @@ impl<'a> Bindings<'a> {
                     binding: *index,
                     resource: match (r, view) {
                         (Resource::Buffer(buf), _) => buf.as_entire_binding(),
+                        (Resource::Range(buf, offset, size), _) => {
+                            wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                                buffer: buf,
+                                offset: *offset,
+                                size: wgpu::BufferSize::new(*size),
+                            })
+                        }
                         (Resource::Texture(_), Some(v)) => wgpu::BindingResource::TextureView(v),
                         (Resource::Texture(_), None) => unreachable!("texture bindings have views"),
                     },

@@ -181,6 +181,9 @@ pub const PIXEL_LIGHT: &str = include_str!("../shaders/common/pixel_light.wgsl")
 /// The occlusion test of RSM indirect light (twin of `ssgi_reference::rsm::occlusion`).
 pub const RSM_OCCLUSION: &str = include_str!("../shaders/common/rsm_occlusion.wgsl");
 
+/// VPLs read through a uniform buffer, a chunk at a time (`crate::rsm::chunks`).
+pub const VPL_CHUNK: &str = include_str!("../shaders/common/vpl_chunk.wgsl");
+
 /// The view → world transforms of the RSM passes that bind their own blocks.
 pub const RSM_LIGHT: &str = include_str!("../shaders/common/rsm_light.wgsl");
 
@@ -231,6 +234,7 @@ pub fn rsm_shoot() -> String {
         PIXEL_LIGHT,
         RSM_LIGHT,
         RSM_OCCLUSION,
+        VPL_CHUNK,
         include_str!("../shaders/rsm/shoot.wgsl"),
     ]
     .concat()

@@ -151,45 +151,68 @@ fn tile_masks(@builtin(global_invocation_id) id: vec3<u32>) {
     tile_mask[id.y * words + id.x] = bits;
 }
 
+// The splats' chunk of VPLs (common/vpl_chunk.wgsl), one per dispatch of `main`.
+@group(0) @binding(11) var<uniform> chunk: VplChunk;
+// (the chunk's index, 1 where it is the last, 0, 0).
+@group(0) @binding(12) var<uniform> part: vec4<u32>;
+
+// One pixel's sum over the VPLs of one chunk, added to what the chunks before it left in
+// `radiance` (xyz: the irradiance so far), and turned into radiance after the last chunk. The
+// pixel's tile comes from its workgroup (8×8 inside a 16×16 tile), so that every invocation
+// of the workgroup reads the same mask word and the same VPL at each step: the reads are
+// uniform.
 @compute @workgroup_size(8, 8)
-fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+fn main(@builtin(global_invocation_id) id: vec3<u32>, @builtin(workgroup_id) group: vec3<u32>) {
     let size = vec2<u32>(params.image.zw);
     if id.x >= size.x || id.y >= size.y {
         return;
     }
     let k = id.y * size.x + id.x;
+    let last = part.y != 0u;
     let pd = load_f32x4(gbuffer_position, vec2<i32>(id.xy));
     if pd.w <= 0.0 {
-        radiance[k] = vec4<f32>(0.0);
+        if last {
+            radiance[k] = vec4<f32>(0.0);
+        }
         return;
     }
     let x = world_point(pd.xyz);
     let n = world_normal(load_f32x4(gbuffer_normal, vec2<i32>(id.xy)).xyz);
-    let albedo = load_f32x4(gbuffer_albedo, vec2<i32>(id.xy)).xyz;
     let px = vec2<f32>(id.xy);
     let words = params.counts.y;
-    let tile = (id.y / TILE) * params.counts.z + id.x / TILE;
+    let tile = (group.y * 8u / TILE) * params.counts.z + group.x * 8u / TILE;
     let volume = params.splat.y != 0.0;
     let radius = params.splat.x;
     let steps = u32(params.splat.z);
     let size_f = params.image.zw;
     var e = vec3<f32>(0.0);
-    for (var word = 0u; word < words; word++) {
+    if part.x > 0u {
+        e = radiance[k].xyz;
+    }
+    let first = part.x * (VPL_CHUNK / 32u);
+    let end = min(first + VPL_CHUNK / 32u, words);
+    for (var word = first; word < end; word++) {
         var bits = tile_mask[tile * words + word];
         while bits != 0u {
-            let v = 32u * word + countTrailingZeros(bits);
+            let b = 32u * (word - first) + countTrailingZeros(bits);
             bits &= bits - 1u;
-            let r = rects[v];
+            let r = chunk.rect[b];
             if px.x >= r.x && px.x <= r.z && px.y >= r.y && px.y <= r.w {
-                let d = x - rsm_position[v].xyz;
+                let p = chunk.position[b].xyz;
+                let d = x - p;
                 if !volume || dot(d, d) <= radius * radius {
-                    let light = pixel_light(v, x, n);
-                    if rsm_counts(light, x, rsm_position[v].xyz, params.view_proj, size_f, steps) {
+                    let light = pixel_light_of(p, chunk.normal[b].xyz, chunk.flux[b].xyz, x, n);
+                    if rsm_counts(light, x, p, params.view_proj, size_f, steps) {
                         e += light;
                     }
                 }
             }
         }
     }
-    radiance[k] = vec4<f32>(albedo * (1.0 / PI) * e, 0.0);
+    if last {
+        let albedo = load_f32x4(gbuffer_albedo, vec2<i32>(id.xy)).xyz;
+        radiance[k] = vec4<f32>(albedo * (1.0 / PI) * e, 0.0);
+    } else {
+        radiance[k] = vec4<f32>(e, 0.0);
+    }
 }

@@ -6,6 +6,7 @@
 //! [`Submission`] before its gathering ([`RsmPass::record_indirect`]) or shooting
 //! ([`shoot`]), so that a frame reads nothing back before its image.
 
+pub mod chunks;
 pub mod multires;
 pub mod shoot;
 

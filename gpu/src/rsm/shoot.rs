@@ -12,6 +12,7 @@ use ssgi_reference::params::{RsmShootParams, RsmVplParams};
 use ssgi_reference::rsm::shoot::{ShootSettings, TILE, mask_words};
 use ssgi_reference::rsm::{RsmSettings, RsmTexel};
 
+use super::chunks::{CHUNK_BYTES, VplChunks};
 use super::{GpuTexels, RsmPass};
 use crate::compute::{Dispatch, color_buffer, read_color};
 use crate::context::GpuContext;
@@ -170,7 +171,6 @@ impl RsmPass {
             steps.push((&self.bounds, Dispatch::Pixels(tw, th)));
         }
         steps.push((&self.masks, Dispatch::Pixels(words, tw * th)));
-        steps.push((&self.shoot, Dispatch::Pixels(gb.width, gb.height)));
         for (pass, size) in steps {
             // Each entry point binds what it uses.
             pass.bind()
@@ -184,6 +184,21 @@ impl RsmPass {
                 .buffer("tile_box", &boxes)
                 .buffer("radiance", &radiance)
                 .record(ctx, &mut sub.encoder, size, None)?;
+        }
+        // The splats, a dispatch per chunk of VPLs, each adding to the sums the one before
+        // it left (shaders/common/vpl_chunk.wgsl).
+        let chunks = VplChunks::record(ctx, &mut sub.encoder, t, Some(&rects), vpls.slots);
+        for c in 0..chunks.count {
+            let part = upload::uniform(ctx, "rsm_shoot_part", &[c, (c + 1 == chunks.count) as u32, 0, 0]);
+            self.shoot
+                .bind()
+                .buffer("params", &params)
+                .gbuffer(gb)
+                .buffer("tile_mask", &masks)
+                .buffer("radiance", &radiance)
+                .buffer_range("chunk", &chunks.buffer, chunks.offset(c), CHUNK_BYTES)
+                .buffer("part", &part)
+                .record(ctx, &mut sub.encoder, Dispatch::Pixels(gb.width, gb.height), None)?;
         }
         Ok(ShootBuffers {
             radiance,
