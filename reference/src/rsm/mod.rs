@@ -24,6 +24,7 @@
 pub mod lowres;
 pub mod multires;
 pub mod occlusion;
+pub mod receivers;
 pub mod shoot;
 
 use glam::{Vec2, Vec3};
@@ -206,18 +207,16 @@ pub fn pixel_light(t: &RsmTexel, x: Vec3, n: Vec3) -> Vec3 {
     t.flux * (std::f32::consts::FRAC_1_PI * cos_p * cos_x / (d2 * d2))
 }
 
-/// Indirect radiance with every texel of every view a light (no sampling error).
+/// Indirect radiance with every texel of every view a light (no sampling error): row by row,
+/// each texel added over the row's receivers at once ([`receivers`]), so that every pixel sums
+/// the texels in view and texel order.
 pub fn exhaustive(g: &GBuffer, cam: &CameraMatrices, views: &[RsmView]) -> ColorImage {
-    ColorImage::from_fn(g, |_, _, k| {
-        let x = cam.to_world_point(g.position[k]);
-        let n = cam.to_world_dir(g.normal[k]).normalize();
-        let mut e = Vec3::ZERO;
+    receivers::by_rows(g, cam, |r, e| {
         for v in views {
             for t in &v.texels {
-                e += pixel_light(t, x, n);
+                receivers::add_pixel_light(t, r, r.all(), e);
             }
         }
-        g.albedo[k] * std::f32::consts::FRAC_1_PI * e
     })
 }
 

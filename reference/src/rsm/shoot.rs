@@ -43,7 +43,7 @@ use crate::gbuffer::GBuffer;
 use crate::hash::pcg4d;
 use crate::image::ColorImage;
 use crate::rsm::occlusion::{Occlusion, counts};
-use crate::rsm::{RsmTexel, RsmView, pixel_light};
+use crate::rsm::{RsmTexel, RsmView, pixel_light, receivers};
 use crate::settings::{Key, Range, Settings};
 use serde::{Deserialize, Serialize};
 
@@ -256,7 +256,10 @@ pub fn shoot_counted(
     splat::<true>(g, cam, views, s, None)
 }
 
-/// Shooting, counting its work only when `COUNT` (the plain image does not pay for it).
+/// Shooting, counting its work only when `COUNT` (the plain image does not pay for it). Row by
+/// row: a row visits the VPLs whose rectangle spans it and adds each over the receivers of its
+/// columns at once ([`receivers`]), so that every pixel sums its VPLs in index order; with
+/// the occlusion test, receiver by receiver.
 fn splat<const COUNT: bool>(
     g: &GBuffer,
     cam: &CameraMatrices,
@@ -264,56 +267,50 @@ fn splat<const COUNT: bool>(
     s: &ShootSettings,
     occlusion: Option<&Occlusion>,
 ) -> (ColorImage, SplatWork) {
-    use rayon::prelude::*;
     let vpls = select_vpls(views, s);
     let rects = splat_rects(&vpls, cam, s);
     let with_volume = ShootSettings { volume: true, ..*s }.reach();
     let reach = s.reach();
-    let w = g.width as usize;
-    let mut e = vec![Vec3::ZERO; g.len()];
-    let work = e
-        .par_chunks_mut(w)
-        .enumerate()
-        .map(|(j, row)| {
-            let mut work = SplatWork::default();
-            let receivers: Vec<(Vec3, Vec3)> = (0..w)
-                .map(|i| {
-                    let k = j * w + i;
-                    (
-                        cam.to_world_point(g.position[k]),
-                        cam.to_world_dir(g.normal[k]).normalize(),
-                    )
-                })
-                .collect();
-            let j = j as u32;
-            for (t, r) in vpls.iter().zip(&rects) {
-                if j < r[1] || j > r[3] {
-                    continue;
-                }
-                for i in r[0]..=r[2] {
-                    let (x, n) = receivers[i as usize];
-                    if COUNT && g.covered(j as usize * w + i as usize) {
-                        work.rectangle += 1;
-                        work.volume += with_volume.contains(t.position, x) as u64;
-                    }
-                    if !reach.contains(t.position, x) {
-                        continue;
-                    }
-                    let light = pixel_light(t, x, n);
-                    if counts(occlusion, light, x, t.position) {
-                        row[i as usize] += light;
+    let work = std::sync::Mutex::new(SplatWork::default());
+    let image = receivers::by_rows(g, cam, |r, e| {
+        let j = r.row_index() as u32;
+        let mut counted = SplatWork::default();
+        for (t, rect) in vpls.iter().zip(&rects) {
+            if j < rect[1] || j > rect[3] || rect[0] > rect[2] {
+                continue;
+            }
+            let span = r.columns(rect[0], rect[2]);
+            if COUNT {
+                counted.rectangle += span.len() as u64;
+                counted.volume += span
+                    .clone()
+                    .filter(|&i| with_volume.contains(t.position, r.get(i).0))
+                    .count() as u64;
+            }
+            match (occlusion, reach.r2) {
+                (None, None) => receivers::add_pixel_light(t, r, span, e),
+                (None, Some(r2)) => receivers::add_pixel_light_within(t, r, span, r2, e),
+                (Some(_), _) => {
+                    for i in span {
+                        let (x, n) = r.get(i);
+                        if !reach.contains(t.position, x) {
+                            continue;
+                        }
+                        let light = pixel_light(t, x, n);
+                        if counts(occlusion, light, x, t.position) {
+                            e.add(i, light);
+                        }
                     }
                 }
             }
-            work
-        })
-        .reduce(SplatWork::default, |a, b| SplatWork {
-            rectangle: a.rectangle + b.rectangle,
-            volume: a.volume + b.volume,
-        });
-    let image = ColorImage::from_fn(g, |_, _, k| {
-        g.albedo[k] * std::f32::consts::FRAC_1_PI * e[k]
+        }
+        if COUNT {
+            let mut w = work.lock().expect("no panic while counting");
+            w.rectangle += counted.rectangle;
+            w.volume += counted.volume;
+        }
     });
+    let work = work.into_inner().expect("no panic while counting");
     (image, work)
 }
 
