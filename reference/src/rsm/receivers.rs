@@ -219,6 +219,8 @@ fn add_masked<const WITHIN: bool>(
         // Φ_p/π · cos_p · cos_x / ‖d‖⁴, and 0 where d = 0 (pixel_light's early return) or,
         // with WITHIN, outside the sphere.
         let s = std::f32::consts::FRAC_1_PI * cos_p * cos_x / (d2 * d2);
+        // (`!(d2 <= 0)`, not `d2 > 0`: a NaN goes on as pixel_light lets it.)
+        #[allow(clippy::neg_cmp_op_on_partial_ord)]
         let lit = !(d2 <= 0.0) && (!WITHIN || d2 <= r2);
         er[i] += if lit { flux.x * s } else { 0.0 };
         eg[i] += if lit { flux.y * s } else { 0.0 };
