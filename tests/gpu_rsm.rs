@@ -364,7 +364,10 @@ fn rsm_shoot_carries_the_sum_across_chunks() {
     } in cases(&ctx, [(96, 96), (128, 96)], &s)
     {
         let slots = views.len() as u32 * 128u32.div_ceil(3).pow(2);
-        assert!(slots > VPL_CHUNK && slots % VPL_CHUNK != 0, "{name}: {slots} slots");
+        assert!(
+            slots > VPL_CHUNK && !slots.is_multiple_of(VPL_CHUNK),
+            "{name}: {slots} slots"
+        );
         assert!(!select_vpls(&views, &sh).is_empty());
         let test = format!("rsm_shoot_chunks_{name}");
         let cpu = shoot(&g, &cam, &views, &sh).to_image();

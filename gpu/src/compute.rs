@@ -226,8 +226,15 @@ impl<'a> Bindings<'a> {
     }
 
     /// Bind `size` bytes of `buffer` from `offset` to the binding named `name`.
-    pub fn buffer_range(mut self, name: &'a str, buffer: &'a wgpu::Buffer, offset: u64, size: u64) -> Self {
-        self.given.push((name, Resource::Range(buffer, offset, size)));
+    pub fn buffer_range(
+        mut self,
+        name: &'a str,
+        buffer: &'a wgpu::Buffer,
+        offset: u64,
+        size: u64,
+    ) -> Self {
+        self.given
+            .push((name, Resource::Range(buffer, offset, size)));
         self
     }
 

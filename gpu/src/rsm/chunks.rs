@@ -2,14 +2,15 @@
 //! workgroups all read the same VPL at the same step (`shaders/common/vpl_chunk.wgsl`).
 //!
 //! Why: a storage read is a load per invocation; a uniform read at an index the whole
-//! workgroup shares is one broadcast load — the constant cache of a GPU, and on lavapipe one
-//! scalar load where a storage read is a masked loop over the eight lanes of every component
-//! (Mesa 22.3's `emit_load_mem`). The shooting's splats read about ten VPL values per
-//! (pixel, VPL) pair; through storage they made it 20 times slower than its CPU twin on
-//! lavapipe. A uniform binding holds at most 64 KiB (WebGPU's default
-//! `max_uniform_buffer_binding_size`), so the VPLs are cut into chunks of 1 024, one
-//! dispatch each, the sum carried from one dispatch to the next in order: the same sum, in
-//! the same order, as one loop over all of them.
+//! workgroup shares is what a GPU's constant cache broadcasts. On lavapipe (Mesa 22.3's
+//! gallivm, `emit_load_mem`) a storage read is a loop over the eight lanes with a branch per
+//! lane for every component, a uniform read eight loads without a branch (`emit_load_ubo`).
+//! The shooting's splats read about ten VPL values per (pixel, VPL) pair; through storage
+//! they made it 20 times slower than its CPU twin on lavapipe (the Cornell box at 512²:
+//! 13.5 s; 3.6 s through chunks, the same bits). A uniform binding holds at most 64 KiB
+//! (WebGPU's default `max_uniform_buffer_binding_size`), so the VPLs are cut into chunks of
+//! 1 024, one dispatch each, the sum carried from one dispatch to the next in order: the
+//! same sum, in the same order, as one loop over all of them.
 
 use super::GpuTexels;
 use crate::context::GpuContext;
@@ -22,6 +23,9 @@ const ARRAY_BYTES: u64 = VPL_CHUNK as u64 * 16;
 
 /// Bytes of one chunk: positions, normals, fluxes and rectangles.
 pub const CHUNK_BYTES: u64 = 4 * ARRAY_BYTES;
+
+// A chunk fits WebGPU's default uniform binding size, which every adapter offers.
+const _: () = assert!(CHUNK_BYTES <= 65536);
 
 /// The VPLs of `slots` slots in chunks, in one uniform buffer.
 pub struct VplChunks {
@@ -79,5 +83,19 @@ impl VplChunks {
     /// The byte offset of chunk `c`: bind `CHUNK_BYTES` from it.
     pub fn offset(&self, c: u32) -> u64 {
         c as u64 * CHUNK_BYTES
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The WGSL chunk is the one these offsets describe: VPL_CHUNK slots, four vec4 arrays.
+    #[test]
+    fn the_shader_declares_the_same_chunk() {
+        let wgsl = crate::shaders::VPL_CHUNK;
+        assert!(wgsl.contains(&format!("const VPL_CHUNK: u32 = {VPL_CHUNK}u;")));
+        let arrays = wgsl.matches("array<vec4<f32>, VPL_CHUNK>").count();
+        assert_eq!(arrays as u64 * ARRAY_BYTES, CHUNK_BYTES);
     }
 }

@@ -189,7 +189,11 @@ impl RsmPass {
         // it left (shaders/common/vpl_chunk.wgsl).
         let chunks = VplChunks::record(ctx, &mut sub.encoder, t, Some(&rects), vpls.slots);
         for c in 0..chunks.count {
-            let part = upload::uniform(ctx, "rsm_shoot_part", &[c, (c + 1 == chunks.count) as u32, 0, 0]);
+            let part = upload::uniform(
+                ctx,
+                "rsm_shoot_part",
+                &[c, (c + 1 == chunks.count) as u32, 0, 0],
+            );
             self.shoot
                 .bind()
                 .buffer("params", &params)
@@ -198,7 +202,12 @@ impl RsmPass {
                 .buffer("radiance", &radiance)
                 .buffer_range("chunk", &chunks.buffer, chunks.offset(c), CHUNK_BYTES)
                 .buffer("part", &part)
-                .record(ctx, &mut sub.encoder, Dispatch::Pixels(gb.width, gb.height), None)?;
+                .record(
+                    ctx,
+                    &mut sub.encoder,
+                    Dispatch::Pixels(gb.width, gb.height),
+                    None,
+                )?;
         }
         Ok(ShootBuffers {
             radiance,

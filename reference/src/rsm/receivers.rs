@@ -199,8 +199,16 @@ fn add_masked<const WITHIN: bool>(
     e: &mut RowSums,
 ) {
     let (p, np, flux) = (t.position, t.normal, t.flux);
-    let (px, py, pz) = (&r.px[span.clone()], &r.py[span.clone()], &r.pz[span.clone()]);
-    let (nx, ny, nz) = (&r.nx[span.clone()], &r.ny[span.clone()], &r.nz[span.clone()]);
+    let (px, py, pz) = (
+        &r.px[span.clone()],
+        &r.py[span.clone()],
+        &r.pz[span.clone()],
+    );
+    let (nx, ny, nz) = (
+        &r.nx[span.clone()],
+        &r.ny[span.clone()],
+        &r.nz[span.clone()],
+    );
     let (er, eg, eb) = (
         &mut e.r[span.clone()],
         &mut e.g[span.clone()],
@@ -270,9 +278,17 @@ mod tests {
             let e = pixel_light(&t, x, n);
             let near = (x - t.position).length_squared() <= r2;
             let twice = |e: Vec3| if inside { e + e } else { Vec3::ZERO };
-            assert_eq!(all.get(i).to_array().map(f32::to_bits), twice(e).to_array().map(f32::to_bits), "pixel {i}");
+            assert_eq!(
+                all.get(i).to_array().map(f32::to_bits),
+                twice(e).to_array().map(f32::to_bits),
+                "pixel {i}"
+            );
             let w = if near { e } else { Vec3::ZERO };
-            assert_eq!(within.get(i).to_array().map(f32::to_bits), twice(w).to_array().map(f32::to_bits), "pixel {i} within");
+            assert_eq!(
+                within.get(i).to_array().map(f32::to_bits),
+                twice(w).to_array().map(f32::to_bits),
+                "pixel {i} within"
+            );
             assert_eq!(r.get(i), (x, n));
         }
         // The case covers lit pixels on both sides of the sphere and the light's own point.
