@@ -66,22 +66,15 @@ pub fn direct_pixel(
     };
     // Environment: ρ · L_env V per cosine-distributed sample.
     let (mut sum, mut sum_sq) = (glam::DVec3::ZERO, glam::DVec3::ZERO);
-    // The pixel's rays leave one point and end within R: they walk the BVH STREAM at a time
-    // from their region's node (the same answers as one at a time), summed in sample order.
+    // The pixel's rays, STREAM at a time ([`open_within`]), summed in sample order.
     let region = tracer.region(r.origin, s.radius);
     let mut ws = [Vec3::ZERO; STREAM];
     for first in (0..s.spp).step_by(STREAM) {
-        let count = (s.spp - first).min(STREAM as u32) as usize;
-        let mut above = 0u32;
-        for (k, w) in ws[..count].iter_mut().enumerate() {
-            let h = pcg4d([i, j, first + k as u32, s.seed]);
-            *w = r.world(cosine_hemisphere(unit_float(h[0]), unit_float(h[1])));
-            above |= ((w.dot(r.ng) > 0.0) as u32) << k;
-        }
+        let (count, above) = cosine_directions(&r, i, j, first, s, &mut ws);
         let ws = &ws[..count];
-        let occluded = tracer.occluded_stream_in(&region, ws, above, s.radius, r.prim);
+        let open = open_within(tracer, &region, &r, ws, above, s.radius);
         for (k, &w) in ws.iter().enumerate() {
-            let open = (above & !occluded) & (1 << k) != 0;
+            let open = open & (1 << k) != 0;
             let v = if open {
                 r.albedo * environment_radiance(&scene.environment, w)
             } else {
@@ -95,10 +88,57 @@ pub fn direct_pixel(
     Some((lights + mean, var))
 }
 
-/// The environment's direct light with occluders within R and with every occluder,
-/// `[R, ∞]`, from one closest-hit ray per sample: V_R = no hit with t ≤ R, V_∞ = no hit.
-/// Each equals [`direct_truth`]'s `EnvironmentOnly` image (radius R, then ∞) to the bit: a
-/// hit within R exists exactly when the closest hit is within R.
+/// The sample directions `first..first + count` of pixel (i, j) into `ws` (count: up to
+/// STREAM, fewer at the end), with the mask of those above the geometric surface: the
+/// cosine-distributed directions of pcg4d(i, j, sample, seed), as
+/// `ColorEstimate::cosine_samples` draws them.
+fn cosine_directions(
+    r: &Receiver,
+    i: u32,
+    j: u32,
+    first: u32,
+    s: &AoTruthSettings,
+    ws: &mut [Vec3; STREAM],
+) -> (usize, u32) {
+    let count = (s.spp - first).min(STREAM as u32) as usize;
+    let mut above = 0u32;
+    for (k, w) in ws[..count].iter_mut().enumerate() {
+        let h = pcg4d([i, j, first + k as u32, s.seed]);
+        *w = r.world(cosine_hemisphere(unit_float(h[0]), unit_float(h[1])));
+        above |= ((w.dot(r.ng) > 0.0) as u32) << k;
+    }
+    (count, above)
+}
+
+/// Of the rays `ws` from the receiver (those in `traced`), the mask of those that meet nothing
+/// with t ≤ `radius`. Rays that end within R walk the BVH as one stream from their region's
+/// node (`Tracer::occluded_stream_in`); unbounded rays share no region and go one at a time,
+/// which is faster for them. Either way the answers are those of single rays from the root.
+fn open_within(
+    tracer: &Tracer,
+    region: &crate::bvh::Region,
+    r: &Receiver,
+    ws: &[Vec3],
+    traced: u32,
+    radius: f32,
+) -> u32 {
+    if radius.is_finite() {
+        return traced & !tracer.occluded_stream_in(region, ws, traced, radius, r.prim);
+    }
+    let mut open = 0;
+    for (k, &w) in ws.iter().enumerate() {
+        if traced & (1 << k) != 0 && !tracer.occluded(r.origin, w, f32::INFINITY, r.prim) {
+            open |= 1 << k;
+        }
+    }
+    open
+}
+
+/// The environment's direct light with occluders within R and with every occluder, `[R, ∞]`,
+/// from the same samples: V_R from the pixel's rays within R ([`open_within`]), V_∞ from an
+/// unbounded ray for those open within R only (a ray blocked within R is blocked). Each
+/// equals [`direct_truth`]'s `EnvironmentOnly` image (radius R, then ∞) to the bit: the same
+/// directions, the same visibility answers, the same sums in sample order.
 pub fn environment_truths_shared(
     scene: &Scene,
     tracer: &Tracer,
@@ -108,24 +148,34 @@ pub fn environment_truths_shared(
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<[ColorEstimate; 2]> {
     s.validate()?;
-    Ok(ColorEstimate::cosine_samples(
-        g,
-        cam,
-        s,
-        progress,
-        |r, w, _| {
-            let hit = tracer.closest_skipping(r.origin, w, f32::INFINITY, r.prim);
-            let l = r.albedo * environment_radiance(&scene.environment, w);
-            [
-                if hit.is_none_or(|h| h.t > s.radius) {
-                    l
-                } else {
-                    Vec3::ZERO
-                },
-                if hit.is_none() { l } else { Vec3::ZERO },
-            ]
-        },
-    ))
+    Ok(ColorEstimate::per_pixel_many(g, progress, |i, j| {
+        let k = (j * g.width + i) as usize;
+        if !g.covered(k) {
+            return None;
+        }
+        let r = Receiver::at(g, cam, k);
+        let region = tracer.region(r.origin, s.radius);
+        let mut sums = [(glam::DVec3::ZERO, glam::DVec3::ZERO); 2];
+        let mut ws = [Vec3::ZERO; STREAM];
+        for first in (0..s.spp).step_by(STREAM) {
+            let (count, above) = cosine_directions(&r, i, j, first, s, &mut ws);
+            let ws = &ws[..count];
+            let open_r = open_within(tracer, &region, &r, ws, above, s.radius);
+            let open_all = match s.radius.is_finite() {
+                true => open_within(tracer, &region, &r, ws, open_r, f32::INFINITY),
+                false => open_r,
+            };
+            for (k, &w) in ws.iter().enumerate() {
+                let l = r.albedo * environment_radiance(&scene.environment, w);
+                for (sum, open) in sums.iter_mut().zip([open_r, open_all]) {
+                    let v = if open & (1 << k) != 0 { l } else { Vec3::ZERO };
+                    sum.0 += v.as_dvec3();
+                    sum.1 += (v * v).as_dvec3();
+                }
+            }
+        }
+        Some(sums.map(|(sum, sum_sq)| mean_and_variance3(sum, sum_sq, s.spp)))
+    }))
 }
 
 /// Direct radiance for every covered pixel.
