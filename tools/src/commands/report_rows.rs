@@ -316,6 +316,7 @@ pub fn technique_rows(
     };
     let mut rows = Vec::new();
     let frame = Frame { g, cam, scene };
+    let mut configured = Vec::new();
     for entry in reported() {
         // Every technique with an occlusion radius uses the report's (the truths' R).
         let sets = if entry.occlusion_radius() {
@@ -323,8 +324,28 @@ pub fn technique_rows(
         } else {
             vec![]
         };
-        let t = entry.configure(scene, &sets)?;
-        let name = entry.name();
+        configured.push((entry.name(), entry.configure(scene, &sets)?));
+    }
+    // The truths the rows compare against, computed first, while a second thread runs every
+    // technique's GPU passes once on a small frame: a software adapter compiles a shader at
+    // its first dispatch (lavapipe: some 6 s of LLVM, on one core, for the report's passes
+    // on a cold shader cache), which would otherwise be timed as part of the row.
+    std::thread::scope(|threads| -> Result<()> {
+        let warm = gpu.as_ref().map(|(ctx, passes, _)| {
+            let configured = &configured;
+            threads.spawn(move || warm_up(ctx, passes, scene, configured))
+        });
+        for (_, t) in &configured {
+            truths.get(t.physical_truth())?;
+            truths.get(t.matched_truth())?;
+        }
+        match warm.map(|w| w.join()) {
+            Some(Ok(done)) => done,
+            Some(Err(_)) => anyhow::bail!("the GPU warm-up thread panicked"),
+            None => Ok(()),
+        }
+    })?;
+    for (name, t) in configured {
         let mut output = None;
         let cpu_ms = median_of(3, Some(ONCE_OVER_MS), || {
             let start = Instant::now();
@@ -396,4 +417,40 @@ pub fn technique_rows(
         rows.push((row, images));
     }
     Ok(rows)
+}
+
+/// Side of the warm-up frame's longer edge, pixels.
+const WARM_UP_SIDE: u32 = 64;
+
+/// Run every technique's GPU passes once on the scene at a small size (the same passes,
+/// settings and resource formats as the rows', so that every shader the rows dispatch is
+/// compiled), discarding the images.
+fn warm_up(
+    ctx: &GpuContext,
+    passes: &GpuPasses,
+    scene: &Scene,
+    configured: &[(&str, Box<dyn crate::techniques::Configured>)],
+) -> Result<()> {
+    let (w, h) = (scene.width, scene.height);
+    let side = w.max(h);
+    let small = Scene {
+        width: (WARM_UP_SIDE * w / side).clamp(1, w),
+        height: (WARM_UP_SIDE * h / side).clamp(1, h),
+        ..scene.clone()
+    };
+    let cam = small.matrices()?;
+    let g = GBuffer::rasterize(&small.mesh, &cam);
+    let gb = GpuGBuffer::upload(ctx, &g);
+    let frame = GpuFrame {
+        ctx,
+        passes,
+        gb: &gb,
+        cam: &cam,
+        scene: &small,
+        timer: None,
+    };
+    for (_, t) in configured {
+        t.run_gpu(&frame)?;
+    }
+    Ok(())
 }
