@@ -56,11 +56,13 @@ impl GpuTimingPolicy {
     /// What the rows' GPU column is, in words.
     pub fn rows_in_words(&self) -> String {
         if self.row_runs == 1 {
-            "one run (a software adapter; ssgi report --full-gpu-timing times the median of 3)"
+            "one run after a warm-up run on a small frame (a software adapter; ssgi report \
+             --full-gpu-timing times the median of 3)"
                 .to_string()
         } else {
             format!(
-                "median of {}; a run over {ONCE_OVER_MS} ms is timed once",
+                "median of {} after a warm-up run on a small frame; a run over {ONCE_OVER_MS} ms is \
+                 timed once",
                 self.row_runs
             )
         }
