@@ -387,6 +387,61 @@ fn rsm_shoot_carries_the_sum_across_chunks() {
     }
 }
 
+/// Multi-resolution splatting with more VPLs than one uniform chunk holds: 64² maps at stride 1
+/// give 4 096 slots a view (four chunks or more), each chunk's shading dispatch adding to the
+/// patches' sums the one before it left, in VPL order. Against the CPU within the
+/// indirect-light tolerance; mutation: each chunk starting from zero.
+#[test]
+fn rsm_multires_carries_the_sum_across_chunks() {
+    use parity::tolerances::RSM_INDIRECT;
+    use ssgi::gpu::rsm::chunks::VPL_CHUNK;
+    use ssgi::gpu::rsm::multires::MultiresPass;
+    use ssgi::reference::rsm::multires::{MultiresSettings, multires};
+    use ssgi::reference::rsm::shoot::ShootSettings;
+    let ctx = gpu();
+    let source = ssgi::gpu::shaders::rsm_multires();
+    let carried = "e = irradiance[i].xyz;";
+    assert!(source.contains(carried), "the mutation applies");
+    let fresh = MultiresPass::with_source(&ctx, source.replace(carried, "")).unwrap();
+    let pass = MultiresPass::new(&ctx).unwrap();
+    let s = RsmSettings {
+        resolution: 64,
+        ..Default::default()
+    };
+    let sh = ShootSettings {
+        stride: 1,
+        cutoff: 0.0,
+        ..Default::default()
+    };
+    let m = MultiresSettings::default();
+    for Case {
+        name,
+        cam,
+        g,
+        gb,
+        views,
+    } in cases(&ctx, [(96, 96), (128, 96)], &s)
+    {
+        let slots = views.len() as u32 * 64 * 64;
+        assert!(slots >= 4 * VPL_CHUNK, "{name}: {slots} slots");
+        let test = format!("rsm_multires_chunks_{name}");
+        let cpu = multires(&g, &cam, &views, &sh, &m).0.to_image();
+        let run = |p: &MultiresPass| {
+            p.run(&ctx, &gb, &cam, &views, &sh, &m, None)
+                .unwrap()
+                .image
+                .to_image()
+        };
+        assert_parity(&test, &ctx.description, &cpu, &run(&pass), &RSM_INDIRECT);
+        assert_mutation_caught(
+            &format!("{test}: each chunk from zero"),
+            &cpu,
+            &run(&fresh),
+            &RSM_INDIRECT,
+        );
+    }
+}
+
 /// Multi-resolution splatting (`rsm::multires`): the CPU's G-buffer and views on both sides.
 /// The pyramid is built by the same f32 operations in the same order on both sides, so the
 /// patches must agree exactly (their count is compared); the shaded image within the

@@ -194,6 +194,7 @@ pub fn rsm_multires() -> String {
         PIXEL_LIGHT,
         RSM_LIGHT,
         RSM_OCCLUSION,
+        VPL_CHUNK,
         include_str!("../shaders/rsm/multires.wgsl"),
     ]
     .concat()

@@ -235,7 +235,14 @@ fn shade_args_from_list() {
     shade_args[2] = 1u;
 }
 
-// One thread per listed patch: E_patch = Σ_v E_v(x̄, n̄), VPLs in index order.
+// The shading's chunk of VPLs (common/vpl_chunk.wgsl), one per dispatch of `shade`.
+@group(0) @binding(13) var<uniform> chunk: VplChunk;
+// (the chunk's index, 0, 0, 0).
+@group(0) @binding(14) var<uniform> part: vec4<u32>;
+
+// One thread per listed patch: E_patch = Σ_v E_v(x̄, n̄), VPLs in index order, a dispatch per
+// chunk of VPLs, each adding to what the chunks before it left in `irradiance`. Every thread
+// reads the same VPL at each step: the reads are uniform.
 @compute @workgroup_size(8, 8)
 fn shade(@builtin(global_invocation_id) id: vec3<u32>) {
     let t = id.y * SHADE_ROW + id.x;
@@ -247,14 +254,21 @@ fn shade(@builtin(global_invocation_id) id: vec3<u32>) {
     let x = world_point(n.position_sum / n.z.z);
     let normal = world_normal(normalize(n.normal_sum));
     var e = vec3<f32>(0.0);
+    if part.x > 0u {
+        e = irradiance[i].xyz;
+    }
     let size = vec2<f32>(f32(params.width), f32(params.height));
-    for (var v = 0u; v < params.vpl_count; v++) {
+    let first = part.x * VPL_CHUNK;
+    let count = min(VPL_CHUNK, params.vpl_count - first);
+    for (var v = 0u; v < count; v++) {
         // A selection slot that reflects nothing (the reference has no such VPL).
-        if all(rsm_flux[v].xyz == vec3<f32>(0.0)) {
+        let flux = chunk.flux[v].xyz;
+        if all(flux == vec3<f32>(0.0)) {
             continue;
         }
-        let light = pixel_light(v, x, normal);
-        if rsm_counts(light, x, rsm_position[v].xyz, params.view_proj, size, params.occlusion_steps) {
+        let p = chunk.position[v].xyz;
+        let light = pixel_light_of(p, chunk.normal[v].xyz, flux, x, normal);
+        if rsm_counts(light, x, p, params.view_proj, size, params.occlusion_steps) {
             e += light;
         }
     }

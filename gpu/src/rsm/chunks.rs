@@ -1,5 +1,7 @@
 //! VPLs copied into a uniform buffer, [`VPL_CHUNK`] slots per chunk, for the passes whose
-//! workgroups all read the same VPL at the same step (`shaders/common/vpl_chunk.wgsl`).
+//! workgroups all read the same VPL at the same step (`shaders/common/vpl_chunk.wgsl`): the
+//! shooting's splats, whose workgroups lie in one tile, and the multi-resolution patches'
+//! shading, which loops over every VPL.
 //!
 //! Why: a storage read is a load per invocation; a uniform read at an index the whole
 //! workgroup shares is what a GPU's constant cache broadcasts. On lavapipe (Mesa 22.3's

@@ -15,6 +15,7 @@ use ssgi_reference::rsm::shoot::{ShootSettings, select_vpls};
 use ssgi_reference::rsm::{RsmTexel, RsmView};
 
 use super::GpuTexels;
+use super::chunks::{CHUNK_BYTES, VplChunks};
 use super::shoot::GpuVpls;
 use crate::compute::{ComputePass, Dispatch, color_buffer, read_color};
 use crate::context::GpuContext;
@@ -200,28 +201,55 @@ impl MultiresPass {
             steps.push((&self.list, l, Dispatch::Pixels(w, h)));
         }
         steps.push((&self.shade_args, 0, Dispatch::Pixels(1, 1)));
-        steps.push((&self.shade, 0, Dispatch::Indirect(&shade_args)));
-        steps.push((&self.merge, 0, Dispatch::Pixels(gb.width, gb.height)));
+        let block0 = upload::uniform(ctx, "multires_params", &block(0));
         let blocks: Vec<wgpu::Buffer> = steps
             .iter()
             .map(|(_, level, _)| upload::uniform(ctx, "multires_params", &block(*level)))
             .collect();
+        // Each step binds what it uses of the module's bindings.
+        let shared = [
+            ("rsm_position", position),
+            ("rsm_normal", normal),
+            ("rsm_flux", flux),
+            ("pyramid", &pyramid),
+            ("irradiance", &irradiance),
+            ("patches", &list),
+            ("patch_counter", &counter),
+            ("shade_args", &shade_args),
+            ("radiance", &out),
+        ];
         for ((pass, _, size), params) in steps.into_iter().zip(&blocks) {
-            // Each step binds what it uses of the module's bindings.
             pass.bind()
                 .buffer("params", params)
                 .gbuffer(gb)
-                .buffer("rsm_position", position)
-                .buffer("rsm_normal", normal)
-                .buffer("rsm_flux", flux)
-                .buffer("pyramid", &pyramid)
-                .buffer("irradiance", &irradiance)
-                .buffer("patches", &list)
-                .buffer("patch_counter", &counter)
-                .buffer("shade_args", &shade_args)
-                .buffer("radiance", &out)
+                .buffers(shared)
                 .record(ctx, &mut sub.encoder, size, None)?;
         }
+        // The shading, a dispatch per chunk of VPLs, each adding to the patches' sums the one
+        // before it left (shaders/common/vpl_chunk.wgsl); then the merge.
+        let chunks = VplChunks::record(ctx, &mut sub.encoder, &vpls.texels, None, vpls.slots);
+        for c in 0..chunks.count {
+            let part = upload::uniform(ctx, "multires_part", &[c, 0, 0, 0]);
+            self.shade
+                .bind()
+                .buffer("params", &block0)
+                .gbuffer(gb)
+                .buffers(shared)
+                .buffer_range("chunk", &chunks.buffer, chunks.offset(c), CHUNK_BYTES)
+                .buffer("part", &part)
+                .record(ctx, &mut sub.encoder, Dispatch::Indirect(&shade_args), None)?;
+        }
+        self.merge
+            .bind()
+            .buffer("params", &block0)
+            .gbuffer(gb)
+            .buffers(shared)
+            .record(
+                ctx,
+                &mut sub.encoder,
+                Dispatch::Pixels(gb.width, gb.height),
+                None,
+            )?;
         Ok(MultiresBuffers {
             radiance: out,
             counter,
