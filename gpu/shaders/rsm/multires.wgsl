@@ -237,7 +237,7 @@ fn shade_args_from_list() {
 
 // The shading's chunk of VPLs (common/vpl_chunk.wgsl), one per dispatch of `shade`.
 @group(0) @binding(13) var<uniform> chunk: VplChunk;
-// (the chunk's index, 0, 0, 0).
+// (the chunk's index, 1 where it is the last, 0, 0).
 @group(0) @binding(14) var<uniform> part: vec4<u32>;
 
 // One thread per listed patch: E_patch = Σ_v E_v(x̄, n̄), VPLs in index order, a dispatch per

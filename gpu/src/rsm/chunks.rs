@@ -15,7 +15,9 @@
 //! same sum, in the same order, as one loop over all of them.
 
 use super::GpuTexels;
+use crate::compute::Bindings;
 use crate::context::GpuContext;
+use crate::upload;
 
 /// Slots per chunk: `VPL_CHUNK` of `shaders/common/vpl_chunk.wgsl`.
 pub const VPL_CHUNK: u32 = 1024;
@@ -35,6 +37,8 @@ pub struct VplChunks {
     /// How many chunks: at least one, so that a pass over no VPLs still runs (and writes
     /// its image) once.
     pub count: u32,
+    /// Per chunk its `part` uniform: (index, 1 where it is the last, 0, 0).
+    parts: Vec<wgpu::Buffer>,
 }
 
 impl VplChunks {
@@ -79,7 +83,21 @@ impl VplChunks {
                 }
             }
         }
-        VplChunks { buffer, count }
+        let parts = (0..count)
+            .map(|c| upload::uniform(ctx, "rsm_vpl_part", &[c, (c + 1 == count) as u32, 0, 0]))
+            .collect();
+        VplChunks {
+            buffer,
+            count,
+            parts,
+        }
+    }
+
+    /// Chunk `c` and its `part` added to a dispatch's bindings (`chunk`, `part`).
+    pub fn bind<'a>(&'a self, bindings: Bindings<'a>, c: u32) -> Bindings<'a> {
+        bindings
+            .buffer_range("chunk", &self.buffer, self.offset(c), CHUNK_BYTES)
+            .buffer("part", &self.parts[c as usize])
     }
 
     /// The byte offset of chunk `c`: bind `CHUNK_BYTES` from it.

@@ -15,7 +15,7 @@ use ssgi_reference::rsm::shoot::{ShootSettings, select_vpls};
 use ssgi_reference::rsm::{RsmTexel, RsmView};
 
 use super::GpuTexels;
-use super::chunks::{CHUNK_BYTES, VplChunks};
+use super::chunks::VplChunks;
 use super::shoot::GpuVpls;
 use crate::compute::{ComputePass, Dispatch, color_buffer, read_color};
 use crate::context::GpuContext;
@@ -229,15 +229,16 @@ impl MultiresPass {
         // before it left (shaders/common/vpl_chunk.wgsl); then the merge.
         let chunks = VplChunks::record(ctx, &mut sub.encoder, &vpls.texels, None, vpls.slots);
         for c in 0..chunks.count {
-            let part = upload::uniform(ctx, "multires_part", &[c, 0, 0, 0]);
-            self.shade
+            let bindings = self
+                .shade
                 .bind()
                 .buffer("params", &block0)
                 .gbuffer(gb)
-                .buffers(shared)
-                .buffer_range("chunk", &chunks.buffer, chunks.offset(c), CHUNK_BYTES)
-                .buffer("part", &part)
-                .record(ctx, &mut sub.encoder, Dispatch::Indirect(&shade_args), None)?;
+                .buffers(shared);
+            let size = Dispatch::Indirect(&shade_args);
+            chunks
+                .bind(bindings, c)
+                .record(ctx, &mut sub.encoder, size, None)?;
         }
         self.merge
             .bind()

@@ -12,7 +12,7 @@ use ssgi_reference::params::{RsmShootParams, RsmVplParams};
 use ssgi_reference::rsm::shoot::{ShootSettings, TILE, mask_words};
 use ssgi_reference::rsm::{RsmSettings, RsmTexel};
 
-use super::chunks::{CHUNK_BYTES, VplChunks};
+use super::chunks::VplChunks;
 use super::{GpuTexels, RsmPass};
 use crate::compute::{Dispatch, color_buffer, read_color};
 use crate::context::GpuContext;
@@ -189,25 +189,17 @@ impl RsmPass {
         // it left (shaders/common/vpl_chunk.wgsl).
         let chunks = VplChunks::record(ctx, &mut sub.encoder, t, Some(&rects), vpls.slots);
         for c in 0..chunks.count {
-            let part = upload::uniform(
-                ctx,
-                "rsm_shoot_part",
-                &[c, (c + 1 == chunks.count) as u32, 0, 0],
-            );
-            self.shoot
+            let bindings = self
+                .shoot
                 .bind()
                 .buffer("params", &params)
                 .gbuffer(gb)
                 .buffer("tile_mask", &masks)
-                .buffer("radiance", &radiance)
-                .buffer_range("chunk", &chunks.buffer, chunks.offset(c), CHUNK_BYTES)
-                .buffer("part", &part)
-                .record(
-                    ctx,
-                    &mut sub.encoder,
-                    Dispatch::Pixels(gb.width, gb.height),
-                    None,
-                )?;
+                .buffer("radiance", &radiance);
+            let size = Dispatch::Pixels(gb.width, gb.height);
+            chunks
+                .bind(bindings, c)
+                .record(ctx, &mut sub.encoder, size, None)?;
         }
         Ok(ShootBuffers {
             radiance,
