@@ -229,66 +229,136 @@ pub fn compare(reference: &Image, test: &Image) -> Result<Comparison> {
 }
 
 /// Mean SSIM over the masked pixels (see the module docs for window and constants).
+///
+/// Row by row: for each tap (dy, dx) of the window, the six weighted sums of every pixel of
+/// the row are updated at once where the tap lands on a masked pixel (a select, not a branch,
+/// so that LLVM computes four pixels per instruction). Each pixel still takes its taps in
+/// (dy, dx) order with the same operations, so the sums — and the index — are those of a
+/// pixel-by-pixel loop (`tests::ssim_rows_match_the_pixel_loop`).
 pub fn ssim(a: &[f32], b: &[f32], mask: &[bool], w: usize, h: usize, range: f64) -> f64 {
-    const RADIUS: i64 = 5;
-    const SIGMA: f64 = 1.5;
-    let kernel: Vec<f64> = (-RADIUS..=RADIUS)
-        .map(|d| (-(d * d) as f64 / (2.0 * SIGMA * SIGMA)).exp())
-        .collect();
-    let (c1, c2) = ((0.01 * range).powi(2), (0.03 * range).powi(2));
-    // Each covered pixel's index in parallel, then their sum in pixel order (the same bits
-    // for any thread count).
     use rayon::prelude::*;
-    let index: Vec<Option<f64>> = (0..w * h)
+    let kernel = ssim_kernel();
+    let (c1, c2) = ((0.01 * range).powi(2), (0.03 * range).powi(2));
+    // Each covered pixel's index, rows in parallel, then their sum in pixel order (the same
+    // bits for any thread count).
+    let rows: Vec<Vec<Option<f64>>> = (0..h)
         .into_par_iter()
-        .map(|k| {
-            let (x, y) = ((k % w) as i64, (k / w) as i64);
-            if !mask[k] {
-                return None;
-            }
-            // Gaussian-weighted means, variances and covariance over covered neighbours.
-            let (mut sw, mut ma, mut mb, mut saa, mut sbb, mut sab) =
-                (0.0f64, 0.0, 0.0, 0.0, 0.0, 0.0);
-            for dy in -RADIUS..=RADIUS {
-                let yy = y + dy;
+        .map(|y| {
+            let mut s = WindowSums::zeros(w);
+            for dy in -SSIM_RADIUS..=SSIM_RADIUS {
+                let yy = y as i64 + dy;
                 if yy < 0 || yy >= h as i64 {
                     continue;
                 }
-                for dx in -RADIUS..=RADIUS {
-                    let xx = x + dx;
-                    if xx < 0 || xx >= w as i64 {
+                let row = yy as usize * w;
+                for dx in -SSIM_RADIUS..=SSIM_RADIUS {
+                    let wt =
+                        kernel[(dy + SSIM_RADIUS) as usize] * kernel[(dx + SSIM_RADIUS) as usize];
+                    // The pixels x whose tap x + dx lies in the image.
+                    let x0 = (-dx).max(0) as usize;
+                    let x1 = (w as i64 - dx).min(w as i64).max(0) as usize;
+                    if x0 >= x1 {
                         continue;
                     }
-                    let q = yy as usize * w + xx as usize;
-                    if !mask[q] {
-                        continue;
-                    }
-                    let wt = kernel[(dy + RADIUS) as usize] * kernel[(dx + RADIUS) as usize];
-                    let (va, vb) = (a[q] as f64, b[q] as f64);
-                    sw += wt;
-                    ma += wt * va;
-                    mb += wt * vb;
-                    saa += wt * va * va;
-                    sbb += wt * vb * vb;
-                    sab += wt * va * vb;
+                    let q0 = (row as i64 + x0 as i64 + dx) as usize;
+                    let n = x1 - x0;
+                    s.add(x0, &a[q0..q0 + n], &b[q0..q0 + n], &mask[q0..q0 + n], wt);
                 }
             }
-            let (ma, mb) = (ma / sw, mb / sw);
-            let var_a = (saa / sw - ma * ma).max(0.0);
-            let var_b = (sbb / sw - mb * mb).max(0.0);
-            let cov = sab / sw - ma * mb;
-            Some(
-                ((2.0 * ma * mb + c1) * (2.0 * cov + c2))
-                    / ((ma * ma + mb * mb + c1) * (var_a + var_b + c2)),
-            )
+            (0..w)
+                .map(|x| {
+                    mask[y * w + x].then(|| {
+                        let (ma, mb) = (s.ma[x] / s.sw[x], s.mb[x] / s.sw[x]);
+                        let var_a = (s.saa[x] / s.sw[x] - ma * ma).max(0.0);
+                        let var_b = (s.sbb[x] / s.sw[x] - mb * mb).max(0.0);
+                        let cov = s.sab[x] / s.sw[x] - ma * mb;
+                        ((2.0 * ma * mb + c1) * (2.0 * cov + c2))
+                            / ((ma * ma + mb * mb + c1) * (var_a + var_b + c2))
+                    })
+                })
+                .collect()
         })
         .collect();
     let (mut sum, mut n) = (0.0f64, 0usize);
-    for s in index.into_iter().flatten() {
+    for s in rows.into_iter().flatten().flatten() {
         sum += s;
         n += 1;
     }
     sum / n.max(1) as f64
+}
+
+/// The SSIM window's half side and σ, pixels.
+const SSIM_RADIUS: i64 = 5;
+const SSIM_SIGMA: f64 = 1.5;
+
+/// The window's 1D Gaussian, exp(−d²/2σ²) for d = −5..5 (a tap's weight is the product of
+/// two, renormalized by the sum over the covered taps).
+fn ssim_kernel() -> Vec<f64> {
+    (-SSIM_RADIUS..=SSIM_RADIUS)
+        .map(|d| (-(d * d) as f64 / (2.0 * SSIM_SIGMA * SSIM_SIGMA)).exp())
+        .collect()
+}
+
+/// A row's Gaussian-weighted sums over covered neighbours: Σw, Σw a, Σw b, Σw a², Σw b²,
+/// Σw a b.
+struct WindowSums {
+    sw: Vec<f64>,
+    ma: Vec<f64>,
+    mb: Vec<f64>,
+    saa: Vec<f64>,
+    sbb: Vec<f64>,
+    sab: Vec<f64>,
+}
+
+impl WindowSums {
+    fn zeros(w: usize) -> WindowSums {
+        let z = || vec![0.0f64; w];
+        WindowSums {
+            sw: z(),
+            ma: z(),
+            mb: z(),
+            saa: z(),
+            sbb: z(),
+            sab: z(),
+        }
+    }
+
+    /// For pixels x0.. of the row, the tap of weight `wt` at the values `a`, `b` where `mask`
+    /// holds (one tap per pixel, the slices aligned with the pixels).
+    #[inline]
+    fn add(&mut self, x0: usize, a: &[f32], b: &[f32], mask: &[bool], wt: f64) {
+        let n = a.len();
+        let (b, mask) = (&b[..n], &mask[..n]);
+        let sw = &mut self.sw[x0..x0 + n];
+        let ma = &mut self.ma[x0..x0 + n];
+        let mb = &mut self.mb[x0..x0 + n];
+        let saa = &mut self.saa[x0..x0 + n];
+        let sbb = &mut self.sbb[x0..x0 + n];
+        let sab = &mut self.sab[x0..x0 + n];
+        // (Equal lengths, stated, so that the loop has no bounds checks and vectorizes.)
+        assert!(
+            [
+                sw.len(),
+                ma.len(),
+                mb.len(),
+                saa.len(),
+                sbb.len(),
+                sab.len()
+            ]
+            .iter()
+            .all(|&l| l == n)
+        );
+        for i in 0..n {
+            let (va, vb) = (a[i] as f64, b[i] as f64);
+            let m = mask[i];
+            sw[i] = if m { sw[i] + wt } else { sw[i] };
+            ma[i] = if m { ma[i] + wt * va } else { ma[i] };
+            mb[i] = if m { mb[i] + wt * vb } else { mb[i] };
+            saa[i] = if m { saa[i] + wt * va * va } else { saa[i] };
+            sbb[i] = if m { sbb[i] + wt * vb * vb } else { sbb[i] };
+            sab[i] = if m { sab[i] + wt * va * vb } else { sab[i] };
+        }
+    }
 }
 
 /// 8-bit sRGB preview of an image's quantity: grey for `Y`, colour for `R`, `G`, `B`.
@@ -416,5 +486,97 @@ mod tests {
         assert!((var[0] - 0.04).abs() < 1e-7, "{}", var[0]);
         // (0.1 + 0.2 + 0.3)² / 9
         assert!((var[1] - 0.04).abs() < 1e-7, "{}", var[1]);
+    }
+}
+
+#[cfg(test)]
+mod ssim_tests {
+    use super::*;
+
+    /// The pixel-by-pixel loop `ssim` replaced, kept as its oracle.
+    fn ssim_pixel_loop(a: &[f32], b: &[f32], mask: &[bool], w: usize, h: usize, range: f64) -> f64 {
+        const RADIUS: i64 = 5;
+        const SIGMA: f64 = 1.5;
+        let kernel: Vec<f64> = (-RADIUS..=RADIUS)
+            .map(|d| (-(d * d) as f64 / (2.0 * SIGMA * SIGMA)).exp())
+            .collect();
+        let (c1, c2) = ((0.01 * range).powi(2), (0.03 * range).powi(2));
+        // Each covered pixel's index in parallel, then their sum in pixel order (the same bits
+        // for any thread count).
+        use rayon::prelude::*;
+        let index: Vec<Option<f64>> = (0..w * h)
+            .into_par_iter()
+            .map(|k| {
+                let (x, y) = ((k % w) as i64, (k / w) as i64);
+                if !mask[k] {
+                    return None;
+                }
+                // Gaussian-weighted means, variances and covariance over covered neighbours.
+                let (mut sw, mut ma, mut mb, mut saa, mut sbb, mut sab) =
+                    (0.0f64, 0.0, 0.0, 0.0, 0.0, 0.0);
+                for dy in -RADIUS..=RADIUS {
+                    let yy = y + dy;
+                    if yy < 0 || yy >= h as i64 {
+                        continue;
+                    }
+                    for dx in -RADIUS..=RADIUS {
+                        let xx = x + dx;
+                        if xx < 0 || xx >= w as i64 {
+                            continue;
+                        }
+                        let q = yy as usize * w + xx as usize;
+                        if !mask[q] {
+                            continue;
+                        }
+                        let wt = kernel[(dy + RADIUS) as usize] * kernel[(dx + RADIUS) as usize];
+                        let (va, vb) = (a[q] as f64, b[q] as f64);
+                        sw += wt;
+                        ma += wt * va;
+                        mb += wt * vb;
+                        saa += wt * va * va;
+                        sbb += wt * vb * vb;
+                        sab += wt * va * vb;
+                    }
+                }
+                let (ma, mb) = (ma / sw, mb / sw);
+                let var_a = (saa / sw - ma * ma).max(0.0);
+                let var_b = (sbb / sw - mb * mb).max(0.0);
+                let cov = sab / sw - ma * mb;
+                Some(
+                    ((2.0 * ma * mb + c1) * (2.0 * cov + c2))
+                        / ((ma * ma + mb * mb + c1) * (var_a + var_b + c2)),
+                )
+            })
+            .collect();
+        let (mut sum, mut n) = (0.0f64, 0usize);
+        for s in index.into_iter().flatten() {
+            sum += s;
+            n += 1;
+        }
+        sum / n.max(1) as f64
+    }
+
+    /// The row-vectorized SSIM gives the pixel loop's bits: random values, a mask with holes
+    /// and ragged edges, sizes narrower than the window.
+    #[test]
+    fn ssim_rows_match_the_pixel_loop() {
+        let mut k = 12345u32;
+        let mut next = || {
+            k = k.wrapping_mul(1664525).wrapping_add(1013904223);
+            (k >> 8) as f32 / (1 << 24) as f32
+        };
+        for (w, h) in [(37, 23), (3, 9), (64, 1), (11, 11)] {
+            let a: Vec<f32> = (0..w * h).map(|_| next()).collect();
+            let b: Vec<f32> = a.iter().map(|v| v * 0.7 + 0.3 * next()).collect();
+            let mask: Vec<bool> = (0..w * h).map(|_| next() > 0.2).collect();
+            let fast = ssim(&a, &b, &mask, w, h, 1.0);
+            let slow = ssim_pixel_loop(&a, &b, &mask, w, h, 1.0);
+            assert_eq!(
+                fast.to_bits(),
+                slow.to_bits(),
+                "{w}×{h}: {fast} against {slow}"
+            );
+            assert!(fast < 1.0 && fast > -1.0);
+        }
     }
 }
