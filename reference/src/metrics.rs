@@ -234,7 +234,7 @@ pub fn compare(reference: &Image, test: &Image) -> Result<Comparison> {
 /// the row are updated at once where the tap lands on a masked pixel (a select, not a branch,
 /// so that LLVM computes four pixels per instruction). Each pixel still takes its taps in
 /// (dy, dx) order with the same operations, so the sums — and the index — are those of a
-/// pixel-by-pixel loop (`tests::ssim_rows_match_the_pixel_loop`).
+/// pixel-by-pixel loop (`ssim_tests::ssim_rows_match_the_pixel_loop`).
 pub fn ssim(a: &[f32], b: &[f32], mask: &[bool], w: usize, h: usize, range: f64) -> f64 {
     use rayon::prelude::*;
     let kernel = ssim_kernel();
@@ -495,11 +495,8 @@ mod ssim_tests {
 
     /// The pixel-by-pixel loop `ssim` replaced, kept as its oracle.
     fn ssim_pixel_loop(a: &[f32], b: &[f32], mask: &[bool], w: usize, h: usize, range: f64) -> f64 {
-        const RADIUS: i64 = 5;
-        const SIGMA: f64 = 1.5;
-        let kernel: Vec<f64> = (-RADIUS..=RADIUS)
-            .map(|d| (-(d * d) as f64 / (2.0 * SIGMA * SIGMA)).exp())
-            .collect();
+        const RADIUS: i64 = SSIM_RADIUS;
+        let kernel = ssim_kernel();
         let (c1, c2) = ((0.01 * range).powi(2), (0.03 * range).powi(2));
         // Each covered pixel's index in parallel, then their sum in pixel order (the same bits
         // for any thread count).

@@ -101,7 +101,7 @@ impl VplChunks {
     }
 
     /// The byte offset of chunk `c`: bind `CHUNK_BYTES` from it.
-    pub fn offset(&self, c: u32) -> u64 {
+    fn offset(&self, c: u32) -> u64 {
         c as u64 * CHUNK_BYTES
     }
 }

@@ -201,7 +201,6 @@ impl MultiresPass {
             steps.push((&self.list, l, Dispatch::Pixels(w, h)));
         }
         steps.push((&self.shade_args, 0, Dispatch::Pixels(1, 1)));
-        let block0 = upload::uniform(ctx, "multires_params", &block(0));
         let blocks: Vec<wgpu::Buffer> = steps
             .iter()
             .map(|(_, level, _)| upload::uniform(ctx, "multires_params", &block(*level)))
@@ -218,6 +217,8 @@ impl MultiresPass {
             ("shade_args", &shade_args),
             ("radiance", &out),
         ];
+        // The shading and the merge take the base step's block (level 0).
+        let block0 = &blocks[0];
         for ((pass, _, size), params) in steps.into_iter().zip(&blocks) {
             pass.bind()
                 .buffer("params", params)
@@ -232,7 +233,7 @@ impl MultiresPass {
             let bindings = self
                 .shade
                 .bind()
-                .buffer("params", &block0)
+                .buffer("params", block0)
                 .gbuffer(gb)
                 .buffers(shared);
             let size = Dispatch::Indirect(&shade_args);
@@ -242,7 +243,7 @@ impl MultiresPass {
         }
         self.merge
             .bind()
-            .buffer("params", &block0)
+            .buffer("params", block0)
             .gbuffer(gb)
             .buffers(shared)
             .record(

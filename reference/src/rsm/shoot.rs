@@ -271,7 +271,9 @@ fn splat<const COUNT: bool>(
     let rects = splat_rects(&vpls, cam, s);
     let with_volume = ShootSettings { volume: true, ..*s }.reach();
     let reach = s.reach();
-    let work = std::sync::Mutex::new(SplatWork::default());
+    // The counts, summed over the rows in any order (integers: the same totals).
+    use std::sync::atomic::{AtomicU64, Ordering::Relaxed};
+    let (rectangle, volume) = (AtomicU64::new(0), AtomicU64::new(0));
     let image = receivers::by_rows(g, cam, |r, e| {
         let j = r.row_index() as u32;
         let mut counted = SplatWork::default();
@@ -305,12 +307,14 @@ fn splat<const COUNT: bool>(
             }
         }
         if COUNT {
-            let mut w = work.lock().expect("no panic while counting");
-            w.rectangle += counted.rectangle;
-            w.volume += counted.volume;
+            rectangle.fetch_add(counted.rectangle, Relaxed);
+            volume.fetch_add(counted.volume, Relaxed);
         }
     });
-    let work = work.into_inner().expect("no panic while counting");
+    let work = SplatWork {
+        rectangle: rectangle.into_inner(),
+        volume: volume.into_inner(),
+    };
     (image, work)
 }
 

@@ -131,7 +131,7 @@ pub fn bounce_pixel(
     let (mut sum, mut sum_sq) = (glam::DVec3::ZERO, glam::DVec3::ZERO);
     for sample in 0..s.spp {
         let h = pcg4d([i, j, sample, s.seed]);
-        let w = r.world(cosine_hemisphere(unit_float(h[0]), unit_float(h[1])));
+        let w = r.cosine_direction(h);
         let (u, v) = (unit_float(h[2]), unit_float(h[3]));
         let mut value = Vec3::ZERO;
         if w.dot(r.ng) > 0.0 {

@@ -14,9 +14,8 @@ use crate::bvh::{STREAM, Tracer};
 use crate::camera::CameraMatrices;
 use crate::error::Result;
 use crate::gbuffer::GBuffer;
-use crate::hash::{pcg4d, unit_float};
+use crate::hash::pcg4d;
 use crate::light::irradiance;
-use crate::sampling::cosine_hemisphere;
 use crate::scene::{Environment, Scene};
 use crate::truth::ao::AoTruthSettings;
 use crate::truth::{ColorEstimate, Receiver, mean_and_variance3};
@@ -103,8 +102,7 @@ fn cosine_directions(
     let count = (s.spp - first).min(STREAM as u32) as usize;
     let mut above = 0u32;
     for (k, w) in ws[..count].iter_mut().enumerate() {
-        let h = pcg4d([i, j, first + k as u32, s.seed]);
-        *w = r.world(cosine_hemisphere(unit_float(h[0]), unit_float(h[1])));
+        *w = r.cosine_direction(pcg4d([i, j, first + k as u32, s.seed]));
         above |= ((w.dot(r.ng) > 0.0) as u32) << k;
     }
     (count, above)

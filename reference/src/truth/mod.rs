@@ -105,7 +105,7 @@ impl ColorEstimate {
         progress: &(dyn Fn(u64) + Sync),
         f: impl Fn(&Receiver, glam::Vec3, [u32; 4]) -> [glam::Vec3; N] + Sync,
     ) -> [ColorEstimate; N] {
-        use crate::hash::{pcg4d, unit_float};
+        use crate::hash::pcg4d;
         Self::per_pixel_many(g, progress, |i, j| {
             let k = (j * g.width + i) as usize;
             if !g.covered(k) {
@@ -115,8 +115,7 @@ impl ColorEstimate {
             let mut sums = [(glam::DVec3::ZERO, glam::DVec3::ZERO); N];
             for sample in 0..s.spp {
                 let h = pcg4d([i, j, sample, s.seed]);
-                let l = crate::sampling::cosine_hemisphere(unit_float(h[0]), unit_float(h[1]));
-                let w = r.world(l);
+                let w = r.cosine_direction(h);
                 let values = if w.dot(r.ng) > 0.0 {
                     f(&r, w, h)
                 } else {
@@ -187,6 +186,17 @@ impl Receiver {
     #[inline]
     pub fn world(&self, l: glam::Vec3) -> glam::Vec3 {
         self.t * l.x + self.b * l.y + self.n * l.z
+    }
+
+    /// The cosine-distributed direction about n that a sample's hash `h` draws (its first two
+    /// numbers; the light truths all draw their directions so).
+    #[inline]
+    pub fn cosine_direction(&self, h: [u32; 4]) -> glam::Vec3 {
+        use crate::hash::unit_float;
+        self.world(crate::sampling::cosine_hemisphere(
+            unit_float(h[0]),
+            unit_float(h[1]),
+        ))
     }
 }
 
