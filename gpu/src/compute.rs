@@ -252,6 +252,15 @@ impl<'a> Bindings<'a> {
         self
     }
 
+    /// [`Bindings::texture`] where there is a texture (a shader that reads `name` with none
+    /// given is refused when dispatched, naming it).
+    pub fn texture_if(self, name: &'a str, texture: Option<&'a wgpu::Texture>) -> Self {
+        match texture {
+            Some(t) => self.texture(name, t),
+            None => self,
+        }
+    }
+
     /// Bind the G-buffer's textures that the shader declares, by the pass interface's names
     /// (`gbuffer_position`, `gbuffer_normal`, `gbuffer_albedo`; `docs/pass-interface.md`).
     pub fn gbuffer(mut self, gb: &'a GpuGBuffer) -> Self {

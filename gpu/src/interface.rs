@@ -29,8 +29,8 @@ pub const VERSION: u32 = 1;
 /// The interface's bindings, which a user's shader must not declare itself: the first seven
 /// always bound; the [`OPTIONAL`] inputs (the environment, the back layer, the reflective
 /// shadow maps) only where `main` reads them; `probe_log` only in probe mode
-/// ([`InterfacePass::probing`]). The shader's patterns follow, from binding 14.
-pub const BINDINGS: [&str; 14] = [
+/// ([`InterfacePass::probing`]). The shader's patterns follow, from binding 15.
+pub const BINDINGS: [&str; 15] = [
     "camera",
     "gbuffer_position",
     "gbuffer_normal",
@@ -45,20 +45,22 @@ pub const BINDINGS: [&str; 14] = [
     "rsm_position",
     "rsm_normal",
     "rsm_flux",
+    "rsm_maps",
 ];
 
 /// The reflective shadow maps' inputs (v1.wgsl's `rsm` … bindings).
-pub const RSM_INPUTS: [&str; 4] = ["rsm", "rsm_position", "rsm_normal", "rsm_flux"];
+pub const RSM_INPUTS: [&str; 5] = ["rsm", "rsm_position", "rsm_normal", "rsm_flux", "rsm_maps"];
 
 /// The optional inputs: the scene's environment map, the depth-peeled back layer and the
 /// reflective shadow maps.
-pub const OPTIONAL: [&str; 6] = [
+pub const OPTIONAL: [&str; 7] = [
     "environment",
     "gbuffer_back_position",
     "rsm",
     "rsm_position",
     "rsm_normal",
     "rsm_flux",
+    "rsm_maps",
 ];
 
 /// What the shader writes per pixel.
@@ -103,7 +105,8 @@ pub struct Param {
 
 /// The user's parameter block: scalars, in the order they are declared (alphabetical, as the
 /// TOML table holds them), each 4 bytes; and the sample patterns the shader reads, each bound
-/// as `var<storage, read> <name>: array<vec4<f32>>` (the TOML's `[patterns]`).
+/// as `var<uniform> <name>: array<vec4<f32>, capacity>` (the TOML's `[patterns]`;
+/// [`pattern_capacity`]).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ParamBlock {
     pub params: Vec<Param>,
@@ -142,6 +145,21 @@ pub const PATTERNS: [(&str, &str); 5] = [
          offsets (xy) and weights (z)",
     ),
 ];
+
+/// The entries pattern `pattern` can hold: the length of its uniform array in the prelude,
+/// the most its settings allow (`samples` ≤ 256 for the SSAO and SSDO kernels, ≤ 4 096 for
+/// the RSM gather: 64 KiB, WebGPU's default uniform binding size). A pattern is a uniform
+/// array rather than storage because every invocation reads the same entry at each step:
+/// a GPU broadcasts such a read from its constant cache, and a software adapter (lavapipe)
+/// loads a uniform without the per-lane loop it runs for a storage buffer.
+pub fn pattern_capacity(pattern: &str) -> usize {
+    match pattern {
+        "ssao_kernel" => ssgi_reference::ao::ssao::MAX_SAMPLES as usize,
+        "ssdo_kernel" => 256,
+        "rsm_pattern" => 4096,
+        _ => 16,
+    }
+}
 
 /// The members of the parameter block that pattern `pattern`'s data depend on (see
 /// [`PATTERNS`]): a page that changes one of them needs the pattern again.
@@ -318,9 +336,34 @@ impl ParamBlock {
                     }
                     other => return Err(format!("patterns.{name}: unknown pattern `{other}`")),
                 };
+                let capacity = pattern_capacity(pattern);
+                if data.len() > capacity {
+                    return Err(format!(
+                        "patterns.{name}: {pattern} has {} entries, more than the {capacity} \
+                         its uniform array holds (params.samples is too large)",
+                        data.len()
+                    ));
+                }
                 Ok((name.clone(), data))
             })
             .collect()
+    }
+
+    /// Each pattern the block asks for, computed ([`ParamBlock::pattern_data`]) and uploaded
+    /// as its uniform array ([`upload::pattern`]), with its binding name.
+    pub fn upload_patterns(
+        &self,
+        ctx: &GpuContext,
+    ) -> std::result::Result<Vec<(String, wgpu::Buffer)>, String> {
+        Ok(self
+            .pattern_data()?
+            .into_iter()
+            .zip(&self.patterns)
+            .map(|((name, data), (_, pattern))| {
+                let buffer = upload::pattern(ctx, &name, pattern, &data);
+                (name, buffer)
+            })
+            .collect())
     }
 
     /// Set `name = text` (from `--set`), checked against the member's type.
@@ -362,8 +405,9 @@ impl ParamBlock {
         s += "}\n";
         for (k, (name, pattern)) in self.patterns.iter().enumerate() {
             s += &format!(
-                "// The `{pattern}` pattern.\n@group(0) @binding({}) var<storage, read> {name}: array<vec4<f32>>;\n",
-                BINDINGS.len() + k
+                "// The `{pattern}` pattern.\n@group(0) @binding({}) var<uniform> {name}: array<vec4<f32>, {}>;\n",
+                BINDINGS.len() + k,
+                pattern_capacity(pattern)
             );
         }
         s
@@ -862,19 +906,15 @@ impl InterfacePass {
         let n = g.len();
         let comps = self.shader.output.components();
         let output = upload::storage(ctx, "interface_output", &vec![SENTINEL; n * comps]);
-        let patterns = self
+        let pattern_buffers = self
             .shader
             .params
-            .pattern_data()
+            .upload_patterns(ctx)
             .map_err(|message| GpuError::Shader {
                 path: self.shader.path.clone(),
                 at: None,
                 message,
             })?;
-        let pattern_buffers: Vec<(&str, wgpu::Buffer)> = patterns
-            .iter()
-            .map(|(name, data)| (name.as_str(), upload::storage(ctx, name, data)))
-            .collect();
         let mut bindings = self
             .pass
             .bind()
@@ -898,6 +938,9 @@ impl InterfacePass {
                 if self.reads(name) {
                     bindings = bindings.buffer(name, buffer);
                 }
+            }
+            if self.reads("rsm_maps") {
+                bindings = bindings.texture_if("rsm_maps", maps.maps.as_ref());
             }
         }
         // A shader that makes no probe call does not reach `probe_log`: nothing to bind.

@@ -425,6 +425,8 @@ pub enum BindingKind {
     StorageReadWrite,
     /// A `texture_2d<u32>` (the G-buffer's f32 bit patterns).
     TextureUint,
+    /// A `texture_2d_array<u32>` (the reflective shadow maps' layers, `rsm_maps`).
+    TextureUintArray,
 }
 
 /// One `@group(0)` binding of a module, read by naga: its name, index, kind, and whether the
@@ -463,7 +465,8 @@ pub fn bindings(source: &str, entry: &str) -> Result<Vec<Binding>, String> {
                 }
             }
             naga::AddressSpace::Handle => match module.types[var.ty].inner {
-                naga::TypeInner::Image { .. } => BindingKind::TextureUint,
+                naga::TypeInner::Image { arrayed: false, .. } => BindingKind::TextureUint,
+                naga::TypeInner::Image { arrayed: true, .. } => BindingKind::TextureUintArray,
                 ref other => return Err(format!("binding {:?}: unsupported {other:?}", var.name)),
             },
             other => {

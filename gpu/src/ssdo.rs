@@ -47,7 +47,7 @@ struct Uploaded {
 impl Uploaded {
     fn new(ctx: &GpuContext, cam: &CameraMatrices, block: &ParamBlock) -> Result<Uploaded> {
         let patterns = block
-            .pattern_data()
+            .upload_patterns(ctx)
             .map_err(|message| GpuError::Validation {
                 pass: "ssdo".into(),
                 message,
@@ -55,13 +55,7 @@ impl Uploaded {
         Ok(Uploaded {
             camera: upload::uniform(ctx, "ssdo_camera", &InterfaceCamera::new(cam)),
             params: upload::bytes(ctx, "ssdo_params", &block.bytes()),
-            patterns: patterns
-                .into_iter()
-                .map(|(name, data)| {
-                    let buffer = upload::storage(ctx, &name, &data);
-                    (name, buffer)
-                })
-                .collect(),
+            patterns,
         })
     }
 }

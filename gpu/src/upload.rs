@@ -26,6 +26,19 @@ pub fn bytes(ctx: &GpuContext, label: &str, contents: &[u8]) -> wgpu::Buffer {
         })
 }
 
+/// A pass interface pattern (`crate::interface::pattern_capacity`) as its uniform array: the
+/// data, then zeros to the array's length.
+pub fn pattern(ctx: &GpuContext, label: &str, pattern: &str, data: &[[f32; 4]]) -> wgpu::Buffer {
+    let mut padded = vec![[0.0f32; 4]; crate::interface::pattern_capacity(pattern).max(data.len())];
+    padded[..data.len()].copy_from_slice(data);
+    ctx.device
+        .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some(label),
+            contents: bytemuck::cast_slice(&padded),
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        })
+}
+
 /// A read-only storage buffer holding a slice (a sample pattern, per-triangle data, …).
 /// Empty slices get one zeroed element, since wgpu refuses zero-sized bindings.
 pub fn storage<T: bytemuck::Pod>(ctx: &GpuContext, label: &str, data: &[T]) -> wgpu::Buffer {

@@ -96,6 +96,17 @@ async function texture(url) {
   return t;
 }
 
+// The reflective shadow maps as the interface's rsm_maps: three layers per view (positions,
+// normals, fluxes), each resolution² texels of four u32.
+async function mapLayers(url) {
+  const side = lab.rsm.resolution;
+  const layers = 3 * Math.max(1, lab.rsm.views);
+  const t = device.createTexture({ size: [side, side, layers], format: 'rgba32uint', usage: GPUTextureUsage.TEXTURE_BINDING | GPUTextureUsage.COPY_DST });
+  const data = await bytes(url);
+  if (data.byteLength) device.queue.writeTexture({ texture: t }, data, { bytesPerRow: side * 16, rowsPerImage: side }, [side, side, layers]);
+  return t;
+}
+
 // Compile prelude + source; compile errors placed on the user's lines.
 async function compile(prelude, preludeLines, source) {
   const code = prelude + source;
@@ -137,7 +148,7 @@ async function pipelineOf(prelude, preludeLines, bindings, source) {
     if (b.kind === 'uniform') e.buffer = { type: 'uniform' };
     else if (b.kind === 'storage-read') e.buffer = { type: 'read-only-storage' };
     else if (b.kind === 'storage-read-write') e.buffer = { type: 'storage' };
-    else e.texture = { sampleType: 'uint', viewDimension: '2d' };
+    else e.texture = { sampleType: 'uint', viewDimension: b.kind === 'texture-uint-array' ? '2d-array' : '2d' };
     return e;
   });
   device.pushErrorScope('validation');
@@ -173,12 +184,17 @@ async function dispatch(t, built, extra = {}) {
   };
   for (const [name, url] of Object.entries(v.gbuffer)) resources[name] = await texture(url);
   // The scene's reflective shadow maps (the lights' views, the same for every camera view).
-  for (const [name, url] of Object.entries(lab.rsm.files)) resources[name] = buffer(await bytes(url), GPUBufferUsage.STORAGE);
+  for (const [name, url] of Object.entries(lab.rsm.files)) {
+    resources[name] = name === 'rsm_maps' ? await mapLayers(url) : buffer(await bytes(url), GPUBufferUsage.STORAGE);
+  }
   for (const p of t.patterns) {
     const key = p.reads.map((r) => `${r}=${Number(state.settings[r] ?? t.params.find((q) => q.name === r).value)}`).join(',');
     const url = p.files[key];
     if (!url) throw new Error(`no ${p.pattern} pattern for ${key} in this site`);
-    resources[p.binding] = buffer(await bytes(url), GPUBufferUsage.STORAGE);
+    // A pattern is a uniform array of p.capacity vec4s: the file's entries, then zeros.
+    const padded = new Uint8Array(p.capacity * 16);
+    padded.set(new Uint8Array(await bytes(url)));
+    resources[p.binding] = buffer(padded.buffer, GPUBufferUsage.UNIFORM);
   }
   const reads = [['output', out, n * comps * 4]];
   for (const [name, data] of Object.entries(extra)) {
@@ -192,7 +208,8 @@ async function dispatch(t, built, extra = {}) {
     entries: built.bindings.map((b) => {
       const r = resources[b.name];
       if (!r) throw new Error(`the site has nothing for binding ${b.name}`);
-      return { binding: b.binding, resource: b.kind === 'texture-uint' ? r.createView() : { buffer: r } };
+      const texture = b.kind === 'texture-uint' || b.kind === 'texture-uint-array';
+      return { binding: b.binding, resource: texture ? r.createView({ dimension: b.kind === 'texture-uint' ? '2d' : '2d-array' }) : { buffer: r } };
     }),
   });
   const encoder = device.createCommandEncoder();

@@ -62,6 +62,36 @@ struct InterfaceRsm {
 @group(0) @binding(11) var<storage, read> rsm_position: array<vec4<f32>>;
 @group(0) @binding(12) var<storage, read> rsm_normal: array<vec4<f32>>;
 @group(0) @binding(13) var<storage, read> rsm_flux: array<vec4<f32>>;
+// The same maps as one texture array, three layers per view: layer 3v holds view v's
+// positions, 3v + 1 its normals, 3v + 2 its fluxes (f32 bit patterns, xyz), texel (x, y) of
+// each layer being light t above. Read them with `rsm_texel` and `pixel_light_at`: a gather's
+// invocations read scattered texels, which a texture fetches in one vector gather where a
+// software adapter (lavapipe) loads a storage buffer lane by lane.
+@group(0) @binding(14) var rsm_maps: texture_2d_array<u32>;
+
+// One texel of the maps: the pixel light's world position, unit normal and flux Φ_p.
+struct RsmTexel {
+    position: vec3<f32>,
+    normal: vec3<f32>,
+    flux: vec3<f32>,
+}
+
+// Texel (x, y) of view `view` of the maps (light t = view·side² + y·side + x of the
+// rsm_position, rsm_normal and rsm_flux arrays, the same values).
+fn rsm_texel(texel: vec2<u32>, view: u32) -> RsmTexel {
+    let layer = 3u * view;
+    return RsmTexel(
+        bitcast<vec4<f32>>(textureLoad(rsm_maps, texel, layer, 0)).xyz,
+        bitcast<vec4<f32>>(textureLoad(rsm_maps, texel, layer + 1u, 0)).xyz,
+        bitcast<vec4<f32>>(textureLoad(rsm_maps, texel, layer + 2u, 0)).xyz,
+    );
+}
+
+// E_p(x, n) of texel (x, y) of view `view` (pixel_light of its light t, read from the maps).
+fn pixel_light_at(texel: vec2<u32>, view: u32, x: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
+    let p = rsm_texel(texel, view);
+    return pixel_light_of(p.position, p.normal, p.flux, x, n);
+}
 
 // The projection as the screen helpers take it: (p00, p11, width, height).
 fn screen() -> vec4<f32> {

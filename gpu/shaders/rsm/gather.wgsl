@@ -33,9 +33,11 @@ fn gather_at(pixel: vec2<u32>, x: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
             if q.x < 0.0 || q.y < 0.0 || q.x >= side || q.y >= side {
                 continue;
             }
-            let t = v * texels + u32(q.y) * size + u32(q.x);
-            let sent = pixel_light(t, x, n);
-            if !rsm_counts(sent, x, rsm_position[t].xyz, view_proj, image, params.occlusion_steps) {
+            let texel = vec2<u32>(q);
+            let t = v * texels + texel.y * size + texel.x;
+            let p_light = rsm_texel(texel, v);
+            let sent = pixel_light_of(p_light.position, p_light.normal, p_light.flux, x, n);
+            if !rsm_counts(sent, x, p_light.position, view_proj, image, params.occlusion_steps) {
                 continue;
             }
             let light = sent * p.z;

@@ -47,19 +47,15 @@ impl SsaoPass {
     ) -> Result<AoRun> {
         let block = params(s);
         let patterns = block
-            .pattern_data()
+            .upload_patterns(ctx)
             .map_err(|message| GpuError::Validation {
                 pass: "ssao".into(),
                 message,
             })?;
         let params = upload::bytes(ctx, "ssao_params", &block.bytes());
         let camera = upload::uniform(ctx, "ssao_camera", &InterfaceCamera::new(cam));
-        let buffers: Vec<wgpu::Buffer> = patterns
-            .iter()
-            .map(|(name, data)| upload::storage(ctx, name, data))
-            .collect();
         let mut inputs: Vec<(&str, &wgpu::Buffer)> = vec![("camera", &camera)];
-        for ((name, _), buffer) in patterns.iter().zip(&buffers) {
+        for (name, buffer) in &patterns {
             inputs.push((name, buffer));
         }
         let inputs = AoInputs {

@@ -22,7 +22,7 @@ use ssgi_reference::shadow::light_views;
 
 use crate::compute::{ComputePass, Dispatch, color_buffer, read_color};
 use crate::context::GpuContext;
-use crate::error::Result;
+use crate::error::{GpuError, Result};
 use crate::gbuffer::GpuMesh;
 use crate::gpu_gbuffer::GpuGBuffer;
 use crate::interface::{self, ParamBlock};
@@ -57,19 +57,87 @@ pub struct GpuTexels {
     /// The interface's `rsm` input: (side, views), then the views' light matrices.
     pub header: wgpu::Buffer,
     pub view_count: u32,
+    /// The same maps as the interface's `rsm_maps` texture array ([`map_layers`]); `None`
+    /// for VPLs, which are not maps.
+    pub maps: Option<wgpu::Texture>,
+}
+
+/// The interface's `rsm_maps`: a texture array of `side`² texels (`Rgba32Uint`, f32 bits) with
+/// three layers per view — 3v positions, 3v + 1 normals, 3v + 2 fluxes — and three layers of
+/// zeros where there are no views (a binding needs a texture). With `words`, the layers
+/// are written from the `rsm_position`, `rsm_normal` and `rsm_flux` words (views one after
+/// another); without, they are left for copies.
+pub fn map_layers(
+    ctx: &GpuContext,
+    side: u32,
+    views: u32,
+    words: Option<&[Vec<[f32; 4]>; 3]>,
+) -> wgpu::Texture {
+    let (side, layers) = (side.max(1), 3 * views.max(1));
+    let size = wgpu::Extent3d {
+        width: side,
+        height: side,
+        depth_or_array_layers: layers,
+    };
+    let texture = ctx.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("rsm_maps"),
+        size,
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: TARGET,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+        view_formats: &[],
+    });
+    let texels = side as usize * side as usize;
+    for (k, data) in words.into_iter().flatten().enumerate() {
+        for (v, map) in data.chunks_exact(texels).enumerate() {
+            ctx.queue.write_texture(
+                wgpu::TexelCopyTextureInfo {
+                    texture: &texture,
+                    mip_level: 0,
+                    origin: wgpu::Origin3d {
+                        x: 0,
+                        y: 0,
+                        z: (3 * v + k) as u32,
+                    },
+                    aspect: wgpu::TextureAspect::All,
+                },
+                bytemuck::cast_slice(map),
+                wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(side * 16),
+                    rows_per_image: Some(side),
+                },
+                wgpu::Extent3d {
+                    width: side,
+                    height: side,
+                    depth_or_array_layers: 1,
+                },
+            );
+        }
+    }
+    texture
 }
 
 impl GpuTexels {
     /// Upload texels computed elsewhere (the CPU's maps, or selected VPLs).
     pub fn upload(ctx: &GpuContext, texels: &[RsmTexel], views: &[CameraMatrices]) -> GpuTexels {
         // (upload::storage pads empty slices: a scene without lights has no views.)
-        let [position, normal, flux] = interface::rsm_texel_words(texels);
+        let words = interface::rsm_texel_words(texels);
+        // Maps (not VPLs): the same words as the `rsm_maps` layers too.
+        let maps = views.first().map(|v| {
+            debug_assert_eq!(texels.len(), views.len() * (v.width * v.height) as usize);
+            map_layers(ctx, v.width, views.len() as u32, Some(&words))
+        });
+        let [position, normal, flux] = &words;
         GpuTexels {
-            position: upload::storage(ctx, "rsm_texel_position", &position),
-            normal: upload::storage(ctx, "rsm_texel_normal", &normal),
-            flux: upload::storage(ctx, "rsm_texel_flux", &flux),
+            position: upload::storage(ctx, "rsm_texel_position", position),
+            normal: upload::storage(ctx, "rsm_texel_normal", normal),
+            flux: upload::storage(ctx, "rsm_texel_flux", flux),
             header: header(ctx, views),
             view_count: views.len() as u32,
+            maps,
         }
     }
 
@@ -80,7 +148,10 @@ impl GpuTexels {
             .flat_map(|v| v.texels.iter().copied())
             .collect();
         let cams: Vec<CameraMatrices> = views.iter().map(|v| v.view).collect();
-        GpuTexels::upload(ctx, &texels, &cams)
+        let mut maps = GpuTexels::upload(ctx, &texels, &cams);
+        // A scene without lights has no views: `rsm_maps` is three layers of zeros.
+        maps.maps.get_or_insert_with(|| map_layers(ctx, 1, 0, None));
+        maps
     }
 }
 
@@ -280,6 +351,7 @@ impl RsmPass {
             flux: buffer("rsm_resident_flux", tight),
             header: header(ctx, &cams),
             view_count: cams.len() as u32,
+            maps: Some(map_layers(ctx, n, cams.len() as u32, None)),
         };
         let padded: Vec<wgpu::Buffer> = if pitch == n {
             Vec::new()
@@ -301,7 +373,27 @@ impl RsmPass {
             } else {
                 [&padded[0], &padded[1], &padded[2]]
             };
-            for (target, dst) in targets.iter().zip(dsts) {
+            for (m, (target, dst)) in targets.iter().zip(dsts).enumerate() {
+                if let Some(layers) = &maps.maps {
+                    sub.encoder.copy_texture_to_texture(
+                        target.as_image_copy(),
+                        wgpu::TexelCopyTextureInfo {
+                            texture: layers,
+                            mip_level: 0,
+                            origin: wgpu::Origin3d {
+                                x: 0,
+                                y: 0,
+                                z: (3 * k + m) as u32,
+                            },
+                            aspect: wgpu::TextureAspect::All,
+                        },
+                        wgpu::Extent3d {
+                            width: n,
+                            height: n,
+                            depth_or_array_layers: 1,
+                        },
+                    );
+                }
                 sub.encoder.copy_texture_to_buffer(
                     wgpu::TexelCopyTextureInfo {
                         texture: target,
@@ -430,9 +522,12 @@ impl RsmPass {
         // G-buffer, its parameter block and pattern, the maps as its `rsm` inputs, `output`.
         let block = gather_params(s);
         let patterns = block
-            .pattern_data()
-            .expect("gather.toml's pattern is known");
-        let pattern = upload::storage(ctx, "rsm_pattern", &patterns[0].1);
+            .upload_patterns(ctx)
+            .map_err(|message| GpuError::Validation {
+                pass: "rsm_gather".into(),
+                message,
+            })?;
+        let pattern = &patterns[0].1;
         let out = color_buffer(ctx, "rsm_indirect", gb.pixel_count());
         let camera = upload::uniform(ctx, "rsm_camera", &InterfaceCamera::new(cam));
         let params = upload::bytes(ctx, "rsm_gather_params", &block.bytes());
@@ -455,7 +550,8 @@ impl RsmPass {
                 .buffer("rsm_position", &maps.position)
                 .buffer("rsm_normal", &maps.normal)
                 .buffer("rsm_flux", &maps.flux)
-                .buffer("pattern", &pattern)
+                .texture_if("rsm_maps", maps.maps.as_ref())
+                .buffer("pattern", pattern)
                 .buffer("output", &out)
                 .buffer("lowres", &lowres)
                 .buffer("grid", &grid)

@@ -85,6 +85,7 @@ impl RsmPass {
                 flux,
                 header: super::header(ctx, &[]),
                 view_count: 0,
+                maps: None,
             },
             slots,
         })

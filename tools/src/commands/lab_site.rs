@@ -171,6 +171,9 @@ struct LabPattern {
     /// The members it depends on; `files` is keyed by `name=value,…` of them.
     reads: Vec<&'static str>,
     files: BTreeMap<String, String>,
+    /// Its uniform array's length (`interface::pattern_capacity`): the page pads the file's
+    /// entries with zeros to it.
+    capacity: usize,
 }
 
 #[derive(Serialize)]
@@ -340,9 +343,21 @@ fn rsm_files(scene: &Scene, dir: &Path, o: &LabOptions) -> Result<LabRsm> {
     let mut files = BTreeMap::new();
     fs::write(dir.join("rsm.bin"), bytemuck::cast_slice(&header))?;
     files.insert("rsm", "rsm.bin".to_string());
-    for (name, data) in [("rsm_position", p), ("rsm_normal", n), ("rsm_flux", f)] {
+    // rsm_maps: the same words as layers, three per view (positions, normals, fluxes).
+    let side = (o.rsm_resolution as usize).pow(2);
+    let layers: Vec<[f32; 4]> = (0..views.len())
+        .flat_map(|v| [&p, &n, &f].map(|words| &words[v * side..(v + 1) * side]))
+        .flatten()
+        .copied()
+        .collect();
+    for (name, data) in [
+        ("rsm_position", &p),
+        ("rsm_normal", &n),
+        ("rsm_flux", &f),
+        ("rsm_maps", &layers),
+    ] {
         let file = format!("{name}.bin");
-        fs::write(dir.join(&file), bytemuck::cast_slice(&data))?;
+        fs::write(dir.join(&file), bytemuck::cast_slice(data))?;
         files.insert(name, file);
     }
     Ok(LabRsm {
@@ -496,6 +511,7 @@ fn technique(
             pattern: pattern.clone(),
             reads: reads.to_vec(),
             files,
+            capacity: interface::pattern_capacity(pattern),
         });
     }
     let mut truths = Vec::new();
