@@ -82,3 +82,59 @@ fn interpolation_stays_close_to_the_full_gather() {
     assert!(c.rmse < 0.1 * mean, "{c:?}");
     assert!(c.bias.abs() < 0.02 * mean, "{c:?}");
 }
+
+/// The gather without occlusion takes each pattern sample over a row of receivers at once
+/// (`receivers::add_gathered`); at every pixel that is `gather_at`'s sum to the bit: a spot
+/// (one view), a directional light (receivers whose pattern falls off the map) and the
+/// living room's spot and point light (seven views, receivers behind a view's light).
+/// Mutation: the views summed in reverse order at each pixel (the row's order changed)
+/// differs.
+#[test]
+fn the_row_gather_is_gather_at_to_the_bit() {
+    use ssgi::reference::rsm::{gather_at, gather_pattern};
+    let bits = |v: &[glam::Vec3]| -> Vec<u32> {
+        v.iter()
+            .flat_map(|c| c.to_array().map(f32::to_bits))
+            .collect()
+    };
+    for (name, w, h) in [
+        ("cornell-box", 40, 40),
+        ("courtyard", 48, 36),
+        ("living-room", 48, 36),
+    ] {
+        let scene = common::shipped(name, w, h);
+        let cam = scene.matrices().unwrap();
+        let g = GBuffer::rasterize(&scene.mesh, &cam);
+        let s = RsmSettings {
+            resolution: 32,
+            samples: 96,
+            ..Default::default()
+        };
+        let views = generate(&scene.mesh, &scene.lights, &s);
+        let pattern = gather_pattern(&s);
+        let per_pixel = |views: &[ssgi::reference::rsm::RsmView]| -> Vec<glam::Vec3> {
+            (0..g.len())
+                .map(|k| match g.covered(k) {
+                    false => glam::Vec3::ZERO,
+                    true => {
+                        let x = cam.to_world_point(g.position[k]);
+                        let n = cam.to_world_dir(g.normal[k]).normalize();
+                        let e = gather_at(x, n, views, &pattern, &s, None);
+                        g.albedo[k] * std::f32::consts::FRAC_1_PI * e
+                    }
+                })
+                .collect()
+        };
+        let rows = gather(&g, &cam, &views, &s);
+        assert!(rows.value.iter().any(|v| v.x > 0.0), "{name}: some light");
+        assert_eq!(bits(&rows.value), bits(&per_pixel(&views)), "{name}");
+        if views.len() > 1 {
+            let reversed: Vec<_> = views.iter().rev().cloned().collect();
+            assert_ne!(
+                bits(&rows.value),
+                bits(&per_pixel(&reversed)),
+                "{name} mutation"
+            );
+        }
+    }
+}

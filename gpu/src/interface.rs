@@ -906,15 +906,15 @@ impl InterfacePass {
         let n = g.len();
         let comps = self.shader.output.components();
         let output = upload::storage(ctx, "interface_output", &vec![SENTINEL; n * comps]);
-        let pattern_buffers = self
-            .shader
-            .params
-            .upload_patterns(ctx)
-            .map_err(|message| GpuError::Shader {
-                path: self.shader.path.clone(),
-                at: None,
-                message,
-            })?;
+        let pattern_buffers =
+            self.shader
+                .params
+                .upload_patterns(ctx)
+                .map_err(|message| GpuError::Shader {
+                    path: self.shader.path.clone(),
+                    at: None,
+                    message,
+                })?;
         let mut bindings = self
             .pass
             .bind()

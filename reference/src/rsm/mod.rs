@@ -243,10 +243,19 @@ pub fn gather_pattern(s: &RsmSettings) -> Vec<[f32; 4]> {
 }
 
 /// Indirect radiance gathered from a few hundred pixel lights around each receiver's
-/// projection into each view (see [`gather_pattern`]).
+/// projection into each view (see [`gather_pattern`]). Without the occlusion test, a row's
+/// receivers gather each pattern sample together ([`receivers::add_gathered`]: the same
+/// terms in the same order at every pixel as [`gather_at`], so the same bits).
 pub fn gather(g: &GBuffer, cam: &CameraMatrices, views: &[RsmView], s: &RsmSettings) -> ColorImage {
     let pattern = gather_pattern(s);
     let occlusion = Occlusion::new(g, cam, s.occlusion_steps);
+    if occlusion.is_none() {
+        return receivers::by_rows(g, cam, |r, e| {
+            for v in views {
+                receivers::add_gathered(v, &pattern, s.resolution, r, e);
+            }
+        });
+    }
     ColorImage::from_fn(g, |_, _, k| {
         let x = cam.to_world_point(g.position[k]);
         let n = cam.to_world_dir(g.normal[k]).normalize();
@@ -269,19 +278,7 @@ pub fn gather_at(
     let size = s.resolution as f32;
     let mut e = Vec3::ZERO;
     for v in views {
-        // The pattern is centred on the receiver's projection into the map, clamped to the
-        // map; a receiver behind the light (a ceiling above a spot) has no projection and
-        // gathers around the map's centre.
-        let c = v.view.view_proj * x.extend(1.0);
-        let centre = if c.w > 0.0 {
-            Vec2::new(
-                (c.x / c.w * 0.5 + 0.5) * size,
-                (0.5 - c.y / c.w * 0.5) * size,
-            )
-            .clamp(Vec2::ZERO, Vec2::splat(size))
-        } else {
-            Vec2::splat(0.5 * size)
-        };
+        let centre = gather_centre(v, x, size);
         for p in pattern {
             let q = (centre + Vec2::new(p[0], p[1])).floor();
             if q.x < 0.0 || q.y < 0.0 || q.x >= size || q.y >= size {
@@ -295,6 +292,22 @@ pub fn gather_at(
         }
     }
     e
+}
+
+/// Where the pattern is centred for the receiver at world point x in view `v` (a map of
+/// `size` texels a side): its projection into the map, clamped to the map; a receiver behind
+/// the light (a ceiling above a spot) has no projection and gathers around the map's centre.
+pub(crate) fn gather_centre(v: &RsmView, x: Vec3, size: f32) -> Vec2 {
+    let c = v.view.view_proj * x.extend(1.0);
+    if c.w > 0.0 {
+        Vec2::new(
+            (c.x / c.w * 0.5 + 0.5) * size,
+            (0.5 - c.y / c.w * 0.5) * size,
+        )
+        .clamp(Vec2::ZERO, Vec2::splat(size))
+    } else {
+        Vec2::splat(0.5 * size)
+    }
 }
 
 /// The parameter block of one RSM view for the GPU twin.

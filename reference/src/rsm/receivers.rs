@@ -236,6 +236,63 @@ fn add_masked<const WITHIN: bool>(
     }
 }
 
+/// The gather ([`crate::rsm::gather_at`]) of view `v` over a row: e_i += Σ_p w_p E_{t_ip}(x_i,
+/// n_i), p in pattern order, t_ip the texel under the receiver's centre plus offset p (none
+/// where that falls off the map). Each pattern sample is taken by every receiver of the row
+/// before the next, so each still sums its terms in `gather_at`'s order, each term with
+/// `pixel_light`'s operations and then its weight; a sample off the map, or at the light's
+/// own point, adds +0, which leaves the sum as it was.
+pub fn add_gathered(
+    v: &crate::rsm::RsmView,
+    pattern: &[[f32; 4]],
+    resolution: u32,
+    r: &Receivers,
+    e: &mut RowSums,
+) {
+    let size = resolution as f32;
+    let n = r.len();
+    let (cx, cy): (Vec<f32>, Vec<f32>) = (0..n)
+        .map(|i| {
+            let c = crate::rsm::gather_centre(v, r.get(i).0, size);
+            (c.x, c.y)
+        })
+        .unzip();
+    let texels = &v.texels[..];
+    let (px, py, pz) = (&r.px[..n], &r.py[..n], &r.pz[..n]);
+    let (nx, ny, nz) = (&r.nx[..n], &r.ny[..n], &r.nz[..n]);
+    let (er, eg, eb) = (&mut e.r[..n], &mut e.g[..n], &mut e.b[..n]);
+    for p in pattern {
+        for i in 0..n {
+            // q = ⌊centre + offset⌋; off the map: nothing (the texel read is then texel 0's,
+            // for a load that needs no branch).
+            let (qx, qy) = ((cx[i] + p[0]).floor(), (cy[i] + p[1]).floor());
+            let on = !(qx < 0.0 || qy < 0.0 || qx >= size || qy >= size);
+            let k = if on {
+                qy as usize * resolution as usize + qx as usize
+            } else {
+                0
+            };
+            let t = &texels[k];
+            // pixel_light(t, x_i, n_i), as `add_masked` computes it.
+            let (dx, dy, dz) = (
+                px[i] - t.position.x,
+                py[i] - t.position.y,
+                pz[i] - t.position.z,
+            );
+            let d2 = dx * dx + dy * dy + dz * dz;
+            let cos_p = (t.normal.x * dx + t.normal.y * dy + t.normal.z * dz).max(0.0);
+            let cos_x = (nx[i] * -dx + ny[i] * -dy + nz[i] * -dz).max(0.0);
+            let s = std::f32::consts::FRAC_1_PI * cos_p * cos_x / (d2 * d2);
+            #[allow(clippy::neg_cmp_op_on_partial_ord)]
+            let lit = on && !(d2 <= 0.0);
+            // e += (Φ_p s) w.
+            er[i] += if lit { t.flux.x * s * p[2] } else { 0.0 };
+            eg[i] += if lit { t.flux.y * s * p[2] } else { 0.0 };
+            eb[i] += if lit { t.flux.z * s * p[2] } else { 0.0 };
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
