@@ -671,7 +671,10 @@ fn resident_maps_are_the_read_back_maps() {
             let (kept, _) = pass
                 .indirect_from(&ctx, &gb, &cam, &resident, &s, &how, None)
                 .unwrap();
-            assert!(read_back.value.iter().any(|v| v.x > 0.0));
+            assert!(
+                read_back.value.iter().any(|v| v.x > 0.0),
+                "{how:?} at {resolution}²: read back all zero"
+            );
             assert_eq!(bits(&kept), bits(&read_back), "{how:?} at {resolution}²");
         }
     }

@@ -67,6 +67,12 @@ pub struct GpuTexels {
 /// zeros where there are no views (a binding needs a texture). With `words`, the layers
 /// are written from the `rsm_position`, `rsm_normal` and `rsm_flux` words (views one after
 /// another); without, they are left for copies.
+///
+/// A square texture whose layer count is a multiple of 6 (any even number of views) gets
+/// one unused layer more: wgpu's GL backend picks a texture's GL target when it is created
+/// and takes such a texture for a cube map (array), which then reads as zeros through a
+/// `texture_2d_array` binding (gfx-rs/wgpu#1614, #7428). Without the extra layer the
+/// point light's six faces gathered nothing on llvmpipe.
 pub fn map_layers(
     ctx: &GpuContext,
     side: u32,
@@ -74,6 +80,7 @@ pub fn map_layers(
     words: Option<&[Vec<[f32; 4]>; 3]>,
 ) -> wgpu::Texture {
     let (side, layers) = (side.max(1), 3 * views.max(1));
+    let layers = if layers % 6 == 0 { layers + 1 } else { layers };
     let size = wgpu::Extent3d {
         width: side,
         height: side,
