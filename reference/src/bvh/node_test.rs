@@ -23,30 +23,37 @@ pub struct RayBoxes {
     pub inv: [f32; 3],
     /// −origin · inv, per axis: a slab distance is then one fused multiply-add.
     pub shift: [f32; 3],
-    /// Per axis: is the direction negative (near plane = the box's hi)?
-    pub negative: [bool; 3],
+    /// Per axis: where the near and the far planes start among a node's planes taken as one
+    /// array ([`Node::planes`]: `lo` then `hi`, eight per axis). The near plane is the box's
+    /// `hi` where the direction is negative. Chosen once per ray (as Embree's `nearX`,
+    /// `farX`), so a node test selects nothing.
+    pub near: [usize; 3],
+    pub far: [usize; 3],
 }
 
 impl RayBoxes {
     #[inline(always)]
     pub fn new(origin: [f32; 3], dir: [f32; 3]) -> RayBoxes {
         let inv = dir.map(|d| 1.0 / d);
+        let hi = 3 * WIDTH;
+        let negative = inv.map(|i| i < 0.0);
         RayBoxes {
             origin,
             inv,
             shift: [0, 1, 2].map(|a| -origin[a] * inv[a]),
-            negative: inv.map(|i| i < 0.0),
+            near: [0, 1, 2].map(|a| a * WIDTH + if negative[a] { hi } else { 0 }),
+            far: [0, 1, 2].map(|a| a * WIDTH + if negative[a] { 0 } else { hi }),
         }
     }
 
     /// The near and far planes of axis `a` in `node`.
     #[inline(always)]
-    fn planes<'n>(&self, node: &'n Node, a: usize) -> (&'n [f32; WIDTH], &'n [f32; WIDTH]) {
-        if self.negative[a] {
-            (&node.hi[a], &node.lo[a])
-        } else {
-            (&node.lo[a], &node.hi[a])
-        }
+    fn planes<'n>(&self, node: &'n Node, a: usize) -> (&'n [f32], &'n [f32]) {
+        let p = node.planes();
+        (
+            &p[self.near[a]..self.near[a] + WIDTH],
+            &p[self.far[a]..self.far[a] + WIDTH],
+        )
     }
 }
 
@@ -102,22 +109,65 @@ pub fn portable(node: &Node, r: &RayBoxes, tmax: f32) -> (u32, [f32; WIDTH]) {
 #[target_feature(enable = "avx2,fma")]
 #[inline]
 pub unsafe fn avx2(node: &Node, r: &RayBoxes, tmax: f32) -> (u32, [f32; WIDTH]) {
-    use std::arch::x86_64::*;
-    let mut tn = _mm256_setzero_ps();
-    let mut tf = _mm256_set1_ps(tmax);
-    for a in 0..3 {
-        let (n, f) = r.planes(node, a);
-        let shift = _mm256_set1_ps(r.shift[a]);
-        let inv = _mm256_set1_ps(r.inv[a]);
-        // SAFETY: `Node` is 32-byte aligned and each plane array is 32 bytes at a multiple of
-        // 32 bytes from its start.
-        let (n, f) = unsafe { (_mm256_load_ps(n.as_ptr()), _mm256_load_ps(f.as_ptr())) };
-        tn = _mm256_max_ps(_mm256_fmadd_ps(n, inv, shift), tn);
-        tf = _mm256_min_ps(_mm256_fmadd_ps(f, inv, shift), tf);
+    // SAFETY: the caller's CPU has AVX2 and FMA.
+    unsafe { Avx2Ray::new(r).test(node, tmax) }
+}
+
+/// A ray's node-test constants in AVX registers, each lane the same: 1/d and −o/d per
+/// axis, broadcast once per ray rather than once per node (what a single ray's walk holds
+/// for all its nodes).
+#[cfg(target_arch = "x86_64")]
+#[derive(Clone, Copy)]
+pub struct Avx2Ray {
+    inv: [std::arch::x86_64::__m256; 3],
+    shift: [std::arch::x86_64::__m256; 3],
+    near: [usize; 3],
+    far: [usize; 3],
+}
+
+#[cfg(target_arch = "x86_64")]
+impl Avx2Ray {
+    /// # Safety
+    /// The CPU must support AVX.
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub unsafe fn new(r: &RayBoxes) -> Avx2Ray {
+        use std::arch::x86_64::*;
+        Avx2Ray {
+            inv: r.inv.map(|i| _mm256_set1_ps(i)),
+            shift: r.shift.map(|s| _mm256_set1_ps(s)),
+            near: r.near,
+            far: r.far,
+        }
     }
-    let mask = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(tn, tf)) as u32;
-    let mut near = [0.0f32; WIDTH];
-    // SAFETY: `near` holds eight f32; an unaligned store.
-    unsafe { _mm256_storeu_ps(near.as_mut_ptr(), tn) };
-    (mask, near)
+
+    /// [`avx2`]'s test: the children met within [0, t_max], and their t_near.
+    ///
+    /// # Safety
+    /// The CPU must support AVX and FMA.
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub unsafe fn test(&self, node: &Node, tmax: f32) -> (u32, [f32; WIDTH]) {
+        use std::arch::x86_64::*;
+        let mut tn = _mm256_setzero_ps();
+        let mut tf = _mm256_set1_ps(tmax);
+        let planes = node.planes().as_ptr();
+        for a in 0..3 {
+            // SAFETY: `near` and `far` are below 48 − 8 and multiples of 8 (RayBoxes::new),
+            // and `Node` is 32-byte aligned: each load reads 32 aligned bytes of its planes.
+            let (n, f) = unsafe {
+                (
+                    _mm256_load_ps(planes.add(self.near[a])),
+                    _mm256_load_ps(planes.add(self.far[a])),
+                )
+            };
+            tn = _mm256_max_ps(_mm256_fmadd_ps(n, self.inv[a], self.shift[a]), tn);
+            tf = _mm256_min_ps(_mm256_fmadd_ps(f, self.inv[a], self.shift[a]), tf);
+        }
+        let mask = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(tn, tf)) as u32;
+        let mut near = [0.0f32; WIDTH];
+        // SAFETY: `near` holds eight f32; an unaligned store.
+        unsafe { _mm256_storeu_ps(near.as_mut_ptr(), tn) };
+        (mask, near)
+    }
 }

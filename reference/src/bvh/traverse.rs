@@ -56,9 +56,11 @@ fn traverse_avx2<const SORTED: bool>(
     tmax: f32,
     leaf: &mut impl Leaves,
 ) {
-    // SAFETY: this function runs only with AVX2 enabled.
-    walk::<SORTED>(bvh, start, ray, tmax, leaf, |n, r, t| unsafe {
-        node_test::avx2(n, r, t)
+    // SAFETY: this function runs only with AVX2 enabled. The ray's constants are broadcast
+    // once, for every node of the walk.
+    let prepared = unsafe { node_test::Avx2Ray::new(ray) };
+    walk::<SORTED>(bvh, start, ray, tmax, leaf, |n, _, t| unsafe {
+        prepared.test(n, t)
     })
 }
 

@@ -52,6 +52,17 @@ pub struct Node {
     pub child: [u32; WIDTH],
 }
 
+impl Node {
+    /// The boxes' 48 planes as one array: `lo[0]`, `lo[1]`, `lo[2]`, then `hi[0]`, `hi[1]`,
+    /// `hi[2]`, eight each (the node's first 192 bytes, `repr(C)`).
+    #[inline(always)]
+    pub fn planes(&self) -> &[f32; 6 * WIDTH] {
+        // SAFETY: `lo` and `hi` are adjacent `[[f32; WIDTH]; 3]` fields of a `repr(C)` struct,
+        // with no padding between them (both 4-byte aligned, 96 bytes each).
+        unsafe { &*(self as *const Node as *const [f32; 6 * WIDTH]) }
+    }
+}
+
 /// A leaf: the triangles `first..first + count` of the BVH's triangle order.
 #[derive(Clone, Copy, Debug)]
 pub struct Leaf {
