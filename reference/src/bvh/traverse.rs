@@ -105,30 +105,41 @@ fn walk<const SORTED: bool>(
         }
         let node = &bvh.nodes[code as usize];
         let (mut mask, dist) = test(node, ray, tmax);
-        // The children met, in the order they are to be visited: a closest-hit ray takes them
-        // nearest first (insertion sort of at most eight), so that the nearest leaf shrinks
-        // t_max before the farther ones are reached; an any-hit ray takes its leaves first (it
-        // may stop there), then its inner children, each in slot order, and saves the sort.
-        // (One call site of `leaf` keeps it inlined.)
+        // The children met, in the order they are to be visited. An any-hit ray takes its
+        // leaves first (it may stop there), then its inner children, each in slot order: both
+        // sets are bit masks (a leaf's code has the top bit), pushed highest slot first, inner
+        // children below the leaves, so that the pops give that order without a sort. (One
+        // call site of `leaf` keeps it inlined: leaves are visited as they are popped.)
+        if !SORTED {
+            let leaf_bits = node
+                .child
+                .iter()
+                .enumerate()
+                .fold(0u32, |m, (c, &code)| m | (code >> 31) << c);
+            for mut set in [mask & !leaf_bits, mask & leaf_bits] {
+                while set != 0 {
+                    let c = 31 - set.leading_zeros() as usize;
+                    set &= !(1 << c);
+                    debug_assert_ne!(node.child[c], EMPTY);
+                    stack[top].write((node.child[c], dist[c]));
+                    top += 1;
+                }
+            }
+            continue;
+        }
+        // A closest-hit ray takes them nearest first (insertion sort of at most eight), so
+        // that the nearest leaf shrinks t_max before the farther ones are reached.
         let mut hits = [(0u32, 0.0f32); WIDTH];
         let mut count = 0;
-        let mut leaves = 0;
         while mask != 0 {
             let c = mask.trailing_zeros() as usize;
             mask &= mask - 1;
             let entry = (node.child[c], dist[c]);
             debug_assert_ne!(entry.0, EMPTY);
             let mut k = count;
-            if SORTED {
-                while k > 0 && hits[k - 1].1 > entry.1 {
-                    hits[k] = hits[k - 1];
-                    k -= 1;
-                }
-            } else if entry.0 & LEAF != 0 {
-                // After the leaves so far: move the first inner child to the end.
-                hits[k] = hits[leaves];
-                k = leaves;
-                leaves += 1;
+            while k > 0 && hits[k - 1].1 > entry.1 {
+                hits[k] = hits[k - 1];
+                k -= 1;
             }
             hits[k] = entry;
             count += 1;
