@@ -121,7 +121,10 @@ fn walk<const SORTED: bool>(
                     let c = 31 - set.leading_zeros() as usize;
                     set &= !(1 << c);
                     debug_assert_ne!(node.child[c], EMPTY);
-                    stack[top].write((node.child[c], dist[c]));
+                    // Its entry distance is not kept: an any-hit walk never shrinks t_max,
+                    // and every child in the mask is entered within it (t_near ≤ t_far ≤
+                    // t_max), so the pop's cut-off could never apply.
+                    stack[top].write((node.child[c], 0.0));
                     top += 1;
                 }
             }
