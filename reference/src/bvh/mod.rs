@@ -97,12 +97,9 @@ impl Tracer {
                 Triangle { v0, v1, v2 }
             })
             .collect();
-        let mut params = match std::env::var("SSGI_BVH").as_deref() {
-            Ok("slow") => BvhBuildParams::slow_build(),
-            Ok("vslow") => BvhBuildParams::very_slow_build(),
-            Ok("fast") => BvhBuildParams::fast_build(),
-            _ => BvhBuildParams::medium_build(),
-        };
+        // (obvhs' slow and very slow builds, tried on the courtyard, traced no faster: the
+        // same rates within the host's noise for 2.3× and 5.5× the build time.)
+        let mut params = BvhBuildParams::medium_build();
         // No spatial splits: a split triangle would sit in two leaves, and an all-hits query
         // would see it twice.
         params.pre_split = false;
