@@ -146,11 +146,14 @@ fn a_mutated_node_test_is_caught() {
 }
 
 /// Rays of one region each: from every origin of [`rays`] (`origins` of each family), 16 directions (random, and the
-/// family's own) to t_max = r for r from 1 cm to 4 m, walked from the region's node.
+/// family's own) to t_max = r for r from 1 cm to 4 m and unbounded, walked from the region's node.
 fn region_mismatches(tracer: &Tracer, mesh: &Mesh, origins: u32, shrink: f32) -> (usize, usize) {
     let (mut bad, mut total) = (0, 0);
     for (i, &(o, d0, _, skip)) in rays(mesh, origins).iter().enumerate() {
-        for (k, r) in [0.01f32, 0.1, 0.5, 1.0, 4.0].into_iter().enumerate() {
+        for (k, r) in [0.01f32, 0.1, 0.5, 1.0, 4.0, f32::INFINITY]
+            .into_iter()
+            .enumerate()
+        {
             let region = tracer.region_from_box(o, r, r * shrink);
             let dirs: Vec<Vec3> = (0..16u32)
                 .map(|s| {
