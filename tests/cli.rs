@@ -826,7 +826,7 @@ fn bench_quick_json() {
         .unwrap_or("");
     assert!(
         first.contains("256×192")
-            && first.contains("about 20 s")
+            && first.contains("15-30 s on 2 cores")
             && first.contains("--profile full"),
         "{err}"
     );

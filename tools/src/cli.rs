@@ -244,8 +244,8 @@ pub enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
         /// How much to measure: quick (256×192, one run, a smoke test), standard (512×384,
-        /// median of 3, about 4 minutes on 2 cores) or full (1024×768, median of 5, about 25
-        /// minutes: the README's figures).
+        /// median of 3, 1-4 minutes on 2 cores) or full (1024×768, median of 5, 8-26 minutes:
+        /// the README's figures).
         #[arg(long, value_enum, default_value_t = crate::commands::BenchProfile::Standard)]
         profile: crate::commands::BenchProfile,
         /// The same as `--profile quick`.

@@ -173,13 +173,14 @@ impl Profile {
     }
 
     /// What it costs on the development machine (2 cores, lavapipe), stated before the run
-    /// starts: quick and standard measured with this build (28 s, 221 s, the GPU truth's rays
-    /// on lavapipe included), full estimated from standard (4× the pixels, 5/3 the runs).
+    /// starts, as the range measured: on 2026-12-20's AVX-512 host quick took 16 s, standard
+    /// 64–82 s and full 8.1 minutes; on the slower hosts of earlier builds, quick 28 s,
+    /// standard 221 s and full 26 minutes (the GPU truth's rays on lavapipe included).
     fn expected(self) -> &'static str {
         match self {
-            Profile::Quick => "about 20 s on 2 cores",
-            Profile::Standard => "about 4 minutes on 2 cores",
-            Profile::Full => "about 25 minutes on 2 cores",
+            Profile::Quick => "15-30 s on 2 cores",
+            Profile::Standard => "1-4 minutes on 2 cores",
+            Profile::Full => "8-26 minutes on 2 cores",
         }
     }
 }

@@ -18,7 +18,7 @@ use ssgi_reference::sampling::{cosine_hemisphere, orthonormal_basis};
 /// cores), a 57k-triangle interior, R = 0.5 m, as measured by issue 14's author; and Embree
 /// 3.13.5 on the same rays as ssgi's on the courtyard, on the project's 2-thread AMD EPYC
 /// (`ray-file` and `tools/embree/`, docs/truth.md) — not this run's machine, so anchors.
-pub const EMBREE_ANCHOR: &str = "Embree 3: on issue 14's 2-core Xeon (57k-triangle interior, R = 0.5 m) rtcOccluded1 about 34 Mrays/s, 16-ray packets about 82; on the courtyard's AO rays on a 2-thread AMD EPYC (docs/truth.md) rtcOccluded1 24.5 Mrays/s at R = 0.5 m and 21.4 unbounded, rtcOccluded16 48.6 at R = 0.5 m, rtcIntersect1 9.6 (ssgi there: 35 in streams, 17 and 7.6)";
+pub const EMBREE_ANCHOR: &str = "Embree 3: on issue 14's 2-core Xeon (57k-triangle interior, R = 0.5 m) rtcOccluded1 about 34 Mrays/s, 16-ray packets about 82; on the courtyard's AO rays on a 2-thread AMD EPYC with AVX-512 (2026-12-20, medians of three runs, docs/truth.md) rtcOccluded1 26.8 Mrays/s at R = 0.5 m and 23.7 unbounded, rtcOccluded16 60.3 at R = 0.5 m, rtcIntersect1 9.6 (ssgi in the same runs: 39.0 in streams at R = 0.5 m, 20.7 any-hit and 8.7 closest-hit unbounded)";
 
 #[derive(Serialize)]
 pub struct RayRates {
