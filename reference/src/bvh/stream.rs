@@ -14,6 +14,7 @@ use std::mem::MaybeUninit;
 use glam::Vec3;
 
 use crate::bvh::node_test::{self, NodeTest, RayBoxes};
+use crate::bvh::traverse::{Leaves, Visit, walk as walk_alone};
 use crate::bvh::wide::{EMPTY, LEAF, Leaf, Node, STACK, WIDTH};
 use crate::bvh::{AFTER_ORIGIN, Hit, Region, Tracer, boxes, closer};
 
@@ -87,6 +88,9 @@ impl Tracer {
 
 /// What a stream's query does when one of its rays reaches a leaf.
 trait StreamLeaves {
+    /// Whether a ray that goes on alone visits children nearest first (closest hits).
+    const SORTED: bool;
+
     /// Ray `r` (from `origin` along `dir`, its current t_max `tmax`) at `leaf`: its new t_max,
     /// or `None` when the ray is done.
     fn visit(
@@ -107,6 +111,7 @@ struct AnyHit {
 }
 
 impl StreamLeaves for AnyHit {
+    const SORTED: bool = false;
     #[inline(always)]
     fn visit(
         &mut self,
@@ -134,6 +139,7 @@ struct Closest {
 }
 
 impl StreamLeaves for Closest {
+    const SORTED: bool = true;
     #[inline(always)]
     fn visit(
         &mut self,
@@ -174,14 +180,48 @@ fn stream_avx2(
     })
 }
 
+/// A stream walks its rays together while more than this many meet a node's box. Measured
+/// on 2026-12-20 (docs/truth.md): against no switch, 6 lifts the courtyard's unbounded AO
+/// truth from 18.3–18.9 to 21.5–21.9 M rays/s and its truth at R = 0.5 m by 3–5 %, and leaves
+/// the Cornell box's as they were; 2 gains less, 12 no more.
+const ALONE: u32 = 6;
+
+/// One ray of a stream walking a subtree alone, its leaves visited by the stream's query.
+struct Alone<'a, Q> {
+    tracer: &'a Tracer,
+    q: &'a mut Q,
+    r: usize,
+    origin: Vec3,
+    dir: Vec3,
+    /// Its t_max so far, and whether it is done.
+    reach: f32,
+    done: bool,
+}
+
+impl<Q: StreamLeaves> Leaves for Alone<'_, Q> {
+    #[inline(always)]
+    fn visit(&mut self, leaf: Leaf, tmax: f32) -> Visit {
+        match self.q.visit(self.tracer, leaf, self.r, self.origin, self.dir, tmax) {
+            Some(t) => {
+                self.reach = t;
+                Visit::Continue(t)
+            }
+            None => {
+                self.done = true;
+                Visit::Stop
+            }
+        }
+    }
+}
+
 #[inline(always)]
-fn walk(
+fn walk<Q: StreamLeaves>(
     tracer: &Tracer,
     region: &Region,
     dirs: &[Vec3],
     traced: u32,
     tmax: f32,
-    q: &mut impl StreamLeaves,
+    q: &mut Q,
     test: impl Fn(&Node, &RayBoxes, f32) -> (u32, [f32; WIDTH]),
 ) {
     let n = dirs.len();
@@ -225,6 +265,39 @@ fn walk(
                     Some(t) => reach[r] = t,
                     None => done |= 1 << r,
                 }
+            }
+            if done == all {
+                return;
+            }
+            continue;
+        }
+        // Few rays left in this subtree: each walks it alone, with its own stack, which
+        // costs less than the stream's bookkeeping once its rays have parted (Embree's switch
+        // from packets to single rays: Benthin, Wald, Woop, Ernst and Mark, "Combining Single
+        // and Packet-Ray Tracing for Arbitrary Ray Distributions on the Intel MIC
+        // Architecture", TVCG 2012). The same boxes and leaves: the same answer per ray.
+        if live.count_ones() <= ALONE {
+            while live != 0 {
+                let r = live.trailing_zeros() as usize;
+                live &= live - 1;
+                // SAFETY: rays 0..n were written above, and masks hold no bit at or above n.
+                let ray = unsafe { rays[r].assume_init_ref() };
+                let mut alone = Alone {
+                    tracer,
+                    q: &mut *q,
+                    r,
+                    origin,
+                    dir: dirs[r],
+                    reach: reach[r],
+                    done: false,
+                };
+                if Q::SORTED {
+                    walk_alone::<true>(bvh, code, ray, reach[r], &mut alone, &test);
+                } else {
+                    walk_alone::<false>(bvh, code, ray, reach[r], &mut alone, &test);
+                }
+                reach[r] = alone.reach;
+                done |= (alone.done as u32) << r;
             }
             if done == all {
                 return;

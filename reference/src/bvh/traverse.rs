@@ -64,8 +64,10 @@ fn traverse_avx2<const SORTED: bool>(
     })
 }
 
+/// The walk itself, with the node test given (also the ray streams' walk for a ray that goes
+/// on alone: [`crate::bvh::stream`]).
 #[inline(always)]
-fn walk<const SORTED: bool>(
+pub(crate) fn walk<const SORTED: bool>(
     bvh: &WideBvh,
     start: u32,
     ray: &RayBoxes,

@@ -109,9 +109,9 @@ fn cosine_directions(
 }
 
 /// Of the rays `ws` from the receiver (those in `traced`), the mask of those that meet nothing
-/// with t ≤ `radius`. Rays that end within R walk the BVH as one stream from their region's
-/// node (`Tracer::occluded_stream_in`); unbounded rays share no region and go one at a time,
-/// which is faster for them. Either way the answers are those of single rays from the root.
+/// with t ≤ `radius`: one stream (`Tracer::occluded_stream_in`) from the region's node when
+/// the rays end within R, from the root when they are unbounded. Either way the answers are
+/// those of single rays from the root.
 fn open_within(
     tracer: &Tracer,
     region: &crate::bvh::Region,
@@ -120,16 +120,14 @@ fn open_within(
     traced: u32,
     radius: f32,
 ) -> u32 {
-    if radius.is_finite() {
-        return traced & !tracer.occluded_stream_in(region, ws, traced, radius, r.prim);
-    }
-    let mut open = 0;
-    for (k, &w) in ws.iter().enumerate() {
-        if traced & (1 << k) != 0 && !tracer.occluded(r.origin, w, f32::INFINITY, r.prim) {
-            open |= 1 << k;
-        }
-    }
-    open
+    let root;
+    let region = if radius.is_finite() {
+        region
+    } else {
+        root = tracer.region(r.origin, f32::INFINITY);
+        &root
+    };
+    traced & !tracer.occluded_stream_in(region, ws, traced, radius, r.prim)
 }
 
 /// The environment's direct light with occluders within R and with every occluder, `[R, ∞]`,
