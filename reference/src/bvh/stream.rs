@@ -201,7 +201,10 @@ struct Alone<'a, Q> {
 impl<Q: StreamLeaves> Leaves for Alone<'_, Q> {
     #[inline(always)]
     fn visit(&mut self, leaf: Leaf, tmax: f32) -> Visit {
-        match self.q.visit(self.tracer, leaf, self.r, self.origin, self.dir, tmax) {
+        match self
+            .q
+            .visit(self.tracer, leaf, self.r, self.origin, self.dir, tmax)
+        {
             Some(t) => {
                 self.reach = t;
                 Visit::Continue(t)
