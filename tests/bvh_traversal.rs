@@ -169,6 +169,8 @@ fn region_mismatches(tracer: &Tracer, mesh: &Mesh, origins: u32, shrink: f32) ->
             let split = tracer.occluded_stream_in(&region, &dirs[..1], all, r, skip)
                 | tracer.occluded_stream_in(&region, &dirs[1..], all, r, skip) << 1;
             let odd_only = tracer.occluded_stream_in(&region, &dirs, odd, r, skip);
+            // Beyond the region's radius (the direct truth's V_∞ after V_R): from the root.
+            let beyond = tracer.occluded_stream_in(&region, &dirs, all, f32::INFINITY, skip);
             let mut closest = vec![None; dirs.len()];
             tracer.closest_stream_in(&region, &dirs, all, r, skip, &mut closest);
             let mut closest_odd = vec![None; dirs.len()];
@@ -177,11 +179,14 @@ fn region_mismatches(tracer: &Tracer, mesh: &Mesh, origins: u32, shrink: f32) ->
                 total += 1;
                 let plain_hit = plain::occluded(tracer, o, d, r, skip);
                 let plain_closest = plain::closest(tracer, o, d, AFTER_ORIGIN, r, skip);
+                let plain_beyond = plain::occluded(tracer, o, d, f32::INFINITY, skip);
                 let is_odd = s % 2 == 1;
                 let ok = tracer.occluded_in(&region, d, r, skip) == plain_hit
                     && (stream >> s & 1 == 1) == plain_hit
                     && (split >> s & 1 == 1) == plain_hit
                     && (odd_only >> s & 1 == 1) == (is_odd && plain_hit)
+                    && (beyond >> s & 1 == 1) == plain_beyond
+                    && tracer.occluded_in(&region, d, f32::INFINITY, skip) == plain_beyond
                     && tracer.closest_skipping_in(&region, d, r, skip) == plain_closest
                     && closest[s] == plain_closest
                     && closest_odd[s] == if is_odd { plain_closest } else { None };

@@ -57,6 +57,16 @@ pub struct Region {
     radius: f32,
 }
 
+impl Region {
+    /// Where a walk of a ray of the region to `tmax` starts: the region's node while the ray
+    /// ends within its radius, the root beyond it (every walk's answer is a walk from the
+    /// root's).
+    #[inline]
+    fn start(&self, tmax: f32) -> u32 {
+        if tmax <= self.radius { self.entry } else { 0 }
+    }
+}
+
 /// The closest intersection along a ray.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Hit {
@@ -194,15 +204,10 @@ impl Tracer {
         }
     }
 
-    /// [`Tracer::occluded`] for a ray of `region`: from its centre, t_max at most its radius.
-    /// The same answer, without the walk down to the region's node.
+    /// [`Tracer::occluded`] for a ray of `region`, from its centre: the same answer, without
+    /// the walk down to the region's node where t_max is within its radius ([`Region::start`]).
     #[inline]
     pub fn occluded_in(&self, region: &Region, dir: Vec3, tmax: f32, skip: u32) -> bool {
-        debug_assert!(
-            tmax <= region.radius,
-            "t_max {tmax} beyond the region's {}",
-            region.radius
-        );
         let origin = region.center;
         let mut q = Occluded {
             tracer: self,
@@ -211,7 +216,7 @@ impl Tracer {
             hit: false,
         };
         let ray = boxes(origin, dir);
-        traverse::<false>(&self.bvh, self.test, region.entry, &ray, tmax, &mut q);
+        traverse::<false>(&self.bvh, self.test, region.start(tmax), &ray, tmax, &mut q);
         q.hit
     }
 
@@ -223,11 +228,6 @@ impl Tracer {
         tmax: f32,
         skip: u32,
     ) -> Option<Hit> {
-        debug_assert!(
-            tmax <= region.radius,
-            "t_max {tmax} beyond the region's {}",
-            region.radius
-        );
         let origin = region.center;
         let mut q = Closest {
             tracer: self,
@@ -237,7 +237,7 @@ impl Tracer {
             best: None,
         };
         let ray = boxes(origin, dir);
-        traverse::<true>(&self.bvh, self.test, region.entry, &ray, tmax, &mut q);
+        traverse::<true>(&self.bvh, self.test, region.start(tmax), &ray, tmax, &mut q);
         q.best
     }
 

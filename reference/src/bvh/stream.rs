@@ -23,8 +23,8 @@ pub const STREAM: usize = 32;
 
 impl Tracer {
     /// For each ray k of `dirs` (unit, at most [`STREAM`]) whose bit is set in `traced`, from
-    /// `region`'s centre: does the segment to t_max (at most the region's radius) hit anything
-    /// but primitive `skip`? Bit k of the answer is ray k's (0 for a ray not traced); the same
+    /// `region`'s centre: does the segment to t_max hit anything but primitive `skip`? (The
+    /// walk starts at the region's node where t_max is within its radius, else at the root.) Bit k of the answer is ray k's (0 for a ray not traced); the same
     /// as [`Tracer::occluded_in`] ray by ray.
     pub fn occluded_stream_in(
         &self,
@@ -72,11 +72,6 @@ impl Tracer {
         q: &mut impl StreamLeaves,
     ) {
         assert!(dirs.len() <= STREAM, "{} rays in one stream", dirs.len());
-        debug_assert!(
-            tmax <= region.radius,
-            "t_max {tmax} beyond the region's {}",
-            region.radius
-        );
         match self.test {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: `Avx2` is chosen only where the CPU reports AVX2 (NodeTest::best).
@@ -236,7 +231,8 @@ fn walk<Q: StreamLeaves>(
             (1u32 << n) - 1
         };
     let bvh = &tracer.bvh;
-    if all == 0 || bvh.nodes.is_empty() || region.entry == EMPTY {
+    let start = region.start(tmax);
+    if all == 0 || bvh.nodes.is_empty() || start == EMPTY {
         return;
     }
     let origin = region.center;
@@ -249,7 +245,7 @@ fn walk<Q: StreamLeaves>(
     let mut done = 0u32;
     // (child code, the rays that meet its box); a level leaves at most seven siblings behind.
     let mut stack = [const { MaybeUninit::<(u32, u32)>::uninit() }; STACK];
-    stack[0].write((region.entry, all));
+    stack[0].write((start, all));
     let mut top = 1usize;
     while top > 0 {
         top -= 1;

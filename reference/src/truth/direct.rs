@@ -109,9 +109,9 @@ fn cosine_directions(
 }
 
 /// Of the rays `ws` from the receiver (those in `traced`), the mask of those that meet nothing
-/// with t ≤ `radius`: one stream (`Tracer::occluded_stream_in`) from the region's node when
-/// the rays end within R, from the root when they are unbounded. Either way the answers are
-/// those of single rays from the root.
+/// with t ≤ `radius`: one stream (`Tracer::occluded_stream_in`), from the region's node when
+/// the rays end within its radius, from the root beyond it. Either way the answers are those
+/// of single rays from the root.
 fn open_within(
     tracer: &Tracer,
     region: &crate::bvh::Region,
@@ -120,13 +120,6 @@ fn open_within(
     traced: u32,
     radius: f32,
 ) -> u32 {
-    let root;
-    let region = if radius.is_finite() {
-        region
-    } else {
-        root = tracer.region(r.origin, f32::INFINITY);
-        &root
-    };
     traced & !tracer.occluded_stream_in(region, ws, traced, radius, r.prim)
 }
 
