@@ -357,7 +357,7 @@ impl From<Falloff> for ssgi_reference::truth::ao::AoFalloff {
 #[derive(Args, Debug, Clone)]
 pub struct SceneArgs {
     /// A scene file, or the name of a scene in scenes/ (cornell-box, cornell-box-dark,
-    /// courtyard, plane, slab, corner, red-green, spots, living-room).
+    /// courtyard, plane, slab, corner, red-green, spots, living-room, passing).
     #[arg(long)]
     pub scene: String,
     /// Override the scene's image width.

@@ -27,10 +27,21 @@ pub(crate) struct SceneFile {
     #[serde(default)]
     pub lights: Vec<LightFile>,
     pub environment: Option<EnvironmentFile>,
+    pub motion: Option<super::motion_file::MotionFile>,
+    #[serde(default)]
+    pub objects: Vec<super::motion_file::ObjectFile>,
 }
 
 /// Keys of a scene file that are not technique tables.
-const KNOWN_KEYS: [&str; 5] = ["mesh", "camera", "image", "lights", "environment"];
+const KNOWN_KEYS: [&str; 7] = [
+    "mesh",
+    "camera",
+    "image",
+    "lights",
+    "environment",
+    "motion",
+    "objects",
+];
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -60,6 +71,9 @@ pub(crate) struct LightFile {
     direction: Option<Spanned<[f32; 3]>>,
     cone_degrees: Option<Spanned<f32>>,
     intensity: Option<Spanned<[f32; 3]>>,
+    /// Its motion (`[[lights.keys]]`, [`super::motion_file`]).
+    #[serde(default)]
+    pub keys: Vec<super::motion_file::LightKeyFile>,
 }
 
 #[derive(Deserialize)]
@@ -103,7 +117,7 @@ impl Located<'_> {
         }
     }
 
-    fn vec3(&self, v: &Spanned<[f32; 3]>, field: &str) -> Result<Vec3> {
+    pub(crate) fn vec3(&self, v: &Spanned<[f32; 3]>, field: &str) -> Result<Vec3> {
         let v3 = Vec3::from_array(*v.get_ref());
         if !v3.is_finite() {
             return Err(self.field(v, field, "must be finite"));
@@ -111,7 +125,7 @@ impl Located<'_> {
         Ok(v3)
     }
 
-    fn non_negative(&self, v: &Spanned<[f32; 3]>, field: &str) -> Result<Vec3> {
+    pub(crate) fn non_negative(&self, v: &Spanned<[f32; 3]>, field: &str) -> Result<Vec3> {
         let v3 = self.vec3(v, field)?;
         if v3.min_element() < 0.0 {
             return Err(self.field(v, field, "must be non-negative"));
@@ -119,7 +133,7 @@ impl Located<'_> {
         Ok(v3)
     }
 
-    fn direction(&self, v: &Spanned<[f32; 3]>, field: &str) -> Result<Vec3> {
+    pub(crate) fn direction(&self, v: &Spanned<[f32; 3]>, field: &str) -> Result<Vec3> {
         let v3 = self.vec3(v, field)?;
         v3.try_normalize()
             .ok_or_else(|| self.field(v, field, "must be a non-zero direction"))
@@ -313,10 +327,18 @@ impl SceneFile {
             span
         };
         let valid_tables = || {
-            let mut v: Vec<String> = ["mesh", "[camera]", "[image]", "[[lights]]", "[environment]"]
-                .iter()
-                .map(|s| s.to_string())
-                .collect();
+            let mut v: Vec<String> = [
+                "mesh",
+                "[camera]",
+                "[image]",
+                "[[lights]]",
+                "[environment]",
+                "[motion]",
+                "[[objects]]",
+            ]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
             v.extend(schema.tables().iter().map(|t| format!("[{t}]")));
             v.join(", ")
         };

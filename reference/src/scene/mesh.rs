@@ -138,6 +138,32 @@ impl Mesh {
         self.map.push(map);
     }
 
+    /// Append `other`'s triangles, its maps and images (its map indices shifted past this
+    /// mesh's), unless the images would then hold more texels than [`MAX_TEXELS`].
+    pub fn append(&mut self, other: Mesh) -> Result<(), String> {
+        let (maps, images) = (self.maps.len() as u32, self.images.len() as u32);
+        for image in other.images {
+            self.add_image(image)?;
+        }
+        self.maps.extend(other.maps.into_iter().map(|mut m| {
+            m.image += images;
+            m
+        }));
+        self.positions.extend(other.positions);
+        self.normals.extend(other.normals);
+        self.texcoords.extend(other.texcoords);
+        self.albedo.extend(other.albedo);
+        self.map.extend(
+            other
+                .map
+                .into_iter()
+                .map(|m| if m == NO_MAP { NO_MAP } else { m + maps }),
+        );
+        self.degenerate_skipped += other.degenerate_skipped;
+        self.notes.extend(other.notes);
+        Ok(())
+    }
+
     /// Axis-aligned bounds of all vertices.
     pub fn bounds(&self) -> (Vec3, Vec3) {
         self.positions.iter().fold(

@@ -7,6 +7,8 @@ pub mod environment_levels;
 mod file;
 pub mod gltf;
 pub mod mesh;
+pub mod motion;
+mod motion_file;
 pub mod obj;
 pub mod settings;
 pub mod texture;
@@ -91,6 +93,8 @@ pub struct Scene {
     pub environment: Environment,
     /// Technique tables (`[ssao]`, …) as written in the scene file.
     pub settings: toml::Table,
+    /// How the camera, objects and lights move (`None`: a still scene; [`motion`]).
+    pub motion: Option<motion::Motion>,
 }
 
 /// Read a mesh file: glTF 2.0 when its extension is `.gltf` or `.glb` or its content is a GLB
@@ -218,7 +222,16 @@ impl Scene {
                 format!("mesh file {} does not exist", mesh_path.display()),
             ));
         }
-        let mesh = load_mesh(&mesh_path)?;
+        let mut mesh = load_mesh(&mesh_path)?;
+        let motion = motion_file::motion(
+            &at,
+            parsed.motion.as_ref(),
+            &parsed.objects,
+            &parsed.lights,
+            &camera,
+            &lights,
+            &mut mesh,
+        )?;
         Ok(Scene {
             name: path
                 .file_stem()
@@ -232,7 +245,23 @@ impl Scene {
             lights,
             environment,
             settings,
+            motion,
         })
+    }
+
+    /// The scene at time t, seconds: its mesh, camera and lights moved by its motion (the
+    /// scene itself where it has none). Its `motion` is kept, so that the frame before can
+    /// be asked of it too.
+    pub fn at(&self, t: f32) -> Scene {
+        let Some(m) = &self.motion else {
+            return self.clone();
+        };
+        Scene {
+            mesh: m.mesh_at(&self.mesh, t),
+            camera: m.camera_at(&self.camera, t),
+            lights: m.lights_at(&self.lights, t),
+            ..self.clone()
+        }
     }
 
     /// The same scene rendered at another resolution.
