@@ -155,7 +155,22 @@ fn images(
     gb: &GpuGBuffer,
     sets: &[String],
 ) -> (Image, Image) {
-    let cam = scene.matrices().unwrap();
+    images_at(t, ctx, passes, scene, g, gb, sets, 0)
+}
+
+/// [`images`] at frame `frame` of a sequence (the per-pixel patterns turned by it).
+#[allow(clippy::too_many_arguments)]
+fn images_at(
+    t: &'static dyn Entry,
+    ctx: &GpuContext,
+    passes: &GpuPasses,
+    scene: &Scene,
+    g: &GBuffer,
+    gb: &GpuGBuffer,
+    sets: &[String],
+    frame: u32,
+) -> (Image, Image) {
+    let cam = scene.matrices().unwrap().at_frame(frame);
     let c = t.configure(scene, sets).unwrap();
     let cpu = c
         .run_cpu(&Frame {
@@ -276,6 +291,41 @@ fn every_ao_technique_matches_its_cpu_twin() {
         held += 1;
     }
     assert!(held >= 5, "{held} AO techniques");
+}
+
+/// Techniques whose image does not depend on the frame index: no per-pixel noise.
+const NOISELESS: &[&str] = &["unsharp-ao"];
+
+/// At a later frame of a sequence every AO technique still matches its CPU twin (the frame
+/// index reaches the shader through the camera block, `frame_tile`), and its image differs
+/// from frame 0's unless it has no noise to turn; a shader that ignores the frame (frame 0's
+/// image at frame 7) is caught.
+#[test]
+fn every_ao_technique_matches_at_a_later_frame() {
+    let ctx = gpu();
+    let passes = GpuPasses::new();
+    let scene = common::shipped("cornell-box", 128, 128);
+    let cam = scene.matrices().unwrap();
+    let g = GBuffer::rasterize(&scene.mesh, &cam);
+    let gb = GpuGBuffer::upload(&ctx, &g);
+    for t in REGISTRY
+        .iter()
+        .copied()
+        .filter(|t| t.family() == Family::AmbientOcclusion)
+    {
+        let (_, tol, ..) = PARITY.iter().find(|(n, ..)| *n == t.name()).unwrap();
+        let raw: Vec<String> = t.blur().map(|b| format!("{b}=false")).into_iter().collect();
+        let (cpu0, gpu0) = images_at(t, &ctx, &passes, &scene, &g, &gb, &raw, 0);
+        let (cpu7, gpu7) = images_at(t, &ctx, &passes, &scene, &g, &gb, &raw, 7);
+        let name = format!("{}_frame7", t.name().replace('-', "_"));
+        assert_parity(&name, &ctx.description, &cpu7, &gpu7, tol);
+        if NOISELESS.contains(&t.name()) {
+            assert!(cpu0 == cpu7, "{}: noiseless, yet frame 7 differs", t.name());
+        } else {
+            assert!(cpu0 != cpu7, "{}: frame 7 is frame 0's image", t.name());
+            assert_mutation_caught(&format!("{name}: frame ignored"), &cpu7, &gpu0, tol);
+        }
+    }
 }
 
 /// Mutations of the shaders themselves that their settings cannot express, each caught

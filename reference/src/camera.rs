@@ -43,6 +43,10 @@ pub struct CameraMatrices {
     pub tan_half: Vec2,
     pub near: f32,
     pub far: f32,
+    /// The frame index of a sequence (0 for a still image): the passes' per-pixel noise
+    /// changes with it ([`crate::ao::frame_tile`]), as an engine's view uniform carries its
+    /// frame number. Set with [`CameraMatrices::at_frame`].
+    pub frame: u32,
 }
 
 impl Camera {
@@ -114,6 +118,7 @@ impl Camera {
             tan_half: Vec2::new(tan_y * aspect, tan_y),
             near: self.near,
             far: self.far,
+            frame: 0,
         })
     }
 }
@@ -125,6 +130,11 @@ impl CameraMatrices {
         let ndc_x = 2.0 * (i as f32 + 0.5) / self.width as f32 - 1.0;
         let ndc_y = 1.0 - 2.0 * (j as f32 + 0.5) / self.height as f32;
         Vec3::new(ndc_x * self.tan_half.x, ndc_y * self.tan_half.y, -1.0)
+    }
+
+    /// The same matrices for frame `frame` of a sequence.
+    pub fn at_frame(self, frame: u32) -> CameraMatrices {
+        CameraMatrices { frame, ..self }
     }
 
     /// Eye position in world space.

@@ -26,6 +26,7 @@ pub mod settings;
 pub mod shadow;
 pub mod ssdo;
 pub mod ssilvb;
+pub mod temporal;
 pub mod truth;
 
 pub use error::{Error, Result};

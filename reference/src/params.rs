@@ -87,6 +87,9 @@ gpu_params! {
         pub resolution: [f32; 4],
         /// (near, far, p00, p11).
         pub clip: [f32; 4],
+        /// (frame index, 0, 0, 0): the frame of a sequence, 0 for a still image (pass
+        /// interface v2; v1 shaders do not read it).
+        pub frame: [u32; 4],
     }
 }
 
@@ -100,6 +103,7 @@ impl InterfaceCamera {
             inv_view: cam.inv_view.to_cols_array_2d(),
             resolution: [w, h, 1.0 / w, 1.0 / h],
             clip: [cam.near, cam.far, cam.proj.x_axis.x, cam.proj.y_axis.y],
+            frame: [cam.frame, 0, 0, 0],
         }
     }
 }

@@ -84,6 +84,7 @@ fn light_camera(view: Mat4, proj: Mat4, size: u32, near: f32, far: f32) -> Camer
         tan_half: Vec2::ONE,
         near,
         far,
+        frame: 0,
     }
 }
 

@@ -22,7 +22,7 @@
 use glam::{Mat3, Vec3};
 
 use crate::ao::blur::{BLUR_KEYS, BlurSettings, for_each_similar};
-use crate::ao::{Projection, rotation_pattern, tile_index};
+use crate::ao::{Projection, rotation_pattern};
 use crate::camera::CameraMatrices;
 use crate::gbuffer::GBuffer;
 use crate::hash::{pcg4d, unit_float};
@@ -208,7 +208,10 @@ pub fn ssdo_raw_layers(
         let (p, n) = (g.position[k], g.normal[k]);
         let bias = s.bias + blocking.proj.depth_slope(p, n);
         // The kernel turned about n by the tile pattern's angle.
-        let frame = TurnedBasis::new(n, std::f32::consts::TAU * pattern[tile_index(i, j)][0]);
+        let frame = TurnedBasis::new(
+            n,
+            std::f32::consts::TAU * pattern[blocking.proj.tile(i, j)][0],
+        );
         let mut sum = Vec3::ZERO;
         for (index, kv) in kernel.iter().enumerate() {
             let w = frame.apply(*kv);
@@ -341,7 +344,10 @@ pub fn ssdo_indirect_raw(
     ColorImage::from_fn(g, |i, j, k| {
         let (p, n) = (g.position[k], g.normal[k]);
         let bias = s.bias + blocking.proj.depth_slope(p, n);
-        let frame = TurnedBasis::new(n, std::f32::consts::TAU * pattern[tile_index(i, j)][0]);
+        let frame = TurnedBasis::new(
+            n,
+            std::f32::consts::TAU * pattern[blocking.proj.tile(i, j)][0],
+        );
         let mut sum = Vec3::ZERO;
         for kv in &kernel {
             let w = frame.apply(*kv);

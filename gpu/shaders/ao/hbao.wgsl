@@ -17,7 +17,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let pd = load_f32x4(gbuffer_position, vec2<i32>(id.xy));
     let p = pd.xyz;
     let n = load_f32x4(gbuffer_normal, vec2<i32>(id.xy)).xyz;
-    let rp = rotation(tile_index(id.xy));
+    let rp = rotation(frame_tile(id.xy));
     let r_px = params.radius * pixels_per_metre(projection, pd.w);
     if r_px <= 1.0 {
         output[k] = 1.0;

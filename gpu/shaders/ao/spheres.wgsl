@@ -50,7 +50,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let side = u32(2 * m + 1);
     var sum = 0.0;
     for (var sample = 0u; sample < params.samples; sample++) {
-        let h = pcg4d(vec4<u32>(id.x, id.y, sample, SPHERES_SEED));
+        let h = pcg4d(vec4<u32>(id.x, id.y, sample, SPHERES_SEED + camera.frame.x));
         let q = pixel + vec2<i32>(i32(h.x % side) - m, i32(h.y % side) - m);
         if any(q < vec2<i32>(0)) || any(q >= size) || all(q == pixel) {
             continue;

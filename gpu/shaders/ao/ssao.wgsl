@@ -15,7 +15,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let p = pd.xyz;
     let zp = pd.w;
     let n = load_f32x4(gbuffer_normal, vec2<i32>(id.xy)).xyz;
-    let r = rotations[tile_index(id.xy)].xyz;
+    let r = rotations[frame_tile(id.xy)].xyz;
     let bias = params.bias + depth_slope(projection, p, n);
     let hemisphere = params.hemisphere != 0u;
     let range_check = params.range_check != 0u;

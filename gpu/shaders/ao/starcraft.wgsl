@@ -35,7 +35,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let pd = load_f32x4(gbuffer_position, vec2<i32>(id.xy));
     let p = pd.xyz;
     let n = load_f32x4(gbuffer_normal, vec2<i32>(id.xy)).xyz;
-    let r = rotations[tile_index(id.xy)].xyz;
+    let r = rotations[frame_tile(id.xy)].xyz;
     let bias = params.bias + depth_slope(projection, p, n);
     var occluded = 0.0;
     for (var k = 0u; k < params.samples; k++) {

@@ -60,7 +60,7 @@ fn ao_march(pixel: vec2<u32>, radius: f32, steps: u32) -> AoMarch {
         r_px,
         max(r_px - 1.0, 0.0) / f32(steps),
         radius * radius,
-        rotation(tile_index(pixel)),
+        rotation(frame_tile(pixel)),
     );
 }
 

@@ -16,6 +16,10 @@ struct InterfaceCamera {
     // (near, far, p00, p11): the clip planes, metres, and proj's diagonal (the x and y scales
     // that `to_pixel(screen(), v)` uses).
     clip: vec4<f32>,
+    // (frame, 0, 0, 0): the frame index of a sequence, 0 for a still image (pass interface
+    // v2, docs/pass-interface-v2.md). The built-in passes turn their patterns by it
+    // (`frame_tile`).
+    frame: vec4<u32>,
 }
 
 @group(0) @binding(0) var<uniform> camera: InterfaceCamera;
@@ -117,6 +121,12 @@ fn covered(pixel: vec2<i32>) -> bool {
 // ((r + ½) / 16, ((7 r mod 16) + ½) / 16), both exact in f32.
 fn rotation(r: u32) -> vec2<f32> {
     return vec2<f32>((f32(r) + 0.5) / 16.0, (f32((7u * r) % 16u) + 0.5) / 16.0);
+}
+
+// The pattern index of `pixel` in this frame (twin of ssgi_reference::ao::frame_tile): the
+// tile's index advanced by 5 per frame, mod 16.
+fn frame_tile(pixel: vec2<u32>) -> u32 {
+    return (tile_index(pixel) + (5u * camera.frame.x) % 16u) % 16u;
 }
 
 // The output index of `pixel`.

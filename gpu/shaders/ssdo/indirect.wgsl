@@ -34,7 +34,7 @@ fn indirect(@builtin(global_invocation_id) id: vec3<u32>) {
     let albedo = load_f32x4(gbuffer_albedo, vec2<i32>(id.xy)).xyz;
     let bias = params.bias + depth_slope(screen(), p, n);
     // The kernel turned about n by the tile pattern's angle.
-    let frame = turned_basis(n, TAU * pattern[tile_index(id.xy)].x);
+    let frame = turned_basis(n, TAU * pattern[frame_tile(id.xy)].x);
     let area = PI * params.radius * params.radius / f32(params.samples);
     let d2_min = (MIN_DISTANCE * params.radius) * (MIN_DISTANCE * params.radius);
     var sum = vec3<f32>(0.0);

@@ -67,7 +67,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let n = load_f32x4(gbuffer_normal, vec2<i32>(id.xy)).xyz;
     let albedo = load_f32x4(gbuffer_albedo, vec2<i32>(id.xy)).xyz;
     let bias = params.bias + depth_slope(screen(), p, n);
-    let frame = turned_basis(n, TAU * pattern[tile_index(id.xy)].x);
+    let frame = turned_basis(n, TAU * pattern[frame_tile(id.xy)].x);
     var sum = vec3<f32>(0.0);
     for (var s = 0u; s < params.samples; s++) {
         let kv = kernel[s];

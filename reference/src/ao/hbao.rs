@@ -36,7 +36,7 @@ use std::f32::consts::{FRAC_PI_2, TAU};
 use glam::Vec2;
 
 use crate::ao::blur::{BLUR_KEYS, BlurSettings, blur};
-use crate::ao::{AoImage, Projection, rotation_pattern, tile_index};
+use crate::ao::{AoImage, Projection, rotation_pattern};
 use crate::camera::CameraMatrices;
 use crate::gbuffer::GBuffer;
 use crate::settings::{Key, Range, Settings};
@@ -132,7 +132,7 @@ pub fn hbao_raw(g: &GBuffer, cam: &CameraMatrices, s: &HbaoSettings) -> AoImage 
     let r2_max = s.radius * s.radius;
     AoImage::from_fn(g, |i, j, k| {
         let (p, n) = (g.position[k], g.normal[k]);
-        let rp = pattern[tile_index(i, j)];
+        let rp = pattern[proj.tile(i, j)];
         // The radius in pixels; below one pixel there is nothing to march over.
         let r_px = s.radius * proj.pixels_per_metre(g.depth[k]);
         if r_px <= 1.0 {
@@ -141,7 +141,7 @@ pub fn hbao_raw(g: &GBuffer, cam: &CameraMatrices, s: &HbaoSettings) -> AoImage 
         let centre = Vec2::new(i as f32 + 0.5, j as f32 + 0.5);
         let step = (r_px - 1.0) / s.steps as f32;
         let mut occlusion = 0.0f32;
-        let tile = tile_index(i, j);
+        let tile = proj.tile(i, j);
         for &(sin, cos) in &dirs[tile * s.directions as usize..(tile + 1) * s.directions as usize] {
             // Screen y points down, view y up.
             let screen = Vec2::new(cos, -sin);

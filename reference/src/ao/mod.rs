@@ -67,6 +67,8 @@ pub struct Projection {
     pub p11: f32,
     pub width: f32,
     pub height: f32,
+    /// The camera's frame index, which turns the per-pixel patterns ([`frame_tile`]).
+    pub frame: u32,
 }
 
 impl Projection {
@@ -76,7 +78,14 @@ impl Projection {
             p11: cam.proj.y_axis.y,
             width: cam.width as f32,
             height: cam.height as f32,
+            frame: cam.frame,
         }
+    }
+
+    /// The pattern index of pixel (i, j) at this projection's frame ([`frame_tile`]).
+    #[inline(always)]
+    pub fn tile(&self, i: u32, j: u32) -> usize {
+        frame_tile(i, j, self.frame)
     }
 
     /// As uploaded: (p00, p11, width, height).
@@ -142,6 +151,21 @@ impl Projection {
 pub fn tile_index(i: u32, j: u32) -> usize {
     const BAYER: [[u8; 4]; 4] = [[0, 8, 2, 10], [12, 4, 14, 6], [3, 11, 1, 9], [15, 7, 13, 5]];
     BAYER[(j & 3) as usize][(i & 3) as usize] as usize
+}
+
+/// The pattern index of pixel (i, j) in frame f of a sequence: the tile's index advanced by
+/// 5 per frame,
+///
+///   r(i, j, f) = (tile(i, j) + 5 f) mod 16.
+///
+/// 5 is coprime with 16, so every 16 consecutive frames give each pixel all 16 patterns once
+/// (16 frames of a 1-slice GTAO accumulate the angles of a 16-slice one), and 5/16 is the
+/// step closest to the golden ratio's 0.382 among those, so that any run of frames spreads
+/// its patterns evenly (an additive recurrence, as XeGTAO's per-frame R2 offset, quantised to
+/// the 16 patterns). Frame 0 is the still image's pattern.
+#[inline(always)]
+pub fn frame_tile(i: u32, j: u32, frame: u32) -> usize {
+    (tile_index(i, j) + (frame.wrapping_mul(5) % 16) as usize) % 16
 }
 
 /// Stratified per-pixel pattern for the horizon methods: pattern r has the angle offset

@@ -36,7 +36,7 @@
 
 use glam::{Vec2, Vec3};
 
-use crate::ao::{Projection, rotation_pattern, tile_index};
+use crate::ao::{Projection, rotation_pattern};
 use crate::gbuffer::GBuffer;
 
 /// (sin φ, cos φ) of every slice of every one of the 16 tile patterns: `slices` per pattern.
@@ -103,7 +103,7 @@ impl March {
         steps: u32,
         (i, j, k): (u32, u32, usize),
     ) -> March {
-        let tile = tile_index(i, j);
+        let tile = proj.tile(i, j);
         let r_px = radius * proj.pixels_per_metre(g.depth[k]);
         let p = g.position[k];
         March {

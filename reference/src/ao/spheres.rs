@@ -123,11 +123,11 @@ pub fn half_side(proj: &Projection, radius: f32, z: f32) -> i32 {
     m.max(0)
 }
 
-/// Sample k's offset, pixels, in a window of half side m: two hash words reduced modulo the
-/// side 2m + 1, then centred.
+/// Sample k's offset, pixels, in a window of half side m, in frame f of a sequence: two hash
+/// words of (i, j, k, SEED + f) reduced modulo the side 2m + 1, then centred.
 #[inline]
-pub fn offset(i: u32, j: u32, k: u32, m: i32) -> (i32, i32) {
-    let h = pcg4d([i, j, k, SEED]);
+pub fn offset(i: u32, j: u32, k: u32, m: i32, frame: u32) -> (i32, i32) {
+    let h = pcg4d([i, j, k, SEED.wrapping_add(frame)]);
     let side = (2 * m + 1) as u32;
     ((h[0] % side) as i32 - m, (h[1] % side) as i32 - m)
 }
@@ -164,7 +164,7 @@ pub fn spheres_raw(g: &GBuffer, cam: &CameraMatrices, s: &SpheresSettings) -> Ao
         let m = half_side(&proj, s.radius, zp);
         let mut sum = 0.0f32;
         for sample in 0..s.samples {
-            let (dx, dy) = offset(i, j, sample, m);
+            let (dx, dy) = offset(i, j, sample, m, proj.frame);
             let (x, y) = (i as i32 + dx, j as i32 + dy);
             if x < 0 || y < 0 || x >= w || y >= h {
                 continue;
@@ -235,7 +235,7 @@ mod tests {
     fn offsets_stay_in_the_window() {
         for m in [0, 1, 7, 40] {
             for k in 0..64 {
-                let (dx, dy) = offset(3, 5, k, m);
+                let (dx, dy) = offset(3, 5, k, m, 0);
                 assert!(dx.abs() <= m && dy.abs() <= m, "{m}: {dx} {dy}");
             }
         }

@@ -30,7 +30,7 @@
 use glam::Vec3;
 
 use crate::ao::blur::{BLUR_KEYS, BlurSettings, blur};
-use crate::ao::{AoImage, Projection, tile_index};
+use crate::ao::{AoImage, Projection};
 use crate::camera::CameraMatrices;
 use crate::gbuffer::GBuffer;
 use crate::hash::{pcg4d, unit_float};
@@ -197,7 +197,7 @@ pub fn ssao_raw(g: &GBuffer, cam: &CameraMatrices, s: &SsaoSettings) -> AoImage 
         .collect();
     AoImage::from_fn(g, |i, j, k| {
         let (p, n, zp) = (g.position[k], g.normal[k], g.depth[k]);
-        let r = rotations[tile_index(i, j)];
+        let r = rotations[proj.tile(i, j)];
         let bias = s.bias + proj.depth_slope(p, n);
         let mut open = 0u32;
         for &s0 in &kernel {

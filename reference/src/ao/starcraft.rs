@@ -30,7 +30,7 @@ use glam::Vec3;
 
 use crate::ao::blur::{BLUR_KEYS, BlurSettings, blur};
 use crate::ao::ssao::{rotations, sample_offset};
-use crate::ao::{AoImage, Projection, tile_index};
+use crate::ao::{AoImage, Projection};
 use crate::camera::CameraMatrices;
 use crate::gbuffer::GBuffer;
 use crate::hash::{pcg4d, unit_float};
@@ -149,7 +149,7 @@ pub fn starcraft_raw(g: &GBuffer, cam: &CameraMatrices, s: &StarcraftSettings) -
         .collect();
     AoImage::from_fn(g, |i, j, k| {
         let (p, n) = (g.position[k], g.normal[k]);
-        let r = planes[tile_index(i, j)];
+        let r = planes[proj.tile(i, j)];
         let bias = s.bias + proj.depth_slope(p, n);
         let mut occluded = 0.0f32;
         for &v0 in &kernel {

@@ -1,0 +1,5 @@
+//! Time: the reprojection of a frame into the one before ([`reprojection`]: motion vectors),
+//! the temporal accumulation stage any screen-space technique can put after itself
+//! ([`accumulate`]), and the figures of the error over a sequence ([`figures`]).
+
+pub mod reprojection;
