@@ -8,6 +8,7 @@
 //! - [`hash`]: the WGSL `pcg4d` (twin of `ssgi_reference::hash`), evaluated by a compute pass;
 //! - [`shaders`]: the WGSL sources, assembled from `shaders/`;
 //! - [`passes`]: compiled passes by type, created on first use;
+//! - [`temporal`]: motion vectors and the temporal accumulation stage;
 //! - [`submission`] and [`timing`]: a technique's passes in one submission, and its time.
 
 pub mod ao;
@@ -27,6 +28,7 @@ pub mod shadow;
 pub mod ssdo;
 pub mod ssilvb;
 pub mod submission;
+pub mod temporal;
 pub mod texture;
 pub mod timing;
 pub mod truth;

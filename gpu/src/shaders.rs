@@ -105,6 +105,20 @@ pub fn ssilvb() -> String {
 /// VB-AO's parameter block (pass interface v1).
 pub const VBAO_PARAMS: &str = include_str!("../shaders/ao/vbao.toml");
 
+/// Motion vectors (`shaders/temporal/reprojection.wgsl`).
+pub fn reprojection() -> String {
+    [
+        SCREEN,
+        include_str!("../shaders/temporal/reprojection.wgsl"),
+    ]
+    .concat()
+}
+
+/// Temporal accumulation (`shaders/temporal/accumulate.wgsl`).
+pub fn accumulate() -> String {
+    [SCREEN, include_str!("../shaders/temporal/accumulate.wgsl")].concat()
+}
+
 /// The geometry-aware AO blur (`shaders/ao/blur.wgsl`).
 pub fn ao_blur() -> String {
     [SCREEN, include_str!("../shaders/ao/blur.wgsl")].concat()

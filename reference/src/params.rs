@@ -293,3 +293,30 @@ gpu_params! {
         pub settings: [f32; 4],
     }
 }
+
+gpu_params! {
+    /// The reprojection pass (`gpu/shaders/temporal/reprojection.wgsl`, twin of
+    /// [`crate::temporal::reprojection`]).
+    pub struct ReprojectionParams {
+        /// The current frame's view → world, column-major.
+        pub inv_view: [[f32; 4]; 4],
+        /// The previous frame's world → view and world → clip.
+        pub prev_view: [[f32; 4]; 4],
+        pub prev_view_proj: [[f32; 4]; 4],
+        /// (width, height, previous width, previous height), pixels.
+        pub size: [u32; 4],
+    }
+}
+
+gpu_params! {
+    /// The temporal accumulation pass (`gpu/shaders/temporal/accumulate.wgsl`, twin of
+    /// [`crate::temporal::accumulate`]).
+    pub struct AccumulateParams {
+        /// (width, height, channels, 1 when there is a history).
+        pub size: [u32; 4],
+        /// (α_min, γ, τ_d, τ_n).
+        pub settings: [f32; 4],
+        /// (1 to clip, 0, 0, 0).
+        pub flags: [u32; 4],
+    }
+}

@@ -172,6 +172,14 @@ impl Motion {
             .collect()
     }
 
+    /// Per object, the displacement from its pose at time t to its pose at time `to`:
+    /// D = M(to) M(t)⁻¹ (the motion vectors' D_o with `to` the previous frame's time).
+    pub fn displacements_between(&self, t: f32, to: f32) -> Vec<Mat4> {
+        (0..self.objects.len())
+            .map(|o| self.object_matrix(o, to) * self.object_matrix(o, t).inverse())
+            .collect()
+    }
+
     /// Per triangle of a mesh of `triangles` triangles, its object's index + 1 (0: static).
     pub fn object_of_triangles(&self, triangles: usize) -> Vec<u32> {
         let mut of = vec![0u32; triangles];

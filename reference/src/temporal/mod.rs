@@ -2,4 +2,6 @@
 //! the temporal accumulation stage any screen-space technique can put after itself
 //! ([`accumulate`]), and the figures of the error over a sequence ([`figures`]).
 
+pub mod accumulate;
 pub mod reprojection;
+pub mod sequence;

@@ -52,32 +52,36 @@ pub struct Reprojected {
     pub normal: Vec3,
 }
 
+/// Per object index (0: the static mesh, then o + 1 for object o) its displacement D and
+/// the normals' matrix N = (D's upper 3×3)⁻ᵀ, as both backends read them (the GPU twin gets
+/// this table uploaded: WGSL has no matrix inverse).
+pub fn object_table(prev: &Previous) -> Vec<(Mat4, Mat3)> {
+    std::iter::once(Mat4::IDENTITY)
+        .chain(prev.displacements.iter().copied())
+        .map(|d| (d, Mat3::from_mat4(d).inverse().transpose()))
+        .collect()
+}
+
 /// The reprojection of every pixel of `g` (seen through `cam`) into the previous frame.
 pub fn reproject(g: &GBuffer, cam: &CameraMatrices, prev: &Previous) -> Vec<Reprojected> {
+    let table = object_table(prev);
     g.map_covered(|i, j, k| {
         let prim = g.prim[k] as usize;
         let object = prev.object_of.get(prim).copied().unwrap_or(0) as usize;
-        let d = match object {
-            0 => Mat4::IDENTITY,
-            o => prev
-                .displacements
-                .get(o - 1)
-                .copied()
-                .unwrap_or(Mat4::IDENTITY),
-        };
-        reproject_point(g.position[k], g.normal[k], i, j, cam, prev.cam, d)
+        let (d, n) = table.get(object).copied().unwrap_or(table[0]);
+        reproject_point(g.position[k], g.normal[k], (i, j), cam, prev.cam, (d, n))
     })
 }
 
-/// The reprojection of view-space point p with normal n seen at pixel (i, j).
+/// The reprojection of view-space point p with normal n seen at pixel (i, j), its object
+/// displaced by D with normal matrix N.
 pub fn reproject_point(
     p: Vec3,
     n: Vec3,
-    i: u32,
-    j: u32,
+    (i, j): (u32, u32),
     cam: &CameraMatrices,
     prev: &CameraMatrices,
-    d: Mat4,
+    (d, normal_matrix): (Mat4, Mat3),
 ) -> Reprojected {
     let x = cam.inv_view.transform_point3(p);
     let x_prev = d.transform_point3(x);
@@ -88,7 +92,7 @@ pub fn reproject_point(
     let (w, h) = (prev.width as f32, prev.height as f32);
     let q = Vec2::new((c.x / c.w + 1.0) * 0.5 * w, (1.0 - c.y / c.w) * 0.5 * h);
     let centre = Vec2::new(i as f32 + 0.5, j as f32 + 0.5);
-    let normal_world = Mat3::from_mat4(d).inverse().transpose() * cam.to_world_dir(n);
+    let normal_world = normal_matrix * cam.to_world_dir(n);
     let normal = prev
         .view
         .transform_vector3(normal_world)

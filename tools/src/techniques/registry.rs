@@ -1,7 +1,8 @@
 //! Every technique, in the order the report, the bench and `ssgi techniques` list them.
 
 use ssgi_reference::scene::settings::TableSchema;
-use ssgi_reference::settings::Key;
+use ssgi_reference::settings::{Key, Settings};
+use ssgi_reference::temporal::accumulate::TemporalSettings;
 
 use super::Entry;
 use super::ao::{GTAO, HBAO, SSAO, SSAO_HEMISPHERE, SSILVB, VBAO};
@@ -43,7 +44,8 @@ pub static SCHEMA: Schema = Schema;
 
 impl TableSchema for Schema {
     fn tables(&self) -> Vec<&'static str> {
-        let mut tables: Vec<&'static str> = Vec::new();
+        // The temporal stage's table, which any technique can put after itself.
+        let mut tables: Vec<&'static str> = vec![TemporalSettings::TABLE];
         for t in REGISTRY {
             if !tables.contains(&t.table()) {
                 tables.push(t.table());
@@ -53,6 +55,14 @@ impl TableSchema for Schema {
     }
 
     fn keys(&self, table: &str) -> Option<Vec<&'static Key>> {
+        if table == TemporalSettings::TABLE {
+            return Some(
+                TemporalSettings::KEYS
+                    .iter()
+                    .flat_map(|k| k.iter())
+                    .collect(),
+            );
+        }
         let mut keys: Vec<&'static Key> = Vec::new();
         for t in REGISTRY.iter().filter(|t| t.table() == table) {
             for k in t.keys() {
