@@ -560,3 +560,52 @@ pub const RSM_DAWN: Tolerance = Tolerance {
     ids_agree: None,
     why: "same inputs and operations; a contraction of E_p's products would move it by ulps",
 };
+
+/// The reprojection pass fed the CPU's G-buffer: the same affine transforms and one
+/// projective divide in f32; WGSL's matrix products may fuse or reorder the multiply-adds, a
+/// few ulps of the world position (≈ 3 m), which the projection turns into ≈ 10⁻⁵ px.
+pub const REPROJECTION: Tolerance = Tolerance {
+    name: "reprojection",
+    coverage_fraction: 0.0,
+    channel_max_scaled: &[("M", 1e-4), ("D", 1e-5), ("N", 1e-5)],
+    channel_p999: &[],
+    channel_outliers: &[],
+    id_fraction: 0.0,
+    ids_agree: None,
+    why: "same inputs; f32 matrix products in another order",
+};
+
+/// The accumulation pass fed the CPU's own image, reprojection and history: bilinear weights,
+/// a 3×3 mean and variance and one blend, in f32 in the same order; its rejection compares
+/// depths and cosines with thresholds, which the inputs (the same bits) decide alike.
+pub const ACCUMULATE: Tolerance = Tolerance {
+    name: "accumulate",
+    coverage_fraction: 0.0,
+    channel_max_scaled: &[
+        ("Y", 1e-5),
+        ("R", 1e-5),
+        ("G", 1e-5),
+        ("B", 1e-5),
+        ("count", 1e-6),
+    ],
+    channel_p999: &[],
+    channel_outliers: &[],
+    id_fraction: 0.0,
+    ids_agree: None,
+    why: "same inputs; WGSL sqrt and fused multiply-adds",
+};
+
+/// The whole sequence on the GPU (G-buffer, the technique, motion vectors, accumulation, the
+/// history kept on the GPU) against the whole sequence on the CPU, over five frames: the
+/// technique's pipeline differences (see [`AO_PIPELINE`]) enter each frame and the history
+/// carries them on with weight 1 − α, so a flipped pixel stays flipped for a few frames.
+pub const TEMPORAL_PIPELINE: Tolerance = Tolerance {
+    name: "temporal_pipeline",
+    coverage_fraction: 1e-4,
+    channel_max_scaled: &[("Y", 0.1), ("count", 0.5)],
+    channel_p999: &[("Y", 2e-3)],
+    channel_outliers: &[("Y", 1e-3, 3e-3)],
+    id_fraction: 0.0,
+    ids_agree: None,
+    why: "the technique's pipeline flips, carried by the history",
+};
