@@ -3,5 +3,6 @@
 //! ([`accumulate`]), and the figures of the error over a sequence ([`figures`]).
 
 pub mod accumulate;
+pub mod figures;
 pub mod reprojection;
 pub mod sequence;
