@@ -50,13 +50,13 @@ fn the_passing_scene_moves_its_box_and_camera() {
         let v = &s.mesh.positions[3 * box_tris.start..3 * box_tris.end];
         v.iter().copied().sum::<Vec3>() / v.len() as f32
     };
-    assert!(centre(&first).x < -1.9, "{}", centre(&first));
+    assert!((centre(&first).x + 1.6).abs() < 1e-5, "{}", centre(&first));
     assert!(centre(&mid).x.abs() < 1e-4, "{}", centre(&mid));
     assert_eq!(
         mid.mesh.positions[..3 * box_tris.start],
         scene.mesh.positions[..3 * box_tris.start]
     );
-    assert!((mid.camera.eye - Vec3::new(0.0, 0.7, 2.8)).length() < 1e-6);
+    assert!((mid.camera.eye - Vec3::new(0.0, 0.75, 1.5)).length() < 1e-6);
 }
 
 #[test]

@@ -350,15 +350,17 @@ fn disoccluded_pixels_start_over() {
                 if !f.g.covered(i) || on_box(&f.g, i) {
                     continue;
                 }
-                // Where this wall or floor point was in the frame before.
+                // Where this wall or floor point was in the frame before, and the four texels
+                // the stage reads there: all of them the box's, no history can survive.
                 let q = Vec2::new((i % 96) as f32 + 0.5, (i / 96) as f32 + 0.5) + r[i].motion;
-                let (x, y) = (q.x.floor() as i64, q.y.floor() as i64);
-                if x < 1 || y < 1 || x >= 95 || y >= 71 {
+                let t = (q - Vec2::splat(0.5)).floor();
+                let (x, y) = (t.x as i64, t.y as i64);
+                if x < 0 || y < 0 || x + 1 >= 96 || y + 1 >= 72 {
                     continue;
                 }
                 let before = (y * 96 + x) as usize;
-                let neighbours = [before, before + 1, before - 1, before + 96, before - 96];
-                if neighbours.iter().all(|&n| on_box(&p.g, n)) {
+                let taps = [before, before + 1, before + 96, before + 97];
+                if taps.iter().all(|&n| on_box(&p.g, n)) {
                     assert_eq!(h.value[i].w, 1.0, "pixel {i} was behind the box");
                     revealed += 1;
                 }

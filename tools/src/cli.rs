@@ -54,6 +54,56 @@ pub enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Frames of a scene in time: per frame the G-buffer with its motion vectors, each
+    /// technique's image (with and without temporal accumulation) and the truth traced for
+    /// that frame; the error-over-time figures (sequence.json), per-frame EXRs and an animated
+    /// preview (preview.gif).
+    Sequence {
+        #[command(flatten)]
+        scene: SceneArgs,
+        /// Frames to render (default: the scene's motion's duration at its rate, or 16 for a
+        /// still scene).
+        #[arg(long)]
+        frames: Option<u32>,
+        /// Frames per second (default: the scene's `motion.fps`, else 24).
+        #[arg(long)]
+        fps: Option<f32>,
+        /// A technique (`ssgi techniques` lists them); repeatable.
+        #[arg(long = "technique", required = true, value_parser = technique_names())]
+        techniques: Vec<String>,
+        /// Also run each technique with the temporal accumulation stage after it (the
+        /// `[temporal]` settings; `--set temporal.alpha=0.05`). On by itself where the scene
+        /// file says `[temporal] accumulate = true`.
+        #[arg(long)]
+        accumulate: bool,
+        /// Hold the scene still (its frame 0) while the frame index turns the techniques'
+        /// patterns: the convergence of an accumulation on a static view.
+        #[arg(long)]
+        still: bool,
+        /// Which implementation runs the techniques, the motion vectors and the accumulation
+        /// (the truths are traced on the CPU).
+        #[arg(long, value_enum, default_value_t = Backend::Cpu)]
+        backend: Backend,
+        /// Rays per pixel of each frame's truth.
+        #[arg(long, default_value_t = 64)]
+        spp: u32,
+        /// The occlusion radius R the techniques and truths are measured at, metres.
+        #[arg(long, default_value = "0.5")]
+        radius: f32,
+        /// Frames since disocclusion under which a pixel counts as recently disoccluded in the
+        /// lag figure.
+        #[arg(long, default_value_t = 4)]
+        recent: u32,
+        /// A settings file (technique tables, as `ssgi tune` writes them).
+        #[arg(long, value_name = "FILE")]
+        settings: Option<PathBuf>,
+        /// Override a setting: key=value, table.key=value or temporal.key=value; repeatable.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        /// Output directory (created if missing).
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Ray-traced ground truth at the G-buffer's surface points (EXR: Y, Y.var and A for AO;
     /// R, G, B and their .var for light).
     Truth {

@@ -29,6 +29,9 @@ use crate::scene::{Light, Mesh};
 /// Frames per second when a scene file gives no `motion.fps`.
 pub const DEFAULT_FPS: f32 = 24.0;
 
+/// Largest accepted frame rate, frames per second.
+pub const MAX_FPS: f32 = 1000.0;
+
 /// One key of the camera path. Keys without `up` or `fov_y_degrees` take the scene's camera's.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CameraKey {

@@ -11,11 +11,8 @@ use toml::Spanned;
 use crate::camera::Camera;
 use crate::error::Result;
 use crate::scene::file::{LightFile, Located};
-use crate::scene::motion::{CameraKey, DEFAULT_FPS, LightKey, Motion, Object, RigidKey};
+use crate::scene::motion::{CameraKey, DEFAULT_FPS, LightKey, MAX_FPS, Motion, Object, RigidKey};
 use crate::scene::{Light, Mesh};
-
-/// Largest accepted frame rate, frames per second.
-pub const MAX_FPS: f32 = 1000.0;
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -22,6 +22,9 @@ mod report_rsm;
 mod report_rsm_page;
 mod report_ssdo;
 mod report_ssdo_page;
+mod sequence;
+mod sequence_output;
+mod sequence_rows;
 mod techniques;
 mod truth;
 mod tune;
@@ -38,6 +41,35 @@ pub fn run(cli: Cli) -> Result<()> {
             preview,
             out,
         } => gbuffer::run(&scene, backend, preview, &out),
+        Command::Sequence {
+            scene,
+            frames,
+            fps,
+            techniques,
+            accumulate,
+            still,
+            backend,
+            spp,
+            radius,
+            recent,
+            settings,
+            sets,
+            out,
+        } => sequence::run(&sequence::SequenceArgs {
+            scene: &scene,
+            frames,
+            fps,
+            techniques: &techniques,
+            accumulate,
+            still,
+            backend,
+            spp,
+            radius,
+            recent,
+            settings: settings.as_deref(),
+            sets: &sets,
+            out: &out,
+        }),
         Command::Render {
             scene,
             technique,

@@ -1,0 +1,343 @@
+//! `ssgi sequence`: a scene's frames in time. Per frame: the G-buffer with its motion
+//! vectors, each technique's image (with and without the temporal accumulation stage) and the
+//! truth traced for that frame (its BVH built from the frame's mesh, its seed the frame's
+//! index); over the sequence, the error-over-time figures of
+//! `ssgi_reference::temporal::figures`. Writes per-frame EXRs, an animated preview
+//! (`preview.gif`) and `sequence.json`.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{Context, Result, bail};
+use ssgi_gpu::GpuContext;
+use ssgi_gpu::gpu_gbuffer::GpuGBuffer;
+use ssgi_gpu::temporal::accumulate::AccumulatePass;
+use ssgi_gpu::temporal::reprojection::{ReprojectionPass, upload_reprojection};
+use ssgi_reference::image::Image;
+use ssgi_reference::metrics::quantity;
+use ssgi_reference::scene::Scene;
+use ssgi_reference::scene::motion::{DEFAULT_FPS, MAX_FPS};
+use ssgi_reference::settings::{Settings, set as set_key};
+use ssgi_reference::temporal::accumulate::TemporalSettings;
+use ssgi_reference::temporal::figures::{FrameInput, TemporalFigures};
+use ssgi_reference::temporal::reprojection::{Previous, Reprojected};
+use ssgi_reference::temporal::sequence::Frame;
+use ssgi_reference::truth::ao::{AoTruthSettings, MAX_SPP};
+
+use super::report_rows::Truths;
+use super::sequence_output::{Preview, RowSummary, Summary, write_frame};
+use super::sequence_rows::{GpuShared, Row};
+use crate::cli::{Backend, SceneArgs};
+use crate::techniques::{TruthKind, lookup};
+use crate::{progress, scenes};
+
+/// Most frames one sequence may have.
+pub const MAX_FRAMES: u32 = 2000;
+/// Frames of a still scene when `--frames` is not given.
+pub const STILL_FRAMES: u32 = 16;
+
+/// What `ssgi sequence` was asked for.
+pub struct SequenceArgs<'a> {
+    pub scene: &'a SceneArgs,
+    pub frames: Option<u32>,
+    pub fps: Option<f32>,
+    pub techniques: &'a [String],
+    pub accumulate: bool,
+    pub still: bool,
+    pub backend: Backend,
+    pub spp: u32,
+    pub radius: f32,
+    pub recent: u32,
+    pub settings: Option<&'a Path>,
+    pub sets: &'a [String],
+    pub out: &'a Path,
+}
+
+/// The stage's settings: defaults, the scene file's `[temporal]`, then `--set temporal.…`;
+/// the other `--set`s are returned for the techniques.
+pub fn temporal_settings(
+    scene: &Scene,
+    sets: &[String],
+) -> Result<(TemporalSettings, Vec<String>)> {
+    let mut s = TemporalSettings::default();
+    if let Some(toml::Value::Table(table)) = scene.settings.get(TemporalSettings::TABLE) {
+        for (key, value) in table {
+            let text = ssgi_reference::scene::settings::value_text(value);
+            set_key(&mut s, key, &text).with_context(|| format!("scene file [temporal] {key}"))?;
+        }
+    }
+    let mut rest = Vec::new();
+    for given in sets {
+        match given.strip_prefix("temporal.") {
+            Some(kv) => {
+                let (key, text) = kv
+                    .split_once('=')
+                    .with_context(|| format!("--set {given}: expected temporal.key=value"))?;
+                set_key(&mut s, key.trim(), text.trim())
+                    .with_context(|| format!("--set {given}"))?;
+            }
+            None => rest.push(given.clone()),
+        }
+    }
+    s.validate().context("[temporal]")?;
+    Ok((s, rest))
+}
+
+fn check(a: &SequenceArgs) -> Result<()> {
+    if let Some(n) = a.frames
+        && !(1..=MAX_FRAMES).contains(&n)
+    {
+        bail!("--frames must be in 1..={MAX_FRAMES}, got {n}");
+    }
+    if let Some(fps) = a.fps
+        && !(fps > 0.0 && fps <= MAX_FPS)
+    {
+        bail!("--fps must be in (0, {}], got {fps}", MAX_FPS);
+    }
+    if !(1..=MAX_SPP).contains(&a.spp) {
+        bail!("--spp must be in 1..={MAX_SPP}, got {}", a.spp);
+    }
+    if !(a.radius > 0.0) {
+        bail!("--radius must be positive (or inf), got {}", a.radius);
+    }
+    if a.recent == 0 {
+        bail!("--recent must be at least 1 frame");
+    }
+    if a.out.is_file() {
+        bail!("--out {}: is a file; give a directory", a.out.display());
+    }
+    Ok(())
+}
+
+/// A truth's image reduced to the compared quantity and its variance.
+fn truth_quantity(image: &Image) -> Result<(Vec<f32>, Vec<f32>)> {
+    let (_, value, variance) = quantity(image).context("the truth has no Y or R, G, B")?;
+    let variance = variance.unwrap_or_else(|| vec![0.0; value.len()]);
+    Ok((value, variance))
+}
+
+pub fn run(a: &SequenceArgs) -> Result<()> {
+    check(a)?;
+    let mut scene = scenes::load_with_settings(a.scene, a.settings)?;
+    if a.still {
+        scene.motion = None;
+    }
+    let fps = a
+        .fps
+        .or(scene.motion.as_ref().map(|m| m.fps))
+        .unwrap_or(DEFAULT_FPS);
+    let frames = a
+        .frames
+        .or(scene.motion.as_ref().map(|m| m.frame_count(fps)))
+        .unwrap_or(STILL_FRAMES)
+        .min(MAX_FRAMES);
+    let (temporal, technique_sets) = temporal_settings(&scene, a.sets)?;
+    let accumulate = a.accumulate || temporal.accumulate;
+
+    let mut rows = Vec::new();
+    for name in a.techniques {
+        let entry = lookup(name).ok_or_else(|| anyhow::anyhow!("unknown technique `{name}`"))?;
+        if let Some(why) = entry.skipped_on(&scene) {
+            bail!("--technique {name}: {why}");
+        }
+        let measured = entry.measured_at(a.radius);
+        let sets = [measured.sets, technique_sets.clone()].concat();
+        rows.push(Row::new(entry.configure(&scene, &sets)?, None));
+        if accumulate {
+            rows.push(Row::new(entry.configure(&scene, &sets)?, Some(temporal)));
+        }
+    }
+    std::fs::create_dir_all(a.out)
+        .with_context(|| format!("creating --out {}", a.out.display()))?;
+
+    // The GPU's passes, where it runs the rows.
+    let gpu = match a.backend {
+        Backend::Gpu => {
+            let ctx = GpuContext::new()?;
+            eprintln!("adapter: {}", ctx.description);
+            let reproject = ReprojectionPass::new(&ctx)?;
+            let acc = AccumulatePass::new(&ctx)?;
+            Some((ctx, crate::techniques::GpuPasses::new(), reproject, acc))
+        }
+        Backend::Cpu => None,
+    };
+
+    let mut figures: Vec<TemporalFigures> = rows
+        .iter()
+        .map(|_| {
+            TemporalFigures::new(
+                a.recent,
+                temporal.depth_tolerance,
+                temporal.normal_threshold,
+            )
+        })
+        .collect();
+    let mut preview = Preview::new(fps);
+    let mut seconds = (0.0f64, 0.0f64, 0.0f64); // G-buffer and motion, truths, techniques
+    let mut truth_names = vec![String::new(); rows.len()];
+    let mut prev: Option<Frame> = None;
+    let bar = progress::bar(frames as u64, "frames");
+    for k in 0..frames {
+        let start = Instant::now();
+        let f = Frame::new(&scene, k, fps)?;
+        let r: Option<Vec<Reprojected>> = prev.as_ref().map(|p| f.reproject_to(p));
+        seconds.0 += start.elapsed().as_secs_f64();
+
+        // The truths this frame's rows are measured against, traced with the frame's seed.
+        let start = Instant::now();
+        let base = AoTruthSettings {
+            spp: a.spp,
+            seed: k,
+            radius: a.radius,
+            ..Default::default()
+        };
+        let mut truths = Truths::empty(&f.scene, base);
+        let mut kinds: Vec<(TruthKind, f32)> = Vec::new();
+        for row in &rows {
+            kinds.push((
+                row.technique.physical_truth(),
+                row.technique.truth_radius()?,
+            ));
+        }
+        for (kind, radius) in &kinds {
+            truths.get_at(*kind, *radius)?;
+        }
+        seconds.1 += start.elapsed().as_secs_f64();
+
+        let start = Instant::now();
+        let mut images = Vec::with_capacity(rows.len());
+        match &gpu {
+            None => {
+                for row in &mut rows {
+                    images.push(row.step_cpu(&f, r.as_deref())?);
+                }
+            }
+            Some((ctx, passes, reproject, acc)) => {
+                let gb = GpuGBuffer::upload(ctx, &f.g);
+                let reprojection = match &prev {
+                    Some(p) => {
+                        let displacements = f.displacements_to(p);
+                        let object_of = f.object_of();
+                        let previous = Previous {
+                            cam: &p.cam,
+                            displacements: &displacements,
+                            object_of: &object_of,
+                        };
+                        reproject.run(ctx, &gb, &f.g.prim, &f.cam, &previous)?
+                    }
+                    None => upload_reprojection(ctx, &vec![Reprojected::default(); f.g.len()]),
+                };
+                let shared = GpuShared {
+                    ctx,
+                    passes,
+                    gb: &gb,
+                    reprojection: &reprojection,
+                    accumulate: acc,
+                };
+                for row in &mut rows {
+                    images.push(row.step_gpu(&f, &shared, prev.is_none())?);
+                }
+            }
+        }
+        seconds.2 += start.elapsed().as_secs_f64();
+
+        let coverage = f.g.coverage();
+        let none = vec![Reprojected::default(); f.g.len()];
+        let mut truth_images: Vec<(String, Image)> = Vec::new();
+        for (i, image) in images.iter().enumerate() {
+            let (kind, radius) = kinds[i];
+            let name = super::report_rows::truth_name(kind, radius, a.radius);
+            let truth = truths.get_at(kind, radius)?.clone();
+            let (t, tv) = truth_quantity(&truth)?;
+            let (_, e, _) = quantity(&image.to_image()).context("the technique's image")?;
+            figures[i].push(&FrameInput {
+                width: f.g.width,
+                height: f.g.height,
+                estimate: &e,
+                truth: &t,
+                truth_variance: &tv,
+                coverage: &coverage,
+                depth: &f.g.depth,
+                normal: &f.g.normal,
+                reprojection: r.as_deref().unwrap_or(&none),
+            });
+            if !truth_images.iter().any(|(n, _)| *n == name) {
+                truth_images.push((name.clone(), truth));
+            }
+            truth_names[i] = name;
+        }
+        write_frame(a.out, &f, r.as_deref(), &rows, &images, &truth_images)?;
+        let row_truths: Vec<&Image> = truth_names
+            .iter()
+            .map(|n| {
+                &truth_images
+                    .iter()
+                    .find(|(t, _)| t == n)
+                    .expect("every row's truth was kept")
+                    .1
+            })
+            .collect();
+        preview.push(&row_truths, &images)?;
+        prev = Some(f);
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+
+    let summary = Summary {
+        scene: scene.name.clone(),
+        width: scene.width,
+        height: scene.height,
+        frames,
+        fps,
+        still: scene.motion.is_none(),
+        backend: match a.backend {
+            Backend::Cpu => "cpu".into(),
+            Backend::Gpu => "gpu".into(),
+        },
+        adapter: gpu.as_ref().map(|(ctx, ..)| ctx.description.to_string()),
+        spp: a.spp,
+        radius: a.radius,
+        temporal,
+        preview: "preview.gif".into(),
+        preview_order: Preview::order(
+            &truth_names,
+            &rows.iter().map(|r| r.name()).collect::<Vec<_>>(),
+        ),
+        seconds_gbuffer: seconds.0,
+        seconds_truths: seconds.1,
+        seconds_techniques: seconds.2,
+        rows: rows
+            .iter()
+            .zip(figures)
+            .zip(&truth_names)
+            .map(|((row, fig), truth)| RowSummary {
+                name: row.name(),
+                technique: row.technique.entry().name().to_string(),
+                accumulated: row.temporal.is_some(),
+                settings: row.technique.settings_text(),
+                truth: truth.clone(),
+                figures: fig.finish(),
+            })
+            .collect(),
+    };
+    preview.write(&a.out.join("preview.gif"))?;
+    super::sequence_output::write_summary(a.out, &summary)?;
+    super::sequence_output::print_table(&summary);
+    eprintln!(
+        "sequence: {} frames of {} {}×{} → {} (G-buffers and motion {:.1} s, truths {:.1} s, techniques {:.1} s)",
+        frames,
+        scene.name,
+        scene.width,
+        scene.height,
+        a.out.display(),
+        seconds.0,
+        seconds.1,
+        seconds.2
+    );
+    Ok(())
+}
+
+/// The directory of frame `k`'s files.
+pub fn frame_dir(out: &Path, k: u32) -> PathBuf {
+    out.join("frames").join(format!("{k:04}"))
+}
