@@ -11,6 +11,7 @@ mod process;
 mod render;
 mod report;
 mod scenes;
+mod sequence;
 mod truth;
 mod tune;
 
