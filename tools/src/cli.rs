@@ -69,8 +69,13 @@ pub enum Command {
         #[arg(long)]
         fps: Option<f32>,
         /// A technique (`ssgi techniques` lists them); repeatable.
-        #[arg(long = "technique", required = true, value_parser = technique_names())]
+        #[arg(long = "technique", value_parser = technique_names(), required_unless_present = "variants")]
         techniques: Vec<String>,
+        /// A technique at settings of its own, `T:key=value[,key=value…]` (`gtao:slices=1`):
+        /// a row beside the others (a budget study: `--variant gtao:slices=1 --variant
+        /// gtao:slices=8`); repeatable.
+        #[arg(long = "variant", value_name = "T:KEY=VALUE,…")]
+        variants: Vec<String>,
         /// Also run each technique with the temporal accumulation stage after it (the
         /// `[temporal]` settings; `--set temporal.alpha=0.05`). On by itself where the scene
         /// file says `[temporal] accumulate = true`.

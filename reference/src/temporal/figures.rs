@@ -57,6 +57,8 @@ pub struct FrameInput<'a> {
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct FrameFigures {
     pub frame: u32,
+    /// The truth's mean over the covered pixels (the scale the figures below are read at).
+    pub truth_mean: f64,
     pub rmse: f64,
     pub bias: f64,
     /// Pixels seen in both this frame and the one before.
@@ -75,6 +77,8 @@ pub struct FrameFigures {
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct SequenceFigures {
     pub frames: Vec<FrameFigures>,
+    /// Mean of the frames' truth means: instability / truth_mean is the relative flicker.
+    pub truth_mean: f64,
     /// Mean of the frames' RMSE.
     pub rmse: f64,
     pub instability: f64,
@@ -191,7 +195,7 @@ impl TemporalFigures {
     pub fn push(&mut self, f: &FrameInput) -> FrameFigures {
         let n = f.coverage.len();
         let index = self.frames.len() as u32;
-        let (mut all, mut bias_sum) = (Rms::default(), 0.0f64);
+        let (mut all, mut bias_sum, mut truth_sum) = (Rms::default(), 0.0f64, 0.0f64);
         let (mut dis, mut dt, mut dr) = (Rms::default(), Rms::default(), Rms::default());
         let (mut recent, mut settled) = (Rms::default(), Rms::default());
         let mut noise = Rms::default();
@@ -200,6 +204,7 @@ impl TemporalFigures {
             let e = f.estimate[k] as f64 - f.truth[k] as f64;
             all.add(e);
             bias_sum += e;
+            truth_sum += f.truth[k] as f64;
             if let Some(q) = self.pair(f, k) {
                 let p = self
                     .previous
@@ -220,6 +225,11 @@ impl TemporalFigures {
         }
         let figures = FrameFigures {
             frame: index,
+            truth_mean: if all.n == 0 {
+                0.0
+            } else {
+                truth_sum / all.n as f64
+            },
             rmse: all.value(),
             bias: if all.n == 0 {
                 0.0
@@ -267,6 +277,7 @@ impl TemporalFigures {
         let noise = self.truth_noise.value();
         let count = self.frames.len().max(1) as f64;
         SequenceFigures {
+            truth_mean: self.frames.iter().map(|f| f.truth_mean).sum::<f64>() / count,
             rmse: self.frames.iter().map(|f| f.rmse).sum::<f64>() / count,
             instability: i,
             truth_noise: noise,

@@ -42,6 +42,8 @@ pub struct SequenceArgs<'a> {
     pub frames: Option<u32>,
     pub fps: Option<f32>,
     pub techniques: &'a [String],
+    /// `T:key=value,…` rows.
+    pub variants: &'a [String],
     pub accumulate: bool,
     pub still: bool,
     pub backend: Backend,
@@ -134,17 +136,47 @@ pub fn run(a: &SequenceArgs) -> Result<()> {
     let (temporal, technique_sets) = temporal_settings(&scene, a.sets)?;
     let accumulate = a.accumulate || temporal.accumulate;
 
+    // (technique, its own sets, the row's label) for every --technique and --variant.
+    let mut wanted: Vec<(String, Vec<String>, Option<String>)> = a
+        .techniques
+        .iter()
+        .map(|t| (t.clone(), vec![], None))
+        .collect();
+    for v in a.variants {
+        let (name, sets) = v
+            .split_once(':')
+            .with_context(|| format!("--variant {v}: expected T:key=value[,key=value…]"))?;
+        let sets: Vec<String> = sets.split(',').map(|s| s.trim().to_string()).collect();
+        if sets.iter().any(|s| !s.contains('=')) {
+            bail!("--variant {v}: expected T:key=value[,key=value…]");
+        }
+        wanted.push((
+            name.to_string(),
+            sets.clone(),
+            Some(format!("{name}[{}]", sets.join(","))),
+        ));
+    }
     let mut rows = Vec::new();
-    for name in a.techniques {
-        let entry = lookup(name).ok_or_else(|| anyhow::anyhow!("unknown technique `{name}`"))?;
+    for (name, own, label) in &wanted {
+        let entry = lookup(name).ok_or_else(|| {
+            anyhow::anyhow!(
+                "unknown technique `{name}` (known: {})",
+                crate::techniques::names().collect::<Vec<_>>().join(", ")
+            )
+        })?;
         if let Some(why) = entry.skipped_on(&scene) {
             bail!("--technique {name}: {why}");
         }
         let measured = entry.measured_at(a.radius);
-        let sets = [measured.sets, technique_sets.clone()].concat();
-        rows.push(Row::new(entry.configure(&scene, &sets)?, None));
+        let sets = [measured.sets, technique_sets.clone(), own.clone()].concat();
+        let configured = || {
+            entry
+                .configure(&scene, &sets)
+                .with_context(|| label.clone().unwrap_or_else(|| name.clone()))
+        };
+        rows.push(Row::new(configured()?, None, label.clone()));
         if accumulate {
-            rows.push(Row::new(entry.configure(&scene, &sets)?, Some(temporal)));
+            rows.push(Row::new(configured()?, Some(temporal), label.clone()));
         }
     }
     std::fs::create_dir_all(a.out)

@@ -198,15 +198,24 @@ pub fn print_table(s: &Summary) {
         s.radius
     );
     println!(
-        "{:<26} {:>8} {:>11} {:>11} {:>8} {:>8} {:>9} {:>9}",
-        "row", "RMSE", "instability", "truth noise", "excess", "flicker", "lag RMSE", "settled"
+        "{:<30} {:>7} {:>8} {:>11} {:>11} {:>8} {:>8} {:>9} {:>9}",
+        "row",
+        "truth",
+        "RMSE",
+        "instability",
+        "truth noise",
+        "excess",
+        "flicker",
+        "lag RMSE",
+        "settled"
     );
     let opt = |v: Option<f64>| v.map_or("—".to_string(), |v| format!("{v:.4}"));
     for r in &s.rows {
         let f = &r.figures;
         println!(
-            "{:<26} {:>8.4} {:>11.4} {:>11.4} {:>8.4} {:>8.4} {:>9} {:>9}",
+            "{:<30} {:>7.4} {:>8.4} {:>11.4} {:>11.4} {:>8.4} {:>8.4} {:>9} {:>9}",
             r.name,
+            f.truth_mean,
             f.rmse,
             f.instability,
             f.truth_noise,

@@ -20,6 +20,8 @@ pub struct Row {
     pub technique: Box<dyn Configured>,
     /// The stage's settings, when the row accumulates.
     pub temporal: Option<TemporalSettings>,
+    /// Its label where it is a variant (`gtao[slices=1]`).
+    label: Option<String>,
     cpu_history: Option<History>,
     gpu_history: Option<GpuHistory>,
 }
@@ -62,18 +64,27 @@ fn from_history(h: &History, channels: usize, coverage: Vec<bool>) -> Output {
 }
 
 impl Row {
-    pub fn new(technique: Box<dyn Configured>, temporal: Option<TemporalSettings>) -> Row {
+    pub fn new(
+        technique: Box<dyn Configured>,
+        temporal: Option<TemporalSettings>,
+        label: Option<String>,
+    ) -> Row {
         Row {
             technique,
             temporal,
+            label,
             cpu_history: None,
             gpu_history: None,
         }
     }
 
-    /// Its name in files and tables: the technique's, `+accumulate` with the stage.
+    /// Its name in files and tables: the technique's (or the variant's label),
+    /// `+accumulate` with the stage.
     pub fn name(&self) -> String {
-        let base = self.technique.entry().name();
+        let base = self
+            .label
+            .clone()
+            .unwrap_or_else(|| self.technique.entry().name().to_string());
         match self.temporal {
             Some(_) => format!("{base}+accumulate"),
             None => base.to_string(),

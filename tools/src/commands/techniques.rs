@@ -4,6 +4,9 @@
 use anyhow::Result;
 use serde::Serialize;
 
+use ssgi_reference::settings::Settings;
+use ssgi_reference::temporal::accumulate::TemporalSettings;
+
 use crate::techniques::{Family, REGISTRY, TruthAt};
 
 #[derive(Serialize)]
@@ -32,6 +35,46 @@ struct TechniqueInfo {
     /// What it needs from the scene (`lights`).
     needs: Vec<&'static str>,
     settings: Vec<KeyRow>,
+    /// The shared stages it can put after itself (`ssgi sequence --accumulate`), each its
+    /// table and keys.
+    stages: Vec<StageInfo>,
+}
+
+#[derive(Serialize)]
+struct StageInfo {
+    table: &'static str,
+    doc: &'static str,
+    settings: Vec<KeyRow>,
+}
+
+/// The shared stages: the temporal accumulation (`ssgi_reference::temporal::accumulate`).
+fn stages() -> Vec<StageInfo> {
+    let defaults = TemporalSettings::default();
+    let values = ssgi_reference::settings::rows(&defaults).unwrap_or_default();
+    vec![StageInfo {
+        table: TemporalSettings::TABLE,
+        doc: "temporal accumulation: the history reprojected by the motion vectors, rejected \
+              where depth or normal disagree, clipped to the current 3×3 neighbourhood's mean ± γσ \
+              (Salvi 2016), blended with max(1/(n + 1), α)",
+        settings: TemporalSettings::KEYS
+            .iter()
+            .flat_map(|k| k.iter())
+            .map(|k| KeyRow {
+                key: k.name,
+                kind: k.range.type_name(),
+                unit: k.unit,
+                range: k.range.text(),
+                bounds: k.range.bounds(),
+                default: values
+                    .iter()
+                    .find(|(n, _)| *n == k.name)
+                    .map(|(_, v)| v.clone())
+                    .unwrap_or_default(),
+                fixed: None,
+                doc: k.doc,
+            })
+            .collect(),
+    }]
 }
 
 #[derive(Serialize)]
@@ -100,6 +143,7 @@ fn list() -> Vec<TechniqueInfo> {
                         doc: k.key.doc,
                     })
                     .collect(),
+                stages: stages(),
             }
         })
         .collect()
@@ -158,8 +202,26 @@ pub fn run(json: bool) -> Result<()> {
         }
         println!();
     }
+    for stage in stages() {
+        println!(
+            "stage [{}] (any technique, `ssgi sequence --accumulate`) — {}",
+            stage.table, stage.doc
+        );
+        for k in &stage.settings {
+            let accepted = format!("{} {}", k.kind, k.range);
+            println!(
+                "    {:18} = {}  [{}]  {}",
+                k.key,
+                k.default,
+                accepted.trim_end(),
+                k.doc
+            );
+        }
+        println!();
+    }
     println!(
-        "Set a key in the scene file's table (`[ssao] radius = 0.3`) or with `--set key=value`."
+        "Set a key in the scene file's table (`[ssao] radius = 0.3`, `[temporal] alpha = 0.05`) \
+         or with `--set key=value` (`--set temporal.alpha=0.05`)."
     );
     Ok(())
 }
