@@ -50,6 +50,9 @@ cargo run --release -q -p ssgi-tools --bin picture-strip -- docs/report-courtyar
   "$out"/courtyard/{ao-truth,ssao,ssao-hemisphere,hbao,gtao}.png
 cp "$out/spots/ssdo-prefilter.png" docs/ssdo-prefilter.png
 
+# The sequence studies of docs/temporal.md (about 2 minutes).
+scripts/sequence-study.sh
+
 echo "bench --profile full" >&2
 $ssgi bench --profile full --json --out docs/data/bench.json >/dev/null
 

@@ -327,6 +327,7 @@ pub fn run(a: &SequenceArgs) -> Result<()> {
             Backend::Gpu => "gpu".into(),
         },
         adapter: gpu.as_ref().map(|(ctx, ..)| ctx.description.to_string()),
+        machine: crate::machine::describe(gpu.as_ref().map(|(ctx, ..)| ctx.description.clone())),
         spp: a.spp,
         radius: a.radius,
         temporal,

@@ -44,6 +44,8 @@ pub struct Summary {
     pub still: bool,
     pub backend: String,
     pub adapter: Option<String>,
+    /// The machine it ran on (the seconds below are its).
+    pub machine: crate::machine::Machine,
     pub spp: u32,
     pub radius: f32,
     /// The accumulation stage's settings (used by the `+accumulate` rows).

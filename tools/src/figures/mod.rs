@@ -25,6 +25,7 @@ mod format;
 mod markers;
 mod report;
 mod rsm;
+mod sequence;
 mod ssdo;
 mod techniques;
 mod threejs;
@@ -140,6 +141,16 @@ pub const FIGURES: &[Figure] = &[
         name: "technique-truths",
         about: "each technique's physical truth, its own definition's and what they are at: FILE",
         render: techniques::truths,
+    },
+    Figure {
+        name: "sequence-table",
+        about: "every row's error over a sequence: instability, the truth's noise, flicker, lag: FILE (ssgi sequence's sequence.json)",
+        render: sequence::table,
+    },
+    Figure {
+        name: "sequence-convergence",
+        about: "each row's RMSE at the given frames of a sequence: FILE FRAME...",
+        render: sequence::convergence,
     },
     Figure {
         name: "threejs",
