@@ -12,7 +12,9 @@
 //!   its sampler's wrap modes and magnification filter, and `KHR_texture_transform`; sampled by
 //!   the rule of [`super::texture`]. Alpha is ignored (surfaces are opaque), as are emission
 //!   (`KHR_materials_emissive_strength` included), metallic-roughness, normal and occlusion
-//!   maps, cameras and lights: the scene file gives the camera and lights.
+//!   maps, cameras and lights: the scene file gives the camera and lights;
+//! - the first animation's translation, rotation and scale channels, as the rigid motion of
+//!   the mesh nodes they move ([`super::gltf_animation`]).
 //!
 //! ssgi reads buffers and images itself rather than through `gltf::import`, so that every
 //! range is checked before it is read and every error names the element it is about, e.g.
@@ -91,6 +93,13 @@ fn check_glb_header(bytes: &[u8]) -> std::result::Result<(), String> {
 
 /// Load the default scene of a glTF 2.0 file into one mesh.
 pub fn load_gltf(path: &Path) -> Result<Mesh> {
+    Ok(load_gltf_animated(path)?.0)
+}
+
+/// The mesh and its animated parts: each mesh node that its file's first animation moves (it
+/// or an ancestor), its triangles in the mesh at the pose of time 0 and its keys
+/// ([`super::gltf_animation`]).
+pub fn load_gltf_animated(path: &Path) -> Result<(Mesh, Vec<super::motion::Object>)> {
     let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
     let err = |message: String| Error::Mesh {
         path: path.to_path_buf(),
@@ -159,6 +168,8 @@ pub fn load_gltf(path: &Path) -> Result<Mesh> {
     }
     let dir = path.parent().unwrap_or(Path::new("."));
     let buffers = load_buffers(doc, gltf.blob.as_deref(), dir).map_err(err)?;
+    let mut animation_notes = Vec::new();
+    let tracks = super::gltf_animation::read(doc, &buffers, &mut animation_notes).map_err(err)?;
     let mut loader = Loader {
         doc,
         dir,
@@ -167,9 +178,33 @@ pub fn load_gltf(path: &Path) -> Result<Mesh> {
         images: HashMap::new(),
         maps: HashMap::new(),
         skipped_modes: HashMap::new(),
+        parts: Vec::new(),
     };
     loader.scene().map_err(err)?;
+    let parts = std::mem::take(&mut loader.parts);
     let mut mesh = loader.finish();
+    mesh.notes.extend(animation_notes);
+    let mut objects = Vec::new();
+    for part in parts {
+        if !super::gltf_animation::moves(&part.chain, &tracks) || part.triangles.is_empty() {
+            continue;
+        }
+        let at = format!("nodes[{}]", part.node);
+        let keys = super::gltf_animation::keys(&part.chain, &tracks, &at).map_err(err)?;
+        // The loader placed the node at its rest transform; the scene's mesh holds it at its
+        // pose of time 0.
+        let to_first = keys[0].matrix() * part.rest.inverse();
+        let normals = Mat3::from_mat4(to_first).inverse().transpose();
+        for v in 3 * part.triangles.start..3 * part.triangles.end {
+            mesh.positions[v] = to_first.transform_point3(mesh.positions[v]);
+            mesh.normals[v] = (normals * mesh.normals[v]).normalize_or_zero();
+        }
+        objects.push(super::motion::Object {
+            name: part.name,
+            triangles: part.triangles,
+            keys,
+        });
+    }
     if mesh.triangle_count() == 0 {
         return Err(err(format!(
             "no usable triangles in the default scene ({} degenerate skipped)",
@@ -177,7 +212,7 @@ pub fn load_gltf(path: &Path) -> Result<Mesh> {
         )));
     }
     notes(doc, &mut mesh);
-    Ok(mesh)
+    Ok((mesh, objects))
 }
 
 /// What the file holds that ssgi does not draw, said once per kind.
@@ -343,6 +378,17 @@ struct Loader<'a> {
     /// (texture, texcoord set, transform bits) → index into `mesh.maps`.
     maps: HashMap<(usize, [u32; 6]), u32>,
     skipped_modes: HashMap<String, usize>,
+    /// Every mesh node met: its triangles, its chain from the root and its rest transform.
+    parts: Vec<Part>,
+}
+
+/// A mesh node's place in the walk.
+struct Part {
+    node: usize,
+    name: String,
+    triangles: std::ops::Range<usize>,
+    chain: Vec<super::gltf_animation::ChainNode>,
+    rest: Mat4,
 }
 
 impl Loader<'_> {
@@ -362,10 +408,13 @@ impl Loader<'_> {
         // Depth-first, parents before children; a node met twice is a cycle or a node with
         // two parents, which §3.5.2 forbids.
         let mut seen = vec![false; self.doc.nodes().len()];
-        let mut stack: Vec<(gltf::Node, Mat4)> =
-            scene.nodes().map(|n| (n, Mat4::IDENTITY)).collect();
+        type Chain = Vec<super::gltf_animation::ChainNode>;
+        let mut stack: Vec<(gltf::Node, Mat4, Chain)> = scene
+            .nodes()
+            .map(|n| (n, Mat4::IDENTITY, Vec::new()))
+            .collect();
         stack.reverse();
-        while let Some((node, parent)) = stack.pop() {
+        while let Some((node, parent, mut chain)) = stack.pop() {
             let at = format!("nodes[{}]", node.index());
             if std::mem::replace(&mut seen[node.index()], true) {
                 return Err(format!(
@@ -377,14 +426,33 @@ impl Loader<'_> {
                 return Err(format!("{at}: its transform is not finite"));
             }
             let world = parent * local;
+            let (translation, rotation, scale) = node.transform().decomposed();
+            chain.push(super::gltf_animation::ChainNode {
+                index: node.index(),
+                translation: Vec3::from_array(translation),
+                rotation: glam::Quat::from_array(rotation).normalize(),
+                scale: Vec3::from_array(scale),
+                matrix: match node.transform() {
+                    gltf::scene::Transform::Matrix { .. } => Some(local),
+                    gltf::scene::Transform::Decomposed { .. } => None,
+                },
+            });
             if let Some(mesh) = node.mesh() {
+                let start = self.mesh.triangle_count();
                 for primitive in mesh.primitives() {
                     self.primitive(&mesh, &primitive, world)?;
                 }
+                self.parts.push(Part {
+                    node: node.index(),
+                    name: at.clone(),
+                    triangles: start..self.mesh.triangle_count(),
+                    chain: chain.clone(),
+                    rest: world,
+                });
             }
             let children: Vec<_> = node.children().collect();
             for child in children.into_iter().rev() {
-                stack.push((child, world));
+                stack.push((child, world, chain.clone()));
             }
         }
         Ok(())

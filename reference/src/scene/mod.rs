@@ -6,6 +6,7 @@ pub mod environment;
 pub mod environment_levels;
 mod file;
 pub mod gltf;
+mod gltf_animation;
 pub mod mesh;
 pub mod motion;
 mod motion_file;
@@ -100,6 +101,12 @@ pub struct Scene {
 /// Read a mesh file: glTF 2.0 when its extension is `.gltf` or `.glb` or its content is a GLB
 /// header or a JSON object, OBJ otherwise.
 pub fn load_mesh(path: &Path) -> Result<Mesh> {
+    Ok(load_mesh_animated(path)?.0)
+}
+
+/// [`load_mesh`], and for glTF the parts its first animation moves ([`gltf::load_gltf_animated`];
+/// none for OBJ).
+pub fn load_mesh_animated(path: &Path) -> Result<(Mesh, Vec<motion::Object>)> {
     let ext = path
         .extension()
         .map(|e| e.to_string_lossy().to_ascii_lowercase());
@@ -115,9 +122,9 @@ pub fn load_mesh(path: &Path) -> Result<Mesh> {
         }
     };
     if is_gltf {
-        gltf::load_gltf(path)
+        gltf::load_gltf_animated(path)
     } else {
-        obj::load_obj(path)
+        Ok((obj::load_obj(path)?, Vec::new()))
     }
 }
 
@@ -222,7 +229,7 @@ impl Scene {
                 format!("mesh file {} does not exist", mesh_path.display()),
             ));
         }
-        let mut mesh = load_mesh(&mesh_path)?;
+        let (mut mesh, animated) = load_mesh_animated(&mesh_path)?;
         let motion = motion_file::motion(
             &at,
             parsed.motion.as_ref(),
@@ -232,6 +239,7 @@ impl Scene {
             &lights,
             &mut mesh,
         )?;
+        let motion = motion::with_animated(motion, animated, lights.len());
         Ok(Scene {
             name: path
                 .file_stem()

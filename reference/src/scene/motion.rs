@@ -89,6 +89,34 @@ pub struct Motion {
     pub duration: f32,
 }
 
+/// A scene's motion with the animated parts of its glTF mesh added (as the first objects; a
+/// scene without a `[motion]` gets one at the default rate, lasting to the last key).
+pub fn with_animated(
+    motion: Option<Motion>,
+    animated: Vec<Object>,
+    lights: usize,
+) -> Option<Motion> {
+    if animated.is_empty() {
+        return motion;
+    }
+    let last = animated
+        .iter()
+        .flat_map(|o| o.keys.iter().map(|k| k.time))
+        .fold(0.0f32, f32::max);
+    let mut m = motion.unwrap_or(Motion {
+        camera: Vec::new(),
+        objects: Vec::new(),
+        lights: vec![Vec::new(); lights],
+        fps: DEFAULT_FPS,
+        duration: last,
+    });
+    m.duration = m.duration.max(last);
+    let mut objects = animated;
+    objects.append(&mut m.objects);
+    m.objects = objects;
+    Some(m)
+}
+
 /// Where `t` falls among key times: (index of the key at or before t, s in [0, 1]); clamped
 /// at both ends.
 fn segment(times: impl ExactSizeIterator<Item = f32> + Clone, t: f32) -> (usize, f32) {

@@ -57,7 +57,10 @@ pub fn convergence(data: &mut Data, args: &[&str]) -> Result<String> {
     };
     let frames: Vec<usize> = frames
         .iter()
-        .map(|f| f.parse().map_err(|_| anyhow::anyhow!("frame `{f}` is not a whole number")))
+        .map(|f| {
+            f.parse()
+                .map_err(|_| anyhow::anyhow!("frame `{f}` is not a whole number"))
+        })
         .collect::<Result<_>>()?;
     if frames.is_empty() {
         bail!("`sequence-convergence` takes FILE FRAME...");
