@@ -101,7 +101,7 @@ fn the_documented_example_is_within_its_tolerance() {
         &["--max-rmse", "0.08", "--out", out.to_str().unwrap()],
     )
     .unwrap();
-    assert_eq!(v["interface_version"], 1);
+    assert_eq!(v["interface_version"], 2);
     // Measured (lavapipe and llvmpipe): plane exactly 1 everywhere (RMSE 0), corner RMSE 0.055
     // with the truth's noise removed, bias +0.010 (screen space misses nothing here but
     // samples the corner's walls coarsely with 16 directions).

@@ -447,6 +447,33 @@ impl Checker {
         Ok(View { cam, g, back, rsm })
     }
 
+    /// Frame `f` of a sequence: the shader run on the frame's scene and G-buffer through its
+    /// camera (whose frame index turns the shader's noise), with the frame before as
+    /// `temporal` (pass interface v2; `None` on the first frame, when the inputs are zeros and
+    /// every reprojected depth is 0); the tested image and the run.
+    pub fn frame(
+        &self,
+        f: &ssgi_reference::temporal::sequence::Frame,
+        temporal: Option<ssgi_gpu::interface::Temporal>,
+    ) -> Result<(Image, InterfaceRun)> {
+        let mut view = self.view(&f.scene)?;
+        view.cam = f.cam;
+        let zeros = vec![[0.0f32; 3]; f.g.len()];
+        let none = vec![ssgi_reference::temporal::reprojection::Reprojected::default(); f.g.len()];
+        let first = ssgi_gpu::interface::Temporal {
+            history: &zeros,
+            reprojection: &none,
+            previous: &view.g,
+        };
+        let inputs = Inputs {
+            temporal: Some(temporal.unwrap_or(first)),
+            ..view.inputs(&f.scene)
+        };
+        let run = self.pass.run(&self.ctx, &inputs)?;
+        let (image, _) = shader_image(&run, &view.g, self.pass.shader().output);
+        Ok((image, run))
+    }
+
     /// What the shader did at `pixel` of `scene` (whose [`Checker::scene`] gave `result`): the
     /// shader composed in probe mode and run again, its records read back.
     pub fn probe(

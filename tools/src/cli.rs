@@ -281,6 +281,13 @@ pub enum Command {
         /// where the camera is not rotated) shows. Default 2 for a shader, 1 for an image.
         #[arg(long, value_name = "1..3")]
         views: Option<usize>,
+        /// Run a temporal shader (pass interface v2: it may read `history`, `motion`,
+        /// `history_position`, `history_normal`) over N frames of each scene's motion, its own
+        /// output fed back as the history, against a truth traced per frame; prints the error
+        /// over the sequence (instability beside the truth's noise, flicker, lag;
+        /// docs/pass-interface-v2.md). `--max-rmse` then gates the frames' mean RMSE.
+        #[arg(long, value_name = "N")]
+        frames: Option<u32>,
         /// For `--image`: the largest share of the scene's covered pixels where the image's
         /// coverage (`A`) may disagree with the scene's G-buffer before the image is refused.
         #[arg(long, default_value_t = crate::commands::check::MAX_COVERAGE_MISMATCH, value_name = "FRACTION")]

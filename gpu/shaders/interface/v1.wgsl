@@ -73,6 +73,50 @@ struct InterfaceRsm {
 // software adapter (lavapipe) loads a storage buffer lane by lane.
 @group(0) @binding(14) var rsm_maps: texture_2d_array<u32>;
 
+// The frame before (pass interface v2, docs/pass-interface-v2.md), for a temporal pass run
+// over a sequence (`ssgi check --frames N`): this shader's own output of the frame before
+// (zeros on the first frame), one element per pixel as `output`;
+@group(0) @binding(9) var<storage, read> history: array<OUTPUT_TYPE>;
+// per pixel two vec4, (m.x, m.y, d', 0) and (n', 0): the motion vector m (pixels: the pixel's
+// centre plus m is where its surface point was in the frame before), the point's linear depth
+// d' and view-space normal n' there (d' = 0: no history: the first frame, or off screen);
+@group(0) @binding(60) var<storage, read> motion: array<vec4<f32>>;
+// the frame before's G-buffer position (w: linear depth) and normal, to tell a disocclusion.
+@group(0) @binding(61) var history_position: texture_2d<u32>;
+@group(0) @binding(62) var history_normal: texture_2d<u32>;
+
+// Where `pixel`'s surface point was in the frame before (pixel coordinates, continuous).
+fn previous_position(pixel: vec2<u32>) -> vec2<f32> {
+    return vec2<f32>(pixel) + vec2<f32>(0.5) + motion[2u * output_index(pixel)].xy;
+}
+
+// The point's linear depth (0: no history) and normal in the frame before.
+fn previous_depth(pixel: vec2<u32>) -> f32 {
+    return motion[2u * output_index(pixel)].z;
+}
+fn previous_normal(pixel: vec2<u32>) -> vec3<f32> {
+    return motion[2u * output_index(pixel) + 1u].xyz;
+}
+
+// Whether the frame before's texel `q` saw the same surface as `pixel`'s reprojected point:
+// covered, its depth within `depth_tolerance` (relative) and its normal within
+// `normal_threshold` (cosine) of the point's.
+fn history_agrees(pixel: vec2<u32>, q: vec2<i32>, depth_tolerance: f32, normal_threshold: f32) -> bool {
+    let size = vec2<i32>(camera.resolution.xy);
+    let d = previous_depth(pixel);
+    if d <= 0.0 || any(q < vec2<i32>(0)) || any(q >= size) {
+        return false;
+    }
+    let hd = load_f32x4(history_position, q).w;
+    let hn = load_f32x4(history_normal, q).xyz;
+    return hd > 0.0 && abs(hd - d) <= depth_tolerance * d && dot(hn, previous_normal(pixel)) >= normal_threshold;
+}
+
+// The frame before's output at texel `q` (inside the image).
+fn history_at(q: vec2<i32>) -> OUTPUT_TYPE {
+    return history[u32(q.y) * u32(camera.resolution.x) + u32(q.x)];
+}
+
 // One texel of the maps: the pixel light's world position, unit normal and flux Φ_p.
 struct RsmTexel {
     position: vec3<f32>,

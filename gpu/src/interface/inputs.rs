@@ -67,6 +67,21 @@ pub struct Inputs<'a> {
     pub back: Option<&'a GBuffer>,
     /// The reflective shadow maps (all of one side), bound as `rsm` … where `main` reads them.
     pub rsm: Option<&'a [RsmView]>,
+    /// The frame before (pass interface v2), bound as `history`, `motion`, `history_position`
+    /// and `history_normal` where `main` reads them.
+    pub temporal: Option<Temporal<'a>>,
+}
+
+/// The frame before, as a temporal pass reads it.
+#[derive(Clone, Copy)]
+pub struct Temporal<'a> {
+    /// The shader's own output of the frame before, per pixel (AO in the first component);
+    /// zeros on a sequence's first frame.
+    pub history: &'a [[f32; 3]],
+    /// This frame's reprojection into the frame before (depth 0: no history).
+    pub reprojection: &'a [ssgi_reference::temporal::reprojection::Reprojected],
+    /// The frame before's G-buffer.
+    pub previous: &'a GBuffer,
 }
 
 impl<'a> Inputs<'a> {
@@ -78,6 +93,7 @@ impl<'a> Inputs<'a> {
             environment: None,
             back: None,
             rsm: None,
+            temporal: None,
         }
     }
 }

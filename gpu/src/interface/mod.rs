@@ -43,14 +43,19 @@ use crate::readback::read_buffer;
 use crate::rsm::GpuTexels;
 use crate::{shaders, upload};
 
-/// The interface's version, stated in its docs and in every check's output.
-pub const VERSION: u32 = 1;
+/// The interface's version, stated in its docs and in every check's output: 2 adds the frame
+/// index and the frame before (`history`, `motion`, `history_position`, `history_normal`) as
+/// optional inputs; a version-1 shader reads none of them and runs unchanged.
+pub const VERSION: u32 = 2;
+
+/// The binding of a shader's first pattern (the others follow).
+pub const PATTERN_BINDING: u32 = 15;
 
 /// The interface's bindings, which a user's shader must not declare itself: the first seven
 /// always bound; the [`OPTIONAL`] inputs (the environment, the back layer, the reflective
-/// shadow maps) only where `main` reads them; `probe_log` only in probe mode
-/// ([`InterfacePass::probing`]). The shader's patterns follow, from binding 15.
-pub const BINDINGS: [&str; 15] = [
+/// shadow maps, the frame before) only where `main` reads them; `probe_log` only in probe mode
+/// ([`InterfacePass::probing`]). The shader's patterns are at [`PATTERN_BINDING`] on.
+pub const BINDINGS: [&str; 19] = [
     "camera",
     "gbuffer_position",
     "gbuffer_normal",
@@ -66,14 +71,22 @@ pub const BINDINGS: [&str; 15] = [
     "rsm_normal",
     "rsm_flux",
     "rsm_maps",
+    "history",
+    "motion",
+    "history_position",
+    "history_normal",
 ];
+
+/// The frame before's inputs (v2): the previous output, the reprojection and the previous
+/// G-buffer's position and normal.
+pub const TEMPORAL_INPUTS: [&str; 4] = ["history", "motion", "history_position", "history_normal"];
 
 /// The reflective shadow maps' inputs (v1.wgsl's `rsm` … bindings).
 pub const RSM_INPUTS: [&str; 5] = ["rsm", "rsm_position", "rsm_normal", "rsm_flux", "rsm_maps"];
 
 /// The optional inputs: the scene's environment map, the depth-peeled back layer and the
 /// reflective shadow maps.
-pub const OPTIONAL: [&str; 7] = [
+pub const OPTIONAL: [&str; 11] = [
     "environment",
     "gbuffer_back_position",
     "rsm",
@@ -81,6 +94,10 @@ pub const OPTIONAL: [&str; 7] = [
     "rsm_normal",
     "rsm_flux",
     "rsm_maps",
+    "history",
+    "motion",
+    "history_position",
+    "history_normal",
 ];
 
 /// What the shader writes per pixel.

@@ -231,7 +231,7 @@ impl ParamBlock {
         for (k, (name, pattern)) in self.patterns.iter().enumerate() {
             s += &format!(
                 "// The `{pattern}` pattern.\n@group(0) @binding({}) var<uniform> {name}: array<vec4<f32>, {}>;\n",
-                BINDINGS.len() + k,
+                PATTERN_BINDING + k as u32,
                 pattern_capacity(pattern)
             );
         }

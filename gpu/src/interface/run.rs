@@ -110,6 +110,24 @@ impl InterfacePass {
             (true, Some(views)) => Some(GpuTexels::from_views(ctx, views)),
             (true, None) => return Err(lacks("rsm", "reflective shadow maps")),
         };
+        let temporal = if TEMPORAL_INPUTS.iter().any(|n| self.reads(n)) {
+            let t = inputs
+                .temporal
+                .ok_or_else(|| lacks("history", "frame before (check a sequence: --frames)"))?;
+            let comps = self.shader.output.components();
+            let history: Vec<f32> = t
+                .history
+                .iter()
+                .flat_map(|v| (0..comps).map(move |c| if c < 3 { v[c] } else { 0.0 }))
+                .collect();
+            Some((
+                upload::storage(ctx, "interface_history", &history),
+                crate::temporal::reprojection::upload_reprojection(ctx, t.reprojection),
+                GpuGBuffer::upload(ctx, t.previous),
+            ))
+        } else {
+            None
+        };
         let gb = GpuGBuffer::upload(ctx, g);
         let geo: Vec<u32> = g
             .geo_normal
@@ -147,6 +165,19 @@ impl InterfacePass {
         }
         if let Some(back) = &back {
             bindings = bindings.texture("gbuffer_back_position", &back.position);
+        }
+        if let Some((history, motion, previous)) = &temporal {
+            for (name, buffer) in [("history", history), ("motion", motion)] {
+                if self.reads(name) {
+                    bindings = bindings.buffer(name, buffer);
+                }
+            }
+            if self.reads("history_position") {
+                bindings = bindings.texture("history_position", &previous.position);
+            }
+            if self.reads("history_normal") {
+                bindings = bindings.texture("history_normal", &previous.normal);
+            }
         }
         if let Some(maps) = &rsm {
             let buffers = [&maps.header, &maps.position, &maps.normal, &maps.flux];

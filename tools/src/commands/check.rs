@@ -50,6 +50,8 @@ pub struct CheckArgs<'a> {
     /// Views per scene: the scene's camera and its lab orbits (`None`: 2 for a shader, 1 for
     /// an image).
     pub views: Option<usize>,
+    /// Run a temporal shader over this many frames of each scene ([`super::check_frames`]).
+    pub frames: Option<u32>,
     /// For an image: the largest share of the scene's covered pixels whose coverage may
     /// disagree with the image's.
     pub max_coverage_mismatch: f64,
@@ -119,7 +121,7 @@ struct Gate {
 
 /// Where the truth's radius comes from.
 #[derive(Clone, Copy, Debug, PartialEq)]
-enum RadiusFrom {
+pub(super) enum RadiusFrom {
     Flag,
     Params,
     /// The `--like` technique's truths are at a fixed R (its reach is in pixels).
@@ -128,7 +130,7 @@ enum RadiusFrom {
 }
 
 impl RadiusFrom {
-    fn describe(self) -> &'static str {
+    pub(super) fn describe(self) -> &'static str {
         match self {
             RadiusFrom::Flag => "--radius",
             RadiusFrom::Params => "the shader's params.radius",
@@ -141,7 +143,11 @@ impl RadiusFrom {
 /// The truth's radius: `--radius` where given, else the shader's `params.radius` for the
 /// quantities whose truth has one (AO, direct), else unbounded; a warning where the flag and
 /// the block disagree.
-fn truth_radius(flag: Option<f32>, block: Option<f64>, quantity: Quantity) -> (f32, RadiusFrom) {
+pub(super) fn truth_radius(
+    flag: Option<f32>,
+    block: Option<f64>,
+    quantity: Quantity,
+) -> (f32, RadiusFrom) {
     let uses_radius = matches!(quantity, Quantity::Ao | Quantity::Direct);
     match (flag, block.filter(|_| uses_radius)) {
         (Some(r), Some(b)) => {
@@ -186,6 +192,10 @@ pub fn run(a: &CheckArgs) -> Result<()> {
     }
     if image && views != 1 {
         bail!("--views {views}: an image is one view; --image takes --views 1");
+    }
+    if let Some(frames) = a.frames {
+        watchdog(a.timeout);
+        return super::check_frames::run(a, frames);
     }
     watchdog(a.timeout);
     let load = |name: &String| {

@@ -3,6 +3,7 @@
 mod bench;
 pub(crate) mod bench_rays;
 pub mod check;
+mod check_frames;
 mod check_page;
 mod compare;
 mod gbuffer;
@@ -174,6 +175,7 @@ pub fn run(cli: Cli) -> Result<()> {
             like,
             probe,
             views,
+            frames,
             max_coverage_mismatch,
             json,
             out,
@@ -194,6 +196,7 @@ pub fn run(cli: Cli) -> Result<()> {
             like: like.as_deref(),
             probe,
             views,
+            frames,
             max_coverage_mismatch,
             json,
             out: out.as_deref(),
