@@ -3,9 +3,9 @@
 
 use ssgi::gpu::shaders;
 use ssgi::reference::params::{
-    BlurParams, CameraParams, GpuParams, HashParams, InterfaceCamera, LightParams, RsmLowresParams,
-    RsmMultiresParams, RsmShootParams, RsmViewParams, RsmVplParams, ShadowParams, ShadowViewParams,
-    TruthParams,
+    AccumulateParams, BlurParams, CameraParams, GpuParams, HashParams, InterfaceCamera,
+    LightParams, ReprojectionParams, RsmLowresParams, RsmMultiresParams, RsmShootParams,
+    RsmViewParams, RsmVplParams, ShadowParams, ShadowViewParams, TruthParams,
 };
 
 /// Compare a Rust block with the WGSL struct of the same name in `source`.
@@ -50,6 +50,8 @@ fn parameter_blocks_match_their_wgsl_twins() {
     // The pass interface's camera block, as GTAO (written against it) declares it.
     layout_matches::<InterfaceCamera>(&shaders::gtao()).unwrap();
     layout_matches::<BlurParams>(&shaders::ao_blur()).unwrap();
+    layout_matches::<ReprojectionParams>(&shaders::reprojection()).unwrap();
+    layout_matches::<AccumulateParams>(&shaders::accumulate()).unwrap();
     layout_matches::<BlurParams>(&shaders::ssdo_blur()).unwrap();
     // The interface's environment input as `interface::environment_buffer` packs it: a
     // (width, height, 0, 0) header, then the texels.

@@ -44,7 +44,7 @@ pub struct CameraMatrices {
     pub near: f32,
     pub far: f32,
     /// The frame index of a sequence (0 for a still image): the passes' per-pixel noise
-    /// changes with it ([`crate::ao::frame_tile`]), as an engine's view uniform carries its
+    /// changes with it (the rule is `ao::frame_tile`'s), as an engine's view uniform carries its
     /// frame number. Set with [`CameraMatrices::at_frame`].
     pub frame: u32,
 }

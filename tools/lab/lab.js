@@ -185,6 +185,12 @@ async function dispatch(t, built, extra = {}) {
     environment: buffer(await bytes(lab.environment), GPUBufferUsage.STORAGE),
   };
   for (const [name, url] of Object.entries(v.gbuffer)) resources[name] = await texture(url);
+  // Pass interface v2's frame before: the lab shows one still frame, so there is no history
+  // (zeros, and every reprojected depth 0) and the frame before's G-buffer is this one.
+  resources.history = buffer(new ArrayBuffer(n * comps * 4), GPUBufferUsage.STORAGE);
+  resources.motion = buffer(new ArrayBuffer(n * 32), GPUBufferUsage.STORAGE);
+  resources.history_position = resources.gbuffer_position;
+  resources.history_normal = resources.gbuffer_normal;
   // The scene's reflective shadow maps (the lights' views, the same for every camera view).
   for (const [name, url] of Object.entries(lab.rsm.files)) {
     resources[name] = name === 'rsm_maps' ? await mapLayers(url) : buffer(await bytes(url), GPUBufferUsage.STORAGE);
@@ -617,8 +623,8 @@ async function main() {
   state.adapter = { vendor: info.vendor ?? '', architecture: info.architecture ?? '', description: info.description ?? '' };
   $('adapter').textContent = `WebGPU adapter: ${[info.vendor, info.architecture, info.description].filter(Boolean).join(' ')}`;
   // Every interface module declares the optional inputs (environment, back layer, the RSM's
-  // four buffers) and, in probe mode, the probe log: with a pass's output and patterns that
-  // is up to 10 storage buffers, above WebGPU's default of 8 per stage. Ask for what the
+  // four buffers, v2's history and motion) and, in probe mode, the probe log: with a pass's
+  // output that is 9 storage buffers, above WebGPU's default of 8 per stage. Ask for what the
   // adapter has.
   const storage = adapter.limits.maxStorageBuffersPerShaderStage;
   state.storage_buffers = storage;

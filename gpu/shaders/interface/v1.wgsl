@@ -76,7 +76,7 @@ struct InterfaceRsm {
 // The frame before (pass interface v2, docs/pass-interface-v2.md), for a temporal pass run
 // over a sequence (`ssgi check --frames N`): this shader's own output of the frame before
 // (zeros on the first frame), one element per pixel as `output`;
-@group(0) @binding(9) var<storage, read> history: array<OUTPUT_TYPE>;
+@group(0) @binding(59) var<storage, read> history: array<OUTPUT_TYPE>;
 // per pixel two vec4, (m.x, m.y, d', 0) and (n', 0): the motion vector m (pixels: the pixel's
 // centre plus m is where its surface point was in the frame before), the point's linear depth
 // d' and view-space normal n' there (d' = 0: no history: the first frame, or off screen);

@@ -72,6 +72,25 @@ impl AccumulatePass {
         history: Option<&GpuHistory>,
         s: &TemporalSettings,
     ) -> Result<GpuHistory> {
+        Ok(self
+            .run_timed(ctx, gb, current, channels, reprojection, history, s, None)?
+            .0)
+    }
+
+    /// [`AccumulatePass::run`] and the pass's time, ms (`timer`'s timestamps where given, else
+    /// the wall time from submission to idle; uploads not included).
+    #[allow(clippy::too_many_arguments)]
+    pub fn run_timed(
+        &self,
+        ctx: &GpuContext,
+        gb: GpuGBuffer,
+        current: &wgpu::Buffer,
+        channels: u32,
+        reprojection: &wgpu::Buffer,
+        history: Option<&GpuHistory>,
+        s: &TemporalSettings,
+        timer: Option<&crate::timing::GpuTimer>,
+    ) -> Result<(GpuHistory, f64)> {
         let params = upload::uniform(
             ctx,
             "accumulate_params",
@@ -87,7 +106,8 @@ impl AccumulatePass {
             Some(h) => (&h.value, &h.gbuffer),
             None => (&none, &gb),
         };
-        self.pass
+        let ms = self
+            .pass
             .bind()
             .buffer("params", &params)
             .texture("gbuffer_position", &gb.position)
@@ -99,11 +119,14 @@ impl AccumulatePass {
             ])
             .texture("history_position", &past_gb.position)
             .texture("history_normal", &past_gb.normal)
-            .dispatch(ctx, gb.width, gb.height, None)?;
-        Ok(GpuHistory {
-            value: out,
-            gbuffer: gb,
-        })
+            .dispatch(ctx, gb.width, gb.height, timer)?;
+        Ok((
+            GpuHistory {
+                value: out,
+                gbuffer: gb,
+            },
+            ms,
+        ))
     }
 }
 

@@ -39,6 +39,20 @@ impl ReprojectionPass {
         cam: &CameraMatrices,
         prev: &Previous,
     ) -> Result<wgpu::Buffer> {
+        Ok(self.run_timed(ctx, gb, prim, cam, prev, None)?.0)
+    }
+
+    /// [`ReprojectionPass::run`] and the pass's time, ms (`timer`'s timestamps where given,
+    /// else the wall time from submission to idle; uploads not included).
+    pub fn run_timed(
+        &self,
+        ctx: &GpuContext,
+        gb: &GpuGBuffer,
+        prim: &[u32],
+        cam: &CameraMatrices,
+        prev: &Previous,
+        timer: Option<&crate::timing::GpuTimer>,
+    ) -> Result<(wgpu::Buffer, f64)> {
         let params = upload::uniform(
             ctx,
             "reprojection_params",
@@ -61,7 +75,8 @@ impl ReprojectionPass {
         let object_of = upload::storage(ctx, "reprojection_object_of", prev.object_of);
         let objects = upload::storage(ctx, "reprojection_objects", &objects);
         let out = color_buffer(ctx, "reprojection", 2 * gb.pixel_count());
-        self.pass
+        let ms = self
+            .pass
             .bind()
             .buffer("params", &params)
             .texture("gbuffer_position", &gb.position)
@@ -72,8 +87,8 @@ impl ReprojectionPass {
                 ("objects", &objects),
                 ("reprojection", &out),
             ])
-            .dispatch(ctx, gb.width, gb.height, None)?;
-        Ok(out)
+            .dispatch(ctx, gb.width, gb.height, timer)?;
+        Ok((out, ms))
     }
 
     /// [`ReprojectionPass::run`], read back as the reference's type.

@@ -82,6 +82,12 @@ struct SceneBench {
     full_splat_over_multires: (f64, Option<f64>),
     /// On the courtyard: shooting's work by rectangle and by 3D volume at each cut-off.
     volume_work: Vec<VolumeWork>,
+    /// The motion vectors and the accumulation stage on one frame.
+    temporal: super::bench_temporal::TemporalBench,
+    /// A sequence's truth cost per frame: the BVH build of the frame's mesh and the AO truth
+    /// at R = 0.5 m (the sum of the two measured above; `ssgi sequence` rebuilds the BVH for
+    /// every frame).
+    sequence_truth_ms_per_frame: f64,
 }
 
 #[derive(Serialize)]
@@ -107,9 +113,9 @@ struct TechniqueBench {
 }
 
 #[derive(Serialize)]
-struct GpuTime {
-    ms: f64,
-    method: TimingMethod,
+pub(super) struct GpuTime {
+    pub ms: f64,
+    pub method: TimingMethod,
 }
 
 #[derive(Serialize)]
@@ -137,7 +143,7 @@ fn by_name<'a>(rows: &'a [TechniqueBench], name: &str) -> &'a TechniqueBench {
         .expect("every reported technique is benchmarked")
 }
 
-fn time<T>(reps: usize, mut f: impl FnMut() -> T) -> f64 {
+pub(super) fn time<T>(reps: usize, mut f: impl FnMut() -> T) -> f64 {
     median(
         (0..reps)
             .map(|_| {
@@ -252,7 +258,7 @@ pub fn run(json: bool, out: Option<&Path>, profile: Profile) -> Result<()> {
     );
     // Per scene: BVH, CPU and GPU G-buffer, each technique, the full splat, two AO truths,
     // CPU and GPU rays; on one scene the volume's five rows and its work counts.
-    let per_scene = 3 + reported().count() as u64 + 1 + 2 + 2;
+    let per_scene = 3 + reported().count() as u64 + 1 + 2 + 2 + 1;
     let volume = 2 * VOLUME_CUTOFFS.len() as u64 - 1 + 1;
     let mut progress = Progress::new(per_scene * SCENES.len() as u64 + volume);
     let gpu = GpuContext::new().and_then(|ctx| {
@@ -355,6 +361,9 @@ pub fn run(json: bool, out: Option<&Path>, profile: Profile) -> Result<()> {
                 gpu: gpu_time,
             });
         }
+        progress.step(&format!("{name}: motion vectors and accumulation"));
+        let temporal =
+            super::bench_temporal::measure(&g, &cam, gpu.as_ref().ok().map(|(ctx, _)| ctx), reps)?;
         let mut ao = Vec::new();
         for radius in [0.5, f32::INFINITY] {
             progress.step(&format!("{name}: AO truth rays, R = {radius}"));
@@ -388,7 +397,10 @@ pub fn run(json: bool, out: Option<&Path>, profile: Profile) -> Result<()> {
             )?),
             Err(_) => None,
         };
+        let sequence_truth_ms_per_frame = bvh_s * 1e3 + ao[0].seconds * 1e3;
         results.push(SceneBench {
+            temporal,
+            sequence_truth_ms_per_frame,
             scene: name.to_string(),
             triangles: scene.mesh.triangle_count(),
             bvh_build_ms: bvh_s * 1e3,
@@ -613,6 +625,29 @@ fn print_table(b: &Bench) {
                 100.0 * v.saved
             );
         }
+    }
+    for s in &b.scenes {
+        let t = &s.temporal;
+        let gpu = |g: &Option<GpuTime>| {
+            g.as_ref().map_or("-".to_string(), |g| {
+                let wall = if g.method == TimingMethod::WallClock {
+                    " (wall)"
+                } else {
+                    ""
+                };
+                format!("{:.2}{wall}", g.ms)
+            })
+        };
+        println!(
+            "{:<12} temporal: motion vectors CPU {:.2} ms, GPU {}; accumulation CPU {:.2} ms, GPU {}; \
+             a sequence's truth per frame (BVH build + AO truth) {:.0} ms",
+            s.scene,
+            t.reproject_cpu_ms,
+            gpu(&t.reproject_gpu),
+            t.accumulate_cpu_ms,
+            gpu(&t.accumulate_gpu),
+            s.sequence_truth_ms_per_frame
+        );
     }
     if let Some(why) = &b.gpu_unavailable {
         println!("no GPU figures: {why}");

@@ -2,6 +2,7 @@
 
 mod bench;
 pub(crate) mod bench_rays;
+mod bench_temporal;
 pub mod check;
 mod check_frames;
 mod check_page;

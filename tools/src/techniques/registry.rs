@@ -153,6 +153,18 @@ mod tests {
     #[test]
     fn every_table_key_is_read_by_a_technique() {
         for table in SCHEMA.tables() {
+            // The accumulation stage's table is read by the stage, whatever the technique:
+            // its keys are the stage's own.
+            if table == TemporalSettings::TABLE {
+                let stage: Vec<&str> = TemporalSettings::KEYS
+                    .iter()
+                    .flat_map(|k| k.iter().map(|k| k.name))
+                    .collect();
+                let listed: Vec<&str> =
+                    SCHEMA.keys(table).unwrap().iter().map(|k| k.name).collect();
+                assert_eq!(listed, stage);
+                continue;
+            }
             for key in SCHEMA.keys(table).unwrap() {
                 let readers = REGISTRY.iter().filter(|t| {
                     t.table() == table
