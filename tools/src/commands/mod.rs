@@ -25,6 +25,7 @@ mod report_rsm_page;
 mod report_ssdo;
 mod report_ssdo_page;
 mod sequence;
+mod sequence_measure;
 mod sequence_output;
 mod sequence_rows;
 mod techniques;

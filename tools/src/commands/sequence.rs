@@ -6,30 +6,22 @@
 //! (`preview.gif`) and `sequence.json`.
 
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
 use ssgi_gpu::GpuContext;
-use ssgi_gpu::gpu_gbuffer::GpuGBuffer;
 use ssgi_gpu::temporal::accumulate::AccumulatePass;
-use ssgi_gpu::temporal::reprojection::{ReprojectionPass, upload_reprojection};
-use ssgi_reference::image::Image;
-use ssgi_reference::metrics::quantity;
+use ssgi_gpu::temporal::reprojection::ReprojectionPass;
 use ssgi_reference::scene::Scene;
 use ssgi_reference::scene::motion::{DEFAULT_FPS, MAX_FPS};
 use ssgi_reference::settings::{Settings, set as set_key};
 use ssgi_reference::temporal::accumulate::TemporalSettings;
-use ssgi_reference::temporal::figures::{FrameInput, TemporalFigures};
-use ssgi_reference::temporal::reprojection::{Previous, Reprojected};
-use ssgi_reference::temporal::sequence::Frame;
-use ssgi_reference::truth::ao::{AoTruthSettings, MAX_SPP};
+use ssgi_reference::truth::ao::MAX_SPP;
 
-use super::report_rows::Truths;
 use super::sequence_output::{Preview, RowSummary, Summary, write_frame};
-use super::sequence_rows::{GpuShared, Row};
+use super::sequence_rows::Row;
 use crate::cli::{Backend, SceneArgs};
-use crate::techniques::{TruthKind, lookup};
-use crate::{progress, scenes};
+use crate::scenes;
+use crate::techniques::lookup;
 
 /// Most frames one sequence may have.
 pub const MAX_FRAMES: u32 = 2000;
@@ -111,13 +103,6 @@ fn check(a: &SequenceArgs) -> Result<()> {
     Ok(())
 }
 
-/// A truth's image reduced to the compared quantity and its variance.
-fn truth_quantity(image: &Image) -> Result<(Vec<f32>, Vec<f32>)> {
-    let (_, value, variance) = quantity(image).context("the truth has no Y or R, G, B")?;
-    let variance = variance.unwrap_or_else(|| vec![0.0; value.len()]);
-    Ok((value, variance))
-}
-
 pub fn run(a: &SequenceArgs) -> Result<()> {
     check(a)?;
     let mut scene = scenes::load_with_settings(a.scene, a.settings)?;
@@ -189,132 +174,38 @@ pub fn run(a: &SequenceArgs) -> Result<()> {
             eprintln!("adapter: {}", ctx.description);
             let reproject = ReprojectionPass::new(&ctx)?;
             let acc = AccumulatePass::new(&ctx)?;
-            Some((ctx, crate::techniques::GpuPasses::new(), reproject, acc))
+            Some(super::sequence_measure::Gpu {
+                passes: crate::techniques::GpuPasses::new(),
+                reproject,
+                accumulate: acc,
+                ctx,
+            })
         }
         Backend::Cpu => None,
     };
 
-    let mut figures: Vec<TemporalFigures> = rows
-        .iter()
-        .map(|_| {
-            TemporalFigures::new(
-                a.recent,
-                temporal.depth_tolerance,
-                temporal.normal_threshold,
-            )
-        })
-        .collect();
-    let mut preview = Preview::new(fps);
-    let mut seconds = (0.0f64, 0.0f64, 0.0f64); // G-buffer and motion, truths, techniques
-    let mut truth_names = vec![String::new(); rows.len()];
-    let mut prev: Option<Frame> = None;
-    let bar = progress::bar(frames as u64, "frames");
-    for k in 0..frames {
-        let start = Instant::now();
-        let f = Frame::new(&scene, k, fps)?;
-        let r: Option<Vec<Reprojected>> = prev.as_ref().map(|p| f.reproject_to(p));
-        seconds.0 += start.elapsed().as_secs_f64();
-
-        // The truths this frame's rows are measured against, traced with the frame's seed.
-        let start = Instant::now();
-        let base = AoTruthSettings {
+    let out = a.out;
+    let measured = super::sequence_measure::measure(
+        &scene,
+        &mut rows,
+        &super::sequence_measure::Plan {
+            frames,
+            fps,
             spp: a.spp,
-            seed: k,
             radius: a.radius,
-            ..Default::default()
-        };
-        let mut truths = Truths::empty(&f.scene, base);
-        let mut kinds: Vec<(TruthKind, f32)> = Vec::new();
-        for row in &rows {
-            kinds.push((
-                row.technique.physical_truth(),
-                row.technique.truth_radius()?,
-            ));
-        }
-        for (kind, radius) in &kinds {
-            truths.get_at(*kind, *radius)?;
-        }
-        seconds.1 += start.elapsed().as_secs_f64();
-
-        let start = Instant::now();
-        let mut images = Vec::with_capacity(rows.len());
-        match &gpu {
-            None => {
-                for row in &mut rows {
-                    images.push(row.step_cpu(&f, r.as_deref())?);
-                }
-            }
-            Some((ctx, passes, reproject, acc)) => {
-                let gb = GpuGBuffer::upload(ctx, &f.g);
-                let reprojection = match &prev {
-                    Some(p) => {
-                        let displacements = f.displacements_to(p);
-                        let object_of = f.object_of();
-                        let previous = Previous {
-                            cam: &p.cam,
-                            displacements: &displacements,
-                            object_of: &object_of,
-                        };
-                        reproject.run(ctx, &gb, &f.g.prim, &f.cam, &previous)?
-                    }
-                    None => upload_reprojection(ctx, &vec![Reprojected::default(); f.g.len()]),
-                };
-                let shared = GpuShared {
-                    ctx,
-                    passes,
-                    gb: &gb,
-                    reprojection: &reprojection,
-                    accumulate: acc,
-                };
-                for row in &mut rows {
-                    images.push(row.step_gpu(&f, &shared, prev.is_none())?);
-                }
-            }
-        }
-        seconds.2 += start.elapsed().as_secs_f64();
-
-        let coverage = f.g.coverage();
-        let none = vec![Reprojected::default(); f.g.len()];
-        let mut truth_images: Vec<(String, Image)> = Vec::new();
-        for (i, image) in images.iter().enumerate() {
-            let (kind, radius) = kinds[i];
-            let name = super::report_rows::truth_name(kind, radius, a.radius);
-            let truth = truths.get_at(kind, radius)?.clone();
-            let (t, tv) = truth_quantity(&truth)?;
-            let (_, e, _) = quantity(&image.to_image()).context("the technique's image")?;
-            figures[i].push(&FrameInput {
-                width: f.g.width,
-                height: f.g.height,
-                estimate: &e,
-                truth: &t,
-                truth_variance: &tv,
-                coverage: &coverage,
-                depth: &f.g.depth,
-                normal: &f.g.normal,
-                reprojection: r.as_deref().unwrap_or(&none),
-            });
-            if !truth_images.iter().any(|(n, _)| *n == name) {
-                truth_images.push((name.clone(), truth));
-            }
-            truth_names[i] = name;
-        }
-        write_frame(a.out, &f, r.as_deref(), &rows, &images, &truth_images)?;
-        let row_truths: Vec<&Image> = truth_names
-            .iter()
-            .map(|n| {
-                &truth_images
-                    .iter()
-                    .find(|(t, _)| t == n)
-                    .expect("every row's truth was kept")
-                    .1
-            })
-            .collect();
-        preview.push(&row_truths, &images)?;
-        prev = Some(f);
-        bar.inc(1);
-    }
-    bar.finish_and_clear();
-
+            recent: a.recent,
+            temporal,
+            progress: true,
+        },
+        gpu.as_ref(),
+        &mut |f, r, rows, images, truths| write_frame(out, f, r, rows, images, truths),
+    )?;
+    let (figures, truth_names, preview, seconds) = (
+        measured.figures,
+        measured.truth_names,
+        measured.preview,
+        measured.seconds,
+    );
     let summary = Summary {
         scene: scene.name.clone(),
         width: scene.width,
@@ -326,8 +217,8 @@ pub fn run(a: &SequenceArgs) -> Result<()> {
             Backend::Cpu => "cpu".into(),
             Backend::Gpu => "gpu".into(),
         },
-        adapter: gpu.as_ref().map(|(ctx, ..)| ctx.description.to_string()),
-        machine: crate::machine::describe(gpu.as_ref().map(|(ctx, ..)| ctx.description.clone())),
+        adapter: gpu.as_ref().map(|g| g.ctx.description.to_string()),
+        machine: crate::machine::describe(gpu.as_ref().map(|g| g.ctx.description.clone())),
         spp: a.spp,
         radius: a.radius,
         temporal,
@@ -343,13 +234,13 @@ pub fn run(a: &SequenceArgs) -> Result<()> {
             .iter()
             .zip(figures)
             .zip(&truth_names)
-            .map(|((row, fig), truth)| RowSummary {
+            .map(|((row, figures), truth)| RowSummary {
                 name: row.name(),
                 technique: row.technique.entry().name().to_string(),
                 accumulated: row.temporal.is_some(),
                 settings: row.technique.settings_text(),
                 truth: truth.clone(),
-                figures: fig.finish(),
+                figures,
             })
             .collect(),
     };
