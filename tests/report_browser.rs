@@ -55,6 +55,8 @@ fn the_report_page_renders_in_a_browser() {
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
     let techniques = json["techniques"].as_array().unwrap();
+    // A still scene has no sequence study, and its page no such section.
+    assert!(json["sequence"].is_null());
     let page = out.join("index.html");
 
     // The DOM as the browser parsed it.
@@ -250,6 +252,42 @@ fn the_ssdo_prefilter_study_renders_in_a_browser() {
     }
     assert!(section.contains("<img src=\"ssdo-prefilter.png\" style="));
     assert!(out.join("ssdo-prefilter.png").is_file());
+}
+
+/// On a scene that moves the report has the sequence study: its section, one table row per
+/// row of report.json with the same figures, its frames and its animation.
+#[test]
+fn the_sequence_study_renders_in_a_browser() {
+    let dir = tmp_dir("report_browser_sequence");
+    let out = dir.join("r");
+    let o = Command::new(env!("CARGO_BIN_EXE_ssgi"))
+        .args(["report", "--scene", "passing", "--width", "64", "--height", "48"])
+        .args(["--spp", "16", "--out", out.to_str().unwrap()])
+        .output()
+        .expect("run ssgi");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    let study = &json["sequence"];
+    assert_eq!((study["width"].as_u64(), study["frames"].as_u64()), (Some(64), Some(25)));
+    let rows = study["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 12, "GTAO, VB-AO, SSDO without and with the stage; six budgets");
+    let dom = browse(&out.join("index.html"), &["--dump-dom"]);
+    let section = dom.split("<h2>Over time</h2>").nth(1).expect("the study's section");
+    let table = &section[section.find("<table>").unwrap()..section.find("</table>").unwrap()];
+    assert_eq!(table.matches("<tr>").count(), 1 + rows.len(), "{table}");
+    for r in rows {
+        let cells = format!(
+            "<td><code>{}</code></td><td>{}</td><td>{:.3}</td><td>{:.4}</td>",
+            r["name"].as_str().unwrap(),
+            r["truth"].as_str().unwrap(),
+            r["figures"]["truth_mean"].as_f64().unwrap(),
+            r["figures"]["rmse"].as_f64().unwrap()
+        );
+        assert!(table.contains(&cells), "{cells} in {table}");
+    }
+    assert!(section.contains("<img src=\"sequence-frames.png\""));
+    assert!(out.join("sequence-frames.png").is_file() && out.join("sequence.gif").is_file());
 }
 
 #[test]

@@ -22,6 +22,8 @@ mod report_page;
 mod report_rows;
 mod report_rsm;
 mod report_rsm_page;
+mod report_sequence;
+mod report_sequence_page;
 mod report_ssdo;
 mod report_ssdo_page;
 mod sequence;

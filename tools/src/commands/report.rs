@@ -55,6 +55,8 @@ pub(super) struct Report {
     /// SSDO's prefiltered sky at N = 8, 16, 32 against the truth; `None` for a scene whose
     /// sky is not a lat-long map.
     pub(super) ssdo_prefilter: Option<SsdoPrefilterStudy>,
+    /// The error over time on a scene that moves (`None` for a still one).
+    pub(super) sequence: Option<crate::commands::report_sequence::SequenceStudy>,
     /// Where the report's own time went, in order (the files' writing not included).
     pub(super) phases: Vec<Phase>,
     /// The report's own time, seconds, from its start to this file (the phases sum to it,
@@ -223,6 +225,10 @@ pub fn run(
             truths.seconds() - before,
         );
     }
+    let sequence = crate::commands::report_sequence::study(&scene, spp, radius)?;
+    if sequence.is_some() {
+        phases.lap("sequence study (its per-frame truths included)", 0.0);
+    }
     let rsm_chart = rsm.as_ref().map(report_chart::error_split).transpose()?;
     let gviews = views::gbuffer_views(&g);
     for (kind, seconds) in &truths.times {
@@ -287,6 +293,12 @@ pub fn run(
             .write_png(&dir.join("ssdo-prefilter.png"))
             .context("writing ssdo-prefilter.png")?;
     }
+    if let Some((study, strip, preview)) = &sequence {
+        strip
+            .write_png(&dir.join(&study.image))
+            .with_context(|| format!("writing {}", study.image))?;
+        preview.write(&dir.join(&study.preview))?;
+    }
     let overview = Rgb8::side_by_side(&[&gviews[3].1, &gviews[1].1, &gviews[0].1, &ao_view], 4);
     overview
         .write_png(&dir.join("overview.png"))
@@ -334,6 +346,7 @@ pub fn run(
         cost,
         rsm,
         ssdo_prefilter,
+        sequence: sequence.map(|(study, ..)| study),
         phases: phases.done,
         seconds: total.elapsed().as_secs_f64(),
     };

@@ -158,6 +158,9 @@ pub fn page(r: &Report, rsm_chart: Option<&str>, cost_charts: &[String]) -> Stri
                 @if let Some(study) = &r.ssdo_prefilter {
                     (report_ssdo_page::section(study))
                 }
+                @if let Some(study) = &r.sequence {
+                    (crate::commands::report_sequence_page::section(study))
+                }
                 @if let Some(study) = &r.rsm {
                     (report_rsm_page::section(study, rsm_chart.unwrap_or_default()))
                 }

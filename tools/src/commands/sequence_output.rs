@@ -127,6 +127,11 @@ impl Preview {
         Ok(())
     }
 
+    /// Frame `k`'s picture.
+    pub fn frame(&self, k: usize) -> Option<&Rgb8> {
+        self.frames.get(k)
+    }
+
     /// What each picture of a frame is, left to right (`truths[i]`: row i's truth's name).
     pub fn order(truths: &[String], rows: &[String]) -> Vec<String> {
         let mut out = Vec::new();
