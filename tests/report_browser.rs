@@ -261,7 +261,9 @@ fn the_sequence_study_renders_in_a_browser() {
     let dir = tmp_dir("report_browser_sequence");
     let out = dir.join("r");
     let o = Command::new(env!("CARGO_BIN_EXE_ssgi"))
-        .args(["report", "--scene", "passing", "--width", "64", "--height", "48"])
+        .args([
+            "report", "--scene", "passing", "--width", "64", "--height", "48",
+        ])
         .args(["--spp", "16", "--out", out.to_str().unwrap()])
         .output()
         .expect("run ssgi");
@@ -269,11 +271,21 @@ fn the_sequence_study_renders_in_a_browser() {
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
     let study = &json["sequence"];
-    assert_eq!((study["width"].as_u64(), study["frames"].as_u64()), (Some(64), Some(25)));
+    assert_eq!(
+        (study["width"].as_u64(), study["frames"].as_u64()),
+        (Some(64), Some(25))
+    );
     let rows = study["rows"].as_array().unwrap();
-    assert_eq!(rows.len(), 12, "GTAO, VB-AO, SSDO without and with the stage; six budgets");
+    assert_eq!(
+        rows.len(),
+        12,
+        "GTAO, VB-AO, SSDO without and with the stage; six budgets"
+    );
     let dom = browse(&out.join("index.html"), &["--dump-dom"]);
-    let section = dom.split("<h2>Over time</h2>").nth(1).expect("the study's section");
+    let section = dom
+        .split("<h2>Over time</h2>")
+        .nth(1)
+        .expect("the study's section");
     let table = &section[section.find("<table>").unwrap()..section.find("</table>").unwrap()];
     assert_eq!(table.matches("<tr>").count(), 1 + rows.len(), "{table}");
     for r in rows {

@@ -46,6 +46,22 @@ fn bench_quick_json() {
         );
         assert!(row("ssao")["vpls"].is_null());
         assert!(s["full_splat_over_multires"][0].as_f64().unwrap() > 0.0);
+        // The motion vectors and the accumulation stage, CPU and GPU, and a sequence's truth
+        // per frame (the BVH build and the AO truth at R = 0.5 m, both above).
+        let t = &s["temporal"];
+        for key in ["reproject_cpu_ms", "accumulate_cpu_ms"] {
+            assert!(t[key].as_f64().unwrap() > 0.0, "{t}");
+        }
+        for key in ["reproject_gpu", "accumulate_gpu"] {
+            assert!(t[key]["ms"].as_f64().unwrap() > 0.0, "{t}");
+        }
+        let per_frame = s["sequence_truth_ms_per_frame"].as_f64().unwrap();
+        let parts =
+            s["bvh_build_ms"].as_f64().unwrap() + 1e3 * s["ao"][0]["seconds"].as_f64().unwrap();
+        assert!(
+            (per_frame - parts).abs() < 1e-6 * parts,
+            "{per_frame} vs {parts}"
+        );
     }
     assert!(v["machine"]["cpu"].as_str().is_some_and(|c| !c.is_empty()));
     assert!(out.is_file());
