@@ -796,3 +796,107 @@ fn site_truth(site: &Path, manifest: &Value, s: &Value) -> Image {
     img.push(Channel::f32(var_name, quantity_var));
     img
 }
+
+/// The lab plays the passing scene's motion: GTAO stepped through six frames in Chromium's
+/// WebGPU, with the accumulation stage's own WGSL and its history on the GPU, has per frame
+/// the RMSE and over the frames the instability that `ssgi sequence` measures for the same
+/// frames on the CPU (the same truths: seed k at frame k).
+#[test]
+fn the_lab_plays_a_sequence() {
+    let dir = tmp_dir("lab_browser_sequence");
+    let site = dir.join("site");
+    let (child, url) = serve("passing", &site);
+    let _server = Server(child);
+    let manifest: Value =
+        serde_json::from_str(&std::fs::read_to_string(site.join("lab.json")).unwrap()).unwrap();
+    assert_eq!(manifest["sequence"]["frames"].as_array().unwrap().len(), 12);
+    let cli = dir.join("cli");
+    let o = Command::new(env!("CARGO_BIN_EXE_ssgi"))
+        .args([
+            "sequence", "--scene", "passing", "--width", "64", "--height", "64",
+        ])
+        .args([
+            "--frames",
+            "6",
+            "--spp",
+            "64",
+            "--variant",
+            "gtao:blur=false",
+            "--accumulate",
+        ])
+        .args(["--out", cli.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let reference: Value =
+        serde_json::from_str(&std::fs::read_to_string(cli.join("sequence.json")).unwrap()).unwrap();
+    let mut b = Browser::start(1500, 1000);
+    for (accumulate, row) in [(false, 0), (true, 1)] {
+        let query = format!(
+            "?technique=gtao{}",
+            if accumulate { "&accumulate=1" } else { "" }
+        );
+        let s = open(&mut b, &url, &query);
+        assert_eq!(s["message"], Value::Null, "{s}");
+        for k in 0..6 {
+            b.eval("document.getElementById('seq-step').click()");
+            b.wait_for(
+                &format!(
+                    "(() => {{ const s = JSON.parse(document.getElementById('lab-state').textContent); \
+                     return s.done && s.sequence && s.sequence.frame === {k}; }})()"
+                ),
+                Duration::from_secs(60),
+            );
+        }
+        let s = state(&mut b);
+        assert_eq!(s["message"], Value::Null, "{s}");
+        let q = &s["sequence"];
+        let want = &reference["rows"][row]["figures"];
+        assert_eq!(reference["rows"][row]["accumulated"], accumulate);
+        for k in 0..6 {
+            let (lab, cli) = (
+                q["figures"][k]["rmse"].as_f64().unwrap(),
+                want["frames"][k]["rmse"].as_f64().unwrap(),
+            );
+            assert!(
+                (lab - cli).abs() < 1e-4,
+                "accumulate {accumulate} frame {k}: lab {lab}, cli {cli}"
+            );
+        }
+        let (lab, cli) = (
+            q["instability"].as_f64().unwrap(),
+            want["instability"].as_f64().unwrap(),
+        );
+        eprintln!(
+            "accumulate {accumulate}: instability lab {lab}, cli {cli}; frames {}",
+            q["figures"]
+        );
+        // The stage did run: the accumulated frames are not the raw pass's.
+        let raw = reference["rows"][0]["figures"]["frames"][5]["rmse"]
+            .as_f64()
+            .unwrap();
+        let here = q["figures"][5]["rmse"].as_f64().unwrap();
+        assert_eq!(
+            (here - raw).abs() > 1e-3,
+            accumulate,
+            "frame 5: {here} against the raw {raw}"
+        );
+        assert!(
+            (lab - cli).abs() < 1e-4,
+            "accumulate {accumulate}: instability lab {lab}, cli {cli}"
+        );
+        let (lab, cli) = (
+            q["truth_noise"].as_f64().unwrap(),
+            want["truth_noise"].as_f64().unwrap(),
+        );
+        assert!(
+            (lab - cli).abs() < 1e-4 * cli.max(1.0),
+            "truth noise lab {lab}, cli {cli}"
+        );
+        std::fs::write(
+            dir.join(format!("lab-sequence-{accumulate}.png")),
+            b.screenshot(),
+        )
+        .unwrap();
+    }
+}

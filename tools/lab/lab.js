@@ -19,7 +19,7 @@ const $ = (id) => document.getElementById(id);
 const state = {
   done: false, ready: false, adapter: null, view: 0, technique: null, settings: {},
   truth: null, metrics: null, gpu_ms: null, runs: 0, errors: [], probe: null, message: null,
-  edited: false,
+  edited: false, sequence: null,
 };
 let lab = null, device = null, worker = null;
 const cache = new Map();
@@ -58,7 +58,10 @@ const bytes = async (url) => {
 const text = async (url) => (await fetchOk(url)).text();
 
 function technique() { return lab.techniques.find((t) => t.name === state.technique); }
-function view() { return lab.views[state.view]; }
+function view() {
+  const q = state.sequence;
+  return q && q.frame !== null ? lab.sequence.frames[q.frame] : lab.views[state.view];
+}
 
 // The matched truth of the current settings: the kind whose flags agree, at the occlusion
 // radius where the kind depends on it (the site keys the others `any`).
@@ -258,7 +261,12 @@ async function runOnce() {
   if (built.errors.length) { state.done = true; publish(); return; }
   const v = view();
   const n = lab.width * lab.height;
-  const { bits, comps, ms } = await dispatch(t, built);
+  const run = await dispatch(t, built);
+  const { comps, ms } = run;
+  let bits = run.bits;
+  if (state.sequence && state.sequence.frame !== null && state.sequence.accumulate) {
+    bits = await accumulateStep(bits, comps, t);
+  }
   state.gpu_ms = ms;
   const truth = truthOf(t);
   if (!truth.files) throw new Error(`this site has no ${truth.kind} truth at radius ${truth.radius}`);
@@ -278,10 +286,144 @@ async function runOnce() {
   state.truth = { kind: truth.kind, radius: truth.radius, spp: lab.spp };
   state.metrics = result.metrics;
   state.runs += 1;
+  if (state.sequence && state.sequence.frame !== null) {
+    await sequenceFigures(result.tested, truthMean, truthQVar, truth.files.channels, position);
+  }
   showMetrics(result.metrics);
   if (state.probe) await probe(state.probe.pixel[0], state.probe.pixel[1]);
   state.done = true;
   publish();
+}
+
+// The scene's motion, played (docs/lab.md "Sequences"): frame k is the site's view
+// `frame-k` (its camera carries the frame index, its truths seed k); with accumulation on,
+// the technique's output goes through the accumulation stage's own WGSL
+// (temporal/accumulate.wgsl, the GPU crate's twin of the CPU reference) with its history kept
+// in a GPU buffer from frame to frame.
+let seqPipeline = null, seqHistory = null, seqTimer = null, seqPrev = null;
+
+async function accumulateStep(bits, comps, t) {
+  const q = state.sequence, k = q.frame, v = view();
+  const n = lab.width * lab.height;
+  if (!seqPipeline) {
+    const module = device.createShaderModule({ code: lab.sequence.accumulate });
+    seqPipeline = await device.createComputePipelineAsync({ layout: 'auto', compute: { module, entryPoint: 'main' } });
+  }
+  // The technique's output as one vec4 per pixel (AO in x); unwritten pixels as 0.
+  const f = new Float32Array(bits.buffer.slice(0));
+  const current = new Float32Array(n * 4);
+  for (let i = 0; i < n; i++) {
+    for (let c = 0; c < Math.min(comps, 3); c++) {
+      const x = f[i * comps + c];
+      current[i * 4 + c] = Number.isFinite(x) ? x : 0;
+    }
+  }
+  const s = lab.sequence.temporal;
+  const has = k > 0 && seqHistory !== null && seqHistory.frame === k - 1;
+  const params = new ArrayBuffer(48);
+  new Uint32Array(params, 0, 4).set([lab.width, lab.height, comps === 1 ? 1 : 3, has ? 1 : 0]);
+  new Float32Array(params, 16, 4).set([s.alpha, s.gamma, s.depth_tolerance, s.normal_threshold]);
+  new Uint32Array(params, 32, 4).set([s.clip ? 1 : 0, 0, 0, 0]);
+  const out = device.createBuffer({ size: n * 16, usage: GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC });
+  const position = await texture(v.gbuffer.gbuffer_position);
+  const past = has ? seqHistory : { value: buffer(new ArrayBuffer(16), GPUBufferUsage.STORAGE), position, normal: await texture(v.gbuffer.gbuffer_normal) };
+  const entries = [
+    ['params', buffer(params, GPUBufferUsage.UNIFORM)], ['gbuffer_position', position],
+    ['current', buffer(current.buffer, GPUBufferUsage.STORAGE)],
+    ['reprojection', buffer(await bytes(lab.sequence.motion[k]), GPUBufferUsage.STORAGE)],
+    ['history', past.value], ['history_position', past.position], ['history_normal', past.normal],
+    ['accumulated', out],
+  ];
+  const slot = { params: 0, gbuffer_position: 1, current: 2, reprojection: 3, history: 4, history_position: 5, history_normal: 6, accumulated: 7 };
+  const group = device.createBindGroup({
+    layout: seqPipeline.getBindGroupLayout(0),
+    entries: entries.map(([name, r]) => ({ binding: slot[name], resource: r instanceof GPUTexture ? r.createView() : { buffer: r } })),
+  });
+  const encoder = device.createCommandEncoder();
+  const pass = encoder.beginComputePass();
+  pass.setPipeline(seqPipeline);
+  pass.setBindGroup(0, group);
+  pass.dispatchWorkgroups(Math.ceil(lab.width / 8), Math.ceil(lab.height / 8));
+  pass.end();
+  const staging = device.createBuffer({ size: n * 16, usage: GPUBufferUsage.MAP_READ | GPUBufferUsage.COPY_DST });
+  encoder.copyBufferToBuffer(out, 0, staging, 0, n * 16);
+  device.queue.submit([encoder.finish()]);
+  await staging.mapAsync(GPUMapMode.READ);
+  const acc = new Float32Array(staging.getMappedRange().slice(0));
+  staging.unmap();
+  seqHistory = { frame: k, value: out, position, normal: await texture(v.gbuffer.gbuffer_normal) };
+  // Back into the output's layout: covered pixels take the accumulated value.
+  const result = new Uint32Array(bits.length);
+  result.set(bits);
+  const accBits = new Uint32Array(acc.buffer);
+  const pos = new Float32Array(await bytes(v.gbuffer.gbuffer_position));
+  for (let i = 0; i < n; i++) {
+    if (!(pos[i * 4 + 3] > 0)) continue;
+    for (let c = 0; c < comps; c++) result[i * comps + c] = c < 3 ? accBits[i * 4 + c] : 0;
+  }
+  return result;
+}
+
+// Per frame its RMSE; over the frames the instability of the error on pixels seen in both
+// frames (nearest pixel, depth and normal agreeing as the stage's tolerances say) beside the
+// truth's noise, as ssgi_reference::temporal::figures defines them (docs/truth.md).
+async function sequenceFigures(tested, truthMean, truthQVar, channels, position) {
+  const q = state.sequence, k = q.frame, n = lab.width * lab.height, v = view();
+  const normal = new Float32Array(await bytes(v.gbuffer.gbuffer_normal));
+  const motion = new Float32Array(await bytes(lab.sequence.motion[k]));
+  const quantity = (arr, i, m) => { let x = 0; for (let c = 0; c < m; c++) x += arr[i * m + c]; return x / m; };
+  const error = new Float64Array(n);
+  let sum = 0, count = 0;
+  for (let i = 0; i < n; i++) {
+    if (!(position[i * 4 + 3] > 0)) continue;
+    error[i] = quantity(tested, i, 3) - quantity(truthMean, i, channels);
+    sum += error[i] * error[i]; count += 1;
+  }
+  const s = lab.sequence.temporal;
+  let d2 = 0, noise = 0, pairs = 0;
+  if (seqPrev && seqPrev.frame === k - 1) {
+    for (let i = 0; i < n; i++) {
+      const d = motion[i * 8 + 2];
+      if (!(position[i * 4 + 3] > 0) || !(d > 0)) continue;
+      const x = Math.floor((i % lab.width) + 0.5 + motion[i * 8]);
+      const y = Math.floor(Math.floor(i / lab.width) + 0.5 + motion[i * 8 + 1]);
+      if (x < 0 || y < 0 || x >= lab.width || y >= lab.height) continue;
+      const j = y * lab.width + x;
+      const pd = seqPrev.position[j * 4 + 3];
+      const dot = seqPrev.normal[j * 4] * motion[i * 8 + 4] + seqPrev.normal[j * 4 + 1] * motion[i * 8 + 5] + seqPrev.normal[j * 4 + 2] * motion[i * 8 + 6];
+      if (!(pd > 0) || Math.abs(pd - d) > s.depth_tolerance * d || dot < s.normal_threshold) continue;
+      const de = error[i] - seqPrev.error[j];
+      d2 += de * de; noise += truthQVar[i] + seqPrev.qvar[j]; pairs += 1;
+    }
+    q.pairs_sum += d2; q.noise_sum += noise; q.pairs += pairs;
+  } else {
+    q.pairs_sum = 0; q.noise_sum = 0; q.pairs = 0; q.figures = [];
+  }
+  q.figures.push({ frame: k, rmse: Math.sqrt(sum / Math.max(count, 1)), paired: pairs });
+  q.instability = q.pairs ? Math.sqrt(q.pairs_sum / q.pairs) : null;
+  q.truth_noise = q.pairs ? Math.sqrt(q.noise_sum / q.pairs) : null;
+  seqPrev = { frame: k, error, position, normal, qvar: truthQVar };
+  $('seq-frame').textContent = `frame ${k} of ${lab.sequence.frames.length}, t = ${(k / lab.sequence.fps).toFixed(3)} s${q.accumulate ? ', accumulated' : ''}`;
+  $('seq-figures').tBodies[0].innerHTML = [
+    ['RMSE, this frame', fmt(q.figures[q.figures.length - 1].rmse)],
+    ['instability so far', q.instability === null ? '—' : fmt(q.instability)],
+    ["the truth's noise", q.truth_noise === null ? '—' : fmt(q.truth_noise)],
+  ].map(([a, b]) => `<tr><td>${a}</td><td>${b}</td></tr>`).join('');
+}
+
+// Step to the next frame (wrapping to 0: the history and the figures start again).
+function sequenceStep() {
+  const q = state.sequence;
+  q.frame = q.frame === null ? 0 : (q.frame + 1) % lab.sequence.frames.length;
+  if (q.frame === 0) { seqHistory = null; seqPrev = null; }
+  state.done = false;
+  publish();
+  return run();
+}
+
+function sequenceStart(accumulate) {
+  state.sequence = { frame: null, accumulate, playing: false, figures: [], instability: null, truth_noise: null, pairs: 0, pairs_sum: 0, noise_sum: 0 };
+  seqHistory = null; seqPrev = null;
 }
 
 function measure(message) {
@@ -595,6 +737,8 @@ async function selectTechnique(name, sets = []) {
   $('source').value = current.source;
   state.edited = false;
   settingControls(t);
+  // Another technique's history is not this one's: the sequence starts again.
+  if (state.sequence && state.sequence.frame !== null) sequenceStart(state.sequence.accumulate);
   await run();
 }
 
@@ -672,6 +816,20 @@ async function main() {
       const c = e.currentTarget;
       probe(Math.floor(e.offsetX * lab.width / c.clientWidth), Math.floor(e.offsetY * lab.height / c.clientHeight));
     };
+  }
+  if (lab.sequence) {
+    $('sequence').hidden = false;
+    sequenceStart(params.get('accumulate') === '1');
+    $('seq-accumulate').checked = state.sequence.accumulate;
+    $('seq-accumulate').onchange = () => { sequenceStart($('seq-accumulate').checked); sequenceStep(); };
+    $('seq-step').onclick = () => { state.sequence.playing = false; clearInterval(seqTimer); sequenceStep(); };
+    $('seq-play').onclick = () => {
+      state.sequence.playing = true;
+      clearInterval(seqTimer);
+      seqTimer = setInterval(() => { if (!running) sequenceStep(); }, 1000 / lab.sequence.fps);
+    };
+    $('seq-pause').onclick = () => { state.sequence.playing = false; clearInterval(seqTimer); publish(); };
+    $('seq-views').onclick = () => { clearInterval(seqTimer); sequenceStart($('seq-accumulate').checked); run(); };
   }
   $('lab').hidden = false;
   state.ready = true;

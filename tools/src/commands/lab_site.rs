@@ -70,9 +70,29 @@ struct Manifest {
     /// `environment.bin`: (width, height, 0, 0) u32, then the texels (RGBA f32).
     environment: String,
     views: Vec<View>,
+    /// The scene's motion as frames, where it moves (`None` for a still scene).
+    sequence: Option<LabSequence>,
     rsm: LabRsm,
     techniques: Vec<LabTechnique>,
 }
+
+/// A moving scene's frames for the lab's playback: each a view (its camera carries the frame
+/// index), with the motion into the frame before, and the accumulation stage's shader.
+#[derive(Serialize)]
+struct LabSequence {
+    fps: f32,
+    /// `temporal/accumulate.wgsl` composed as the GPU crate runs it (screen helpers first).
+    accumulate: String,
+    /// The stage's defaults (α, γ, τ_d, τ_n, clip).
+    temporal: ssgi_reference::temporal::accumulate::TemporalSettings,
+    frames: Vec<View>,
+    /// Per frame: its reprojection into the frame before, two vec4 per pixel (zeros for
+    /// frame 0), as `temporal/reprojection.wgsl` writes it.
+    motion: Vec<String>,
+}
+
+/// Most frames the lab plays.
+pub const LAB_FRAMES: u32 = 12;
 
 #[derive(Serialize)]
 struct View {
@@ -233,8 +253,27 @@ pub fn write_site(scene: &Scene, dir: &Path, o: &LabOptions) -> Result<u64> {
     }
     let mut views = Vec::new();
     for (k, (view_scene, doc)) in lab_views(scene, o.width, o.height).iter().enumerate() {
-        views.push(view(k, view_scene, doc, &kinds, dir, o)?);
+        views.push(view(
+            &format!("view-{k}"),
+            view_scene,
+            0,
+            doc,
+            &kinds,
+            dir,
+            o,
+        )?);
     }
+    let sequence = match scene.motion.as_ref().filter(|m| !m.is_static()) {
+        Some(motion) => Some(sequence_files(
+            scene,
+            motion.fps,
+            motion.frame_count(motion.fps),
+            &kinds,
+            dir,
+            o,
+        )?),
+        None => None,
+    };
     let manifest = Manifest {
         scene: scene.name.clone(),
         interface_version: interface::VERSION,
@@ -244,6 +283,7 @@ pub fn write_site(scene: &Scene, dir: &Path, o: &LabOptions) -> Result<u64> {
         radii: o.radii.clone(),
         environment: "environment.bin".into(),
         views,
+        sequence,
         rsm,
         techniques: lab,
     };
@@ -254,20 +294,73 @@ pub fn write_site(scene: &Scene, dir: &Path, o: &LabOptions) -> Result<u64> {
     dir_size(dir)
 }
 
-fn view(
-    k: usize,
+/// The frames of a moving scene (at most [`LAB_FRAMES`]), each a view named `frame-K`.
+fn sequence_files(
     scene: &Scene,
+    fps: f32,
+    count: u32,
+    kinds: &[(crate::techniques::TruthKind, Option<f32>)],
+    dir: &Path,
+    o: &LabOptions,
+) -> Result<LabSequence> {
+    let sized = scene.clone().with_resolution(o.width, o.height)?;
+    let mut frames = Vec::new();
+    let mut motion = Vec::new();
+    let mut prev: Option<ssgi_reference::temporal::sequence::Frame> = None;
+    for k in 0..count.min(LAB_FRAMES) {
+        let f = ssgi_reference::temporal::sequence::Frame::new(&sized, k, fps)?;
+        let name = format!("frame-{k}");
+        frames.push(view(
+            &name,
+            &f.scene,
+            k,
+            &format!("frame {k} of the scene's motion, t = {:.3} s", f.time),
+            kinds,
+            dir,
+            o,
+        )?);
+        let r = match &prev {
+            Some(p) => f.reproject_to(p),
+            None => vec![Default::default(); f.g.len()],
+        };
+        let words: Vec<[f32; 4]> = r
+            .iter()
+            .flat_map(|r| {
+                [
+                    [r.motion.x, r.motion.y, r.depth, 0.0],
+                    [r.normal.x, r.normal.y, r.normal.z, 0.0],
+                ]
+            })
+            .collect();
+        let file = format!("views/{name}/motion.bin");
+        fs::write(dir.join(&file), bytemuck::cast_slice(&words))?;
+        motion.push(file);
+        prev = Some(f);
+    }
+    Ok(LabSequence {
+        fps,
+        accumulate: ssgi_gpu::shaders::accumulate(),
+        temporal: Default::default(),
+        frames,
+        motion,
+    })
+}
+
+fn view(
+    name: &str,
+    scene: &Scene,
+    frame: u32,
     doc: &str,
     kinds: &[(crate::techniques::TruthKind, Option<f32>)],
     dir: &Path,
     o: &LabOptions,
 ) -> Result<View> {
-    let name = format!("view-{k}");
+    let name = name.to_string();
     let vdir = dir.join("views").join(&name);
     fs::create_dir_all(&vdir)?;
     let folder = name.clone();
     let rel = move |f: &str| format!("views/{folder}/{f}");
-    let cam = scene.matrices()?;
+    let cam = scene.matrices()?.at_frame(frame);
     let (g, back) = GBuffer::rasterize_layers(&scene.mesh, &cam);
     let camera = InterfaceCamera::new(&cam);
     fs::write(vdir.join("camera.bin"), bytemuck::bytes_of(&camera))?;
@@ -311,8 +404,10 @@ fn view(
     radii.extend(kinds.iter().filter_map(|(_, fixed)| *fixed));
     radii.dedup();
     for (i, &radius) in radii.iter().enumerate() {
+        // A sequence's frame k traces its truths with seed k, as `ssgi sequence` does.
         let base = AoTruthSettings {
             spp: o.spp,
+            seed: frame,
             radius,
             ..Default::default()
         };
