@@ -130,17 +130,12 @@ fn ages_follow_the_passing_box() {
         };
         let zeros = vec![0.0f32; f.g.len()];
         let coverage = f.g.coverage();
-        let fig = figures.push(&FrameInput {
-            width: 96,
-            height: 72,
-            estimate: &zeros,
-            truth: &zeros,
-            truth_variance: &zeros,
-            coverage: &coverage,
-            depth: &f.g.depth,
-            normal: &f.g.normal,
-            reprojection: &r,
-        });
+        let fig = figures.push(&FrameInput::on(
+            &f.g,
+            &coverage,
+            (&zeros, &zeros, &zeros),
+            &r,
+        ));
         let ages = figures.ages().unwrap();
         let max = ages.iter().copied().max().unwrap();
         assert_eq!(

@@ -53,6 +53,29 @@ pub struct FrameInput<'a> {
     pub reprojection: &'a [Reprojected],
 }
 
+impl<'a> FrameInput<'a> {
+    /// A frame seen through G-buffer `g` (its size, depth and normals), `coverage` its
+    /// coverage mask.
+    pub fn on(
+        g: &'a crate::gbuffer::GBuffer,
+        coverage: &'a [bool],
+        (estimate, truth, truth_variance): (&'a [f32], &'a [f32], &'a [f32]),
+        reprojection: &'a [Reprojected],
+    ) -> FrameInput<'a> {
+        FrameInput {
+            width: g.width,
+            height: g.height,
+            estimate,
+            truth,
+            truth_variance,
+            coverage,
+            depth: &g.depth,
+            normal: &g.normal,
+            reprojection,
+        }
+    }
+}
+
 /// One frame's figures.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct FrameFigures {

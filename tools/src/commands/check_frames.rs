@@ -127,17 +127,12 @@ pub fn run(a: &CheckArgs, frames: u32) -> Result<()> {
             let (_, e, _) = quantity(&tested).context("the shader's image")?;
             let coverage = f.g.coverage();
             let none = vec![Default::default(); f.g.len()];
-            figures.push(&FrameInput {
-                width: f.g.width,
-                height: f.g.height,
-                estimate: &e,
-                truth: &t,
-                truth_variance: &tv,
-                coverage: &coverage,
-                depth: &f.g.depth,
-                normal: &f.g.normal,
-                reprojection: r.as_deref().unwrap_or(&none),
-            });
+            figures.push(&FrameInput::on(
+                &f.g,
+                &coverage,
+                (&e, &t, &tv),
+                r.as_deref().unwrap_or(&none),
+            ));
             prev = Some((f, run.values));
         }
         results.push(SceneFrames {
@@ -177,31 +172,14 @@ pub fn run(a: &CheckArgs, frames: u32) -> Result<()> {
             out.shader, out.truth, out.spp, out.interface_version, out.adapter
         );
         println!(
-            "{:<14} {:>6} {:>8} {:>11} {:>11} {:>8} {:>8} {:>9} {:>9}",
-            "scene",
-            "frames",
-            "RMSE",
-            "instability",
-            "truth noise",
-            "excess",
-            "flicker",
-            "lag RMSE",
-            "settled"
+            "{}",
+            super::sequence_output::figures_head("scene (frames)", 20)
         );
-        let opt = |v: Option<f64>| v.map_or("—".to_string(), |v| format!("{v:.4}"));
         for r in &out.scenes {
-            let f = &r.figures;
+            let name = format!("{} ({})", r.scene, r.frames);
             println!(
-                "{:<14} {:>6} {:>8.4} {:>11.4} {:>11.4} {:>8.4} {:>8.4} {:>9} {:>9}",
-                r.scene,
-                r.frames,
-                f.rmse,
-                f.instability,
-                f.truth_noise,
-                f.excess_instability,
-                f.flicker,
-                opt(f.rmse_recent),
-                opt(f.rmse_settled)
+                "{}",
+                super::sequence_output::figures_row(&name, 20, &r.figures)
             );
             if r.unwritten + r.non_finite > 0 {
                 println!(

@@ -173,17 +173,12 @@ pub fn measure(
             let truth = truths.get_at(kind, radius)?.clone();
             let (t, tv) = truth_quantity(&truth)?;
             let (_, e, _) = quantity(&image.to_image()).context("the technique's image")?;
-            figures[i].push(&FrameInput {
-                width: f.g.width,
-                height: f.g.height,
-                estimate: &e,
-                truth: &t,
-                truth_variance: &tv,
-                coverage: &coverage,
-                depth: &f.g.depth,
-                normal: &f.g.normal,
-                reprojection: r.as_deref().unwrap_or(&none),
-            });
+            figures[i].push(&FrameInput::on(
+                &f.g,
+                &coverage,
+                (&e, &t, &tv),
+                r.as_deref().unwrap_or(&none),
+            ));
             if !truth_images.iter().any(|(n, _)| *n == name) {
                 truth_images.push((name.clone(), truth));
             }

@@ -191,6 +191,30 @@ pub fn write_summary(out: &Path, s: &Summary) -> Result<()> {
     std::fs::write(&path, text + "\n").with_context(|| format!("writing {}", path.display()))
 }
 
+/// The columns of a sequence's figures in a table on stdout, after a first column `what`.
+pub fn figures_head(what: &str, width: usize) -> String {
+    format!(
+        "{what:<width$} {:>7} {:>8} {:>11} {:>11} {:>8} {:>8} {:>9} {:>9}",
+        "truth", "RMSE", "instability", "truth noise", "excess", "flicker", "lag RMSE", "settled"
+    )
+}
+
+/// One row of [`figures_head`]'s table.
+pub fn figures_row(name: &str, width: usize, f: &SequenceFigures) -> String {
+    let opt = |v: Option<f64>| v.map_or("—".to_string(), |v| format!("{v:.4}"));
+    format!(
+        "{name:<width$} {:>7.4} {:>8.4} {:>11.4} {:>11.4} {:>8.4} {:>8.4} {:>9} {:>9}",
+        f.truth_mean,
+        f.rmse,
+        f.instability,
+        f.truth_noise,
+        f.excess_instability,
+        f.flicker,
+        opt(f.rmse_recent),
+        opt(f.rmse_settled)
+    )
+}
+
 /// The sequence's figures as a table on stdout.
 pub fn print_table(s: &Summary) {
     println!(
@@ -204,32 +228,8 @@ pub fn print_table(s: &Summary) {
         s.spp,
         s.radius
     );
-    println!(
-        "{:<30} {:>7} {:>8} {:>11} {:>11} {:>8} {:>8} {:>9} {:>9}",
-        "row",
-        "truth",
-        "RMSE",
-        "instability",
-        "truth noise",
-        "excess",
-        "flicker",
-        "lag RMSE",
-        "settled"
-    );
-    let opt = |v: Option<f64>| v.map_or("—".to_string(), |v| format!("{v:.4}"));
+    println!("{}", figures_head("row", 30));
     for r in &s.rows {
-        let f = &r.figures;
-        println!(
-            "{:<30} {:>7.4} {:>8.4} {:>11.4} {:>11.4} {:>8.4} {:>8.4} {:>9} {:>9}",
-            r.name,
-            f.truth_mean,
-            f.rmse,
-            f.instability,
-            f.truth_noise,
-            f.excess_instability,
-            f.flicker,
-            opt(f.rmse_recent),
-            opt(f.rmse_settled)
-        );
+        println!("{}", figures_row(&r.name, 30, &r.figures));
     }
 }
