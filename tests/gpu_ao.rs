@@ -293,6 +293,27 @@ fn every_ao_technique_matches_its_cpu_twin() {
     assert!(held >= 5, "{held} AO techniques");
 }
 
+/// GTAO's `per_slice` normalisation (each slice over its own open value, averaged) on the GPU
+/// matches the CPU's on the shipped scenes; the default normalisation's image is caught
+/// against it (the shader ignoring the flag).
+#[test]
+fn gtao_per_slice_matches_its_cpu_twin() {
+    let ctx = gpu();
+    let passes = GpuPasses::new();
+    let t = REGISTRY.iter().copied().find(|t| t.name() == "gtao").unwrap();
+    for scene in scenes() {
+        let cam = scene.matrices().unwrap();
+        let g = GBuffer::rasterize(&scene.mesh, &cam);
+        let gb = GpuGBuffer::upload(&ctx, &g);
+        let sets = ["blur=false".to_string(), "per_slice=true".to_string()];
+        let (cpu, gpu_image) = images(t, &ctx, &passes, &scene, &g, &gb, &sets);
+        let name = format!("gtao_per_slice_{}", scene.name);
+        assert_parity(&name, &ctx.description, &cpu, &gpu_image, &AO);
+        let (_, default) = images(t, &ctx, &passes, &scene, &g, &gb, &sets[..1]);
+        assert_mutation_caught(&format!("{name}: the flag ignored"), &cpu, &default, &AO);
+    }
+}
+
 /// Techniques whose image does not depend on the frame index: no per-pixel noise.
 const NOISELESS: &[&str] = &["unsharp-ao"];
 

@@ -310,6 +310,22 @@ fn accumulated_one_slice_gtao_converges_to_many_slices() {
         "RMSE to 16 slices: GTAO one frame {single:.4}, 16 frames {at16:.4}, 32 frames {at32:.4}, \
          shipped settings {shipped:.4}; HBAO one frame {hbao_single:.4}, 16 frames {hbao_at16:.4}"
     );
+    // With each slice normalised by its own open value (per_slice), GTAO is linear in its
+    // slices and the accumulation reaches its 16-slice image as closely as HBAO's does.
+    let linear = GtaoSettings {
+        per_slice: true,
+        ..one.clone()
+    };
+    let linear_many = gtao_raw(&g, &c0, &GtaoSettings { slices: 16, ..linear.clone() });
+    let gtao_linear = |c: &CameraMatrices| gtao_raw(&g, c, &linear).value;
+    let linear_single = rmse_to(&gtao_linear(&c0), &linear_many.value, &linear_many.coverage);
+    let linear_at16 = rmse_to(
+        &accumulated(&g, &c0, 16, &RUNNING_MEAN, gtao_linear),
+        &linear_many.value,
+        &linear_many.coverage,
+    );
+    println!("per_slice GTAO: one frame {linear_single:.4}, 16 frames {linear_at16:.4}");
+    assert!(linear_at16 < 0.1 * linear_single && linear_at16 < 0.015, "{linear_at16} vs {linear_single}");
     assert!(at16 < 0.25 * single, "{at16} vs {single}");
     assert!(
         (at32 - at16).abs() < 0.1 * at16,

@@ -17,6 +17,8 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let n = m.n;
     var visibility = 0.0;
     var open = 0.0;
+    var ratios = 0.0;
+    var counted = 0u;
     for (var k = 0u; k < params.slices; k++) {
         let phi = ao_march_phi(m, k, params.slices);
         let slice = ao_slice(m.v, n, phi);
@@ -55,10 +57,18 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         // side's arc integral, cos γ).
         probe(id.xy, PROBE_HORIZON, vec4<f32>(phi, alpha0, len, 0.0), vec4<f32>(h1, gamma, arc1, cos_n));
         probe(id.xy, PROBE_HORIZON, vec4<f32>(phi + PI, alpha1, len, 0.0), vec4<f32>(h0, gamma, arc0, cos_n));
-        visibility += len * (arc0 + arc1);
-        open += ao_slice_open(slice, sin_g);
+        let seen = len * (arc0 + arc1);
+        let unoccluded = ao_slice_open(slice, sin_g);
+        visibility += seen;
+        open += unoccluded;
+        ratios += select(1.0, seen / unoccluded, unoccluded > 0.0);
+        counted += 1u;
     }
-    if open > 0.0 {
+    // per_slice: each slice over its own open value, averaged (linear in the slices);
+    // otherwise the slices' sum over their open sum (see ssgi_reference::ao::gtao).
+    if params.per_slice != 0u {
+        output[k] = select(1.0, ratios / f32(counted), counted > 0u);
+    } else if open > 0.0 {
         output[k] = visibility / open;
     } else {
         output[k] = 1.0;

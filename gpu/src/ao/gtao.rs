@@ -23,6 +23,7 @@ pub fn params(s: &GtaoSettings) -> ParamBlock {
             "radius" => s.radius as f64,
             "slices" => s.slices as f64,
             "steps" => s.steps as f64,
+            "per_slice" => s.per_slice as u32 as f64,
             _ => return None,
         })
     })

@@ -31,6 +31,17 @@
 //! a ratio of two quadratures of the same φ integrals — consistent, exactly 1 on any open
 //! surface with any number of slices, and no longer dependent on the blur accepting all 16
 //! rotations of its window (it rejects neighbours across depth changes).
+//!
+//! With `per_slice = true` each slice is normalised by its own open value and the slices are
+//! averaged,
+//!
+//!   A = (1/N) Σ_k â(φ_k) / (|n_p|(cos γ + γ sin γ))(φ_k),
+//!
+//! also exactly 1 on an open surface, and linear in the slices: the mean of N frames of one
+//! slice each (the frame index turning the slice, [`crate::ao::frame_tile`]) is an N-slice
+//! image, which the ratio of sums above is not (a mean of ratios is not a ratio of means;
+//! docs/temporal.md measures the difference). Its per-slice ratio weighs a slice seen nearly
+//! edge-on (|n_p| small) as much as any other.
 
 use std::f32::consts::FRAC_PI_2;
 
@@ -54,6 +65,9 @@ pub struct GtaoSettings {
     pub steps: u32,
     /// Apply the geometry-aware 4×4 blur (default true).
     pub blur: bool,
+    /// Normalise each slice by its own open value and average them (default false: the
+    /// slices' sum over their open sum).
+    pub per_slice: bool,
     #[serde(flatten)]
     pub blur_settings: BlurSettings,
 }
@@ -76,6 +90,13 @@ impl Settings for GtaoSettings {
                 "steps per side of a slice",
             ),
             Key::new("blur", "", Range::Flag, "apply the geometry-aware 4×4 blur"),
+            Key::new(
+                "per_slice",
+                "",
+                Range::Flag,
+                "normalise each slice by its own open value and average them (linear in the \
+                 slices, so that accumulated 1-slice frames make a many-slice image)",
+            ),
         ],
         &BLUR_KEYS,
     ];
@@ -88,6 +109,7 @@ impl Default for GtaoSettings {
             slices: 2,
             steps: 8,
             blur: true,
+            per_slice: false,
             blur_settings: BlurSettings::default(),
         }
     }
@@ -100,6 +122,7 @@ pub fn gtao_raw(g: &GBuffer, cam: &CameraMatrices, s: &GtaoSettings) -> AoImage 
     AoImage::from_fn(g, |i, j, k| {
         let m = March::new(g, &proj, s.radius, s.steps, (i, j, k));
         let (mut visibility, mut open) = (0.0f32, 0.0f32);
+        let (mut ratios, mut counted) = (0.0f32, 0u32);
         let slices = s.slices as usize;
         for &dir in &dirs[m.tile * slices..(m.tile + 1) * slices] {
             let Some(slice) = Slice::new(m.v, m.n, dir) else {
@@ -114,11 +137,21 @@ pub fn gtao_raw(g: &GBuffer, cam: &CameraMatrices, s: &GtaoSettings) -> AoImage 
             });
             let (h0, h1) = horizons(&slice, elevation);
             let sin_g = slice.gamma.sin();
-            visibility += slice.len * (slice.arc(h0, sin_g) + slice.arc(h1, sin_g));
+            let seen = slice.len * (slice.arc(h0, sin_g) + slice.arc(h1, sin_g));
             // The same slice with nothing above the tangent (h = γ ± π/2).
-            open += slice.open(sin_g);
+            let unoccluded = slice.open(sin_g);
+            visibility += seen;
+            open += unoccluded;
+            ratios += if unoccluded > 0.0 { seen / unoccluded } else { 1.0 };
+            counted += 1;
         }
-        if open > 0.0 { visibility / open } else { 1.0 }
+        if s.per_slice {
+            if counted > 0 { ratios / counted as f32 } else { 1.0 }
+        } else if open > 0.0 {
+            visibility / open
+        } else {
+            1.0
+        }
     })
 }
 

@@ -146,3 +146,28 @@ pub fn volume(data: &mut Data, args: &[&str]) -> Result<String> {
     }
     Ok(t.to_string())
 }
+
+/// `bench-temporal FILE`: per scene, the motion vectors and the accumulation stage on one frame
+/// (CPU and GPU), and a sequence's truth per frame.
+pub fn temporal(data: &mut Data, args: &[&str]) -> Result<String> {
+    let v = bench(data, args, "bench-temporal")?;
+    let mut t = Table::new(&[
+        "scene",
+        "motion vectors, CPU ms",
+        "GPU ms",
+        "accumulation, CPU ms",
+        "GPU ms",
+        "a sequence's truth per frame, ms (BVH build + AO truth at R = 0.5 m)",
+    ]);
+    for s in data::list(v, "scenes")? {
+        t.row(vec![
+            format!("`{}`", data::text(s, "scene")?),
+            Format::Fixed(2).write(data::num(s, "temporal.reproject_cpu_ms")?),
+            gpu_ms(s, "temporal.reproject_gpu")?,
+            Format::Fixed(2).write(data::num(s, "temporal.accumulate_cpu_ms")?),
+            gpu_ms(s, "temporal.accumulate_gpu")?,
+            Format::Ms.write(data::num(s, "sequence_truth_ms_per_frame")?),
+        ])?;
+    }
+    Ok(t.to_string())
+}

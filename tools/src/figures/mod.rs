@@ -118,6 +118,11 @@ pub const FIGURES: &[Figure] = &[
         render: bench::techniques,
     },
     Figure {
+        name: "bench-temporal",
+        about: "the motion vectors, the accumulation stage and a sequence's truth per frame: FILE",
+        render: bench::temporal,
+    },
+    Figure {
         name: "bench-volume",
         about: "shooting with the 3D volume against the rectangle: FILE",
         render: bench::volume,
