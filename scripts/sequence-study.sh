@@ -4,7 +4,7 @@
 #     (the notes' claim on SSDO's indirect light, beside AO and the RSM gather);
 #   - budget: GTAO at 1, 2, 4 slices per frame accumulated against 8, 16, 32 in one frame;
 #   - still: a still view of the Cornell box, 1-slice GTAO accumulated as a running mean
-#     (convergence).
+#     (convergence), with both of GTAO's normalisations.
 # About 3 minutes on 2 cores (the truths at 1024 rays per pixel dominate).
 set -euo pipefail
 main() {
@@ -27,7 +27,8 @@ run budget --scene passing --spp 1024 --accumulate \
   --variant gtao:slices=8 --variant gtao:slices=16 --variant gtao:slices=32
 run still --scene cornell-box --width 160 --height 160 --still --frames 32 --spp 1024 \
   --accumulate --set temporal.alpha=0 --set temporal.clip=false \
-  --variant gtao:slices=1,blur=false --variant gtao:slices=16,blur=false
+  --variant gtao:slices=1,blur=false --variant gtao:slices=16,blur=false \
+  --variant gtao:slices=1,blur=false,per_slice=true --variant gtao:slices=16,blur=false,per_slice=true
 }
 main "$@"
 exit

@@ -300,7 +300,11 @@ fn every_ao_technique_matches_its_cpu_twin() {
 fn gtao_per_slice_matches_its_cpu_twin() {
     let ctx = gpu();
     let passes = GpuPasses::new();
-    let t = REGISTRY.iter().copied().find(|t| t.name() == "gtao").unwrap();
+    let t = REGISTRY
+        .iter()
+        .copied()
+        .find(|t| t.name() == "gtao")
+        .unwrap();
     for scene in scenes() {
         let cam = scene.matrices().unwrap();
         let g = GBuffer::rasterize(&scene.mesh, &cam);

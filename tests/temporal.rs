@@ -249,9 +249,10 @@ const RUNNING_MEAN: TemporalSettings = TemporalSettings {
 /// On a static view, 16 frames of a 1-slice GTAO accumulated converge towards the 16-slice
 /// GTAO of the same settings (the frame index turns each pixel's slice through all 16
 /// patterns): from 0.19 RMSE for one frame to 0.040, where it stays (32 frames are no closer).
-/// The floor is GTAO's normalisation, not the accumulation: ssgi's GTAO divides the slices'
+/// The floor is GTAO's default normalisation, not the accumulation: it divides the slices'
 /// summed visibility by their summed open value (gtao.rs), and a mean of per-frame ratios is
-/// not the ratio of the sums; the accumulation itself is the frames' exact mean (above). HBAO,
+/// not the ratio of the sums; the accumulation itself is the frames' exact mean (above).
+/// GTAO with `per_slice = true` is linear in its slices and gets as close as HBAO. HBAO,
 /// whose directions are averaged linearly, accumulates to within 0.010 of its 16-direction
 /// image (the residue of the directions' offsets and step jitter, which differ between the
 /// two).
@@ -311,12 +312,22 @@ fn accumulated_one_slice_gtao_converges_to_many_slices() {
          shipped settings {shipped:.4}; HBAO one frame {hbao_single:.4}, 16 frames {hbao_at16:.4}"
     );
     // With each slice normalised by its own open value (per_slice), GTAO is linear in its
-    // slices and the accumulation reaches its 16-slice image as closely as HBAO's does.
+    // slices and the accumulation reaches its 16-slice image as closely as HBAO's does, up to
+    // the steps' jitter (one per pattern: the 16-slice image has its pixel's one, the 16
+    // frames all 16): at 8 steps 0.025, at 32 steps 0.011.
     let linear = GtaoSettings {
         per_slice: true,
+        steps: 32,
         ..one.clone()
     };
-    let linear_many = gtao_raw(&g, &c0, &GtaoSettings { slices: 16, ..linear.clone() });
+    let linear_many = gtao_raw(
+        &g,
+        &c0,
+        &GtaoSettings {
+            slices: 16,
+            ..linear.clone()
+        },
+    );
     let gtao_linear = |c: &CameraMatrices| gtao_raw(&g, c, &linear).value;
     let linear_single = rmse_to(&gtao_linear(&c0), &linear_many.value, &linear_many.coverage);
     let linear_at16 = rmse_to(
@@ -325,7 +336,10 @@ fn accumulated_one_slice_gtao_converges_to_many_slices() {
         &linear_many.coverage,
     );
     println!("per_slice GTAO: one frame {linear_single:.4}, 16 frames {linear_at16:.4}");
-    assert!(linear_at16 < 0.1 * linear_single && linear_at16 < 0.015, "{linear_at16} vs {linear_single}");
+    assert!(
+        linear_at16 < 0.1 * linear_single && linear_at16 < 0.015,
+        "{linear_at16} vs {linear_single}"
+    );
     assert!(at16 < 0.25 * single, "{at16} vs {single}");
     assert!(
         (at32 - at16).abs() < 0.1 * at16,

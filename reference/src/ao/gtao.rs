@@ -142,11 +142,19 @@ pub fn gtao_raw(g: &GBuffer, cam: &CameraMatrices, s: &GtaoSettings) -> AoImage 
             let unoccluded = slice.open(sin_g);
             visibility += seen;
             open += unoccluded;
-            ratios += if unoccluded > 0.0 { seen / unoccluded } else { 1.0 };
+            ratios += if unoccluded > 0.0 {
+                seen / unoccluded
+            } else {
+                1.0
+            };
             counted += 1;
         }
         if s.per_slice {
-            if counted > 0 { ratios / counted as f32 } else { 1.0 }
+            if counted > 0 {
+                ratios / counted as f32
+            } else {
+                1.0
+            }
         } else if open > 0.0 {
             visibility / open
         } else {
