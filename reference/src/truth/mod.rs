@@ -14,6 +14,7 @@ pub mod ao;
 pub mod bounce;
 pub mod direct;
 pub mod primary;
+pub mod screen;
 
 use crate::image::{Channel, Image};
 
