@@ -204,15 +204,7 @@ pub fn ao_truth_pixel(
     // start.
     let region = tracer.region(origin, reach);
     let (mut sum, mut sum_sq) = (0.0f64, 0.0f64);
-    let direction = |sample: u32| -> Vec3 {
-        let h = pcg4d([i, j, sample, s.seed]);
-        let (u1, u2) = (unit_float(h[0]), unit_float(h[1]));
-        let l = match s.weight {
-            AoWeight::Cosine => cosine_hemisphere(u1, u2),
-            AoWeight::Uniform => uniform_hemisphere(u1, u2),
-        };
-        t * l.x + b * l.y + n * l.z
-    };
+    let direction = |sample: u32| sample_direction(s, (i, j, sample), (t, b, n));
     // The samples STREAM at a time, walked together (the same answer per ray as one at a
     // time: Tracer::occluded_stream_in, closest_stream_in), summed in sample order. A
     // direction into the surface itself is occluded at distance 0 and not traced.
@@ -261,6 +253,18 @@ pub fn ao_truth(
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<Estimate> {
     s.validate()?;
+    Ok(per_pixel(g, progress, |i, j| {
+        ao_truth_pixel(tracer, g, cam, s, i, j)
+    }))
+}
+
+/// The estimate of `pixel(i, j)` (mean, variance of the mean) at every pixel of `g`, rows in
+/// parallel (0 where it gives `None`); `progress` is told of each finished row.
+pub(crate) fn per_pixel(
+    g: &GBuffer,
+    progress: &(dyn Fn(u64) + Sync),
+    pixel: impl Fn(u32, u32) -> Option<(f32, f32)> + Sync,
+) -> Estimate {
     let (w, h) = (g.width as usize, g.height as usize);
     let mut mean = vec![0.0f32; w * h];
     let mut variance = vec![0.0f32; w * h];
@@ -269,18 +273,34 @@ pub fn ao_truth(
         .enumerate()
         .for_each(|(j, (mean_row, var_row))| {
             for i in 0..w {
-                if let Some((m, v)) = ao_truth_pixel(tracer, g, cam, s, i as u32, j as u32) {
+                if let Some((m, v)) = pixel(i as u32, j as u32) {
                     mean_row[i] = m;
                     var_row[i] = v;
                 }
             }
             progress(1);
         });
-    Ok(Estimate {
+    Estimate {
         width: g.width,
         height: g.height,
         mean,
         variance,
         coverage: g.coverage(),
-    })
+    }
+}
+
+/// Sample `sample`'s direction at pixel (i, j) in the basis (t, b, n) of its shading normal:
+/// pcg4d(i, j, sample, seed)'s first two numbers through the weight's hemisphere sampler.
+pub(crate) fn sample_direction(
+    s: &AoTruthSettings,
+    (i, j, sample): (u32, u32, u32),
+    (t, b, n): (Vec3, Vec3, Vec3),
+) -> Vec3 {
+    let h = pcg4d([i, j, sample, s.seed]);
+    let (u1, u2) = (unit_float(h[0]), unit_float(h[1]));
+    let l = match s.weight {
+        AoWeight::Cosine => cosine_hemisphere(u1, u2),
+        AoWeight::Uniform => uniform_hemisphere(u1, u2),
+    };
+    t * l.x + b * l.y + n * l.z
 }

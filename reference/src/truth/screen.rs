@@ -26,17 +26,14 @@
 //! crosses only uncovered pixels escapes (counts as open); what is behind the first layer (or
 //! the second) does not exist.
 
-use glam::Vec3;
-use rayon::prelude::*;
-
 use crate::bvh::offset_origin;
 use crate::camera::CameraMatrices;
 use crate::error::Result;
 use crate::gbuffer::GBuffer;
-use crate::hash::{pcg4d, unit_float};
-use crate::sampling::{cosine_hemisphere, orthonormal_basis, uniform_hemisphere};
-use crate::truth::ao::{AoFalloff, AoTruthSettings, AoWeight};
+use crate::sampling::orthonormal_basis;
+use crate::truth::ao::{AoFalloff, AoTruthSettings, per_pixel, sample_direction};
 use crate::truth::{Estimate, mean_and_variance};
+use glam::Vec3;
 
 /// What a pixel of the G-buffer blocks.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -211,28 +208,9 @@ impl ScreenScene<'_> {
 /// samples, its visibility [`ScreenScene::march`]'s.
 pub fn screen_ao_truth(scene: &ScreenScene, s: &AoTruthSettings) -> Result<Estimate> {
     s.validate()?;
-    let g = scene.g;
-    let (w, h) = (g.width as usize, g.height as usize);
-    let mut mean = vec![0.0f32; w * h];
-    let mut variance = vec![0.0f32; w * h];
-    mean.par_chunks_mut(w)
-        .zip(variance.par_chunks_mut(w))
-        .enumerate()
-        .for_each(|(j, (mean_row, var_row))| {
-            for i in 0..w {
-                if let Some((m, v)) = screen_ao_pixel(scene, s, i as u32, j as u32) {
-                    mean_row[i] = m;
-                    var_row[i] = v;
-                }
-            }
-        });
-    Ok(Estimate {
-        width: g.width,
-        height: g.height,
-        mean,
-        variance,
-        coverage: g.coverage(),
-    })
+    Ok(per_pixel(scene.g, &|_| {}, |i, j| {
+        screen_ao_pixel(scene, s, i, j)
+    }))
 }
 
 /// One pixel's screen-space AO (mean, variance of the mean), as `ao_truth_pixel` draws its
@@ -256,13 +234,7 @@ pub fn screen_ao_pixel(
     let (reach, scale) = (s.falloff.reach(s.radius), s.falloff.scale(s.radius));
     let (mut sum, mut sum_sq) = (0.0f64, 0.0f64);
     for sample in 0..s.spp {
-        let hsh = pcg4d([i, j, sample, s.seed]);
-        let (u1, u2) = (unit_float(hsh[0]), unit_float(hsh[1]));
-        let l = match s.weight {
-            AoWeight::Cosine => cosine_hemisphere(u1, u2),
-            AoWeight::Uniform => uniform_hemisphere(u1, u2),
-        };
-        let dir = t * l.x + b * l.y + n * l.z;
+        let dir = sample_direction(s, (i, j, sample), (t, b, n));
         let value = if dir.dot(ng) <= 0.0 {
             0.0
         } else {
