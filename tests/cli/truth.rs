@@ -540,3 +540,70 @@ fn lights_only_bounce_is_the_scene_without_its_environment() {
         Some(&dir.join("x.exr")),
     );
 }
+
+/// `--visibility`: the screen-space AO truths on the command line (the open plane is open for
+/// every kind of slab), and the cases they do not cover refused.
+#[test]
+fn screen_space_truths_on_the_command_line() {
+    let dir = tmp_dir("cli_truth_screen");
+    for visibility in ["screen", "screen-thick=0.1", "two-layer"] {
+        let out = dir.join(format!("{visibility}.exr"));
+        ok(&[
+            "truth",
+            "--scene",
+            "plane",
+            "--width",
+            "32",
+            "--height",
+            "32",
+            "--quantity",
+            "ao",
+            "--radius",
+            "0.5",
+            "--spp",
+            "16",
+            "--visibility",
+            visibility,
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        let img = read_exr(&out).unwrap();
+        let (y, a) = (img.f32_channel("Y").unwrap(), img.f32_channel("A").unwrap());
+        assert!(a.iter().any(|&c| c > 0.0));
+        for (v, c) in y.iter().zip(a) {
+            assert!(*c == 0.0 || *v == 1.0, "{visibility}: {v}");
+        }
+        assert!(img.f32_channel("Y.var").is_some());
+    }
+    let out = dir.join("bad.exr");
+    let o = out.to_str().unwrap();
+    let base = ["truth", "--scene", "plane", "--out", o];
+    let with = |extra: &[&'static str]| [&base[..], extra].concat();
+    fails(
+        &with(&["--quantity", "ao", "--visibility", "screen-thick=-1"]),
+        "expected physical, screen",
+        Some(&out),
+    );
+    fails(
+        &with(&["--quantity", "ao", "--visibility", "sideways"]),
+        "expected physical, screen",
+        Some(&out),
+    );
+    fails(
+        &with(&["--quantity", "direct", "--visibility", "screen"]),
+        "the screen-space truths are AO's on the CPU so far",
+        Some(&out),
+    );
+    fails(
+        &with(&[
+            "--quantity",
+            "ao",
+            "--visibility",
+            "screen",
+            "--backend",
+            "gpu",
+        ]),
+        "the screen-space truths are AO's on the CPU so far",
+        Some(&out),
+    );
+}

@@ -122,6 +122,12 @@ pub enum Command {
         /// Where to trace: the CPU, or the GPU (the same BVH, samples and estimator in WGSL).
         #[arg(long, value_enum, default_value_t = Backend::Cpu)]
         backend: Backend,
+        /// What decides visibility: `physical` (the scene's triangles), or the G-buffer alone
+        /// (the same rays, docs/truth.md "The screen-space truth"): `screen` (a height field),
+        /// `screen-thick=T` (slabs T metres thick), `two-layer` (slabs closed by the
+        /// depth-peeled back layer). The screen-space ones: AO on the CPU.
+        #[arg(long, default_value = "physical", value_parser = parse_visibility)]
+        visibility: TruthVisibility,
         /// Output EXR file.
         #[arg(long)]
         out: PathBuf,
@@ -488,6 +494,29 @@ pub enum Quantity {
 }
 
 /// `X,Y`: a pixel, column then row from the top-left.
+/// What decides a truth's visibility (`ssgi truth --visibility`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum TruthVisibility {
+    Physical,
+    Screen(ssgi_reference::truth::screen::ScreenVisibility),
+}
+
+fn parse_visibility(text: &str) -> Result<TruthVisibility, String> {
+    use ssgi_reference::truth::screen::ScreenVisibility;
+    let expected = "expected physical, screen, screen-thick=T (metres, > 0) or two-layer";
+    Ok(match text {
+        "physical" => TruthVisibility::Physical,
+        "screen" => TruthVisibility::Screen(ScreenVisibility::HeightField),
+        "two-layer" => TruthVisibility::Screen(ScreenVisibility::TwoLayer),
+        _ => match text.strip_prefix("screen-thick=").map(str::parse::<f32>) {
+            Some(Ok(t)) if t > 0.0 && t.is_finite() => {
+                TruthVisibility::Screen(ScreenVisibility::Thick(t))
+            }
+            _ => return Err(format!("{text:?}: {expected}")),
+        },
+    })
+}
+
 fn parse_pixel(text: &str) -> Result<[u32; 2], String> {
     let parse = |v: &str| {
         v.trim()

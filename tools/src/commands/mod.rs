@@ -97,8 +97,9 @@ pub fn run(cli: Cli) -> Result<()> {
             quantity,
             ao,
             backend,
+            visibility,
             out,
-        } => truth::run(&scene, quantity, &ao, backend, &out),
+        } => truth::run(&scene, quantity, &ao, (backend, visibility), &out),
         Command::Compare {
             reference,
             test,

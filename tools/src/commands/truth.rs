@@ -22,7 +22,7 @@ pub fn run(
     args: &SceneArgs,
     quantity: Quantity,
     ao: &AoArgs,
-    backend: Backend,
+    (backend, visibility): (Backend, crate::cli::TruthVisibility),
     out: &Path,
 ) -> Result<()> {
     let AoArgs {
@@ -42,6 +42,16 @@ pub fn run(
         falloff: falloff.into(),
     };
     settings.validate().context("ground-truth settings")?;
+    if let crate::cli::TruthVisibility::Screen(v) = visibility {
+        if quantity != Quantity::Ao || backend != Backend::Cpu {
+            anyhow::bail!(
+                "--visibility {v:?}: the screen-space truths are AO's on the CPU so far \
+                 (give --quantity ao and --backend cpu)"
+            );
+        }
+        let scene = scenes::load(args)?;
+        return screen_truth(&scene, &settings, v, out);
+    }
     let scene = scenes::load(args)?;
     let mut on = "cpu".to_string();
     let result = match quantity {
@@ -84,6 +94,46 @@ pub fn run(
         result.bvh_ms,
         result.seconds,
         result.rays as f64 / result.seconds / 1e6,
+        out.display()
+    );
+    Ok(())
+}
+
+/// The screen-space AO truth (`ssgi_reference::truth::screen`), written as EXR + PNG.
+fn screen_truth(
+    scene: &Scene,
+    s: &AoTruthSettings,
+    visibility: ssgi_reference::truth::screen::ScreenVisibility,
+    out: &Path,
+) -> Result<()> {
+    use ssgi_reference::truth::screen::{ScreenScene, screen_ao_truth};
+    let cam = scene.matrices()?;
+    let (g, back) = GBuffer::rasterize_layers(&scene.mesh, &cam);
+    let start = Instant::now();
+    let e = screen_ao_truth(
+        &ScreenScene {
+            g: &g,
+            back: Some(&back),
+            cam: &cam,
+            visibility,
+        },
+        s,
+    )?;
+    let preview = Rgb8::scalar(e.width, e.height, &e.coverage, &e.mean);
+    write_with_preview(out, &e.to_image(), &preview)?;
+    let covered: Vec<f32> = (0..e.mean.len())
+        .filter(|&k| e.coverage[k])
+        .map(|k| e.mean[k])
+        .collect();
+    let mean = covered.iter().map(|&v| v as f64).sum::<f64>() / covered.len().max(1) as f64;
+    eprintln!(
+        "truth ao, screen-space ({visibility:?}): {} {}×{}, {} spp, R = {} m: mean A = {mean:.4}, {:.2} s → {}",
+        scene.name,
+        e.width,
+        e.height,
+        s.spp,
+        s.radius,
+        start.elapsed().as_secs_f64(),
         out.display()
     );
     Ok(())
