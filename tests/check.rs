@@ -1530,3 +1530,33 @@ fn check_json_has_the_documented_keys() {
     assert_eq!(v["gate"]["passed"], true);
     assert_eq!(v["gate"]["figure"], "rmse_noise_removed");
 }
+
+/// `check --visibility screen`: a shader measured against the screen-space truth (what a
+/// perfect method could compute from the G-buffer), so that its estimator's error is told from
+/// what the screen lacks; the truth's definition says so (a light quantity is refused by
+/// `ssgi truth`'s test, `tests/cli/truth.rs`).
+#[test]
+fn a_shader_against_the_screen_space_truth() {
+    let shader = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/shaders/marched_ao.wgsl");
+    let physical = check(&shader, &["cornell-box"], &["--views", "1"]).unwrap();
+    let screen = check(
+        &shader,
+        &["cornell-box"],
+        &["--views", "1", "--visibility", "screen"],
+    )
+    .unwrap();
+    let definition = screen["truth"]["definition"].as_str().unwrap();
+    assert!(
+        definition.contains("visibility by the G-buffer alone"),
+        "{definition}"
+    );
+    let (p, s) = (figure(&physical, 0, "rmse"), figure(&screen, 0, "rmse"));
+    println!(
+        "marched_ao on the Cornell box: RMSE {p:.4} against the physical truth, {s:.4} against the screen-space one"
+    );
+    // The flag reaches the truth: on the Cornell box the screen-space truth is another image
+    // (a height field over-occludes behind the boxes), and the example, which misses thin
+    // occluders with its coarse steps, is nearer the physical one: its errors and the
+    // screen's partly cancel (the split of issue 32 will say how much of each).
+    assert!((s - p).abs() > 0.005, "{s} vs {p}");
+}

@@ -46,6 +46,9 @@ pub struct Definition {
     /// The light the light quantities include: `LightsOnly` leaves the environment out (what
     /// reflective shadow maps carry), `EnvironmentOnly` (direct only) the lights.
     pub sources: DirectSources,
+    /// `Some`: visibility decided by the G-buffer alone (AO's screen-space truth,
+    /// `ssgi_reference::truth::screen`); `None`: the scene's triangles.
+    pub screen: Option<ssgi_reference::truth::screen::ScreenVisibility>,
 }
 
 impl Definition {
@@ -61,6 +64,7 @@ impl Definition {
                 falloff: AoFalloff::None,
             },
             sources: DirectSources::All,
+            screen: None,
         }
     }
 
@@ -73,6 +77,16 @@ impl Definition {
     pub fn name(&self) -> String {
         let s = &self.truth;
         match self.quantity {
+            Quantity::Ao if self.screen.is_some() => format!(
+                "ao ({}-weighted, {}, R = {} m), visibility by the G-buffer alone ({:?})",
+                format!("{:?}", s.weight).to_lowercase(),
+                match s.falloff {
+                    AoFalloff::None => "no falloff".to_string(),
+                    f => format!("{} falloff", f.name()),
+                },
+                s.radius,
+                self.screen.expect("guarded")
+            ),
             Quantity::Ao => format!(
                 "ao ({}-weighted, {}, R = {} m)",
                 format!("{:?}", s.weight).to_lowercase(),
@@ -124,6 +138,19 @@ impl Definition {
         } else {
             scene.clone()
         };
+        if let Some(visibility) = self.screen {
+            if self.quantity != Quantity::Ao {
+                bail!("the screen-space truths are AO's so far (--visibility with --quantity ao)");
+            }
+            let (_, back) = GBuffer::rasterize_layers(&scene.mesh, &cam);
+            let screen = ssgi_reference::truth::screen::ScreenScene {
+                g,
+                back: Some(&back),
+                cam: &cam,
+                visibility,
+            };
+            return Ok(ssgi_reference::truth::screen::screen_ao_truth(&screen, s)?.to_image());
+        }
         Ok(match self.quantity {
             Quantity::Ao => ao_truth(&tracer, g, &cam, s, none)?.to_image(),
             Quantity::Direct => {

@@ -122,12 +122,6 @@ pub enum Command {
         /// Where to trace: the CPU, or the GPU (the same BVH, samples and estimator in WGSL).
         #[arg(long, value_enum, default_value_t = Backend::Cpu)]
         backend: Backend,
-        /// What decides visibility: `physical` (the scene's triangles), or the G-buffer alone
-        /// (the same rays, docs/truth.md "The screen-space truth"): `screen` (a height field),
-        /// `screen-thick=T` (slabs T metres thick), `two-layer` (slabs closed by the
-        /// depth-peeled back layer). The screen-space ones: AO on the CPU.
-        #[arg(long, default_value = "physical", value_parser = parse_visibility)]
-        visibility: TruthVisibility,
         /// Output EXR file.
         #[arg(long)]
         out: PathBuf,
@@ -370,6 +364,12 @@ pub struct AoArgs {
     /// what reflective shadow maps carry).
     #[arg(long)]
     pub lights_only: bool,
+    /// What decides visibility: `physical` (the scene's triangles), or the G-buffer alone
+    /// (the same rays, docs/truth.md "The screen-space truth"): `screen` (a height field),
+    /// `screen-thick=T` (slabs T metres thick), `two-layer` (slabs closed by the depth-peeled
+    /// back layer). The screen-space ones: AO on the CPU.
+    #[arg(long, default_value = "physical", value_parser = parse_visibility)]
+    pub visibility: TruthVisibility,
 }
 
 impl AoArgs {

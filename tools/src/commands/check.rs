@@ -216,6 +216,10 @@ pub fn run(a: &CheckArgs) -> Result<()> {
                 falloff: a.truth.falloff.into(),
             },
             sources: a.truth.sources(),
+            screen: match a.truth.visibility {
+                crate::cli::TruthVisibility::Physical => None,
+                crate::cli::TruthVisibility::Screen(v) => Some(v),
+            },
         };
         definition
             .truth

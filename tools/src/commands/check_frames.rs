@@ -78,6 +78,10 @@ pub fn run(a: &CheckArgs, frames: u32) -> Result<()> {
             falloff: a.truth.falloff.into(),
         },
         sources: a.truth.sources(),
+        screen: match a.truth.visibility {
+            crate::cli::TruthVisibility::Physical => None,
+            crate::cli::TruthVisibility::Screen(v) => Some(v),
+        },
     };
     base.truth.validate().context("ground-truth settings")?;
     let checker = Checker::new(shader)?;

@@ -97,9 +97,8 @@ pub fn run(cli: Cli) -> Result<()> {
             quantity,
             ao,
             backend,
-            visibility,
             out,
-        } => truth::run(&scene, quantity, &ao, (backend, visibility), &out),
+        } => truth::run(&scene, quantity, &ao, backend, &out),
         Command::Compare {
             reference,
             test,

@@ -22,9 +22,10 @@ pub fn run(
     args: &SceneArgs,
     quantity: Quantity,
     ao: &AoArgs,
-    (backend, visibility): (Backend, crate::cli::TruthVisibility),
+    backend: Backend,
     out: &Path,
 ) -> Result<()> {
+    let visibility = ao.visibility;
     let AoArgs {
         spp,
         seed,
