@@ -20,7 +20,7 @@ use ssgi::reference::ao::gtao::{GtaoSettings, gtao_raw};
 use ssgi::reference::image::{Channel, Image};
 use ssgi::reference::scene::Scene;
 use ssgi::reference::temporal::accumulate::{History, TemporalSettings, accumulate};
-use ssgi::reference::temporal::reprojection::{Previous, Reprojected};
+use ssgi::reference::temporal::reprojection::Reprojected;
 use ssgi::reference::temporal::sequence::Frame;
 
 fn passing() -> (Scene, f32) {
@@ -62,14 +62,9 @@ fn history_image(h: &History, coverage: &[bool], channels: usize) -> Image {
 fn gpu_reprojection(ctx: &GpuContext, source: String, f: &Frame, p: &Frame) -> Vec<Reprojected> {
     let pass = ReprojectionPass::with_source(ctx, source).unwrap();
     let gb = GpuGBuffer::upload(ctx, &f.g);
-    let displacements = f.displacements_to(p);
-    let object_of = f.object_of();
-    let prev = Previous {
-        cam: &p.cam,
-        displacements: &displacements,
-        object_of: &object_of,
-    };
-    pass.run_read(ctx, &gb, &f.g.prim, &f.cam, &prev).unwrap()
+    let motion = f.motion_to(p);
+    pass.run_read(ctx, &gb, &f.g.prim, &f.cam, &motion.previous(&p.cam))
+        .unwrap()
 }
 
 #[test]
@@ -263,15 +258,9 @@ fn a_gpu_sequence_matches_the_cpu_sequence() {
                 .collect();
             let r = match &prev {
                 Some((p, _)) => {
-                    let displacements = f.displacements_to(p);
-                    let object_of = f.object_of();
-                    let previous = Previous {
-                        cam: &p.cam,
-                        displacements: &displacements,
-                        object_of: &object_of,
-                    };
+                    let motion = f.motion_to(p);
                     reproject
-                        .run(&ctx, &gb, &g.prim, &f.cam, &previous)
+                        .run(&ctx, &gb, &g.prim, &f.cam, &motion.previous(&p.cam))
                         .unwrap()
                 }
                 None => upload_reprojection(&ctx, &vec![Reprojected::default(); g.len()]),

@@ -144,6 +144,29 @@ fn bad_sequences_are_refused() {
         "expected temporal.key=value",
         Some(&out),
     );
+    // A variant: a technique, a colon and key=value settings it has.
+    for (variant, needle) in [
+        ("gtao", "--variant gtao: expected T:key=value"),
+        ("gtao:slices", "--variant gtao:slices: expected T:key=value"),
+        ("nope:slices=1", "unknown technique `nope`"),
+        ("gtao:slices=0", "slices"),
+    ] {
+        let args = [
+            "sequence",
+            "--scene",
+            "passing",
+            "--variant",
+            variant,
+            "--out",
+            o,
+        ];
+        fails(&args, needle, Some(&out));
+    }
+    fails(
+        &with(&base, &["--recent", "0"]),
+        "--recent must be at least 1 frame",
+        Some(&out),
+    );
     fails(
         &[
             "sequence",
@@ -175,7 +198,7 @@ fn bad_sequences_are_refused() {
 }
 
 /// The same sequence with the techniques, motion vectors and accumulation on the GPU: every
-/// row's figures within the level-1 precision of the CPU's (the truths are the CPU's).
+/// row's figures within 1e-4 of the CPU's (measured: at most 6e-6; the truths are the CPU's).
 #[test]
 fn a_gpu_sequence_has_the_cpus_figures() {
     let dir = common::tmp_dir("cli_sequence_gpu");
@@ -194,7 +217,7 @@ fn a_gpu_sequence_has_the_cpus_figures() {
                 c["figures"][key].as_f64().unwrap(),
                 g["figures"][key].as_f64().unwrap(),
             );
-            assert!((a - b).abs() < 1e-3, "{} {key}: cpu {a} gpu {b}", c["name"]);
+            assert!((a - b).abs() < 1e-4, "{} {key}: cpu {a} gpu {b}", c["name"]);
         }
     }
 }

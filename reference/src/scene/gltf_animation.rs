@@ -232,8 +232,8 @@ pub(crate) fn moves(chain: &[ChainNode], tracks: &HashMap<usize, NodeTracks>) ->
     chain.iter().any(|n| tracks.contains_key(&n.index))
 }
 
-/// The keys of a mesh node's world transform over its chain's key times (see the module docs),
-/// and the last key time. `at` names the node in errors.
+/// The keys of a mesh node's world transform over its chain's key times (see the module docs).
+/// `at` names the node in errors.
 pub(crate) fn keys(
     chain: &[ChainNode],
     tracks: &HashMap<usize, NodeTracks>,

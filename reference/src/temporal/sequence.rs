@@ -36,36 +36,41 @@ impl Frame {
         })
     }
 
-    /// Per object, its displacement from this frame to `prev` (empty for a still scene).
-    pub fn displacements_to(&self, prev: &Frame) -> Vec<Mat4> {
-        self.scene
-            .motion
-            .as_ref()
-            .map(|m| m.displacements_between(self.time, prev.time))
-            .unwrap_or_default()
-    }
-
-    /// Per triangle its object's index + 1 (0: static; empty for a still scene).
-    pub fn object_of(&self) -> Vec<u32> {
-        self.scene
-            .motion
-            .as_ref()
-            .map(|m| m.object_of_triangles(self.scene.mesh.triangle_count()))
-            .unwrap_or_default()
+    /// What the motion vectors into `prev` need of the scene's motion.
+    pub fn motion_to(&self, prev: &Frame) -> FrameMotion {
+        let motion = self.scene.motion.as_ref();
+        FrameMotion {
+            // Per object, its displacement from this frame to `prev` (empty for a still scene).
+            displacements: motion
+                .map(|m| m.displacements_between(self.time, prev.time))
+                .unwrap_or_default(),
+            // Per triangle its object's index + 1 (0: static; empty for a still scene).
+            object_of: motion
+                .map(|m| m.object_of_triangles(self.scene.mesh.triangle_count()))
+                .unwrap_or_default(),
+        }
     }
 
     /// This frame's reprojection into `prev`.
     pub fn reproject_to(&self, prev: &Frame) -> Vec<Reprojected> {
-        let displacements = self.displacements_to(prev);
-        let object_of = self.object_of();
-        reproject(
-            &self.g,
-            &self.cam,
-            &Previous {
-                cam: &prev.cam,
-                displacements: &displacements,
-                object_of: &object_of,
-            },
-        )
+        let motion = self.motion_to(prev);
+        reproject(&self.g, &self.cam, &motion.previous(&prev.cam))
+    }
+}
+
+/// The objects' motion from one frame to the one before.
+pub struct FrameMotion {
+    pub displacements: Vec<Mat4>,
+    pub object_of: Vec<u32>,
+}
+
+impl FrameMotion {
+    /// The previous frame as the motion vectors read it, seen through `cam`.
+    pub fn previous<'a>(&'a self, cam: &'a CameraMatrices) -> Previous<'a> {
+        Previous {
+            cam,
+            displacements: &self.displacements,
+            object_of: &self.object_of,
+        }
     }
 }

@@ -15,7 +15,7 @@ use ssgi_reference::metrics::quantity;
 use ssgi_reference::scene::Scene;
 use ssgi_reference::temporal::accumulate::TemporalSettings;
 use ssgi_reference::temporal::figures::{FrameInput, SequenceFigures, TemporalFigures};
-use ssgi_reference::temporal::reprojection::{Previous, Reprojected};
+use ssgi_reference::temporal::reprojection::Reprojected;
 use ssgi_reference::temporal::sequence::Frame;
 use ssgi_reference::truth::ao::AoTruthSettings;
 
@@ -139,14 +139,8 @@ pub fn measure(
                 let gb = GpuGBuffer::upload(ctx, &f.g);
                 let reprojection = match &prev {
                     Some(p) => {
-                        let displacements = f.displacements_to(p);
-                        let object_of = f.object_of();
-                        let previous = Previous {
-                            cam: &p.cam,
-                            displacements: &displacements,
-                            object_of: &object_of,
-                        };
-                        reproject.run(ctx, &gb, &f.g.prim, &f.cam, &previous)?
+                        let motion = f.motion_to(p);
+                        reproject.run(ctx, &gb, &f.g.prim, &f.cam, &motion.previous(&p.cam))?
                     }
                     None => upload_reprojection(ctx, &vec![Reprojected::default(); f.g.len()]),
                 };
